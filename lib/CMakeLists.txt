@@ -1,0 +1,22 @@
+# The library: all real work lives here (no argv, no exit()). One concern per file.
+file(GLOB PANO_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB PANO_GL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/gl/*.cpp)
+
+add_library(panorelight STATIC ${PANO_LIB_SOURCES})
+target_include_directories(panorelight PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(panorelight PUBLIC PANO_VERSION="${PROJECT_VERSION}"
+  GLM_FORCE_XYZW_ONLY)
+target_link_libraries(panorelight
+  PUBLIC glm::glm nlohmann_json::nlohmann_json fmt::fmt Threads::Threads pano_flags
+  PRIVATE pano_warnings embree TBB::tbb OpenImageIO::OpenImageIO OpenEXR::OpenEXR
+          TinyGLTF::TinyGLTF Eigen3::Eigen)
+
+if(PANO_BUILD_GL AND PANO_GL_SOURCES)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+  pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+  find_package(glfw3 3.3 REQUIRED)
+  add_library(panorelight_gl STATIC ${PANO_GL_SOURCES})
+  target_link_libraries(panorelight_gl PUBLIC panorelight PkgConfig::EPOXY PkgConfig::EGL glfw
+    PRIVATE pano_warnings)
+endif()

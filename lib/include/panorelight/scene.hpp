@@ -1,0 +1,98 @@
+// panorelight — scenes: a glTF 2.0 file (.gltf with external or data-URI buffers and images,
+// or .glb) flattened into world-space triangles with materials and textures.
+//
+// World frame is glTF's: right-handed, +Y up, metres; node transforms (TRS or matrix) are
+// applied, normals by the inverse transpose. The default scene is loaded (all root nodes when
+// the file has no scenes/default). Triangles, strips and fans are triangulated; missing
+// normals are generated (area-weighted vertex normals per primitive); tangents come from the
+// file or are generated from UVs. Buffer and image URIs resolving outside the scene's folder
+// are refused. Texture images are decoded with OpenImageIO; base colour and emissive textures
+// are sRGB-decoded to linear on load, all others kept as stored.
+#pragma once
+#include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pano {
+
+enum class Wrap { Repeat, Clamp, Mirror };
+enum class AlphaMode { Opaque, Mask, Blend };
+
+struct Texture {
+  int width = 0, height = 0, channels = 0;  // channels 1..4
+  std::vector<float> data;                  // linear values, row 0 = top (v = 0)
+  Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
+  bool nearest = false;  // magnification filter NEAREST
+  // Bilinear lookup at (u, v) in glTF UV space (v down); returns 4 channels (missing: 0,0,0,1;
+  // 1-channel textures replicate into RGB).
+  glm::vec4 sample(glm::vec2 uv) const;
+};
+
+struct TextureRef {
+  int texture = -1;  // index into Scene::textures, −1 = none
+  int texcoord = 0;  // TEXCOORD_n set (0 or 1)
+};
+
+// glTF 2.0 pbrMetallicRoughness with the extensions panorelight honours.
+struct Material {
+  std::string name;
+  glm::vec4 base_color_factor{1, 1, 1, 1};
+  TextureRef base_color_texture;  // sRGB-decoded
+  float metallic_factor = 1, roughness_factor = 1;
+  TextureRef metallic_roughness_texture;  // B = metallic, G = roughness
+  TextureRef normal_texture;
+  float normal_scale = 1;
+  glm::vec3 emissive_factor{0, 0, 0};
+  TextureRef emissive_texture;  // sRGB-decoded
+  float emissive_strength = 1;  // KHR_materials_emissive_strength
+  // KHR_materials_specular
+  float specular_factor = 1;
+  TextureRef specular_texture;  // A channel
+  glm::vec3 specular_color_factor{1, 1, 1};
+  TextureRef specular_color_texture;  // sRGB-decoded
+  float ior = 1.5f;                   // KHR_materials_ior (F0 = ((ior−1)/(ior+1))² = 0.04)
+  AlphaMode alpha_mode = AlphaMode::Opaque;
+  float alpha_cutoff = 0.5f;
+  bool double_sided = false;
+};
+
+struct Camera {
+  std::string name;      // node name (or camera name when the node has none)
+  glm::dvec3 position;   // world
+};
+
+struct Scene {
+  // Vertex attributes, world space, one entry per vertex.
+  std::vector<glm::vec3> positions, normals;
+  std::vector<glm::vec4> tangents;  // xyz + handedness w; generated when absent
+  std::vector<glm::vec2> uv0, uv1;  // zero when absent
+  std::vector<glm::vec4> colors;    // COLOR_0 (1,1,1,1 when absent)
+  // Triangles (vertex indices) and the material of each (index into materials).
+  std::vector<glm::uvec3> triangles;
+  std::vector<uint32_t> triangle_material;
+  std::vector<Material> materials;  // always at least the glTF default material
+  std::vector<Texture> textures;
+  std::vector<Camera> cameras;
+  glm::dvec3 bounds_min{0}, bounds_max{0};
+  std::string source_hash;  // content hash of the scene file and every file it references
+};
+
+struct LoadOptions {
+  // Refuse declared element counts beyond this many (before any allocation).
+  uint64_t max_elements = uint64_t(1) << 31;
+  int max_node_depth = 1024;
+};
+
+// Loads a .gltf/.glb. Throws Error BadInput (malformed, out-of-range, escaping URI, nothing
+// to render) or IO (unreadable) naming the file.
+Scene load_scene(const std::string& path, const LoadOptions& opt = {});
+
+// Parses "x,y,z" (finite numbers); throws Error Usage.
+glm::dvec3 parse_vec3(const std::string& s);
+
+}  // namespace pano

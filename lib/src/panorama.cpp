@@ -1,0 +1,65 @@
+// Panorama mappings (panorama.hpp).
+#include "panorelight/panorama.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "panorelight/error.hpp"
+
+namespace pano {
+
+constexpr double kPi = std::numbers::pi;
+
+Mapping parse_mapping(const std::string& s) {
+  if (s == "equirect") return Mapping::Equirect;
+  if (s == "cylindrical") return Mapping::Cylindrical;
+  throw_usage("unknown mapping '{}' (equirect or cylindrical)", s);
+}
+
+std::string mapping_name(Mapping m) { return m == Mapping::Equirect ? "equirect" : "cylindrical"; }
+
+glm::dvec3 PanoramaSpec::direction(double u, double v) const {
+  double phi = 2.0 * kPi * u / width - kPi;
+  if (mapping == Mapping::Equirect) {
+    double e = kPi / 2 - kPi * v / height;
+    return {std::sin(phi) * std::cos(e), std::sin(e), -std::cos(phi) * std::cos(e)};
+  }
+  double h = (height / 2.0 - v) * 2.0 * kPi / width;
+  glm::dvec3 d(std::sin(phi), h, -std::cos(phi));
+  return d / std::sqrt(1.0 + h * h);
+}
+
+std::optional<glm::dvec2> PanoramaSpec::project(const glm::dvec3& d) const {
+  double r = std::sqrt(d.x * d.x + d.z * d.z);
+  double len = std::sqrt(r * r + d.y * d.y);
+  if (!(len > 0)) return std::nullopt;
+  double phi = std::atan2(d.x, -d.z);  // (−π, π]
+  double u = (phi + kPi) / (2.0 * kPi) * width;
+  if (u >= width) u -= width;
+  if (mapping == Mapping::Equirect) {
+    double e = std::asin(std::clamp(d.y / len, -1.0, 1.0));
+    return glm::dvec2(u, (kPi / 2 - e) / kPi * height);
+  }
+  if (!(r > 0)) return std::nullopt;
+  double h = d.y / r;
+  double v = height / 2.0 - h * width / (2.0 * kPi);
+  if (v < 0 || v > height) return std::nullopt;
+  return glm::dvec2(u, v);
+}
+
+void parse_size(const std::string& s, int& w, int& h) {
+  size_t x = s.find('x');
+  auto num = [&](const std::string& t) {
+    if (t.empty() || t.size() > 5 || t.find_first_not_of("0123456789") != std::string::npos)
+      throw_usage("bad size '{}': expected WxH, e.g. 1024x256", s);
+    int v = std::stoi(t);
+    if (v < 1 || v > 16384) throw_usage("bad size '{}': each side must be 1..16384", s);
+    return v;
+  };
+  if (x == std::string::npos) throw_usage("bad size '{}': expected WxH, e.g. 1024x256", s);
+  w = num(s.substr(0, x));
+  h = num(s.substr(x + 1));
+}
+
+}  // namespace pano

@@ -1,0 +1,1 @@
+# Scene generators (added by the scenes work).

@@ -1,0 +1,17 @@
+#!/bin/sh
+# Installs every Debian 12 package that panorelight's build, tests and benchmarks need.
+# Run as root (or through sudo) on a fresh Debian 12 machine.
+set -eu
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update
+$SUDO apt-get install -y --no-install-recommends \
+  build-essential cmake ninja-build pkg-config git ca-certificates \
+  libembree-dev libtbb-dev \
+  libopenimageio-dev openimageio-tools libopenexr-dev \
+  libtinygltf-dev libstb-dev nlohmann-json3-dev libglm-dev libcli11-dev libfmt-dev libeigen3-dev \
+  libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev libgbm1 \
+  libgtest-dev libgmock-dev libbenchmark-dev \
+  assimp-testmodels gnuplot-nox chromium \
+  clang clang-format libclang-rt-14-dev

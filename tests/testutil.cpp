@@ -1,0 +1,70 @@
+// Test helpers (testutil.hpp).
+#include "testutil.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+
+namespace pano::test {
+
+std::string bin_path(const std::string& tool) { return std::string(PANO_BIN_DIR) + "/" + tool; }
+std::string data_path(const std::string& rel) { return std::string(PANO_TEST_DATA) + "/" + rel; }
+
+std::string temp_dir(const std::string& name) {
+  fs::path p = fs::path(PANO_BUILD_DIR) / "test-tmp" / (name + "-" + std::to_string(getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p.string();
+}
+
+static std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+RunResult run_tool(const std::string& tool, const std::vector<std::string>& args) {
+  static int counter = 0;
+  std::string base = (fs::path(PANO_BUILD_DIR) / "test-tmp").string();
+  fs::create_directories(base);
+  std::string stem = base + "/run-" + std::to_string(getpid()) + "-" + std::to_string(counter++);
+  std::string out_path = stem + ".out", err_path = stem + ".err";
+  std::vector<std::string> argv_s{bin_path(tool)};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& s : argv_s) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid;
+  RunResult r;
+  if (posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ) != 0) {
+    r.err = "cannot spawn " + argv_s[0];
+    posix_spawn_file_actions_destroy(&fa);
+    return r;
+  }
+  posix_spawn_file_actions_destroy(&fa);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = slurp(out_path);
+  r.err = slurp(err_path);
+  fs::remove(out_path);
+  fs::remove(err_path);
+  return r;
+}
+
+}  // namespace pano::test

@@ -1,0 +1,20 @@
+// Test helpers: run a tool as a subprocess, temporary folders.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace pano::test {
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+// Runs <build>/bin/<tool> with args (no shell), capturing stdout and stderr.
+RunResult run_tool(const std::string& tool, const std::vector<std::string>& args);
+// A fresh empty folder under the build tree, removed at exit unless PANO_KEEP_TMP is set.
+std::string temp_dir(const std::string& name);
+std::string data_path(const std::string& rel);  // tests/data/<rel>
+std::string bin_path(const std::string& tool);
+
+}  // namespace pano::test

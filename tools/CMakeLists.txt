@@ -1,0 +1,18 @@
+# One thin main() per tool: tools/<tool>/main.cpp, built into <build>/bin/<tool>.
+add_library(pano_cli STATIC common/cli.cpp)
+target_include_directories(pano_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(pano_cli PUBLIC panorelight CLI11::CLI11 PRIVATE pano_warnings)
+
+file(GLOB PANO_TOOL_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pano-*)
+foreach(dir ${PANO_TOOL_DIRS})
+  get_filename_component(tool ${dir} NAME)
+  if(tool STREQUAL "pano-glview" AND NOT TARGET panorelight_gl)
+    continue()
+  endif()
+  file(GLOB tool_sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+  add_executable(${tool} ${tool_sources})
+  target_link_libraries(${tool} PRIVATE pano_cli pano_warnings)
+  if(tool STREQUAL "pano-glview")
+    target_link_libraries(${tool} PRIVATE panorelight_gl)
+  endif()
+endforeach()
