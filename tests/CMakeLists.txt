@@ -27,3 +27,9 @@ foreach(src ${PANO_TESTS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endforeach()
+
+# Formatting is a file (.clang-format), checked like a test.
+find_program(PANO_CLANG_FORMAT clang-format)
+if(PANO_CLANG_FORMAT)
+  add_test(NAME format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format.sh)
+endif()

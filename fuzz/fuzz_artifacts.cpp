@@ -1,0 +1,27 @@
+// Fuzz target: artifact readers - the bake manifest (JSON) and EXR images with pano metadata.
+// The first byte selects the reader; the rest is the file. Any input: a value or pano::Error.
+#include <filesystem>
+
+#include "fuzz_file.hpp"
+#include "panorelight/error.hpp"
+#include "panorelight/image.hpp"
+#include "panorelight/manifest.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size < 1) return 0;
+  try {
+    if (data[0] & 1) {
+      std::string path = fuzz_write_file(data + 1, size - 1, "manifest.json");
+      if (path.empty()) return 0;
+      pano::BakeManifest m = pano::read_manifest(std::filesystem::path(path).parent_path());
+      if (m.grid.dirs.size() != m.grid.weights.size()) __builtin_trap();
+    } else {
+      std::string path = fuzz_write_file(data + 1, size - 1, "image.exr");
+      if (path.empty()) return 0;
+      pano::Image img = pano::read_image(path);
+      if (img.data.size() != img.npixels() * img.channels.size()) __builtin_trap();
+    }
+  } catch (const pano::Error&) {
+  }
+  return 0;
+}

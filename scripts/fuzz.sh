@@ -1,0 +1,16 @@
+#!/bin/sh
+# Builds the libFuzzer targets with clang (build-fuzz/) and runs each for $1 seconds
+# (default 60) on a copy of its seed corpus. Crashes are saved as build-fuzz/crash-*.
+set -eu
+cd "$(dirname "$0")/.."
+SECS="${1:-60}"
+CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DPANO_FUZZ=ON -DPANO_BUILD_TESTS=OFF -DPANO_BUILD_BENCH=OFF -DPANO_BUILD_GL=OFF
+cmake --build build-fuzz -j"$(nproc)" --target fuzz_lights fuzz_spec fuzz_gltf fuzz_artifacts
+for t in lights spec gltf artifacts; do
+  mkdir -p build-fuzz/corpus-$t
+  cp -r fuzz/corpus/$t/. build-fuzz/corpus-$t/ 2>/dev/null || true
+  echo "== fuzz_$t for ${SECS}s"
+  ASAN_OPTIONS=detect_leaks=0 ./build-fuzz/bin/fuzz_$t -max_total_time="$SECS" -rss_limit_mb=2048 \
+    -timeout=10 -artifact_prefix=build-fuzz/crash-$t- -print_final_stats=1 build-fuzz/corpus-$t
+done
