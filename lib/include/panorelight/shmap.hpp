@@ -32,4 +32,13 @@ std::string shmap_channel(int i, int c);
 // with their scale and bias. Throws Error BadInput on mismatches (wrong channel set, sizes).
 ShMaps load_shmaps(const std::string& dir);
 
+// The OUT/fit branch of load_shmaps (shmap.cpp): fit.json (k, bake_hash, mapping, size),
+// shmaps.exr (exactly the channels shmap_channel(0..k-1, 0..2), its pano:bake_hash equal to
+// fit.json's, size equal to fit.json's), emissive.exr (R G B, same size; zeros if absent).
+ShMaps load_fit_shmaps(const std::string& dir);
+// Hook for OUT/pack: called by load_shmaps when dir holds pack.json. Defined in
+// lib/src/shmap_pack.cpp, a stub that refuses (exit 2) until the pack helper implements it
+// (there, or in pack.cpp after deleting the stub file).
+ShMaps load_packed_shmaps(const std::string& dir);
+
 }  // namespace pano
