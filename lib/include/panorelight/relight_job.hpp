@@ -1,0 +1,45 @@
+// panorelight — the pano-relight job: load SH maps, relight them under a light list and/or an
+// environment, write the images, optionally compare them with held-out ground truth.
+//
+// Outputs under out_dir (all atomic; EXRs float32 R G B with pano:* provenance, conventions,
+// parameters, light and input hashes; relight.json written last):
+//   --each (default): NNNN.exr per light in file order (emissive added once to each),
+//                     env.exr for --env (environment + emissive);
+//   --sum:            sum.exr = every light + environment + emissive once;
+//   --preview:        NNNN.png / env.png / sum.png (sRGB, clamped);
+//   --view:           view/NNNN.exr (+ .png) perspective views (view.hpp);
+//   --compare DIR:    error/NNNN.exr = |relit − truth| (hit pixels), compare.json (metrics.hpp
+//                     conventions) against DIR/NNNN.exr with DIR/heldout.json's lights.
+// Miss pixels are those with A = 0 in the intersection map (points.exr).
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace pano {
+
+struct RelightJob {
+  std::string maps_dir;     // OUT/fit or OUT/pack
+  std::string lights_file;  // "" = none (then --env or --compare's lights)
+  std::string out_dir;
+  std::string points_file;  // "" = <maps_dir>/points.exr
+  std::string env_file;     // "" = no environment
+  std::string compare_dir;  // "" = no comparison
+  std::string view;         // "" = no perspective view; else "yaw,pitch,fov,WxH"
+  bool clamp = false, preview = false, sum = false;
+  double max_rmse = -1;  // < 0: off; else exit 4 when any light's RMSE exceeds it
+  std::string tool = "pano-relight";
+  bool progress = false;
+};
+
+struct RelightResult {
+  int images = 0;
+  nlohmann::ordered_json summary;  // relight.json's content
+};
+
+// Runs the job. Throws Error: Usage (nothing to relight, --sum with --compare), BadInput
+// (mismatched sizes or lights, bad files), IO, Verify (--max-rmse exceeded, after every
+// output including compare.json is written).
+RelightResult run_relight(const RelightJob& job);
+
+}  // namespace pano

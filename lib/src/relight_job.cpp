@@ -1,0 +1,269 @@
+// The pano-relight job (relight_job.hpp): maps + lights → relit images (+ comparison).
+#include "panorelight/relight_job.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
+
+#include "panorelight/envmap.hpp"
+#include "panorelight/error.hpp"
+#include "panorelight/fsutil.hpp"
+#include "panorelight/hash.hpp"
+#include "panorelight/metadata.hpp"
+#include "panorelight/metrics.hpp"
+#include "panorelight/progress.hpp"
+#include "panorelight/relight.hpp"
+#include "panorelight/view.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pano {
+namespace {
+
+std::string join(const std::string& dir, const std::string& name) {
+  return (fs::path(dir) / name).string();
+}
+
+std::string numbered(size_t i) {
+  return fmt::format("{:04d}", i);
+}
+
+bool close(double a, double b) {
+  return std::fabs(a - b) <= 1e-6 * std::max(1.0, std::fabs(b));
+}
+bool close3(const glm::dvec3& a, const glm::dvec3& b) {
+  return close(a.x, b.x) && close(a.y, b.y) && close(a.z, b.z);
+}
+
+// Refuses a lights file that differs from the held-out lights (count, type, geometry,
+// colour, intensity, falloff; numbers to 1e-6 relative).
+void check_same_lights(const std::vector<Light>& a, const std::vector<Light>& b,
+                       const std::string& file, const std::string& heldout_json) {
+  if (a.size() != b.size())
+    throw_input(file, "{} lights, but {} lists {}", a.size(), heldout_json, b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    const Light &x = a[i], &y = b[i];
+    bool same = x.type == y.type && close3(x.color, y.color) && close(x.intensity, y.intensity);
+    if (same && x.type == LightType::Directional) same = close3(x.direction, y.direction);
+    if (same && x.type == LightType::Point)
+      same = close3(x.position, y.position) && x.falloff == y.falloff;
+    if (!same) throw_input(file, "light {} differs from light {} of {}", i, i, heldout_json);
+  }
+}
+
+struct Inputs {
+  ShMaps maps;
+  std::vector<Light> lights;
+  std::optional<EnvCoeffs> env;
+  std::optional<Image> points;
+  std::string points_path;
+  json hashes = json::object();
+};
+
+Inputs load_inputs(const RelightJob& job) {
+  Inputs in;
+  in.maps = load_shmaps(job.maps_dir);
+  for (const char* f : {"fit.json", "pack.json", "shmaps.exr"})
+    if (fs::exists(join(job.maps_dir, f))) in.hashes[f] = hash_file(join(job.maps_dir, f));
+  in.hashes["bake_hash"] = in.maps.bake_hash;
+  if (!job.lights_file.empty()) {
+    in.lights = read_lights(job.lights_file);
+    in.hashes["lights"] = hash_file(job.lights_file);
+  }
+  if (!job.compare_dir.empty()) {
+    std::string hj = join(job.compare_dir, "heldout.json");
+    std::vector<Light> held = parse_lights(read_json_file(hj), hj);
+    in.hashes["heldout.json"] = hash_file(hj);
+    if (in.lights.empty())
+      in.lights = held;
+    else
+      check_same_lights(in.lights, held, job.lights_file, hj);
+  }
+  if (!job.env_file.empty()) {
+    in.env = load_env(job.env_file, in.maps.k);
+    in.hashes["env"] = in.env->hash;
+  }
+  if (in.lights.empty() && !in.env)
+    throw_usage("nothing to relight: give --lights, --env or --compare");
+  bool need_points = false;
+  for (const Light& l : in.lights) need_points |= l.type == LightType::Point;
+  in.points_path = job.points_file.empty() ? join(job.maps_dir, "points.exr") : job.points_file;
+  // Points are needed for point lights; for --compare they give the hit mask when present.
+  if (need_points || !job.points_file.empty() ||
+      (!job.compare_dir.empty() && fs::exists(in.points_path))) {
+    in.points = read_image(in.points_path);
+    if (in.points->width != in.maps.width || in.points->height != in.maps.height)
+      throw_input(in.points_path, "size {}x{}, the SH maps are {}x{}", in.points->width,
+                  in.points->height, in.maps.width, in.maps.height);
+    in.hashes["points"] = hash_file(in.points_path);
+  }
+  return in;
+}
+
+}  // namespace
+
+RelightResult run_relight(const RelightJob& job) {
+  if (job.sum && !job.compare_dir.empty())
+    throw_usage("--compare needs one image per light (--each), not --sum");
+  std::optional<ViewSpec> view;
+  if (!job.view.empty()) view = parse_view(job.view);
+  Inputs in = load_inputs(job);
+  const ShMaps& maps = in.maps;
+  make_dirs(job.out_dir);
+  check_writable_dir(job.out_dir);
+
+  BlockedShMaps blocked = block_shmaps(maps);
+  std::optional<PointMap> pmap;
+  if (in.points) pmap = block_points(*in.points, in.points_path);
+  PixelMask mask;
+  if (in.points) mask = hit_mask(*in.points, in.points_path);
+
+  json params = {{"maps", job.maps_dir},
+                 {"lights", job.lights_file},
+                 {"points", in.points ? in.points_path : ""},
+                 {"env", job.env_file},
+                 {"compare", job.compare_dir},
+                 {"clamp", job.clamp},
+                 {"mode", job.sum ? "sum" : "each"},
+                 {"view", job.view},
+                 {"k", maps.k},
+                 {"maps_source", maps.source}};
+  json base_meta = {{"provenance", provenance_json(job.tool)},
+                    {"conventions", conventions_json()},
+                    {"params", params},
+                    {"inputs", in.hashes},
+                    {"bake_hash", maps.bake_hash}};
+
+  RelightResult res;
+  json outputs = json::array();
+  auto emit = [&](const std::string& stem, RelightAccum& acc, const json& what) {
+    Image img = acc.to_image(maps.emissive, job.clamp);
+    img.meta = base_meta;
+    img.meta["relight"] = what;
+    std::string path = join(job.out_dir, stem + ".exr");
+    write_image(path, img, WriteOptions{PixelType::Float});
+    json o = {{"file", stem + ".exr"},
+              {"relight", what},
+              {"min_value", min_value(img, mask)},
+              {"negative_pixels", negative_pixels(img, mask)}};
+    if (job.preview) write_preview_png(join(job.out_dir, stem + ".png"), img);
+    if (view) {
+      make_dirs(join(job.out_dir, "view"));
+      Image v = render_view(img, maps.pano, *view);
+      v.meta = img.meta;
+      v.meta["view"] = view_to_string(*view);
+      write_image(join(job.out_dir, "view/" + stem + ".exr"), v, WriteOptions{PixelType::Float});
+      if (job.preview) write_preview_png(join(job.out_dir, "view/" + stem + ".png"), v);
+    }
+    outputs.push_back(o);
+    ++res.images;
+    return img;
+  };
+
+  auto add_light = [&](const Light& l, RelightAccum& acc) {
+    if (l.type == LightType::Directional) {
+      std::vector<float> w = directional_weights(l, maps.k);
+      relight_weights(blocked, w.data(), acc);
+    } else {
+      relight_point(blocked, *pmap, l, acc);
+    }
+  };
+  std::vector<float> env_w;
+  if (in.env) env_w = env_weights(*in.env);
+  json env_json;
+  if (in.env) {
+    env_json = {{"type", "environment"},
+                {"file", job.env_file},
+                {"hash", in.env->hash},
+                {"size", {in.env->width, in.env->height}},
+                {"E", in.env->e}};
+  }
+
+  Progress bar("relight", in.lights.size() + (in.env ? 1 : 0), job.progress);
+  RelightAccum acc(maps.width, maps.height);
+  std::vector<Image> relit;  // kept for --compare only
+  if (job.sum) {
+    for (const Light& l : in.lights) {
+      add_light(l, acc);
+      bar.advance();
+    }
+    if (in.env) {
+      relight_weights(blocked, env_w.data(), acc);
+      bar.advance();
+    }
+    json what = {{"mode", "sum"}, {"lights", lights_to_json(in.lights)["lights"]}};
+    if (in.env) what["environment"] = env_json;
+    emit("sum", acc, what);
+  } else {
+    for (size_t i = 0; i < in.lights.size(); ++i) {
+      acc.clear();
+      add_light(in.lights[i], acc);
+      json what = {{"index", i}, {"light", lights_to_json({in.lights[i]})["lights"][0]}};
+      Image img = emit(numbered(i), acc, what);
+      if (!job.compare_dir.empty()) relit.push_back(std::move(img));
+      bar.advance();
+    }
+    if (in.env) {
+      acc.clear();
+      relight_weights(blocked, env_w.data(), acc);
+      emit("env", acc, env_json);
+      bar.advance();
+    }
+  }
+  bar.finish();
+
+  json summary = {{"provenance", provenance_json(job.tool)},
+                  {"conventions", conventions_json()},
+                  {"params", params},
+                  {"inputs", in.hashes},
+                  {"bake_hash", maps.bake_hash},
+                  {"outputs", outputs}};
+
+  std::string verify_fail;
+  if (!job.compare_dir.empty()) {
+    make_dirs(join(job.out_dir, "error"));
+    json per = json::array();
+    for (size_t i = 0; i < relit.size(); ++i) {
+      std::string tpath = join(job.compare_dir, numbered(i) + ".exr");
+      Image truth = read_image(tpath);
+      if (truth.width != maps.width || truth.height != maps.height)
+        throw_input(tpath, "size {}x{}, the SH maps are {}x{}", truth.width, truth.height,
+                    maps.width, maps.height);
+      CompareStats s = compare_images(relit[i], truth, mask, tpath);
+      Image err = error_map(relit[i], truth, mask, tpath);
+      err.meta = base_meta;
+      err.meta["error_map"] = {{"relit", numbered(i) + ".exr"},
+                               {"truth", tpath},
+                               {"value", "|relit - truth| per channel, 0 on miss pixels"}};
+      write_image(join(job.out_dir, "error/" + numbered(i) + ".exr"), err,
+                  WriteOptions{PixelType::Float});
+      json j = {{"index", i},
+                {"truth", tpath},
+                {"truth_hash", hash_file(tpath)},
+                {"error_map", "error/" + numbered(i) + ".exr"}};
+      j.update(stats_to_json(s));
+      per.push_back(j);
+      if (job.max_rmse >= 0 && s.rmse > job.max_rmse && verify_fail.empty())
+        verify_fail =
+            fmt::format("light {}: RMSE {:.6g} exceeds --max-rmse {:.6g}", i, s.rmse, job.max_rmse);
+    }
+    json cmp = {{"provenance", provenance_json(job.tool)},
+                {"conventions", conventions_json()},
+                {"metrics", metrics_conventions_json()},
+                {"params", params},
+                {"inputs", in.hashes},
+                {"mask", in.points ? "hit pixels (A = 1) of " + in.points_path
+                                   : std::string("all pixels (no points.exr)")},
+                {"max_rmse", job.max_rmse >= 0 ? json(job.max_rmse) : json(nullptr)},
+                {"lights", per}};
+    write_json_file(join(job.out_dir, "compare.json"), cmp);
+    summary["compare"] = "compare.json";
+  }
+  write_json_file(join(job.out_dir, "relight.json"), summary);
+  res.summary = summary;
+  if (!verify_fail.empty())
+    throw Error(Exit::Verify, join(job.out_dir, "compare.json"), verify_fail);
+  return res;
+}
+
+}  // namespace pano

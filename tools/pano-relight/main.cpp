@@ -1,0 +1,34 @@
+// pano-relight — CPU relighting of SH maps under directional, point and environment lights,
+// with optional comparison against held-out ground truth (lib: relight_job.hpp).
+#include "cli.hpp"
+#include "panorelight/relight_job.hpp"
+
+int main(int argc, char** argv) {
+  pano::Cli cli("pano-relight",
+                "Relight SH maps (OUT/fit or OUT/pack) under lights and environments on the CPU");
+  pano::RelightJob job;
+  bool each = false;
+  auto& app = cli.app;
+  app.add_option("maps", job.maps_dir, "SH maps folder: OUT/fit or OUT/pack")->required();
+  app.add_option("--lights", job.lights_file,
+                 "Light list JSON (default: heldout.json's lights with --compare)");
+  app.add_option("-o,--out", job.out_dir, "Output folder (OUT/relight)")->required();
+  app.add_option("--points", job.points_file,
+                 "Intersection map P.X P.Y P.Z A (default: <maps>/points.exr)");
+  app.add_option("--env", job.env_file, "Equirectangular environment radiance EXR");
+  app.add_option("--compare", job.compare_dir,
+                 "Held-out folder (NNNN.exr + heldout.json) to compare against");
+  app.add_option("--max-rmse", job.max_rmse,
+                 "With --compare: exit 4 when any light's RMSE exceeds this (negative = off)");
+  app.add_flag("--clamp", job.clamp, "Clamp negative values to 0 (else kept and reported)");
+  app.add_flag("--preview", job.preview, "Also write sRGB PNG previews");
+  app.add_option("--view", job.view,
+                 "Perspective view yaw,pitch,fov,WxH (degrees), e.g. 0,0,90,640x480");
+  auto* o_each = app.add_flag("--each", each, "One image per light in file order (default)");
+  auto* o_sum = app.add_flag("--sum", job.sum, "One image: all lights + environment summed");
+  o_each->excludes(o_sum);
+  return cli.run(argc, argv, [&] {
+    job.progress = cli.progress();
+    pano::run_relight(job);
+  });
+}
