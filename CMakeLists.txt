@@ -43,6 +43,7 @@ find_package(CLI11 2.1 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt 9 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(ZLIB REQUIRED)  # PNG container checks in the glTF texture loader
 
 # ---- warnings and flags: one interface target ---------------------------------------------
 # Precise floating point everywhere (no -ffast-math): the bake, fit and metrics are
