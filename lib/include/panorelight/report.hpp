@@ -1,0 +1,45 @@
+// panorelight — the reconstruction-error report (pano-report): OUT [OUT2 ...] → report/.
+//
+// Reads what exists under each OUT (DESIGN.md "Files between stages"): bake/manifest.json,
+// bake/heldout/ (ground truth), tiles/, fit/, pack/, relight/compare.json, verify/verify.json
+// and the sweep folders Makefile.assets writes:
+//   OUT/sweep/fit-<method>-k<K>/      fits of the main tiles ("ridge:0.01" written "ridge-0.01")
+//   OUT/sweep/pack-<fmt>-k<K>/        packs of those fits
+//   OUT/sweep/grid-<spec>/bake|tiles|fit-<method>/   other light grids (same scene and eye)
+// Every SH-map folder found (OUT/fit, OUT/pack, each sweep fit and pack) is evaluated here
+// through the library, against the bake's held-out truth, exactly as pano-relight --compare
+// does (relight.hpp, metrics.hpp conventions): relit = Σ C_i Y_i (directional) or the point
+// formula, + emissive, unclamped; metrics over hit pixels. Relit frames/s: the time of
+// relight_weights for one directional light over the whole panorama (float maps; the 8-bit
+// byte path for u8 packs), repeated for at least `fps_seconds`, at the process's thread count.
+// The budget is met when the MEAN linear PSNR over the held-out DIRECTIONAL lights is ≥
+// budget (point lights are outside what the tiles saw and are reported apart; the rule is
+// printed in the report). Nothing is invented: a section with no data says so.
+//
+// Outputs (atomic): report/index.html, report/report.json (written last), report/charts/*.svg
+// (gnuplot, terminal svg, fixed size and font: deterministic for equal data),
+// report/img/*.png (truth | relit | error previews, sRGB), report/data/*.dat (chart data).
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace pano {
+
+struct ReportOptions {
+  std::vector<std::string> outs;  // OUT folders; the first is the primary scene build
+  std::string out_dir;            // report folder
+  double budget = 30;             // PSNR budget, dB
+  std::string lights_file;        // held-out light list with "name"/"case" tags ("" = none)
+  double fps_seconds = 0.2;       // minimum timing per measurement
+  std::string gnuplot = "gnuplot";
+  bool progress = false;
+};
+
+// Builds the report; returns report.json's contents. Throws Error: Usage (no OUT), BadInput
+// (an OUT without bake/manifest.json, inconsistent artifacts), IO (unwritable, gnuplot
+// failing).
+nlohmann::ordered_json build_report(const ReportOptions& opt, const std::string& tool);
+
+}  // namespace pano

@@ -1,0 +1,107 @@
+// panorelight — the report's measured data (report.hpp): held-out truth, the evaluation of
+// one SH-map folder against it, errors over the sphere of directions, and the chart writer.
+// Internal to pano-report's library files (report*.cpp).
+#pragma once
+#include <glm/vec3.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "panorelight/image.hpp"
+#include "panorelight/lights.hpp"
+#include "panorelight/metrics.hpp"
+
+namespace pano {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct HeldoutLight {
+  Light light;
+  std::string name, kase;  // from the tagged light list ("" when untagged)
+  bool directional() const { return light.type == LightType::Directional; }
+};
+
+// One bake's held-out ground truth, read once and shared by every evaluation.
+struct HeldoutSet {
+  std::string bake_dir;
+  int width = 0, height = 0;
+  std::vector<HeldoutLight> lights;
+  std::vector<Image> truth;  // heldout/NNNN.exr
+  Image points;              // bake/points.exr
+  PixelMask mask;            // hit pixels
+  int tile_w = 16, tile_h = 16;
+  int tiles_x() const { return (width + tile_w - 1) / tile_w; }
+  int tiles_y() const { return (height + tile_h - 1) / tile_h; }
+};
+
+// Reads bake_dir/heldout (heldout.json + NNNN.exr) and points.exr; tags lights by index from
+// `tags_file` when its list has the same length and types (else untagged). Throws Error.
+HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_file);
+
+// One SH-map folder evaluated against held-out truth.
+struct MapsEval {
+  std::string dir, label;  // label: path relative to its OUT
+  std::string kind;        // "fit" | "pack"
+  std::string scope;       // "main" | "sweep" | "grid"
+  std::string method, format = "float", grid;
+  int k = 0;
+  size_t grid_lights = 0;
+  uint64_t bytes = 0;  // the map files on disk (pack: size_on_disk; fit: shmaps.exr)
+  double fps = kNaN;   // CPU directional relight frames/s
+  std::vector<CompareStats> lights;
+  double psnr_dir = kNaN, ssim_dir = kNaN, rmse_dir = kNaN, psnr_point = kNaN, min_value = kNaN;
+  std::vector<double> tile_nmse;  // per tile: mean over directional lights of MSE / peak²
+  std::vector<double> band_rms;   // RMS of the coefficients of each band l (over pixels, RGB)
+  nlohmann::ordered_json meta;    // fit.json or pack.json
+};
+
+// Loads `dir` (load_shmaps), relights every held-out light, compares (metrics.hpp), times
+// the directional relight. `keep_relit` receives the relit images when non-null.
+MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_seconds,
+                       std::vector<Image>* keep_relit = nullptr);
+
+// The fit's error per grid light, from the tiles (sampled pixels: every 3rd tile, every 5th
+// pixel of it): r_j = T_j − Σ_i C_i Y_i(L_j), its leave-one-out r_j/(1 − H_jj) (shfit.hpp).
+struct DirectionErrors {
+  std::string grid;
+  int k = 0;
+  std::string method;
+  size_t pixels = 0;
+  std::vector<glm::dvec3> dirs;
+  std::vector<double> rms_tile, rms_residual, rms_loo;  // per grid light, over pixels and RGB
+};
+DirectionErrors direction_errors(const std::string& tiles_dir, const nlohmann::ordered_json& fit);
+
+// One gnuplot chart: `script` (plot commands; data as inline datablocks) is written to
+// charts/<name>.gp and run with terminal svg size w,h; output charts/<name>.svg, atomic.
+void gnuplot_svg(const std::string& gnuplot, const std::string& charts_dir, const std::string& name,
+                 const std::string& script, int w = 720, int h = 420);
+
+// Everything measured for one OUT (report.cpp collects it, report_html.cpp presents it).
+struct GridEval {
+  std::string spec;  // e.g. "hemi-latlong:8x32"
+  nlohmann::ordered_json manifest;
+  std::vector<MapsEval> fits;  // one per method
+  std::vector<DirectionErrors> dirs;
+};
+struct OutData {
+  std::string out, scene, grid, mapping;
+  int width = 0, height = 0;
+  nlohmann::ordered_json manifest, compare, verify;  // null when absent
+  HeldoutSet heldout;
+  std::vector<MapsEval> evals;  // main fit, main pack, sweep fits and packs
+  int main_fit = -1, main_pack = -1;
+  std::vector<Image> main_relit;      // of the main pack (else fit), per held-out light
+  std::vector<DirectionErrors> dirs;  // of the main fit
+  std::vector<GridEval> grids;
+  std::vector<std::string> notes;  // what could not be read, and why
+};
+
+// Formats a number for HTML/JSON tables ("–" for NaN, "∞" for inf).
+std::string fmt_num(double v, int prec = 2);
+nlohmann::ordered_json num_or_null(double v);
+
+}  // namespace pano

@@ -1,0 +1,183 @@
+// pano-report: collects what exists under each OUT, evaluates it, and writes the report
+// (report.hpp). Presentation (charts, images, HTML) is report_html.cpp.
+#include "panorelight/report.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "panorelight/error.hpp"
+#include "panorelight/fsutil.hpp"
+#include "panorelight/manifest.hpp"
+#include "panorelight/metadata.hpp"
+#include "panorelight/panorama.hpp"
+#include "panorelight/report_data.hpp"
+#include "panorelight/tiles.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pano {
+
+// report_html.cpp
+nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
+                                          const ReportOptions& opt, const std::string& tool);
+
+namespace {
+
+std::string join(const std::string& a, const std::string& b) {
+  return (fs::path(a) / b).string();
+}
+
+std::string fit_method(const json& fit) {
+  std::string m = fit.value("method", std::string("?"));
+  if (m == "ridge") m = fmt::format("ridge:{}", fit.value("lambda", 0.0));
+  return m;
+}
+
+void label_fit(MapsEval& e, const json& fit) {
+  e.method = fit_method(fit);
+  if (fit.contains("grid") && fit["grid"].is_object()) {
+    e.grid = fit["grid"].value("spec", std::string());
+    e.grid_lights = fit["grid"].value("count", size_t(0));
+  }
+}
+
+// A pack's method and grid: those of the fit it was packed from (pack.json "fit.dir").
+void label_pack(MapsEval& e, const std::string& pack_dir) {
+  if (!e.meta.contains("fit") || !e.meta["fit"].contains("dir")) return;
+  fs::path fd = e.meta["fit"]["dir"].get<std::string>();
+  std::vector<fs::path> cands = {fd, fs::path(pack_dir) / fd};
+  for (const fs::path& c : cands)
+    if (fs::exists(c / "fit.json")) {
+      label_fit(e, read_json_file((c / "fit.json").string()));
+      return;
+    }
+}
+
+// Evaluates `dir` into out.evals; sweep folders that fail are noted, not fatal.
+void try_eval(OutData& d, const std::string& dir, const std::string& label,
+              const std::string& scope, const ReportOptions& o, bool keep, bool fatal) {
+  try {
+    std::vector<Image> relit;
+    MapsEval e = evaluate_maps(dir, d.heldout, o.fps_seconds, keep ? &relit : nullptr);
+    e.label = label;
+    e.scope = scope;
+    if (e.kind == "fit")
+      label_fit(e, e.meta);
+    else
+      label_pack(e, dir);
+    if (keep) d.main_relit = std::move(relit);
+    d.evals.push_back(std::move(e));
+  } catch (const Error& err) {
+    if (fatal) throw;
+    d.notes.push_back(fmt::format("{}: not evaluated: {}", label, err.what()));
+  }
+}
+
+std::vector<std::string> sorted_subdirs(const std::string& dir, const std::string& prefix) {
+  std::vector<std::string> r;
+  if (!fs::is_directory(dir)) return r;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_directory() && e.path().filename().string().rfind(prefix, 0) == 0)
+      r.push_back(e.path().filename().string());
+  std::sort(r.begin(), r.end());
+  return r;
+}
+
+OutData collect(const std::string& out, const ReportOptions& o) {
+  OutData d;
+  d.out = out;
+  const std::string bake = join(out, "bake");
+  const std::string mpath = join(bake, "manifest.json");
+  if (!fs::exists(mpath)) throw_input(out, "no bake/manifest.json: not a scene build folder");
+  d.manifest = read_json_file(mpath);
+  const BakeManifest m = read_manifest(bake);
+  d.scene = m.scene_file;
+  d.grid = m.grid.spec();
+  d.width = m.pano.width;
+  d.height = m.pano.height;
+  d.mapping = mapping_name(m.pano.mapping);
+  std::string tags = o.lights_file;
+  if (tags.empty() && m.params.contains("heldout_lights") && m.params["heldout_lights"].is_string())
+    tags = m.params["heldout_lights"].get<std::string>();
+  if (!tags.empty() && !fs::exists(tags)) tags.clear();
+  d.heldout = read_heldout(bake, tags);
+  if (fs::exists(join(out, "tiles/tiles.json"))) {
+    TileStoreReader r(join(out, "tiles"));
+    d.heldout.tile_w = r.layout().tile_w;
+    d.heldout.tile_h = r.layout().tile_h;
+  }
+  if (d.heldout.lights.empty())
+    d.notes.push_back("no held-out lights (bake/heldout/heldout.json): no held-out errors");
+
+  const bool has_pack = fs::exists(join(out, "pack/pack.json"));
+  if (fs::exists(join(out, "fit/fit.json"))) {
+    try_eval(d, join(out, "fit"), "fit", "main", o, !has_pack, true);
+    d.main_fit = int(d.evals.size()) - 1;
+  }
+  if (has_pack) {
+    try_eval(d, join(out, "pack"), "pack", "main", o, true, true);
+    d.main_pack = int(d.evals.size()) - 1;
+  }
+  const std::string sw = join(out, "sweep");
+  for (const std::string& s : sorted_subdirs(sw, "fit-"))
+    if (fs::exists(join(sw, s + "/fit.json")))
+      try_eval(d, join(sw, s), "sweep/" + s, "sweep", o, false, false);
+  for (const std::string& s : sorted_subdirs(sw, "pack-"))
+    if (fs::exists(join(sw, s + "/pack.json")))
+      try_eval(d, join(sw, s), "sweep/" + s, "sweep", o, false, false);
+
+  if (d.main_fit >= 0 && fs::exists(join(out, "tiles/tiles.json"))) {
+    try {
+      d.dirs.push_back(direction_errors(join(out, "tiles"), d.evals[d.main_fit].meta));
+    } catch (const Error& err) {
+      d.notes.push_back(fmt::format("tiles: no per-direction errors: {}", err.what()));
+    }
+  }
+  for (const std::string& g : sorted_subdirs(sw, "grid-")) {
+    const std::string gd = join(sw, g);
+    if (!fs::exists(join(gd, "bake/manifest.json"))) continue;
+    try {
+      GridEval ge;
+      ge.manifest = read_json_file(join(gd, "bake/manifest.json"));
+      ge.spec = read_manifest(join(gd, "bake")).grid.spec();
+      OutData tmp;
+      tmp.heldout = read_heldout(join(gd, "bake"), tags);
+      tmp.heldout.tile_w = d.heldout.tile_w;
+      tmp.heldout.tile_h = d.heldout.tile_h;
+      for (const std::string& f : sorted_subdirs(gd, "fit-")) {
+        if (!fs::exists(join(gd, f + "/fit.json"))) continue;
+        try_eval(tmp, join(gd, f), "sweep/" + g + "/" + f, "grid", o, false, false);
+        if (!tmp.evals.empty() && tmp.evals.back().label == "sweep/" + g + "/" + f &&
+            fs::exists(join(gd, "tiles/tiles.json")))
+          ge.dirs.push_back(direction_errors(join(gd, "tiles"), tmp.evals.back().meta));
+      }
+      ge.fits = std::move(tmp.evals);
+      for (auto& n : tmp.notes) d.notes.push_back(n);
+      d.grids.push_back(std::move(ge));
+    } catch (const Error& err) {
+      d.notes.push_back(fmt::format("sweep/{}: not read: {}", g, err.what()));
+    }
+  }
+  if (fs::exists(join(out, "relight/compare.json")))
+    d.compare = read_json_file(join(out, "relight/compare.json"));
+  if (fs::exists(join(out, "verify/verify.json")))
+    d.verify = read_json_file(join(out, "verify/verify.json"));
+  return d;
+}
+
+}  // namespace
+
+nlohmann::ordered_json build_report(const ReportOptions& opt, const std::string& tool) {
+  if (opt.outs.empty()) throw_usage("no OUT folder given");
+  if (!std::isfinite(opt.budget)) throw_usage("--budget must be a finite PSNR in dB");
+  make_dirs(opt.out_dir);
+  check_writable_dir(opt.out_dir);
+  std::vector<OutData> outs;
+  for (const std::string& o : opt.outs) outs.push_back(collect(o, opt));
+  return write_report_pages(outs, opt, tool);
+}
+
+}  // namespace pano

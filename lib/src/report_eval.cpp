@@ -1,0 +1,194 @@
+// The report's evaluation of SH-map folders against held-out truth (report_data.hpp).
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "panorelight/error.hpp"
+#include "panorelight/manifest.hpp"
+#include "panorelight/metadata.hpp"
+#include "panorelight/relight.hpp"
+#include "panorelight/report_data.hpp"
+#include "panorelight/sh.hpp"
+#include "panorelight/shmap.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pano {
+
+namespace {
+
+std::string join(const std::string& a, const std::string& b) {
+  return (fs::path(a) / b).string();
+}
+
+bool same_kind(const Light& a, const Light& b) {
+  if (a.type != b.type) return false;
+  const glm::dvec3 d =
+      a.type == LightType::Directional ? a.direction - b.direction : a.position - b.position;
+  return std::abs(d.x) + std::abs(d.y) + std::abs(d.z) < 1e-6;
+}
+
+}  // namespace
+
+HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_file) {
+  HeldoutSet h;
+  h.bake_dir = bake_dir;
+  const std::string hj_path = join(bake_dir, "heldout/heldout.json");
+  if (!fs::exists(hj_path)) return h;  // no held-out lights: sections say so
+  const json hj = read_json_file(hj_path);
+  std::vector<Light> lights = parse_lights(hj, hj_path);
+  json tags = json::array();
+  if (!tags_file.empty()) {
+    const json t = read_json_file(tags_file);
+    std::vector<Light> tl = parse_lights(t, tags_file);
+    bool match = tl.size() == lights.size();
+    for (size_t i = 0; match && i < tl.size(); ++i) match = same_kind(tl[i], lights[i]);
+    if (match) tags = t["lights"];
+  }
+  h.points = read_image(join(bake_dir, "points.exr"));
+  h.mask = hit_mask(h.points, join(bake_dir, "points.exr"));
+  h.width = h.points.width;
+  h.height = h.points.height;
+  for (size_t i = 0; i < lights.size(); ++i) {
+    HeldoutLight l;
+    l.light = lights[i];
+    if (i < tags.size()) {
+      if (tags[i].contains("name") && tags[i]["name"].is_string()) l.name = tags[i]["name"];
+      if (tags[i].contains("case") && tags[i]["case"].is_string()) l.kase = tags[i]["case"];
+    }
+    if (l.name.empty()) l.name = fmt::format("light-{}", i);
+    if (l.kase.empty()) l.kase = l.directional() ? "directional" : "point";
+    const std::string tp = join(bake_dir, "heldout/" + heldout_name(i));
+    Image t = read_image(tp);
+    if (t.width != h.width || t.height != h.height || t.nch() < 3)
+      throw_input(tp, "size {}x{} ({} channels), points.exr is {}x{}", t.width, t.height, t.nch(),
+                  h.width, h.height);
+    h.lights.push_back(l);
+    h.truth.push_back(std::move(t));
+  }
+  return h;
+}
+
+MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_seconds,
+                       std::vector<Image>* keep_relit) {
+  MapsEval e;
+  e.dir = dir;
+  ShMaps maps = load_shmaps(dir);
+  e.k = maps.k;
+  e.meta = maps.meta;
+  const bool packed = fs::exists(join(dir, "pack.json"));
+  e.kind = packed ? "pack" : "fit";
+  if (packed) {
+    e.format = maps.meta.value("format", std::string("?"));
+    e.bytes = maps.meta.value("size_on_disk", uint64_t(0));
+  } else {
+    e.bytes = fs::file_size(join(dir, "shmaps.exr"));
+  }
+  // Coefficient RMS per band.
+  const int band = sh_band_for_count(maps.k);
+  e.band_rms.assign(size_t(band) + 1, 0.0);
+  {
+    std::vector<double> sum(size_t(band) + 1, 0.0);
+    std::vector<size_t> cnt(size_t(band) + 1, 0);
+    const size_t np = size_t(maps.width) * maps.height;
+    for (size_t p = 0; p < np; ++p) {
+      const float* c = maps.pixel(p);
+      for (int l = 0, i = 0; l <= band; ++l)
+        for (int m = -l; m <= l; ++m, ++i)
+          for (int ch = 0; ch < 3; ++ch) sum[l] += double(c[i * 3 + ch]) * c[i * 3 + ch];
+      for (int l = 0; l <= band; ++l) cnt[l] += size_t(2 * l + 1) * 3;
+    }
+    for (int l = 0; l <= band; ++l) e.band_rms[l] = cnt[l] ? std::sqrt(sum[l] / cnt[l]) : 0.0;
+  }
+  if (h.lights.empty()) return e;
+  if (maps.width != h.width || maps.height != h.height)
+    throw_input(dir, "SH maps {}x{}, held-out truth {}x{}", maps.width, maps.height, h.width,
+                h.height);
+
+  const BlockedShMaps blocked = block_shmaps(maps);
+  const PointMap pm = block_points(h.points, join(h.bake_dir, "points.exr"));
+  RelightAccum acc(maps.width, maps.height);
+  const int tx = h.tiles_x(), ty = h.tiles_y();
+  std::vector<double> tile_sum(size_t(tx) * ty, 0.0);
+  std::vector<size_t> tile_cnt(size_t(tx) * ty, 0);
+  double s_psnr = 0, s_ssim = 0, s_rmse = 0, s_ppsnr = 0;
+  int n_dir = 0, n_pt = 0;
+  e.min_value = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < h.lights.size(); ++i) {
+    const Light& L = h.lights[i].light;
+    acc.clear();
+    if (L.type == LightType::Directional) {
+      const std::vector<float> w = directional_weights(L, maps.k);
+      relight_weights(blocked, w.data(), acc);
+    } else {
+      relight_point(blocked, pm, L, acc);
+    }
+    Image relit = acc.to_image(maps.emissive, false);
+    CompareStats s = compare_images(relit, h.truth[i], h.mask, dir);
+    e.lights.push_back(s);
+    if (h.lights[i].directional()) {
+      ++n_dir;
+      s_psnr += s.psnr;
+      s_ssim += s.ssim;
+      s_rmse += s.rmse;
+      e.min_value = std::min(e.min_value, s.min_value);
+      const double inv_peak2 = s.peak > 0 ? 1.0 / (s.peak * s.peak) : 0.0;
+      for (int y = 0; y < h.height; ++y)
+        for (int x = 0; x < h.width; ++x) {
+          const size_t p = size_t(y) * h.width + x;
+          if (!h.mask.empty() && !h.mask[p]) continue;
+          const float* a = relit.px(x, y);
+          const float* b = h.truth[i].px(x, y);
+          double se = 0;
+          for (int c = 0; c < 3; ++c) se += double(a[c] - b[c]) * (a[c] - b[c]);
+          const size_t t = size_t(y / h.tile_h) * tx + x / h.tile_w;
+          tile_sum[t] += se * inv_peak2 / 3.0;
+          tile_cnt[t] += 1;
+        }
+    } else {
+      ++n_pt;
+      s_ppsnr += s.psnr;
+    }
+    if (keep_relit) keep_relit->push_back(std::move(relit));
+  }
+  if (n_dir) {
+    e.psnr_dir = s_psnr / n_dir;
+    e.ssim_dir = s_ssim / n_dir;
+    e.rmse_dir = s_rmse / n_dir;
+    e.tile_nmse.resize(tile_sum.size());
+    for (size_t t = 0; t < tile_sum.size(); ++t)
+      // tile_cnt counts pixels × lights: the mean over both.
+      e.tile_nmse[t] = tile_cnt[t] ? tile_sum[t] / double(tile_cnt[t]) : kNaN;
+  } else {
+    e.min_value = kNaN;
+  }
+  if (n_pt) e.psnr_point = s_ppsnr / n_pt;
+
+  // Relight speed: one directional light over the whole panorama.
+  Light probe;
+  probe.direction = glm::normalize(glm::dvec3(0.3, 0.8, 0.5));
+  const std::vector<float> w = directional_weights(probe, maps.k);
+  const bool u8 = packed && e.format == "u8";
+  BlockedShMapsU8 q8;
+  if (u8) q8 = quantise_u8(maps);
+  using clk = std::chrono::steady_clock;
+  int frames = 0;
+  const auto t0 = clk::now();
+  double secs = 0;
+  while (frames < 3 || secs < fps_seconds) {
+    acc.clear();
+    if (u8)
+      relight_weights(q8, w.data(), acc);
+    else
+      relight_weights(blocked, w.data(), acc);
+    ++frames;
+    secs = std::chrono::duration<double>(clk::now() - t0).count();
+  }
+  e.fps = frames / secs;
+  return e;
+}
+
+}  // namespace pano

@@ -1,0 +1,272 @@
+// The report's presentation: charts (gnuplot SVG), truth | relit | error previews, index.html
+// and report.json (report.hpp). Everything shown comes from OutData (measured); a section
+// without data says so.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include "panorelight/error.hpp"
+#include "panorelight/fsutil.hpp"
+#include "panorelight/metadata.hpp"
+#include "panorelight/report.hpp"
+#include "panorelight/report_analysis.hpp"
+#include "panorelight/report_html.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pano {
+
+namespace {
+std::string join(const std::string& a, const std::string& b) {
+  return (fs::path(a) / b).string();
+}
+}  // namespace
+
+// gnuplot titles: single-quoted strings, quotes doubled; '_' is literal with noenhanced.
+std::string gq(const std::string& s) {
+  std::string r = "'";
+  for (char c : s) r += c == '\'' ? std::string("''") : std::string(1, c);
+  return r + "'";
+}
+
+std::string datablock(const std::string& name, const Series& s) {
+  std::string b = "$" + name + " << EOD\n";
+  for (size_t r = 0; r < s.rows.size(); ++r) {
+    for (double v : s.rows[r]) b += std::isfinite(v) ? fmt::format("{:.9g} ", v) : "NaN ";
+    if (r < s.labels.size()) b += "\"" + s.labels[r] + "\"";
+    b += "\n";
+  }
+  return b + "EOD\n";
+}
+
+bool line_chart(const ReportCtx& c, const std::string& name, const std::vector<Series>& ss,
+                const std::string& xl, const std::string& yl, int col, const std::string& extra,
+                bool labels, const std::string& style) {
+  std::string script = "set termoption noenhanced\n";
+  std::string plot;
+  int n = 0;
+  for (size_t i = 0; i < ss.size(); ++i) {
+    if (ss[i].rows.empty()) continue;
+    script += datablock(fmt::format("d{}", i), ss[i]);
+    plot += fmt::format("{}$d{} u 1:{} w {} pt 7 ps 0.6 lw 1.5 t {}", plot.empty() ? "" : ", ", i,
+                        col, style, gq(ss[i].title));
+    if (labels)
+      plot += fmt::format(", $d{} u 1:{}:{} w labels offset 0,0.8 font 'sans,8' notitle", i, col,
+                          ss[i].rows[0].size() + 1);
+    ++n;
+  }
+  if (!n) return false;
+  script += fmt::format("set xlabel {}\nset ylabel {}\n{}\nplot {}\n", gq(xl), gq(yl), extra, plot);
+  gnuplot_svg(c.opt.gnuplot, c.charts, c.prefix + name, script);
+  return true;
+}
+
+std::string img_tag(const std::string& rel, const std::string& alt, const std::string& cls) {
+  return fmt::format("<img class=\"{}\" src=\"{}\" alt=\"{}\">", cls, rel, html_escape(alt));
+}
+
+double p99_max_channel(const Image& im, const PixelMask& mask) {
+  std::vector<float> v;
+  for (size_t p = 0; p < im.npixels(); ++p) {
+    if (!mask.empty() && !mask[p]) continue;
+    const float* q = &im.data[p * im.nch()];
+    v.push_back(std::max({q[0], q[1], q[2]}));
+  }
+  if (v.empty()) return 1;
+  const size_t i = std::min(v.size() - 1, size_t(0.99 * double(v.size())));
+  std::nth_element(v.begin(), v.begin() + i, v.end());
+  return v[i] > 0 ? v[i] : 1;
+}
+
+std::string html_escape(const std::string& s) {
+  std::string r;
+  for (char ch : s) {
+    switch (ch) {
+      case '<':
+        r += "&lt;";
+        break;
+      case '>':
+        r += "&gt;";
+        break;
+      case '&':
+        r += "&amp;";
+        break;
+      case '"':
+        r += "&quot;";
+        break;
+      default:
+        r += ch;
+    }
+  }
+  return r;
+}
+
+// ---- section 1: held-out error against k per fit method ------------------------------------
+void section_k(ReportCtx& c, const OutData& d, json& sj) {
+  c.h += "<h3>1. Held-out error against k, per fit method</h3>\n";
+  std::map<std::string, Series> by_method;
+  for (const MapsEval& e : d.evals) {
+    if (e.kind != "fit" || (!e.grid.empty() && e.grid != d.grid) || !std::isfinite(e.psnr_dir))
+      continue;
+    Series& s = by_method[e.method];
+    s.title = e.method;
+    bool dup = false;
+    for (auto& r : s.rows) dup = dup || int(r[0]) == e.k;
+    if (!dup) s.rows.push_back({double(e.k), e.psnr_dir, e.ssim_dir, e.rmse_dir, e.psnr_point});
+  }
+  std::vector<Series> ss, sp;
+  json jm = json::object();
+  for (auto& [m, s] : by_method) {
+    std::sort(s.rows.begin(), s.rows.end());
+    ss.push_back(s);
+    Series p = s;
+    p.title = m + " (point lights)";
+    sp.push_back(p);
+    json rows = json::array();
+    for (auto& r : s.rows)
+      rows.push_back({{"k", int(r[0])},
+                      {"psnr_db", num_or_null(r[1])},
+                      {"ssim", num_or_null(r[2])},
+                      {"rmse", num_or_null(r[3])},
+                      {"psnr_point_db", num_or_null(r[4])}});
+    jm[m] = rows;
+  }
+  sj["error_vs_k"] = jm;
+  if (ss.empty() ||
+      (ss.size() == 1 && ss[0].rows.size() < 2 && by_method.size() == 1 && ss[0].rows.empty())) {
+    c.h += "<p class=\"nodata\">No data: no fits were found (OUT/fit, OUT/sweep/fit-*).</p>\n";
+    return;
+  }
+  std::vector<Series> both = ss;
+  for (auto& p : sp) both.push_back(p);
+  const std::string budget = fmt::format(
+      "set arrow from graph 0, first {0} to graph 1, first {0} "
+      "nohead dt 2 lc rgb '#aa0000'\n",
+      c.opt.budget);
+  line_chart(c, "psnr_vs_k", ss, "k (SH coefficients)", "PSNR, held-out directional (dB)", 2,
+             budget);
+  line_chart(c, "ssim_vs_k", ss, "k", "SSIM, held-out directional", 3, "");
+  line_chart(c, "rmse_vs_k", ss, "k", "RMSE, held-out directional (linear)", 4, "set logscale y");
+  line_chart(c, "psnr_point_vs_k", sp, "k", "PSNR, held-out point lights (dB)", 5, budget);
+  c.h +=
+      "<p>Mean over the held-out <b>directional</b> lights (linear PSNR, peak = max of the "
+      "truth; SSIM on sRGB luminance; hit pixels only). Dashed red: the budget (" +
+      fmt_num(c.opt.budget, 1) + " dB).</p>\n<div class=\"row\">";
+  for (const char* n : {"psnr_vs_k", "ssim_vs_k", "rmse_vs_k", "psnr_point_vs_k"})
+    if (fs::exists(join(c.charts, c.prefix + n + ".svg")))
+      c.h += img_tag("charts/" + c.prefix + n + ".svg", n);
+  c.h +=
+      "</div>\n<table><tr><th>method</th><th>k</th><th>PSNR dir (dB)</th><th>SSIM</th>"
+      "<th>RMSE</th><th>PSNR point (dB)</th></tr>\n";
+  for (auto& s : ss)
+    for (auto& r : s.rows)
+      c.h += fmt::format(
+          "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+          "</tr>\n",
+          html_escape(s.title), int(r[0]), fmt_num(r[1]), fmt_num(r[2], 4), fmt_num(r[3], 5),
+          fmt_num(r[4]));
+  c.h += "</table>\n";
+  if (by_method.size() < 2)
+    c.h +=
+        "<p class=\"nodata\">Only one fit method has data; run <code>make -f Makefile.assets "
+        "sweep</code> for quadrature, lsq and ridge.</p>\n";
+}
+
+// ---- section 2 and 3: rate-distortion and accuracy against speed ----------------------------
+void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
+  c.h += "<h3>2. Rate–distortion: bytes on disk against PSNR</h3>\n";
+  std::map<std::string, Series> rd;
+  json jr = json::array();
+  for (const MapsEval& e : d.evals) {
+    if (!std::isfinite(e.psnr_dir) || (!e.grid.empty() && e.grid != d.grid)) continue;
+    if (e.kind == "fit" && d.main_fit >= 0 && e.method != d.evals[d.main_fit].method) continue;
+    const std::string f = e.kind == "pack" ? e.format : "float32 EXR (fit)";
+    Series& s = rd[f];
+    s.title = f;
+    bool dup = false;
+    for (auto& r : s.rows) dup = dup || int(r[3]) == e.k;
+    if (dup) continue;
+    s.rows.push_back({double(e.bytes) / 1e6, e.psnr_dir, e.fps, double(e.k)});
+    jr.push_back({{"format", f},
+                  {"k", e.k},
+                  {"bytes", e.bytes},
+                  {"psnr_db", e.psnr_dir},
+                  {"cpu_fps", num_or_null(e.fps)},
+                  {"dir", e.label}});
+  }
+  sj["rate_distortion"] = jr;
+  std::vector<Series> ss;
+  for (auto& [f, s] : rd) {
+    std::sort(s.rows.begin(), s.rows.end());
+    for (auto& r : s.rows) s.labels.push_back(fmt::format("k{}", int(r[3])));
+    ss.push_back(s);
+  }
+  if (ss.empty()) {
+    c.h += "<p class=\"nodata\">No data: no packs or fits with held-out errors.</p>\n";
+  } else {
+    line_chart(c, "rate_distortion", ss, "size on disk (MB)", "PSNR, held-out directional (dB)", 2,
+               "set logscale x", true);
+    c.h += "<p>Size: the map files (pack.json size_on_disk; for fits, shmaps.exr).</p>" +
+           img_tag("charts/" + c.prefix + "rate_distortion.svg", "rate-distortion") + "\n";
+  }
+
+  c.h += "<h3>3. Accuracy against speed</h3>\n";
+  // Speed chart: x = fps, y = psnr; re-use the rows with column 3 as x.
+  std::vector<Series> sp;
+  for (auto s : ss) {
+    for (auto& r : s.rows) r = {r[2], r[1], r[3]};
+    std::sort(s.rows.begin(), s.rows.end());
+    s.labels.clear();
+    for (auto& r : s.rows) s.labels.push_back(fmt::format("k{}", int(r[2])));
+    sp.push_back(s);
+  }
+  if (sp.empty()) {
+    c.h += "<p class=\"nodata\">No data: nothing was relit.</p>\n";
+  } else {
+    line_chart(c, "speed", sp, "CPU relight, frames/s (one directional light)",
+               "PSNR, held-out directional (dB)", 2, "set logscale x", true);
+    c.h += fmt::format(
+               "<p>CPU: relight_weights (relight.hpp) for one directional light over the "
+               "{}x{} panorama, {} thread(s), u8 packs on the 8-bit path, others in "
+               "float; the frame rate is measured by this report (at least {} s per "
+               "point).</p>",
+               d.width, d.height, c.threads, c.opt.fps_seconds) +
+           img_tag("charts/" + c.prefix + "speed.svg", "speed") + "\n";
+  }
+  // GL: whatever pano-glview --verify reported.
+  if (d.verify.is_null()) {
+    c.h +=
+        "<p class=\"nodata\">GL: no data (OUT/verify/verify.json absent: pano-glview "
+        "--verify did not run).</p>\n";
+    sj["gl"] = nullptr;
+  } else {
+    std::vector<std::pair<std::string, std::string>> kv;
+    std::function<void(const json&, const std::string&)> walk = [&](const json& j,
+                                                                    const std::string& p) {
+      if (j.is_object()) {
+        for (auto it = j.begin(); it != j.end(); ++it)
+          if (it.key() != "conventions" && it.key() != "provenance")
+            walk(it.value(), p.empty() ? it.key() : p + "." + it.key());
+      } else if (j.is_number() || j.is_boolean() || j.is_string()) {
+        if (p.find("fps") != std::string::npos || p.find("psnr") != std::string::npos ||
+            p.find("ms") != std::string::npos || p.find("rmse") != std::string::npos ||
+            p.find("pass") != std::string::npos || p.find("renderer") != std::string::npos)
+          kv.push_back({p, j.dump()});
+      }
+    };
+    walk(d.verify, "");
+    c.h += "<p>GL (from OUT/verify/verify.json, pano-glview --verify):</p><table>";
+    for (auto& [k, v] : kv)
+      c.h += "<tr><td>" + html_escape(k) + "</td><td>" + html_escape(v) + "</td></tr>";
+    if (kv.empty()) c.h += "<tr><td colspan=2>verify.json has no fps/PSNR fields</td></tr>";
+    c.h += "</table>\n";
+    sj["gl"] = d.verify;
+  }
+}
+
+}  // namespace pano

@@ -1,0 +1,403 @@
+// The report's sections 4–7: light grids and directions, stability, the recommendation and
+// adaptive k (report_html.hpp).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <numbers>
+
+#include "panorelight/metrics.hpp"
+#include "panorelight/report_analysis.hpp"
+#include "panorelight/report_html.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pano {
+
+namespace {
+
+std::string join(const std::string& a, const std::string& b) {
+  return (fs::path(a) / b).string();
+}
+
+double theta_deg(const glm::dvec3& d) {
+  return std::acos(std::clamp(d.z, -1.0, 1.0)) * 180 / std::numbers::pi;
+}
+double phi_deg(const glm::dvec3& d) {
+  return std::atan2(d.y, d.x) * 180 / std::numbers::pi;
+}
+
+// Scatter of the grid lights over (azimuth, polar angle) coloured by the relative LOO error,
+// with the held-out directional lights marked and labelled by their PSNR.
+void direction_map(ReportCtx& c, const std::string& name, const DirectionErrors& de,
+                   const OutData& d, const MapsEval* held) {
+  Series g;
+  for (size_t j = 0; j < de.dirs.size(); ++j) {
+    double v = std::isfinite(de.rms_loo[j]) ? de.rms_loo[j] : de.rms_residual[j];
+    g.rows.push_back({phi_deg(de.dirs[j]), theta_deg(de.dirs[j]), v});
+  }
+  Series h;
+  if (held)
+    for (size_t i = 0; i < d.heldout.lights.size() && i < held->lights.size(); ++i)
+      if (d.heldout.lights[i].directional()) {
+        h.rows.push_back({phi_deg(d.heldout.lights[i].light.direction),
+                          theta_deg(d.heldout.lights[i].light.direction)});
+        h.labels.push_back(fmt::format("{:.1f} dB", held->lights[i].psnr));
+      }
+  std::string s = "set termoption noenhanced\n" + datablock("g", g);
+  if (!h.rows.empty()) s += datablock("h", h);
+  s +=
+      "set xrange [-180:180]\nset yrange [180:0]\nset xtics 45\nset ytics 30\n"
+      "set xlabel 'azimuth phi = atan2(y, x) (deg)'\nset ylabel 'polar angle theta from +Z (deg)'\n"
+      "set cblabel 'LOO RMS error (linear)'\nset palette rgbformulae 22,13,-31\n"
+      "set key below\n";
+  s += "plot $g u 1:2:3 w p pt 7 ps 0.8 lc palette t 'grid lights (leave-one-out error)'";
+  if (!h.rows.empty())
+    s += ", $h u 1:2 w p pt 6 ps 2 lw 2 lc rgb 'black' t 'held-out directional', "
+         "$h u 1:2:3 w labels offset 0,1.2 font 'sans,9' notitle";
+  s += "\n";
+  gnuplot_svg(c.opt.gnuplot, c.charts, c.prefix + name, s, 760, 440);
+}
+
+void write_triplet(ReportCtx& c, const OutData& d, size_t i, std::string& html) {
+  const Image& truth = d.heldout.truth[i];
+  const Image& relit = d.main_relit[i];
+  const double e = 0.9 / p99_max_channel(truth, d.heldout.mask);
+  const std::string base = fmt::format("{}light{:02d}", c.prefix, i);
+  write_preview_png(join(c.img, base + "-truth.png"), truth, float(e));
+  write_preview_png(join(c.img, base + "-relit.png"), relit, float(e));
+  Image err = error_map(relit, truth, d.heldout.mask, "");
+  write_preview_png(join(c.img, base + "-error.png"), err, float(4 * e));
+  html += "<div class=\"trip\">" + img_tag("img/" + base + "-truth.png", "truth", "pano") +
+          img_tag("img/" + base + "-relit.png", "relit", "pano") +
+          img_tag("img/" + base + "-error.png", "error", "pano") + "</div>\n";
+}
+
+}  // namespace
+
+// ---- section 4: light grids and directions -------------------------------------------------
+void section_grid(ReportCtx& c, const OutData& d, json& sj) {
+  c.h += "<h3>4. Error against the light grid and against light direction</h3>\n";
+  json jg = json::array();
+  std::string rows;
+  Series pts;
+  pts.title = "grids";
+  auto add = [&](const MapsEval& e, const std::string& spec, const std::string& where) {
+    const json cond = e.meta.value("condition_number", json(nullptr));
+    rows += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+        "<td>{}</td><td>{}</td></tr>\n",
+        html_escape(spec), e.grid_lights, html_escape(e.method), e.k,
+        cond.is_number() ? fmt::format("{:.3g}", cond.get<double>()) : "–", fmt_num(e.psnr_dir),
+        fmt_num(e.psnr_point), html_escape(where));
+    jg.push_back({{"grid", spec},
+                  {"lights", e.grid_lights},
+                  {"method", e.method},
+                  {"k", e.k},
+                  {"condition_number", cond},
+                  {"psnr_directional_db", num_or_null(e.psnr_dir)},
+                  {"psnr_point_db", num_or_null(e.psnr_point)},
+                  {"dir", e.label}});
+    if (std::isfinite(e.psnr_dir)) {
+      pts.rows.push_back({double(e.grid_lights), e.psnr_dir});
+      pts.labels.push_back(spec + " " + e.method);
+    }
+  };
+  if (d.main_fit >= 0) add(d.evals[d.main_fit], d.grid, "fit");
+  for (const GridEval& g : d.grids)
+    for (const MapsEval& f : g.fits) add(f, g.spec, f.label);
+  sj["grids"] = jg;
+  if (d.grids.empty())
+    c.h +=
+        "<p class=\"nodata\">Only the main grid has data: other grids are baked by "
+        "<code>make -f Makefile.assets sweep</code> (OUT/sweep/grid-*).</p>\n";
+  if (pts.rows.size() >= 1) {
+    std::sort(pts.rows.begin(), pts.rows.end());
+    line_chart(c, "grids", {pts}, "grid lights", "PSNR, held-out directional (dB)", 2,
+               "set logscale x", true, "p");
+    c.h += img_tag("charts/" + c.prefix + "grids.svg", "grids");
+  }
+  c.h +=
+      "<table><tr><th>grid</th><th>lights</th><th>method</th><th>k</th><th>cond(G)</th>"
+      "<th>PSNR dir (dB)</th><th>PSNR point (dB)</th><th>folder</th></tr>\n" +
+      rows + "</table>\n";
+
+  json jd = json::array();
+  auto one_map = [&](const DirectionErrors& de, const std::string& name, const MapsEval* held) {
+    direction_map(c, name, de, d, held);
+    c.h += fmt::format(
+               "<p>Grid {} (k = {}, {}): fit error at each grid light, leave-one-out "
+               "(shfit.hpp; from {} sampled pixels), over the sphere of directions.</p>",
+               html_escape(de.grid), de.k, html_escape(de.method), de.pixels) +
+           img_tag("charts/" + c.prefix + name + ".svg", name) + "\n";
+    json l = json::array();
+    for (size_t j = 0; j < de.dirs.size(); ++j)
+      l.push_back({{"direction", {de.dirs[j].x, de.dirs[j].y, de.dirs[j].z}},
+                   {"rms_tile", num_or_null(de.rms_tile[j])},
+                   {"rms_residual", num_or_null(de.rms_residual[j])},
+                   {"rms_loo", num_or_null(de.rms_loo[j])}});
+    jd.push_back({{"grid", de.grid},
+                  {"k", de.k},
+                  {"method", de.method},
+                  {"pixels", de.pixels},
+                  {"lights", l}});
+  };
+  const MapsEval* held = d.main_pack >= 0  ? &d.evals[d.main_pack]
+                         : d.main_fit >= 0 ? &d.evals[d.main_fit]
+                                           : nullptr;
+  if (d.dirs.empty())
+    c.h += "<p class=\"nodata\">No per-direction errors (needs OUT/tiles and OUT/fit).</p>\n";
+  for (const DirectionErrors& de : d.dirs) one_map(de, "directions", held);
+  int gi = 0;
+  for (const GridEval& g : d.grids)
+    for (const DirectionErrors& de : g.dirs)
+      one_map(de, fmt::format("directions-grid{}", gi++), nullptr);
+  sj["directions"] = jd;
+}
+
+// ---- section 5: stability where methods fail ------------------------------------------------
+void section_stability(ReportCtx& c, const OutData& d, json& sj) {
+  c.h += "<h3>5. Stability: where the methods fail</h3>\n";
+  const MapsEval* held = d.main_pack >= 0  ? &d.evals[d.main_pack]
+                         : d.main_fit >= 0 ? &d.evals[d.main_fit]
+                                           : nullptr;
+  if (!held || d.heldout.lights.empty() || d.main_relit.size() != d.heldout.lights.size()) {
+    c.h += "<p class=\"nodata\">No data: no held-out lights relit.</p>\n";
+    sj["cases"] = nullptr;
+    return;
+  }
+  // Per case: the lights, their metrics, truth | relit | error.
+  std::map<std::string, std::vector<size_t>> cases;
+  for (size_t i = 0; i < d.heldout.lights.size(); ++i) cases[d.heldout.lights[i].kase].push_back(i);
+  static const std::map<std::string, std::string> what = {
+      {"hard-shadow",
+       "Hard shadows: a low band limit rings (negative lobes: min value, negative "
+       "pixels) at shadow edges."},
+      {"grazing", "Grazing light: the fit's error grows where N·L → 0 and near the horizon."},
+      {"pole",
+       "Lights near the SH polar axis (world ±Z), where the lat-long grid's rings "
+       "crowd."},
+      {"off-grid", "Directional lights between grid directions."},
+      {"hdr-spike",
+       "An HDR spike (intensity far above 1): absolute errors scale with it; the "
+       "relative RMSE shows whether the fit holds."},
+      {"point-distance",
+       "Point lights at several distances: the tiles hold directional light "
+       "from outside only, so a point light's occlusion is not in the maps."},
+      {"point-near-surface",
+       "Point lights near surfaces: falloff and L(p) vary fast across "
+       "pixels; the maps cannot know the light's own shadows."},
+      {"point-behind-occluder",
+       "Point lights behind occluders: the truth is dark where the "
+       "occluder shadows; SH relighting (directional visibility) "
+       "lights it anyway."}};
+  json jc = json::object();
+  const std::string model = held->kind == "pack" ? "pack (" + held->format + ")" : "fit";
+  c.h += fmt::format(
+      "<p>Main build: {} k = {}, {}. Images: truth | relit | |error|×4, same "
+      "exposure (0.9 / 99th percentile of the truth), sRGB.</p>\n",
+      html_escape(model), held->k, html_escape(held->method));
+  for (auto& [kase, idx] : cases) {
+    auto it = what.find(kase);
+    c.h += "<h4>" + html_escape(kase) + "</h4>\n<p>" +
+           html_escape(it != what.end() ? it->second : "Held-out lights of this kind.") + "</p>\n";
+    c.h +=
+        "<table><tr><th>light</th><th>PSNR (dB)</th><th>sRGB PSNR</th><th>SSIM</th>"
+        "<th>rel RMSE</th><th>min value</th><th>negative px</th></tr>\n";
+    json jl = json::array();
+    for (size_t i : idx) {
+      const CompareStats& s = held->lights[i];
+      c.h += fmt::format(
+          "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+          "<td>{}</td></tr>\n",
+          html_escape(d.heldout.lights[i].name), fmt_num(s.psnr), fmt_num(s.srgb_psnr),
+          fmt_num(s.ssim, 4), fmt_num(s.rel_rmse, 4), fmt_num(s.min_value, 4), s.negative_pixels);
+      json l = stats_to_json(s);
+      l["index"] = i;
+      l["name"] = d.heldout.lights[i].name;
+      jl.push_back(l);
+    }
+    c.h += "</table>\n";
+    for (size_t i : idx) {
+      c.h += "<p class=\"cap\">" + html_escape(d.heldout.lights[i].name) + "</p>";
+      write_triplet(c, d, i, c.h);
+    }
+    jc[kase] = jl;
+  }
+  sj["cases"] = jc;
+
+  // Ringing against k: min value and negative pixels of the directional lights.
+  Series mn;
+  mn.title = "min relit value (directional)";
+  for (const MapsEval& e : d.evals)
+    if (e.kind == "fit" && (e.grid.empty() || e.grid == d.grid) && std::isfinite(e.min_value) &&
+        d.main_fit >= 0 && e.method == d.evals[d.main_fit].method) {
+      bool dup = false;
+      for (auto& r : mn.rows) dup = dup || int(r[0]) == e.k;
+      if (!dup) mn.rows.push_back({double(e.k), e.min_value});
+    }
+  std::sort(mn.rows.begin(), mn.rows.end());
+  c.h += "<h4>ringing against k</h4>\n";
+  if (mn.rows.size() >= 2) {
+    line_chart(c, "ringing", {mn}, "k", "min relit value over held-out directional lights", 2, "");
+    c.h += img_tag("charts/" + c.prefix + "ringing.svg", "ringing");
+  } else {
+    c.h += "<p class=\"nodata\">No k sweep: no ringing chart.</p>";
+  }
+  c.h +=
+      "<h4>glossy highlights</h4><p class=\"nodata\">Not measured separately: the bake "
+      "writes no per-material mask, so glossy pixels (the attic's chrome and brass spheres "
+      "on the table) are only in the whole-image figures and images above.</p>\n";
+
+  // Hemisphere-only grids: conditioning, coefficient norms, with and without ridge.
+  c.h += "<h4>hemisphere-only grids</h4>\n";
+  std::string hrows;
+  json jh = json::array();
+  for (const GridEval& g : d.grids) {
+    if (g.spec.rfind("hemi", 0) != 0) continue;
+    for (const MapsEval& f : g.fits) {
+      std::string norms;
+      for (double v : f.band_rms) norms += fmt::format("{:.3g} ", v);
+      const json cond = f.meta.value("condition_number", json(nullptr));
+      const json fcond = f.meta.value("fit_condition_number", json(nullptr));
+      hrows += fmt::format(
+          "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+          "<td>{}</td><td>{}</td></tr>\n",
+          html_escape(g.spec), html_escape(f.method), f.k,
+          cond.is_number() ? fmt::format("{:.3g}", cond.get<double>()) : "–",
+          fcond.is_number() ? fmt::format("{:.3g}", fcond.get<double>()) : "–", norms,
+          fmt_num(f.psnr_dir));
+      jh.push_back({{"grid", g.spec},
+                    {"method", f.method},
+                    {"k", f.k},
+                    {"condition_number", cond},
+                    {"fit_condition_number", fcond},
+                    {"band_rms", f.band_rms},
+                    {"psnr_directional_db", num_or_null(f.psnr_dir)}});
+    }
+  }
+  sj["hemisphere"] = jh;
+  if (hrows.empty())
+    c.h +=
+        "<p class=\"nodata\">No hemisphere grid was baked (sweep: "
+        "OUT/sweep/grid-hemi-latlong-*).</p>\n";
+  else
+    c.h +=
+        "<table><tr><th>grid</th><th>method</th><th>k</th><th>cond(G)</th>"
+        "<th>cond(fit)</th><th>coefficient RMS per band l = 0..</th><th>PSNR dir (dB)</th>"
+        "</tr>\n" +
+        hrows + "</table>\n";
+
+  // 8-bit quantisation: packs against the float fit at the same k.
+  c.h += "<h4>8-bit quantisation</h4>\n";
+  std::string qrows;
+  json jq = json::array();
+  for (const MapsEval& e : d.evals) {
+    if (e.kind != "pack") continue;
+    double fpsnr = kNaN;
+    for (const MapsEval& f : d.evals)
+      if (f.kind == "fit" && f.k == e.k && f.method == e.method) fpsnr = f.psnr_dir;
+    const json qe = e.meta.contains("quantisation")
+                        ? e.meta["quantisation"].value("rms_error", json(nullptr))
+                        : json(nullptr);
+    qrows += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                         html_escape(e.format), e.k,
+                         qe.is_number() ? fmt::format("{:.3g}", qe.get<double>()) : "–",
+                         fmt_num(e.psnr_dir), fmt_num(fpsnr));
+    jq.push_back({{"format", e.format},
+                  {"k", e.k},
+                  {"quantisation_rms", qe},
+                  {"psnr_db", num_or_null(e.psnr_dir)},
+                  {"float_psnr_db", num_or_null(fpsnr)}});
+  }
+  sj["quantisation"] = jq;
+  if (qrows.empty())
+    c.h += "<p class=\"nodata\">No packs.</p>\n";
+  else
+    c.h +=
+        "<table><tr><th>format</th><th>k</th><th>coefficient RMS error (pack.json)</th>"
+        "<th>PSNR packed (dB)</th><th>PSNR float fit (dB)</th></tr>\n" +
+        qrows + "</table>\n";
+}
+
+// ---- section 6: the recommendation ----------------------------------------------------------
+void section_recommend(ReportCtx& c, const OutData& d, json& sj) {
+  c.h += "<h3>6. Recommendation</h3>\n";
+  const Recommendation r = recommend(d, c.opt.budget);
+  json j{{"budget_db", c.opt.budget}, {"rule", r.rule}, {"met", r.met}};
+  if (r.met) {
+    const MapsEval& e = d.evals[r.eval];
+    j["k"] = e.k;
+    j["format"] = e.format;
+    j["grid"] = r.grid;
+    j["grid_lights"] = r.grid_lights;
+    j["method"] = e.method;
+    j["psnr_db"] = e.psnr_dir;
+    j["ssim"] = num_or_null(e.ssim_dir);
+    j["bytes"] = e.bytes;
+    j["cpu_fps"] = num_or_null(e.fps);
+    j["psnr_point_db"] = num_or_null(e.psnr_point);
+    j["dir"] = e.label;
+    c.h += fmt::format(
+        "<div class=\"rec\"><b>k = {}, grid {} ({} lights), format {}</b> "
+        "({}): held-out directional PSNR <b>{} dB</b> (budget {} dB), SSIM {}, "
+        "<b>{:.2f} MB</b> on disk, <b>{} frames/s</b> CPU relight; point lights "
+        "{} dB.</div>\n",
+        e.k, html_escape(r.grid), r.grid_lights, html_escape(e.format), html_escape(e.method),
+        fmt_num(e.psnr_dir), fmt_num(c.opt.budget, 1), fmt_num(e.ssim_dir, 4),
+        double(e.bytes) / 1e6, fmt_num(e.fps, 0), fmt_num(e.psnr_point));
+  } else if (r.best >= 0) {
+    const MapsEval& e = d.evals[r.best];
+    j["closest"] = eval_to_json(e);
+    c.h += fmt::format(
+        "<div class=\"rec fail\">No measured configuration meets the budget of "
+        "{} dB. Closest: k = {}, {} ({}), {} dB, {:.2f} MB, {} frames/s.</div>\n",
+        fmt_num(c.opt.budget, 1), e.k, html_escape(e.format), html_escape(e.method),
+        fmt_num(e.psnr_dir), double(e.bytes) / 1e6, fmt_num(e.fps, 0));
+  } else {
+    c.h += "<p class=\"nodata\">No data: no packs with held-out errors.</p>\n";
+  }
+  c.h += "<p class=\"small\">Rule: " + html_escape(r.rule) + ".</p>\n";
+  sj["recommendation"] = j;
+}
+
+// ---- section 7: adaptive k ------------------------------------------------------------------
+void section_adaptive(ReportCtx& c, const OutData& d, json& sj) {
+  c.h += "<h3>7. Adaptive k</h3>\n";
+  const AdaptiveK a = adaptive_k(d, c.opt.budget);
+  sj["adaptive_k"] = adaptive_to_json(a);
+  if (a.ks.empty()) {
+    c.h +=
+        "<p class=\"nodata\">No data: needs fits at two or more k of the main method "
+        "(OUT/sweep/fit-*).</p>\n";
+    return;
+  }
+  std::string m = "$m << EOD\n";
+  for (int y = 0; y < a.tiles_y; ++y) {
+    for (int x = 0; x < a.tiles_x; ++x)
+      m += fmt::format("{} ", a.tile_k[size_t(y) * a.tiles_x + x]);
+    m += "\n";
+  }
+  m += "EOD\n";
+  std::string ks;
+  for (int k : a.ks) ks += fmt::format("{} ", k);
+  const int h = std::max(200, std::min(600, 80 + 760 * a.tiles_y / std::max(1, a.tiles_x)));
+  gnuplot_svg(c.opt.gnuplot, c.charts, c.prefix + "adaptive_k",
+              m + "set yrange [] reverse\nset size ratio -1\nunset grid\nset xlabel 'tile x'\n"
+                  "set ylabel 'tile y'\nset cblabel 'smallest k meeting the budget'\n"
+                  "set palette rgbformulae 30,31,32\nplot $m matrix w image notitle\n",
+              900, h);
+  c.h += fmt::format(
+      "<p>Per {}x{}-pixel tile, the smallest k among {}({}) meeting {} dB over the held-out "
+      "directional lights; {} tile(s) miss it even at k = {}. Storage at 8 bits (raw, 3 bytes "
+      "per coefficient and pixel): adaptive <b>{:.2f} MB</b> against <b>{:.2f} MB</b> for one "
+      "k = {} everywhere: <b>{:.0f}% saved</b>.</p>",
+      d.heldout.tile_w, d.heldout.tile_h, ks, html_escape(a.method), fmt_num(c.opt.budget, 1),
+      a.tiles_not_met, a.ks.back(), a.bytes_adaptive / 1e6, a.bytes_uniform / 1e6, a.k_uniform,
+      a.bytes_uniform > 0 ? 100 * (1 - a.bytes_adaptive / a.bytes_uniform) : 0.0);
+  c.h += img_tag("charts/" + c.prefix + "adaptive_k.svg", "adaptive k", "wide") + "\n";
+}
+
+}  // namespace pano
