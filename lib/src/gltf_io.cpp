@@ -77,7 +77,9 @@ bool valid_base64(const std::string& s) {
 }
 
 // Checks one buffer/image URI; `what` is e.g. "buffer 0".
-void check_uri(const FsContext& ctx, const std::string& what, const std::string& uri) {
+// `required`: the file must exist (buffers; images are checked when a material uses them).
+void check_uri(const FsContext& ctx, const std::string& what, const std::string& uri,
+               bool required) {
   if (uri.rfind("data:", 0) == 0) {
     auto comma = uri.find(',');
     if (comma == std::string::npos || comma < 12 || uri.compare(comma - 7, 7, ";base64") != 0)
@@ -111,8 +113,19 @@ void check_uri(const FsContext& ctx, const std::string& what, const std::string&
     if (ec || !inside(ctx.dir, c))
       throw_input(ctx.file, "{}: uri '{}' resolves outside the scene folder (via a symlink)", what,
                   uri);
+  } else if (required) {
+    throw_input(ctx.file, "{}: file '{}' not found in the scene folder", what, uri);
   }
 }
+
+}  // namespace
+
+bool supported_required_extension(const std::string& e) {
+  return e == "KHR_materials_emissive_strength" || e == "KHR_materials_specular" ||
+         e == "KHR_materials_ior";
+}
+
+namespace {
 
 const nlohmann::json* member(const nlohmann::json& o, const char* key) {
   if (!o.is_object()) return nullptr;
@@ -130,6 +143,11 @@ bool as_uint(const nlohmann::json* v, uint64_t* out) {
 // the buffers' data has exactly that length).
 void prepass(const FsContext& ctx, const nlohmann::json& j) {
   if (!j.is_object()) throw_input(ctx.file, "glTF JSON root is not an object");
+  if (auto* req = member(j, "extensionsRequired"); req && req->is_array())
+    for (const auto& e : *req)
+      if (!e.is_string() || !supported_required_extension(e.get<std::string>()))
+        throw_input(ctx.file, "the file requires extension {}, which panorelight does not support",
+                    e.dump());
   std::vector<uint64_t> buffer_len;
   if (auto* bufs = member(j, "buffers"); bufs && bufs->is_array()) {
     for (size_t i = 0; i < bufs->size(); ++i) {
@@ -140,7 +158,7 @@ void prepass(const FsContext& ctx, const nlohmann::json& j) {
       buffer_len.push_back(len);
       if (auto* u = member(b, "uri")) {
         if (!u->is_string()) throw_input(ctx.file, "buffer {}: uri is not a string", i);
-        check_uri(ctx, fmt::format("buffer {}", i), u->get<std::string>());
+        check_uri(ctx, fmt::format("buffer {}", i), u->get<std::string>(), true);
       }
     }
   }
@@ -169,7 +187,7 @@ void prepass(const FsContext& ctx, const nlohmann::json& j) {
       const auto& im = (*imgs)[i];
       if (auto* u = member(im, "uri")) {
         if (!u->is_string()) throw_input(ctx.file, "image {}: uri is not a string", i);
-        check_uri(ctx, fmt::format("image {}", i), u->get<std::string>());
+        check_uri(ctx, fmt::format("image {}", i), u->get<std::string>(), false);
       }
       if (auto* bv = member(im, "bufferView")) {
         uint64_t v = 0;

@@ -10,7 +10,10 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <zlib.h>
+
 #include <cmath>
+#include <cstring>
 #include <map>
 
 #include "gltf_internal.hpp"
@@ -39,6 +42,38 @@ std::string sniff_extension(const std::vector<unsigned char>& b, const std::stri
   if (dot != std::string::npos && hint.find('/', dot) == std::string::npos)
     return hint.substr(dot + 1);
   return "png";
+}
+
+uint32_t be32(const unsigned char* p) {
+  return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | uint32_t(p[3]);
+}
+
+// Checks a PNG's chunk framing and CRCs before libpng sees it: libpng reports a truncated or
+// damaged file on stderr as well as to OpenImageIO, which would break the tools' one-line error.
+void check_png(const std::vector<unsigned char>& b, const std::string& label,
+               const std::string& file) {
+  size_t at = 8;
+  while (true) {
+    if (at + 12 > b.size())
+      throw_input(file, "{}: truncated PNG ({} bytes, cut inside a chunk header at byte {})", label,
+                  b.size(), at);
+    uint64_t len = be32(&b[at]);
+    if (at + 12 + len > b.size())
+      throw_input(file, "{}: truncated PNG ({} bytes, a chunk of {} bytes at byte {} is cut off)",
+                  label, b.size(), len, at);
+    uLong crc = crc32(0L, &b[at + 4], uInt(len + 4));
+    if (crc != be32(&b[at + 8 + len]))
+      throw_input(file, "{}: corrupt PNG (CRC mismatch in the chunk at byte {})", label, at);
+    bool end = std::memcmp(&b[at + 4], "IEND", 4) == 0;
+    at += 12 + len;
+    if (end) return;
+  }
+}
+
+std::string one_line(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  for (size_t i = 0; (i = s.find('\n', i)) != std::string::npos;) s.replace(i, 1, "; ");
+  return s;
 }
 
 struct Loader {
@@ -86,6 +121,20 @@ struct Loader {
     if (t.source < 0 || size_t(t.source) >= lm.model.images.size())
       throw_input(file, "texture {}: source image {} missing or out of range ({} images)", tex,
                   t.source, lm.model.images.size());
+    Wrap ws = Wrap::Repeat, wt = Wrap::Repeat;
+    bool nearest = false;
+    if (t.sampler >= 0) {
+      if (size_t(t.sampler) >= lm.model.samplers.size())
+        throw_input(file, "texture {}: sampler {} out of range ({} samplers)", tex, t.sampler,
+                    lm.model.samplers.size());
+      const auto& s = lm.model.samplers[size_t(t.sampler)];
+      ws = wrap(s.wrapS, t.sampler, "wrapS");
+      wt = wrap(s.wrapT, t.sampler, "wrapT");
+      if (s.magFilter != -1 && s.magFilter != TINYGLTF_TEXTURE_FILTER_NEAREST &&
+          s.magFilter != TINYGLTF_TEXTURE_FILTER_LINEAR)
+        throw_input(file, "sampler {}: magFilter {} invalid", t.sampler, s.magFilter);
+      nearest = s.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+    }
     Texture out = image(t.source);
     if (srgb) {
       int nc = std::min(out.channels, 3);
@@ -93,18 +142,9 @@ struct Loader {
         for (int c = 0; c < nc; ++c)
           out.data[i + size_t(c)] = srgb_to_linear(out.data[i + size_t(c)]);
     }
-    if (t.sampler >= 0) {
-      if (size_t(t.sampler) >= lm.model.samplers.size())
-        throw_input(file, "texture {}: sampler {} out of range ({} samplers)", tex, t.sampler,
-                    lm.model.samplers.size());
-      const auto& s = lm.model.samplers[size_t(t.sampler)];
-      out.wrap_s = wrap(s.wrapS, t.sampler, "wrapS");
-      out.wrap_t = wrap(s.wrapT, t.sampler, "wrapT");
-      if (s.magFilter != -1 && s.magFilter != TINYGLTF_TEXTURE_FILTER_NEAREST &&
-          s.magFilter != TINYGLTF_TEXTURE_FILTER_LINEAR)
-        throw_input(file, "sampler {}: magFilter {} invalid", t.sampler, s.magFilter);
-      out.nearest = s.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
-    }
+    out.wrap_s = ws;
+    out.wrap_t = wt;
+    out.nearest = nearest;
     scene.textures.push_back(std::move(out));
     int idx = int(scene.textures.size() - 1);
     textures.emplace(key, idx);
@@ -207,12 +247,14 @@ struct Loader {
 Texture decode_image(const std::vector<unsigned char>& bytes, const std::string& label,
                      const std::string& hint, const std::string& file, uint64_t max_elements) {
   OIIO::Filesystem::IOMemReader mem(bytes.data(), bytes.size());
-  std::string name = "texture." + sniff_extension(bytes, hint);
+  std::string ext = sniff_extension(bytes, hint);
+  if (ext == "png") check_png(bytes, label, file);
+  std::string name = "texture." + ext;
   auto in = OIIO::ImageInput::open(name, nullptr, &mem);
   if (!in) {
     std::string e = OIIO::geterror();
     throw_input(file, "{}: cannot decode ({} bytes): {}", label, bytes.size(),
-                e.empty() ? "unknown format" : e);
+                e.empty() ? "unknown format" : one_line(e));
   }
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
@@ -224,10 +266,10 @@ Texture decode_image(const std::vector<unsigned char>& bytes, const std::string&
   std::vector<float> px(n);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeFloat, px.data())) {
     std::string e = in->geterror();
-    throw_input(file, "{}: corrupt or truncated image: {}", label, e);
+    throw_input(file, "{}: corrupt or truncated image: {}", label, one_line(e));
   }
   if (in->has_error())
-    throw_input(file, "{}: corrupt or truncated image: {}", label, in->geterror());
+    throw_input(file, "{}: corrupt or truncated image: {}", label, one_line(in->geterror()));
   Texture t;
   t.width = spec.width;
   t.height = spec.height;

@@ -31,12 +31,6 @@ namespace {
 
 using namespace gltf;
 
-// Extensions a file may require; KHR_texture_transform is not among them (it is ignored).
-bool supported_required(const std::string& e) {
-  return e == "KHR_materials_emissive_strength" || e == "KHR_materials_specular" ||
-         e == "KHR_materials_ior";
-}
-
 bool finite(const glm::dmat4& m) {
   for (int c = 0; c < 4; ++c)
     for (int r = 0; r < 4; ++r)
@@ -320,9 +314,7 @@ struct Builder {
 Scene load_scene(const std::string& path, const LoadOptions& opt) {
   LoadedModel lm = read_gltf(path);
   const tinygltf::Model& m = lm.model;
-  for (const auto& e : m.extensionsRequired)
-    if (!supported_required(e))
-      throw_input(path, "the file requires extension {}, which panorelight does not support", e);
+  // extensionsRequired was checked by read_gltf.
 
   Scene scene;
   scene.source_hash = lm.source_hash;

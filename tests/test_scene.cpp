@@ -1,0 +1,292 @@
+// The glTF loader on the hand-made models in tests/data/good (written by
+// tests/data/make_scene_data.py): exact positions, triangulation, generated normals and
+// tangents, materials, texture decoding and sampling, cameras, hashes; parse_vec3.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "panorelight/error.hpp"
+#include "panorelight/fsutil.hpp"
+#include "panorelight/hash.hpp"
+#include "panorelight/image.hpp"
+#include "panorelight/scene.hpp"
+#include "testutil.hpp"
+
+using namespace pano;
+
+namespace {
+
+std::string good(const std::string& name) {
+  return test::data_path("good/" + name);
+}
+
+// Positions are transformed in double and stored as float: values like 10 or -2 are exact,
+// results of a rotation by a rounded quaternion are within a few float ulps.
+constexpr float kPosTol = 2e-6f;
+
+void expect_vec3(glm::vec3 a, glm::vec3 b, float tol, const char* what) {
+  EXPECT_NEAR(a.x, b.x, tol) << what;
+  EXPECT_NEAR(a.y, b.y, tol) << what;
+  EXPECT_NEAR(a.z, b.z, tol) << what;
+}
+
+}  // namespace
+
+TEST(Scene, TriangleDataUriDefaultMaterialGeneratedNormals) {
+  Scene s = load_scene(good("triangle.gltf"));
+  ASSERT_EQ(s.positions.size(), 3u);
+  EXPECT_EQ(s.positions[0], glm::vec3(0, 0, 0));
+  EXPECT_EQ(s.positions[1], glm::vec3(1, 0, 0));
+  EXPECT_EQ(s.positions[2], glm::vec3(0, 1, 0));
+  ASSERT_EQ(s.triangles.size(), 1u);
+  EXPECT_EQ(s.triangles[0], glm::uvec3(0, 1, 2));
+  // Area-weighted normal of a counter-clockwise triangle in the z = 0 plane: exactly +z.
+  for (auto n : s.normals) EXPECT_EQ(n, glm::vec3(0, 0, 1));
+  // No UVs: an arbitrary unit tangent orthogonal to N (exact for axis-aligned N), w = +1.
+  ASSERT_EQ(s.tangents.size(), 3u);
+  for (auto t : s.tangents) {
+    EXPECT_FLOAT_EQ(glm::length(glm::vec3(t)), 1.0f);
+    EXPECT_EQ(glm::dot(glm::vec3(t), s.normals[0]), 0.0f);
+    EXPECT_EQ(t.w, 1.0f);
+  }
+  EXPECT_EQ(s.uv0, std::vector<glm::vec2>(3, glm::vec2(0)));
+  EXPECT_EQ(s.colors, std::vector<glm::vec4>(3, glm::vec4(1)));
+  // The glTF default material.
+  ASSERT_EQ(s.materials.size(), 1u);
+  EXPECT_EQ(s.triangle_material, std::vector<uint32_t>{0});
+  const Material& m = s.materials[0];
+  EXPECT_EQ(m.base_color_factor, glm::vec4(1));
+  EXPECT_EQ(m.metallic_factor, 1.0f);
+  EXPECT_EQ(m.roughness_factor, 1.0f);
+  EXPECT_EQ(m.base_color_texture.texture, -1);
+  EXPECT_EQ(m.alpha_mode, AlphaMode::Opaque);
+  EXPECT_FALSE(m.double_sided);
+  EXPECT_TRUE(s.cameras.empty());
+  EXPECT_EQ(s.bounds_min, glm::dvec3(0, 0, 0));
+  EXPECT_EQ(s.bounds_max, glm::dvec3(1, 1, 0));
+  // A data-URI file references nothing: the hash is the file's own.
+  EXPECT_EQ(s.source_hash, hash_file(good("triangle.gltf")));
+}
+
+TEST(Scene, GlbIndexedQuadWithMaterial) {
+  Scene s = load_scene(good("quad.glb"));
+  ASSERT_EQ(s.positions.size(), 4u);
+  EXPECT_EQ(s.positions[0], glm::vec3(0, 2, 0));
+  EXPECT_EQ(s.positions[2], glm::vec3(1, 2, -1));
+  ASSERT_EQ(s.triangles.size(), 2u);
+  EXPECT_EQ(s.triangles[0], glm::uvec3(0, 1, 2));
+  EXPECT_EQ(s.triangles[1], glm::uvec3(0, 2, 3));
+  for (auto n : s.normals) EXPECT_EQ(n, glm::vec3(0, 1, 0));
+  ASSERT_EQ(s.materials.size(), 1u);  // no primitive without a material: no default added
+  EXPECT_EQ(s.materials[0].name, "blue");
+  EXPECT_EQ(s.materials[0].base_color_factor, glm::vec4(0.5f, 0.25f, 1.0f, 1.0f));
+  EXPECT_EQ(s.materials[0].metallic_factor, 0.0f);
+  EXPECT_EQ(s.materials[0].roughness_factor, 0.5f);
+  EXPECT_EQ(s.source_hash, hash_file(good("quad.glb")));
+}
+
+TEST(Scene, StripAndFanTriangulationLinesSkipped) {
+  Scene s = load_scene(good("strip_fan.gltf"));
+  // Strip (4 vertices, base 0): triangle i = v_i, v_{i+1+i%2}, v_{i+2-i%2}.
+  // Fan (5 vertices, base 4): triangle i = v_{i+1}, v_{i+2}, v_0. The LINES primitive adds none.
+  ASSERT_EQ(s.positions.size(), 9u);
+  std::vector<glm::uvec3> want{{0, 1, 2}, {1, 3, 2}, {5, 6, 4}, {6, 7, 4}, {7, 8, 4}};
+  EXPECT_EQ(s.triangles, want);
+  // Every one of them is counter-clockwise in the z = 0 plane.
+  for (auto n : s.normals) EXPECT_EQ(n, glm::vec3(0, 0, 1));
+}
+
+TEST(Scene, TrsHierarchy) {
+  Scene s = load_scene(good("trs_hierarchy.gltf"));
+  // World = T(10,0,0) R_y(90) S(2) T(0,1,0); R_y(90): (x,y,z) -> (z, y, -x).
+  ASSERT_EQ(s.positions.size(), 3u);
+  expect_vec3(s.positions[0], {10, 2, 0}, kPosTol, "p0");
+  expect_vec3(s.positions[1], {10, 2, -2}, kPosTol, "p1");
+  expect_vec3(s.positions[2], {10, 4, 0}, kPosTol, "p2");
+  EXPECT_EQ(s.triangles[0], glm::uvec3(0, 1, 2));
+  // File normal +z through the inverse transpose, normalised: +x.
+  for (auto n : s.normals) expect_vec3(n, {1, 0, 0}, 1e-6f, "normal");
+  EXPECT_NEAR(s.bounds_min.z, -2.0, kPosTol);
+  EXPECT_NEAR(s.bounds_max.y, 4.0, kPosTol);
+}
+
+TEST(Scene, MatrixHierarchyMirrorFlipsWinding) {
+  Scene s = load_scene(good("matrix_hierarchy.gltf"));
+  // World = T(0,0,5) S(-1,1,1) T(1,0,0): exact in float.
+  ASSERT_EQ(s.positions.size(), 3u);
+  EXPECT_EQ(s.positions[0], glm::vec3(-1, 0, 5));
+  EXPECT_EQ(s.positions[1], glm::vec3(-2, 0, 5));
+  EXPECT_EQ(s.positions[2], glm::vec3(-1, 1, 5));
+  // Negative determinant: the last two vertices swap so the front face still faces +z.
+  EXPECT_EQ(s.triangles[0], glm::uvec3(0, 2, 1));
+  for (auto n : s.normals) EXPECT_EQ(n, glm::vec3(0, 0, 1));
+}
+
+TEST(Scene, TexturedQuadExternalFilesSrgbAndSampler) {
+  Scene s = load_scene(good("textured_quad.gltf"));
+  ASSERT_EQ(s.uv0.size(), 4u);
+  EXPECT_EQ(s.uv0[1], glm::vec2(1, 1));
+  // TEXCOORD_1 is normalized UNSIGNED_BYTE: 255 -> exactly 1.
+  EXPECT_EQ(s.uv1[0], glm::vec2(0, 1));
+  EXPECT_EQ(s.uv1[2], glm::vec2(1, 0));
+  // UV u along +x and v down along +y: T = +x, bitangent +y = cross(N, T) -> w = +1.
+  for (auto t : s.tangents) expect_vec3(glm::vec3(t), {1, 0, 0}, 1e-6f, "tangent");
+  for (auto t : s.tangents) EXPECT_EQ(t.w, 1.0f);
+
+  ASSERT_EQ(s.materials.size(), 1u);
+  const Material& m = s.materials[0];
+  // One glTF texture, used as sRGB (base colour, emissive) and linear (metallic-roughness,
+  // normal): two decoded textures.
+  ASSERT_EQ(s.textures.size(), 2u);
+  EXPECT_EQ(m.base_color_texture.texture, 0);
+  EXPECT_EQ(m.emissive_texture.texture, 0);
+  EXPECT_EQ(m.metallic_roughness_texture.texture, 1);
+  EXPECT_EQ(m.metallic_roughness_texture.texcoord, 1);
+  EXPECT_EQ(m.normal_texture.texture, 1);
+  EXPECT_EQ(m.normal_scale, 0.5f);
+  const Texture& srgb = s.textures[0];
+  const Texture& lin = s.textures[1];
+  ASSERT_EQ(srgb.width, 4);
+  ASSERT_EQ(srgb.height, 4);
+  ASSERT_EQ(srgb.channels, 3);
+  // Texel (0,0) is (128, 64, 255). Linear: 128/255 (OIIO's 8-bit to float, within 1 ulp).
+  EXPECT_NEAR(lin.data[0], 128.0f / 255.0f, 1e-7f);
+  EXPECT_NEAR(lin.data[1], 64.0f / 255.0f, 1e-7f);
+  // sRGB-decoded: ((128/255 + 0.055)/1.055)^2.4 = 0.2158605 (1e-6: float evaluation).
+  EXPECT_NEAR(srgb.data[0], 0.2158605f, 1e-6f);
+  EXPECT_NEAR(srgb.data[1], 0.0512695f, 1e-6f);  // 64/255 -> 0.0512695
+  EXPECT_EQ(srgb.data[2], 1.0f);
+  // Row 0 is the top of the image (v = 0): texel (1, 0) is (64, 0, 255).
+  EXPECT_NEAR(lin.data[3], 64.0f / 255.0f, 1e-7f);
+  EXPECT_EQ(lin.data[4], 0.0f);
+  // Sampler: NEAREST, wrapS CLAMP_TO_EDGE, wrapT MIRRORED_REPEAT.
+  EXPECT_TRUE(lin.nearest);
+  EXPECT_EQ(lin.wrap_s, Wrap::Clamp);
+  EXPECT_EQ(lin.wrap_t, Wrap::Mirror);
+  EXPECT_NEAR(lin.sample({0.1f, 0.1f}).x, 128.0f / 255.0f, 1e-7f);
+  EXPECT_NEAR(lin.sample({-3.0f, 0.1f}).x, 128.0f / 255.0f, 1e-7f);  // clamped to column 0
+  // v = 1.1 mirrors back into row 3: texel (0, 3) = (0, 192, 255).
+  glm::vec4 t = lin.sample({0.1f, 1.1f});
+  EXPECT_EQ(t.x, 0.0f);
+  EXPECT_NEAR(t.y, 192.0f / 255.0f, 1e-7f);
+  EXPECT_EQ(t.w, 1.0f);  // RGB texture: alpha 1
+  // The hash covers the .gltf, then the buffer, then the image, in that order.
+  Hasher h;
+  h.add(read_file(good("textured_quad.gltf")));
+  h.add(read_file(good("quad.bin")));
+  h.add(read_file(good("quad 4x4.png")));
+  EXPECT_EQ(s.source_hash, h.hex());
+}
+
+TEST(Scene, MaterialsAlphaModesAndExtensions) {
+  Scene s = load_scene(good("alpha_mask.gltf"));
+  ASSERT_EQ(s.materials.size(), 3u);  // mask, blend, and the default for the third primitive
+  EXPECT_EQ(s.triangle_material, (std::vector<uint32_t>{0, 1, 2}));
+  const Material& m = s.materials[0];
+  EXPECT_EQ(m.name, "mask");
+  EXPECT_EQ(m.alpha_mode, AlphaMode::Mask);
+  EXPECT_EQ(m.alpha_cutoff, 0.3f);
+  EXPECT_TRUE(m.double_sided);
+  EXPECT_EQ(m.emissive_factor, glm::vec3(1, 0.5f, 0.25f));
+  EXPECT_EQ(m.emissive_strength, 4.0f);
+  EXPECT_EQ(m.specular_factor, 0.5f);
+  EXPECT_EQ(m.specular_color_factor, glm::vec3(0.9f, 0.8f, 0.7f));
+  EXPECT_EQ(m.ior, 1.33f);
+  EXPECT_EQ(s.materials[1].alpha_mode, AlphaMode::Blend);
+  EXPECT_EQ(s.materials[1].base_color_factor.w, 0.5f);
+  EXPECT_EQ(s.materials[1].alpha_cutoff, 0.5f);  // glTF default
+  EXPECT_EQ(s.materials[2].name, "default");
+  EXPECT_EQ(s.materials[2].ior, 1.5f);
+}
+
+TEST(Scene, CamerasInNodeOrder) {
+  Scene s = load_scene(good("cameras.gltf"));
+  ASSERT_EQ(s.cameras.size(), 3u);
+  EXPECT_EQ(s.cameras[0].name, "eye");  // node 0, named
+  EXPECT_EQ(s.cameras[0].position, glm::dvec3(1, 2, 3));
+  EXPECT_EQ(s.cameras[1].name, "camera1");                 // node 2: no node or camera name
+  EXPECT_EQ(s.cameras[1].position, glm::dvec3(0, 1, 10));  // under a parent at (0,1,0)
+  EXPECT_EQ(s.cameras[2].name, "cam_b");                   // node 4: the camera's own name
+  EXPECT_EQ(s.cameras[2].position, glm::dvec3(-4, 0, 0));
+}
+
+TEST(Scene, SparseAccessor) {
+  Scene s = load_scene(good("sparse.gltf"));
+  ASSERT_EQ(s.positions.size(), 3u);
+  EXPECT_EQ(s.positions[1], glm::vec3(1, 0, 0));
+  EXPECT_EQ(s.positions[2], glm::vec3(0, 2, 0));  // replaced by the sparse value
+}
+
+TEST(Scene, VeryDeepHierarchyIsIterative) {
+  // 100000 nested nodes: no stack overflow; refused at the default depth limit (1024),
+  // loaded when the limit allows it.
+  std::string dir = test::temp_dir("scene-deep");
+  std::string tri = read_file(good("triangle.gltf"));
+  auto pos = tri.find("\"nodes\"");
+  ASSERT_NE(pos, std::string::npos);
+  const int depth = 100000;
+  std::string nodes = "\"nodes\": [";
+  for (int i = 0; i + 1 < depth; ++i) nodes += "{\"children\":[" + std::to_string(i + 1) + "]},";
+  nodes += "{\"mesh\":0}],";
+  std::string text = tri.substr(0, pos) + nodes + tri.substr(tri.find(']', pos) + 2);
+  std::string path = dir + "/deep.gltf";
+  std::ofstream(path) << text;
+  try {
+    load_scene(path);
+    FAIL() << "a 100000-level hierarchy passed the default depth limit";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), Exit::BadInput);
+    EXPECT_NE(std::string(e.what()).find("deeper than the limit of 1024"), std::string::npos)
+        << e.what();
+  }
+  LoadOptions opt;
+  opt.max_node_depth = depth;
+  Scene s = load_scene(path, opt);
+  EXPECT_EQ(s.triangles.size(), 1u);
+}
+
+TEST(Scene, MissingFileIsIoError) {
+  try {
+    load_scene(test::data_path("good/no_such_file.gltf"));
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), Exit::IO);
+    EXPECT_EQ(e.file(), test::data_path("good/no_such_file.gltf"));
+  }
+}
+
+TEST(Texture, BilinearRepeatAndSingleChannel) {
+  Texture t;
+  t.width = 2;
+  t.height = 1;
+  t.channels = 1;
+  t.data = {0.0f, 1.0f};
+  // Texel centres at u = 0.25 and 0.75; halfway is the mean; RGB replicate, alpha 1.
+  EXPECT_EQ(t.sample({0.25f, 0.5f}), glm::vec4(0, 0, 0, 1));
+  EXPECT_EQ(t.sample({0.75f, 0.5f}), glm::vec4(1, 1, 1, 1));
+  EXPECT_EQ(t.sample({0.5f, 0.5f}).x, 0.5f);
+  // u = 0: halfway between texel 0 and (wrapped) texel 1.
+  EXPECT_EQ(t.sample({0.0f, 0.5f}).x, 0.5f);
+  EXPECT_EQ(t.sample({1.25f, 0.5f}).x, 0.0f);  // repeat
+  t.wrap_s = Wrap::Clamp;
+  EXPECT_EQ(t.sample({0.0f, 0.5f}).x, 0.0f);
+  EXPECT_EQ(t.sample({5.0f, 0.5f}).x, 1.0f);
+  t.nearest = true;
+  EXPECT_EQ(t.sample({0.49f, 0.5f}).x, 0.0f);
+  EXPECT_EQ(t.sample({0.51f, 0.5f}).x, 1.0f);
+}
+
+TEST(ParseVec3, FiniteTriplesOnly) {
+  EXPECT_EQ(parse_vec3("1,2,3"), glm::dvec3(1, 2, 3));
+  EXPECT_EQ(parse_vec3("-0.5,1e3,0"), glm::dvec3(-0.5, 1000, 0));
+  for (const char* bad : {"", "1,2", "1,2,3,4", "a,b,c", "nan,0,0", "inf,0,0", "1,,3", "1,2,3x",
+                          " 1,2,3", "1e999,0,0"}) {
+    try {
+      parse_vec3(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), Exit::Usage) << bad;
+    }
+  }
+}
