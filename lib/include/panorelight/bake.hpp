@@ -1,0 +1,112 @@
+// panorelight — the bake (pano-bake): a primary ray per pixel from the eye, then, for each
+// light of the grid (and each held-out light), shadow rays and the glTF BRDF (shading.hpp).
+//
+// Primary rays: one per pixel through the pixel centre (PanoramaSpec::pixel_direction), from
+// the eye E; the hit P = E + t·V (the seed's intersection map), depth t = |P − E|.
+// Shadow rays: from P offset along the geometric normal (on the viewer's side) by
+// ε = 1e-4 · max(t, 0.01 · scene diagonal), toward the light: directional lights to infinity,
+// a point light at S to |S − P|·(1 − 1e-4) (to S, not beyond). A pixel is lit by L only when
+// both N·L > 0 and Ng·L > 0 (a light behind the geometric surface is blocked by the surface
+// itself) and the shadow ray is unblocked. Shadow rays are traced 16 pixels at a time
+// (rtcOccluded16, coherent), pixels in row-major order.
+// Value under a light: brdf_cos (π·f_r·N·L) · colour · intensity · falloff; emissive is kept
+// out of every per-light value and written to emissive.exr. Miss pixels are 0 everywhere
+// (A = 0, depth = +inf).
+//
+// Determinism: the work is cut into fixed pixel blocks and lights; every output value depends
+// only on its pixel and light, so the bytes are the same at any thread count.
+#pragma once
+#include <glm/vec3.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "panorelight/image.hpp"
+#include "panorelight/lights.hpp"
+#include "panorelight/manifest.hpp"
+#include "panorelight/panorama.hpp"
+#include "panorelight/progress.hpp"
+#include "panorelight/raytrace.hpp"
+#include "panorelight/scene.hpp"
+#include "panorelight/shading.hpp"
+
+namespace pano {
+
+// Per-pixel results of the primary pass, structure-of-arrays (pixel i = y·W + x).
+struct PrimaryData {
+  PanoramaSpec pano;
+  glm::dvec3 eye{0};
+  size_t count = 0;
+  std::vector<uint8_t> hit;       // 1 hit, 0 miss
+  std::vector<float> depth;       // t (inf on miss)
+  std::vector<float> ox, oy, oz;  // shadow-ray origins (P offset along Ng)
+  std::vector<float> px, py, pz;  // P = E + t·V
+  std::vector<float> nx, ny, nz;  // shading normal
+  std::vector<float> gx, gy, gz;  // geometric normal (viewer's side)
+  std::vector<float> vx, vy, vz;  // V = −ray direction (toward the eye)
+  std::vector<BrdfParams> brdf;   // light-independent BRDF parameters
+  std::vector<glm::vec3> albedo, emissive;
+};
+
+// The scene's BVH and the primary pass from one eye; renders any light.
+class Baker {
+ public:
+  Baker(const Scene& scene, const PanoramaSpec& pano, const glm::dvec3& eye);
+  const PrimaryData& primary() const { return prim_; }
+  const RayTracer& tracer() const { return tracer_; }
+  // Renders `light` into rgb (W·H·3 floats) in parallel over fixed pixel blocks; returns the
+  // number of shadow rays traced.
+  uint64_t render(const Light& light, float* rgb) const;
+  // Renders pixels [begin, end) only (no parallelism); returns shadow rays traced.
+  uint64_t render_range(const Light& light, size_t begin, size_t end, float* rgb) const;
+  // The shadow-ray packets render() traces for `light` (for benchmarks).
+  std::vector<RayPacket16> shadow_packets(const Light& light) const;
+
+ private:
+  // Fills a packet for pixels [p0, p0 + n); returns the number of active lanes.
+  int make_packet(const Light& light, size_t p0, int n, RayPacket16& pk, float* lx, float* ly,
+                  float* lz, float* scale) const;
+  RayTracer tracer_;
+  PrimaryData prim_;
+};
+
+struct BakeOptions {
+  PanoramaSpec pano;  // cylindrical 1024x256
+  std::string grid = "latlong:16x32";
+  std::string camera;               // camera node name; "" = the first (or --eye)
+  std::optional<glm::dvec3> eye;    // overrides the camera
+  std::string lights_file;          // held-out lights ("" = none)
+  bool write_ref = true;            // ref/NNNN.exr
+  std::string compression = "zip";  // EXR compression of ref/heldout (lossless: zip, piz, none)
+  std::string tiles_dir;            // fused tile store ("" = none)
+  int tile_w = 16, tile_h = 16;
+};
+
+struct BakeResult {
+  BakeManifest manifest;
+  uint64_t shadow_rays = 0;
+  double seconds_primary = 0, seconds_lights = 0;
+};
+
+using WarnFn = std::function<void(const std::string&)>;
+
+// Resolves the eye: --eye, else the named camera (unknown: Error BadInput listing the names),
+// else the first camera, else the centre of the scene's bounds (with a warning).
+glm::dvec3 resolve_eye(const Scene& scene, const std::string& scene_file, const BakeOptions& o,
+                       std::string& camera, std::string& source, const WarnFn& warn);
+
+// Bakes a loaded scene into out_dir (DESIGN.md "Files between stages"); the manifest is
+// written last. Throws Error.
+BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const std::string& out_dir,
+                      const BakeOptions& o, const std::string& tool, Progress& progress,
+                      const WarnFn& warn);
+
+// load_scene + bake_scene.
+BakeResult bake(const std::string& scene_file, const std::string& out_dir, const BakeOptions& o,
+                const std::string& tool, Progress& progress, const WarnFn& warn);
+
+}  // namespace pano

@@ -1,0 +1,233 @@
+// pano-bake's work: eye, outputs, per-light panoramas, held-out lights, manifest (bake.hpp).
+#include "panorelight/bake.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "panorelight/error.hpp"
+#include "panorelight/fsutil.hpp"
+#include "panorelight/hash.hpp"
+#include "panorelight/lightgrid.hpp"
+#include "panorelight/metadata.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pano {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+json light_json(const Light& l) {
+  return lights_to_json({l})["lights"][0];
+}
+
+void check_compression(const std::string& c) {
+  if (c != "zip" && c != "piz" && c != "none" && c != "zips" && c != "rle")
+    throw_usage("EXR compression '{}' is not lossless (zip, zips, piz, rle or none)", c);
+}
+
+WriteOptions write_opts(PixelType t, const std::string& compression) {
+  WriteOptions w;
+  w.type = t;
+  w.compression = compression;
+  return w;
+}
+
+}  // namespace
+
+glm::dvec3 resolve_eye(const Scene& scene, const std::string& scene_file, const BakeOptions& o,
+                       std::string& camera, std::string& source, const WarnFn& warn) {
+  camera.clear();
+  if (o.eye) {
+    const glm::dvec3& e = *o.eye;
+    if (!std::isfinite(e.x) || !std::isfinite(e.y) || !std::isfinite(e.z))
+      throw_usage("--eye must be finite");
+    source = "eye";
+    return e;
+  }
+  if (!o.camera.empty()) {
+    for (const Camera& c : scene.cameras)
+      if (c.name == o.camera) {
+        camera = c.name;
+        source = "camera";
+        return c.position;
+      }
+    std::string names;
+    for (const Camera& c : scene.cameras) names += (names.empty() ? "'" : ", '") + c.name + "'";
+    throw_input(scene_file, "no camera named '{}' (cameras: {})", o.camera,
+                names.empty() ? "none" : names);
+  }
+  if (!scene.cameras.empty()) {
+    camera = scene.cameras.front().name;
+    source = "camera";
+    return scene.cameras.front().position;
+  }
+  source = "bounds-centre";
+  glm::dvec3 e = 0.5 * (scene.bounds_min + scene.bounds_max);
+  if (warn)
+    warn(
+        fmt::format("{}: no camera and no --eye: using the centre of the scene's bounds "
+                    "({:.6g}, {:.6g}, {:.6g})",
+                    scene_file, e.x, e.y, e.z));
+  return e;
+}
+
+BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const std::string& out_dir,
+                      const BakeOptions& o, const std::string& tool, Progress& progress,
+                      const WarnFn& warn) {
+  check_compression(o.compression);
+  BakeResult res;
+  BakeManifest& m = res.manifest;
+  m.scene_file = scene_file;
+  m.scene_hash = scene.source_hash;
+  m.pano = o.pano;
+  m.grid = make_grid(o.grid);
+  std::string eye_source;
+  m.eye = resolve_eye(scene, scene_file, o, m.camera, eye_source, warn);
+  m.has_ref = o.write_ref;
+
+  std::vector<Light> heldout;
+  std::string lights_hash;
+  if (!o.lights_file.empty()) {
+    heldout = read_lights(o.lights_file);
+    lights_hash = hash_file(o.lights_file);
+  }
+  m.heldout_count = int(heldout.size());
+
+  // Every option that changes a value (not --threads, -q or which files are written).
+  m.params = {{"mapping", mapping_name(o.pano.mapping)},
+              {"size", fmt::format("{}x{}", o.pano.width, o.pano.height)},
+              {"grid", m.grid.spec()},
+              {"eye_source", eye_source},
+              {"camera", m.camera},
+              {"heldout_lights", o.lights_file.empty() ? json(nullptr) : json(o.lights_file)},
+              {"heldout_lights_hash", lights_hash.empty() ? json(nullptr) : json(lights_hash)},
+              {"brdf", "glTF 2.0 Appendix B + KHR_materials_specular; alpha >= 1e-3"},
+              {"shadow_offset", "1e-4 * max(t, 0.01 * scene diagonal) along Ng"},
+              {"ref_pixel_type", "half"},
+              {"compression", o.compression}};
+  if (eye_source == "bounds-centre")
+    m.params["warning"] = "no camera and no --eye: eye at the centre of the scene's bounds";
+  m.bake_hash = compute_bake_hash(m);
+
+  // Output folder; an old manifest goes first so a failed run never looks finished.
+  make_dirs(out_dir);
+  check_writable_dir(out_dir);
+  std::error_code ec;
+  fs::remove(fs::path(out_dir) / "manifest.json", ec);
+  if (o.write_ref) make_dirs((fs::path(out_dir) / "ref").string());
+  if (!heldout.empty()) make_dirs((fs::path(out_dir) / "heldout").string());
+
+  auto t0 = std::chrono::steady_clock::now();
+  Baker baker(scene, o.pano, m.eye);
+  res.seconds_primary = seconds_since(t0);
+  const PrimaryData& d = baker.primary();
+  const int W = o.pano.width, H = o.pano.height;
+
+  json base_meta;
+  base_meta["provenance"] = provenance_json(tool);
+  base_meta["conventions"] = conventions_json();
+  base_meta["bake_hash"] = m.bake_hash;
+  base_meta["scene_hash"] = m.scene_hash;
+  base_meta["eye"] = {m.eye.x, m.eye.y, m.eye.z};
+  base_meta["mapping"] = mapping_name(o.pano.mapping);
+  base_meta["params"] = m.params;
+
+  auto path = [&](const std::string& rel) { return (fs::path(out_dir) / rel).string(); };
+  auto write_map = [&](const std::string& name, std::vector<std::string> ch, const char* what,
+                       const std::function<void(size_t, float*)>& fill) {
+    Image img(W, H, std::move(ch));
+    img.meta = base_meta;
+    img.meta["content"] = what;
+    const size_t nc = img.channels.size();
+    for (size_t i = 0; i < d.count; ++i) fill(i, &img.data[i * nc]);
+    write_image(path(name), img, write_opts(PixelType::Float, o.compression));
+  };
+  write_map("points.exr", {"P.X", "P.Y", "P.Z", "A"}, "world hit point P = E + dV; A = 1 hit",
+            [&](size_t i, float* p) {
+              p[0] = d.px[i], p[1] = d.py[i], p[2] = d.pz[i], p[3] = d.hit[i] ? 1.0f : 0.0f;
+            });
+  write_map("depth.exr", {"Z"}, "distance |P - E| (inf on miss)",
+            [&](size_t i, float* p) { p[0] = d.depth[i]; });
+  write_map("normals.exr", {"N.X", "N.Y", "N.Z"}, "unit shading normal, world, viewer side",
+            [&](size_t i, float* p) { p[0] = d.nx[i], p[1] = d.ny[i], p[2] = d.nz[i]; });
+  write_map("albedo.exr", {"R", "G", "B"}, "base colour incl. texture and COLOR_0, linear",
+            [&](size_t i, float* p) {
+              p[0] = d.albedo[i].x, p[1] = d.albedo[i].y, p[2] = d.albedo[i].z;
+            });
+  write_map("emissive.exr", {"R", "G", "B"},
+            "emissive radiance (factor * texture * strength), linear", [&](size_t i, float* p) {
+              p[0] = d.emissive[i].x, p[1] = d.emissive[i].y, p[2] = d.emissive[i].z;
+            });
+
+  // Per-light panoramas: lights in parallel (each written as soon as it is shaded), pixels
+  // in parallel within a light. Each value depends only on its light and pixel.
+  auto t1 = std::chrono::steady_clock::now();
+  const size_t ngrid = o.write_ref ? m.grid.size() : 0;
+  const size_t total = ngrid + heldout.size();
+  progress.set_total(total, "lights");
+  std::atomic<uint64_t> rays{0};
+  auto render_one = [&](size_t j) {
+    bool is_ref = j < ngrid;
+    Light l;
+    if (is_ref) {
+      l.type = LightType::Directional;
+      l.direction = m.grid.dirs[j];
+    } else {
+      l = heldout[j - ngrid];
+    }
+    Image img(W, H, {"R", "G", "B"});
+    rays += baker.render(l, img.data.data());
+    img.meta = base_meta;
+    json lj = light_json(l);
+    if (is_ref) {
+      lj["grid_index"] = j;
+      lj["weight"] = m.grid.weights[j];
+      img.meta["content"] = "value under grid light (emissive excluded)";
+    } else {
+      lj["heldout_index"] = j - ngrid;
+      img.meta["content"] = "ground truth under held-out light (emissive excluded)";
+    }
+    img.meta["light"] = lj;
+    if (is_ref)
+      write_image(path(ref_name(j)), img, write_opts(PixelType::Half, o.compression));
+    else
+      write_image(path(heldout_name(j - ngrid)), img, write_opts(PixelType::Float, o.compression));
+    progress.advance();
+  };
+  tbb::parallel_for(size_t(0), total, [&](size_t j) { render_one(j); });
+  progress.finish();
+  res.shadow_rays = rays;
+  res.seconds_lights = seconds_since(t1);
+
+  if (!heldout.empty()) {
+    json hj;
+    hj["provenance"] = provenance_json(tool);
+    hj["bake_hash"] = m.bake_hash;
+    hj["lights_file"] = o.lights_file;
+    hj["lights_hash"] = lights_hash;
+    hj["lights"] = lights_to_json(heldout)["lights"];
+    json files = json::array();
+    for (size_t i = 0; i < heldout.size(); ++i) files.push_back(heldout_name(i));
+    hj["files"] = files;
+    hj["pixel_type"] = "float";
+    write_json_file(path("heldout/heldout.json"), hj);
+  }
+  write_manifest(out_dir, m, tool);  // last: its existence means the bake is complete
+  return res;
+}
+
+BakeResult bake(const std::string& scene_file, const std::string& out_dir, const BakeOptions& o,
+                const std::string& tool, Progress& progress, const WarnFn& warn) {
+  Scene scene = load_scene(scene_file);
+  return bake_scene(scene, scene_file, out_dir, o, tool, progress, warn);
+}
+
+}  // namespace pano

@@ -1,0 +1,70 @@
+// pano-bake: ray-trace reference panoramas of a glTF scene (bake.hpp does the work).
+#include <fmt/format.h>
+#include <glm/vec3.hpp>
+
+#include <optional>
+#include <string>
+
+#include "cli.hpp"
+#include "panorelight/bake.hpp"
+#include "panorelight/lightgrid.hpp"
+#include "panorelight/panorama.hpp"
+#include "panorelight/progress.hpp"
+#include "panorelight/scene.hpp"
+
+namespace {
+
+struct Options {
+  std::string scene, out;
+  std::string mapping = "cylindrical";
+  std::string size = "1024x256";
+  std::string grid = "latlong:16x32";
+  std::string camera, eye, lights;
+  std::string compression = "zip";
+  bool no_ref = false;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  pano::Cli cli("pano-bake",
+                "Ray-trace reference panoramas (one per grid light), depth, "
+                "intersection points, normals, albedo and emissive of a glTF scene");
+  Options o;
+  auto& app = cli.app;
+  app.add_option("scene", o.scene, "Scene (.gltf or .glb)")->required();
+  app.add_option("-o,--out", o.out, "Output folder (OUT/bake)")->required();
+  app.add_option("--mapping", o.mapping, "Panorama mapping: equirect or cylindrical")
+      ->check(CLI::IsMember({"equirect", "cylindrical"}));
+  app.add_option("--size", o.size, "Panorama size WxH");
+  app.add_option("--grid", o.grid,
+                 "Light grid: latlong:NTxNP, fibonacci:N, gauss:N or hemi-latlong:NTxNP");
+  auto* cam = app.add_option("--camera", o.camera,
+                             "Camera node name (default: the scene's first camera; none: the "
+                             "centre of the scene's bounds)");
+  app.add_option("--eye", o.eye, "Eye position x,y,z (instead of a camera)")->excludes(cam);
+  app.add_option("--lights", o.lights, "Held-out lights (JSON light list) rendered to heldout/");
+  app.add_flag("--no-ref", o.no_ref, "Do not write the per-light panoramas ref/NNNN.exr");
+  app.add_option("--compression", o.compression,
+                 "EXR compression of ref/ and heldout/ (lossless: zip, zips, piz, rle, none)")
+      ->check(CLI::IsMember({"zip", "zips", "piz", "rle", "none"}));
+
+  return cli.run(argc, argv, [&] {
+    pano::BakeOptions b;
+    b.pano.mapping = pano::parse_mapping(o.mapping);
+    pano::parse_size(o.size, b.pano.width, b.pano.height);
+    b.grid = o.grid;
+    (void)pano::make_grid(o.grid);  // bad spec: usage error before any work
+    b.camera = o.camera;
+    if (!o.eye.empty()) b.eye = pano::parse_vec3(o.eye);
+    b.lights_file = o.lights;
+    b.write_ref = !o.no_ref;
+    b.compression = o.compression;
+    pano::Progress progress("lights", 0, cli.progress() && pano::Progress::stderr_is_tty());
+    pano::BakeResult r = pano::bake(o.scene, o.out, b, cli.tool(), progress,
+                                    [&](const std::string& w) { cli.warn(w); });
+    cli.info(fmt::format("{}: {}x{}, {} lights, {} shadow rays, primary {:.2f} s, lights {:.2f} s",
+                         o.out, b.pano.width, b.pano.height, r.manifest.grid.size(), r.shadow_rays,
+                         r.seconds_primary, r.seconds_lights));
+  });
+}
