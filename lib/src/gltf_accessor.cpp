@@ -4,8 +4,8 @@
 // (byteStride, byteOffset + (count-1)*stride + element size within the view) and the view
 // against its buffer; sparse accessors are supported (indices strictly inside [0, count),
 // values and indices views checked alike). An accessor with no bufferView reads as zeros
-// (then sparse values). Normalized integers map as in the glTF spec: unsigned c/(2^n-1),
-// signed max(c/(2^(n-1)-1), -1).
+// (then sparse values); its count may not exceed the scene's total buffer bytes. Normalized
+// integers map as in the glTF spec: unsigned c/(2^n-1), signed max(c/(2^(n-1)-1), -1).
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -221,6 +221,16 @@ uint64_t check_accessor(const tinygltf::Model& m, int index, const AccessorRule&
     check_range(m, file, what, a.bufferView, a.byteOffset, a.count, elem, comp, true);
   else if (a.byteOffset != 0)
     throw_input(file, "{}: byteOffset without a bufferView", what);
+  if (a.bufferView < 0) {
+    // Zero-initialised (then sparse) data: not backed by bytes, so bound it by the scene's
+    // buffer data to keep a tiny file from declaring gigabytes.
+    uint64_t total = 0;
+    for (const auto& b : m.buffers) total += b.data.size();
+    if (a.count > total)
+      throw_input(file,
+                  "{}: count {} without a bufferView exceeds the scene's buffer data ({} bytes)",
+                  what, a.count, total);
+  }
   if (a.sparse.isSparse) {
     const auto& s = a.sparse;
     if (s.count <= 0 || uint64_t(s.count) > a.count)

@@ -54,11 +54,11 @@ std::vector<uint32_t> read_indices(const tinygltf::Model& m, int index, const st
 // Converts every glTF material (same indices) into `scene.materials`, decoding the textures
 // they use into `scene.textures`.
 void load_materials(const LoadedModel& lm, Scene& scene, const std::string& file,
-                    uint64_t max_elements);
+                    uint64_t max_texels);
 // Decodes an encoded image (PNG, JPEG, ... via OpenImageIO from memory) to float, row 0 top;
 // `hint` (MIME type or URI) names the format when the magic bytes do not.
 Texture decode_image(const std::vector<unsigned char>& bytes, const std::string& label,
-                     const std::string& hint, const std::string& file, uint64_t max_elements);
+                     const std::string& hint, const std::string& file, uint64_t max_texels);
 
 // ---- geometry (scene_geometry.cpp) --------------------------------------------------------
 

@@ -324,16 +324,20 @@ LoadedModel read_gltf(const std::string& path) {
   loader.SetImageLoader(&cb_image, &ctx);
   loader.SetPreserveImageChannels(true);
   std::string err, warn;
-  bool ok;
+  bool ok = false;
   if (bytes.size() > std::numeric_limits<unsigned int>::max())
     throw_input(path, "file too large ({} bytes)", bytes.size());
-  if (binary)
-    ok = loader.LoadBinaryFromMemory(&lm.model, &err, &warn,
-                                     reinterpret_cast<const unsigned char*>(bytes.data()),
-                                     static_cast<unsigned int>(bytes.size()), dir.string());
-  else
-    ok = loader.LoadASCIIFromString(&lm.model, &err, &warn, bytes.data(),
-                                    static_cast<unsigned int>(bytes.size()), dir.string());
+  try {
+    if (binary)
+      ok = loader.LoadBinaryFromMemory(&lm.model, &err, &warn,
+                                       reinterpret_cast<const unsigned char*>(bytes.data()),
+                                       static_cast<unsigned int>(bytes.size()), dir.string());
+    else
+      ok = loader.LoadASCIIFromString(&lm.model, &err, &warn, bytes.data(),
+                                      static_cast<unsigned int>(bytes.size()), dir.string());
+  } catch (const std::exception& e) {  // e.g. std::out_of_range from a vector::at inside
+    throw_input(path, "tinygltf failed: {}", e.what());
+  }
   if (!ctx.io_error.empty()) throw_io(ctx.io_file, "{}", ctx.io_error);
   if (!ctx.refusal.empty()) throw_input(path, "{}", ctx.refusal);
   if (!ok) throw_input(path, "{}", first_lines(err));

@@ -80,7 +80,7 @@ struct Loader {
   const LoadedModel& lm;
   Scene& scene;
   const std::string& file;
-  uint64_t max_elements;
+  uint64_t max_texels;
   std::map<int, Texture> decoded;                // image index -> stored values
   std::map<std::pair<int, bool>, int> textures;  // (glTF texture, sRGB) -> Scene::textures
 
@@ -94,7 +94,7 @@ struct Loader {
     if (raw == lm.raw_images.end() || raw->second.empty())
       throw_input(file, "{}: file not found in the scene folder or empty", label);
     Texture t = decode_image(raw->second, label, im.mimeType.empty() ? im.uri : im.mimeType, file,
-                             max_elements);
+                             max_texels);
     return decoded.emplace(img, std::move(t)).first->second;
   }
 
@@ -245,7 +245,7 @@ struct Loader {
 }  // namespace
 
 Texture decode_image(const std::vector<unsigned char>& bytes, const std::string& label,
-                     const std::string& hint, const std::string& file, uint64_t max_elements) {
+                     const std::string& hint, const std::string& file, uint64_t max_texels) {
   OIIO::Filesystem::IOMemReader mem(bytes.data(), bytes.size());
   std::string ext = sniff_extension(bytes, hint);
   if (ext == "png") check_png(bytes, label, file);
@@ -259,10 +259,10 @@ Texture decode_image(const std::vector<unsigned char>& bytes, const std::string&
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
     throw_input(file, "{}: empty image", label);
+  if (uint64_t(spec.width) * uint64_t(spec.height) > max_texels)
+    throw_input(file, "{}: {}x{} exceeds the limit of {} texels", label, spec.width, spec.height,
+                max_texels);
   uint64_t n = uint64_t(spec.width) * uint64_t(spec.height) * uint64_t(spec.nchannels);
-  if (n > max_elements)
-    throw_input(file, "{}: {}x{}x{} exceeds the limit of {} values", label, spec.width, spec.height,
-                spec.nchannels, max_elements);
   std::vector<float> px(n);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeFloat, px.data())) {
     std::string e = in->geterror();
@@ -293,8 +293,8 @@ Texture decode_image(const std::vector<unsigned char>& bytes, const std::string&
 }
 
 void load_materials(const LoadedModel& lm, Scene& scene, const std::string& file,
-                    uint64_t max_elements) {
-  Loader l{lm, scene, file, max_elements, {}, {}};
+                    uint64_t max_texels) {
+  Loader l{lm, scene, file, max_texels, {}, {}};
   for (size_t i = 0; i < lm.model.materials.size(); ++i)
     scene.materials.push_back(l.material(lm.model.materials[i], int(i)));
 }

@@ -318,7 +318,7 @@ Scene load_scene(const std::string& path, const LoadOptions& opt) {
 
   Scene scene;
   scene.source_hash = lm.source_hash;
-  load_materials(lm, scene, path, opt.max_elements);
+  load_materials(lm, scene, path, opt.max_texture_texels);
   std::vector<int> parent = check_hierarchy(m, path);
   std::vector<int> roots = scene_roots(m, parent, path);
 

@@ -314,6 +314,14 @@ def bad():
     case("corrupt_crc_texture.gltf", textured("corrupt_crc.png"))
     case("not_an_image.jpg", "this is not a JPEG file\n")
     case("texture_not_an_image.gltf", textured("not_an_image.jpg"))
+    def chunk(tag, data):
+        return (struct.pack(">I", len(data)) + tag + data +
+                struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF))
+    # A valid PNG container declaring 100000 x 100000 texels: refused before decoding.
+    case("huge_texture.png", b"\x89PNG\r\n\x1a\n" +
+         chunk(b"IHDR", struct.pack(">IIBBBBB", 100000, 100000, 8, 2, 0, 0, 0)) +
+         chunk(b"IDAT", zlib.compress(b"\x00" * 64)) + chunk(b"IEND", b""))
+    case("huge_texture.gltf", textured("huge_texture.png"))
     case("image_outside_folder.gltf", textured("../good/quad%204x4.png"))
     j = textured("missing.png")
     j["textures"][0]["source"] = 5
@@ -346,6 +354,10 @@ def bad():
     j = tri_json()
     j["accessors"][0]["count"] = 2 ** 40
     case("huge_count.gltf", j)
+    j = tri_json()
+    j["accessors"].append({"componentType": FLOAT, "count": 2 ** 30, "type": "VEC3"})
+    j["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = 1
+    case("huge_count_no_bufferview.gltf", j)
     j = tri_json()
     j["accessors"][0]["componentType"] = USHORT
     case("wrong_component_type.gltf", j)

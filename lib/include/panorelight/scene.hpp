@@ -6,8 +6,17 @@
 // the file has no scenes/default). Triangles, strips and fans are triangulated; missing
 // normals are generated (area-weighted vertex normals per primitive); tangents come from the
 // file or are generated from UVs. Buffer and image URIs resolving outside the scene's folder
-// are refused. Texture images are decoded with OpenImageIO; base colour and emissive textures
-// are sRGB-decoded to linear on load, all others kept as stored.
+// are refused. Texture images are decoded with OpenImageIO; base colour, emissive and specular
+// colour textures are sRGB-decoded to linear on load (RGB; alpha stays linear), all others
+// kept as stored.
+//
+// Details (lib/src/scene.cpp, gltf_*.cpp): a file with exactly one scene and no "scene" uses
+// that scene. Sparse accessors are supported. Morph targets and skins are ignored (the base
+// mesh in its node's transform). KHR_texture_transform is ignored; a file that lists it (or
+// any extension other than KHR_materials_emissive_strength/specular/ior) in
+// extensionsRequired is refused. Generated tangents: T along +u, and the bitangent
+// cross(N, T) * w along -v (glTF v runs down the image, so -v is the normal map's +Y).
+// Mirrored transforms (negative determinant) swap each triangle's last two vertices.
 #pragma once
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
@@ -86,6 +95,8 @@ struct LoadOptions {
   // Refuse declared element counts beyond this many (before any allocation).
   uint64_t max_elements = uint64_t(1) << 31;
   int max_node_depth = 1024;
+  // Refuse texture images with more texels than this (before decoding them).
+  uint64_t max_texture_texels = uint64_t(1) << 26;  // 8192 x 8192
 };
 
 // Loads a .gltf/.glb. Throws Error BadInput (malformed, out-of-range, escaping URI, nothing
