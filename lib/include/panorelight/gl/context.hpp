@@ -1,0 +1,40 @@
+// panorelight — OpenGL contexts for the GL relighter (pano-glview).
+//
+// All GL work needs an OpenGL 4.5 core context made current on the calling thread; libepoxy
+// resolves the entry points. Two ways to get one:
+//   * HeadlessContext: EGL without any display server. Tries, in order,
+//     EGL_MESA_platform_surfaceless, EGL_EXT_platform_device (first device), then the default
+//     display; the context is surfaceless (EGL_KHR_surfaceless_context) and renders to FBOs
+//     only. On a machine without a GPU this is Mesa llvmpipe.
+//   * a GLFW window (window.hpp) when a display is there.
+// Failure to get a 4.5 core context is an I/O error (exit 3) naming "OpenGL".
+#pragma once
+#include <string>
+
+namespace pano::gl {
+
+class HeadlessContext {
+ public:
+  HeadlessContext();  // creates and makes current; throws Error IO
+  ~HeadlessContext();
+  HeadlessContext(const HeadlessContext&) = delete;
+  HeadlessContext& operator=(const HeadlessContext&) = delete;
+  // "surfaceless", "device" or "default": which EGL platform gave the display.
+  const std::string& platform() const { return platform_; }
+
+ private:
+  void* display_ = nullptr;
+  void* context_ = nullptr;
+  std::string platform_;
+};
+
+// GL_VERSION / GL_RENDERER of the current context ("4.5 (Core Profile) Mesa ... / llvmpipe").
+std::string gl_description();
+
+// True when a window system is advertised ($DISPLAY or $WAYLAND_DISPLAY non-empty).
+bool display_available();
+
+// Throws Error IO "<where>: GL error 0x..." if glGetError() reports one.
+void check_gl(const char* where);
+
+}  // namespace pano::gl

@@ -1,0 +1,70 @@
+// panorelight — pano-glview's work: load SH maps (OUT/pack or OUT/fit), the intersection map
+// and the seed path's 8-bit inputs, then relight every light of a light list in OpenGL —
+// headless (EGL) for --verify, --bench and --screenshot or when no display is there, or in a
+// GLFW window (window.hpp).
+//
+// Inputs: load_shmaps(dir) (shmap.hpp) for the float maps and emissive; dir/points.exr for
+// point lights; for the seed path the u8 maps of OUT/pack read directly (seed_inputs.hpp) or,
+// for other inputs, the float maps quantised with pack.hpp's per-map u8 codes; the Y_i
+// cube-maps from --ycube (pano-ycube output) or generated at GL texel centres (u8, face size
+// --cube-size).
+//
+// Headless outputs (stdout, one JSON object per line):
+//   {"frame": i, "path": ..., "light": "directional"|"point", "peak": ..., ["verify": {...}]}
+//   {"bench": "glview", "path", "light", "width", "height", "k", "frames", "ms_per_frame",
+//    "fps", "renderer"}  for each loaded path × {directional, point (when points.exr is there)}
+// --verify DIR compares frame i to DIR/NNNN.exr (verify.hpp tolerances; --tolerance X
+// replaces them by X·peak); a disagreement throws Error Verify (exit 4) naming the worst
+// frame's reference, with its worst pixel, values and error.
+// --screenshot FILE writes frame 0: .exr (float R G B, linear, pano:* metadata) or .png
+// (8-bit sRGB preview).
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "panorelight/gl/relighter.hpp"
+#include "panorelight/lights.hpp"
+
+namespace pano::gl {
+
+struct GlviewOptions {
+  std::string maps_dir;
+  std::string ycube_dir;  // "" = generate the Y_i cube-maps
+  std::string lights_file;
+  std::string verify_dir;
+  std::string screenshot;
+  bool bench = false;
+  RenderPath path = RenderPath::Modern;
+  double tolerance = 0;  // 0 = per-path tolerance (verify.hpp); else X·peak
+  int bench_frames = 0;  // 0 = as many as fit in about a second (at least 10)
+  int cube_size = 64;    // generated cube-map face size
+  bool window = false;   // interactive window (needs a display)
+};
+
+// Everything pano-glview loads from disk, CPU side.
+struct GlviewData {
+  ShMaps maps;
+  Image points;  // empty when the folder has no points.exr
+  bool has_points = false;
+  SeedMaps seed;
+  SeedCubes cubes;
+  bool has_seed = false;
+  std::vector<Light> lights;
+  std::string lights_hash;
+  RelightInputs inputs() const;
+};
+
+// Loads maps, points, lights and (when `need_seed`) the seed inputs. Throws Error.
+GlviewData load_glview_data(const GlviewOptions& o, bool need_seed);
+
+// Runs the headless work; `out` receives each stdout line. Throws Error (Verify on a failed
+// comparison).
+void run_headless(const GlviewOptions& o, const std::string& tool,
+                  const std::function<void(const std::string&)>& out);
+
+// The light the benchmark uses when the list has none of that type: directional from
+// normalize(1, 1, 1); point at the centroid of the hit points raised by 0.5 (world +Y).
+Light bench_light(const GlviewData& d, LightType type);
+
+}  // namespace pano::gl

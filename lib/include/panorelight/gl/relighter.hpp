@@ -1,0 +1,73 @@
+// panorelight — the OpenGL relighter: both render paths of pano-glview into an RGBA32F
+// framebuffer of the panorama's size (gl/glutil.hpp orientation: framebuffer row y = image
+// row y). Needs a current GL 4.5 core context.
+//
+// Formulas are relight.hpp's (the CPU reference), per pixel p:
+//   directional from unit L0:  I_c = Σ_{i<k} C_ic Y_i(L0) colour_c intensity
+//   point at S:                L = S − P(p), I_c = Σ C_ic Y_i(L/|L|) colour_c scale_at(|L|);
+//                              0 where A(p) = 0 (miss) or |L| ≤ 1e−6
+//   + emissive_c(p), added once per frame.
+// `modern`: float SH maps in one GL_TEXTURE_2D_ARRAY (RGB32F, layer i = coefficient i), one
+//   pass over a full-screen triangle; directional Y_i(L0) computed on the CPU in double and
+//   passed as uniforms; point lights evaluate Y_i per pixel in GLSL (sh_glsl.hpp) from the
+//   intersection map (RGBA32F texture P.X P.Y P.Z A).
+// `seed`: the seed's register-combiner passes: one pass per coefficient, additive blending
+//   (ONE, ONE) into the float target, each pass reading coefficient i's RGB8 texture and
+//   applying its scale/bias (C = bias + scale·t), and the Y_i cube-map (R8 + scale/bias, or
+//   R32F) looked up — bilinear, seamless — at L0 (directional) or normalize(S − P(p)) (point).
+//   The emissive pass comes first and overwrites (no clear needed).
+// `k_used` ≤ k renders with the first k_used coefficients (the window's k key).
+#pragma once
+#include <memory>
+#include <string>
+
+#include "panorelight/gl/glutil.hpp"
+#include "panorelight/gl/seed_inputs.hpp"
+#include "panorelight/image.hpp"
+#include "panorelight/lights.hpp"
+#include "panorelight/shmap.hpp"
+
+namespace pano::gl {
+
+enum class RenderPath { Seed, Modern };
+RenderPath parse_render_path(const std::string& s);  // "seed" | "modern"; throws Error Usage
+std::string render_path_name(RenderPath p);
+
+struct RelightInputs {
+  const ShMaps* maps = nullptr;      // float maps (modern path; size, k and emissive for both)
+  const Image* points = nullptr;     // intersection map, needed for point lights
+  const SeedMaps* seed = nullptr;    // seed path
+  const SeedCubes* cubes = nullptr;  // seed path
+};
+
+class Relighter {
+ public:
+  // Uploads what each path needs (modern when maps has coefficients, seed when seed and
+  // cubes are given). Throws Error BadInput on size/k mismatches, IO on GL failures.
+  explicit Relighter(const RelightInputs& in);
+  ~Relighter();
+  Relighter(const Relighter&) = delete;
+  Relighter& operator=(const Relighter&) = delete;
+
+  int width() const;
+  int height() const;
+  int k() const;
+  bool has_path(RenderPath p) const;
+  bool has_points() const;
+  // Renders one frame into the target (not waiting for it). Throws Error BadInput for a point
+  // light without an intersection map, Usage for a path that was not uploaded.
+  void render(RenderPath path, const Light& light, int k_used = 0);
+  // Reads the last frame back (R G B, image order).
+  Image read_frame() const;
+  // The target's colour texture (RGBA32F), e.g. for a window to display.
+  GLuint frame_texture() const;
+  // Renders `frames` frames of `light` and returns seconds per frame (glFinish before and
+  // after; the clock runs between them).
+  double time_frames(RenderPath path, const Light& light, int frames);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pano::gl

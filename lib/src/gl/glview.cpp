@@ -1,0 +1,214 @@
+// pano-glview's headless work (gl/glview.hpp).
+#include "panorelight/gl/glview.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "panorelight/error.hpp"
+#include "panorelight/gl/context.hpp"
+#include "panorelight/gl/verify.hpp"
+#include "panorelight/hash.hpp"
+#include "panorelight/image.hpp"
+#include "panorelight/metadata.hpp"
+
+namespace pano::gl {
+
+namespace fs = std::filesystem;
+
+RelightInputs GlviewData::inputs() const {
+  RelightInputs in;
+  in.maps = &maps;
+  in.points = has_points ? &points : nullptr;
+  in.seed = has_seed ? &seed : nullptr;
+  in.cubes = has_seed ? &cubes : nullptr;
+  return in;
+}
+
+GlviewData load_glview_data(const GlviewOptions& o, bool need_seed) {
+  GlviewData d;
+  d.lights = read_lights(o.lights_file);
+  if (d.lights.empty() && !o.bench) throw_input(o.lights_file, "the light list is empty");
+  d.lights_hash = hash_file(o.lights_file);
+  std::error_code ec;
+  if (!fs::is_directory(o.maps_dir, ec))
+    throw_io(o.maps_dir, "no such folder (want OUT/pack or OUT/fit)");
+  d.maps = load_shmaps(o.maps_dir);
+  const std::string pf = (fs::path(o.maps_dir) / "points.exr").string();
+  if (fs::exists(pf, ec)) {
+    d.points = read_image(pf);
+    d.has_points = true;
+  }
+  for (const Light& l : d.lights)
+    if (l.type == LightType::Point && !d.has_points)
+      throw_input(pf, "the light list has point lights but the maps folder has no points.exr");
+  if (need_seed) {
+    const std::string pj = (fs::path(o.maps_dir) / "pack.json").string();
+    bool packed_u8 = false;
+    if (fs::exists(pj, ec)) {
+      json j = read_json_file(pj);
+      packed_u8 = j.value("format", std::string()) == "u8" &&
+                  j.value("layout", std::string("rgb")) == "rgb";
+    }
+    d.seed = packed_u8 ? load_seed_maps(o.maps_dir) : seed_maps_from_float(d.maps);
+    d.cubes = o.ycube_dir.empty() ? make_seed_cubes(d.maps.k, o.cube_size, true)
+                                  : load_seed_cubes(o.ycube_dir, d.maps.k);
+    d.has_seed = true;
+  }
+  return d;
+}
+
+Light bench_light(const GlviewData& d, LightType type) {
+  for (const Light& l : d.lights)
+    if (l.type == type) return l;
+  Light l;
+  l.type = type;
+  if (type == LightType::Directional) {
+    l.direction = glm::dvec3(1, 1, 1) / std::sqrt(3.0);
+    return l;
+  }
+  glm::dvec3 c(0);
+  double n = 0;
+  if (d.has_points) {
+    const Image& P = d.points;
+    const int ix = P.channel_index("P.X"), iy = P.channel_index("P.Y"), iz = P.channel_index("P.Z"),
+              ia = P.channel_index("A");
+    if (ix >= 0 && iy >= 0 && iz >= 0 && ia >= 0)
+      for (size_t p = 0; p < P.npixels(); ++p) {
+        const float* v = &P.data[p * P.nch()];
+        if (v[ia] <= 0.5f) continue;
+        c += glm::dvec3(v[ix], v[iy], v[iz]);
+        n += 1;
+      }
+  }
+  l.position = (n > 0 ? c / n : c) + glm::dvec3(0, 0.5, 0);
+  return l;
+}
+
+namespace {
+
+const char* type_name(LightType t) {
+  return t == LightType::Point ? "point" : "directional";
+}
+
+void write_screenshot(const std::string& path, Image frame, const GlviewOptions& o,
+                      const GlviewData& d, const std::string& tool) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  frame.meta = json{{"provenance", provenance_json(tool)},
+                    {"conventions", conventions_json()},
+                    {"params",
+                     {{"path", render_path_name(o.path)},
+                      {"light", lights_to_json({d.lights.front()})["lights"][0]},
+                      {"k", d.maps.k}}},
+                    {"inputs",
+                     {{"maps", o.maps_dir},
+                      {"maps_source", d.maps.source},
+                      {"bake_hash", d.maps.bake_hash},
+                      {"lights_hash", d.lights_hash}}}};
+  if (ext == ".exr")
+    write_image(path, frame, WriteOptions{PixelType::Float});
+  else if (ext == ".png")
+    write_preview_png(path, frame);
+  else
+    throw_usage("--screenshot {}: the name must end in .exr or .png", path);
+}
+
+}  // namespace
+
+void run_headless(const GlviewOptions& o, const std::string& tool,
+                  const std::function<void(const std::string&)>& out) {
+  if (!o.screenshot.empty()) {
+    std::string ext = fs::path(o.screenshot).extension().string();
+    if (ext != ".exr" && ext != ".png" && ext != ".EXR" && ext != ".PNG")
+      throw_usage("--screenshot {}: the name must end in .exr or .png", o.screenshot);
+  }
+  if (!o.verify_dir.empty()) {
+    std::error_code ec;
+    if (!fs::is_directory(o.verify_dir, ec)) throw_io(o.verify_dir, "no such folder");
+  }
+  const bool need_seed = o.path == RenderPath::Seed || o.bench;
+  GlviewData d = load_glview_data(o, need_seed);
+  HeadlessContext ctx;
+  Relighter r(d.inputs());
+  const std::string renderer = gl_description();
+  // Frames: every light in file order.
+  bool all_ok = true;
+  FrameCheck worst;
+  std::string worst_file;
+  size_t worst_frame = 0;
+  double worst_ratio = -1;
+  const bool frames = !o.verify_dir.empty() || !o.screenshot.empty() || !o.bench;
+  for (size_t i = 0; frames && i < d.lights.size(); ++i) {
+    const Light& L = d.lights[i];
+    r.render(o.path, L);
+    Image frame = r.read_frame();
+    json line{{"frame", i},
+              {"path", render_path_name(o.path)},
+              {"light", type_name(L.type)},
+              {"peak", image_peak(frame)}};
+    if (!o.verify_dir.empty()) {
+      const std::string ref_file = verify_reference_path(o.verify_dir, i);
+      Image ref = read_image(ref_file);
+      const double peak = image_peak(ref);
+      const double tol = o.tolerance > 0
+                             ? o.tolerance * peak
+                             : frame_tolerance(o.path, L, peak, d.has_seed ? &d.seed : nullptr,
+                                               d.has_seed ? &d.cubes : nullptr,
+                                               d.has_points ? &d.points : nullptr);
+      FrameCheck c = compare_frame(frame, ref, tol, ref_file);
+      line["verify"] = {{"reference", ref_file},
+                        {"ok", c.ok},
+                        {"tolerance", c.tolerance},
+                        {"max_error", c.max_error},
+                        {"rmse", c.rmse},
+                        {"ref_peak", c.peak},
+                        {"worst_pixel", {c.x, c.y}},
+                        {"worst_channel", "RGB"[c.channel]},
+                        {"gl_value", c.gl_value},
+                        {"ref_value", c.ref_value}};
+      const double ratio = c.max_error / std::max(c.tolerance, 1e-300);
+      if (!c.ok) all_ok = false;
+      if (ratio > worst_ratio) {  // a failing frame has ratio > 1
+        worst_ratio = ratio;
+        worst = c;
+        worst_file = ref_file;
+        worst_frame = i;
+      }
+    }
+    if (i == 0 && !o.screenshot.empty()) write_screenshot(o.screenshot, frame, o, d, tool);
+    out(line.dump());
+  }
+  if (o.bench) {
+    for (RenderPath p : {RenderPath::Modern, RenderPath::Seed}) {
+      if (!r.has_path(p)) continue;
+      for (LightType t : {LightType::Directional, LightType::Point}) {
+        if (t == LightType::Point && !d.has_points) continue;
+        Light L = bench_light(d, t);
+        int n = o.bench_frames;
+        if (n <= 0) {
+          double probe = r.time_frames(p, L, 3);
+          n = int(std::clamp(1.0 / std::max(probe, 1e-6), 10.0, 2000.0));
+        }
+        double spf = r.time_frames(p, L, n);
+        json b{{"bench", "glview"},   {"path", render_path_name(p)}, {"light", type_name(t)},
+               {"width", r.width()},  {"height", r.height()},        {"k", r.k()},
+               {"frames", n},         {"ms_per_frame", spf * 1e3},   {"fps", 1.0 / spf},
+               {"renderer", renderer}};
+        out(b.dump());
+      }
+    }
+  }
+  if (!all_ok)
+    throw Error(
+        Exit::Verify, worst_file,
+        fmt::format("frame {} ({} path) disagrees with the CPU image: worst pixel ({}, {}) "
+                    "channel {}: GL {} vs reference {}, error {:.6g} > tolerance {:.6g}",
+                    worst_frame, render_path_name(o.path), worst.x, worst.y, "RGB"[worst.channel],
+                    worst.gl_value, worst.ref_value, worst.max_error, worst.tolerance));
+}
+
+}  // namespace pano::gl

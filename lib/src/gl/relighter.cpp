@@ -1,0 +1,356 @@
+// The OpenGL relighter, modern and seed paths (gl/relighter.hpp).
+#include "panorelight/gl/relighter.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "panorelight/error.hpp"
+#include "panorelight/gl/context.hpp"
+#include "panorelight/gl/sh_glsl.hpp"
+#include "panorelight/sh.hpp"
+
+namespace pano::gl {
+
+RenderPath parse_render_path(const std::string& s) {
+  if (s == "seed") return RenderPath::Seed;
+  if (s == "modern") return RenderPath::Modern;
+  throw_usage("--path {}: must be 'seed' or 'modern'", s);
+}
+
+std::string render_path_name(RenderPath p) {
+  return p == RenderPath::Seed ? "seed" : "modern";
+}
+
+namespace {
+
+// Shared GLSL: falloff per lights.hpp (0 inverse-square, 1 inverse, 2 none).
+const char* kFalloffGlsl = R"(
+float falloff(float d, int kind) {
+  if (kind == 0) return 1.0 / (d * d);
+  if (kind == 1) return 1.0 / d;
+  return 1.0;
+}
+)";
+
+const char* kModernFs = R"(
+layout(binding = 0) uniform sampler2DArray uMaps;
+layout(binding = 1) uniform sampler2D uPoints;
+layout(binding = 2) uniform sampler2D uEmissive;
+uniform int uK;
+uniform int uPoint;          // 0 directional, 1 point
+uniform float uYdir[SH_K];   // Y_i(L0), directional
+uniform vec3 uColor;         // colour
+uniform float uIntensity;
+uniform vec3 uLightPos;
+uniform int uFalloff;
+out vec4 oColor;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  float Y[SH_K];
+  float s = uIntensity;
+  Y = uYdir;  // directional; also finite filler for missed pixels (s = 0 there)
+  if (uPoint != 0) {
+    vec4 P = texelFetch(uPoints, p, 0);
+    vec3 L = uLightPos - P.xyz;
+    float d = length(L);
+    if (P.w <= 0.5 || d <= 1e-6) {
+      s = 0.0;
+    } else {
+      sh_eval(L / d, Y);
+      s *= falloff(d, uFalloff);
+    }
+  }
+  vec3 sum = vec3(0.0);
+@ACCUM@  oColor = vec4(sum * uColor * s + texelFetch(uEmissive, p, 0).rgb, 1.0);
+}
+)";
+
+const char* kSeedFs = R"(
+layout(binding = 0) uniform sampler2D uMap;     // RGB8 coefficient map, t = q/255
+layout(binding = 1) uniform samplerCube uY;     // Y_i cube-map (R8 or R32F)
+layout(binding = 2) uniform sampler2D uPoints;
+uniform vec3 uScale;
+uniform vec3 uBias;
+uniform float uYScale;
+uniform float uYBias;
+uniform int uPoint;
+uniform vec3 uDir;
+uniform vec3 uLightPos;
+uniform int uFalloff;
+uniform vec3 uColor;
+uniform float uIntensity;
+out vec4 oColor;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  vec3 C = uBias + uScale * texelFetch(uMap, p, 0).rgb;
+  vec3 L = uDir;
+  float s = uIntensity;
+  if (uPoint != 0) {
+    vec4 P = texelFetch(uPoints, p, 0);
+    L = uLightPos - P.xyz;
+    float d = length(L);
+    if (P.w <= 0.5 || d <= 1e-6) {
+      oColor = vec4(0.0);
+      return;
+    }
+    L /= d;
+    s *= falloff(d, uFalloff);
+  }
+  float Y = uYBias + uYScale * texture(uY, L).r;
+  oColor = vec4(C * Y * uColor * s, 0.0);
+}
+)";
+
+const char* kEmissiveFs = R"(#version 450 core
+layout(binding = 0) uniform sampler2D uEmissive;
+out vec4 oColor;
+void main() { oColor = vec4(texelFetch(uEmissive, ivec2(gl_FragCoord.xy), 0).rgb, 1.0); }
+)";
+
+int falloff_code(Falloff f) {
+  switch (f) {
+    case Falloff::InverseSquare:
+      return 0;
+    case Falloff::Inverse:
+      return 1;
+    case Falloff::None:
+      return 2;
+  }
+  return 0;
+}
+
+GLint loc(const Name& prog, const char* name) {
+  return glGetUniformLocation(prog.id(), name);
+}
+
+}  // namespace
+
+struct Relighter::Impl {
+  int w = 0, h = 0, k = 0;
+  FloatTarget target;
+  Name vao, emissive, points;
+  bool modern = false, seed = false;
+  // modern
+  Name maps_array, modern_prog;
+  // seed
+  std::vector<Name> seed_maps, seed_cubes;
+  std::vector<MapCode> map_codes, cube_codes;
+  bool cubes_u8 = true;
+  Name seed_prog, emissive_prog;
+
+  void set_light_uniforms(const Name& prog, const Light& light) {
+    glProgramUniform1i(prog.id(), loc(prog, "uPoint"), light.type == LightType::Point ? 1 : 0);
+    glProgramUniform3f(prog.id(), loc(prog, "uColor"), float(light.color.x), float(light.color.y),
+                       float(light.color.z));
+    glProgramUniform1f(prog.id(), loc(prog, "uIntensity"), float(light.intensity));
+    glProgramUniform3f(prog.id(), loc(prog, "uLightPos"), float(light.position.x),
+                       float(light.position.y), float(light.position.z));
+    glProgramUniform1i(prog.id(), loc(prog, "uFalloff"), falloff_code(light.falloff));
+  }
+};
+
+Relighter::Relighter(const RelightInputs& in) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  if (!in.maps) throw_usage("Relighter: no SH maps");
+  const ShMaps& maps = *in.maps;
+  m.w = maps.width;
+  m.h = maps.height;
+  m.k = maps.k;
+  if (m.w < 1 || m.h < 1 || m.k < 1 || m.k > kMaxCoeffs)
+    throw_input(maps.source, "bad SH maps {}x{} k = {}", m.w, m.h, m.k);
+  GLint max_size = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+  if (m.w > max_size || m.h > max_size)
+    throw_input(maps.source, "{}x{} exceeds the GL texture limit {}", m.w, m.h, max_size);
+  const size_t np = size_t(m.w) * m.h;
+  m.target.create(m.w, m.h);
+  m.vao = make_vertex_array();
+  std::vector<float> em(np * 3, 0.0f);
+  if (maps.emissive.size() == np * 3) em = maps.emissive;
+  m.emissive = upload_rgb_float(m.w, m.h, em.data());
+  m.emissive_prog = make_program(fullscreen_vs(), kEmissiveFs, "emissive");
+  if (in.points) {
+    const Image& P = *in.points;
+    if (P.width != m.w || P.height != m.h)
+      throw_input("points.exr", "intersection map is {}x{}, the SH maps {}x{}", P.width, P.height,
+                  m.w, m.h);
+    int ch[4] = {P.channel_index("P.X"), P.channel_index("P.Y"), P.channel_index("P.Z"),
+                 P.channel_index("A")};
+    for (int c : ch)
+      if (c < 0) throw_input("points.exr", "intersection map needs channels P.X P.Y P.Z A");
+    std::vector<float> rgba(np * 4);
+    for (size_t p = 0; p < np; ++p)
+      for (int c = 0; c < 4; ++c) rgba[p * 4 + c] = P.data[p * P.nch() + ch[c]];
+    m.points = make_texture(GL_TEXTURE_2D);
+    glTextureStorage2D(m.points.id(), 1, GL_RGBA32F, m.w, m.h);
+    glTextureSubImage2D(m.points.id(), 0, 0, 0, m.w, m.h, GL_RGBA, GL_FLOAT, rgba.data());
+    check_gl("points upload");
+  }
+  if (maps.coeffs.size() == np * m.k * 3) {
+    m.maps_array = make_texture(GL_TEXTURE_2D_ARRAY);
+    glTextureStorage3D(m.maps_array.id(), 1, GL_RGB32F, m.w, m.h, m.k);
+    glTextureParameteri(m.maps_array.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(m.maps_array.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    std::vector<float> layer(np * 3);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    for (int i = 0; i < m.k; ++i) {
+      for (size_t p = 0; p < np; ++p)
+        for (int c = 0; c < 3; ++c) layer[p * 3 + c] = maps.coeffs[(p * m.k + i) * 3 + c];
+      glTextureSubImage3D(m.maps_array.id(), 0, 0, 0, i, m.w, m.h, 1, GL_RGB, GL_FLOAT,
+                          layer.data());
+    }
+    check_gl("SH map array upload");
+    // The sum over coefficients, unrolled with constant indices (uK ≤ SH_K selects k_used).
+    std::string accum;
+    for (int i = 0; i < m.k; ++i)
+      accum += fmt::format(
+          "  if (uK > {0}) sum += texelFetch(uMaps, ivec3(p, {0}), 0).rgb * Y[{0}];\n", i);
+    std::string body = kModernFs;
+    body.replace(body.find("@ACCUM@"), 7, accum);
+    std::string fs = "#version 450 core\n" + sh_glsl(m.k) + kFalloffGlsl + body;
+    m.modern_prog = make_program(fullscreen_vs(), fs, "modern relight");
+    m.modern = true;
+  }
+  if (in.seed && in.cubes) {
+    const SeedMaps& s = *in.seed;
+    const SeedCubes& cb = *in.cubes;
+    if (s.width != m.w || s.height != m.h || s.k != m.k)
+      throw_input(s.source, "8-bit maps are {}x{} k = {}, the SH maps {}x{} k = {}", s.width,
+                  s.height, s.k, m.w, m.h, m.k);
+    if (cb.k < m.k) throw_input(cb.source, "{} basis cube-maps, need {}", cb.k, m.k);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    for (int i = 0; i < m.k; ++i) {
+      Name t = make_texture(GL_TEXTURE_2D);
+      glTextureStorage2D(t.id(), 1, GL_RGB8, m.w, m.h);
+      glTextureSubImage2D(t.id(), 0, 0, 0, m.w, m.h, GL_RGB, GL_UNSIGNED_BYTE, s.plane(i));
+      glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      m.seed_maps.push_back(std::move(t));
+      Name c = make_texture(GL_TEXTURE_CUBE_MAP);
+      const int n = cb.size;
+      const size_t face = size_t(n) * n;
+      glTextureStorage2D(c.id(), 1, cb.u8 ? GL_R8 : GL_R32F, n, n);
+      for (int f = 0; f < 6; ++f) {
+        const size_t off = (size_t(i) * 6 + f) * face;
+        if (cb.u8)
+          glTextureSubImage3D(c.id(), 0, 0, 0, f, n, n, 1, GL_RED, GL_UNSIGNED_BYTE, &cb.q[off]);
+        else
+          glTextureSubImage3D(c.id(), 0, 0, 0, f, n, n, 1, GL_RED, GL_FLOAT, &cb.y[off]);
+      }
+      glTextureParameteri(c.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+      glTextureParameteri(c.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      glTextureParameteri(c.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      glTextureParameteri(c.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      m.seed_cubes.push_back(std::move(c));
+    }
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    check_gl("seed texture upload");
+    m.map_codes = s.codes;
+    m.cubes_u8 = cb.u8;
+    m.cube_codes = cb.u8 ? cb.codes : std::vector<MapCode>(size_t(cb.k), MapCode{1, 0});
+    std::string fs = std::string("#version 450 core\n") + kFalloffGlsl + kSeedFs;
+    m.seed_prog = make_program(fullscreen_vs(), fs, "seed relight pass");
+    m.seed = true;
+  }
+  glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
+  check_gl("relighter set-up");
+}
+
+Relighter::~Relighter() = default;
+
+int Relighter::width() const {
+  return impl_->w;
+}
+int Relighter::height() const {
+  return impl_->h;
+}
+int Relighter::k() const {
+  return impl_->k;
+}
+bool Relighter::has_path(RenderPath p) const {
+  return p == RenderPath::Seed ? impl_->seed : impl_->modern;
+}
+bool Relighter::has_points() const {
+  return bool(impl_->points);
+}
+GLuint Relighter::frame_texture() const {
+  return impl_->target.tex.id();
+}
+
+void Relighter::render(RenderPath path, const Light& light, int k_used) {
+  Impl& m = *impl_;
+  if (!has_path(path)) throw_usage("the {} path has no inputs loaded", render_path_name(path));
+  if (light.type == LightType::Point && !m.points)
+    throw_input("points.exr", "a point light needs the intersection map (points.exr)");
+  const int k = (k_used <= 0 || k_used > m.k) ? m.k : k_used;
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.target.fbo.id());
+  glViewport(0, 0, m.w, m.h);
+  glBindVertexArray(m.vao.id());
+  if (path == RenderPath::Modern) {
+    glDisable(GL_BLEND);
+    const Name& prog = m.modern_prog;
+    m.set_light_uniforms(prog, light);
+    glProgramUniform1i(prog.id(), loc(prog, "uK"), k);
+    if (light.type == LightType::Directional) {
+      double y[kMaxCoeffs];
+      float yf[kMaxCoeffs];
+      sh_eval(light.direction, m.k, y);
+      for (int i = 0; i < m.k; ++i) yf[i] = float(y[i]);
+      glProgramUniform1fv(prog.id(), loc(prog, "uYdir"), m.k, yf);
+    }
+    glUseProgram(prog.id());
+    glBindTextureUnit(0, m.maps_array.id());
+    glBindTextureUnit(1, m.points ? m.points.id() : 0);
+    glBindTextureUnit(2, m.emissive.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  } else {
+    // Emissive first, overwriting; then one additive pass per coefficient.
+    glDisable(GL_BLEND);
+    glUseProgram(m.emissive_prog.id());
+    glBindTextureUnit(0, m.emissive.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glEnable(GL_BLEND);
+    glBlendEquation(GL_FUNC_ADD);
+    glBlendFunc(GL_ONE, GL_ONE);
+    const Name& prog = m.seed_prog;
+    m.set_light_uniforms(prog, light);
+    glProgramUniform3f(prog.id(), loc(prog, "uDir"), float(light.direction.x),
+                       float(light.direction.y), float(light.direction.z));
+    glUseProgram(prog.id());
+    glBindTextureUnit(2, m.points ? m.points.id() : 0);
+    const GLint us = loc(prog, "uScale"), ub = loc(prog, "uBias"), uys = loc(prog, "uYScale"),
+                uyb = loc(prog, "uYBias");
+    for (int i = 0; i < k; ++i) {
+      const MapCode* c = &m.map_codes[size_t(i) * 3];
+      glProgramUniform3f(prog.id(), us, c[0].scale, c[1].scale, c[2].scale);
+      glProgramUniform3f(prog.id(), ub, c[0].bias, c[1].bias, c[2].bias);
+      glProgramUniform1f(prog.id(), uys, m.cube_codes[size_t(i)].scale);
+      glProgramUniform1f(prog.id(), uyb, m.cube_codes[size_t(i)].bias);
+      glBindTextureUnit(0, m.seed_maps[size_t(i)].id());
+      glBindTextureUnit(1, m.seed_cubes[size_t(i)].id());
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
+    glDisable(GL_BLEND);
+  }
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  check_gl("relight render");
+}
+
+Image Relighter::read_frame() const {
+  return impl_->target.read_rgb();
+}
+
+double Relighter::time_frames(RenderPath path, const Light& light, int frames) {
+  if (frames < 1) frames = 1;
+  render(path, light);  // warm-up: shader compilation and first use
+  glFinish();
+  auto t0 = std::chrono::steady_clock::now();
+  for (int f = 0; f < frames; ++f) render(path, light);
+  glFinish();
+  auto t1 = std::chrono::steady_clock::now();
+  return std::chrono::duration<double>(t1 - t0).count() / frames;
+}
+
+}  // namespace pano::gl

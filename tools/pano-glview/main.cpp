@@ -1,0 +1,48 @@
+// pano-glview: relight SH maps in OpenGL (gl/glview.hpp, gl/window.hpp). Thin front end.
+#include <cstdio>
+
+#include "cli.hpp"
+#include "panorelight/gl/context.hpp"
+#include "panorelight/gl/glview.hpp"
+#include "panorelight/gl/window.hpp"
+
+int main(int argc, char** argv) {
+  pano::Cli cli("pano-glview",
+                "Relight SH maps in OpenGL 4.5 (headless EGL or a GLFW window): seed (8-bit, "
+                "pass per coefficient) and modern (float, one pass) paths");
+  pano::gl::GlviewOptions o;
+  std::string path = "modern";
+  cli.app.add_option("maps", o.maps_dir, "SH maps folder: OUT/pack or OUT/fit")->required();
+  cli.app.add_option("--lights", o.lights_file, "Light list JSON (DESIGN.md)")->required();
+  cli.app.add_option("--ycube", o.ycube_dir,
+                     "Y_i cube-maps folder from pano-ycube (seed path; empty = generate them)");
+  cli.app.add_option("--verify", o.verify_dir,
+                     "Compare each frame with DIR/NNNN.exr (pano-relight); exit 4 on a mismatch");
+  cli.app.add_flag("--bench", o.bench, "Print frames per second for each path and light type");
+  cli.app
+      .add_option("--bench-frames", o.bench_frames,
+                  "Frames per benchmark (0 = about one second's worth, at least 10)")
+      ->check(CLI::Range(0, 1000000));
+  cli.app.add_option("--screenshot", o.screenshot,
+                     "Write the first frame (.exr linear, .png sRGB)");
+  cli.app.add_option("--path", path, "Render path: seed or modern")
+      ->check(CLI::IsMember({"seed", "modern"}));
+  cli.app
+      .add_option("--tolerance", o.tolerance,
+                  "Verify tolerance as a fraction of the reference's peak (0 = per-path bound)")
+      ->check(CLI::NonNegativeNumber);
+  cli.app.add_option("--cube-size", o.cube_size, "Face size of generated Y_i cube-maps")
+      ->check(CLI::Range(2, 4096));
+  return cli.run(argc, argv, [&] {
+    o.path = pano::gl::parse_render_path(path);
+    const bool headless =
+        o.bench || !o.verify_dir.empty() || !o.screenshot.empty() || !pano::gl::display_available();
+    if (headless)
+      pano::gl::run_headless(o, cli.tool(), [](const std::string& line) {
+        std::printf("%s\n", line.c_str());
+        std::fflush(stdout);
+      });
+    else
+      pano::gl::run_window(o, cli.tool());
+  });
+}
