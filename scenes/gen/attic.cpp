@@ -216,9 +216,8 @@ size_t write_attic(const AtticOptions& o) {
   int m_brass = mat(pbr_material("brass", {0.91, 0.78, 0.42}, 0.25, 1.0));
   int m_chrome = mat(pbr_material("chrome", {0.95, 0.95, 0.95}, 0.2, 1.0));
   int m_lamp_base = mat(pbr_material("lamp_metal", {0.2, 0.2, 0.22}, 0.3, 1.0));
-  json shade = pbr_material("lamp_shade", {0.9, 0.85, 0.7}, 0.9, 0.0);
-  shade["doubleSided"] = true;
-  int m_shade = mat(shade);
+  // The shade's inside and outside are both modelled (Mesh::frustum), so it is single-sided.
+  int m_shade = mat(pbr_material("lamp_shade", {0.9, 0.85, 0.7}, 0.9, 0.0));
   json bulb = pbr_material("lamp_bulb", {1.0, 1.0, 1.0}, 0.5, 0.0);
   add_emission(bulb, {1.0, 0.85, 0.6}, 20.0);
   int m_bulb = mat(bulb);
