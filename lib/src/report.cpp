@@ -68,7 +68,7 @@ void try_eval(OutData& d, const std::string& dir, const std::string& label,
       label_fit(e, e.meta);
     else
       label_pack(e, dir);
-    if (keep) d.main_relit = std::move(relit);
+    if (keep && !relit.empty()) d.main_relit = std::move(relit);
     d.evals.push_back(std::move(e));
   } catch (const Error& err) {
     if (fatal) throw;
@@ -114,12 +114,13 @@ OutData collect(const std::string& out, const ReportOptions& o) {
 
   const bool has_pack = fs::exists(join(out, "pack/pack.json"));
   if (fs::exists(join(out, "fit/fit.json"))) {
-    try_eval(d, join(out, "fit"), "fit", "main", o, !has_pack, true);
+    try_eval(d, join(out, "fit"), "fit", "main", o, true, true);
     d.main_fit = int(d.evals.size()) - 1;
   }
   if (has_pack) {
-    try_eval(d, join(out, "pack"), "pack", "main", o, true, true);
-    d.main_pack = int(d.evals.size()) - 1;
+    const size_t before = d.evals.size();
+    try_eval(d, join(out, "pack"), "pack", "main", o, true, false);
+    if (d.evals.size() > before) d.main_pack = int(d.evals.size()) - 1;
   }
   const std::string sw = join(out, "sweep");
   for (const std::string& s : sorted_subdirs(sw, "fit-"))

@@ -27,6 +27,7 @@ json eval_to_json(const MapsEval& e) {
   j["psnr_point_mean_db"] = num_or_null(e.psnr_point);
   j["min_value_directional"] = num_or_null(e.min_value);
   j["band_rms"] = e.band_rms;
+  j["black_lights"] = e.black_lights;
   json per = json::array();
   for (const CompareStats& s : e.lights) {
     json l = stats_to_json(s);

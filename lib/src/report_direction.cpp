@@ -88,12 +88,19 @@ void gnuplot_svg(const std::string& gnuplot, const std::string& charts_dir, cons
       "right top\n{}\n",
       name, name, w, h, name, script);
   write_file_atomic(gp, keep);
-  FILE* pipe = popen(gnuplot.c_str(), "w");
+  // gnuplot's warnings (e.g. "empty y range" for a single point) go to a log, shown on failure.
+  const std::string log = out.tmp_path() + ".log";
+  FILE* pipe = popen((gnuplot + " 2>'" + log + "'").c_str(), "w");
   if (!pipe) throw_io(svg, "cannot run {}", gnuplot);
   fwrite(full.data(), 1, full.size(), pipe);
   const int rc = pclose(pipe);
+  std::string msg;
+  if (fs::exists(log)) {
+    msg = read_file(log);
+    fs::remove(log);
+  }
   if (rc != 0 || !fs::exists(out.tmp_path()) || fs::file_size(out.tmp_path()) == 0)
-    throw_io(svg, "{} failed (status {}) on {}", gnuplot, rc, gp);
+    throw_io(svg, "{} failed (status {}) on {}: {}", gnuplot, rc, gp, msg);
   out.commit();
 }
 

@@ -61,7 +61,7 @@ HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_fil
     }
     if (l.name.empty()) l.name = fmt::format("light-{}", i);
     if (l.kase.empty()) l.kase = l.directional() ? "directional" : "point";
-    const std::string tp = join(bake_dir, "heldout/" + heldout_name(i));
+    const std::string tp = join(bake_dir, heldout_name(i));
     Image t = read_image(tp);
     if (t.width != h.width || t.height != h.height || t.nch() < 3)
       throw_input(tp, "size {}x{} ({} channels), points.exr is {}x{}", t.width, t.height, t.nch(),
@@ -129,7 +129,9 @@ MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_s
     Image relit = acc.to_image(maps.emissive, false);
     CompareStats s = compare_images(relit, h.truth[i], h.mask, dir);
     e.lights.push_back(s);
-    if (h.lights[i].directional()) {
+    if (h.lights[i].directional() && !(s.peak > 0)) {
+      ++e.black_lights;  // black truth: PSNR undefined, left out of the means
+    } else if (h.lights[i].directional()) {
       ++n_dir;
       s_psnr += s.psnr;
       s_ssim += s.ssim;
@@ -148,9 +150,11 @@ MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_s
           tile_sum[t] += se * inv_peak2 / 3.0;
           tile_cnt[t] += 1;
         }
-    } else {
+    } else if (s.peak > 0) {
       ++n_pt;
       s_ppsnr += s.psnr;
+    } else {
+      ++e.black_lights;
     }
     if (keep_relit) keep_relit->push_back(std::move(relit));
   }

@@ -51,7 +51,10 @@ bool line_chart(const ReportCtx& c, const std::string& name, const std::vector<S
   std::string plot;
   int n = 0;
   for (size_t i = 0; i < ss.size(); ++i) {
-    if (ss[i].rows.empty()) continue;
+    bool any = false;
+    for (const auto& r : ss[i].rows)
+      any = any || (r.size() >= size_t(col) && std::isfinite(r[col - 1]) && std::isfinite(r[0]));
+    if (!any) continue;
     script += datablock(fmt::format("d{}", i), ss[i]);
     plot += fmt::format("{}$d{} u 1:{} w {} pt 7 ps 0.6 lw 1.5 t {}", plot.empty() ? "" : ", ", i,
                         col, style, gq(ss[i].title));
@@ -155,7 +158,8 @@ void section_k(ReportCtx& c, const OutData& d, json& sj) {
   line_chart(c, "psnr_point_vs_k", sp, "k", "PSNR, held-out point lights (dB)", 5, budget);
   c.h +=
       "<p>Mean over the held-out <b>directional</b> lights (linear PSNR, peak = max of the "
-      "truth; SSIM on sRGB luminance; hit pixels only). Dashed red: the budget (" +
+      "truth; SSIM on sRGB luminance; hit pixels only; a light whose truth is black has no PSNR "
+      "and is left out). Dashed red: the budget (" +
       fmt_num(c.opt.budget, 1) + " dB).</p>\n<div class=\"row\">";
   for (const char* n : {"psnr_vs_k", "ssim_vs_k", "rmse_vs_k", "psnr_point_vs_k"})
     if (fs::exists(join(c.charts, c.prefix + n + ".svg")))
@@ -209,10 +213,10 @@ void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
   if (ss.empty()) {
     c.h += "<p class=\"nodata\">No data: no packs or fits with held-out errors.</p>\n";
   } else {
-    line_chart(c, "rate_distortion", ss, "size on disk (MB)", "PSNR, held-out directional (dB)", 2,
-               "set logscale x", true);
-    c.h += "<p>Size: the map files (pack.json size_on_disk; for fits, shmaps.exr).</p>" +
-           img_tag("charts/" + c.prefix + "rate_distortion.svg", "rate-distortion") + "\n";
+    if (line_chart(c, "rate_distortion", ss, "size on disk (MB)", "PSNR, held-out directional (dB)",
+                   2, "set logscale x", true))
+      c.h += "<p>Size: the map files (pack.json size_on_disk; for fits, shmaps.exr).</p>" +
+             img_tag("charts/" + c.prefix + "rate_distortion.svg", "rate-distortion") + "\n";
   }
 
   c.h += "<h3>3. Accuracy against speed</h3>\n";
@@ -228,15 +232,15 @@ void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
   if (sp.empty()) {
     c.h += "<p class=\"nodata\">No data: nothing was relit.</p>\n";
   } else {
-    line_chart(c, "speed", sp, "CPU relight, frames/s (one directional light)",
-               "PSNR, held-out directional (dB)", 2, "set logscale x", true);
-    c.h += fmt::format(
-               "<p>CPU: relight_weights (relight.hpp) for one directional light over the "
-               "{}x{} panorama, {} thread(s), u8 packs on the 8-bit path, others in "
-               "float; the frame rate is measured by this report (at least {} s per "
-               "point).</p>",
-               d.width, d.height, c.threads, c.opt.fps_seconds) +
-           img_tag("charts/" + c.prefix + "speed.svg", "speed") + "\n";
+    if (line_chart(c, "speed", sp, "CPU relight, frames/s (one directional light)",
+                   "PSNR, held-out directional (dB)", 2, "set logscale x", true))
+      c.h += fmt::format(
+                 "<p>CPU: relight_weights (relight.hpp) for one directional light over the "
+                 "{}x{} panorama, {} thread(s), u8 packs on the 8-bit path, others in "
+                 "float; the frame rate is measured by this report (at least {} s per "
+                 "point).</p>",
+                 d.width, d.height, c.threads, c.opt.fps_seconds) +
+             img_tag("charts/" + c.prefix + "speed.svg", "speed") + "\n";
   }
   // GL: whatever pano-glview --verify reported.
   if (d.verify.is_null()) {

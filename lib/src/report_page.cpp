@@ -96,6 +96,10 @@ nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
   c.charts = (fs::path(opt.out_dir) / "charts").string();
   c.img = (fs::path(opt.out_dir) / "img").string();
   c.threads = thread_count();
+  // charts/ and img/ belong to the report: cleared so no stale figure survives a rerun.
+  std::error_code ec;
+  fs::remove_all(c.charts, ec);
+  fs::remove_all(c.img, ec);
   make_dirs(c.charts);
   make_dirs(c.img);
   json rj;

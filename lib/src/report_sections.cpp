@@ -115,9 +115,9 @@ void section_grid(ReportCtx& c, const OutData& d, json& sj) {
         "<code>make -f Makefile.assets sweep</code> (OUT/sweep/grid-*).</p>\n";
   if (pts.rows.size() >= 1) {
     std::sort(pts.rows.begin(), pts.rows.end());
-    line_chart(c, "grids", {pts}, "grid lights", "PSNR, held-out directional (dB)", 2,
-               "set logscale x", true, "p");
-    c.h += img_tag("charts/" + c.prefix + "grids.svg", "grids");
+    if (line_chart(c, "grids", {pts}, "grid lights", "PSNR, held-out directional (dB)", 2,
+                   "set logscale x", true, "p"))
+      c.h += img_tag("charts/" + c.prefix + "grids.svg", "grids");
   }
   c.h +=
       "<table><tr><th>grid</th><th>lights</th><th>method</th><th>k</th><th>cond(G)</th>"
@@ -241,8 +241,9 @@ void section_stability(ReportCtx& c, const OutData& d, json& sj) {
   std::sort(mn.rows.begin(), mn.rows.end());
   c.h += "<h4>ringing against k</h4>\n";
   if (mn.rows.size() >= 2) {
-    line_chart(c, "ringing", {mn}, "k", "min relit value over held-out directional lights", 2, "");
-    c.h += img_tag("charts/" + c.prefix + "ringing.svg", "ringing");
+    if (line_chart(c, "ringing", {mn}, "k", "min relit value over held-out directional lights", 2,
+                   ""))
+      c.h += img_tag("charts/" + c.prefix + "ringing.svg", "ringing");
   } else {
     c.h += "<p class=\"nodata\">No k sweep: no ringing chart.</p>";
   }

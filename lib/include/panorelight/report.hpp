@@ -13,7 +13,8 @@
 // relight_weights for one directional light over the whole panorama (float maps; the 8-bit
 // byte path for u8 packs), repeated for at least `fps_seconds`, at the process's thread count.
 // The budget is met when the MEAN linear PSNR over the held-out DIRECTIONAL lights is ≥
-// budget (point lights are outside what the tiles saw and are reported apart; the rule is
+// budget (lights whose truth is black everywhere, peak 0, have no PSNR and are left out of
+// every mean; point lights are outside what the tiles saw and are reported apart; the rule is
 // printed in the report). Nothing is invented: a section with no data says so.
 //
 // Outputs (atomic): report/index.html, report/report.json (written last), report/charts/*.svg

@@ -1,0 +1,70 @@
+// Integration test of Makefile.assets: the make-driven build on a small scene (sphere on a
+// plane, 64x16 cylindrical, latlong:8x16 grid) in a temporary folder: every stage's output
+// exists, a second make rebuilds nothing, and a new K re-runs the fit but not the bake.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+
+#include "panorelight/metadata.hpp"
+#include "test_make_util.hpp"
+#include "testutil.hpp"
+
+namespace fs = std::filesystem;
+using namespace pano::test;
+
+namespace {
+
+std::map<std::string, fs::file_time_type> mtimes(const std::string& dir) {
+  std::map<std::string, fs::file_time_type> m;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) m[e.path().string()] = e.last_write_time();
+  return m;
+}
+
+TEST(Make, BuildsNothingTwiceAndKReRunsOnlyTheFit) {
+  const std::string dir = temp_dir("make");
+  const std::string scene = small_scene(dir);
+  ASSERT_TRUE(fs::exists(scene));
+  const std::string out = dir + "/out";
+
+  // First build, in parallel (-j2: the stages are a chain, the sweep fans out).
+  ShellResult r = run_make(scene, out, {}, "all", "-j2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f :
+       {"bake/manifest.json", "bake/heldout/heldout.json", "tiles/tiles.json", "fit/fit.json",
+        "fit/shmaps.exr", "pack/pack.json", "relight/relight.json", "relight/compare.json",
+        "report/report.json", "report/index.html", "sweep/fit-lsq-k1/fit.json",
+        "sweep/fit-lsq-k9/fit.json", "sweep/pack-u8-k4/pack.json"})
+    EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  EXPECT_EQ(pano::read_json_file(out + "/fit/fit.json")["k"], 16);
+
+  // Up to date: make -q says so, and a real second make touches no file.
+  r = run_make(scene, out, {}, "all", "-q");
+  EXPECT_EQ(r.exit_code, 0) << "make -q: something is out of date\n" << r.output;
+  const auto before = mtimes(out);
+  r = run_make(scene, out, {}, "all");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(mtimes(out), before) << r.output;
+
+  // A new K: the fit and what follows re-run, the bake and the tiles do not.
+  r = run_make(scene, out, {"K=9"}, "report");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto after = mtimes(out);
+  for (const char* f : {"bake/manifest.json", "tiles/tiles.json", "bake/heldout/0000.exr"})
+    EXPECT_EQ(after.at(out + "/" + f), before.at(out + "/" + f)) << f << " was rebuilt";
+  for (const char* f :
+       {"fit/fit.json", "pack/pack.json", "relight/relight.json", "report/report.json"})
+    EXPECT_NE(after.at(out + "/" + f), before.at(out + "/" + f)) << f << " was not rebuilt";
+  EXPECT_EQ(pano::read_json_file(out + "/fit/fit.json")["k"], 9);
+  EXPECT_EQ(run_make(scene, out, {"K=9"}, "report", "-q").exit_code, 0);
+
+  // A new grid re-runs the bake.
+  r = run_make(scene, out, {"K=9", "GRID=latlong:6x12"}, "fit");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(fs::last_write_time(out + "/bake/manifest.json"),
+            after.at(out + "/bake/manifest.json"));
+  EXPECT_EQ(pano::read_json_file(out + "/bake/manifest.json")["grid"]["spec"], "latlong:6x12");
+}
+
+}  // namespace
