@@ -37,6 +37,8 @@ WriteOptions write_opts(PixelType t, const std::string& compression) {
   WriteOptions w;
   w.type = t;
   w.compression = compression;
+  // An empty DateTime keeps OIIO from stamping the wall-clock time (same inputs, same bytes).
+  w.attributes = {{"DateTime", ""}};
   return w;
 }
 

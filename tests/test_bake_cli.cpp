@@ -1,0 +1,141 @@
+// pano-bake as a subprocess: options, exit codes, a real third-party model, determinism.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "panorelight/image.hpp"
+#include "panorelight/manifest.hpp"
+#include "panorelight/scene.hpp"
+#include "testutil.hpp"
+
+using namespace pano;
+using namespace pano::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kEngine =
+    "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+
+std::string slurp(const std::string& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// An eye outside the engine: the bounds' centre moved 1.5 half-extents along +Z.
+std::string engine_eye() {
+  Scene s = load_scene(kEngine);
+  glm::dvec3 c = 0.5 * (s.bounds_min + s.bounds_max), h = 0.5 * (s.bounds_max - s.bounds_min);
+  return fmt::format("{},{},{}", c.x, c.y, c.z + 1.5 * std::max({h.x, h.y, h.z}));
+}
+
+}  // namespace
+
+TEST(BakeCli, HelpShowsDefaultsAndVersion) {
+  RunResult r = run_tool("pano-bake", {"--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* s : {"1024x256", "latlong:16x32", "cylindrical", "--camera", "--eye", "--lights",
+                        "--no-ref", "--threads", "zip"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s;
+  RunResult v = run_tool("pano-bake", {"--version"});
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_NE(v.out.find("pano-bake"), std::string::npos);
+}
+
+TEST(BakeCli, BadUsageExitsOne) {
+  std::string out = temp_dir("bake-cli-usage");
+  const std::vector<std::vector<std::string>> cases = {
+      {kEngine, "-o", out, "--bogus"},
+      {kEngine, "-o", out, "--grid", "latlong:0x4"},
+      {kEngine, "-o", out, "--grid", "cubic:5"},
+      {kEngine, "-o", out, "--size", "12x"},
+      {kEngine, "-o", out, "--size", "0x10"},
+      {kEngine, "-o", out, "--eye", "1,2"},
+      {kEngine, "-o", out, "--eye", "1,2,nan"},
+      {kEngine, "-o", out, "--mapping", "fisheye"},
+      {kEngine, "-o", out, "--compression", "dwaa"},  // lossy: refused
+      {kEngine},                                      // -o missing
+      {kEngine, "-o", out, "extra"},
+  };
+  for (const auto& args : cases) {
+    RunResult r = run_tool("pano-bake", args);
+    EXPECT_EQ(r.exit_code, 1) << args.back() << "\n" << r.err;
+    EXPECT_NE(r.err.find("pano-bake: error"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(out + "/manifest.json"));
+}
+
+TEST(BakeCli, IoAndInputErrors) {
+  std::string dir = temp_dir("bake-cli-io");
+  // Missing scene: I/O error naming the file, nothing written.
+  RunResult r = run_tool("pano-bake", {dir + "/nope.glb", "-o", dir + "/out"});
+  EXPECT_TRUE(r.exit_code == 3 || r.exit_code == 2) << r.err;
+  EXPECT_NE(r.err.find("nope.glb"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/out/manifest.json"));
+  // Unwritable output (a path below a regular file): exit 3.
+  { std::ofstream(dir + "/file") << "x"; }
+  r = run_tool("pano-bake", {kEngine, "-o", dir + "/file/bake", "--size", "16x4", "--grid",
+                             "latlong:2x2", "--eye", "0,0,0"});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  // Unknown camera: exit 2, listing the scene's cameras.
+  r = run_tool("pano-bake", {kEngine, "-o", dir + "/cam", "--camera", "nosuch"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("nosuch"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("camera0"), std::string::npos) << r.err;
+  // A bad light list: exit 2, no manifest.
+  { std::ofstream(dir + "/lights.json") << "{\"lights\": [{\"type\": \"spot\"}]}"; }
+  r = run_tool("pano-bake", {kEngine, "-o", dir + "/bl", "--size", "16x4", "--grid", "latlong:2x2",
+                             "--eye", "0,0,0", "--lights", dir + "/lights.json"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/bl/manifest.json"));
+}
+
+TEST(BakeCli, RealModelAndThreadDeterminism) {
+  std::string dir = temp_dir("bake-cli-engine");
+  std::string eye = engine_eye();
+  std::vector<std::string> args = {kEngine,       "--size", "128x32", "--grid",
+                                   "latlong:4x8", "--eye",  eye,      "-q"};
+  auto a1 = args, a2 = args;
+  a1.insert(a1.end(), {"-o", dir + "/t1", "--threads", "1"});
+  a2.insert(a2.end(), {"-o", dir + "/t2", "--threads", "2"});
+  RunResult r1 = run_tool("pano-bake", a1);
+  ASSERT_EQ(r1.exit_code, 0) << r1.err;
+  RunResult r2 = run_tool("pano-bake", a2);
+  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  BakeManifest m = read_manifest(dir + "/t1");
+  EXPECT_EQ(m.grid.size(), 32u);
+  EXPECT_EQ(m.pano.width, 128);
+  Image pts = read_image(dir + "/t1/points.exr");
+  int ca = pts.channel_index("A");
+  ASSERT_GE(ca, 0);
+  size_t hits = 0;
+  for (size_t i = 0; i < pts.npixels(); ++i) hits += pts.data[i * 4 + ca] > 0;
+  EXPECT_GT(hits, 200u);  // the engine fills a good part of the view
+  double lit = 0;
+  for (size_t j = 0; j < 32; ++j) {
+    Image ref = read_image(dir + "/t1/" + ref_name(j));
+    EXPECT_EQ(ref.meta["bake_hash"], m.bake_hash);
+    for (float v : ref.data) {
+      ASSERT_TRUE(std::isfinite(v));
+      ASSERT_GE(v, 0.0f);
+      lit += v;
+    }
+  }
+  EXPECT_GT(lit, 1.0);
+  size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir + "/t1")) {
+    if (!e.is_regular_file()) continue;
+    std::string rel = fs::relative(e.path(), dir + "/t1").string();
+    EXPECT_EQ(slurp(e.path().string()), slurp(dir + "/t2/" + rel)) << rel;
+    ++files;
+  }
+  EXPECT_EQ(files, 6u + 32u);
+}
