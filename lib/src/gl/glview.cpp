@@ -167,7 +167,7 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
                         {"rmse", c.rmse},
                         {"ref_peak", c.peak},
                         {"worst_pixel", {c.x, c.y}},
-                        {"worst_channel", "RGB"[c.channel]},
+                        {"worst_channel", std::string(1, "RGB"[c.channel])},
                         {"gl_value", c.gl_value},
                         {"ref_value", c.ref_value}};
       const double ratio = c.max_error / std::max(c.tolerance, 1e-300);

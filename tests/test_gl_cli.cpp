@@ -1,0 +1,204 @@
+// pano-glview as a subprocess on synthetic OUT/fit data written here: --verify against CPU
+// references (exit 0), a perturbed reference (exit 4 with the worst pixel), both paths,
+// --ycube from write_ycube(), --screenshot, --bench, and bad inputs (exit 1, 2, 3).
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+#include <filesystem>
+
+#include "gl_synthetic.hpp"
+#include "panorelight/cubemap.hpp"
+#include "panorelight/image.hpp"
+#include "panorelight/lights.hpp"
+#include "panorelight/metadata.hpp"
+#include "testutil.hpp"
+
+using namespace pano;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Data {
+  std::string root, fit, lights, ref;
+  gltest::Synthetic syn;
+  std::vector<Light> ls;
+};
+
+void write_fit(const gltest::Synthetic& s, const std::string& dir, bool with_points = true) {
+  fs::create_directories(dir);
+  const ShMaps& m = s.maps;
+  std::vector<std::string> ch;
+  for (int i = 0; i < m.k; ++i)
+    for (int c = 0; c < 3; ++c) ch.push_back(shmap_channel(i, c));
+  Image img(m.width, m.height, ch);
+  img.data = m.coeffs;
+  img.meta["bake_hash"] = m.bake_hash;
+  write_image(dir + "/shmaps.exr", img, WriteOptions{PixelType::Float});
+  Image e(m.width, m.height, {"R", "G", "B"});
+  e.data = m.emissive;
+  write_image(dir + "/emissive.exr", e, WriteOptions{PixelType::Float});
+  if (with_points) write_image(dir + "/points.exr", s.points, WriteOptions{PixelType::Float});
+  write_json_file(dir + "/fit.json", json{{"k", m.k},
+                                          {"bake_hash", m.bake_hash},
+                                          {"mapping", "cylindrical"},
+                                          {"size", {m.width, m.height}}});
+}
+
+Data make_data(const std::string& name) {
+  Data d;
+  d.root = test::temp_dir(name);
+  d.fit = d.root + "/fit";
+  d.lights = d.root + "/lights.json";
+  d.ref = d.root + "/relight";
+  d.syn = gltest::make_synthetic(64, 32, 16);
+  write_fit(d.syn, d.fit);
+  d.ls.resize(3);
+  d.ls[0].direction = glm::normalize(glm::dvec3(0.2, 0.6, 0.7));
+  d.ls[1].type = LightType::Point;
+  d.ls[1].position = {-0.8, 0.3, 0.4};
+  d.ls[2].direction = glm::normalize(glm::dvec3(-0.5, 0.1, -0.3));
+  d.ls[2].color = {0.5, 1.0, 0.25};
+  write_json_file(d.lights, lights_to_json(d.ls));
+  fs::create_directories(d.ref);
+  // References as pano-relight writes them: half-float R G B EXRs NNNN.exr.
+  for (size_t i = 0; i < d.ls.size(); ++i)
+    write_image(fmt::format("{}/{:04d}.exr", d.ref, i), gltest::cpu_relight(d.syn, d.ls[i]));
+  return d;
+}
+
+}  // namespace
+
+TEST(GlCli, VerifyAgreesBothPaths) {
+  Data d = make_data("gl-verify");
+  for (const char* path : {"modern", "seed"}) {
+    auto r = test::run_tool("pano-glview",
+                            {d.fit, "--lights", d.lights, "--verify", d.ref, "--path", path});
+    EXPECT_EQ(r.exit_code, 0) << path << "\n" << r.err << r.out;
+    // One JSON line per light, each with "ok": true.
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3) << r.out;
+    EXPECT_EQ(r.out.find("\"ok\":false"), std::string::npos) << r.out;
+  }
+}
+
+TEST(GlCli, VerifyPerturbedExits4) {
+  Data d = make_data("gl-perturb");
+  // Frame 2 (directional): one pixel raised by half the frame's peak — far above either
+  // path's tolerance (modern 1e-3·peak, seed under 10%·peak).
+  const std::string f = fmt::format("{}/{:04d}.exr", d.ref, 2);
+  Image ref = read_image(f);
+  float peak = 0;
+  for (float v : ref.data) peak = std::max(peak, v);
+  ref.px(10, 7)[1] += 0.5f * peak;
+  write_image(f, ref);
+  for (const char* path : {"modern", "seed"}) {
+    auto r = test::run_tool("pano-glview",
+                            {d.fit, "--lights", d.lights, "--verify", d.ref, "--path", path});
+    EXPECT_EQ(r.exit_code, 4) << path << "\n" << r.err;
+    EXPECT_NE(r.err.find("worst pixel (10, 7) channel G"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("0002.exr"), std::string::npos) << r.err;
+  }
+  // A tiny perturbation passes the seed bound but fails the tight modern one.
+  ref.px(10, 7)[1] -= 0.5f * peak;
+  ref.px(10, 7)[1] += 0.01f * peak;
+  write_image(f, ref);
+  auto rm = test::run_tool("pano-glview", {d.fit, "--lights", d.lights, "--verify", d.ref});
+  EXPECT_EQ(rm.exit_code, 4) << rm.err;
+  auto rs = test::run_tool("pano-glview",
+                           {d.fit, "--lights", d.lights, "--verify", d.ref, "--path", "seed"});
+  EXPECT_EQ(rs.exit_code, 0) << rs.err;
+  // --tolerance 0.05 (of the peak) lets the modern path accept it too.
+  auto rt = test::run_tool("pano-glview",
+                           {d.fit, "--lights", d.lights, "--verify", d.ref, "--tolerance", "0.05"});
+  EXPECT_EQ(rt.exit_code, 0) << rt.err;
+}
+
+TEST(GlCli, SeedWithYcubeFolders) {
+  Data d = make_data("gl-ycube");
+  for (YcubeFormat fmt_ : {YcubeFormat::U8, YcubeFormat::Float}) {
+    const std::string yc = d.root + (fmt_ == YcubeFormat::U8 ? "/ycube8" : "/ycubef");
+    YcubeOptions yo;
+    yo.k = 16;
+    yo.size = 32;
+    yo.format = fmt_;
+    write_ycube(yc, yo, "test");
+    auto r = test::run_tool("pano-glview", {d.fit, "--lights", d.lights, "--verify", d.ref,
+                                            "--path", "seed", "--ycube", yc});
+    EXPECT_EQ(r.exit_code, 0) << r.err << r.out;
+  }
+  // A ycube folder with fewer maps than k is refused.
+  const std::string small = d.root + "/ycube-small";
+  YcubeOptions yo;
+  yo.k = 4;
+  yo.size = 8;
+  write_ycube(small, yo, "test");
+  auto r = test::run_tool("pano-glview", {d.fit, "--lights", d.lights, "--path", "seed", "--ycube",
+                                          small, "--verify", d.ref});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+}
+
+TEST(GlCli, ScreenshotAndBench) {
+  Data d = make_data("gl-shot");
+  const std::string exr = d.root + "/shot.exr", png = d.root + "/shot.png";
+  auto r = test::run_tool("pano-glview", {d.fit, "--lights", d.lights, "--screenshot", exr});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  Image shot = read_image(exr);
+  Image ref = gltest::cpu_relight(d.syn, d.ls[0]);
+  ASSERT_EQ(shot.width, 64);
+  ASSERT_EQ(shot.height, 32);
+  double worst = 0;
+  for (size_t i = 0; i < ref.data.size(); ++i)
+    worst = std::max(worst, double(std::abs(shot.data[i] - ref.data[i])));
+  EXPECT_LT(worst, 1e-3);  // float EXR of the modern frame; peak ~1, so 1e-3·peak
+  EXPECT_TRUE(shot.meta.contains("provenance"));
+  r = test::run_tool("pano-glview", {d.fit, "--lights", d.lights, "--screenshot", png});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(png));
+  r = test::run_tool("pano-glview",
+                     {d.fit, "--lights", d.lights, "--screenshot", d.root + "/x.tif"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  r = test::run_tool("pano-glview",
+                     {d.fit, "--lights", d.lights, "--bench", "--bench-frames", "3"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // modern and seed × directional and point.
+  for (const char* s :
+       {"\"path\":\"modern\",\"light\":\"directional\"", "\"path\":\"modern\",\"light\":\"point\"",
+        "\"path\":\"seed\",\"light\":\"directional\"", "\"path\":\"seed\",\"light\":\"point\""})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
+  EXPECT_NE(r.out.find("\"fps\""), std::string::npos);
+}
+
+TEST(GlCli, BadInputs) {
+  Data d = make_data("gl-bad");
+  auto r = test::run_tool("pano-glview", {d.fit, "--lights", d.lights, "--path", "bogus"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  r = test::run_tool("pano-glview", {d.root + "/nope", "--lights", d.lights, "--verify", d.ref});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("pano-glview: error: "), std::string::npos) << r.err;
+  // A folder without fit.json / pack.json.
+  fs::create_directories(d.root + "/empty");
+  r = test::run_tool("pano-glview", {d.root + "/empty", "--lights", d.lights, "--verify", d.ref});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  // Missing SH map file.
+  fs::remove(d.fit + "/shmaps.exr");
+  r = test::run_tool("pano-glview", {d.fit, "--lights", d.lights, "--verify", d.ref});
+  EXPECT_TRUE(r.exit_code == 2 || r.exit_code == 3) << r.exit_code << r.err;
+  // Point lights without points.exr.
+  const std::string nop = d.root + "/fit-nopoints";
+  write_fit(d.syn, nop, false);
+  r = test::run_tool("pano-glview", {nop, "--lights", d.lights, "--verify", d.ref});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("points.exr"), std::string::npos) << r.err;
+  // Missing reference frame, and a reference of the wrong size.
+  write_fit(d.syn, d.fit);
+  fs::remove(d.ref + "/0001.exr");
+  r = test::run_tool("pano-glview", {d.fit, "--lights", d.lights, "--verify", d.ref});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  write_image(d.ref + "/0001.exr", Image(8, 8, {"R", "G", "B"}));
+  r = test::run_tool("pano-glview", {d.fit, "--lights", d.lights, "--verify", d.ref});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  // Missing lights file; unknown option.
+  r = test::run_tool("pano-glview", {d.fit, "--lights", d.root + "/none.json", "--verify", d.ref});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  r = test::run_tool("pano-glview", {d.fit, "--lights", d.lights, "--frobnicate"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+}
