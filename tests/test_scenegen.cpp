@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "panorelight/image.hpp"
+#include "panorelight/raytrace.hpp"
 #include "panorelight/scene.hpp"
 #include "testutil.hpp"
 
@@ -156,6 +157,51 @@ TEST(Scenegen, AtticHasTheRequiredFeatures) {
   }
   EXPECT_TRUE(found_mask);
   EXPECT_TRUE(found_spec);
+}
+
+// The bake lights the attic with directional lights from the whole sphere: through its
+// openings (windows, door, skylights, floor hatch) nearly every direction must light some
+// surface seen from the viewpoint. Coarse: 64 x 32 view directions, 128 Fibonacci lights.
+TEST(Scenegen, AtticIsLitFromManyDirections) {
+  pano::Scene s = pano::load_scene(std::string(PANO_SOURCE_DIR) + "/scenes/attic/attic.gltf");
+  pano::RayTracer rt(s);
+  const glm::vec3 eye(s.cameras.at(0).position);
+  const int NL = 128, W = 64, H = 32;
+  std::vector<glm::vec3> L(NL);
+  for (int i = 0; i < NL; ++i) {
+    double z = 1 - (2.0 * i + 1) / NL, r = std::sqrt(1 - z * z), ph = i * 2.399963229728653;
+    L[i] = glm::vec3(r * std::cos(ph), r * std::sin(ph), z);
+  }
+  std::vector<int> reach(NL, 0);
+  int escaped = 0;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      double phi = 2 * M_PI * (x + 0.5) / W - M_PI, e = M_PI / 2 - M_PI * (y + 0.5) / H;
+      glm::vec3 V(std::sin(phi) * std::cos(e), std::sin(e), -std::cos(phi) * std::cos(e));
+      pano::Hit h = rt.intersect(eye, V);
+      if (!h.valid()) {
+        ++escaped;  // seen through an opening
+        continue;
+      }
+      glm::vec3 n = glm::normalize(h.ng);
+      if (glm::dot(n, V) > 0) n = -n;
+      glm::vec3 P = eye + V * h.t + n * 1e-4f;
+      for (int i = 0; i < NL; ++i)
+        if (glm::dot(n, L[i]) > 0 && !rt.occluded(P, L[i], 0.0f, 1e30f)) ++reach[i];
+    }
+  int lit = 0, below = 0, below_lit = 0;
+  for (int i = 0; i < NL; ++i) {
+    lit += reach[i] > 0;
+    if (L[i].y < -0.2f) {
+      ++below;
+      below_lit += reach[i] > 0;
+    }
+  }
+  EXPECT_GE(lit, NL * 9 / 10);          // measured: all 128
+  EXPECT_GE(below_lit, below * 3 / 4);  // light from below: the hatch; measured: all
+  // The shell is closed apart from its openings: a small part of the view sees the sky.
+  EXPECT_GT(escaped, 0);
+  EXPECT_LT(escaped, W * H / 10);
 }
 
 // UV sphere with S segments: (S+1)(S/2+1) vertices (seam and poles duplicated for UVs) and
