@@ -42,6 +42,7 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -80,6 +81,14 @@ uint32_t pack_quantise(float v, const MapCode& code, uint32_t Q, size_t* clamped
 inline float pack_dequantise(uint32_t q, const MapCode& code, uint32_t Q) {
   return code.bias + code.scale * (float(q) / float(Q));
 }
+
+// Raw integer PNG I/O (values are data, no colour conversion, no alpha association: written
+// and read with oiio:UnassociatedAlpha = 1). `bits` 8 or 16; data row-major interleaved.
+// write: zlib `level` 0..9, atomic. read: checks size, channel count and bit depth against
+// the expectation (Error BadInput naming the file).
+void write_png_raw(const std::string& path, int w, int h, int nch, int bits,
+                   const std::vector<uint16_t>& data, int level);
+std::vector<uint16_t> read_png_raw(const std::string& path, int w, int h, int nch, int bits);
 
 // Reads and validates OUT/fit for packing (shmaps.exr channel set, fit.json k and bake_hash
 // against the EXR's pano:bake_hash, sizes). Throws Error BadInput / IO.

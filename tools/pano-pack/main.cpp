@@ -1,0 +1,70 @@
+// pano-pack: quantise SH maps (OUT/fit) into engine formats (OUT/pack) with per-map scale
+// and bias; reports the quantisation error in coefficient space and after relighting.
+#include <fmt/format.h>
+
+#include "cli.hpp"
+#include "panorelight/error.hpp"
+#include "panorelight/pack.hpp"
+
+namespace {
+
+struct Options {
+  std::string fit_dir, out_dir;
+  std::string format = "u8", scale_bias = "per-map", layout = "rgb";
+  int png_level = 9, relight_dirs = 64;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  pano::Cli cli("pano-pack", "Pack SH maps (OUT/fit) into 8-bit, 16-bit or half maps for engines");
+  Options o;
+  cli.app.add_option("fit", o.fit_dir, "Fit folder (shmaps.exr, fit.json)")->required();
+  cli.app.add_option("-o,--output", o.out_dir, "Output pack folder")->required();
+  auto* fmt_opt = cli.app.add_option("--format", o.format, "u8 (PNG), u16 (PNG) or half (EXR)");
+  auto* sb_opt = cli.app.add_option("--scale-bias", o.scale_bias,
+                                    "per-map (min/max per coefficient and channel), global, or "
+                                    "seed ([-1,1] -> [0,1], clamps); u8/u16 only");
+  cli.app.add_option("--layout", o.layout,
+                     "rgb (cNN.png per coefficient) or rgba (scalar maps packed 4 per pNN.png)");
+  cli.app.add_option("--png-level", o.png_level, "PNG zlib compression level")
+      ->check(CLI::Range(0, 9));
+  cli.app
+      .add_option("--relight-dirs", o.relight_dirs,
+                  "Off-grid directions of the relight error check")
+      ->check(CLI::Range(1, 4096));
+  (void)fmt_opt;
+  return cli.run(argc, argv, [&] {
+    pano::PackOptions po;
+    po.format = pano::parse_pack_format(o.format);
+    po.scale_bias = pano::parse_pack_scale_bias(o.scale_bias);
+    po.layout = pano::parse_pack_layout(o.layout);
+    po.png_level = o.png_level;
+    po.relight_dirs = o.relight_dirs;
+    if (po.format == pano::PackFormat::Half && sb_opt->count() > 0 &&
+        po.scale_bias != pano::PackScaleBias::PerMap)
+      throw pano::Error(pano::Exit::Usage, "", "--scale-bias applies to u8/u16 only");
+    auto j = pano::pack_shmaps(o.fit_dir, o.out_dir, po, cli.tool());
+    const auto& q = j["quantisation"];
+    const auto& r = j["relight"];
+    cli.info(fmt::format("{} k={} {}x{} {} {}: {} map bytes on disk",
+                         j["format"].get<std::string>(), j["k"].get<int>(), j["width"].get<int>(),
+                         j["height"].get<int>(), j["layout"].get<std::string>(),
+                         j["scale_bias"].get<std::string>(), j["size_on_disk"].get<uint64_t>()));
+    cli.info(fmt::format("coefficient error: rms {:.3g}, max {:.3g}, clamped {}",
+                         q["rms_error"].get<double>(), q["max_error"].get<double>(),
+                         q["clamped"].get<uint64_t>()));
+    for (const auto& m : j["maps"])
+      cli.info(fmt::format("  c{:02d}.{}: scale {:.6g} bias {:.6g} rms {:.3g} max {:.3g}",
+                           m["i"].get<int>(), m["c"].get<std::string>(), m["scale"].get<double>(),
+                           m["bias"].get<double>(), m["rms_error"].get<double>(),
+                           m["max_error"].get<double>()));
+    cli.info(fmt::format(
+        "relit over {} off-grid directions: RMSE {:.3g}, max {:.3g}, PSNR {} dB "
+        "(peak {:.4g})",
+        r["directions"].get<int>(), r["rmse"].get<double>(), r["max_abs_error"].get<double>(),
+        r["psnr_db"].is_null() ? std::string("inf")
+                               : fmt::format("{:.2f}", r["psnr_db"].get<double>()),
+        r["peak"].get<double>()));
+  });
+}
