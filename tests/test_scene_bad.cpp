@@ -6,10 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 
 #include "panorelight/error.hpp"
+#include "panorelight/fsutil.hpp"
 #include "panorelight/scene.hpp"
 #include "testutil.hpp"
 
@@ -163,4 +165,51 @@ TEST(SceneBad, LimitOnElementsIsHonouredBeforeAllocation) {
     EXPECT_NE(std::string(e.what()).find("count 3 exceeds the limit of 2"), std::string::npos)
         << e.what();
   }
+}
+
+namespace {
+
+// Loads `bytes` written to `path`: true if it loaded, false if refused with pano::Error; any
+// other exception fails the test.
+bool load_or_refuse(const std::string& path, const std::string& bytes) {
+  {
+    std::ofstream f(path, std::ios::binary | std::ios::trunc);
+    f.write(bytes.data(), std::streamsize(bytes.size()));
+  }
+  try {
+    load_scene(path);
+    return true;
+  } catch (const Error& e) {
+    EXPECT_NE(e.code(), Exit::Ok);
+    return false;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << path << " (" << bytes.size() << " bytes): not a pano::Error: " << e.what();
+    return false;
+  }
+}
+
+}  // namespace
+
+TEST(SceneBad, EveryTruncationOfAGlbIsRefused) {
+  // Every proper prefix of a valid .glb is refused (the header's length no longer matches),
+  // with a pano::Error, never a crash.
+  std::string glb = read_file(test::data_path("good/quad.glb"));
+  std::string dir = test::temp_dir("scene-bad-trunc");
+  for (size_t n = 0; n < glb.size(); ++n)
+    EXPECT_FALSE(load_or_refuse(dir + "/t.glb", glb.substr(0, n))) << "prefix " << n << " loaded";
+  EXPECT_TRUE(load_or_refuse(dir + "/t.glb", glb));
+}
+
+TEST(SceneBad, ByteFlipsInAGlbNeverCrash) {
+  // Each byte of the .glb XOR 0xFF in turn: loads or is refused with pano::Error.
+  std::string glb = read_file(test::data_path("good/quad.glb"));
+  std::string dir = test::temp_dir("scene-bad-flip");
+  int loaded = 0;
+  for (size_t i = 0; i < glb.size(); ++i) {
+    std::string b = glb;
+    b[i] = char(b[i] ^ 0xFF);
+    loaded += load_or_refuse(dir + "/f.glb", b);
+  }
+  // Flips in padding, float mantissas and the like still load; most bytes matter.
+  EXPECT_LT(loaded, int(glb.size()));
 }
