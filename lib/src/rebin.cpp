@@ -265,7 +265,7 @@ std::string write_mosaic(const std::string& dir, int x, int y, const std::string
     make_dirs(out);
     path = (fs::path(out) / fmt::format("mosaic_{}_{}.exr", x, y)).string();
   }
-  write_image(path, img, WriteOptions{PixelType::Float});
+  write_image(path, img, WriteOptions{PixelType::Float, "zip", {{"DateTime", ""}}});
   return path;
 }
 

@@ -395,7 +395,9 @@ json fit_tile_store(const std::string& tiles_dir, const std::string& out_dir, Fi
   maps.meta["provenance"] = provenance_json(tool);
   maps.meta["params"] = params;
   maps.meta["conventions"] = conventions_json();
-  write_image((fs::path(out_dir) / "shmaps.exr").string(), maps, WriteOptions{PixelType::Float});
+  // An empty DateTime keeps OIIO from stamping the wall-clock time (same inputs, same bytes).
+  write_image((fs::path(out_dir) / "shmaps.exr").string(), maps,
+              WriteOptions{PixelType::Float, "zip", {{"DateTime", ""}}});
   fj["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // fit.json last: it marks the fit as complete.
   json written = fj;

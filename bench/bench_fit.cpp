@@ -1,0 +1,168 @@
+// Benchmarks of the fit stage (group "fit"):
+//   rebin.throughput  tile-store bytes written per second by pano-rebin (a subprocess, so its
+//                     peak RSS is its own: wait4's ru_maxrss) on the seed-size workload,
+//                     against the machine's memory read bandwidth; the peak RSS in the note.
+//   fit.project       tile bytes read per second by the SH projection (k = 16, all threads,
+//                     tiles from the page cache: read_tile_raw + project_pixels) against
+//                     memory_read_bandwidth() in the same run; goal ratio >= 0.5.
+// Workload: the seed's 1024x256 panorama x 512 lights (latlong:16x32), synthetic values;
+// --quick: 256x64 x 128 lights (latlong:8x16).
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "bench.hpp"
+#include "panorelight/error.hpp"
+#include "panorelight/image.hpp"
+#include "panorelight/manifest.hpp"
+#include "panorelight/parallel.hpp"
+#include "panorelight/shfit.hpp"
+#include "panorelight/tiles.hpp"
+
+extern char** environ;
+namespace fs = std::filesystem;
+
+namespace pano::bench {
+namespace {
+
+std::string make_bake(const Context& c, int W, int H, const std::string& grid) {
+  std::string dir = (fs::path(c.work_dir) /
+                     fmt::format("fit-bake-{}x{}-{}", W, H, grid.substr(grid.find(':') + 1)))
+                        .string();
+  BakeManifest m;
+  m.scene_file = "synthetic";
+  m.scene_hash = "00000000000000b1";
+  m.pano.width = W;
+  m.pano.height = H;
+  m.grid = make_grid(grid);
+  m.params = {{"bench", "fit"}};
+  m.bake_hash = compute_bake_hash(m);
+  std::error_code ec;
+  if (fs::exists(fs::path(dir) / "manifest.json", ec)) {
+    try {
+      if (read_manifest(dir).bake_hash == m.bake_hash) return dir;  // reuse
+    } catch (const Error&) {
+    }
+  }
+  fs::create_directories(fs::path(dir) / "ref");
+  parallel_blocks(m.grid.size(), 1, [&](size_t lo, size_t hi) {
+    for (size_t j = lo; j < hi; ++j) {
+      Image img(W, H, {"R", "G", "B"});
+      const auto& L = m.grid.dirs[j];
+      for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+          double n = 0.5 + 0.5 * std::sin(0.01 * x + 0.03 * y);
+          double v = std::max(0.0, L.x * n + L.y * (1 - n) + 0.3 * L.z);
+          float* p = img.px(x, y);
+          p[0] = float(v);
+          p[1] = float(0.8 * v);
+          p[2] = float(0.6 * v + 0.01 * ((x + y) & 7));
+        }
+      img.meta["bake_hash"] = m.bake_hash;
+      write_image((fs::path(dir) / ref_name(j)).string(), img);
+    }
+  });
+  Image em(W, H, {"R", "G", "B"});
+  write_image((fs::path(dir) / "emissive.exr").string(), em);
+  Image pts(W, H, {"P.X", "P.Y", "P.Z", "A"});
+  write_image((fs::path(dir) / "points.exr").string(), pts, WriteOptions{PixelType::Float});
+  write_manifest(dir, m, "pano-bench");
+  return dir;
+}
+
+// Runs a tool; returns its exit status and fills its peak RSS (bytes) and wall time.
+int run_child(const std::vector<std::string>& args, uint64_t& rss, double& secs) {
+  std::vector<std::string> a = args;
+  std::vector<char*> argv;
+  for (auto& s : a) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  auto t0 = std::chrono::steady_clock::now();
+  pid_t pid;
+  if (posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ) != 0) {
+    posix_spawn_file_actions_destroy(&fa);
+    return -1;
+  }
+  posix_spawn_file_actions_destroy(&fa);
+  int status = 0;
+  struct rusage ru {};
+  wait4(pid, &status, 0, &ru);
+  secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rss = uint64_t(ru.ru_maxrss) * 1024;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+const bool reg = add("fit", [](const Context& c) {
+  const int W = c.quick ? 256 : 1024, H = c.quick ? 64 : 256;
+  const std::string grid = c.quick ? "latlong:8x16" : "latlong:16x32";
+  std::string bake = make_bake(c, W, H, grid);
+  std::string tiles = (fs::path(c.work_dir) / "fit-tiles").string();
+  const double bw = memory_read_bandwidth(c.threads);
+  std::vector<Figure> figs;
+
+  // rebin.throughput (best of 2 runs).
+  uint64_t rss = 0;
+  double best = 1e300;
+  for (int rep = 0; rep < 2; ++rep) {
+    uint64_t r = 0;
+    double s = 0;
+    std::vector<std::string> args{(fs::path(c.bin_dir) / "pano-rebin").string(), bake, "-o", tiles,
+                                  "-q"};
+    if (c.threads > 0) {
+      args.push_back("--threads");
+      args.push_back(std::to_string(c.threads));
+    }
+    int rc = run_child(args, r, s);
+    if (rc != 0) throw_io(tiles, "pano-rebin failed (exit {})", rc);
+    best = std::min(best, s);
+    rss = std::max(rss, r);
+  }
+  TileStoreReader reader(tiles);
+  const TileLayout& L = reader.layout();
+  const double bytes = double(L.total_bytes());
+  figs.push_back({"rebin.throughput", bytes / best, bw, "bytes/s",
+                  fmt::format("{}x{} x {} lights -> {:.0f} MiB tiles in {:.2f} s (incl. EXR "
+                              "decode of every ref); peak RSS {:.0f} MiB",
+                              W, H, L.lights, bytes / 1048576.0, best, rss / 1048576.0)});
+
+  // fit.project.
+  FitOptions o;
+  o.k = 16;
+  o.method = FitMethod::LeastSquares;
+  ShProjection P = make_projection(reader.bake().grid, o);
+  std::atomic<double> sink{0};
+  auto pass = [&] {
+    parallel_blocks(L.tile_count(), 1, [&](size_t lo, size_t hi) {
+      thread_local FitScratch s;
+      thread_local std::vector<uint16_t> raw;
+      thread_local std::vector<float> coeffs;
+      for (size_t t = lo; t < hi; ++t) {
+        reader.read_tile_raw(t, raw);
+        size_t npix = L.tile_pixels(t);
+        coeffs.resize(npix * 16 * 3);
+        project_pixels(P, raw.data(), npix, coeffs.data(), s);
+        sink = sink + coeffs[0];
+      }
+    });
+  };
+  pass();  // warm the page cache
+  double t = time_best(3, pass);
+  double tile_bytes = bytes - double(TileLayout::kHeaderBytes);
+  figs.push_back({"fit.project", tile_bytes / t, bw, "bytes/s",
+                  fmt::format("k=16 over {:.0f} MiB of half tiles ({}x{} x {} lights) in {:.3f} "
+                              "s, {:.1f} GFLOP/s; page cache",
+                              tile_bytes / 1048576.0, W, H, L.lights, t,
+                              2.0 * 16 * 3 * double(L.lights) * W * H / t * 1e-9)});
+  return figs;
+});
+
+}  // namespace
+}  // namespace pano::bench
