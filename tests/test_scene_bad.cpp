@@ -46,6 +46,7 @@ const std::map<std::string, std::string>& expected() {
       {"deep_hierarchy.gltf", "hierarchy deeper than the limit of 1024 levels"},
       {"default_scene_out_of_range.gltf", "default scene 2 out of range"},
       {"empty_scene.gltf", "nothing to render"},
+      {"extension_value_not_number.gltf", "material 0: ior is not a number"},
       {"file_scheme_uri.gltf", "uri 'file:///etc/hostname' is not a relative file path"},
       {"float_indices.gltf", "wrong componentType 5126 (FLOAT) for indices"},
       {"glb_version_1.glb", ".glb version 1"},

@@ -176,8 +176,9 @@ struct Loader {
 
   float ext_number(const tinygltf::Value& ext, const char* key, float def,
                    const std::string& what) {
+    if (!ext.IsObject() || !ext.Has(key)) return def;
     const auto& v = ext.Get(key);
-    if (!v.IsNumber()) return def;
+    if (!v.IsNumber()) throw_input(file, "{}: {} is not a number", what, key);
     return number(v.GetNumberAsDouble(), what + " " + key);
   }
 

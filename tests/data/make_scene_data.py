@@ -458,6 +458,10 @@ def bad():
     j["meshes"][0]["primitives"][0]["material"] = 0
     case("bad_alpha_mode.gltf", j)
     j = tri_json()
+    j["materials"] = [{"extensions": {"KHR_materials_ior": {"ior": "glass"}}}]
+    j["meshes"][0]["primitives"][0]["material"] = 0
+    case("extension_value_not_number.gltf", j)
+    j = tri_json()
     j["meshes"][0]["primitives"][0]["mode"] = 9
     case("bad_mode.gltf", j)
     j = tri_json()
