@@ -29,8 +29,12 @@ json light_json(const Light& l) {
 }
 
 void check_compression(const std::string& c) {
-  if (c != "zip" && c != "piz" && c != "none" && c != "zips" && c != "rle")
-    throw_usage("EXR compression '{}' is not lossless (zip, zips, piz, rle or none)", c);
+  static const char* ok[] = {"zip",   "zips",  "piz",   "rle",   "none",  "zip:1", "zip:2",
+                             "zip:3", "zip:4", "zip:5", "zip:6", "zip:7", "zip:8", "zip:9"};
+  for (const char* k : ok)
+    if (c == k) return;
+  throw_usage("EXR compression '{}' is not one of the lossless zip[:level], zips, piz, rle, none",
+              c);
 }
 
 WriteOptions write_opts(PixelType t, const std::string& compression) {

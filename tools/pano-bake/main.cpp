@@ -20,7 +20,7 @@ struct Options {
   std::string size = "1024x256";
   std::string grid = "latlong:16x32";
   std::string camera, eye, lights;
-  std::string compression = "zip";
+  std::string compression = "zip:1";
   bool no_ref = false;
 };
 
@@ -46,8 +46,9 @@ int main(int argc, char** argv) {
   app.add_option("--lights", o.lights, "Held-out lights (JSON light list) rendered to heldout/");
   app.add_flag("--no-ref", o.no_ref, "Do not write the per-light panoramas ref/NNNN.exr");
   app.add_option("--compression", o.compression,
-                 "EXR compression of ref/ and heldout/ (lossless: zip, zips, piz, rle, none)")
-      ->check(CLI::IsMember({"zip", "zips", "piz", "rle", "none"}));
+                 "EXR compression (lossless: zip[:level 1-9], zips, piz, rle, none)")
+      ->check(CLI::IsMember({"zip", "zips", "piz", "rle", "none", "zip:1", "zip:2", "zip:3",
+                             "zip:4", "zip:5", "zip:6", "zip:7", "zip:8", "zip:9"}));
 
   return cli.run(argc, argv, [&] {
     pano::BakeOptions b;

@@ -77,12 +77,13 @@ class Baker {
 struct BakeOptions {
   PanoramaSpec pano;  // cylindrical 1024x256
   std::string grid = "latlong:16x32";
-  std::string camera;               // camera node name; "" = the first (or --eye)
-  std::optional<glm::dvec3> eye;    // overrides the camera
-  std::string lights_file;          // held-out lights ("" = none)
-  bool write_ref = true;            // ref/NNNN.exr
-  std::string compression = "zip";  // EXR compression of ref/heldout (lossless: zip, piz, none)
-  std::string tiles_dir;            // fused tile store ("" = none)
+  std::string camera;             // camera node name; "" = the first (or --eye)
+  std::optional<glm::dvec3> eye;  // overrides the camera
+  std::string lights_file;        // held-out lights ("" = none)
+  bool write_ref = true;          // ref/NNNN.exr
+  std::string compression =
+      "zip:1";            // EXR compression (lossless: zip[:level], zips, piz, rle, none)
+  std::string tiles_dir;  // fused tile store ("" = none)
   int tile_w = 16, tile_h = 16;
 };
 

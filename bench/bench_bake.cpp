@@ -1,0 +1,132 @@
+// pano-bench group "bake": our bake's shadow-ray throughput on the large scene against raw
+// Embree packet occlusion (rtcOccluded16 on the same rays, no shading) in the same run, and
+// the wall time of the default bake of the attic and of the large scene.
+#include <embree3/rtcore.h>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+
+#include "bench.hpp"
+#include "panorelight/bake.hpp"
+#include "panorelight/error.hpp"
+#include "panorelight/lightgrid.hpp"
+#include "panorelight/parallel.hpp"
+#include "panorelight/scene.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pano::bench {
+namespace {
+
+// The large scene: the build's scenes/large.glb, else generated into the work folder.
+std::string large_scene(const Context& c) {
+  fs::path built = fs::path(c.bin_dir).parent_path() / "scenes" / "large.glb";
+  if (fs::exists(built)) return built.string();
+  std::string out = (fs::path(c.work_dir) / "large.glb").string();
+  if (!fs::exists(out)) {
+    std::string cmd = fmt::format("'{}/pano-scenegen' -q large -o '{}'", c.bin_dir, out);
+    if (std::system(cmd.c_str()) != 0) throw_io(out, "cannot generate the large scene");
+  }
+  return out;
+}
+
+double wall_of(const std::string& cmd) {
+  auto t0 = std::chrono::steady_clock::now();
+  int rc = std::system(cmd.c_str());
+  double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (rc != 0) throw_io("", "benchmark command failed: {}", cmd);
+  return s;
+}
+
+std::vector<Figure> run(const Context& c) {
+  std::vector<Figure> figs;
+  const std::string large = large_scene(c);
+  {
+    Scene scene = load_scene(large);
+    PanoramaSpec spec;
+    if (c.quick) spec.width = 256, spec.height = 64;
+    glm::dvec3 eye = scene.cameras.empty() ? 0.5 * (scene.bounds_min + scene.bounds_max)
+                                           : scene.cameras.front().position;
+    Baker baker(scene, spec, eye);
+    LightGrid grid = make_grid("latlong:16x32");
+    std::vector<Light> lights;
+    for (size_t j = 0; j < grid.size(); j += c.quick ? 64 : 16) {
+      Light l;
+      l.direction = grid.dirs[j];
+      lights.push_back(l);
+    }
+    // Ours: the bake's per-light rendering (packets built from the SoA primary data,
+    // rtcOccluded16, BRDF, stores).
+    std::vector<float> rgb(baker.primary().count * 3);
+    uint64_t rays = 0;
+    double t_ours = time_best(3, [&] {
+      rays = 0;
+      for (const Light& l : lights) rays += baker.render(l, rgb.data());
+    });
+    // Limit: rtcOccluded16 alone on the same packets, same fixed blocks of 64 packets.
+    std::vector<std::vector<RayPacket16>> packets;
+    uint64_t raw_rays = 0;
+    for (const Light& l : lights) {
+      packets.push_back(baker.shadow_packets(l));
+      for (const RayPacket16& p : packets.back())
+        for (int k = 0; k < 16; ++k) raw_rays += p.valid[k] != 0;
+    }
+    RTCScene es = baker.tracer().embree_scene();
+    std::vector<RayPacket16> work;
+    double t_raw = time_best(3, [&] {
+      for (const auto& pk : packets) {
+        work = pk;  // fresh tfar each run (occlusion overwrites it)
+        parallel_blocks(work.size(), 64, [&](size_t b, size_t e) {
+          RTCIntersectContext ctx;
+          rtcInitIntersectContext(&ctx);
+          ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+          for (size_t i = b; i < e; ++i)
+            rtcOccluded16(work[i].valid, es, &ctx, reinterpret_cast<RTCRay16*>(&work[i]));
+        });
+      }
+    });
+    // The raw loop also pays for copying the packets (as ours pays for building them).
+    Figure f;
+    f.name = "bake.occlusion";
+    f.unit = "rays/s";
+    f.ours = double(rays) / t_ours;
+    f.limit = double(raw_rays) / t_raw;
+    f.note = fmt::format("large scene ({} triangles), {}x{}, {} lights, {} shadow rays/pass",
+                         scene.triangles.size(), spec.width, spec.height, lights.size(), rays);
+    figs.push_back(f);
+  }
+  // Wall time of whole bakes (pano-bake as a subprocess, -q): the goal is 10 s on 2 cores.
+  // The default scene as pano-scenegen writes it (byte-identical to scenes/attic/).
+  const std::string attic = (fs::path(c.work_dir) / "attic" / "attic.gltf").string();
+  if (!fs::exists(attic)) {
+    std::string cmd = fmt::format("'{}/pano-scenegen' -q attic -o '{}'", c.bin_dir, attic);
+    if (std::system(cmd.c_str()) != 0) throw_io(attic, "cannot generate the attic scene");
+  }
+  std::string size = c.quick ? " --size 256x64 --grid latlong:4x8" : "";
+  std::string thr = c.threads > 0 ? fmt::format(" --threads {}", c.threads) : "";
+  for (const auto& [name, scene] : {std::pair<std::string, std::string>{"bake.wall_attic", attic},
+                                    {"bake.wall_large", large}}) {
+    std::string out = (fs::path(c.work_dir) / (name + "-out")).string();
+    std::string cmd =
+        fmt::format("'{}/pano-bake' '{}' -o '{}' -q{}{}", c.bin_dir, scene, out, size, thr);
+    Figure f;
+    f.name = name;
+    f.unit = "s";
+    f.ours = wall_of(cmd);
+    f.limit = 10.0;
+    f.note = fmt::format(
+        "wall seconds of `pano-bake{}{}` (default 1024x256, 512 lights); "
+        "limit = the 10 s goal, ratio < 1 meets it",
+        size, thr);
+    fs::remove_all(out);
+    figs.push_back(f);
+  }
+  return figs;
+}
+
+const bool reg = add("bake", run);
+
+}  // namespace
+}  // namespace pano::bench
