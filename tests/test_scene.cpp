@@ -290,3 +290,22 @@ TEST(ParseVec3, FiniteTriplesOnly) {
     }
   }
 }
+
+TEST(Scene, GeneratedNormalsAreAreaWeighted) {
+  Scene s = load_scene(good("fold.gltf"));
+  ASSERT_EQ(s.positions.size(), 5u);
+  // Shared vertex: (0,0,4) + (1,0,0) normalised (float rounding: 1e-6).
+  expect_vec3(s.normals[0], glm::vec3(1, 0, 4) / std::sqrt(17.0f), 1e-6f, "shared");
+  EXPECT_EQ(s.normals[1], glm::vec3(0, 0, 1));
+  EXPECT_EQ(s.normals[3], glm::vec3(1, 0, 0));
+}
+
+TEST(Scene, GeneratedTangentHandedness) {
+  Scene s = load_scene(good("uv_handedness.gltf"));
+  ASSERT_EQ(s.tangents.size(), 6u);
+  for (int i = 0; i < 6; ++i) expect_vec3(glm::vec3(s.tangents[i]), {1, 0, 0}, 1e-6f, "T");
+  // v decreasing along +y: the bitangent (toward -v) is +y = cross(N, T): w = +1.
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(s.tangents[i].w, 1.0f);
+  // Mirrored UVs: -v points along -y: w = -1.
+  for (int i = 3; i < 6; ++i) EXPECT_EQ(s.tangents[i].w, -1.0f);
+}

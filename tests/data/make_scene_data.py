@@ -234,6 +234,26 @@ def good():
     g.j["scenes"] = [{"nodes": [3, 1, 0, 4]}]
     write(os.path.join(GOOD, "cameras.gltf"), g.json_with_buffer())
 
+    # Area weighting: vertex 0 is shared by a triangle in z = 0 (twice-area 4, facing +z) and
+    # one in x = 0 (twice-area 1, facing +x): its normal is (1, 0, 4) / sqrt(17).
+    g = Gltf()
+    pos = g.vec3([(0, 0, 0), (2, 0, 0), (0, 2, 0), (0, 1, 0), (0, 0, 1)])
+    g.node(mesh=g.mesh([{"attributes": {"POSITION": pos},
+                         "indices": g.indices([0, 1, 2, 0, 3, 4])}]))
+    g.scene([0])
+    write(os.path.join(GOOD, "fold.gltf"), g.json_with_buffer())
+
+    # Tangent handedness: the same triangle with v decreasing along +y (w = +1) and with v
+    # increasing along +y (mirrored UVs, w = -1).
+    g = Gltf()
+    pos = g.vec3(TRI)
+    up = g.vec2([(0, 1), (1, 1), (0, 0)])
+    down = g.vec2([(0, 0), (1, 0), (0, 1)])
+    g.node(mesh=g.mesh([{"attributes": {"POSITION": pos, "TEXCOORD_0": up}},
+                        {"attributes": {"POSITION": pos, "TEXCOORD_0": down}}]))
+    g.scene([0])
+    write(os.path.join(GOOD, "uv_handedness.gltf"), g.json_with_buffer())
+
     # Sparse positions: vertex 2 replaced by (0, 2, 0).
     g = triangle()
     iv = g.view(struct.pack("<B", 2) + b"\x00\x00\x00")
