@@ -57,14 +57,18 @@ Image synthetic_shmaps(const FitSpec& f) {
     for (int x = 0; x < W; ++x)
       for (int i = 0; i < f.channels_k; ++i)
         for (int c = 0; c < 3; ++c) img.px(x, y)[i * 3 + c] = coeff(x, y, i, c);
-  img.meta["bake_hash"] = f.exr_bake;
+  if (!f.exr_bake.empty()) img.meta["bake_hash"] = f.exr_bake;
   return img;
 }
 
 std::string make_fit(const std::string& name, const FitSpec& f = {}) {
   std::string dir = test::temp_dir(name);
   write_image(dir + "/shmaps.exr", synthetic_shmaps(f), WriteOptions{PixelType::Float});
-  json j{{"k", f.k}, {"bake_hash", f.json_bake}, {"mapping", "equirect"}, {"method", "synthetic"}};
+  json j{{"k", f.k},
+         {"bake_hash", f.json_bake},
+         {"mapping", "equirect"},
+         {"size", {W, H}},
+         {"method", "synthetic"}};
   write_json_file(dir + "/fit.json", j);
   Image e(W, H, {"R", "G", "B"});
   for (size_t p = 0; p < e.npixels(); ++p) e.data[p * 3] = 0.25f * float(p % 7);
@@ -158,6 +162,10 @@ TEST(Pack, LoadEqualsEngineDecode) {
   std::string fit = make_fit("pack_dec_fit"), out = test::temp_dir("pack_dec");
   json pj = pack(fit, out, {});
   ShMaps got = load_packed_shmaps(out);
+  ShMaps via = load_shmaps(out);  // the shmap.hpp entry point relighters use
+  EXPECT_EQ(via.coeffs, got.coeffs);
+  EXPECT_EQ(via.source, "pack:u8");
+  EXPECT_EQ(via.pano.mapping, Mapping::Equirect);
   for (int i = 0; i < 16; ++i) {
     auto q = read_png_raw(out + fmt::format("/c{:02d}.png", i), W, H, 3, 8);
     for (int c = 0; c < 3; ++c) {
@@ -256,6 +264,12 @@ TEST(Pack, DeterministicAcrossThreads) {
   pack(fit, o2, {"--threads", "2"});
   for (const char* f : {"pack.json", "c00.png", "c15.png"})
     EXPECT_EQ(read_bytes(o1 + "/" + f), read_bytes(o2 + "/" + f)) << f;
+  // Half: the EXR carries no wall-clock stamp (its hash is in pack.json).
+  std::string h1 = test::temp_dir("pack_deth1"), h2 = test::temp_dir("pack_deth2");
+  pack(fit, h1, {"--format", "half", "--threads", "1"});
+  pack(fit, h2, {"--format", "half", "--threads", "2"});
+  EXPECT_EQ(read_bytes(h1 + "/pack.json"), read_bytes(h2 + "/pack.json"));
+  EXPECT_EQ(read_bytes(h1 + "/shmaps.exr"), read_bytes(h2 + "/shmaps.exr"));
 }
 
 TEST(Pack, StalePackFileRefused) {
@@ -284,7 +298,7 @@ TEST(Pack, BadInput) {
   };
   FitSpec wrong_channels;
   wrong_channels.rename_one = true;
-  expect(make_fit("pack_bad_ch", wrong_channels), 2, "c05.Y");
+  expect(make_fit("pack_bad_ch", wrong_channels), 2, "c05.G");
   FitSpec k_mismatch;
   k_mismatch.k = 9;  // fit.json says 9, shmaps.exr has 16 coefficients
   expect(make_fit("pack_bad_k", k_mismatch), 2, "k = 9");
@@ -293,7 +307,10 @@ TEST(Pack, BadInput) {
   expect(make_fit("pack_bad_k10", k_not_square), 2, "not a square");
   FitSpec other_bake;
   other_bake.json_bake = "1111111111111111";
-  expect(make_fit("pack_bad_bake", other_bake), 2, "from bake 1111111111111111");
+  expect(make_fit("pack_bad_bake", other_bake), 2, "1111111111111111");
+  FitSpec no_bake;
+  no_bake.exr_bake = "";
+  expect(make_fit("pack_bad_nobake", no_bake), 2, "bake_hash");
   std::string good = make_fit("pack_bad_usage");
   expect(good, 1, "--format", {"--format", "u4"});
   expect(good, 1, "--scale-bias", {"--scale-bias", "none"});

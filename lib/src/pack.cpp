@@ -40,34 +40,11 @@ uint32_t levels(PackFormat f) {
   return f == PackFormat::U16 ? 65535u : 255u;
 }
 
-// Panorama mapping of a fit: fit.json "mapping" or "panorama"/"pano" {"mapping"}, or the
-// shmaps.exr's pano:mapping.
-Mapping find_mapping(const json& fit, const json& exr_meta, const std::string& file) {
-  const json* cands[] = {&fit, fit.contains("panorama") ? &fit["panorama"] : nullptr,
-                         fit.contains("pano") ? &fit["pano"] : nullptr, &exr_meta};
-  for (const json* c : cands) {
-    if (!c || !c->is_object() || !c->contains("mapping") || !(*c)["mapping"].is_string()) continue;
-    try {
-      return parse_mapping((*c)["mapping"].get<std::string>());
-    } catch (const Error&) {
-      throw_input(file, "unknown panorama mapping '{}'", (*c)["mapping"].get<std::string>());
-    }
-  }
-  throw_input(file, "no panorama 'mapping' recorded");
-}
-
 std::vector<std::string> expected_channels(int k) {
   std::vector<std::string> ch;
   for (int i = 0; i < k; ++i)
     for (int c = 0; c < 3; ++c) ch.push_back(chan(i, c));
   return ch;
-}
-
-std::string describe_channels(const std::vector<std::string>& ch) {
-  std::string s;
-  for (size_t i = 0; i < ch.size() && i < 8; ++i) s += (i ? " " : "") + ch[i];
-  if (ch.size() > 8) s += fmt::format(" ... ({} channels)", ch.size());
-  return s;
 }
 
 void read_emissive(const std::string& path, ShMaps& m) {
@@ -282,47 +259,17 @@ std::vector<uint16_t> read_png_raw(const std::string& path, int w, int h, int nc
 // ---- reading the fit -----------------------------------------------------------------------
 
 ShMaps read_fit_for_pack(const std::string& fit_dir) {
-  const std::string jpath = join(fit_dir, "fit.json"), epath = join(fit_dir, "shmaps.exr");
-  json fit = read_json_file(jpath);
-  int k = require_int(fit, "k", jpath);
-  if (sh_band_for_count(k) < 0) throw_input(jpath, "k = {} is not a square 1..64", k);
-  std::string bake_hash = require_string(fit, "bake_hash", jpath);
-  Image img = read_image(epath);
-  const std::vector<std::string> want = expected_channels(k);
-  if (img.channels != want) {
-    std::string missing, unexpected;
-    for (const auto& c : want)
-      if (std::find(img.channels.begin(), img.channels.end(), c) == img.channels.end())
-        missing += (missing.empty() ? "" : " ") + c;
-    for (const auto& c : img.channels)
-      if (std::find(want.begin(), want.end(), c) == want.end())
-        unexpected += (unexpected.empty() ? "" : " ") + c;
-    std::string why = missing.empty() && unexpected.empty() ? "channel order differs" : "";
-    if (!missing.empty()) why += "missing " + missing.substr(0, 80);
-    if (!unexpected.empty())
-      why += (why.empty() ? "" : "; ") + std::string("unexpected ") + unexpected.substr(0, 80);
-    throw_input(epath, "channels [{}] are not c00.R c00.G c00.B ... c{:02d}.B (k = {} in {}): {}",
-                describe_channels(img.channels), k - 1, k, jpath, why);
-  }
-  if (!img.meta.contains("bake_hash") || !img.meta["bake_hash"].is_string())
-    throw_input(epath, "no pano:bake_hash attribute");
-  std::string exr_bake = img.meta["bake_hash"].get<std::string>();
-  if (exr_bake != bake_hash)
-    throw_input(jpath, "is from bake {} but shmaps.exr is from bake {}", bake_hash, exr_bake);
-  for (float v : img.data)
+  // fit.json (k, bake_hash, mapping, size), the exact channel set, bake_hash agreement and
+  // emissive.exr are checked by the fit branch of load_shmaps (shmap.cpp); packing also
+  // requires the EXR to name its bake and finite coefficients.
+  ShMaps m = load_fit_shmaps(fit_dir);
+  const std::string epath = join(fit_dir, "shmaps.exr");
+  Image h = read_image_header(epath);
+  if (!h.meta.contains("bake_hash") || !h.meta["bake_hash"].is_string() ||
+      h.meta["bake_hash"].get<std::string>().empty())
+    throw_input(epath, "no pano:bake_hash attribute (cannot tell which bake it is from)");
+  for (float v : m.coeffs)
     if (!std::isfinite(v)) throw_input(epath, "non-finite coefficient");
-  ShMaps m;
-  m.width = img.width;
-  m.height = img.height;
-  m.k = k;
-  m.pano.mapping = find_mapping(fit, img.meta, jpath);
-  m.pano.width = img.width;
-  m.pano.height = img.height;
-  m.coeffs = std::move(img.data);
-  m.meta = fit;
-  m.source = "fit";
-  m.bake_hash = bake_hash;
-  read_emissive(join(fit_dir, "emissive.exr"), m);
   return m;
 }
 
@@ -381,7 +328,9 @@ json pack_shmaps(const std::string& fit_dir, const std::string& out_dir, const P
     img.meta["k"] = k;
     img.meta["format"] = "half";
     img.meta["mapping"] = mapping_name(m.pano.mapping);
-    write_image(join(out_dir, "shmaps.exr"), img, WriteOptions{PixelType::Half, "zip", {}});
+    // An empty DateTime keeps OIIO from stamping the wall-clock time (same inputs, same bytes).
+    write_image(join(out_dir, "shmaps.exr"), img,
+                WriteOptions{PixelType::Half, "zip", {{"DateTime", ""}}});
     total += record("shmaps.exr", files);
   } else {
     const int bits = o.format == PackFormat::U16 ? 16 : 8;
