@@ -41,7 +41,10 @@ Image header_from_spec(const OIIO::ImageSpec& spec) {
 std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw_io(path, "no such file");
-  auto in = OIIO::ImageInput::open(path);
+  // Alpha is data here (masks, packed coefficients): never let OIIO premultiply it.
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &config);
   if (!in) {
     std::string err = OIIO::geterror();
     throw_input(path, "cannot read image: {}", err.empty() ? "unknown format" : err);
