@@ -11,6 +11,7 @@
 #include "panorelight/image.hpp"
 #include "panorelight/metadata.hpp"
 #include "panorelight/relight.hpp"
+#include "panorelight/sh.hpp"
 #include "test_relight_sphere.hpp"
 #include "testutil.hpp"
 
@@ -285,4 +286,36 @@ TEST(RelightCli, BadInputs) {
   write_image(root + "/env.exr", env, WriteOptions{PixelType::Float});
   r = run_tool("pano-relight", {fit, "--env", root + "/env.exr", "-o", root + "/r"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
+}
+
+TEST(RelightCli, PackedU8MapsWithinTheirErrorBound) {
+  // pano-pack --format u8 then relight OUT/pack: per pixel and channel
+  // |relit_pack − relit_fit| ≤ Σ_i |Y_i(L)·colour_c| · error_bound_ic (pack.json's per-map
+  // dequantisation bound) + 1e-6 (float summation).
+  std::string fit = make_fit("relight-pack", 16);
+  std::string root = fs::path(fit).parent_path().string();
+  write_text(root + "/l.json", R"({"lights": [
+    {"type": "directional", "direction": [0.3, -0.5, 0.8], "color": [1, 0.5, 0.25]}]})");
+  auto r = run_tool("pano-pack", {fit, "-o", root + "/pack", "--format", "u8", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* src : {"fit", "pack"}) {
+    r = run_tool("pano-relight",
+                 {root + "/" + src, "--lights", root + "/l.json", "-o", root + "/r-" + src, "-q"});
+    ASSERT_EQ(r.exit_code, 0) << src << ": " << r.err;
+  }
+  json pj = read_json_file(root + "/pack/pack.json");
+  Light l = read_lights(root + "/l.json")[0];
+  double y[16];
+  sh_eval(l.direction, 16, y);
+  double bound[3] = {1e-6, 1e-6, 1e-6};
+  for (const json& m : pj["maps"]) {
+    int i = m["i"].get<int>();
+    std::string c = m["c"].get<std::string>();
+    int ci = c == "R" ? 0 : c == "G" ? 1 : 2;
+    bound[ci] += std::fabs(y[i] * l.color[ci]) * m["error_bound"].get<double>();
+  }
+  Image a = read_image(root + "/r-fit/0000.exr"), b = read_image(root + "/r-pack/0000.exr");
+  ASSERT_EQ(a.data.size(), b.data.size());
+  for (size_t i = 0; i < a.data.size(); ++i) ASSERT_NEAR(a.data[i], b.data[i], bound[i % 3]) << i;
+  EXPECT_EQ(b.meta["params"]["maps_source"].get<std::string>().rfind("pack", 0), 0u);
 }
