@@ -1,6 +1,6 @@
 // Benchmarks of the fit stage (group "fit"):
 //   rebin.throughput  tile-store bytes written per second by pano-rebin (a subprocess, so its
-//                     peak RSS is its own: wait4's ru_maxrss) on the seed-size workload,
+//                     peak RSS is its own, as it reports it) on the seed-size workload,
 //                     against the machine's memory read bandwidth; the peak RSS in the note.
 //   fit.project       tile bytes read per second by the SH projection (k = 16, all threads,
 //                     tiles from the page cache: read_tile_raw + project_pixels) against
@@ -19,6 +19,7 @@
 
 #include "bench.hpp"
 #include "panorelight/error.hpp"
+#include "panorelight/fsutil.hpp"
 #include "panorelight/image.hpp"
 #include "panorelight/manifest.hpp"
 #include "panorelight/parallel.hpp"
@@ -76,8 +77,11 @@ std::string make_bake(const Context& c, int W, int H, const std::string& grid) {
   return dir;
 }
 
-// Runs a tool; returns its exit status and fills its peak RSS (bytes) and wall time.
-int run_child(const std::vector<std::string>& args, uint64_t& rss, double& secs) {
+// Runs a tool; returns its exit status, fills its wall time and its own peak RSS (bytes) as
+// pano-rebin reports it on stderr ("peak RSS X MiB", VmHWM: ru_maxrss of a posix_spawn child
+// would carry this process's 1 GiB bandwidth buffer).
+int run_child(const std::vector<std::string>& args, const std::string& err_path, uint64_t& rss,
+              double& secs) {
   std::vector<std::string> a = args;
   std::vector<char*> argv;
   for (auto& s : a) argv.push_back(s.data());
@@ -85,6 +89,7 @@ int run_child(const std::vector<std::string>& args, uint64_t& rss, double& secs)
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   auto t0 = std::chrono::steady_clock::now();
   pid_t pid;
   if (posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ) != 0) {
@@ -93,10 +98,11 @@ int run_child(const std::vector<std::string>& args, uint64_t& rss, double& secs)
   }
   posix_spawn_file_actions_destroy(&fa);
   int status = 0;
-  struct rusage ru {};
-  wait4(pid, &status, 0, &ru);
+  waitpid(pid, &status, 0);
   secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  rss = uint64_t(ru.ru_maxrss) * 1024;
+  std::string err = read_file(err_path);
+  size_t at = err.find("peak RSS ");
+  rss = at == std::string::npos ? 0 : uint64_t(std::atof(err.c_str() + at + 9) * 1048576.0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
 }
 
@@ -105,26 +111,25 @@ const bool reg = add("fit", [](const Context& c) {
   const std::string grid = c.quick ? "latlong:8x16" : "latlong:16x32";
   std::string bake = make_bake(c, W, H, grid);
   std::string tiles = (fs::path(c.work_dir) / "fit-tiles").string();
-  const double bw = memory_read_bandwidth(c.threads);
   std::vector<Figure> figs;
 
-  // rebin.throughput (best of 2 runs).
+  // rebin.throughput (best of 2 runs), before the bandwidth buffer exists.
   uint64_t rss = 0;
   double best = 1e300;
   for (int rep = 0; rep < 2; ++rep) {
     uint64_t r = 0;
     double s = 0;
-    std::vector<std::string> args{(fs::path(c.bin_dir) / "pano-rebin").string(), bake, "-o", tiles,
-                                  "-q"};
+    std::vector<std::string> args{(fs::path(c.bin_dir) / "pano-rebin").string(), bake, "-o", tiles};
     if (c.threads > 0) {
       args.push_back("--threads");
       args.push_back(std::to_string(c.threads));
     }
-    int rc = run_child(args, r, s);
+    int rc = run_child(args, tiles + ".log", r, s);
     if (rc != 0) throw_io(tiles, "pano-rebin failed (exit {})", rc);
     best = std::min(best, s);
     rss = std::max(rss, r);
   }
+  const double bw = memory_read_bandwidth(c.threads);
   TileStoreReader reader(tiles);
   const TileLayout& L = reader.layout();
   const double bytes = double(L.total_bytes());

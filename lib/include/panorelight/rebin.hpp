@@ -35,7 +35,7 @@ struct RebinStats {
   uint64_t working_set = 0;    // the estimate checked against --memory
   size_t bands = 0, lights = 0;
   double seconds = 0;
-  uint64_t peak_rss = 0;  // getrusage ru_maxrss of this process, bytes
+  uint64_t peak_rss = 0;  // peak resident set of this process (VmHWM), bytes
 };
 
 // Parses "1G", "512M", "64K", "1000000" (binary multiples: K = 1024); throws Error Usage.
@@ -63,6 +63,7 @@ std::vector<float> pixel_tile(const std::string& dir, int x, int y, LightGrid& g
 std::string write_mosaic(const std::string& dir, int x, int y, const std::string& out,
                          const std::string& tool);
 
+// Peak resident set size of this process: /proc/self/status VmHWM (else ru_maxrss).
 uint64_t peak_rss_bytes();
 
 }  // namespace pano
