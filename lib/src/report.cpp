@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "panorelight/error.hpp"
 #include "panorelight/fsutil.hpp"
@@ -164,8 +165,21 @@ OutData collect(const std::string& out, const ReportOptions& o) {
   }
   if (fs::exists(join(out, "relight/compare.json")))
     d.compare = read_json_file(join(out, "relight/compare.json"));
-  if (fs::exists(join(out, "verify/verify.json")))
-    d.verify = read_json_file(join(out, "verify/verify.json"));
+  // pano-glview --verify --bench output: one JSON object per line.
+  const std::string vj = join(out, "verify/verify.jsonl");
+  if (fs::exists(vj)) {
+    d.verify = json::array();
+    std::istringstream in(read_file(vj));
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty()) continue;
+      try {
+        d.verify.push_back(json::parse(line));
+      } catch (const json::exception& e) {
+        throw_input(vj, "not JSON lines: {}", e.what());
+      }
+    }
+  }
   return d;
 }
 

@@ -242,35 +242,41 @@ void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
                  d.width, d.height, c.threads, c.opt.fps_seconds) +
              img_tag("charts/" + c.prefix + "speed.svg", "speed") + "\n";
   }
-  // GL: whatever pano-glview --verify reported.
+  // GL: pano-glview --verify --bench (verify.jsonl).
   if (d.verify.is_null()) {
     c.h +=
-        "<p class=\"nodata\">GL: no data (OUT/verify/verify.json absent: pano-glview "
-        "--verify did not run).</p>\n";
+        "<p class=\"nodata\">GL: no data (OUT/verify/verify.jsonl absent: pano-glview "
+        "--verify did not run; make VERIFY=1).</p>\n";
     sj["gl"] = nullptr;
-  } else {
-    std::vector<std::pair<std::string, std::string>> kv;
-    std::function<void(const json&, const std::string&)> walk = [&](const json& j,
-                                                                    const std::string& p) {
-      if (j.is_object()) {
-        for (auto it = j.begin(); it != j.end(); ++it)
-          if (it.key() != "conventions" && it.key() != "provenance")
-            walk(it.value(), p.empty() ? it.key() : p + "." + it.key());
-      } else if (j.is_number() || j.is_boolean() || j.is_string()) {
-        if (p.find("fps") != std::string::npos || p.find("psnr") != std::string::npos ||
-            p.find("ms") != std::string::npos || p.find("rmse") != std::string::npos ||
-            p.find("pass") != std::string::npos || p.find("renderer") != std::string::npos)
-          kv.push_back({p, j.dump()});
-      }
-    };
-    walk(d.verify, "");
-    c.h += "<p>GL (from OUT/verify/verify.json, pano-glview --verify):</p><table>";
-    for (auto& [k, v] : kv)
-      c.h += "<tr><td>" + html_escape(k) + "</td><td>" + html_escape(v) + "</td></tr>";
-    if (kv.empty()) c.h += "<tr><td colspan=2>verify.json has no fps/PSNR fields</td></tr>";
-    c.h += "</table>\n";
-    sj["gl"] = d.verify;
+    return;
   }
+  json bench = json::array();
+  size_t frames = 0, verified = 0;
+  std::string rows;
+  for (const json& l : d.verify) {
+    if (l.contains("bench")) {
+      bench.push_back(l);
+      rows += fmt::format(
+          "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+          html_escape(l.value("path", std::string())), html_escape(l.value("light", std::string())),
+          fmt_num(l.value("fps", kNaN), 0), fmt_num(l.value("ms_per_frame", kNaN), 3),
+          html_escape(l.value("renderer", std::string())));
+    } else if (l.contains("frame")) {
+      ++frames;
+      if (l.contains("verify")) ++verified;
+    }
+  }
+  sj["gl"] = {{"bench", bench}, {"frames", frames}, {"frames_verified", verified}};
+  c.h += fmt::format(
+      "<p>GL (pano-glview --verify --bench, OUT/verify/verify.jsonl): {} frames, "
+      "{} verified against pano-relight's images (it exits 4 on a mismatch, so "
+      "all passed).</p>\n",
+      frames, verified);
+  if (!rows.empty())
+    c.h +=
+        "<table><tr><th>GL path</th><th>light</th><th>frames/s</th><th>ms/frame</th>"
+        "<th>renderer</th></tr>\n" +
+        rows + "</table>\n";
 }
 
 }  // namespace pano
