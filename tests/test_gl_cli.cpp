@@ -11,6 +11,8 @@
 #include "panorelight/image.hpp"
 #include "panorelight/lights.hpp"
 #include "panorelight/metadata.hpp"
+#include "panorelight/pack.hpp"
+#include "panorelight/shmap.hpp"
 #include "testutil.hpp"
 
 using namespace pano;
@@ -201,4 +203,39 @@ TEST(GlCli, BadInputs) {
   EXPECT_EQ(r.exit_code, 3) << r.err;
   r = test::run_tool("pano-glview", {d.fit, "--lights", d.lights, "--frobnicate"});
   EXPECT_EQ(r.exit_code, 1) << r.err;
+}
+
+TEST(GlCli, PackedU8Maps) {
+  Data d = make_data("gl-pack");
+  for (PackLayout layout : {PackLayout::RGB, PackLayout::RGBA}) {
+    const std::string pack = d.root + "/pack-" + pack_layout_name(layout);
+    PackOptions po;
+    po.format = PackFormat::U8;
+    po.layout = layout;
+    pack_shmaps(d.fit, pack, po, "test");
+    // References from the dequantised maps, as pano-relight OUT/pack computes them.
+    gltest::Synthetic deq = d.syn;
+    deq.maps = load_shmaps(pack);
+    const std::string ref = pack + "-relight";
+    fs::create_directories(ref);
+    for (size_t i = 0; i < d.ls.size(); ++i)
+      write_image(fmt::format("{}/{:04d}.exr", ref, i), gltest::cpu_relight(deq, d.ls[i]));
+    for (const char* path : {"modern", "seed"}) {
+      auto r = test::run_tool("pano-glview",
+                              {pack, "--lights", d.lights, "--verify", ref, "--path", path});
+      EXPECT_EQ(r.exit_code, 0) << pack << " " << path << "\n" << r.err << r.out;
+    }
+    // The seed path against the float maps' references: within its quantisation bound.
+    auto r = test::run_tool("pano-glview",
+                            {pack, "--lights", d.lights, "--verify", d.ref, "--path", "seed"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+  }
+  // Half packs have no 8-bit maps: the seed path quantises them itself (still within bound).
+  const std::string half = d.root + "/pack-half";
+  PackOptions ph;
+  ph.format = PackFormat::Half;
+  pack_shmaps(d.fit, half, ph, "test");
+  auto r = test::run_tool("pano-glview",
+                          {half, "--lights", d.lights, "--verify", d.ref, "--path", "seed"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
 }

@@ -49,8 +49,7 @@ GlviewData load_glview_data(const GlviewOptions& o, bool need_seed) {
     bool packed_u8 = false;
     if (fs::exists(pj, ec)) {
       json j = read_json_file(pj);
-      packed_u8 = j.value("format", std::string()) == "u8" &&
-                  j.value("layout", std::string("rgb")) == "rgb";
+      packed_u8 = j.is_object() && j.value("format", std::string()) == "u8";
     }
     d.seed = packed_u8 ? load_seed_maps(o.maps_dir) : seed_maps_from_float(d.maps);
     d.cubes = o.ycube_dir.empty() ? make_seed_cubes(d.maps.k, o.cube_size, true)

@@ -41,10 +41,10 @@ SeedMaps load_seed_maps(const std::string& dir) {
   std::string layout = j.contains("layout") && j["layout"].is_string()
                            ? j["layout"].get<std::string>()
                            : std::string("rgb");
-  if (format != "u8" || layout != "rgb")
+  if (format != "u8")
     throw_input(jf,
-                "the seed path needs u8 maps in the rgb layout (pano-pack --format u8 "
-                "--layout rgb), this pack is {} {}; use --path modern",
+                "the seed path needs u8 maps (pano-pack --format u8), this pack is {} ({}); "
+                "use --path modern",
                 format, layout);
   SeedMaps s;
   s.k = require_int(j, "k", jf);
@@ -56,37 +56,29 @@ SeedMaps load_seed_maps(const std::string& dir) {
   const json& maps = require(j, "maps", jf);
   if (!maps.is_array() || maps.size() != size_t(s.k) * 3)
     throw_input(jf, "'maps' must list {} maps (3 per coefficient)", s.k * 3);
+  // Map s = 3i + c (pack.hpp order): its file, that file's channel, scale and bias.
   s.codes.assign(size_t(s.k) * 3, MapCode{});
-  std::vector<std::string> files(size_t(s.k));
-  for (size_t n = 0; n < maps.size(); ++n) {
-    const json& m = maps[n];
-    int i = m.contains("i") ? require_int(m, "i", jf) : int(n / 3);
-    int c = m.contains("c") ? require_int(m, "c", jf) : int(n % 3);
-    if (i < 0 || i >= s.k || c < 0 || c > 2)
-      throw_input(jf, "map {}: bad (i, c) = ({}, {})", n, i, c);
-    s.codes[size_t(i) * 3 + c] =
-        MapCode{float(require_number(m, "scale", jf)), float(require_number(m, "bias", jf))};
-    if (!std::isfinite(s.codes[size_t(i) * 3 + c].scale) ||
-        !std::isfinite(s.codes[size_t(i) * 3 + c].bias))
-      throw_input(jf, "map {}: scale/bias not finite", n);
-    files[size_t(i)] =
-        m.contains("file") ? require_string(m, "file", jf) : fmt::format("c{:02d}.png", i);
-  }
   const size_t np = size_t(s.width) * s.height;
   s.q.resize(np * s.k * 3);
-  for (int i = 0; i < s.k; ++i) {
-    const std::string path = (fs::path(dir) / files[size_t(i)]).string();
-    Image img = read_image(path);
-    if (img.width != s.width || img.height != s.height || img.nch() < 3)
-      throw_input(path, "is {}x{} with {} channels, pack.json says {}x{} RGB", img.width,
-                  img.height, img.nch(), s.width, s.height);
-    for (size_t p = 0; p < np; ++p)
-      for (int c = 0; c < 3; ++c) {
-        // OIIO returns q/255 for 8-bit files; recover q exactly.
-        float t = img.data[p * img.nch() + c];
-        s.q[(size_t(i) * np + p) * 3 + c] =
-            uint8_t(std::lround(std::clamp(t, 0.0f, 1.0f) * 255.0f));
-      }
+  const int nch = layout == "rgba" ? 4 : 3;
+  std::string cur;
+  std::vector<uint16_t> img;
+  for (size_t n = 0; n < maps.size(); ++n) {
+    const json& m = maps[n];
+    const std::string file = require_string(m, "file", jf);
+    const int ch = require_int(m, "channel", jf);
+    MapCode code{float(require_number(m, "scale", jf)), float(require_number(m, "bias", jf))};
+    if (!std::isfinite(code.scale) || !std::isfinite(code.bias))
+      throw_input(jf, "map {}: scale/bias not finite", n);
+    s.codes[n] = code;
+    if (ch < 0 || ch >= nch) throw_input(jf, "map {}: channel {} out of range", n, ch);
+    if (file != cur) {
+      // The stored bytes exactly (no colour or alpha conversion; size and depth checked).
+      img = read_png_raw((fs::path(dir) / file).string(), s.width, s.height, nch, 8);
+      cur = file;
+    }
+    const size_t i = n / 3, c = n % 3;
+    for (size_t p = 0; p < np; ++p) s.q[(i * np + p) * 3 + c] = uint8_t(img[p * nch + ch]);
   }
   s.source = "pack:u8";
   return s;

@@ -3,7 +3,7 @@
 // converted to OpenGL's cube faces.
 //
 // SH maps (pack.hpp's u8 encoding): C_ic = bias_ic + scale_ic · q/255, one RGB8 texture per
-// coefficient (R G B = maps (i,0), (i,1), (i,2)). From OUT/pack (format u8, layout rgb) the
+// coefficient (R G B = maps (i,0), (i,1), (i,2)). From OUT/pack (format u8) the
 // stored bytes are used as they are; from float maps they are quantised here with pack.hpp's
 // per-map codes (pack_codes / pack_quantise), exactly what pano-pack --format u8 writes.
 //
@@ -37,8 +37,9 @@ struct SeedMaps {
 
 // Quantises float maps (u8, per-map scale/bias: pack_codes(maps, U8, PerMap)).
 SeedMaps seed_maps_from_float(const ShMaps& maps);
-// Reads OUT/pack's u8 rgb-layout PNGs and per-map codes from pack.json directly. Throws
-// Error BadInput (other formats/layouts, sizes, channel counts) or IO.
+// Reads OUT/pack's u8 PNGs (rgb or rgba layout: each map's file and channel as pack.json
+// lists them, map s = 3i + c) and per-map codes directly. Throws Error BadInput (other
+// formats, sizes, channels) or IO.
 SeedMaps load_seed_maps(const std::string& pack_dir);
 
 struct SeedCubes {
