@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   Options o;
   cli.app.add_option("fit", o.fit_dir, "Fit folder (shmaps.exr, fit.json)")->required();
   cli.app.add_option("-o,--output", o.out_dir, "Output pack folder")->required();
-  auto* fmt_opt = cli.app.add_option("--format", o.format, "u8 (PNG), u16 (PNG) or half (EXR)");
+  cli.app.add_option("--format", o.format, "u8 (PNG), u16 (PNG) or half (EXR)");
   auto* sb_opt = cli.app.add_option("--scale-bias", o.scale_bias,
                                     "per-map (min/max per coefficient and channel), global, or "
                                     "seed ([-1,1] -> [0,1], clamps); u8/u16 only");
@@ -33,7 +33,6 @@ int main(int argc, char** argv) {
       .add_option("--relight-dirs", o.relight_dirs,
                   "Off-grid directions of the relight error check")
       ->check(CLI::Range(1, 4096));
-  (void)fmt_opt;
   return cli.run(argc, argv, [&] {
     pano::PackOptions po;
     po.format = pano::parse_pack_format(o.format);
