@@ -103,6 +103,8 @@ void write_image(const std::string& path, const Image& img, const WriteOptions& 
     std::string v = it.value().is_string() ? it.value().get<std::string>() : it.value().dump();
     spec.attribute("pano:" + it.key(), v);
   }
+  // Same inputs, same bytes: OIIO would otherwise stamp the wall-clock time.
+  spec.attribute("DateTime", "");
   for (const auto& [k, v] : opt.attributes) spec.attribute(k, v);
   AtomicFile af(path);  // the writer is chosen from `path`; bytes go to the temporary
   auto out = OIIO::ImageOutput::create(path);
