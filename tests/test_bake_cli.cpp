@@ -139,3 +139,30 @@ TEST(BakeCli, RealModelAndThreadDeterminism) {
   }
   EXPECT_EQ(files, 6u + 32u);
 }
+
+TEST(BakeCli, FusedTileStoreEqualsRebin) {
+  // The tile store written during the bake (tile-major) holds exactly the values pano-rebin
+  // gathers from the ref panoramas (same half samples, byte for byte), with edge tiles.
+  std::string dir = temp_dir("bake-cli-tiles");
+  std::vector<std::string> args = {kEngine, "--size",     "100x36", "--grid", "latlong:4x8",
+                                   "--eye", engine_eye(), "--tile", "16x8",   "-q"};
+  auto a1 = args, a2 = args;
+  a1.insert(a1.end(), {"-o", dir + "/bake", "--tiles", dir + "/fused"});
+  a2.insert(a2.end(), {"-o", dir + "/noref", "--tiles", dir + "/fused2", "--no-ref"});
+  RunResult r = run_tool("pano-bake", a1);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_tool("pano-rebin", {dir + "/bake", "-o", dir + "/rebinned", "--tile", "16x8", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_tool("pano-bake", a2);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::string fused = slurp(dir + "/fused/tiles.bin");
+  EXPECT_GT(fused.size(), 100u * 36 * 32 * 6);
+  EXPECT_EQ(fused, slurp(dir + "/rebinned/tiles.bin"));
+  EXPECT_EQ(fused, slurp(dir + "/fused2/tiles.bin"));
+  // Not all zero: the engine is lit.
+  EXPECT_NE(fused.find_first_not_of('\0', 64), std::string::npos);
+  BakeManifest m = read_manifest(dir + "/noref");
+  EXPECT_FALSE(m.has_ref);
+  EXPECT_FALSE(fs::exists(dir + "/noref/" + ref_name(0)));
+  EXPECT_EQ(read_manifest(dir + "/bake").bake_hash, m.bake_hash);  // same bake identity
+}

@@ -13,6 +13,7 @@
 #include "panorelight/hash.hpp"
 #include "panorelight/lightgrid.hpp"
 #include "panorelight/metadata.hpp"
+#include "panorelight/tiles.hpp"
 
 namespace fs = std::filesystem;
 
@@ -98,6 +99,8 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
   std::string eye_source;
   m.eye = resolve_eye(scene, scene_file, o, m.camera, eye_source, warn);
   m.has_ref = o.write_ref;
+  if (!o.tiles_dir.empty() && (o.tile_w < 1 || o.tile_h < 1 || o.tile_w > 4096 || o.tile_h > 4096))
+    throw_usage("tile size {}x{} out of range (1..4096)", o.tile_w, o.tile_h);
 
   std::vector<Light> heldout;
   std::string lights_hash;
@@ -178,7 +181,16 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
   auto t1 = std::chrono::steady_clock::now();
   const size_t ngrid = o.write_ref ? m.grid.size() : 0;
   const size_t total = ngrid + heldout.size();
-  progress.set_total(total, "lights");
+  TileLayout layout;
+  if (!o.tiles_dir.empty()) {
+    layout.width = W;
+    layout.height = H;
+    layout.tile_w = o.tile_w;
+    layout.tile_h = o.tile_h;
+    layout.lights = m.grid.size();
+  }
+  const size_t ntiles = o.tiles_dir.empty() ? 0 : layout.tile_count();
+  progress.set_total(total + ntiles, "lights");
   std::atomic<uint64_t> rays{0};
   auto render_one = [&](size_t j) {
     bool is_ref = j < ngrid;
@@ -209,6 +221,37 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
     progress.advance();
   };
   tbb::parallel_for(size_t(0), total, [&](size_t j) { render_one(j); });
+
+  if (ntiles > 0) {
+    // Tile-major: each tile renders every grid light over its rows (16-pixel row segments
+    // are coherent packets) and is written as soon as it is complete.
+    TileStoreWriter writer(o.tiles_dir, layout, m, tool);
+    writer.set_bake_dir(out_dir);
+    writer.set_params({{"tile", fmt::format("{}x{}", o.tile_w, o.tile_h)}, {"fused", true}});
+    const size_t nl = m.grid.size();
+    tbb::parallel_for(size_t(0), ntiles, [&](size_t t) {
+      int x0, y0, tw, th;
+      layout.tile_rect(t, x0, y0, tw, th);
+      std::vector<float> tile(size_t(tw) * th * nl * 3), row(size_t(tw) * 3);
+      uint64_t r = 0;
+      for (size_t j = 0; j < nl; ++j) {
+        Light l;
+        l.direction = m.grid.dirs[j];
+        for (int y = 0; y < th; ++y) {
+          size_t begin = size_t(y0 + y) * W + x0;
+          r += baker.render_range(l, begin, begin + tw, row.data());
+          for (int x = 0; x < tw; ++x) {
+            float* dst = &tile[((size_t(y) * tw + x) * nl + j) * 3];
+            dst[0] = row[3 * x], dst[1] = row[3 * x + 1], dst[2] = row[3 * x + 2];
+          }
+        }
+      }
+      writer.write_tile(t, tile.data());
+      rays += r;
+      progress.advance();
+    });
+    writer.commit();
+  }
   progress.finish();
   res.shadow_rays = rays;
   res.seconds_lights = seconds_since(t1);

@@ -139,9 +139,10 @@ uint64_t Baker::render_range(const Light& light, size_t begin, size_t end, float
             l(lx[k], ly[k], lz[k]);
         c = brdf_cos(d.brdf[i], nn, v, l) * col * scale[k];
       }
-      rgb[3 * i] = c.x;
-      rgb[3 * i + 1] = c.y;
-      rgb[3 * i + 2] = c.z;
+      float* o = rgb + 3 * (i - begin);
+      o[0] = c.x;
+      o[1] = c.y;
+      o[2] = c.z;
     }
   }
   return rays;
@@ -151,8 +152,9 @@ uint64_t Baker::render(const Light& light, float* rgb) const {
   const size_t n = prim_.count;
   const size_t blocks = (n + kBlock - 1) / kBlock;
   std::vector<uint64_t> rays(blocks, 0);
-  parallel_blocks(n, kBlock,
-                  [&](size_t b, size_t e) { rays[b / kBlock] = render_range(light, b, e, rgb); });
+  parallel_blocks(n, kBlock, [&](size_t b, size_t e) {
+    rays[b / kBlock] = render_range(light, b, e, rgb + 3 * b);
+  });
   uint64_t total = 0;
   for (uint64_t r : rays) total += r;
   return total;

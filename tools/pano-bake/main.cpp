@@ -21,6 +21,7 @@ struct Options {
   std::string grid = "latlong:16x32";
   std::string camera, eye, lights;
   std::string compression = "zip:1";
+  std::string tiles, tile = "16x16";
   bool no_ref = false;
 };
 
@@ -45,6 +46,10 @@ int main(int argc, char** argv) {
   app.add_option("--eye", o.eye, "Eye position x,y,z (instead of a camera)")->excludes(cam);
   app.add_option("--lights", o.lights, "Held-out lights (JSON light list) rendered to heldout/");
   app.add_flag("--no-ref", o.no_ref, "Do not write the per-light panoramas ref/NNNN.exr");
+  app.add_option("--tiles", o.tiles,
+                 "Also write the pixel-major tile store (OUT/tiles) during the bake; with "
+                 "--no-ref in a single pass");
+  app.add_option("--tile", o.tile, "Tile size WxH for --tiles");
   app.add_option("--compression", o.compression,
                  "EXR compression (lossless: zip[:level 1-9], zips, piz, rle, none)")
       ->check(CLI::IsMember({"zip", "zips", "piz", "rle", "none", "zip:1", "zip:2", "zip:3",
@@ -61,6 +66,10 @@ int main(int argc, char** argv) {
     b.lights_file = o.lights;
     b.write_ref = !o.no_ref;
     b.compression = o.compression;
+    b.tiles_dir = o.tiles;
+    pano::parse_size(o.tile, b.tile_w, b.tile_h);
+    if (o.no_ref && o.tiles.empty() && o.lights.empty())
+      cli.warn("--no-ref without --tiles or --lights: only the primary maps are written");
     pano::Progress progress("lights", 0, cli.progress() && pano::Progress::stderr_is_tty());
     pano::BakeResult r = pano::bake(o.scene, o.out, b, cli.tool(), progress,
                                     [&](const std::string& w) { cli.warn(w); });

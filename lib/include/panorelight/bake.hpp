@@ -61,7 +61,8 @@ class Baker {
   // Renders `light` into rgb (W·H·3 floats) in parallel over fixed pixel blocks; returns the
   // number of shadow rays traced.
   uint64_t render(const Light& light, float* rgb) const;
-  // Renders pixels [begin, end) only (no parallelism); returns shadow rays traced.
+  // Renders pixels [begin, end) only (no parallelism) into rgb[0 .. 3·(end − begin));
+  // returns shadow rays traced.
   uint64_t render_range(const Light& light, size_t begin, size_t end, float* rgb) const;
   // The shadow-ray packets render() traces for `light` (for benchmarks).
   std::vector<RayPacket16> shadow_packets(const Light& light) const;
