@@ -239,3 +239,17 @@ TEST(GlCli, PackedU8Maps) {
                           {half, "--lights", d.lights, "--verify", d.ref, "--path", "seed"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
+
+// End to end with the CPU relighter itself: pano-relight writes the references.
+TEST(GlCli, VerifyAgainstPanoRelight) {
+  Data d = make_data("gl-relight");
+  const std::string out = d.root + "/cpu";
+  auto c = test::run_tool("pano-relight", {d.fit, "--lights", d.lights, "-o", out, "--points",
+                                           d.fit + "/points.exr", "-q"});
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  for (const char* path : {"modern", "seed"}) {
+    auto r = test::run_tool("pano-glview",
+                            {d.fit, "--lights", d.lights, "--verify", out, "--path", path});
+    EXPECT_EQ(r.exit_code, 0) << path << "\n" << r.err << r.out;
+  }
+}
