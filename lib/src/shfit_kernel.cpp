@@ -1,5 +1,6 @@
 // The SH fit's float kernels (shfit.hpp): per pixel, C (k×3) = P (k×N) · T (N×3) with AVX2
-// FMA, coefficients in the vector lanes, two pixels at a time sharing each load of P; and the
+// FMA, coefficients in the vector lanes, each sample broadcast, two pixels at a time sharing
+// each load of P (12 accumulators); and the
 // residual sums via T̂ = Y C. Every lane sums over j in increasing order, so the result of a
 // pixel depends neither on its neighbours in the batch nor on the thread that computes it.
 #include <immintrin.h>
@@ -39,6 +40,20 @@ inline void deinterleave(const uint16_t* in, size_t N, size_t np, float* planar)
   }
 }
 
+// Converts one pixel's N×3 samples to float, keeping the interleaved order (the projection
+// broadcasts single samples, so it needs no deinterleaving).
+inline void to_float(const uint16_t* in, size_t n, float* out) {
+  size_t q = 0;
+  for (; q + 8 <= n; q += 8)
+    _mm256_storeu_ps(out + q,
+                     _mm256_cvtph_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(in + q))));
+  for (; q < n; ++q) out[q] = _cvtsh_ss(in[q]);
+}
+
+inline void to_float(const float* in, size_t n, float* out) {
+  std::memcpy(out, in, n * sizeof(float));
+}
+
 inline void deinterleave(const float* in, size_t N, size_t np, float* planar) {
   for (size_t j = 0; j < N; ++j) {
     planar[j] = in[3 * j];
@@ -48,8 +63,9 @@ inline void deinterleave(const float* in, size_t N, size_t np, float* planar) {
 }
 
 // NP pixels (1 or 2), R registers of coefficients (1 or 2) starting at coefficient i0.
+// `tf` holds the pixels' samples as float, interleaved: tf[p·N·3 + j·3 + c].
 template <int NP, int R>
-inline void project_block(const float* Pt, int kp, size_t N, size_t np, const float* planar, int i0,
+inline void project_block(const float* Pt, int kp, size_t N, const float* tf, int i0,
                           float* acc /* NP×3×kp */) {
   __m256 a[NP][3][R];
   for (int p = 0; p < NP; ++p)
@@ -61,7 +77,7 @@ inline void project_block(const float* Pt, int kp, size_t N, size_t np, const fl
     for (int r = 0; r < R; ++r) pv[r] = _mm256_loadu_ps(pj + 8 * r);
     for (int p = 0; p < NP; ++p)
       for (int c = 0; c < 3; ++c) {
-        __m256 t = _mm256_broadcast_ss(planar + (size_t(p) * 3 + size_t(c)) * np + j);
+        __m256 t = _mm256_broadcast_ss(tf + size_t(p) * N * 3 + j * 3 + size_t(c));
         for (int r = 0; r < R; ++r) a[p][c][r] = _mm256_fmadd_ps(pv[r], t, a[p][c][r]);
       }
   }
@@ -73,18 +89,16 @@ inline void project_block(const float* Pt, int kp, size_t N, size_t np, const fl
 }
 
 template <int NP>
-inline void project_group(const ShProjection& P, const float* planar, float* acc) {
+inline void project_group(const ShProjection& P, const float* tf, float* acc) {
   int i0 = 0;
-  for (; i0 + 16 <= P.kp; i0 += 16)
-    project_block<NP, 2>(P.Pt.data(), P.kp, P.lights, P.np, planar, i0, acc);
-  for (; i0 < P.kp; i0 += 8)
-    project_block<NP, 1>(P.Pt.data(), P.kp, P.lights, P.np, planar, i0, acc);
+  for (; i0 + 16 <= P.kp; i0 += 16) project_block<NP, 2>(P.Pt.data(), P.kp, P.lights, tf, i0, acc);
+  for (; i0 < P.kp; i0 += 8) project_block<NP, 1>(P.Pt.data(), P.kp, P.lights, tf, i0, acc);
 }
 
 template <typename T>
 void project_impl(const ShProjection& P, const T* tile, size_t npix, float* coeffs, FitScratch& s) {
-  const size_t N = P.lights, np = P.np, kp = size_t(P.kp), k = size_t(P.k);
-  s.planar.assign(2 * 3 * np, 0.0f);
+  const size_t N = P.lights, kp = size_t(P.kp), k = size_t(P.k);
+  s.planar.resize(2 * 3 * N);
   s.acc.resize(2 * 3 * kp);
   size_t p = 0;
   auto store = [&](size_t pix, const float* acc) {
@@ -93,14 +107,13 @@ void project_impl(const ShProjection& P, const T* tile, size_t npix, float* coef
       for (size_t c = 0; c < 3; ++c) out[i * 3 + c] = acc[c * kp + i];
   };
   for (; p + 2 <= npix; p += 2) {
-    deinterleave(tile + p * N * 3, N, np, s.planar.data());
-    deinterleave(tile + (p + 1) * N * 3, N, np, s.planar.data() + 3 * np);
+    to_float(tile + p * N * 3, 2 * N * 3, s.planar.data());
     project_group<2>(P, s.planar.data(), s.acc.data());
     store(p, s.acc.data());
     store(p + 1, s.acc.data() + 3 * kp);
   }
   if (p < npix) {
-    deinterleave(tile + p * N * 3, N, np, s.planar.data());
+    to_float(tile + p * N * 3, N * 3, s.planar.data());
     project_group<1>(P, s.planar.data(), s.acc.data());
     store(p, s.acc.data());
   }

@@ -38,12 +38,14 @@ int main(int argc, char** argv) {
     pano::Progress bar("fit", 0, cli.progress() && pano::Progress::stderr_is_tty());
     auto fj = pano::fit_tile_store(
         o.tiles, o.out, fo, cli.tool(), [&](const std::string& m) { cli.warn(m); }, &bar);
-    cli.info(
-        fmt::format("k = {} ({}), condition {}, residual RMS {:.4g} (relative {:.4g}), "
-                    "LOO RMS {}, {:.2f} s",
-                    fj["k"].get<int>(), fj["params"]["method"].get<std::string>(),
-                    fj["condition_number"].dump(), fj["residual_rms"].get<double>(),
-                    fj["residual_rms_relative"].get<double>(), fj["loo_rms"].dump(),
-                    fj["seconds"].get<double>()));
+    auto num = [](const nlohmann::ordered_json& v) {
+      return v.is_number() ? fmt::format("{:.4g}", v.get<double>()) : std::string("undefined");
+    };
+    cli.info(fmt::format(
+        "k = {} ({}), condition {}, residual RMS {} (relative {}), LOO RMS {} "
+        "(relative {}), {:.2f} s",
+        fj["k"].get<int>(), fj["params"]["method"].get<std::string>(), num(fj["condition_number"]),
+        num(fj["residual_rms"]), num(fj["residual_rms_relative"]), num(fj["loo_rms"]),
+        num(fj["loo_rms_relative"]), fj["seconds"].get<double>()));
   });
 }

@@ -90,7 +90,7 @@ ShProjection make_projection(const LightGrid& grid, const FitOptions& opt);
 
 // Per-thread scratch for the kernels (no per-pixel allocation).
 struct FitScratch {
-  std::vector<float> planar;  // 3×np, the pixel's tile deinterleaved
+  std::vector<float> planar;  // samples as float (2 pixels), or 3×np deinterleaved
   std::vector<float> acc;     // 3×kp
 };
 
