@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
+#include <cstdlib>
 #include <filesystem>
 
 #include "gl_synthetic.hpp"
@@ -252,4 +253,15 @@ TEST(GlCli, VerifyAgainstPanoRelight) {
                             {d.fit, "--lights", d.lights, "--verify", out, "--path", path});
     EXPECT_EQ(r.exit_code, 0) << path << "\n" << r.err << r.out;
   }
+}
+
+// No GL: libglvnd given no EGL vendor library finds no driver; a clear error, exit 3.
+TEST(GlCli, NoGlExits3) {
+  Data d = make_data("gl-nogl");
+  ASSERT_EQ(setenv("__EGL_VENDOR_LIBRARY_FILENAMES", "/nonexistent/egl_vendor.json", 1), 0);
+  auto r = test::run_tool("pano-glview", {d.fit, "--lights", d.lights, "--verify", d.ref});
+  unsetenv("__EGL_VENDOR_LIBRARY_FILENAMES");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("pano-glview: error: OpenGL: no OpenGL 4.5 core context"), std::string::npos)
+      << r.err;
 }
