@@ -36,9 +36,8 @@ ShMaps load_shmaps(const std::string& dir);
 // shmaps.exr (exactly the channels shmap_channel(0..k-1, 0..2), its pano:bake_hash equal to
 // fit.json's, size equal to fit.json's), emissive.exr (R G B, same size; zeros if absent).
 ShMaps load_fit_shmaps(const std::string& dir);
-// Hook for OUT/pack: called by load_shmaps when dir holds pack.json. Defined in
-// lib/src/shmap_pack.cpp, a stub that refuses (exit 2) until the pack helper implements it
-// (there, or in pack.cpp after deleting the stub file).
+// Hook for OUT/pack: called by load_shmaps when dir holds pack.json; defined in
+// lib/src/pack.cpp (dequantised with pack.json's scales and biases, pack.hpp).
 ShMaps load_packed_shmaps(const std::string& dir);
 
 }  // namespace pano
