@@ -4,6 +4,8 @@
 #include <embree3/rtcore.h>
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -73,21 +75,29 @@ std::vector<Figure> run(const Context& c) {
       for (const RayPacket16& p : packets.back())
         for (int k = 0; k < 16; ++k) raw_rays += p.valid[k] != 0;
     }
+    // Occlusion overwrites tfar; each packet's tfar is restored (64 bytes) before its call.
+    std::vector<std::vector<std::array<float, 16>>> tfar(packets.size());
+    for (size_t k = 0; k < packets.size(); ++k)
+      for (const RayPacket16& p : packets[k]) {
+        std::array<float, 16> a;
+        std::copy(p.tfar, p.tfar + 16, a.begin());
+        tfar[k].push_back(a);
+      }
     RTCScene es = baker.tracer().embree_scene();
-    std::vector<RayPacket16> work;
     double t_raw = time_best(3, [&] {
-      for (const auto& pk : packets) {
-        work = pk;  // fresh tfar each run (occlusion overwrites it)
+      for (size_t k = 0; k < packets.size(); ++k) {
+        std::vector<RayPacket16>& work = packets[k];
         parallel_blocks(work.size(), 64, [&](size_t b, size_t e) {
           RTCIntersectContext ctx;
           rtcInitIntersectContext(&ctx);
           ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-          for (size_t i = b; i < e; ++i)
+          for (size_t i = b; i < e; ++i) {
+            std::copy(tfar[k][i].begin(), tfar[k][i].end(), work[i].tfar);
             rtcOccluded16(work[i].valid, es, &ctx, reinterpret_cast<RTCRay16*>(&work[i]));
+          }
         });
       }
     });
-    // The raw loop also pays for copying the packets (as ours pays for building them).
     Figure f;
     f.name = "bake.occlusion";
     f.unit = "rays/s";

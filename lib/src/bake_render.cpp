@@ -70,6 +70,36 @@ int Baker::make_packet(const Light& light, size_t p0, int n, RayPacket16& pk, fl
   const PrimaryData& d = prim_;
   const bool point = light.type == LightType::Point;
   const glm::vec3 ldir(light.direction);
+  if (!point && n == 16) {
+    // Full packet under a directional light: branch-free over the 16 lanes (vectorised).
+    const float lxv = ldir.x, lyv = ldir.y, lzv = ldir.z, s = float(light.intensity);
+    int active = 0;
+    for (int k = 0; k < 16; ++k) {
+      size_t i = p0 + size_t(k);
+      float nl = d.nx[i] * lxv + d.ny[i] * lyv + d.nz[i] * lzv;
+      float gl = d.gx[i] * lxv + d.gy[i] * lyv + d.gz[i] * lzv;
+      bool on = d.hit[i] && nl > 0.0f && gl > 0.0f && s > 0.0f;
+      pk.valid[k] = on ? -1 : 0;
+      pk.org_x[k] = d.ox[i];
+      pk.org_y[k] = d.oy[i];
+      pk.org_z[k] = d.oz[i];
+      pk.dir_x[k] = lxv;
+      pk.dir_y[k] = lyv;
+      pk.dir_z[k] = lzv;
+      pk.tnear[k] = 0.0f;
+      pk.tfar[k] = on ? kInf : 0.0f;
+      pk.time[k] = 0.0f;
+      pk.mask[k] = 0xFFFFFFFFu;
+      pk.id[k] = unsigned(k);
+      pk.flags[k] = 0;
+      lx[k] = lxv;
+      ly[k] = lyv;
+      lz[k] = lzv;
+      scale[k] = on ? s : 0.0f;
+      active += on ? 1 : 0;
+    }
+    return active;
+  }
   int active = 0;
   for (int k = 0; k < 16; ++k) {
     pk.valid[k] = 0;
