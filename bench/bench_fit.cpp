@@ -15,6 +15,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 
 #include "bench.hpp"
@@ -160,12 +161,22 @@ const bool reg = add("fit", [](const Context& c) {
   };
   pass();  // warm the page cache
   double t = time_best(3, pass);
+  // CPU seconds of one pass: on a shared machine the wall time includes waiting for a core;
+  // bytes per CPU-second x threads is the rate an otherwise idle machine would see.
+  timespec c0{}, c1{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
+  pass();
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+  double cpu = double(c1.tv_sec - c0.tv_sec) + 1e-9 * double(c1.tv_nsec - c0.tv_nsec);
   double tile_bytes = bytes - double(TileLayout::kHeaderBytes);
-  figs.push_back({"fit.project", tile_bytes / t, bw, "bytes/s",
-                  fmt::format("k=16 over {:.0f} MiB of half tiles ({}x{} x {} lights) in {:.3f} "
-                              "s, {:.1f} GFLOP/s; page cache",
-                              tile_bytes / 1048576.0, W, H, L.lights, t,
-                              2.0 * 16 * 3 * double(L.lights) * W * H / t * 1e-9)});
+  figs.push_back(
+      {"fit.project", tile_bytes / t, bw, "bytes/s",
+       fmt::format("k=16 over {:.0f} MiB of half tiles ({}x{} x {} lights) in {:.3f} "
+                   "s, {:.1f} GFLOP/s; page cache; {:.2f} CPU s = {:.3g} bytes per "
+                   "CPU-second ({} threads: {:.3g} bytes/s if idle)",
+                   tile_bytes / 1048576.0, W, H, L.lights, t,
+                   2.0 * 16 * 3 * double(L.lights) * W * H / t * 1e-9, cpu, tile_bytes / cpu,
+                   thread_count(), tile_bytes / cpu * thread_count())});
   return figs;
 });
 
