@@ -237,6 +237,13 @@ TEST(RelightCli, CompareRefusesMismatches) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   r = run_tool("pano-relight", {fit, "--compare", held, "--sum", "-o", root + "/r"});
   EXPECT_EQ(r.exit_code, 1) << r.err;
+  // heldout.json from another bake than the maps: 2, naming both hashes.
+  write_text(held + "/heldout.json", R"({"bake_hash": "ffffffffffffffff", "lights": [
+    {"type": "directional", "direction": [0.3, -0.5, 0.8], "color": [1, 0.5, 0.25]},
+    {"type": "directional", "direction": [0.0, 0.0, -1.0]}]})");
+  r = run_tool("pano-relight", {fit, "--compare", held, "-o", root + "/r"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("ffffffffffffffff"), std::string::npos) << r.err;
 }
 
 TEST(RelightCli, BadInputs) {

@@ -28,11 +28,11 @@ std::string numbered(size_t i) {
   return fmt::format("{:04d}", i);
 }
 
-bool close(double a, double b) {
+bool near_equal(double a, double b) {
   return std::fabs(a - b) <= 1e-6 * std::max(1.0, std::fabs(b));
 }
-bool close3(const glm::dvec3& a, const glm::dvec3& b) {
-  return close(a.x, b.x) && close(a.y, b.y) && close(a.z, b.z);
+bool near3(const glm::dvec3& a, const glm::dvec3& b) {
+  return near_equal(a.x, b.x) && near_equal(a.y, b.y) && near_equal(a.z, b.z);
 }
 
 // Refuses a lights file that differs from the held-out lights (count, type, geometry,
@@ -43,12 +43,21 @@ void check_same_lights(const std::vector<Light>& a, const std::vector<Light>& b,
     throw_input(file, "{} lights, but {} lists {}", a.size(), heldout_json, b.size());
   for (size_t i = 0; i < a.size(); ++i) {
     const Light &x = a[i], &y = b[i];
-    bool same = x.type == y.type && close3(x.color, y.color) && close(x.intensity, y.intensity);
-    if (same && x.type == LightType::Directional) same = close3(x.direction, y.direction);
+    bool same = x.type == y.type && near3(x.color, y.color) && near_equal(x.intensity, y.intensity);
+    if (same && x.type == LightType::Directional) same = near3(x.direction, y.direction);
     if (same && x.type == LightType::Point)
-      same = close3(x.position, y.position) && x.falloff == y.falloff;
+      same = near3(x.position, y.position) && x.falloff == y.falloff;
     if (!same) throw_input(file, "light {} differs from light {} of {}", i, i, heldout_json);
   }
+}
+
+// Refuses an artifact stamped with another bake than the SH maps' (when both are stamped).
+void check_bake(const json& meta, const std::string& maps_hash, const std::string& file) {
+  if (maps_hash.empty() || !meta.is_object() || !meta.contains("bake_hash")) return;
+  const json& h = meta["bake_hash"];
+  if (h.is_string() && h.get<std::string>() != maps_hash)
+    throw_input(file, "from bake {}, but the SH maps are from bake {}", h.get<std::string>(),
+                maps_hash);
 }
 
 struct Inputs {
@@ -72,7 +81,9 @@ Inputs load_inputs(const RelightJob& job) {
   }
   if (!job.compare_dir.empty()) {
     std::string hj = join(job.compare_dir, "heldout.json");
-    std::vector<Light> held = parse_lights(read_json_file(hj), hj);
+    json hjson = read_json_file(hj);
+    check_bake(hjson, in.maps.bake_hash, hj);
+    std::vector<Light> held = parse_lights(hjson, hj);
     in.hashes["heldout.json"] = hash_file(hj);
     if (in.lights.empty())
       in.lights = held;
@@ -92,6 +103,7 @@ Inputs load_inputs(const RelightJob& job) {
   if (need_points || !job.points_file.empty() ||
       (!job.compare_dir.empty() && fs::exists(in.points_path))) {
     in.points = read_image(in.points_path);
+    check_bake(in.points->meta, in.maps.bake_hash, in.points_path);
     if (in.points->width != in.maps.width || in.points->height != in.maps.height)
       throw_input(in.points_path, "size {}x{}, the SH maps are {}x{}", in.points->width,
                   in.points->height, in.maps.width, in.maps.height);
@@ -226,6 +238,7 @@ RelightResult run_relight(const RelightJob& job) {
     for (size_t i = 0; i < relit.size(); ++i) {
       std::string tpath = join(job.compare_dir, numbered(i) + ".exr");
       Image truth = read_image(tpath);
+      check_bake(truth.meta, maps.bake_hash, tpath);
       if (truth.width != maps.width || truth.height != maps.height)
         throw_input(tpath, "size {}x{}, the SH maps are {}x{}", truth.width, truth.height,
                     maps.width, maps.height);

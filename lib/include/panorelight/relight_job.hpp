@@ -10,7 +10,9 @@
 //   --view:           view/NNNN.exr (+ .png) perspective views (view.hpp);
 //   --compare DIR:    error/NNNN.exr = |relit − truth| (hit pixels), compare.json (metrics.hpp
 //                     conventions) against DIR/NNNN.exr with DIR/heldout.json's lights.
-// Miss pixels are those with A = 0 in the intersection map (points.exr).
+// Miss pixels are those with A = 0 in the intersection map (points.exr). The intersection map,
+// heldout.json and the truth images are refused (exit 2) when stamped with another bake_hash
+// than the SH maps'.
 #pragma once
 #include <nlohmann/json.hpp>
 
