@@ -319,3 +319,58 @@ TEST(BakeAnalytic, SameBytesAtOneAndTwoThreads) {
   }
   EXPECT_EQ(files, 6u + 24u);  // manifest + 5 maps + 24 ref
 }
+
+TEST(BakeAnalytic, AlphaMaskedQuadLetsLightThrough) {
+  // A masked quad at y = 1 over a floor, left half (x < 0) alpha 0.2, right half 0.9,
+  // cutoff 0.5, light straight down: the floor is lit under the left half, shadowed under
+  // the right half; primary rays see through the left half. The eye (below the quad, to the
+  // side) sees the floor under both halves and the quad's back face.
+  Scene s;
+  Texture t;
+  t.width = 2;
+  t.height = 1;
+  t.channels = 4;
+  t.nearest = true;
+  t.data = {1, 1, 1, 0.2f, 1, 1, 1, 0.9f};
+  s.textures.push_back(t);
+  Material mm = lambert(glm::vec3(0.5f), true);
+  mm.alpha_mode = AlphaMode::Mask;
+  mm.base_color_texture.texture = 0;
+  uint32_t m = add_material(s, mm), w = add_material(s, lambert());
+  add_quad(s, {-10, 0, -10}, {0, 0, 20}, {20, 0, 0}, w);  // floor, facing +y
+  add_quad(s, {-1, 1, 1}, {2, 0, 0}, {0, 0, -2}, m);      // u along +x: x < 0 transparent
+  finish(s);
+  PanoramaSpec spec;
+  spec.mapping = Mapping::Equirect;
+  spec.width = 256;
+  spec.height = 128;
+  Baker b(s, spec, {1.6, 0.6, 0.2});
+  const PrimaryData& d = b.primary();
+  Light l;
+  l.direction = {0, 1, 0};
+  std::vector<float> rgb(d.count * 3);
+  b.render(l, rgb.data());
+  size_t lit = 0, dark = 0, quad = 0;
+  for (size_t i = 0; i < d.count; ++i) {
+    if (!d.hit[i]) continue;
+    bool under =
+        std::abs(d.pz[i]) < 0.99f && std::abs(d.px[i]) < 0.99f && std::abs(d.px[i]) > 0.01f;
+    if (std::abs(d.py[i] - 1.0f) < 1e-5f) {  // seen on the quad: only its opaque half
+      EXPECT_GT(d.px[i], 0.0f);
+      EXPECT_EQ(rgb[3 * i], 0.0f);  // back face (flipped normal points down): back-lit
+      ++quad;
+      continue;
+    }
+    if (std::abs(d.py[i]) > 1e-5f || !under) continue;
+    if (d.px[i] < 0) {
+      EXPECT_NEAR(rgb[3 * i], 1.0f, 1e-6);  // through the transparent half: N·L = 1
+      ++lit;
+    } else {
+      EXPECT_EQ(rgb[3 * i], 0.0f);  // in the opaque half's shadow
+      ++dark;
+    }
+  }
+  EXPECT_GT(lit, 100u);
+  EXPECT_GT(quad, 20u);
+  EXPECT_GT(dark, 100u);
+}
