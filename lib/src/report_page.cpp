@@ -52,6 +52,33 @@ window.addEventListener('load', function () {
 });
 </script>)";
 
+}  // namespace
+
+// A warning when the directional PSNR hardly moves over the k sweep while SSIM does: the
+// budget is then met by the smallest model although the images are far from the truth.
+std::string flat_psnr_note(const OutData& d) {
+  double pmin = INFINITY, pmax = -INFINITY, smin = INFINITY, smax = -INFINITY;
+  int n = 0;
+  for (const MapsEval& e : d.evals)
+    if (e.kind == "fit" && std::isfinite(e.psnr_dir) && (e.grid.empty() || e.grid == d.grid)) {
+      pmin = std::min(pmin, e.psnr_dir);
+      pmax = std::max(pmax, e.psnr_dir);
+      smin = std::min(smin, e.ssim_dir);
+      smax = std::max(smax, e.ssim_dir);
+      ++n;
+    }
+  if (n < 3 || pmax - pmin >= 1.0) return "";
+  return fmt::format(
+      "<p class=\"nodata\">Caution: the held-out linear PSNR hardly changes with k ({:.2f} to "
+      "{:.2f} dB over {} fits) while SSIM goes from {:.3f} to {:.3f}: the PSNR's peak (the "
+      "brightest truth pixel) dwarfs the errors, so the budget is met by the smallest model "
+      "although the relit images are far from the truth (section 5). Raise --budget or read "
+      "SSIM and the images.</p>\n",
+      pmin, pmax, n, smin, smax);
+}
+
+namespace {
+
 std::string summary_box(const OutData& d, const ReportOptions& opt) {
   const Recommendation r = recommend(d, opt.budget);
   std::string s = "<div class=\"rec" + std::string(r.met ? "" : " fail") + "\">";
@@ -69,7 +96,7 @@ std::string summary_box(const OutData& d, const ReportOptions& opt) {
   } else {
     s += "No recommendation: no packed maps with held-out errors.";
   }
-  return s + "</div>\n";
+  return s + "</div>\n" + flat_psnr_note(d);
 }
 
 // Max |PSNR difference| between pano-relight's compare.json and this report's evaluation of

@@ -16,6 +16,7 @@ namespace fs = std::filesystem;
 
 namespace pano {
 
+
 namespace {
 
 std::string join(const std::string& a, const std::string& b) {
@@ -360,7 +361,7 @@ void section_recommend(ReportCtx& c, const OutData& d, json& sj) {
   } else {
     c.h += "<p class=\"nodata\">No data: no packs with held-out errors.</p>\n";
   }
-  c.h += "<p class=\"small\">Rule: " + html_escape(r.rule) + ".</p>\n";
+  c.h += "<p class=\"small\">Rule: " + html_escape(r.rule) + ".</p>\n" + flat_psnr_note(d);
   sj["recommendation"] = j;
 }
 

@@ -46,5 +46,7 @@ void section_grid(ReportCtx& c, const OutData& d, json& sj);
 void section_stability(ReportCtx& c, const OutData& d, json& sj);
 void section_recommend(ReportCtx& c, const OutData& d, json& sj);
 void section_adaptive(ReportCtx& c, const OutData& d, json& sj);
+// A caution when the PSNR hardly moves over the k sweep (report_page.cpp); "" otherwise.
+std::string flat_psnr_note(const OutData& d);
 
 }  // namespace pano
