@@ -80,17 +80,19 @@ const bool reg = add("relight", [](const Context& c) {
   double t_p = time_best(reps, [&] { relight_point(blocked, pts, pl, acc); });
 
   const double mb = 1e-6;
+  const std::string cold = c.quick ? "from 64 MiB of copies (--quick: may be cached)"
+                                   : "from memory (512 MiB of copies)";
   const double bw_fps = bw / double(blocked.bytes());
   std::vector<Figure> figs;
   figs.push_back({"relight.directional", double(blocked.bytes()) / t_f, bw, "bytes/s",
-                  fmt::format("1024x256 k=16 float maps {:.1f} MB/frame from memory: {:.0f} fps "
+                  fmt::format("1024x256 k=16 float maps {:.1f} MB/frame {}: {:.0f} fps "
                               "(bandwidth-bound {:.0f} fps; hot in cache {:.0f} fps); goal "
                               "ratio >= 0.5",
-                              blocked.bytes() * mb, 1.0 / t_f, bw_fps, 1.0 / t_f_hot)});
+                              blocked.bytes() * mb, cold, 1.0 / t_f, bw_fps, 1.0 / t_f_hot)});
   figs.push_back({"relight.directional.u8", double(q8.bytes()) / t_8, bw, "bytes/s",
-                  fmt::format("1024x256 k=16 u8 maps {:.1f} MB/frame from memory: {:.0f} fps "
+                  fmt::format("1024x256 k=16 u8 maps {:.1f} MB/frame {}: {:.0f} fps "
                               "(hot in cache {:.0f} fps)",
-                              q8.bytes() * mb, 1.0 / t_8, 1.0 / t_8_hot)});
+                              q8.bytes() * mb, cold, 1.0 / t_8, 1.0 / t_8_hot)});
   figs.push_back({"relight.point", 1.0 / t_p, 100.0, "frames/s",
                   fmt::format("1024x256 k=16 float maps, inverse-square, hot; limit = the "
                               "100 fps goal (the float directional bandwidth-bound rate is "
