@@ -16,7 +16,6 @@ namespace fs = std::filesystem;
 
 namespace pano {
 
-
 namespace {
 
 std::string join(const std::string& a, const std::string& b) {

@@ -53,7 +53,7 @@ struct MapsEval {
   double fps = kNaN;   // CPU directional relight frames/s
   std::vector<CompareStats> lights;
   double psnr_dir = kNaN, ssim_dir = kNaN, rmse_dir = kNaN, psnr_point = kNaN, min_value = kNaN;
-  int black_lights = 0;            // held-out lights whose truth is black (peak 0): no PSNR
+  int black_lights = 0;           // held-out lights whose truth is black (peak 0): no PSNR
   std::vector<double> tile_nmse;  // per tile: mean over directional lights of MSE / peak²
   std::vector<double> band_rms;   // RMS of the coefficients of each band l (over pixels, RGB)
   nlohmann::ordered_json meta;    // fit.json or pack.json
