@@ -10,11 +10,11 @@
 namespace pano::bench {
 
 struct Figure {
-  std::string name;   // e.g. "bake.occlusion"
-  double ours = 0;    // our throughput
-  double limit = 0;   // the limit measured in the same run, same unit
-  std::string unit;   // e.g. "rays/s", "bytes/s"
-  std::string note;   // workload, extra figures (wall times), free text
+  std::string name;  // e.g. "bake.occlusion"
+  double ours = 0;   // our throughput
+  double limit = 0;  // the limit measured in the same run, same unit
+  std::string unit;  // e.g. "rays/s", "bytes/s"
+  std::string note;  // workload, extra figures (wall times), free text
 };
 
 struct Context {

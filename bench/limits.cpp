@@ -1,8 +1,8 @@
 // Machine limits shared by the benchmarks: memory read bandwidth, timing.
+#include <immintrin.h>
 #include <chrono>
 #include <cstdint>
 #include <cstring>
-#include <immintrin.h>
 #include <thread>
 #include <vector>
 

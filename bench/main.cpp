@@ -39,8 +39,12 @@ int main(int argc, char** argv) {
       if (!filter.empty() && group.find(filter) == std::string::npos) continue;
       for (const bench::Figure& f : fn(ctx)) {
         double ratio = f.limit > 0 ? f.ours / f.limit : 0.0;
-        out.push_back({{"name", f.name}, {"ours", f.ours}, {"limit", f.limit}, {"unit", f.unit},
-                       {"ratio", ratio}, {"note", f.note}});
+        out.push_back({{"name", f.name},
+                       {"ours", f.ours},
+                       {"limit", f.limit},
+                       {"unit", f.unit},
+                       {"ratio", ratio},
+                       {"note", f.note}});
         if (!as_json)
           fmt::print("{:<24} ours {:12.4g}  limit {:12.4g} {:<10} ratio {:.3f}  {}\n", f.name,
                      f.ours, f.limit, f.unit, ratio, f.note);

@@ -17,8 +17,12 @@ namespace fs = std::filesystem;
 
 namespace pano::test {
 
-std::string bin_path(const std::string& tool) { return std::string(PANO_BIN_DIR) + "/" + tool; }
-std::string data_path(const std::string& rel) { return std::string(PANO_TEST_DATA) + "/" + rel; }
+std::string bin_path(const std::string& tool) {
+  return std::string(PANO_BIN_DIR) + "/" + tool;
+}
+std::string data_path(const std::string& rel) {
+  return std::string(PANO_TEST_DATA) + "/" + rel;
+}
 
 std::string temp_dir(const std::string& name) {
   fs::path p = fs::path(PANO_BUILD_DIR) / "test-tmp" / (name + "-" + std::to_string(getpid()));

@@ -49,7 +49,9 @@ extern "C" void pano_cleanup_handler(int sig) {
   raise(sig);
 }
 
-std::string errno_text() { return std::strerror(errno); }
+std::string errno_text() {
+  return std::strerror(errno);
+}
 
 }  // namespace
 

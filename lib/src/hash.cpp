@@ -20,7 +20,9 @@ void Hasher::add(const void* data, size_t n) {
   h = x;
 }
 
-std::string Hasher::hex() const { return fmt::format("{:016x}", h); }
+std::string Hasher::hex() const {
+  return fmt::format("{:016x}", h);
+}
 
 std::string hash_file(const std::string& path) {
   std::ifstream f(path, std::ios::binary);

@@ -86,10 +86,18 @@ void write_image(const std::string& path, const Image& img, const WriteOptions& 
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
   OIIO::TypeDesc fmt = OIIO::TypeHalf;
   switch (opt.type) {
-    case PixelType::Half: fmt = OIIO::TypeHalf; break;
-    case PixelType::Float: fmt = OIIO::TypeFloat; break;
-    case PixelType::U8: fmt = OIIO::TypeUInt8; break;
-    case PixelType::U16: fmt = OIIO::TypeUInt16; break;
+    case PixelType::Half:
+      fmt = OIIO::TypeHalf;
+      break;
+    case PixelType::Float:
+      fmt = OIIO::TypeFloat;
+      break;
+    case PixelType::U8:
+      fmt = OIIO::TypeUInt8;
+      break;
+    case PixelType::U16:
+      fmt = OIIO::TypeUInt16;
+      break;
   }
   OIIO::ImageSpec spec(img.width, img.height, img.nch(), fmt);
   spec.channelnames = img.channels;

@@ -73,8 +73,7 @@ int parse_count(std::string_view s, const std::string& spec) {
 
 void parse_pair(std::string_view s, const std::string& spec, int& a, int& b) {
   size_t x = s.find('x');
-  if (x == std::string_view::npos)
-    throw_usage("bad light grid '{}': expected NTHETAxNPHI", spec);
+  if (x == std::string_view::npos) throw_usage("bad light grid '{}': expected NTHETAxNPHI", spec);
   a = parse_count(s.substr(0, x), spec);
   b = parse_count(s.substr(x + 1), spec);
 }
@@ -92,10 +91,14 @@ void ring_grid(LightGrid& g, const std::vector<double>& thetas, const std::vecto
 
 std::string LightGrid::spec() const {
   switch (kind) {
-    case GridKind::LatLong: return fmt::format("latlong:{}x{}", n_theta, n_phi);
-    case GridKind::HemiLatLong: return fmt::format("hemi-latlong:{}x{}", n_theta, n_phi);
-    case GridKind::Gauss: return fmt::format("gauss:{}", n_theta);
-    case GridKind::Fibonacci: return fmt::format("fibonacci:{}", n_theta);
+    case GridKind::LatLong:
+      return fmt::format("latlong:{}x{}", n_theta, n_phi);
+    case GridKind::HemiLatLong:
+      return fmt::format("hemi-latlong:{}x{}", n_theta, n_phi);
+    case GridKind::Gauss:
+      return fmt::format("gauss:{}", n_theta);
+    case GridKind::Fibonacci:
+      return fmt::format("fibonacci:{}", n_theta);
   }
   return "";
 }
@@ -108,16 +111,20 @@ int LightGrid::exact_band() const {
       int lt = (n_theta - 1) / 2, lp = (n_phi - 1) / 2;
       return std::min(lt, lp);
     }
-    case GridKind::Gauss: return std::min(n_theta - 1, (n_phi - 1) / 2);
-    default: return -1;
+    case GridKind::Gauss:
+      return std::min(n_theta - 1, (n_phi - 1) / 2);
+    default:
+      return -1;
   }
 }
 
 LightGrid make_grid(const std::string& spec) {
   size_t colon = spec.find(':');
   if (colon == std::string::npos)
-    throw_usage("bad light grid '{}': expected KIND:SIZE (latlong:16x32, fibonacci:512, "
-                "gauss:8, hemi-latlong:8x32)", spec);
+    throw_usage(
+        "bad light grid '{}': expected KIND:SIZE (latlong:16x32, fibonacci:512, "
+        "gauss:8, hemi-latlong:8x32)",
+        spec);
   std::string kind = spec.substr(0, colon);
   std::string_view rest = std::string_view(spec).substr(colon + 1);
   LightGrid g;
@@ -158,8 +165,10 @@ LightGrid make_grid(const std::string& spec) {
       g.weights.push_back(4.0 * kPi / n);
     }
   } else {
-    throw_usage("bad light grid '{}': unknown kind '{}' (latlong, fibonacci, gauss, "
-                "hemi-latlong)", spec, kind);
+    throw_usage(
+        "bad light grid '{}': unknown kind '{}' (latlong, fibonacci, gauss, "
+        "hemi-latlong)",
+        spec, kind);
   }
   if (g.dirs.size() > 65536) throw_usage("bad light grid '{}': more than 65536 lights", spec);
   return g;
@@ -199,8 +208,8 @@ LightGrid grid_from_json(const nlohmann::ordered_json& j, const std::string& fil
     if (!d.is_array() || d.size() != 3 || !w.is_number())
       throw_input(file, "light grid: entry {} malformed", i);
     glm::dvec3 v(d[0].get<double>(), d[1].get<double>(), d[2].get<double>());
-    if (std::abs(v.x - g.dirs[i].x) + std::abs(v.y - g.dirs[i].y) +
-            std::abs(v.z - g.dirs[i].z) > 1e-9)
+    if (std::abs(v.x - g.dirs[i].x) + std::abs(v.y - g.dirs[i].y) + std::abs(v.z - g.dirs[i].z) >
+        1e-9)
       throw_input(file, "light grid: direction {} does not match '{}'", i, g.spec());
   }
   return g;

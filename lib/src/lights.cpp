@@ -11,18 +11,24 @@ namespace pano {
 double Light::scale_at(double d) const {
   if (type == LightType::Directional) return intensity;
   switch (falloff) {
-    case Falloff::InverseSquare: return intensity / (d * d);
-    case Falloff::Inverse: return intensity / d;
-    case Falloff::None: return intensity;
+    case Falloff::InverseSquare:
+      return intensity / (d * d);
+    case Falloff::Inverse:
+      return intensity / d;
+    case Falloff::None:
+      return intensity;
   }
   return intensity;
 }
 
 std::string falloff_name(Falloff f) {
   switch (f) {
-    case Falloff::InverseSquare: return "inverse-square";
-    case Falloff::Inverse: return "inverse";
-    case Falloff::None: return "none";
+    case Falloff::InverseSquare:
+      return "inverse-square";
+    case Falloff::Inverse:
+      return "inverse";
+    case Falloff::None:
+      return "none";
   }
   return "";
 }
@@ -35,7 +41,8 @@ glm::dvec3 vec3_field(const json& l, const char* key, size_t i, const std::strin
     throw_input(file, "light {}: '{}' must be an array of 3 numbers", i, key);
   glm::dvec3 r;
   for (int c = 0; c < 3; ++c) {
-    if (!v[c].is_number()) throw_input(file, "light {}: '{}' must be an array of 3 numbers", i, key);
+    if (!v[c].is_number())
+      throw_input(file, "light {}: '{}' must be an array of 3 numbers", i, key);
     r[c] = v[c].get<double>();
     if (!std::isfinite(r[c])) throw_input(file, "light {}: '{}' is not finite", i, key);
   }
@@ -52,7 +59,8 @@ std::vector<Light> parse_lights(const json& j, const std::string& file) {
   for (const json& l : j["lights"]) {
     if (!l.is_object()) throw_input(file, "light {}: not an object", i);
     Light L;
-    std::string type = l.contains("type") && l["type"].is_string() ? l["type"].get<std::string>() : "";
+    std::string type =
+        l.contains("type") && l["type"].is_string() ? l["type"].get<std::string>() : "";
     if (type == "directional") {
       L.type = LightType::Directional;
       if (!l.contains("direction")) throw_input(file, "light {}: missing 'direction'", i);
@@ -67,10 +75,14 @@ std::vector<Light> parse_lights(const json& j, const std::string& file) {
       if (l.contains("falloff")) {
         if (!l["falloff"].is_string()) throw_input(file, "light {}: 'falloff' not a string", i);
         std::string f = l["falloff"].get<std::string>();
-        if (f == "inverse-square") L.falloff = Falloff::InverseSquare;
-        else if (f == "inverse") L.falloff = Falloff::Inverse;
-        else if (f == "none") L.falloff = Falloff::None;
-        else throw_input(file, "light {}: unknown falloff '{}' (inverse-square, inverse, none)", i, f);
+        if (f == "inverse-square")
+          L.falloff = Falloff::InverseSquare;
+        else if (f == "inverse")
+          L.falloff = Falloff::Inverse;
+        else if (f == "none")
+          L.falloff = Falloff::None;
+        else
+          throw_input(file, "light {}: unknown falloff '{}' (inverse-square, inverse, none)", i, f);
       }
     } else {
       throw_input(file, "light {}: unknown or missing type '{}' (directional or point)", i, type);

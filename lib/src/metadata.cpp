@@ -10,21 +10,27 @@ json conventions_json() {
   return json{
       {"world_frame", "glTF: right-handed, +Y up, metres; node transforms applied"},
       {"pixel_centres", "+0.5; row 0 at the top"},
-      {"equirect", "phi = 2pi(x+0.5)/W - pi, e = pi/2 - pi(y+0.5)/H, "
-                   "V = (sin phi cos e, sin e, -cos phi cos e)"},
-      {"cylindrical", "phi = 2pi(x+0.5)/W - pi, h = (H/2 - (y+0.5)) 2pi/W, "
-                      "V = normalize(sin phi, h, -cos phi)"},
+      {"equirect",
+       "phi = 2pi(x+0.5)/W - pi, e = pi/2 - pi(y+0.5)/H, "
+       "V = (sin phi cos e, sin e, -cos phi cos e)"},
+      {"cylindrical",
+       "phi = 2pi(x+0.5)/W - pi, h = (H/2 - (y+0.5)) 2pi/W, "
+       "V = normalize(sin phi, h, -cos phi)"},
       {"light_vector", "unit vector from the surface point toward the light"},
-      {"directional_unit", "intensity 1 white on a white Lambertian surface facing it = 1 "
-                           "(irradiance pi, radiance = pi f_r cos)"},
+      {"directional_unit",
+       "intensity 1 white on a white Lambertian surface facing it = 1 "
+       "(irradiance pi, radiance = pi f_r cos)"},
       {"point_falloff", "1/|S-P|^2 default; 'inverse' = 1/|S-P| (seed C0/|L|); 'none'"},
       {"colour", "linear Rec.709 in EXR; sRGB only in PNG previews"},
-      {"sh", "real orthonormal, Condon-Shortley phase, i = l(l+1)+m, k = (L+1)^2, "
-             "polar axis world +Z, phi = atan2(y, x)"},
-      {"tile", "T_p(L) = pixel p under a unit directional light from L; "
-               "C_i(p) = integral T_p(L) Y_i(L) dL; emissive excluded"},
-      {"cubemap", "OpenEXR envmap=cube: faces +X,-X,+Y,-Y,+Z,-Z stacked vertically; "
-                  "texel i at 2i/(s-1)-1 (ImfEnvmap)"},
+      {"sh",
+       "real orthonormal, Condon-Shortley phase, i = l(l+1)+m, k = (L+1)^2, "
+       "polar axis world +Z, phi = atan2(y, x)"},
+      {"tile",
+       "T_p(L) = pixel p under a unit directional light from L; "
+       "C_i(p) = integral T_p(L) Y_i(L) dL; emissive excluded"},
+      {"cubemap",
+       "OpenEXR envmap=cube: faces +X,-X,+Y,-Y,+Z,-Z stacked vertically; "
+       "texel i at 2i/(s-1)-1 (ImfEnvmap)"},
   };
 }
 

@@ -17,7 +17,9 @@ Mapping parse_mapping(const std::string& s) {
   throw_usage("unknown mapping '{}' (equirect or cylindrical)", s);
 }
 
-std::string mapping_name(Mapping m) { return m == Mapping::Equirect ? "equirect" : "cylindrical"; }
+std::string mapping_name(Mapping m) {
+  return m == Mapping::Equirect ? "equirect" : "cylindrical";
+}
 
 glm::dvec3 PanoramaSpec::direction(double u, double v) const {
   double phi = 2.0 * kPi * u / width - kPi;

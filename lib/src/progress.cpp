@@ -12,9 +12,13 @@ Progress::Progress(std::string label, uint64_t total, bool enabled)
   start_ = last_ = std::chrono::steady_clock::now();
 }
 
-Progress::~Progress() { finish(); }
+Progress::~Progress() {
+  finish();
+}
 
-bool Progress::stderr_is_tty() { return isatty(STDERR_FILENO) == 1; }
+bool Progress::stderr_is_tty() {
+  return isatty(STDERR_FILENO) == 1;
+}
 
 void Progress::set_total(uint64_t total, std::string label) {
   std::lock_guard<std::mutex> lock(mu_);

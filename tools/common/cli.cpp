@@ -30,8 +30,8 @@ int Cli::run(int argc, char** argv, const std::function<void()>& body) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "%s: error: %s\nRun with --help for more information.\n",
-                 tool_.c_str(), e.what());
+    std::fprintf(stderr, "%s: error: %s\nRun with --help for more information.\n", tool_.c_str(),
+                 e.what());
     return int(Exit::Usage);
   }
   set_threads(threads);

@@ -13,7 +13,9 @@ struct Hasher {
   void add(const void* data, size_t n);
   void add(std::string_view s) { add(s.data(), s.size()); }
   template <typename T>
-  void add_pod(const T& v) { add(&v, sizeof(T)); }
+  void add_pod(const T& v) {
+    add(&v, sizeof(T));
+  }
   std::string hex() const;
 };
 

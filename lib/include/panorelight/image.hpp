@@ -18,7 +18,9 @@ struct Image {
 
   Image() = default;
   Image(int w, int h, std::vector<std::string> ch)
-      : width(w), height(h), channels(std::move(ch)),
+      : width(w),
+        height(h),
+        channels(std::move(ch)),
         data(size_t(w) * size_t(h) * channels.size(), 0.0f) {}
   int nch() const { return int(channels.size()); }
   size_t npixels() const { return size_t(width) * size_t(height); }

@@ -71,8 +71,8 @@ struct Material {
 };
 
 struct Camera {
-  std::string name;      // node name (or camera name when the node has none)
-  glm::dvec3 position;   // world
+  std::string name;     // node name (or camera name when the node has none)
+  glm::dvec3 position;  // world
 };
 
 struct Scene {

@@ -18,10 +18,12 @@
 
 namespace pano {
 
-constexpr int kMaxBand = 7;                          // L ≤ 7
+constexpr int kMaxBand = 7;                                  // L ≤ 7
 constexpr int kMaxCoeffs = (kMaxBand + 1) * (kMaxBand + 1);  // k ≤ 64
 
-inline constexpr int sh_index(int l, int m) { return l * (l + 1) + m; }
+inline constexpr int sh_index(int l, int m) {
+  return l * (l + 1) + m;
+}
 // Band L for k = (L+1)²; −1 if k is not a square in [1, 64].
 int sh_band_for_count(int k);
 

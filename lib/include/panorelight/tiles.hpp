@@ -23,7 +23,7 @@
 namespace pano {
 
 struct TileLayout {
-  int width = 0, height = 0;   // panorama size
+  int width = 0, height = 0;  // panorama size
   int tile_w = 16, tile_h = 16;
   size_t lights = 0;
   int tiles_x() const { return (width + tile_w - 1) / tile_w; }
