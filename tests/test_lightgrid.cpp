@@ -86,3 +86,17 @@ TEST(LightGrid, JsonRoundTrip) {
   j["directions"][3][0] = 0.5;
   EXPECT_THROW(grid_from_json(j, "m.json"), Error);
 }
+
+// Found by fuzz_spec: huge grids must be refused before their directions are built.
+TEST(LightGrid, TooManyLightsRefusedUpFront) {
+  for (const char* s : {"gauss:822", "latlong:4096x4096", "hemi-latlong:300x300"}) {
+    try {
+      make_grid(s);
+      ADD_FAILURE() << "accepted " << s;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), Exit::Usage) << s;
+      EXPECT_NE(std::string(e.what()).find("more than 65536"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(make_grid("gauss:181").size(), 181u * 362u);
+}

@@ -60,6 +60,14 @@ void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
   }
 }
 
+// At most kMaxLights directions, checked before anything is built (found by fuzz_spec:
+// "gauss:822" used to build 1.35 M directions before being refused).
+constexpr size_t kMaxLights = 65536;
+void check_count(const std::string& spec, size_t n) {
+  if (n > kMaxLights)
+    throw_usage("bad light grid '{}': {} lights, more than {}", spec, n, kMaxLights);
+}
+
 int parse_count(std::string_view s, const std::string& spec) {
   if (s.empty() || s.size() > 5) throw_usage("bad light grid '{}': expected a size", spec);
   int v = 0;
@@ -131,6 +139,7 @@ LightGrid make_grid(const std::string& spec) {
   if (kind == "latlong" || kind == "hemi-latlong") {
     g.kind = kind == "latlong" ? GridKind::LatLong : GridKind::HemiLatLong;
     parse_pair(rest, spec, g.n_theta, g.n_phi);
+    check_count(spec, size_t(g.n_theta) * size_t(g.n_phi));
     std::vector<double> w = fejer1(g.n_theta), th(g.n_theta);
     for (int j = 0; j < g.n_theta; ++j) th[j] = (j + 0.5) * kPi / g.n_theta;
     if (g.kind == GridKind::HemiLatLong) {
@@ -147,6 +156,7 @@ LightGrid make_grid(const std::string& spec) {
     g.kind = GridKind::Gauss;
     g.n_theta = parse_count(rest, spec);
     g.n_phi = 2 * g.n_theta;
+    check_count(spec, size_t(g.n_theta) * size_t(g.n_phi));
     std::vector<double> x, w, th(g.n_theta);
     gauss_legendre(g.n_theta, x, w);
     for (int j = 0; j < g.n_theta; ++j) th[j] = std::acos(x[j]);
@@ -155,6 +165,7 @@ LightGrid make_grid(const std::string& spec) {
     g.kind = GridKind::Fibonacci;
     g.n_theta = parse_count(rest, spec);
     g.n_phi = 1;
+    check_count(spec, size_t(g.n_theta));
     const double golden = kPi * (3.0 - std::sqrt(5.0));
     int n = g.n_theta;
     for (int i = 0; i < n; ++i) {
@@ -170,7 +181,6 @@ LightGrid make_grid(const std::string& spec) {
         "hemi-latlong)",
         spec, kind);
   }
-  if (g.dirs.size() > 65536) throw_usage("bad light grid '{}': more than 65536 lights", spec);
   return g;
 }
 
