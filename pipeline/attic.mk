@@ -8,4 +8,5 @@ MAPPING ?= cylindrical
 K       ?= 16
 FORMAT  ?= u8
 LIGHTS  ?= pipeline/attic.lights.json
+METRIC  ?= srgb-psnr
 BUDGET  ?= 30

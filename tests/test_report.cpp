@@ -8,8 +8,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "panorelight/error.hpp"
 #include "panorelight/image.hpp"
 #include "panorelight/metadata.hpp"
+#include "panorelight/report_analysis.hpp"
+#include "panorelight/report_data.hpp"
 #include "test_make_util.hpp"
 #include "testutil.hpp"
 
@@ -63,6 +66,15 @@ TEST_F(Report, JsonHasEverySectionFromMeasuredData) {
   // allows printing/rounding noise only).
   EXPECT_LT(s["cross_check_max_psnr_diff_db"].get<double>(), 1e-6);
   EXPECT_TRUE(s["gl"].is_null());  // VERIFY=0: no GL data, stated as such
+  // Makefile.assets' default budget metric and budget, stated in the params, the rule and the
+  // recommendation; every metric stays reported in the k table.
+  EXPECT_EQ(j["params"]["metric"], "srgb-psnr");
+  EXPECT_EQ(j["budget"]["metric"], "srgb-psnr");
+  EXPECT_EQ(j["budget"]["budget"].get<double>(), 30.0);
+  EXPECT_NE(j["budget_rule"].get<std::string>().find("srgb-psnr"), std::string::npos);
+  EXPECT_EQ(s["recommendation"]["metric"], "srgb-psnr");
+  for (const char* k : {"psnr_db", "srgb_psnr_db", "ssim", "rel_rmse"})
+    EXPECT_TRUE(s["error_vs_k"]["lsq"][0].contains(k)) << k;
   const std::string html = slurp(*dir_ + "/out/report/index.html");
   EXPECT_NE(html.find("GL: no data"), std::string::npos);
   EXPECT_NE(html.find("No hemisphere grid was baked"), std::string::npos);
@@ -91,6 +103,106 @@ TEST_F(Report, OpensInHeadlessChromiumWithEveryImageLoaded) {
   EXPECT_EQ(h.height, 900);
 }
 
+// ---- the budget rule on synthetic evaluations (no build needed) ----------------------------
+
+pano::MapsEval pack_eval(int k, uint64_t bytes, double psnr, double srgb, double rel, double ssim) {
+  pano::MapsEval e;
+  e.kind = "pack";
+  e.format = "u8";
+  e.method = "lsq";
+  e.k = k;
+  e.bytes = bytes;
+  e.psnr_dir = psnr;
+  e.srgb_psnr_dir = srgb;
+  e.rel_rmse_dir = rel;
+  e.ssim_dir = ssim;
+  return e;
+}
+
+// The attic's situation: linear PSNR flat over k (35 dB), the visible-error metrics improving.
+pano::OutData flat_psnr_set() {
+  pano::OutData d;
+  d.grid = "latlong:16x32";
+  d.evals.push_back(pack_eval(1, 100, 35.0, 22.0, 0.60, 0.30));
+  d.evals.push_back(pack_eval(4, 400, 35.1, 27.0, 0.35, 0.45));
+  d.evals.push_back(pack_eval(9, 900, 35.2, 31.0, 0.18, 0.60));
+  d.evals.push_back(pack_eval(16, 1600, 35.3, 33.0, 0.12, 0.72));
+  pano::MapsEval other_grid = pack_eval(2, 10, 50, 50, 0.01, 0.99);  // not the main grid
+  other_grid.grid = "hemi-latlong:8x32";
+  d.evals.push_back(other_grid);
+  return d;
+}
+
+TEST(ReportBudget, RecommendsTheSmallestPackMeetingTheChosenMetric) {
+  const pano::OutData d = flat_psnr_set();
+  auto rec_k = [&](const std::string& metric, double budget) {
+    const pano::Recommendation r = pano::recommend(d, pano::report_budget(metric, budget));
+    return r.met ? d.evals[r.eval].k : -1;
+  };
+  EXPECT_EQ(rec_k("psnr", 30), 1);       // linear PSNR: met by everything, so k = 1
+  EXPECT_EQ(rec_k("srgb-psnr", 30), 9);  // 22, 27 < 30 <= 31
+  EXPECT_EQ(rec_k("srgb-psnr", 31), 9);  // the boundary counts as met (>=)
+  EXPECT_EQ(rec_k("rel-rmse", 0.2), 9);  // lower is better: 0.18 <= 0.2
+  EXPECT_EQ(rec_k("rel-rmse", 0.12), 16);
+  EXPECT_EQ(rec_k("ssim", 0.5), 9);
+}
+
+TEST(ReportBudget, SaysNoneWhenNothingMeetsIt) {
+  const pano::OutData d = flat_psnr_set();
+  const pano::Recommendation r = pano::recommend(d, pano::report_budget("srgb-psnr", 40));
+  EXPECT_FALSE(r.met);
+  EXPECT_EQ(r.eval, -1);
+  ASSERT_GE(r.best, 0);
+  EXPECT_EQ(d.evals[r.best].k, 16);  // the best in the metric (33 dB), not the other grid's
+  const pano::Recommendation q = pano::recommend(d, pano::report_budget("rel-rmse", 0.05));
+  EXPECT_FALSE(q.met);
+  ASSERT_GE(q.best, 0);
+  EXPECT_EQ(d.evals[q.best].k, 16);  // lowest rel-rmse (0.12)
+}
+
+TEST(ReportBudget, RefusesBudgetsTheMetricCannotTake) {
+  EXPECT_THROW(pano::report_budget("ssim", 2), pano::Error);
+  EXPECT_THROW(pano::report_budget("rel-rmse", 0), pano::Error);
+  EXPECT_THROW(pano::report_budget("psnr-ish", 30), pano::Error);
+  EXPECT_THROW(pano::report_budget("srgb-psnr", INFINITY), pano::Error);
+  EXPECT_NO_THROW(pano::report_budget("ssim", 0.9));
+}
+
+TEST(ReportBudget, AdaptiveKCountsOnlyTilesMeetingTheBudget) {
+  pano::OutData d;
+  d.grid = "latlong:16x32";
+  d.heldout.width = 64;  // 4 tiles of 16x16 in a row
+  d.heldout.height = 16;
+  // Per tile sRGB MSE for k = 1, 4, 9 (PSNR = -10 log10 MSE): tile 0 reaches 30 dB at k = 4,
+  // tile 1 never (at best 23 dB), tile 2 at k = 1, tile 3 has no hit pixel (NaN).
+  const double nan = pano::kNaN;
+  const std::vector<std::vector<double>> mse = {
+      {1e-2, 1e-1, 1e-3, nan}, {1e-3, 1e-2, 1e-4, nan}, {1e-4, 5e-3, 1e-5, nan}};
+  const int ks[] = {1, 4, 9};
+  for (int i = 0; i < 3; ++i) {
+    pano::MapsEval f;
+    f.kind = "fit";
+    f.method = "lsq";
+    f.k = ks[i];
+    f.tile_srgb_mse = mse[i];
+    f.tile_nmse = {1e-6, 1e-6, 1e-6, nan};  // linear PSNR 60 dB everywhere: met at k = 1
+    d.evals.push_back(f);
+  }
+  const pano::AdaptiveK a = pano::adaptive_k(d, pano::report_budget("srgb-psnr", 30));
+  ASSERT_EQ(a.ks, (std::vector<int>{1, 4, 9}));
+  EXPECT_EQ(a.tile_k, (std::vector<int>{4, 0, 1, 0}));
+  EXPECT_EQ(a.tile_met, (std::vector<int>{1, 0, 1, 2}));
+  EXPECT_EQ(a.tiles_met, 2);
+  EXPECT_EQ(a.tiles_not_met, 1);
+  EXPECT_EQ(a.k_uniform, 4);
+  // Only tiles 0 and 2 count: 256 pixels · (4 + 1) · 3 bytes against 256 · 2 · 4 · 3 (exact).
+  EXPECT_EQ(a.bytes_adaptive, 256.0 * 5 * 3);
+  EXPECT_EQ(a.bytes_uniform, 256.0 * 2 * 4 * 3);
+  const pano::AdaptiveK p = pano::adaptive_k(d, pano::report_budget("psnr", 30));
+  EXPECT_EQ(p.tile_k, (std::vector<int>{1, 1, 1, 0}));
+  EXPECT_EQ(p.tiles_not_met, 0);
+}
+
 TEST(ReportCli, RefusesBadInvocations) {
   const std::string dir = temp_dir("report-cli");
   EXPECT_EQ(run_tool("pano-report", {"-o", dir + "/r"}).exit_code, 1);   // no OUT
@@ -98,6 +210,12 @@ TEST(ReportCli, RefusesBadInvocations) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("pano-report: error: "), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir + "/r/report.json"));
+  // An unknown metric and a budget the metric cannot take are usage errors.
+  EXPECT_EQ(run_tool("pano-report", {dir, "-o", dir + "/r", "--metric", "bogus"}).exit_code, 1);
+  const RunResult s =
+      run_tool("pano-report", {dir, "-o", dir + "/r", "--metric", "ssim", "--budget", "2"});
+  EXPECT_EQ(s.exit_code, 1) << s.err;
+  EXPECT_NE(s.err.find("ssim"), std::string::npos) << s.err;
 }
 
 }  // namespace

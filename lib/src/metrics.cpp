@@ -148,8 +148,8 @@ double srgb_psnr(const Image& a, const Image& b, const PixelMask& mask, const st
   return psnr(n ? std::sqrt(s / double(n)) : 0.0, 1.0);
 }
 
-double ssim(const Image& a, const Image& b, const PixelMask& mask, const std::string& file) {
-  check_pair(a, b, mask, file);
+std::vector<double> ssim_map(const Image& a, const Image& b, const std::string& file) {
+  check_pair(a, b, {}, file);
   const int w = a.width, h = a.height;
   std::vector<double> x = srgb_luma(a), y = srgb_luma(b);
   std::vector<double> xx(x.size()), yy(x.size()), xy(x.size());
@@ -161,13 +161,23 @@ double ssim(const Image& a, const Image& b, const PixelMask& mask, const std::st
   std::vector<double> mx = gauss11(x, w, h), my = gauss11(y, w, h), sxx = gauss11(xx, w, h),
                       syy = gauss11(yy, w, h), sxy = gauss11(xy, w, h);
   const double C1 = 0.01 * 0.01, C2 = 0.03 * 0.03;  // (K·L)², K1 = 0.01, K2 = 0.03, L = 1
+  std::vector<double> m(x.size());
+  for (size_t p = 0; p < x.size(); ++p) {
+    double vx = sxx[p] - mx[p] * mx[p], vy = syy[p] - my[p] * my[p], cxy = sxy[p] - mx[p] * my[p];
+    m[p] = ((2 * mx[p] * my[p] + C1) * (2 * cxy + C2)) /
+           ((mx[p] * mx[p] + my[p] * my[p] + C1) * (vx + vy + C2));
+  }
+  return m;
+}
+
+double ssim(const Image& a, const Image& b, const PixelMask& mask, const std::string& file) {
+  check_pair(a, b, mask, file);
+  const std::vector<double> m = ssim_map(a, b, file);
   double s = 0;
   size_t n = 0;
-  for (size_t p = 0; p < x.size(); ++p) {
+  for (size_t p = 0; p < m.size(); ++p) {
     if (!counted(mask, p)) continue;
-    double vx = sxx[p] - mx[p] * mx[p], vy = syy[p] - my[p] * my[p], cxy = sxy[p] - mx[p] * my[p];
-    s += ((2 * mx[p] * my[p] + C1) * (2 * cxy + C2)) /
-         ((mx[p] * mx[p] + my[p] * my[p] + C1) * (vx + vy + C2));
+    s += m[p];
     ++n;
   }
   return n ? s / double(n) : 1.0;

@@ -1,6 +1,7 @@
 // pano-report: collects what exists under each OUT, evaluates it, and writes the report
 // (report.hpp). Presentation (charts, images, HTML) is report_html.cpp.
 #include "panorelight/report.hpp"
+#include "panorelight/report_analysis.hpp"
 
 #include <fmt/format.h>
 
@@ -187,7 +188,7 @@ OutData collect(const std::string& out, const ReportOptions& o) {
 
 nlohmann::ordered_json build_report(const ReportOptions& opt, const std::string& tool) {
   if (opt.outs.empty()) throw_usage("no OUT folder given");
-  if (!std::isfinite(opt.budget)) throw_usage("--budget must be a finite PSNR in dB");
+  (void)report_budget(opt.metric, opt.budget);  // checks --metric and --budget
   make_dirs(opt.out_dir);
   check_writable_dir(opt.out_dir);
   std::vector<OutData> outs;

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "panorelight/error.hpp"
+
 namespace pano {
 
 json eval_to_json(const MapsEval& e) {
@@ -24,6 +26,8 @@ json eval_to_json(const MapsEval& e) {
   j["psnr_directional_mean_db"] = num_or_null(e.psnr_dir);
   j["ssim_directional_mean"] = num_or_null(e.ssim_dir);
   j["rmse_directional_mean"] = num_or_null(e.rmse_dir);
+  j["srgb_psnr_directional_mean_db"] = num_or_null(e.srgb_psnr_dir);
+  j["rel_rmse_directional_mean"] = num_or_null(e.rel_rmse_dir);
   j["psnr_point_mean_db"] = num_or_null(e.psnr_point);
   j["min_value_directional"] = num_or_null(e.min_value);
   j["band_rms"] = e.band_rms;
@@ -42,24 +46,129 @@ json eval_to_json(const MapsEval& e) {
   return j;
 }
 
-Recommendation recommend(const OutData& d, double budget) {
+Metric parse_metric(const std::string& name) {
+  if (name == "psnr") return Metric::Psnr;
+  if (name == "srgb-psnr") return Metric::SrgbPsnr;
+  if (name == "rel-rmse") return Metric::RelRmse;
+  if (name == "ssim") return Metric::Ssim;
+  throw_usage("--metric must be psnr, srgb-psnr, rel-rmse or ssim, not '{}'", name);
+}
+
+std::string metric_name(Metric m) {
+  switch (m) {
+    case Metric::Psnr:
+      return "psnr";
+    case Metric::SrgbPsnr:
+      return "srgb-psnr";
+    case Metric::RelRmse:
+      return "rel-rmse";
+    case Metric::Ssim:
+      return "ssim";
+  }
+  return "?";
+}
+
+std::string metric_unit(Metric m) {
+  return m == Metric::Psnr || m == Metric::SrgbPsnr ? "dB" : "";
+}
+
+bool metric_higher_is_better(Metric m) {
+  return m != Metric::RelRmse;
+}
+
+void check_budget(Metric m, double budget) {
+  if (!std::isfinite(budget)) throw_usage("--budget must be finite");
+  if (m == Metric::RelRmse && !(budget > 0))
+    throw_usage("--budget for rel-rmse must be > 0 (a relative RMS error), not {}", budget);
+  if (m == Metric::Ssim && !(budget > -1 && budget <= 1))
+    throw_usage("--budget for ssim must be in (-1, 1], not {}", budget);
+}
+
+double metric_value(const MapsEval& e, Metric m) {
+  switch (m) {
+    case Metric::Psnr:
+      return e.psnr_dir;
+    case Metric::SrgbPsnr:
+      return e.srgb_psnr_dir;
+    case Metric::RelRmse:
+      return e.rel_rmse_dir;
+    case Metric::Ssim:
+      return e.ssim_dir;
+  }
+  return kNaN;
+}
+
+double tile_metric(const MapsEval& e, Metric m, size_t t) {
+  auto at = [t](const std::vector<double>& v) { return t < v.size() ? v[t] : kNaN; };
+  auto db = [](double mse) {
+    return std::isnan(mse) ? kNaN : mse > 0 ? -10 * std::log10(mse) : INFINITY;
+  };
+  switch (m) {
+    case Metric::Psnr:
+      return db(at(e.tile_nmse));
+    case Metric::SrgbPsnr:
+      return db(at(e.tile_srgb_mse));
+    case Metric::RelRmse:
+      return at(e.tile_rel_rmse);
+    case Metric::Ssim:
+      return at(e.tile_ssim);
+  }
+  return kNaN;
+}
+
+bool meets_budget(Metric m, double value, double budget) {
+  if (std::isnan(value)) return false;
+  return metric_higher_is_better(m) ? value >= budget : value <= budget;
+}
+
+std::string metric_str(Metric m, double v) {
+  if (m == Metric::Psnr || m == Metric::SrgbPsnr) return fmt_num(v, 2) + " dB";
+  return fmt_num(v, 4);
+}
+
+Budget report_budget(const std::string& metric, double budget) {
+  Budget b;
+  b.metric = parse_metric(metric);
+  b.value = budget;
+  check_budget(b.metric, budget);
+  return b;
+}
+
+json budget_json(const Budget& b) {
+  return json{{"metric", metric_name(b.metric)},
+              {"budget", b.value},
+              {"unit", metric_unit(b.metric)},
+              {"higher_is_better", metric_higher_is_better(b.metric)}};
+}
+
+namespace {
+// a is better than b in the metric (NaN is worst).
+bool better(Metric m, double a, double b) {
+  if (std::isnan(a)) return false;
+  if (std::isnan(b)) return true;
+  return metric_higher_is_better(m) ? a > b : a < b;
+}
+}  // namespace
+
+Recommendation recommend(const OutData& d, const Budget& b) {
   Recommendation r;
-  r.rule =
+  r.rule = fmt::format(
       "among the packed SH maps of the main grid (OUT/pack and OUT/sweep/pack-*), the smallest "
-      "size on disk whose mean linear PSNR over the held-out directional lights is >= the budget "
+      "size on disk whose mean {} over the held-out directional lights {} the budget {} "
       "(ties: smaller k); the grid: the one with the fewest lights among the main grid and the "
-      "swept grids whose float fit at the same k also meets the budget";
-  double best_psnr = -1e300;
+      "swept grids whose float fit at the same k also meets the budget; when none meets it, "
+      "none is recommended and the best measured one is named",
+      metric_name(b.metric),
+      metric_higher_is_better(b.metric) ? "is >=" : "is <=", metric_str(b.metric, b.value));
   for (size_t i = 0; i < d.evals.size(); ++i) {
     const MapsEval& e = d.evals[i];
-    if (e.kind != "pack" || !std::isfinite(e.psnr_dir) || (!e.grid.empty() && e.grid != d.grid))
-      continue;
-    if (e.psnr_dir >= budget) {
+    const double v = metric_value(e, b.metric);
+    if (e.kind != "pack" || std::isnan(v) || (!e.grid.empty() && e.grid != d.grid)) continue;
+    if (meets_budget(b.metric, v, b.value)) {
       if (r.eval < 0 || e.bytes < d.evals[r.eval].bytes ||
           (e.bytes == d.evals[r.eval].bytes && e.k < d.evals[r.eval].k))
         r.eval = int(i);
-    } else if (e.psnr_dir > best_psnr) {
-      best_psnr = e.psnr_dir;
+    } else if (r.best < 0 || better(b.metric, v, metric_value(d.evals[r.best], b.metric))) {
       r.best = int(i);
     }
   }
@@ -70,8 +179,8 @@ Recommendation recommend(const OutData& d, double budget) {
     const int k = d.evals[r.eval].k;
     for (const GridEval& g : d.grids)
       for (const MapsEval& f : g.fits)
-        if (f.k == k && std::isfinite(f.psnr_dir) && f.psnr_dir >= budget && f.grid_lights > 0 &&
-            f.grid_lights < r.grid_lights) {
+        if (f.k == k && meets_budget(b.metric, metric_value(f, b.metric), b.value) &&
+            f.grid_lights > 0 && f.grid_lights < r.grid_lights) {
           r.grid = g.spec;
           r.grid_lights = f.grid_lights;
           r.grid_eval_label = f.label;
@@ -80,7 +189,7 @@ Recommendation recommend(const OutData& d, double budget) {
   return r;
 }
 
-AdaptiveK adaptive_k(const OutData& d, double budget) {
+AdaptiveK adaptive_k(const OutData& d, const Budget& b) {
   AdaptiveK a;
   // The fits of the main method at every k (main fit + sweep fits), one per k.
   std::string method = d.main_fit >= 0 ? d.evals[d.main_fit].method : "lsq";
@@ -104,29 +213,26 @@ AdaptiveK adaptive_k(const OutData& d, double budget) {
   a.tile_met.assign(nt, 0);
   double adaptive = 0, pixels = 0;
   for (size_t t = 0; t < nt; ++t) {
-    const int tx = int(t % a.tiles_x), ty = int(t / a.tiles_x);
-    const int w = std::min(h.tile_w, h.width - tx * h.tile_w);
-    const int hh = std::min(h.tile_h, h.height - ty * h.tile_h);
     int k = 0;
     bool met = false, any = false;
     for (const MapsEval* f : fits) {
-      const double nmse = f->tile_nmse[t];
-      if (std::isnan(nmse)) continue;  // no hit pixel in the tile
+      const double v = tile_metric(*f, b.metric, t);
+      if (std::isnan(v)) continue;  // no hit pixel in the tile
       any = true;
-      const double psnr = nmse > 0 ? -10 * std::log10(nmse) : INFINITY;
-      if (psnr >= budget) {
+      if (meets_budget(b.metric, v, b.value)) {
         k = f->k;
         met = true;
         break;
       }
     }
-    if (!any)
-      k = 0;  // nothing visible: no coefficients needed
-    else if (!met)
-      k = fits.back()->k;
-    a.tile_k[t] = k;
+    a.tile_k[t] = met ? k : 0;  // not met: shown apart (tile_met 0), no k
     a.tile_met[t] = any ? (met ? 1 : 0) : 2;
     if (any && !met) ++a.tiles_not_met;
+    if (!met) continue;  // the savings count only the tiles that meet the budget
+    ++a.tiles_met;
+    const int tx = int(t % a.tiles_x), ty = int(t / a.tiles_x);
+    const int w = std::min(h.tile_w, h.width - tx * h.tile_w);
+    const int hh = std::min(h.tile_h, h.height - ty * h.tile_h);
     adaptive += double(w) * hh * k;
     pixels += double(w) * hh;
     a.k_uniform = std::max(a.k_uniform, k);
@@ -143,6 +249,8 @@ json adaptive_to_json(const AdaptiveK& a) {
               {"k_values", a.ks},
               {"tiles", {a.tiles_x, a.tiles_y}},
               {"tile_k", a.tile_k},
+              {"tile_met", a.tile_met},
+              {"tiles_meeting_budget", a.tiles_met},
               {"tiles_not_meeting_budget_at_max_k", a.tiles_not_met},
               {"k_uniform", a.k_uniform},
               {"bytes_adaptive_u8_raw", a.bytes_adaptive},
@@ -150,11 +258,12 @@ json adaptive_to_json(const AdaptiveK& a) {
               {"saving_fraction",
                a.bytes_uniform > 0 ? json(1 - a.bytes_adaptive / a.bytes_uniform) : json(nullptr)},
               {"definition",
-               "per tile, the smallest swept k whose tile PSNR = -10 log10(mean over held-out "
-               "directional lights and hit pixels of MSE/peak^2) meets the budget (the largest k "
-               "when none does; 0 for tiles without hit pixels); storage = sum over tiles of "
-               "pixels * k * 3 bytes (u8, before PNG compression) against one k for all = the "
-               "largest tile k"}};
+               "per tile, the smallest swept k whose tile value of the budget metric (over the "
+               "tile's hit pixels and the held-out directional lights, report_analysis.hpp) "
+               "meets the budget; tile_met: 1 met, 0 not met even at the largest k (tile_k 0), "
+               "2 no hit pixel (tile_k 0); storage counts ONLY the tiles that meet the budget: "
+               "sum over them of pixels * k * 3 bytes (u8, before PNG compression) against one "
+               "k for all of them = their largest k"}};
 }
 
 }  // namespace pano

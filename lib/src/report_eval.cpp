@@ -2,11 +2,13 @@
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 
 #include "panorelight/error.hpp"
+#include "panorelight/image.hpp"
 #include "panorelight/manifest.hpp"
 #include "panorelight/metadata.hpp"
 #include "panorelight/relight.hpp"
@@ -22,6 +24,11 @@ namespace {
 
 std::string join(const std::string& a, const std::string& b) {
   return (fs::path(a) / b).string();
+}
+
+// sRGB-encoded value in [0, 1], as metrics.hpp's sRGB PSNR encodes.
+double srgb01(float v) {
+  return double(linear_to_srgb(std::clamp(v, 0.0f, 1.0f)));
 }
 
 bool same_kind(const Light& a, const Light& b) {
@@ -112,9 +119,11 @@ MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_s
   const PointMap pm = block_points(h.points, join(h.bake_dir, "points.exr"));
   RelightAccum acc(maps.width, maps.height);
   const int tx = h.tiles_x(), ty = h.tiles_y();
-  std::vector<double> tile_sum(size_t(tx) * ty, 0.0);
-  std::vector<size_t> tile_cnt(size_t(tx) * ty, 0);
-  double s_psnr = 0, s_ssim = 0, s_rmse = 0, s_ppsnr = 0;
+  const size_t ntiles = size_t(tx) * ty;
+  std::vector<double> tile_sum(ntiles, 0.0), tile_srgb(ntiles, 0.0), tile_se(ntiles, 0.0),
+      tile_t2(ntiles, 0.0), tile_ss(ntiles, 0.0);
+  std::vector<size_t> tile_cnt(ntiles, 0);
+  double s_psnr = 0, s_ssim = 0, s_rmse = 0, s_ppsnr = 0, s_srgb = 0, s_rel = 0;
   int n_dir = 0, n_pt = 0;
   e.min_value = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < h.lights.size(); ++i) {
@@ -136,18 +145,32 @@ MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_s
       s_psnr += s.psnr;
       s_ssim += s.ssim;
       s_rmse += s.rmse;
+      // sRGB PSNR is +inf for a relit image identical (after encoding) to the truth; the mean
+      // is then +inf too, which meets any budget, as it should.
+      s_srgb += s.srgb_psnr;
+      s_rel += s.rel_rmse;
       e.min_value = std::min(e.min_value, s.min_value);
       const double inv_peak2 = s.peak > 0 ? 1.0 / (s.peak * s.peak) : 0.0;
+      const std::vector<double> smap = ssim_map(relit, h.truth[i], dir);
       for (int y = 0; y < h.height; ++y)
         for (int x = 0; x < h.width; ++x) {
           const size_t p = size_t(y) * h.width + x;
           if (!h.mask.empty() && !h.mask[p]) continue;
           const float* a = relit.px(x, y);
           const float* b = h.truth[i].px(x, y);
-          double se = 0;
-          for (int c = 0; c < 3; ++c) se += double(a[c] - b[c]) * (a[c] - b[c]);
+          double se = 0, sse = 0, t2 = 0;
+          for (int c = 0; c < 3; ++c) {
+            se += double(a[c] - b[c]) * (a[c] - b[c]);
+            const double d = srgb01(a[c]) - srgb01(b[c]);
+            sse += d * d;
+            t2 += double(b[c]) * b[c];
+          }
           const size_t t = size_t(y / h.tile_h) * tx + x / h.tile_w;
           tile_sum[t] += se * inv_peak2 / 3.0;
+          tile_srgb[t] += sse / 3.0;
+          tile_se[t] += se;
+          tile_t2[t] += t2;
+          tile_ss[t] += smap[p];
           tile_cnt[t] += 1;
         }
     } else if (s.peak > 0) {
@@ -162,10 +185,23 @@ MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_s
     e.psnr_dir = s_psnr / n_dir;
     e.ssim_dir = s_ssim / n_dir;
     e.rmse_dir = s_rmse / n_dir;
-    e.tile_nmse.resize(tile_sum.size());
-    for (size_t t = 0; t < tile_sum.size(); ++t)
+    e.srgb_psnr_dir = s_srgb / n_dir;
+    e.rel_rmse_dir = s_rel / n_dir;
+    e.tile_nmse.resize(ntiles);
+    e.tile_srgb_mse.resize(ntiles);
+    e.tile_rel_rmse.resize(ntiles);
+    e.tile_ssim.resize(ntiles);
+    for (size_t t = 0; t < ntiles; ++t) {
       // tile_cnt counts pixels × lights: the mean over both.
-      e.tile_nmse[t] = tile_cnt[t] ? tile_sum[t] / double(tile_cnt[t]) : kNaN;
+      const double n = double(tile_cnt[t]);
+      e.tile_nmse[t] = tile_cnt[t] ? tile_sum[t] / n : kNaN;
+      e.tile_srgb_mse[t] = tile_cnt[t] ? tile_srgb[t] / n : kNaN;
+      e.tile_rel_rmse[t] = !tile_cnt[t]     ? kNaN
+                           : tile_t2[t] > 0 ? std::sqrt(tile_se[t] / tile_t2[t])
+                           : tile_se[t] > 0 ? INFINITY
+                                            : 0.0;  // metrics.hpp: 0/0 → 0, x/0 → inf
+      e.tile_ssim[t] = tile_cnt[t] ? tile_ss[t] / n : kNaN;
+    }
   } else {
     e.min_value = kNaN;
   }

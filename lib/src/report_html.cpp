@@ -120,7 +120,9 @@ void section_k(ReportCtx& c, const OutData& d, json& sj) {
     s.title = e.method;
     bool dup = false;
     for (auto& r : s.rows) dup = dup || int(r[0]) == e.k;
-    if (!dup) s.rows.push_back({double(e.k), e.psnr_dir, e.ssim_dir, e.rmse_dir, e.psnr_point});
+    if (!dup)
+      s.rows.push_back({double(e.k), e.psnr_dir, e.ssim_dir, e.rmse_dir, e.psnr_point,
+                        e.srgb_psnr_dir, e.rel_rmse_dir});
   }
   std::vector<Series> ss, sp;
   json jm = json::object();
@@ -136,7 +138,9 @@ void section_k(ReportCtx& c, const OutData& d, json& sj) {
                       {"psnr_db", num_or_null(r[1])},
                       {"ssim", num_or_null(r[2])},
                       {"rmse", num_or_null(r[3])},
-                      {"psnr_point_db", num_or_null(r[4])}});
+                      {"psnr_point_db", num_or_null(r[4])},
+                      {"srgb_psnr_db", num_or_null(r[5])},
+                      {"rel_rmse", num_or_null(r[6])}});
     jm[m] = rows;
   }
   sj["error_vs_k"] = jm;
@@ -147,33 +151,47 @@ void section_k(ReportCtx& c, const OutData& d, json& sj) {
   }
   std::vector<Series> both = ss;
   for (auto& p : sp) both.push_back(p);
-  const std::string budget = fmt::format(
-      "set arrow from graph 0, first {0} to graph 1, first {0} "
-      "nohead dt 2 lc rgb '#aa0000'\n",
-      c.opt.budget);
-  line_chart(c, "psnr_vs_k", ss, "k (SH coefficients)", "PSNR, held-out directional (dB)", 2,
-             budget);
-  line_chart(c, "ssim_vs_k", ss, "k", "SSIM, held-out directional", 3, "");
+  // The budget line goes on the chart of the budget metric only.
+  const Budget b = report_budget(c.opt.metric, c.opt.budget);
+  auto budget_line = [&](Metric m) {
+    return m != b.metric ? std::string()
+                         : fmt::format(
+                               "set arrow from graph 0, first {0} to graph 1, first {0} "
+                               "nohead dt 2 lc rgb '#aa0000'\n",
+                               b.value);
+  };
+  line_chart(c, "srgb_psnr_vs_k", ss, "k (SH coefficients)", "sRGB PSNR, held-out directional (dB)",
+             6, budget_line(Metric::SrgbPsnr));
+  line_chart(c, "psnr_vs_k", ss, "k (SH coefficients)", "linear PSNR, held-out directional (dB)", 2,
+             budget_line(Metric::Psnr));
+  line_chart(c, "ssim_vs_k", ss, "k", "SSIM, held-out directional", 3, budget_line(Metric::Ssim));
+  line_chart(c, "rel_rmse_vs_k", ss, "k", "relative RMSE, held-out directional", 7,
+             "set logscale y\n" + budget_line(Metric::RelRmse));
   line_chart(c, "rmse_vs_k", ss, "k", "RMSE, held-out directional (linear)", 4, "set logscale y");
-  line_chart(c, "psnr_point_vs_k", sp, "k", "PSNR, held-out point lights (dB)", 5, budget);
+  line_chart(c, "psnr_point_vs_k", sp, "k", "linear PSNR, held-out point lights (dB)", 5,
+             budget_line(Metric::Psnr));
   c.h +=
-      "<p>Mean over the held-out <b>directional</b> lights (linear PSNR, peak = max of the "
-      "truth; SSIM on sRGB luminance; hit pixels only; a light whose truth is black has no PSNR "
-      "and is left out). Dashed red: the budget (" +
-      fmt_num(c.opt.budget, 1) + " dB).</p>\n<div class=\"row\">";
-  for (const char* n : {"psnr_vs_k", "ssim_vs_k", "rmse_vs_k", "psnr_point_vs_k"})
+      "<p>Mean over the held-out <b>directional</b> lights (sRGB PSNR: sRGB-encoded values "
+      "clamped to [0, 1], peak 1; linear PSNR: peak = max of the truth; SSIM on sRGB luminance; "
+      "relative RMSE = RMSE / RMS of the truth; hit pixels only; a light whose truth is black "
+      "is left out). Budget metric: <b>" +
+      metric_name(b.metric) + "</b>; dashed red on its chart: the budget (" +
+      metric_str(b.metric, b.value) + ").</p>\n<div class=\"row\">";
+  for (const char* n : {"srgb_psnr_vs_k", "psnr_vs_k", "ssim_vs_k", "rel_rmse_vs_k", "rmse_vs_k",
+                        "psnr_point_vs_k"})
     if (fs::exists(join(c.charts, c.prefix + n + ".svg")))
       c.h += img_tag("charts/" + c.prefix + n + ".svg", n);
   c.h +=
-      "</div>\n<table><tr><th>method</th><th>k</th><th>PSNR dir (dB)</th><th>SSIM</th>"
-      "<th>RMSE</th><th>PSNR point (dB)</th></tr>\n";
+      "</div>\n<table><tr><th>method</th><th>k</th><th>sRGB PSNR dir (dB)</th>"
+      "<th>linear PSNR dir (dB)</th><th>SSIM</th><th>rel. RMSE</th><th>RMSE</th>"
+      "<th>PSNR point (dB)</th></tr>\n";
   for (auto& s : ss)
     for (auto& r : s.rows)
       c.h += fmt::format(
-          "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-          "</tr>\n",
-          html_escape(s.title), int(r[0]), fmt_num(r[1]), fmt_num(r[2], 4), fmt_num(r[3], 5),
-          fmt_num(r[4]));
+          "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+          "<td>{}</td></tr>\n",
+          html_escape(s.title), int(r[0]), fmt_num(r[5]), fmt_num(r[1]), fmt_num(r[2], 4),
+          fmt_num(r[6], 4), fmt_num(r[3], 5), fmt_num(r[4]));
   c.h += "</table>\n";
   if (by_method.size() < 2)
     c.h +=

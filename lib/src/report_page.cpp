@@ -80,23 +80,29 @@ std::string flat_psnr_note(const OutData& d) {
 namespace {
 
 std::string summary_box(const OutData& d, const ReportOptions& opt) {
-  const Recommendation r = recommend(d, opt.budget);
+  const Budget b = report_budget(opt.metric, opt.budget);
+  const Recommendation r = recommend(d, b);
   std::string s = "<div class=\"rec" + std::string(r.met ? "" : " fail") + "\">";
   if (r.met) {
     const MapsEval& e = d.evals[r.eval];
     s += fmt::format(
-        "Recommended: <b>k = {}, grid {}, format {}</b> — held-out PSNR "
-        "<b>{} dB</b> (budget {} dB), <b>{:.2f} MB</b>, <b>{} frames/s</b> (CPU).",
-        e.k, html_escape(r.grid), html_escape(e.format), fmt_num(e.psnr_dir),
-        fmt_num(opt.budget, 1), double(e.bytes) / 1e6, fmt_num(e.fps, 0));
+        "Recommended: <b>k = {}, grid {}, format {}</b> — held-out {} <b>{}</b> (budget {}), "
+        "linear PSNR {}, SSIM {}, <b>{:.2f} MB</b>, <b>{} frames/s</b> (CPU).",
+        e.k, html_escape(r.grid), html_escape(e.format), metric_name(b.metric),
+        metric_str(b.metric, metric_value(e, b.metric)), metric_str(b.metric, b.value),
+        metric_str(Metric::Psnr, e.psnr_dir), fmt_num(e.ssim_dir, 4), double(e.bytes) / 1e6,
+        fmt_num(e.fps, 0));
   } else if (r.best >= 0) {
     const MapsEval& e = d.evals[r.best];
-    s += fmt::format("No measured configuration meets {} dB; closest k = {}, {}: {} dB.",
-                     fmt_num(opt.budget, 1), e.k, html_escape(e.format), fmt_num(e.psnr_dir));
+    s += fmt::format(
+        "No configuration meets the budget ({} {}); best is k = {}, {} at {} ({:.2f} MB). "
+        "Nothing is recommended.",
+        metric_name(b.metric), metric_str(b.metric, b.value), e.k, html_escape(e.format),
+        metric_str(b.metric, metric_value(e, b.metric)), double(e.bytes) / 1e6);
   } else {
     s += "No recommendation: no packed maps with held-out errors.";
   }
-  return s + "</div>\n" + flat_psnr_note(d);
+  return s + "</div>\n" + (b.metric == Metric::Psnr ? flat_psnr_note(d) : std::string());
 }
 
 // Max |PSNR difference| between pano-relight's compare.json and this report's evaluation of
@@ -136,12 +142,17 @@ nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
   json outs_j = json::array();
   for (const auto& o : opt.outs) outs_j.push_back(o);
   rj["params"] = {{"outs", outs_j},
-                  {"budget_db", opt.budget},
+                  {"metric", opt.metric},
+                  {"budget", opt.budget},
                   {"lights", opt.lights_file},
                   {"fps_seconds", opt.fps_seconds},
                   {"threads", c.threads}};
-  rj["budget_rule"] =
-      "met when the mean linear PSNR over the held-out directional lights is >= budget";
+  const Budget bud = report_budget(opt.metric, opt.budget);
+  rj["budget"] = budget_json(bud);
+  rj["budget_rule"] = fmt::format(
+      "met when the mean {} over the held-out directional lights is {} {} (report_analysis.hpp)",
+      metric_name(bud.metric),
+      metric_higher_is_better(bud.metric) ? ">=" : "<=", metric_str(bud.metric, bud.value));
   json scenes = json::array();
 
   std::string body;
@@ -211,9 +222,9 @@ nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
       std::string(kStyle) + "</style>\n" + kCheck + "\n</head>\n<body>\n";
   page += fmt::format(
       "<h1>panorelight reconstruction-error report</h1>\n<p class=\"small\">{} "
-      "{} · budget {} dB · every figure measured from the build folders "
-      "(report.json holds the numbers) · <span id=\"check\"></span></p>\n",
-      html_escape(tool), PANO_VERSION, fmt_num(opt.budget, 1));
+      "{} · budget metric <b>{}</b>, budget <b>{}</b> · every figure measured from the build "
+      "folders (report.json holds the numbers) · <span id=\"check\"></span></p>\n",
+      html_escape(tool), PANO_VERSION, metric_name(bud.metric), metric_str(bud.metric, bud.value));
   page += body + "</body>\n</html>\n";
   write_file_atomic((fs::path(opt.out_dir) / "index.html").string(), page);
   write_json_file((fs::path(opt.out_dir) / "report.json").string(), rj);

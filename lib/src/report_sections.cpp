@@ -326,8 +326,19 @@ void section_stability(ReportCtx& c, const OutData& d, json& sj) {
 // ---- section 6: the recommendation ----------------------------------------------------------
 void section_recommend(ReportCtx& c, const OutData& d, json& sj) {
   c.h += "<h3>6. Recommendation</h3>\n";
-  const Recommendation r = recommend(d, c.opt.budget);
-  json j{{"budget_db", c.opt.budget}, {"rule", r.rule}, {"met", r.met}};
+  const Budget b = report_budget(c.opt.metric, c.opt.budget);
+  const Recommendation r = recommend(d, b);
+  json j = budget_json(b);
+  j["rule"] = r.rule;
+  j["met"] = r.met;
+  auto figures = [&](const MapsEval& e) {
+    return fmt::format(
+        "sRGB PSNR {}, linear PSNR {}, SSIM {}, relative RMSE {}, <b>{:.2f} MB</b> on disk, "
+        "<b>{} frames/s</b> CPU relight; point lights {} dB",
+        metric_str(Metric::SrgbPsnr, e.srgb_psnr_dir), metric_str(Metric::Psnr, e.psnr_dir),
+        fmt_num(e.ssim_dir, 4), fmt_num(e.rel_rmse_dir, 4), double(e.bytes) / 1e6,
+        fmt_num(e.fps, 0), fmt_num(e.psnr_point));
+  };
   if (r.met) {
     const MapsEval& e = d.evals[r.eval];
     j["k"] = e.k;
@@ -335,69 +346,91 @@ void section_recommend(ReportCtx& c, const OutData& d, json& sj) {
     j["grid"] = r.grid;
     j["grid_lights"] = r.grid_lights;
     j["method"] = e.method;
-    j["psnr_db"] = e.psnr_dir;
+    j["value"] = num_or_null(metric_value(e, b.metric));
+    j["psnr_db"] = num_or_null(e.psnr_dir);
+    j["srgb_psnr_db"] = num_or_null(e.srgb_psnr_dir);
+    j["rel_rmse"] = num_or_null(e.rel_rmse_dir);
     j["ssim"] = num_or_null(e.ssim_dir);
     j["bytes"] = e.bytes;
     j["cpu_fps"] = num_or_null(e.fps);
     j["psnr_point_db"] = num_or_null(e.psnr_point);
     j["dir"] = e.label;
     c.h += fmt::format(
-        "<div class=\"rec\"><b>k = {}, grid {} ({} lights), format {}</b> "
-        "({}): held-out directional PSNR <b>{} dB</b> (budget {} dB), SSIM {}, "
-        "<b>{:.2f} MB</b> on disk, <b>{} frames/s</b> CPU relight; point lights "
-        "{} dB.</div>\n",
+        "<div class=\"rec\"><b>k = {}, grid {} ({} lights), format {}</b> ({}): held-out "
+        "directional {} <b>{}</b> (budget {}); {}.</div>\n",
         e.k, html_escape(r.grid), r.grid_lights, html_escape(e.format), html_escape(e.method),
-        fmt_num(e.psnr_dir), fmt_num(c.opt.budget, 1), fmt_num(e.ssim_dir, 4),
-        double(e.bytes) / 1e6, fmt_num(e.fps, 0), fmt_num(e.psnr_point));
+        metric_name(b.metric), metric_str(b.metric, metric_value(e, b.metric)),
+        metric_str(b.metric, b.value), figures(e));
   } else if (r.best >= 0) {
     const MapsEval& e = d.evals[r.best];
-    j["closest"] = eval_to_json(e);
+    j["best"] = eval_to_json(e);
     c.h += fmt::format(
-        "<div class=\"rec fail\">No measured configuration meets the budget of "
-        "{} dB. Closest: k = {}, {} ({}), {} dB, {:.2f} MB, {} frames/s.</div>\n",
-        fmt_num(c.opt.budget, 1), e.k, html_escape(e.format), html_escape(e.method),
-        fmt_num(e.psnr_dir), double(e.bytes) / 1e6, fmt_num(e.fps, 0));
+        "<div class=\"rec fail\">No configuration meets the budget ({} {}); best is k = {}, "
+        "{} ({}) at {}: {}. Nothing is recommended.</div>\n",
+        metric_name(b.metric), metric_str(b.metric, b.value), e.k, html_escape(e.format),
+        html_escape(e.method), metric_str(b.metric, metric_value(e, b.metric)), figures(e));
   } else {
     c.h += "<p class=\"nodata\">No data: no packs with held-out errors.</p>\n";
   }
-  c.h += "<p class=\"small\">Rule: " + html_escape(r.rule) + ".</p>\n" + flat_psnr_note(d);
+  c.h += "<p class=\"small\">Rule: " + html_escape(r.rule) + ".</p>\n" +
+         (b.metric == Metric::Psnr ? flat_psnr_note(d) : std::string());
   sj["recommendation"] = j;
 }
 
 // ---- section 7: adaptive k ------------------------------------------------------------------
 void section_adaptive(ReportCtx& c, const OutData& d, json& sj) {
   c.h += "<h3>7. Adaptive k</h3>\n";
-  const AdaptiveK a = adaptive_k(d, c.opt.budget);
-  sj["adaptive_k"] = adaptive_to_json(a);
+  const Budget b = report_budget(c.opt.metric, c.opt.budget);
+  const AdaptiveK a = adaptive_k(d, b);
+  json aj = adaptive_to_json(a);
+  if (!aj.is_null()) aj["budget"] = budget_json(b);
+  sj["adaptive_k"] = aj;
   if (a.ks.empty()) {
     c.h +=
         "<p class=\"nodata\">No data: needs fits at two or more k of the main method "
         "(OUT/sweep/fit-*).</p>\n";
     return;
   }
+  // The map: the tile's k where met; -1 (grey) where the budget is not met even at the
+  // largest k; 0 where the tile has no hit pixel.
   std::string m = "$m << EOD\n";
   for (int y = 0; y < a.tiles_y; ++y) {
-    for (int x = 0; x < a.tiles_x; ++x)
-      m += fmt::format("{} ", a.tile_k[size_t(y) * a.tiles_x + x]);
+    for (int x = 0; x < a.tiles_x; ++x) {
+      const size_t t = size_t(y) * a.tiles_x + x;
+      m += fmt::format("{} ", a.tile_met[t] == 0 ? -1 : a.tile_k[t]);
+    }
     m += "\n";
   }
   m += "EOD\n";
   std::string ks;
   for (int k : a.ks) ks += fmt::format("{} ", k);
   const int h = std::max(200, std::min(600, 80 + 760 * a.tiles_y / std::max(1, a.tiles_x)));
+  // Palette: grey at -1 (not met), black at 0 (no hit pixel), then dark to bright over k.
+  const int kmax = std::max(1, a.ks.back());
   gnuplot_svg(c.opt.gnuplot, c.charts, c.prefix + "adaptive_k",
-              m + "set yrange [] reverse\nset size ratio -1\nunset grid\nset xlabel 'tile x'\n"
-                  "set ylabel 'tile y'\nset cblabel 'smallest k meeting the budget'\n"
-                  "set palette rgbformulae 30,31,32\nplot $m matrix w image notitle\n",
+              m +
+                  fmt::format("set cbrange [-1:{0}]\nset palette defined (-1 '#bbbbbb', -0.01 "
+                              "'#bbbbbb', 0 '#000000', 1 '#1a0a5e', {0} '#ffe14d')\n",
+                              kmax) +
+                  "set yrange [] reverse\nset size ratio -1\nunset grid\nset xlabel 'tile x'\n"
+                  "set ylabel 'tile y'\nset cblabel 'smallest k meeting the budget "
+                  "(grey -1: not met)'\nplot $m matrix w image notitle\n",
               900, h);
+  const double saved = a.bytes_uniform > 0 ? 100 * (1 - a.bytes_adaptive / a.bytes_uniform) : 0.0;
   c.h += fmt::format(
-      "<p>Per {}x{}-pixel tile, the smallest k among {}({}) meeting {} dB over the held-out "
-      "directional lights; {} tile(s) miss it even at k = {}. Storage at 8 bits (raw, 3 bytes "
-      "per coefficient and pixel): adaptive <b>{:.2f} MB</b> against <b>{:.2f} MB</b> for one "
-      "k = {} everywhere: <b>{:.0f}% saved</b>.</p>",
-      d.heldout.tile_w, d.heldout.tile_h, ks, html_escape(a.method), fmt_num(c.opt.budget, 1),
-      a.tiles_not_met, a.ks.back(), a.bytes_adaptive / 1e6, a.bytes_uniform / 1e6, a.k_uniform,
-      a.bytes_uniform > 0 ? 100 * (1 - a.bytes_adaptive / a.bytes_uniform) : 0.0);
+      "<p>Per {}x{}-pixel tile, the smallest k among {}({}) whose tile {} over the held-out "
+      "directional lights meets the budget ({}). <b>{} tile(s) meet it</b>; <b>{} tile(s) never "
+      "meet it</b>, even at k = {} (grey on the map).",
+      d.heldout.tile_w, d.heldout.tile_h, ks, html_escape(a.method), metric_name(b.metric),
+      metric_str(b.metric, b.value), a.tiles_met, a.tiles_not_met, a.ks.back());
+  if (a.tiles_met > 0)
+    c.h += fmt::format(
+        " Storage at 8 bits (raw, 3 bytes per coefficient and pixel), counting <b>only the "
+        "tiles that meet the budget</b>: adaptive <b>{:.2f} MB</b> against <b>{:.2f} MB</b> for "
+        "one k = {} over those tiles: <b>{:.0f}% saved</b>.</p>",
+        a.bytes_adaptive / 1e6, a.bytes_uniform / 1e6, a.k_uniform, saved);
+  else
+    c.h += " No tile meets the budget, so there is no saving to report.</p>";
   c.h += img_tag("charts/" + c.prefix + "adaptive_k.svg", "adaptive k", "wide") + "\n";
 }
 

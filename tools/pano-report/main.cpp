@@ -19,7 +19,14 @@ int main(int argc, char** argv) {
                  "the primary one")
       ->required();
   app.add_option("-o,--output", o.out_dir, "Report folder (e.g. OUT/report)")->required();
-  app.add_option("--budget", o.budget, "PSNR budget in dB (held-out directional lights, mean)")
+  app.add_option("--metric", o.metric,
+                 "Budget metric (mean over held-out directional lights): srgb-psnr (dB, sRGB "
+                 "values, peak 1: tracks visible error), psnr (dB, linear, peak = max of the "
+                 "truth), rel-rmse (lower is better) or ssim")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"psnr", "srgb-psnr", "rel-rmse", "ssim"}));
+  app.add_option("--budget", o.budget,
+                 "Budget in the metric's unit (dB for the PSNRs; met when >=, rel-rmse: <=)")
       ->capture_default_str();
   app.add_option("--lights", o.lights_file,
                  "Held-out light list with 'name'/'case' tags (default: the one the bake "

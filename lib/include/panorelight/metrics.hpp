@@ -51,6 +51,8 @@ double srgb_psnr(const Image& a, const Image& b, const PixelMask& mask = {},
                  const std::string& file = "");
 double ssim(const Image& a, const Image& b, const PixelMask& mask = {},
             const std::string& file = "");
+// The SSIM map (W·H values, the per-pixel index of the mean above; every pixel).
+std::vector<double> ssim_map(const Image& a, const Image& b, const std::string& file = "");
 // |a − b| per channel (R G B), zero outside the mask.
 Image error_map(const Image& a, const Image& b, const PixelMask& mask = {},
                 const std::string& file = "");

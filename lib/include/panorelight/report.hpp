@@ -12,10 +12,11 @@
 // formula, + emissive, unclamped; metrics over hit pixels. Relit frames/s: the time of
 // relight_weights for one directional light over the whole panorama (float maps; the 8-bit
 // byte path for u8 packs), repeated for at least `fps_seconds`, at the process's thread count.
-// The budget is met when the MEAN linear PSNR over the held-out DIRECTIONAL lights is ≥
-// budget (lights whose truth is black everywhere, peak 0, have no PSNR and are left out of
-// every mean; point lights are outside what the tiles saw and are reported apart; the rule is
-// printed in the report). Nothing is invented: a section with no data says so.
+// The budget is met when the MEAN of the chosen metric (--metric, default srgb-psnr; see
+// report_analysis.hpp) over the held-out DIRECTIONAL lights meets the budget (lights whose truth is
+// black everywhere, peak 0, have no PSNR and are left out of every mean; point lights are outside
+// what the tiles saw and are reported apart; the rule is printed in the report). Nothing is
+// invented: a section with no data says so.
 //
 // Outputs (atomic): report/index.html, report/report.json (written last), report/charts/*.svg
 // (gnuplot, terminal svg, fixed size and font: deterministic for equal data),
@@ -29,11 +30,12 @@
 namespace pano {
 
 struct ReportOptions {
-  std::vector<std::string> outs;  // OUT folders; the first is the primary scene build
-  std::string out_dir;            // report folder
-  double budget = 30;             // PSNR budget, dB
-  std::string lights_file;        // held-out light list with "name"/"case" tags ("" = none)
-  double fps_seconds = 0.2;       // minimum timing per measurement
+  std::vector<std::string> outs;     // OUT folders; the first is the primary scene build
+  std::string out_dir;               // report folder
+  std::string metric = "srgb-psnr";  // budget metric (report_analysis.hpp): psnr|srgb-psnr|...
+  double budget = 30;                // in the metric's unit (dB for the PSNRs)
+  std::string lights_file;           // held-out light list with "name"/"case" tags ("" = none)
+  double fps_seconds = 0.2;          // minimum timing per measurement
   std::string gnuplot = "gnuplot";
   bool progress = false;
 };

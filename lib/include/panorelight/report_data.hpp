@@ -53,10 +53,14 @@ struct MapsEval {
   double fps = kNaN;   // CPU directional relight frames/s
   std::vector<CompareStats> lights;
   double psnr_dir = kNaN, ssim_dir = kNaN, rmse_dir = kNaN, psnr_point = kNaN, min_value = kNaN;
-  int black_lights = 0;           // held-out lights whose truth is black (peak 0): no PSNR
-  std::vector<double> tile_nmse;  // per tile: mean over directional lights of MSE / peak²
-  std::vector<double> band_rms;   // RMS of the coefficients of each band l (over pixels, RGB)
-  nlohmann::ordered_json meta;    // fit.json or pack.json
+  double srgb_psnr_dir = kNaN, rel_rmse_dir = kNaN;  // means over directional lights
+  int black_lights = 0;               // held-out lights whose truth is black (peak 0): no PSNR
+  std::vector<double> tile_nmse;      // per tile: mean over directional lights of MSE / peak²
+  std::vector<double> tile_srgb_mse;  // per tile: mean of the sRGB-encoded squared error
+  std::vector<double> tile_rel_rmse;  // per tile: sqrt(Σ se / Σ truth²) over lights, pixels
+  std::vector<double> tile_ssim;      // per tile: mean of the SSIM maps over lights, pixels
+  std::vector<double> band_rms;       // RMS of the coefficients of each band l (over pixels, RGB)
+  nlohmann::ordered_json meta;        // fit.json or pack.json
 };
 
 // Loads `dir` (load_shmaps), relights every held-out light, compares (metrics.hpp), times
