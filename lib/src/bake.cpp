@@ -12,7 +12,9 @@
 #include "panorelight/fsutil.hpp"
 #include "panorelight/hash.hpp"
 #include "panorelight/lightgrid.hpp"
+#include "panorelight/memlimit.hpp"
 #include "panorelight/metadata.hpp"
+#include "panorelight/parallel.hpp"
 #include "panorelight/tiles.hpp"
 
 namespace fs = std::filesystem;
@@ -126,6 +128,13 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
     m.params["warning"] = "no camera and no --eye: eye at the centre of the scene's bounds";
   m.bake_hash = compute_bake_hash(m);
 
+  check_max_memory(
+      scene_file,
+      bake_memory_estimate(o.pano.width, o.pano.height, m.grid.size(), !o.tiles_dir.empty(),
+                           o.tile_w, o.tile_h, thread_count()),
+      o.max_memory,
+      fmt::format("{}x{} pixels, {} threads", o.pano.width, o.pano.height, thread_count()));
+
   // Output folder; an old manifest goes first so a failed run never looks finished.
   make_dirs(out_dir);
   check_writable_dir(out_dir);
@@ -133,6 +142,9 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
   fs::remove(fs::path(out_dir) / "manifest.json", ec);
   if (o.write_ref) make_dirs((fs::path(out_dir) / "ref").string());
   if (!heldout.empty()) make_dirs((fs::path(out_dir) / "heldout").string());
+  // Temporaries a killed (kill -9) earlier run left behind.
+  for (const char* sub : {"", "ref", "heldout"})
+    remove_stale_temporaries((fs::path(out_dir) / sub).string());
 
   auto t0 = std::chrono::steady_clock::now();
   Baker baker(scene, o.pano, m.eye);

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -111,6 +112,25 @@ void make_dirs(const std::string& dir) {
   fs::create_directories(dir, ec);
   if (ec) throw_io(dir, "cannot create directory: {}", ec.message());
   if (!fs::is_directory(dir, ec)) throw_io(dir, "not a directory");
+}
+
+int remove_stale_temporaries(const std::string& dir) {
+  std::error_code ec;
+  int n = 0;
+  for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator();
+       it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    size_t at = name.rfind(".tmp.");
+    if (name.empty() || name[0] != '.' || at == std::string::npos || at + 5 >= name.size() ||
+        name.find_first_not_of("0123456789", at + 5) != std::string::npos)
+      continue;
+    long pid = std::strtol(name.c_str() + at + 5, nullptr, 10);
+    if (pid <= 0 || pid == long(getpid())) continue;
+    if (::kill(pid_t(pid), 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to ask)
+    std::error_code rm;
+    if (fs::remove(it->path(), rm)) ++n;
+  }
+  return n;
 }
 
 void check_writable_dir(const std::string& dir) {

@@ -44,8 +44,8 @@ uint64_t peak_rss_bytes() {
   return uint64_t(ru.ru_maxrss) * 1024;  // Linux: kilobytes
 }
 
-uint64_t parse_memory_size(const std::string& s) {
-  if (s.empty()) throw_usage("bad --memory '': expected e.g. 1G, 512M, 64K or bytes");
+uint64_t parse_memory_size(const std::string& s, const std::string& option) {
+  if (s.empty()) throw_usage("bad {} '': expected e.g. 1G, 512M, 64K or bytes", option);
   size_t n = s.size();
   uint64_t mult = 1;
   char last = char(std::toupper(static_cast<unsigned char>(s[n - 1])));
@@ -56,14 +56,14 @@ uint64_t parse_memory_size(const std::string& s) {
                          : (1ull << 40);
     --n;
   }
-  if (n == 0 || n > 12) throw_usage("bad --memory '{}': expected e.g. 1G, 512M, 64K or bytes", s);
+  if (n == 0 || n > 12) throw_usage("bad {} '{}': expected e.g. 1G, 512M, 64K or bytes", option, s);
   uint64_t v = 0;
   for (size_t i = 0; i < n; ++i) {
     if (s[i] < '0' || s[i] > '9')
-      throw_usage("bad --memory '{}': expected e.g. 1G, 512M, 64K or bytes", s);
+      throw_usage("bad {} '{}': expected e.g. 1G, 512M, 64K or bytes", option, s);
     v = v * 10 + uint64_t(s[i] - '0');
   }
-  if (v == 0) throw_usage("bad --memory '{}': must be positive", s);
+  if (v == 0) throw_usage("bad {} '{}': must be positive", option, s);
   return v * mult;
 }
 
@@ -141,9 +141,9 @@ RebinStats rebin(const std::string& bake_dir, const std::string& tiles_dir, cons
   st.working_set = rebin_working_set(L.width, L.tile_w, L.tile_h, N, threads);
   if (st.working_set > o.memory)
     throw_usage(
-        "--memory {} bytes is too small: one band of {} lights ({}x{} pixels) needs {} "
-        "bytes ({} MiB) with {} threads",
-        o.memory, N, L.width, L.tile_h, st.working_set, (st.working_set + 1048575) >> 20, threads);
+        "estimated working set {} bytes ({} MiB: one band of {} lights, {}x{} pixels, {} "
+        "threads) exceeds --memory/--max-memory {} bytes",
+        st.working_set, (st.working_set + 1048575) >> 20, N, L.width, L.tile_h, threads, o.memory);
 
   // Every ref image checked before anything is written.
   parallel_blocks(N, 16, [&](size_t lo, size_t hi) {

@@ -9,6 +9,7 @@
 #include "panorelight/error.hpp"
 #include "panorelight/fsutil.hpp"
 #include "panorelight/hash.hpp"
+#include "panorelight/memlimit.hpp"
 #include "panorelight/metadata.hpp"
 #include "panorelight/metrics.hpp"
 #include "panorelight/progress.hpp"
@@ -121,6 +122,9 @@ RelightResult run_relight(const RelightJob& job) {
   if (!job.view.empty()) view = parse_view(job.view);
   Inputs in = load_inputs(job);
   const ShMaps& maps = in.maps;
+  check_max_memory(
+      job.maps_dir, relight_memory_estimate(maps.width, maps.height, maps.k, bool(in.points)),
+      job.max_memory, fmt::format("{}x{} pixels, k = {} SH maps", maps.width, maps.height, maps.k));
   make_dirs(job.out_dir);
   check_writable_dir(job.out_dir);
 

@@ -13,6 +13,7 @@
 #include "panorelight/fsutil.hpp"
 #include "panorelight/hash.hpp"
 #include "panorelight/image.hpp"
+#include "panorelight/memlimit.hpp"
 #include "panorelight/metadata.hpp"
 #include "panorelight/parallel.hpp"
 #include "panorelight/progress.hpp"
@@ -280,6 +281,11 @@ json fit_tile_store(const std::string& tiles_dir, const std::string& out_dir, Fi
   const int k = P.k;
   const int W = L.width, H = L.height;
   const size_t ntiles = L.tile_count();
+  check_max_memory(tiles_json,
+                   fit_memory_estimate(W, H, k, L.tile_w, L.tile_h, L.lights, thread_count()),
+                   opt.max_memory,
+                   fmt::format("{}x{} pixels, k = {}, {} lights, {} threads", W, H, k, L.lights,
+                               thread_count()));
 
   Image maps(W, H, {});
   maps.channels.clear();

@@ -155,6 +155,7 @@ TileStoreWriter::TileStoreWriter(const std::string& dir, const TileLayout& layou
   if (bake.bake_hash.size() != 16)
     throw_input(dir, "tile store: bake_hash '{}' is not 16 hex digits", bake.bake_hash);
   make_dirs(dir);
+  remove_stale_temporaries(dir);  // left by a killed (kill -9) earlier run
   std::string bin_path = (fs::path(dir) / "tiles.bin").string();
   impl_->bin = std::make_unique<AtomicFile>(bin_path);
   impl_->fd = ::open(impl_->bin->tmp_path().c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);

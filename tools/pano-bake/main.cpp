@@ -8,6 +8,7 @@
 #include "cli.hpp"
 #include "panorelight/bake.hpp"
 #include "panorelight/lightgrid.hpp"
+#include "panorelight/memlimit.hpp"
 #include "panorelight/panorama.hpp"
 #include "panorelight/progress.hpp"
 #include "panorelight/scene.hpp"
@@ -23,6 +24,7 @@ struct Options {
   std::string compression = "zip:1";
   std::string tiles, tile = "16x16";
   bool no_ref = false;
+  std::string max_memory = "none";
 };
 
 }  // namespace
@@ -55,8 +57,14 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"zip", "zips", "piz", "rle", "none", "zip:1", "zip:2", "zip:3",
                              "zip:4", "zip:5", "zip:6", "zip:7", "zip:8", "zip:9"}));
 
+  app.add_option(
+      "--max-memory", o.max_memory,
+      "Refuse up front (exit 1, before any output) when the estimated peak memory exceeds this: "
+      "none, or bytes with K/M/G suffixes (binary)");
+
   return cli.run(argc, argv, [&] {
     pano::BakeOptions b;
+    b.max_memory = pano::parse_max_memory(o.max_memory);
     b.pano.mapping = pano::parse_mapping(o.mapping);
     pano::parse_size(o.size, b.pano.width, b.pano.height);
     b.grid = o.grid;

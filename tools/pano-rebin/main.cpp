@@ -28,7 +28,9 @@ int main(int argc, char** argv) {
       .add_option("-o,--output", o.out, "Tile store folder; with --mosaic a .exr file or a folder")
       ->required();
   cli.app.add_option("--tile", o.tile, "Tile size WxH in pixels");
-  cli.app.add_option("--memory", o.memory, "Working-set cap (K/M/G suffixes, binary)");
+  cli.app.add_option("--memory,--max-memory", o.memory,
+                     "Working-set cap (bytes or K/M/G suffixes, binary); an estimate above it "
+                     "is refused up front with exit 1");
   cli.app.add_option("--mosaic", o.mosaic,
                      "X,Y: write pixel (X, Y)'s tile as an image over light directions instead");
   return cli.run(argc, argv, [&] {

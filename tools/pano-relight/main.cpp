@@ -1,6 +1,7 @@
 // pano-relight — CPU relighting of SH maps under directional, point and environment lights,
 // with optional comparison against held-out ground truth (lib: relight_job.hpp).
 #include "cli.hpp"
+#include "panorelight/memlimit.hpp"
 #include "panorelight/relight_job.hpp"
 
 int main(int argc, char** argv) {
@@ -27,7 +28,12 @@ int main(int argc, char** argv) {
   auto* o_each = app.add_flag("--each", each, "One image per light in file order (default)");
   auto* o_sum = app.add_flag("--sum", job.sum, "One image: all lights + environment summed");
   o_each->excludes(o_sum);
+  std::string max_memory = "none";
+  app.add_option("--max-memory", max_memory,
+                 "Refuse up front (exit 1, before any output) when the estimated peak memory "
+                 "exceeds this: none, or bytes with K/M/G suffixes (binary)");
   return cli.run(argc, argv, [&] {
+    job.max_memory = pano::parse_max_memory(max_memory);
     job.progress = cli.progress();
     pano::run_relight(job);
   });

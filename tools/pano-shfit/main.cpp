@@ -1,6 +1,7 @@
 // pano-shfit: fits k SH maps to a tile store (lib: shfit.hpp).
 #include "cli.hpp"
 #include "panorelight/error.hpp"
+#include "panorelight/memlimit.hpp"
 #include "panorelight/progress.hpp"
 #include "panorelight/sh.hpp"
 #include "panorelight/shfit.hpp"
@@ -11,6 +12,7 @@ struct Options {
   int k = 16;
   std::string method = "auto";  // lsq, or ridge on ill-conditioned grids
   std::string window = "none";
+  std::string max_memory = "none";
 };
 }  // namespace
 
@@ -28,9 +30,14 @@ int main(int argc, char** argv) {
                      "auto | quadrature | lsq | ridge:LAMBDA (auto: lsq, or ridge:0.01 on "
                      "ill-conditioned/hemisphere grids)");
   cli.app.add_option("--window", o.window, "none | hanning | lanczos | sloan:LAMBDA");
+  cli.app.add_option(
+      "--max-memory", o.max_memory,
+      "Refuse up front (exit 1, before any output) when the estimated peak memory exceeds this: "
+      "none, or bytes with K/M/G suffixes (binary)");
   return cli.run(argc, argv, [&] {
     pano::FitOptions fo;
     fo.k = o.k;
+    fo.max_memory = pano::parse_max_memory(o.max_memory);
     if (pano::sh_band_for_count(o.k) < 0)
       pano::throw_usage("k must be a square 1..64 (got {})", o.k);
     if (o.method != "auto") pano::parse_fit_method(o.method, fo);

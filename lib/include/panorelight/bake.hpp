@@ -86,6 +86,7 @@ struct BakeOptions {
       "zip:1";            // EXR compression (lossless: zip[:level], zips, piz, rle, none)
   std::string tiles_dir;  // fused tile store ("" = none)
   int tile_w = 16, tile_h = 16;
+  uint64_t max_memory = 0;  // --max-memory: refuse up front above it (0 = no cap; memlimit.hpp)
 };
 
 struct BakeResult {

@@ -36,6 +36,9 @@ void write_file_atomic(const std::string& path, std::string_view bytes);
 std::string read_file(const std::string& path);
 // Creates a directory (and parents); throws Error IO when impossible (e.g. unwritable).
 void make_dirs(const std::string& dir);
+// Removes AtomicFile temporaries "<dir>/.<name>.tmp.<pid>" whose process no longer exists
+// (left by a kill -9); a missing folder is fine. Not recursive; returns the number removed.
+int remove_stale_temporaries(const std::string& dir);
 // Checks `dir` is writable by creating and removing a probe file; throws Error IO.
 void check_writable_dir(const std::string& dir);
 

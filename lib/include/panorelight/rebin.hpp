@@ -39,7 +39,7 @@ struct RebinStats {
 };
 
 // Parses "1G", "512M", "64K", "1000000" (binary multiples: K = 1024); throws Error Usage.
-uint64_t parse_memory_size(const std::string& s);
+uint64_t parse_memory_size(const std::string& s, const std::string& option = "--memory");
 // Parses "16x16" (1..4096 each); throws Error Usage.
 void parse_tile_size(const std::string& s, int& w, int& h);
 

@@ -32,6 +32,7 @@ struct RelightJob {
   double max_rmse = -1;  // < 0: off; else exit 4 when any light's RMSE exceeds it
   std::string tool = "pano-relight";
   bool progress = false;
+  uint64_t max_memory = 0;  // --max-memory: refuse before any output above it (0 = no cap)
 };
 
 struct RelightResult {

@@ -53,6 +53,7 @@ struct FitOptions {
   bool method_given = false;  // false: lsq, or ridge:kDefaultHemiLambda on hemisphere grids
   ShWindow window = ShWindow::None;
   double window_lambda = 0.0;  // sloan Λ
+  uint64_t max_memory = 0;     // --max-memory: refuse up front above it (0 = no cap)
 };
 
 // "quadrature", "lsq", "ridge:0.01" (λ ≥ 0 finite); throws Error Usage.
