@@ -72,8 +72,8 @@ std::string flat_psnr_note(const OutData& d) {
       "<p class=\"nodata\">Caution: the held-out linear PSNR hardly changes with k ({:.2f} to "
       "{:.2f} dB over {} fits) while SSIM goes from {:.3f} to {:.3f}: the PSNR's peak (the "
       "brightest truth pixel) dwarfs the errors, so the budget is met by the smallest model "
-      "although the relit images are far from the truth (section 5). Raise --budget or read "
-      "SSIM and the images.</p>\n",
+      "although the relit images are far from the truth (section 5). Use --metric srgb-psnr "
+      "(the default) or ssim, or read the images.</p>\n",
       pmin, pmax, n, smin, smax);
 }
 

@@ -409,12 +409,13 @@ void section_adaptive(ReportCtx& c, const OutData& d, json& sj) {
   const int kmax = std::max(1, a.ks.back());
   gnuplot_svg(c.opt.gnuplot, c.charts, c.prefix + "adaptive_k",
               m +
-                  fmt::format("set cbrange [-1:{0}]\nset palette defined (-1 '#bbbbbb', -0.01 "
+                  fmt::format("set xrange [-0.5:{1}]\nset cbrange [-1:{0}]\nset palette defined "
+                              "(-1 '#bbbbbb', -0.01 "
                               "'#bbbbbb', 0 '#000000', 1 '#1a0a5e', {0} '#ffe14d')\n",
-                              kmax) +
+                              kmax, a.tiles_x - 0.5) +
                   "set yrange [] reverse\nset size ratio -1\nunset grid\nset xlabel 'tile x'\n"
-                  "set ylabel 'tile y'\nset cblabel 'smallest k meeting the budget "
-                  "(grey -1: not met)'\nplot $m matrix w image notitle\n",
+                  "set ylabel 'tile y'\nset cblabel 'smallest k meeting the budget; grey: never'\n"
+                  "plot $m matrix w image notitle\n",
               900, h);
   const double saved = a.bytes_uniform > 0 ? 100 * (1 - a.bytes_adaptive / a.bytes_uniform) : 0.0;
   c.h += fmt::format(
