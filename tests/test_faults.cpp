@@ -98,12 +98,14 @@ size_t count_files(const std::string& dir, const std::regex& re) {
 const std::regex kTmp(R"(\..*\.tmp\.[0-9]+)");
 const std::regex kExr(R"([0-9]+\.exr)");
 
-// The small pipeline every fault case starts from: bake -> tiles -> fit -> pack, in one
-// folder shared by the test cases (made once).
+// The small pipeline the output-folder and memory cases start from: bake -> tiles -> fit ->
+// pack, in one folder shared by the test cases (made once per process, only when needed:
+// ctest runs each case in its own process).
 class Faults : public ::testing::Test {
  protected:
   static std::string root;
-  static void SetUpTestSuite() {
+  static void pipeline() {
+    if (!root.empty()) return;
     root = temp_dir("faults");
     auto ok = [](const RunResult& r) {
       if (r.exit_code != 0) ADD_FAILURE() << r.err;
@@ -135,6 +137,7 @@ std::string Faults::root;
 // -o under a regular file (ENOTDIR; root ignores chmod, so a mode-0555 folder would not
 // stop it): exit 3 and "<tool>: error: <path under afile>: ...", nothing written.
 TEST_F(Faults, UnwritableOutputFolderExit3) {
+  pipeline();
   const std::string out = root + "/afile/sub";
   for (auto& [tool, args] : writers(out)) {
     RunResult r = run_tool(tool, args);
@@ -147,6 +150,7 @@ TEST_F(Faults, UnwritableOutputFolderExit3) {
 
 // /proc refuses new files even for root.
 TEST_F(Faults, ProcOutputFolderExit3) {
+  pipeline();
   for (auto& [tool, args] : writers("/proc/pano-faults")) {
     RunResult r = run_tool(tool, args);
     EXPECT_EQ(r.exit_code, 3) << tool << ": " << r.err;
@@ -158,6 +162,7 @@ TEST_F(Faults, ProcOutputFolderExit3) {
 // A full disk: a 64 KiB tmpfs (needs mount rights; skipped with the reason otherwise). Every
 // writer fails with exit 3 and leaves neither a temporary nor a final-looking output.
 TEST_F(Faults, FullDiskExit3NoLeftovers) {
+  pipeline();
   const std::string mnt = root + "/full";
   fs::create_directories(mnt);
   if (mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=64k") != 0)
@@ -173,13 +178,11 @@ TEST_F(Faults, FullDiskExit3NoLeftovers) {
     std::string block(4096, 'x');
     for (int i = 0; i < 15 && f; ++i) f.write(block.data(), std::streamsize(block.size()));
   }
-  int n = 0;
-  for (auto& [tool, args] : writers(mnt + "/o" + std::to_string(n))) {
+  for (auto& [tool, args] : writers(mnt + "/out")) {
     RunResult r = run_tool(tool, args);
     EXPECT_EQ(r.exit_code, 3) << tool << ": " << r.err;
     EXPECT_NE(r.err.find(tool + ": error: " + mnt), std::string::npos) << tool << ": " << r.err;
     EXPECT_EQ(count_files(mnt, kTmp), 0u) << tool;
-    ++n;
   }
   for (const char* done : {"manifest.json", "tiles.json", "fit.json", "pack.json", "ycube.json",
                            "relight.json", "report.json"})
@@ -274,6 +277,7 @@ TEST_F(Faults, Kill9UnderMakeResumes) {
 // request, not the input, is at fault), the message gives the estimate, nothing is written;
 // a generous cap runs.
 TEST_F(Faults, MaxMemoryRefusedUpFront) {
+  pipeline();
   const std::string dir = temp_dir("faults-mem");
   struct Case {
     std::string tool;
