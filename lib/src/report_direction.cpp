@@ -88,8 +88,10 @@ void gnuplot_svg(const std::string& gnuplot, const std::string& charts_dir, cons
       "right top\n{}\n",
       name, name, w, h, name, script);
   write_file_atomic(gp, keep);
-  // gnuplot's warnings (e.g. "empty y range" for a single point) go to a log, shown on failure.
-  const std::string log = out.tmp_path() + ".log";
+  // gnuplot's warnings (e.g. "empty y range" for a single point) go to a log, shown on failure;
+  // an AtomicFile temporary (never committed), so a signal removes it too.
+  AtomicFile log_tmp(svg + ".log");
+  const std::string& log = log_tmp.tmp_path();
   FILE* pipe = popen((gnuplot + " 2>'" + log + "'").c_str(), "w");
   if (!pipe) throw_io(svg, "cannot run {}", gnuplot);
   fwrite(full.data(), 1, full.size(), pipe);
