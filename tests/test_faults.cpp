@@ -213,6 +213,42 @@ TEST_F(Faults, BakeSigterm) {
   bake_signal(temp_dir("faults-bake-term"), SIGTERM);
 }
 
+// The fused tile-major bake (--tiles --no-ref): SIGTERM while tiles.bin is being filled.
+TEST_F(Faults, FusedTileBakeSigterm) {
+  const std::string dir = temp_dir("faults-fused");
+  Child c({bin_path("pano-bake"), kScene, "-o", dir + "/bake", "--size", "512x128", "--grid",
+           "latlong:16x32", "--no-ref", "--tiles", dir + "/tiles", "-q"});
+  ASSERT_GT(c.pid, 0);
+  ASSERT_TRUE(wait_for([&] { return count_files(dir + "/tiles", kTmp) >= 1 || c.exited(); }, 30));
+  ASSERT_FALSE(c.done_status != -1) << "the bake ended before the signal";
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  kill(c.pid, SIGTERM);
+  int st = c.wait();
+  EXPECT_TRUE(WIFSIGNALED(st) && WTERMSIG(st) == SIGTERM) << "status " << st;
+  EXPECT_EQ(count_files(dir, kTmp), 0u);
+  for (const char* f : {"/bake/manifest.json", "/tiles/tiles.json", "/tiles/tiles.bin"})
+    EXPECT_FALSE(fs::exists(dir + f)) << f;
+}
+
+// The fused tile store is the same bytes at --threads 1 and 2 (the ref/ path, rebin and fit
+// are compared in test_bake_cli.cpp and test_rebin.cpp).
+TEST_F(Faults, FusedTileBakeThreadDeterminism) {
+  const std::string dir = temp_dir("faults-fused-threads");
+  for (const char* t : {"1", "2"}) {
+    const std::string d = dir + "/t" + t;
+    RunResult r = run_tool(
+        "pano-bake", {kScene, "-o", d + "/bake", "--size", "64x16", "--grid", "latlong:4x8",
+                      "--no-ref", "--tiles", d + "/tiles", "--tile", "8x4", "--threads", t, "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  for (const char* f : {"/tiles/tiles.bin", "/tiles/tiles.json", "/bake/manifest.json",
+                        "/bake/points.exr", "/bake/depth.exr"}) {
+    const std::string a = slurp(dir + "/t1" + f), b = slurp(dir + "/t2" + f);
+    EXPECT_FALSE(a.empty()) << f;
+    EXPECT_TRUE(a == b) << f << " differs between --threads 1 and 2";
+  }
+}
+
 // Rebin of a 512-light bake; the signal arrives while tiles.bin is being written.
 TEST_F(Faults, RebinSigintSigterm) {
   const std::string dir = temp_dir("faults-rebin");
