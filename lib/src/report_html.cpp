@@ -151,14 +151,19 @@ void section_k(ReportCtx& c, const OutData& d, json& sj) {
   }
   std::vector<Series> both = ss;
   for (auto& p : sp) both.push_back(p);
-  // The budget line goes on the chart of the budget metric only.
+  // The budget line goes on the chart of the budget metric only, the y range widened to show it.
   const Budget b = report_budget(c.opt.metric, c.opt.budget);
   auto budget_line = [&](Metric m) {
-    return m != b.metric ? std::string()
-                         : fmt::format(
-                               "set arrow from graph 0, first {0} to graph 1, first {0} "
-                               "nohead dt 2 lc rgb '#aa0000'\n",
-                               b.value);
+    if (m != b.metric) return std::string();
+    // Autoscaled, but reaching at least 4% of |budget| past it on both sides (rel-rmse is on a
+    // log scale: a factor 1.2).
+    const bool log = m == Metric::RelRmse;
+    const double lo = log ? b.value / 1.2 : b.value - 0.04 * std::abs(b.value);
+    const double hi = log ? b.value * 1.2 : b.value + 0.04 * std::abs(b.value);
+    return fmt::format(
+        "set yrange [*<{1}:{2}<*]\nset arrow from graph 0, first {0} to graph 1, first {0} "
+        "nohead dt 2 lc rgb '#aa0000'\n",
+        b.value, lo, hi);
   };
   line_chart(c, "srgb_psnr_vs_k", ss, "k (SH coefficients)", "sRGB PSNR, held-out directional (dB)",
              6, budget_line(Metric::SrgbPsnr));
