@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
 
 #include "panorelight/error.hpp"
 #include "panorelight/fsutil.hpp"
@@ -38,9 +40,42 @@ Image header_from_spec(const OIIO::ImageSpec& spec) {
   return img;
 }
 
+// OpenEXR 3.1 allocates each header attribute's declared size before reading it, so a
+// corrupt size makes it allocate (and clear) gigabytes (found by fuzz_artifacts). Walk the
+// first header ourselves and refuse any attribute larger than the rest of the file.
+void check_exr_header(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  unsigned char magic[8];
+  if (!f.read(reinterpret_cast<char*>(magic), 8)) return;
+  if (!(magic[0] == 0x76 && magic[1] == 0x2f && magic[2] == 0x31 && magic[3] == 0x01)) return;
+  f.seekg(0, std::ios::end);
+  const uint64_t file_size = uint64_t(f.tellg());
+  f.seekg(8);
+  for (int attr = 0; attr < 100000; ++attr) {
+    std::string name, type;
+    char c;
+    while (f.get(c) && c != 0 && name.size() < 256) name += c;
+    if (!f) throw_input(path, "corrupt EXR header: truncated");
+    if (name.empty()) return;  // end of the header
+    while (f.get(c) && c != 0 && type.size() < 256) type += c;
+    unsigned char sz[4];
+    if (!f || !f.read(reinterpret_cast<char*>(sz), 4))
+      throw_input(path, "corrupt EXR header: truncated attribute '{}'", name);
+    uint32_t size =
+        uint32_t(sz[0]) | uint32_t(sz[1]) << 8 | uint32_t(sz[2]) << 16 | uint32_t(sz[3]) << 24;
+    uint64_t pos = uint64_t(f.tellg());
+    if (int32_t(size) < 0 || pos + size > file_size)
+      throw_input(path, "corrupt EXR header: attribute '{}' declares {} bytes, file has {}", name,
+                  size, file_size - pos);
+    f.seekg(std::streamoff(pos + size));
+  }
+  throw_input(path, "corrupt EXR header: too many attributes");
+}
+
 std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw_io(path, "no such file");
+  check_exr_header(path);
   // Alpha is data here (masks, packed coefficients): never let OIIO premultiply it.
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
