@@ -72,19 +72,25 @@ PixelMask hit_mask(const Image& points, const std::string& file) {
   return m;
 }
 
-double rmse(const Image& a, const Image& b, const PixelMask& mask, const std::string& file) {
-  check_pair(a, b, mask, file);
+// RMS over counted pixels and RGB of f(a) − f(b), f applied per value.
+template <typename F>
+double masked_rms_difference(const Image& a, const Image& b, const PixelMask& mask, F f) {
   double s = 0;
   size_t n = 0;
   for (size_t p = 0; p < a.npixels(); ++p) {
     if (!counted(mask, p)) continue;
     for (int c = 0; c < 3; ++c) {
-      double d = double(a.data[p * a.nch() + c]) - double(b.data[p * b.nch() + c]);
+      double d = f(a.data[p * a.nch() + c]) - f(b.data[p * b.nch() + c]);
       s += d * d;
     }
     n += 3;
   }
   return n ? std::sqrt(s / double(n)) : 0.0;
+}
+
+double rmse(const Image& a, const Image& b, const PixelMask& mask, const std::string& file) {
+  check_pair(a, b, mask, file);
+  return masked_rms_difference(a, b, mask, [](float v) { return double(v); });
 }
 
 double rms(const Image& a, const PixelMask& mask) {
@@ -135,17 +141,7 @@ double psnr(double rmse_value, double peak) {
 
 double srgb_psnr(const Image& a, const Image& b, const PixelMask& mask, const std::string& file) {
   check_pair(a, b, mask, file);
-  double s = 0;
-  size_t n = 0;
-  for (size_t p = 0; p < a.npixels(); ++p) {
-    if (!counted(mask, p)) continue;
-    for (int c = 0; c < 3; ++c) {
-      double d = enc(a.data[p * a.nch() + c]) - enc(b.data[p * b.nch() + c]);
-      s += d * d;
-    }
-    n += 3;
-  }
-  return psnr(n ? std::sqrt(s / double(n)) : 0.0, 1.0);
+  return psnr(masked_rms_difference(a, b, mask, [](float v) { return double(enc(v)); }), 1.0);
 }
 
 std::vector<double> ssim_map(const Image& a, const Image& b, const std::string& file) {
