@@ -194,6 +194,20 @@ uint32_t read_uint(const unsigned char* p, int ct) {
   }
 }
 
+// Calls fn(i, target index, pointer to value i) for each sparse entry of `a`; `elem` is the
+// byte size of one value. Ranges are checked by check_accessor before any read.
+template <class Fn>
+void for_each_sparse(const tinygltf::Model& m, const tinygltf::Accessor& a, uint64_t elem, Fn fn) {
+  const auto& s = a.sparse;
+  const uint64_t isz = uint64_t(component_size(s.indices.componentType));
+  for (int i = 0; i < s.count; ++i) {
+    uint32_t k = read_uint(
+        element_ptr(m, s.indices.bufferView, uint64_t(s.indices.byteOffset), isz, uint64_t(i)),
+        s.indices.componentType);
+    fn(i, k, element_ptr(m, s.values.bufferView, uint64_t(s.values.byteOffset), elem, uint64_t(i)));
+  }
+}
+
 }  // namespace
 
 uint64_t check_accessor(const tinygltf::Model& m, int index, const AccessorRule& rule,
@@ -247,15 +261,12 @@ uint64_t check_accessor(const tinygltf::Model& m, int index, const AccessorRule&
     check_range(m, file, what + " sparse values", s.values.bufferView,
                 uint64_t(s.values.byteOffset), uint64_t(s.count), elem, comp, false);
     int64_t prev = -1;
-    for (int i = 0; i < s.count; ++i) {
-      uint32_t k = read_uint(
-          element_ptr(m, s.indices.bufferView, uint64_t(s.indices.byteOffset), isz, uint64_t(i)),
-          ic);
+    for_each_sparse(m, a, elem, [&](int i, uint32_t k, const unsigned char*) {
       if (k >= a.count || int64_t(k) <= prev)
         throw_input(file, "{}: sparse index {} at {} out of range or not increasing (count {})",
                     what, k, i, a.count);
       prev = k;
-    }
+    });
   }
   return a.count;
 }
@@ -276,17 +287,8 @@ std::vector<float> read_floats(const tinygltf::Model& m, int index, const std::s
     for (size_t i = 0; i < a.count; ++i)
       read_elem(element_ptr(m, a.bufferView, a.byteOffset, stride, i), i);
   }
-  if (a.sparse.isSparse) {
-    const auto& s = a.sparse;
-    uint64_t isz = uint64_t(component_size(s.indices.componentType));
-    for (int i = 0; i < s.count; ++i) {
-      uint32_t k = read_uint(
-          element_ptr(m, s.indices.bufferView, uint64_t(s.indices.byteOffset), isz, uint64_t(i)),
-          s.indices.componentType);
-      read_elem(
-          element_ptr(m, s.values.bufferView, uint64_t(s.values.byteOffset), elem, uint64_t(i)), k);
-    }
-  }
+  if (a.sparse.isSparse)
+    for_each_sparse(m, a, elem, [&](int, uint32_t k, const unsigned char* p) { read_elem(p, k); });
   for (size_t i = 0; i < out.size(); ++i)
     if (!std::isfinite(out[i]))
       throw_input(file, "accessor {}: element {} is not finite ({})", index, i / nc, out[i]);
@@ -304,18 +306,10 @@ std::vector<uint32_t> read_indices(const tinygltf::Model& m, int index, const st
     for (size_t i = 0; i < a.count; ++i)
       out[i] = read_uint(element_ptr(m, a.bufferView, a.byteOffset, stride, i), a.componentType);
   }
-  if (a.sparse.isSparse) {
-    const auto& s = a.sparse;
-    uint64_t isz = uint64_t(component_size(s.indices.componentType));
-    for (int i = 0; i < s.count; ++i) {
-      uint32_t k = read_uint(
-          element_ptr(m, s.indices.bufferView, uint64_t(s.indices.byteOffset), isz, uint64_t(i)),
-          s.indices.componentType);
-      out[k] = read_uint(
-          element_ptr(m, s.values.bufferView, uint64_t(s.values.byteOffset), comp, uint64_t(i)),
-          a.componentType);
-    }
-  }
+  if (a.sparse.isSparse)
+    for_each_sparse(m, a, comp, [&](int, uint32_t k, const unsigned char* p) {
+      out[k] = read_uint(p, a.componentType);
+    });
   return out;
 }
 

@@ -30,41 +30,43 @@ glm::vec3 tri_normal(const Scene& s, uint32_t t) {
   return glm::cross(s.positions[i.y] - s.positions[i.x], s.positions[i.z] - s.positions[i.x]);
 }
 
-// Primary rays: cull back faces of single-sided materials, reject alpha-masked texels.
-void intersect_filter(const RTCFilterFunctionNArguments* a) {
+// Calls fn(i, scene, triangle, material) for each still-valid hit of a filter call.
+template <class Fn>
+void for_each_candidate(const RTCFilterFunctionNArguments* a, Fn fn) {
   const GeomData* g = static_cast<const GeomData*>(a->geometryUserPtr);
   const Scene& s = *g->scene;
   for (unsigned i = 0; i < a->N; ++i) {
     if (a->valid[i] != -1) continue;
     uint32_t tri = g->triangles[RTCHitN_primID(a->hit, a->N, i)];
-    const Material& m = s.materials[s.triangle_material[tri]];
+    fn(i, s, tri, s.materials[s.triangle_material[tri]]);
+  }
+}
+
+float hit_alpha(const RTCFilterFunctionNArguments* a, unsigned i, const Scene& s, uint32_t tri) {
+  return surface_alpha(s, tri, RTCHitN_u(a->hit, a->N, i), RTCHitN_v(a->hit, a->N, i));
+}
+
+// Primary rays: cull back faces of single-sided materials, reject alpha-masked texels.
+void intersect_filter(const RTCFilterFunctionNArguments* a) {
+  for_each_candidate(a, [&](unsigned i, const Scene& s, uint32_t tri, const Material& m) {
     if (!m.double_sided) {
       glm::vec3 d(RTCRayN_dir_x(a->ray, a->N, i), RTCRayN_dir_y(a->ray, a->N, i),
                   RTCRayN_dir_z(a->ray, a->N, i));
       if (glm::dot(tri_normal(s, tri), d) >= 0.0f) {  // back face (or edge-on)
         a->valid[i] = 0;
-        continue;
+        return;
       }
     }
-    if (m.alpha_mode == AlphaMode::Mask &&
-        surface_alpha(s, tri, RTCHitN_u(a->hit, a->N, i), RTCHitN_v(a->hit, a->N, i)) <
-            m.alpha_cutoff)
+    if (m.alpha_mode == AlphaMode::Mask && hit_alpha(a, i, s, tri) < m.alpha_cutoff)
       a->valid[i] = 0;
-  }
+  });
 }
 
 // Shadow rays: both faces block; alpha-masked texels let light through.
 void occlusion_filter(const RTCFilterFunctionNArguments* a) {
-  const GeomData* g = static_cast<const GeomData*>(a->geometryUserPtr);
-  const Scene& s = *g->scene;
-  for (unsigned i = 0; i < a->N; ++i) {
-    if (a->valid[i] != -1) continue;
-    uint32_t tri = g->triangles[RTCHitN_primID(a->hit, a->N, i)];
-    const Material& m = s.materials[s.triangle_material[tri]];
-    if (surface_alpha(s, tri, RTCHitN_u(a->hit, a->N, i), RTCHitN_v(a->hit, a->N, i)) <
-        m.alpha_cutoff)
-      a->valid[i] = 0;
-  }
+  for_each_candidate(a, [&](unsigned i, const Scene& s, uint32_t tri, const Material& m) {
+    if (hit_alpha(a, i, s, tri) < m.alpha_cutoff) a->valid[i] = 0;
+  });
 }
 
 void error_callback(void* user, RTCError code, const char* str) {
