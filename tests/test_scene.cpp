@@ -3,6 +3,8 @@
 // tangents, materials, texture decoding and sampling, cameras, hashes; parse_vec3.
 #include <gtest/gtest.h>
 
+#include <glm/mat3x3.hpp>
+
 #include <cmath>
 #include <fstream>
 
@@ -11,6 +13,7 @@
 #include "panorelight/hash.hpp"
 #include "panorelight/image.hpp"
 #include "panorelight/scene.hpp"
+#include "panorelight/shading.hpp"
 #include "testutil.hpp"
 
 using namespace pano;
@@ -177,6 +180,50 @@ TEST(Scene, TexturedQuadExternalFilesSrgbAndSampler) {
   h.add(read_file(good("quad.bin")));
   h.add(read_file(good("quad 4x4.png")));
   EXPECT_EQ(s.source_hash, h.hex());
+}
+
+// KHR_texture_transform (tests/data/good/texture_transform.gltf): the rows against the
+// extension's T·R·S matrix built independently here (R as in glTF issue #1563: u' = cos·u +
+// sin·v, v' = −sin·u + cos·v), and texels looked up through eval_surface.
+TEST(Scene, TextureTransformOffsetRotationScaleTexCoord) {
+  Scene s = load_scene(good("texture_transform.gltf"));
+  const Material& m = s.materials[0];
+  auto expect_affine = [](const TextureRef& r, glm::vec2 offset, float rot, glm::vec2 scale) {
+    glm::mat3 t(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);  // columns, as the extension's GLSL
+    glm::mat3 rm(std::cos(rot), -std::sin(rot), 0, std::sin(rot), std::cos(rot), 0, 0, 0, 1);
+    glm::mat3 sm(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
+    glm::mat3 a = t * rm * sm;
+    for (glm::vec2 uv : {glm::vec2(0, 0), glm::vec2(1, 0), glm::vec2(0.3f, 0.7f)}) {
+      glm::vec3 want = a * glm::vec3(uv, 1.0f);
+      glm::vec2 got = r.apply(uv);
+      EXPECT_NEAR(got.x, want.x, 1e-6f);
+      EXPECT_NEAR(got.y, want.y, 1e-6f);
+    }
+  };
+  const float kPi = 3.14159265358979f;
+  expect_affine(m.base_color_texture, {0, 1}, kPi / 2, {1, 1});
+  expect_affine(m.emissive_texture, {0.5f, 0}, 0, {0.5f, 0.5f});
+  expect_affine(m.metallic_roughness_texture, {0.25f, -0.5f}, 0.3f, {2, 0.5f});
+  EXPECT_EQ(m.base_color_texture.texcoord, 0);
+  EXPECT_EQ(m.emissive_texture.texcoord, 1);  // the transform's texCoord overrides 0
+  EXPECT_EQ(m.normal_texture.apply({0.3f, 0.7f}), glm::vec2(0.3f, 0.7f));  // no transform
+
+  // The quad spans (0,0,0)-(1,1,0) with uv0 = (x, 1 - y); triangle 0 = vertices 0, 1, 2, so
+  // barycentrics (u, v) sit at x = u + v, y = v. The 4x4 texture's texel (i, j) is
+  // (64 i, 64 j, 255) except (0, 0); NEAREST, CLAMP in s, MIRRORED_REPEAT in t.
+  Hit hit;
+  hit.triangle = 0;
+  hit.u = 0.5f;
+  hit.v = 0.2f;  // x = 0.7, y = 0.2: uv0 = (0.7, 0.8)
+  hit.ng = glm::vec3(0, 0, 1);
+  SurfacePoint sp = eval_surface(s, hit, glm::vec3(0, 0, 1));
+  // Base colour: (0.7, 0.8) -> (v, 1 - u) = (0.8, 0.3) -> texel (3, 1) = (192, 64, 255), sRGB.
+  EXPECT_NEAR(sp.base_color.x, srgb_to_linear(192.0f / 255.0f), 1e-6f);
+  EXPECT_NEAR(sp.base_color.y, srgb_to_linear(64.0f / 255.0f), 1e-6f);
+  // Emissive, through set 1 (here equal to set 0): 0.5·(0.7, 0.8) + (0.5, 0) = (0.85, 0.4) ->
+  // texel (3, 1). Untransformed, (0.7, 0.8) would be texel (2, 3) = (128, 192, 255).
+  EXPECT_NEAR(sp.emissive.x, srgb_to_linear(192.0f / 255.0f), 1e-6f);
+  EXPECT_NEAR(sp.emissive.y, srgb_to_linear(64.0f / 255.0f), 1e-6f);
 }
 
 TEST(Scene, MaterialsAlphaModesAndExtensions) {

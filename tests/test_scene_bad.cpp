@@ -85,6 +85,8 @@ const std::map<std::string, std::string>& expected() {
       {"symlink_outside.gltf",
        "uri 'symlink_outside.bin' resolves outside the scene folder (via a symlink)"},
       {"texcoord_set_2.gltf", "texCoord 2 not supported"},
+      {"texture_transform_bad_offset.gltf",
+       "material 0 baseColorTexture KHR_texture_transform: offset needs 2 numbers"},
       {"texture_not_an_image.gltf", "image 0 ('not_an_image.jpg'): cannot decode"},
       {"texture_out_of_range.gltf", "texture 3 out of range"},
       {"texture_source_out_of_range.gltf", "texture 0: source image 5 missing or out of range"},

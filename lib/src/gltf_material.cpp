@@ -2,11 +2,11 @@
 //
 // Materials: pbrMetallicRoughness (factors, textures, texCoord 0/1), normalTexture (scale),
 // emissive (factor, texture, KHR_materials_emissive_strength), KHR_materials_specular,
-// KHR_materials_ior, alphaMode/alphaCutoff, doubleSided. KHR_texture_transform is ignored (a
-// file that *requires* it is refused in scene.cpp). Images are decoded by OpenImageIO from
-// the bytes tinygltf handed over (never by tinygltf); base colour, emissive and specular
-// colour textures are sRGB-decoded to linear (RGB only, alpha stays linear), all others are
-// kept as stored. Two-channel (grey + alpha) images become RGBA.
+// KHR_materials_ior, alphaMode/alphaCutoff, doubleSided, KHR_texture_transform on every
+// texture reference (offset, rotation, scale, texCoord override; see TextureRef). Images are
+// decoded by OpenImageIO from the bytes tinygltf handed over (never by tinygltf); base colour,
+// emissive and specular colour textures are sRGB-decoded to linear (RGB only, alpha stays linear),
+// all others are kept as stored. Two-channel (grey + alpha) images become RGBA.
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
@@ -151,9 +151,14 @@ struct Loader {
     return idx;
   }
 
-  TextureRef ref(int tex, int texcoord, bool srgb, const std::string& what) {
+  // A texture reference; `ext` is its textureInfo's extensions object (or null).
+  TextureRef ref(int tex, int texcoord, const tinygltf::Value* ext, bool srgb,
+                 const std::string& what) {
     TextureRef r;
     if (tex < 0) return r;
+    if (ext && ext->IsObject() && ext->Has("KHR_texture_transform"))
+      texture_transform(ext->Get("KHR_texture_transform"), &r, &texcoord,
+                        what + " KHR_texture_transform");
     if (texcoord != 0 && texcoord != 1)
       throw_input(file, "{}: texCoord {} not supported (0 or 1)", what, texcoord);
     r.texture = texture(tex, srgb, what);
@@ -161,12 +166,42 @@ struct Loader {
     return r;
   }
 
+  template <class Info>
+  TextureRef ref(const Info& info, bool srgb, const std::string& what) {
+    tinygltf::Value ext(info.extensions);
+    return ref(info.index, info.texCoord, &ext, srgb, what);
+  }
+
   TextureRef ref(const tinygltf::Value& info, bool srgb, const std::string& what) {
     if (!info.IsObject()) return {};
     const auto& idx = info.Get("index");
     if (!idx.IsInt()) throw_input(file, "{}: texture index missing", what);
     const auto& tc = info.Get("texCoord");
-    return ref(idx.GetNumberAsInt(), tc.IsInt() ? tc.GetNumberAsInt() : 0, srgb, what);
+    return ref(idx.GetNumberAsInt(), tc.IsInt() ? tc.GetNumberAsInt() : 0, &info.Get("extensions"),
+               srgb, what);
+  }
+
+  // KHR_texture_transform: u' = offset + R·(scale ⊙ uv), R = [cos sin; −sin cos] (TextureRef).
+  void texture_transform(const tinygltf::Value& t, TextureRef* r, int* texcoord,
+                         const std::string& what) {
+    if (!t.IsObject()) throw_input(file, "{}: not an object", what);
+    auto pair = [&](const char* key, glm::vec2 dflt) {
+      if (!t.Has(key)) return dflt;
+      const auto& v = t.Get(key);
+      if (!v.IsArray() || v.ArrayLen() != 2 || !v.Get(0).IsNumber() || !v.Get(1).IsNumber())
+        throw_input(file, "{}: {} needs 2 numbers", what, key);
+      return glm::vec2(number(v.Get(0).GetNumberAsDouble(), what + " " + key),
+                       number(v.Get(1).GetNumberAsDouble(), what + " " + key));
+    };
+    const glm::vec2 offset = pair("offset", {0, 0}), scale = pair("scale", {1, 1});
+    const float rotation = ext_number(t, "rotation", 0.0f, what);
+    if (t.Has("texCoord")) {
+      if (!t.Get("texCoord").IsInt()) throw_input(file, "{}: texCoord is not an integer", what);
+      *texcoord = t.Get("texCoord").GetNumberAsInt();
+    }
+    const double c = std::cos(double(rotation)), s = std::sin(double(rotation));
+    r->row_u = glm::vec3(float(c * scale.x), float(s * scale.y), offset.x);
+    r->row_v = glm::vec3(float(-s * scale.x), float(c * scale.y), offset.y);
   }
 
   float number(double v, const std::string& what) {
@@ -191,21 +226,17 @@ struct Loader {
       throw_input(file, "{}: baseColorFactor needs 4 values", what);
     for (int c = 0; c < 4; ++c)
       m.base_color_factor[c] = number(pbr.baseColorFactor[size_t(c)], what + " baseColorFactor");
-    m.base_color_texture = ref(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord, true,
-                               what + " baseColorTexture");
+    m.base_color_texture = ref(pbr.baseColorTexture, true, what + " baseColorTexture");
     m.metallic_factor = number(pbr.metallicFactor, what + " metallicFactor");
     m.roughness_factor = number(pbr.roughnessFactor, what + " roughnessFactor");
     m.metallic_roughness_texture =
-        ref(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord, false,
-            what + " metallicRoughnessTexture");
-    m.normal_texture =
-        ref(g.normalTexture.index, g.normalTexture.texCoord, false, what + " normalTexture");
+        ref(pbr.metallicRoughnessTexture, false, what + " metallicRoughnessTexture");
+    m.normal_texture = ref(g.normalTexture, false, what + " normalTexture");
     m.normal_scale = number(g.normalTexture.scale, what + " normalTexture scale");
     if (g.emissiveFactor.size() != 3) throw_input(file, "{}: emissiveFactor needs 3 values", what);
     for (int c = 0; c < 3; ++c)
       m.emissive_factor[c] = number(g.emissiveFactor[size_t(c)], what + " emissiveFactor");
-    m.emissive_texture =
-        ref(g.emissiveTexture.index, g.emissiveTexture.texCoord, true, what + " emissiveTexture");
+    m.emissive_texture = ref(g.emissiveTexture, true, what + " emissiveTexture");
     if (auto it = g.extensions.find("KHR_materials_emissive_strength"); it != g.extensions.end())
       m.emissive_strength = ext_number(it->second, "emissiveStrength", 1.0f, what);
     if (auto it = g.extensions.find("KHR_materials_specular"); it != g.extensions.end()) {

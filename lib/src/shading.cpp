@@ -25,7 +25,7 @@ glm::vec2 uv_at(const Scene& s, const glm::uvec3& i, float u, float v, int set) 
 glm::vec4 tex(const Scene& s, const TextureRef& r, const glm::uvec3& i, float u, float v,
               const glm::vec4& dflt = glm::vec4(1.0f)) {
   if (r.texture < 0 || size_t(r.texture) >= s.textures.size()) return dflt;
-  return s.textures[r.texture].sample(uv_at(s, i, u, v, r.texcoord));
+  return s.textures[r.texture].sample(r.apply(uv_at(s, i, u, v, r.texcoord)));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@ change:  python3 tests/data/make_scene_data.py
 import base64
 import copy
 import json
+import math
 import os
 import struct
 import zlib
@@ -198,6 +199,19 @@ def good():
     g.scene([0])
     write(os.path.join(GOOD, "quad.bin"), bytes(g.bin))
     write(os.path.join(GOOD, "textured_quad.gltf"), g.json_with_buffer("quad.bin"))
+
+    # KHR_texture_transform on the textured quad: base colour rotated by pi/2 about the origin
+    # with offset (0, 1) (uv -> (v, 1 - u)); emissive scaled and offset, its texCoord overridden
+    # to set 1; metallic-roughness with all three and a non-uniform scale.
+    g.j["extensionsUsed"] = g.j["extensionsRequired"] = ["KHR_texture_transform"]
+    mat = g.j["materials"][0]
+    mat["pbrMetallicRoughness"]["baseColorTexture"]["extensions"] = {
+        "KHR_texture_transform": {"rotation": math.pi / 2, "offset": [0, 1]}}
+    mat["emissiveTexture"]["extensions"] = {
+        "KHR_texture_transform": {"scale": [0.5, 0.5], "offset": [0.5, 0], "texCoord": 1}}
+    mat["pbrMetallicRoughness"]["metallicRoughnessTexture"]["extensions"] = {
+        "KHR_texture_transform": {"rotation": 0.3, "scale": [2, 0.5], "offset": [0.25, -0.5]}}
+    write(os.path.join(GOOD, "texture_transform.gltf"), g.json_with_buffer("quad.bin"))
 
     # Materials: MASK with extensions, BLEND, and a primitive with none (the default material).
     g = Gltf()
@@ -477,6 +491,10 @@ def bad():
     j["materials"] = [{"alphaMode": "CUTOUT"}]
     j["meshes"][0]["primitives"][0]["material"] = 0
     case("bad_alpha_mode.gltf", j)
+    j = textured("missing.png")
+    j["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["extensions"] = {
+        "KHR_texture_transform": {"offset": [0, 1, 2]}}
+    case("texture_transform_bad_offset.gltf", j)
     j = tri_json()
     j["materials"] = [{"extensions": {"KHR_materials_ior": {"ior": "glass"}}}]
     j["meshes"][0]["primitives"][0]["material"] = 0

@@ -12,9 +12,10 @@
 //
 // Details (lib/src/scene.cpp, gltf_*.cpp): a file with exactly one scene and no "scene" uses
 // that scene. Sparse accessors are supported. Morph targets and skins are ignored (the base
-// mesh in its node's transform). KHR_texture_transform is ignored; a file that lists it (or
-// any extension other than KHR_materials_emissive_strength/specular/ior) in
-// extensionsRequired is refused. Generated tangents: T along +u, and the bitangent
+// mesh in its node's transform). KHR_texture_transform is applied per texture reference (see
+// TextureRef); a file listing any extension other than KHR_materials_emissive_strength,
+// KHR_materials_specular, KHR_materials_ior or KHR_texture_transform in extensionsRequired is
+// refused. Generated tangents: T along +u, and the bitangent
 // cross(N, T) * w along -v (glTF v runs down the image, so -v is the normal map's +Y).
 // Mirrored transforms (negative determinant) swap each triangle's last two vertices.
 #pragma once
@@ -42,9 +43,17 @@ struct Texture {
   glm::vec4 sample(glm::vec2 uv) const;
 };
 
+// KHR_texture_transform, as the extension's implementations and sample model do it (glTF
+// issue #1563): uv' = offset + R(rotation)·(scale ⊙ uv) with R = [cos sin; −sin cos] in glTF's
+// v-down UV space. Stored as the two rows of the 2x3 affine map; identity when absent. Tangent
+// frames stay those of the untransformed UVs (as the glTF sample viewer does).
 struct TextureRef {
   int texture = -1;  // index into Scene::textures, −1 = none
-  int texcoord = 0;  // TEXCOORD_n set (0 or 1)
+  int texcoord = 0;  // TEXCOORD_n set (0 or 1), after the transform's texCoord override
+  glm::vec3 row_u{1, 0, 0}, row_v{0, 1, 0};  // u' = row_u·(u, v, 1), v' = row_v·(u, v, 1)
+  glm::vec2 apply(glm::vec2 uv) const {
+    return {row_u.x * uv.x + row_u.y * uv.y + row_u.z, row_v.x * uv.x + row_v.y * uv.y + row_v.z};
+  }
 };
 
 // glTF 2.0 pbrMetallicRoughness with the extensions panorelight honours.
