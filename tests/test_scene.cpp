@@ -226,6 +226,21 @@ TEST(Scene, TextureTransformOffsetRotationScaleTexCoord) {
   EXPECT_NEAR(sp.emissive.y, srgb_to_linear(64.0f / 255.0f), 1e-6f);
 }
 
+// KHR_mesh_quantization (tests/data/good/quantized.gltf): SHORT positions under a node scale
+// of 0.01, normalized BYTE normals, normalized UNSIGNED_SHORT UVs, all padded to 4-byte
+// strides. Without the extension the same componentTypes are refused (wrong_component_type).
+TEST(Scene, MeshQuantizationIntegerAttributes) {
+  Scene s = load_scene(good("quantized.gltf"));
+  ASSERT_EQ(s.positions.size(), 3u);
+  expect_vec3(s.positions[0], {0, 0, 0}, 1e-7f, "p0");
+  expect_vec3(s.positions[1], {1, 0, 0}, 1e-6f, "p1");
+  expect_vec3(s.positions[2], {0, 2, -0.5f}, 1e-6f, "p2");
+  expect_vec3(s.normals[0], {0, 0, 1}, 1e-7f, "n0");
+  expect_vec3(s.normals[2], {-1, 0, 0}, 1e-7f, "n2");  // −127/127, renormalised
+  EXPECT_EQ(s.uv0[1], glm::vec2(1, 0));
+  EXPECT_NEAR(s.uv0[2].y, 32768.0f / 65535.0f, 1e-7f);
+}
+
 TEST(Scene, MaterialsAlphaModesAndExtensions) {
   Scene s = load_scene(good("alpha_mask.gltf"));
   ASSERT_EQ(s.materials.size(), 3u);  // mask, blend, and the default for the third primitive

@@ -79,6 +79,8 @@ const std::map<std::string, std::string>& expected() {
       {"nothing_to_render.gltf", "nothing to render"},
       {"percent_encoded_outside.gltf",
        "uri '%2E%2E/good/quad.bin' resolves outside the scene folder"},
+      {"quantized_normal_not_normalized.gltf",
+       "accessor 1 (NORMAL): integer NORMAL must be normalized"},
       {"required_extension.gltf", "requires extension \"KHR_draco_mesh_compression\""},
       {"scene_node_out_of_range.gltf", "scene 0: node 3 out of range"},
       {"sparse_index_out_of_range.gltf", "sparse index 9 at 0 out of range"},

@@ -122,7 +122,7 @@ void check_uri(const FsContext& ctx, const std::string& what, const std::string&
 
 bool supported_required_extension(const std::string& e) {
   return e == "KHR_materials_emissive_strength" || e == "KHR_materials_specular" ||
-         e == "KHR_materials_ior" || e == "KHR_texture_transform";
+         e == "KHR_materials_ior" || e == "KHR_texture_transform" || e == "KHR_mesh_quantization";
 }
 
 namespace {

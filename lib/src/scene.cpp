@@ -138,6 +138,31 @@ const AccessorRule kColor{"COLOR_0",
                           {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
                            TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
                           true};
+// KHR_mesh_quantization widens the component types (normalized or not for POSITION and
+// TEXCOORD; normalized only for NORMAL and TANGENT).
+const AccessorRule kPositionQ{"POSITION",
+                              {TINYGLTF_TYPE_VEC3},
+                              {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
+                               TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT,
+                               TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                              false};
+const AccessorRule kNormalQ{
+    "NORMAL",
+    {TINYGLTF_TYPE_VEC3},
+    {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT},
+    true};
+const AccessorRule kTangentQ{
+    "TANGENT",
+    {TINYGLTF_TYPE_VEC4},
+    {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT},
+    true};
+const AccessorRule kTexcoordQ{"TEXCOORD",
+                              {TINYGLTF_TYPE_VEC2},
+                              {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
+                               TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT,
+                               TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                              false};
+
 const AccessorRule kIndices{
     "indices",
     {TINYGLTF_TYPE_SCALAR},
@@ -151,6 +176,7 @@ struct Builder {
   const LoadOptions& opt;
   Scene& scene;
   uint32_t default_material;  // index in scene.materials (appended on first use)
+  bool quantized = false;     // KHR_mesh_quantization in extensionsUsed
   bool default_used = false;
 
   int attribute(const tinygltf::Primitive& p, const char* name) {
@@ -167,7 +193,8 @@ struct Builder {
     int ipos = attribute(p, "POSITION");
     if (ipos < 0) throw_input(file, "{}: no POSITION attribute", what);
     // Validate everything before reading anything.
-    const uint64_t nv = check_accessor(m, ipos, kPosition, file, opt.max_elements);
+    const uint64_t nv =
+        check_accessor(m, ipos, quantized ? kPositionQ : kPosition, file, opt.max_elements);
     auto same_count = [&](int acc, const AccessorRule& rule, const char* name) {
       if (acc < 0) return;
       AccessorRule r = rule;
@@ -179,10 +206,10 @@ struct Builder {
     int inrm = attribute(p, "NORMAL"), itan = attribute(p, "TANGENT");
     int iuv0 = attribute(p, "TEXCOORD_0"), iuv1 = attribute(p, "TEXCOORD_1");
     int icol = attribute(p, "COLOR_0");
-    same_count(inrm, kNormal, "NORMAL");
-    same_count(itan, kTangent, "TANGENT");
-    same_count(iuv0, kTexcoord, "TEXCOORD_0");
-    same_count(iuv1, kTexcoord, "TEXCOORD_1");
+    same_count(inrm, quantized ? kNormalQ : kNormal, "NORMAL");
+    same_count(itan, quantized ? kTangentQ : kTangent, "TANGENT");
+    same_count(iuv0, quantized ? kTexcoordQ : kTexcoord, "TEXCOORD_0");
+    same_count(iuv1, quantized ? kTexcoordQ : kTexcoord, "TEXCOORD_1");
     same_count(icol, kColor, "COLOR_0");
     uint64_t ni = nv;
     if (p.indices >= 0) ni = check_accessor(m, p.indices, kIndices, file, opt.max_elements);
@@ -323,6 +350,8 @@ Scene load_scene(const std::string& path, const LoadOptions& opt) {
   std::vector<int> roots = scene_roots(m, parent, path);
 
   Builder b{m, path, opt, scene, uint32_t(scene.materials.size())};
+  b.quantized =
+      std::count(m.extensionsUsed.begin(), m.extensionsUsed.end(), "KHR_mesh_quantization") > 0;
   struct Item {
     int node, depth;
     glm::dmat4 parent;

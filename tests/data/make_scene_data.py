@@ -17,6 +17,7 @@ GOOD = os.path.join(HERE, "good")
 BAD = os.path.join(HERE, "bad")
 
 FLOAT, UBYTE, USHORT, UINT = 5126, 5121, 5123, 5125
+BYTE, SHORT = 5120, 5122
 
 
 def png(width, height, pixels, channels):
@@ -212,6 +213,24 @@ def good():
     mat["pbrMetallicRoughness"]["metallicRoughnessTexture"]["extensions"] = {
         "KHR_texture_transform": {"rotation": 0.3, "scale": [2, 0.5], "offset": [0.25, -0.5]}}
     write(os.path.join(GOOD, "texture_transform.gltf"), g.json_with_buffer("quad.bin"))
+
+    # KHR_mesh_quantization (as gltfpack writes it): SHORT positions (element stride 8) under a
+    # node scale of 1/100, normalized BYTE normals (stride 4), normalized UNSIGNED_SHORT UVs.
+    g = Gltf()
+    g.j["extensionsUsed"] = g.j["extensionsRequired"] = ["KHR_mesh_quantization"]
+    pts = [(0, 0, 0), (100, 0, 0), (0, 200, -50)]
+    pos = g.accessor(b"".join(struct.pack("<3hxx", *p) for p in pts), SHORT, 3, "VEC3",
+                     minmax=([0, 0, -50], [100, 200, 0]))
+    g.j["bufferViews"][-1]["byteStride"] = 8
+    nrm = g.accessor(b"".join(struct.pack("<3bx", *n) for n in [(0, 0, 127)] * 2 +
+                              [(-127, 0, 0)]), BYTE, 3, "VEC3", normalized=True)
+    g.j["bufferViews"][-1]["byteStride"] = 4
+    uv = g.accessor(struct.pack("<6H", 0, 0, 65535, 0, 0, 32768), USHORT, 3, "VEC2",
+                    normalized=True)
+    g.node(mesh=g.mesh([{"attributes": {"POSITION": pos, "NORMAL": nrm, "TEXCOORD_0": uv}}]),
+           scale=[0.01, 0.01, 0.01])
+    g.scene([0])
+    write(os.path.join(GOOD, "quantized.gltf"), g.json_with_buffer())
 
     # Materials: MASK with extensions, BLEND, and a primitive with none (the default material).
     g = Gltf()
@@ -495,6 +514,10 @@ def bad():
     j["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["extensions"] = {
         "KHR_texture_transform": {"offset": [0, 1, 2]}}
     case("texture_transform_bad_offset.gltf", j)
+    with open(os.path.join(GOOD, "quantized.gltf")) as f:
+        j = json.load(f)
+    j["accessors"][1]["normalized"] = False
+    case("quantized_normal_not_normalized.gltf", j)
     j = tri_json()
     j["materials"] = [{"extensions": {"KHR_materials_ior": {"ior": "glass"}}}]
     j["meshes"][0]["primitives"][0]["material"] = 0

@@ -13,9 +13,10 @@
 // Details (lib/src/scene.cpp, gltf_*.cpp): a file with exactly one scene and no "scene" uses
 // that scene. Sparse accessors are supported. Morph targets and skins are ignored (the base
 // mesh in its node's transform). KHR_texture_transform is applied per texture reference (see
-// TextureRef); a file listing any extension other than KHR_materials_emissive_strength,
-// KHR_materials_specular, KHR_materials_ior or KHR_texture_transform in extensionsRequired is
-// refused. Generated tangents: T along +u, and the bitangent
+// TextureRef); KHR_mesh_quantization's integer attributes are read (normalized ones mapped to
+// [0, 1] / [−1, 1]). A file listing any other extension than these two and
+// KHR_materials_emissive_strength, KHR_materials_specular, KHR_materials_ior in
+// extensionsRequired is refused. Generated tangents: T along +u, and the bitangent
 // cross(N, T) * w along -v (glTF v runs down the image, so -v is the normal map's +Y).
 // Mirrored transforms (negative determinant) swap each triangle's last two vertices.
 #pragma once
