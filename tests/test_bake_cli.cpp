@@ -166,3 +166,26 @@ TEST(BakeCli, FusedTileStoreEqualsRebin) {
   EXPECT_FALSE(fs::exists(dir + "/noref/" + ref_name(0)));
   EXPECT_EQ(read_manifest(dir + "/bake").bake_hash, m.bake_hash);  // same bake identity
 }
+
+// Features the bake does not render as a viewer would are printed as warnings (unless -q) and
+// recorded in the manifest (tests/data/good/alpha_mask.gltf: KHR_lights_punctual, an
+// unsupported extension, a BLEND material).
+TEST(BakeCli, SceneWarningsPrintedAndRecorded) {
+  const std::string dir = temp_dir("bake_cli_warnings"), scene = data_path("good/alpha_mask.gltf");
+  RunResult r = run_tool("pano-bake", {scene, "-o", dir + "/bake", "--size", "16x4", "--grid",
+                                       "latlong:2x2", "--eye", "0.2,0.2,1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("pano-bake: warning: " + scene +
+                       ": material 1 ('blend'): alphaMode BLEND is rendered opaque"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("extension KHR_materials_clearcoat is not supported: ignored"),
+            std::string::npos);
+  BakeManifest m = read_manifest(dir + "/bake");
+  ASSERT_TRUE(m.params.contains("scene_warnings"));
+  EXPECT_EQ(m.params["scene_warnings"].size(), 3u);
+  r = run_tool("pano-bake", {scene, "-o", dir + "/quiet", "--size", "16x4", "--grid", "latlong:2x2",
+                             "--eye", "0.2,0.2,1", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+}

@@ -100,6 +100,8 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
   m.grid = make_grid(o.grid);
   std::string eye_source;
   m.eye = resolve_eye(scene, scene_file, o, m.camera, eye_source, warn);
+  if (warn)
+    for (const std::string& w : scene.warnings) warn(fmt::format("{}: {}", scene_file, w));
   m.has_ref = o.write_ref;
   if (!o.tiles_dir.empty() && (o.tile_w < 1 || o.tile_h < 1 || o.tile_w > 4096 || o.tile_h > 4096))
     throw_usage("tile size {}x{} out of range (1..4096)", o.tile_w, o.tile_h);
@@ -126,6 +128,7 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
               {"compression", o.compression}};
   if (eye_source == "bounds-centre")
     m.params["warning"] = "no camera and no --eye: eye at the centre of the scene's bounds";
+  if (!scene.warnings.empty()) m.params["scene_warnings"] = scene.warnings;
   m.bake_hash = compute_bake_hash(m);
 
   check_max_memory(

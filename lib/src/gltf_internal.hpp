@@ -38,6 +38,9 @@ struct AccessorRule {
   bool integers_normalized;     // integer components must be normalized (UVs, colours)
 };
 
+// The extensions panorelight implements (a file may list them in extensionsRequired).
+bool supported_required_extension(const std::string& e);
+
 // Validates accessor `index` against `rule`, its bufferView and buffer (and its sparse part).
 // Returns its element count.
 uint64_t check_accessor(const tinygltf::Model& m, int index, const AccessorRule& rule,

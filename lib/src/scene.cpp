@@ -22,6 +22,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <set>
 
 #include "gltf_internal.hpp"
 #include "panorelight/error.hpp"
@@ -336,6 +337,31 @@ struct Builder {
   }
 };
 
+// What the file uses that the bake does not render as a full glTF viewer would.
+std::vector<std::string> feature_warnings(const tinygltf::Model& m, const Scene& scene,
+                                          const std::set<int>& morphed,
+                                          const std::set<int>& skinned) {
+  std::vector<std::string> w;
+  for (const std::string& e : m.extensionsUsed) {
+    if (supported_required_extension(e)) continue;
+    if (e == "KHR_lights_punctual")
+      w.push_back(
+          "KHR_lights_punctual: the file's lights are ignored (the bake lights the "
+          "scene with its light grid and --lights)");
+    else
+      w.push_back(fmt::format("extension {} is not supported: ignored", e));
+  }
+  std::set<uint32_t> used(scene.triangle_material.begin(), scene.triangle_material.end());
+  for (uint32_t i : used)
+    if (scene.materials[i].alpha_mode == AlphaMode::Blend)
+      w.push_back(fmt::format("material {} ('{}'): alphaMode BLEND is rendered opaque", i,
+                              scene.materials[i].name));
+  for (int i : morphed) w.push_back(fmt::format("mesh {}: morph targets ignored (base mesh)", i));
+  for (int i : skinned)
+    w.push_back(fmt::format("node {}: skin ignored (the mesh in its node's transform)", i));
+  return w;
+}
+
 }  // namespace
 
 Scene load_scene(const std::string& path, const LoadOptions& opt) {
@@ -361,6 +387,7 @@ Scene load_scene(const std::string& path, const LoadOptions& opt) {
     glm::dvec3 pos;
   };
   std::vector<Cam> cams;
+  std::set<int> morphed, skinned;  // for the warnings below
   std::vector<Item> stack;
   for (auto it = roots.rbegin(); it != roots.rend(); ++it)
     stack.push_back({*it, 1, glm::dmat4(1.0)});
@@ -378,9 +405,12 @@ Scene load_scene(const std::string& path, const LoadOptions& opt) {
         throw_input(path, "node {}: mesh {} out of range ({} meshes)", item.node, node.mesh,
                     m.meshes.size());
       const auto& mesh = m.meshes[size_t(node.mesh)];
-      for (size_t p = 0; p < mesh.primitives.size(); ++p)
+      for (size_t p = 0; p < mesh.primitives.size(); ++p) {
         b.primitive(mesh.primitives[p], world,
                     fmt::format("mesh {} primitive {} (node {})", node.mesh, p, item.node));
+        if (!mesh.primitives[p].targets.empty()) morphed.insert(node.mesh);
+      }
+      if (node.skin >= 0) skinned.insert(item.node);
     }
     if (node.camera >= 0) {
       if (size_t(node.camera) >= m.cameras.size())
@@ -407,6 +437,8 @@ Scene load_scene(const std::string& path, const LoadOptions& opt) {
     if (name.empty()) name = fmt::format("camera{}", scene.cameras.size());
     scene.cameras.push_back({name, c.pos});
   }
+
+  scene.warnings = feature_warnings(m, scene, morphed, skinned);
 
   scene.bounds_min = scene.bounds_max = glm::dvec3(scene.positions[0]);
   for (const auto& p : scene.positions) {

@@ -236,7 +236,7 @@ def good():
     g = Gltf()
     pos = g.vec3(TRI)
     g.j["extensionsUsed"] = ["KHR_materials_emissive_strength", "KHR_materials_specular",
-                             "KHR_materials_ior"]
+                             "KHR_materials_ior", "KHR_lights_punctual", "KHR_materials_clearcoat"]
     g.j["extensionsRequired"] = ["KHR_materials_emissive_strength"]
     g.j["materials"] = [
         {"name": "mask", "alphaMode": "MASK", "alphaCutoff": 0.3, "doubleSided": True,

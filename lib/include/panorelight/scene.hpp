@@ -99,6 +99,10 @@ struct Scene {
   std::vector<Camera> cameras;
   glm::dvec3 bounds_min{0}, bounds_max{0};
   std::string source_hash;  // content hash of the scene file and every file it references
+  // Features used by the file but not rendered as a glTF viewer would (unsupported optional
+  // extensions, KHR_lights_punctual, alphaMode BLEND, morph targets, skins); pano-bake prints
+  // them as warnings and records them in the manifest.
+  std::vector<std::string> warnings;
 };
 
 struct LoadOptions {
