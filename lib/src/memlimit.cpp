@@ -1,5 +1,7 @@
-// --max-memory estimates and the up-front check (memlimit.hpp).
+// --max-memory estimates and the up-front check; the allocator setting (memlimit.hpp).
 #include "panorelight/memlimit.hpp"
+
+#include <malloc.h>
 
 #include <algorithm>
 
@@ -52,6 +54,13 @@ uint64_t relight_memory_estimate(int width, int height, int k, bool points) {
   uint64_t est = 2 * px * uint64_t(k) * 3 * 4;
   if (points) est += 2 * px * 4 * 4;
   return est + 2 * px * 3 * 4;
+}
+
+void keep_freed_memory() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
 }
 
 }  // namespace pano

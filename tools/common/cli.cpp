@@ -6,6 +6,7 @@
 
 #include "panorelight/error.hpp"
 #include "panorelight/fsutil.hpp"
+#include "panorelight/memlimit.hpp"
 #include "panorelight/parallel.hpp"
 
 namespace pano {
@@ -36,6 +37,7 @@ int Cli::run(int argc, char** argv, const std::function<void()>& body) {
   }
   set_threads(threads);
   install_signal_cleanup();
+  keep_freed_memory();
   try {
     body();
   } catch (const Error& e) {

@@ -31,4 +31,11 @@ uint64_t fit_memory_estimate(int width, int height, int k, int tile_w, int tile_
 // blocked (2 × W·H·4 floats, when used), + one accumulator and its output image in flight.
 uint64_t relight_memory_estimate(int width, int height, int k, bool points);
 
+// glibc malloc: keep freed blocks up to 256 MiB in the heap (mmap threshold 256 MiB, trim
+// threshold 1 GiB) instead of handing them back to the kernel and faulting them in again.
+// OpenEXR allocates and frees its line and decompression buffers on every open and read, so
+// rebin (8,192 partial reads at 1024x256 x 512 lights) spent 46% of its time in page faults
+// and TLB flushes: 6.3 s → 4.0 s wall, peak RSS 180 → 187 MiB. Called once by every tool.
+void keep_freed_memory();
+
 }  // namespace pano
