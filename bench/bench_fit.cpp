@@ -1,7 +1,10 @@
 // Benchmarks of the fit stage (group "fit"):
 //   rebin.throughput  tile-store bytes written per second by pano-rebin (a subprocess, so its
 //                     peak RSS is its own, as it reports it) on the seed-size workload,
-//                     against the machine's memory read bandwidth; the peak RSS in the note.
+//                     against decoding the same reference EXRs whole (OpenImageIO/OpenEXR, all
+//                     threads, to half: the same bytes, no transpose, no write), the rate any
+//                     rebin of these files is bound by; memory bandwidth and peak RSS in the
+//                     note.
 //   fit.project       tile bytes read per second by the SH projection (k = 16, all threads,
 //                     tiles from the page cache: read_tile_raw + project_pixels) against
 //                     memory_read_bandwidth() in the same run; goal ratio >= 0.5.
@@ -17,6 +20,8 @@
 #include <cmath>
 #include <ctime>
 #include <filesystem>
+
+#include <OpenImageIO/imageio.h>
 
 #include "bench.hpp"
 #include "panorelight/error.hpp"
@@ -130,14 +135,32 @@ const bool reg = add("fit", [](const Context& c) {
     best = std::min(best, s);
     rss = std::max(rss, r);
   }
+  // The decode limit: every ref read whole to half, in parallel over files (best of 2).
+  const size_t lights = make_grid(grid).size();
+  const double decode = time_best(2, [&] {
+    parallel_blocks(lights, 1, [&](size_t lo, size_t hi) {
+      thread_local std::vector<uint16_t> px;
+      px.resize(size_t(W) * size_t(H) * 3);
+      for (size_t j = lo; j < hi; ++j) {
+        std::string path = (fs::path(bake) / ref_name(j)).string();
+        auto in = OIIO::ImageInput::open(path);
+        if (!in || !in->read_image(0, 0, 0, 3, OIIO::TypeHalf, px.data()))
+          throw_io(path, "cannot decode: {}", OIIO::geterror());
+      }
+    });
+  });
   const double bw = memory_read_bandwidth(c.threads);
   TileStoreReader reader(tiles);
   const TileLayout& L = reader.layout();
   const double bytes = double(L.total_bytes());
-  figs.push_back({"rebin.throughput", bytes / best, bw, "bytes/s",
-                  fmt::format("{}x{} x {} lights -> {:.0f} MiB tiles in {:.2f} s (incl. EXR "
-                              "decode of every ref); peak RSS {:.0f} MiB",
-                              W, H, L.lights, bytes / 1048576.0, best, rss / 1048576.0)});
+  const double decoded = double(W) * H * 6.0 * double(lights);
+  figs.push_back(
+      {"rebin.throughput", bytes / best, decoded / decode, "bytes/s",
+       fmt::format("{}x{} x {} lights -> {:.0f} MiB tiles in {:.2f} s; limit = decoding the "
+                   "{} refs alone ({:.2f} s); memory read {:.3g} bytes/s (ratio {:.3f}); peak "
+                   "RSS {:.0f} MiB",
+                   W, H, L.lights, bytes / 1048576.0, best, lights, decode, bw, bytes / best / bw,
+                   rss / 1048576.0)});
 
   // fit.project.
   FitOptions o;
