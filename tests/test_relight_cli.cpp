@@ -174,6 +174,7 @@ TEST(RelightCli, EnvironmentWhiteFurnace) {
   auto r = run_tool("pano-relight", {fit, "--env", root + "/env.exr", "-o", root + "/r"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   Image img = read_image(root + "/r/env.exr");
+  EXPECT_EQ(img.meta["relight"]["layout"], "equirect");  // no envmap attribute
   Sphere s;
   for (size_t p = 0; p < img.npixels(); ++p)
     for (int c = 0; c < 3; ++c) {

@@ -190,6 +190,7 @@ RelightResult run_relight(const RelightJob& job) {
   if (in.env) {
     env_json = {{"type", "environment"},
                 {"file", job.env_file},
+                {"layout", env_layout_name(in.env->layout)},
                 {"hash", in.env->hash},
                 {"size", {in.env->width, in.env->height}},
                 {"E", in.env->e}};

@@ -16,7 +16,10 @@ int main(int argc, char** argv) {
   app.add_option("-o,--out", job.out_dir, "Output folder (OUT/relight)")->required();
   app.add_option("--points", job.points_file,
                  "Intersection map P.X P.Y P.Z A (default: <maps>/points.exr)");
-  app.add_option("--env", job.env_file, "Equirectangular environment radiance EXR");
+  app.add_option(
+      "--env", job.env_file,
+      "Environment radiance (linear): equirect image (.exr, .hdr; panorama.hpp's mapping), or an "
+      "OpenEXR envmap (cube or latlong, by its envmap attribute)");
   app.add_option("--compare", job.compare_dir,
                  "Held-out folder (NNNN.exr + heldout.json) to compare against");
   app.add_option("--max-rmse", job.max_rmse,
