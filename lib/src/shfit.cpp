@@ -402,8 +402,10 @@ json fit_tile_store(const std::string& tiles_dir, const std::string& out_dir, Fi
   maps.meta["params"] = params;
   maps.meta["conventions"] = conventions_json();
   // An empty DateTime keeps OIIO from stamping the wall-clock time (same inputs, same bytes).
+  // PIZ (lossless): on the attic's k = 16 maps 39.6 MB in 0.3 s against zip's 42.3 MB in 1.0 s
+  // (deflate of float32 was half of pano-shfit's time).
   write_image((fs::path(out_dir) / "shmaps.exr").string(), maps,
-              WriteOptions{PixelType::Float, "zip", {{"DateTime", ""}}});
+              WriteOptions{PixelType::Float, "piz", {{"DateTime", ""}}});
   fj["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // fit.json last: it marks the fit as complete.
   json written = fj;
