@@ -1,8 +1,12 @@
-// Fuzz target: artifact readers - the bake manifest (JSON) and EXR images with pano metadata.
-// The first byte selects the reader; the rest is the file. Any input: a value or pano::Error.
+// Fuzz target: artifact readers - the bake manifest (JSON), EXR images with pano metadata, and
+// environment maps (load_env: OIIO, then OpenEXR's own header reader for the envmap
+// attribute, then the layout's size rules). The first byte selects the reader (bit 0:
+// manifest; else bit 1: environment; else image); the rest is the file. Any input: a value
+// or pano::Error.
 #include <filesystem>
 
 #include "fuzz_file.hpp"
+#include "panorelight/envmap.hpp"
 #include "panorelight/error.hpp"
 #include "panorelight/image.hpp"
 #include "panorelight/manifest.hpp"
@@ -15,6 +19,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (path.empty()) return 0;
       pano::BakeManifest m = pano::read_manifest(std::filesystem::path(path).parent_path());
       if (m.grid.dirs.size() != m.grid.weights.size()) __builtin_trap();
+    } else if (data[0] & 2) {
+      std::string path = fuzz_write_file(data + 1, size - 1, "env.exr");
+      if (path.empty()) return 0;
+      pano::EnvCoeffs e = pano::load_env(path, 9);
+      if (e.e.size() != 27) __builtin_trap();
     } else {
       std::string path = fuzz_write_file(data + 1, size - 1, "image.exr");
       if (path.empty()) return 0;

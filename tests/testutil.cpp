@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 extern char** environ;
 
@@ -24,10 +26,26 @@ std::string data_path(const std::string& rel) {
   return std::string(PANO_TEST_DATA) + "/" + rel;
 }
 
+namespace {
+// The folders temp_dir made, removed when the test process exits (unless PANO_KEEP_TMP=1).
+std::vector<fs::path>& made_dirs() {
+  static std::vector<fs::path> v;
+  return v;
+}
+void remove_made_dirs() {
+  const char* keep = std::getenv("PANO_KEEP_TMP");
+  if (keep && std::string(keep) == "1") return;
+  std::error_code ec;
+  for (const fs::path& p : made_dirs()) fs::remove_all(p, ec);
+}
+}  // namespace
+
 std::string temp_dir(const std::string& name) {
   fs::path p = fs::path(PANO_BUILD_DIR) / "test-tmp" / (name + "-" + std::to_string(getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
+  if (made_dirs().empty()) std::atexit(remove_made_dirs);
+  made_dirs().push_back(p);
   return p.string();
 }
 

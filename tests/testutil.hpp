@@ -12,7 +12,8 @@ struct RunResult {
 
 // Runs <build>/bin/<tool> with args (no shell), capturing stdout and stderr.
 RunResult run_tool(const std::string& tool, const std::vector<std::string>& args);
-// A fresh empty folder under the build tree, removed at exit unless PANO_KEEP_TMP is set.
+// A fresh empty folder under the build tree, removed when the test process exits unless
+// PANO_KEEP_TMP=1.
 std::string temp_dir(const std::string& name);
 std::string data_path(const std::string& rel);  // tests/data/<rel>
 std::string bin_path(const std::string& tool);
