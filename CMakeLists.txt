@@ -51,6 +51,10 @@ find_package(ZLIB REQUIRED)  # PNG container checks in the glTF texture loader
 add_library(pano_warnings INTERFACE)
 target_compile_options(pano_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
   -Wno-missing-field-initializers)
+# GCC 12 reports impossible overlaps in inlined std::string concatenation (GCC bug 105651).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(pano_warnings INTERFACE -Wno-restrict)
+endif()
 add_library(pano_flags INTERFACE)
 target_compile_options(pano_flags INTERFACE -march=x86-64-v3 -fno-fast-math)
 if(PANO_SANITIZE)

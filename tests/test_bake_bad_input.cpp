@@ -53,8 +53,8 @@ TEST_P(BakeBadInput, Exits2WithNamedErrorAndNoOutput) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, BakeBadInput, ::testing::ValuesIn(bad_scenes()),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           std::string n = info.param;
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                           std::string n = param_info.param;
                            for (char& c : n)
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            return n;
