@@ -259,8 +259,12 @@ TEST(RelightCli, BadInputs) {
   EXPECT_NE(r.err.find("zero-length"), std::string::npos);
   r = run_lights(R"({"lights": [{"type": "directional", "direction": [NaN, 0, 1]}]})");
   EXPECT_EQ(r.exit_code, 2) << r.err;
+  // A number beyond double range: nlohmann's out_of_range, reported like any JSON error, naming
+  // the file (found by fuzz_artifacts in a manifest; was "<tool>: error: <what>" only).
   r = run_lights(R"({"lights": [{"type": "point", "position": [0, 0, 1e999]}]})");
   EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("pano-relight: error: " + root + "/l.json: invalid JSON"), std::string::npos)
+      << r.err;
   // Missing maps folder: I/O (3); a folder that is not an SH map folder: bad input (2).
   write_text(root + "/ok.json", kLights);
   r = run_tool("pano-relight", {root + "/nope", "--lights", root + "/ok.json", "-o", root + "/r"});

@@ -42,7 +42,7 @@ json read_json_file(const std::string& path) {
   std::string text = read_file(path);
   try {
     return json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999 (fuzz_artifacts)
     throw_input(path, "invalid JSON: {}", e.what());
   }
 }
