@@ -40,6 +40,10 @@ class Report : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new std::string(temp_dir("report"));
     const std::string scene = small_scene(*dir_);
+    // One extension the bake does not implement: its warning reaches the report's notes.
+    auto g = pano::read_json_file(scene);
+    g["extensionsUsed"] = {"KHR_materials_clearcoat"};
+    std::ofstream(scene) << g.dump(1);
     ShellResult r = run_make(scene, *dir_ + "/out", {}, "report");
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
@@ -52,6 +56,12 @@ TEST_F(Report, JsonHasEverySectionFromMeasuredData) {
   const auto j = pano::read_json_file(*dir_ + "/out/report/report.json");
   ASSERT_EQ(j["scenes"].size(), 1u);
   const auto& s = j["scenes"][0];
+  // The bake's scene warnings (manifest params.scene_warnings) are listed among the notes.
+  bool noted = false;
+  for (const auto& n : s["notes"])
+    noted |= n.get<std::string>() ==
+             "scene: extension KHR_materials_clearcoat is not supported: ignored";
+  EXPECT_TRUE(noted) << s["notes"].dump();
   for (const char* k :
        {"error_vs_k", "rate_distortion", "gl", "grids", "directions", "cases", "hemisphere",
         "quantisation", "recommendation", "adaptive_k", "evaluations"})

@@ -113,6 +113,10 @@ OutData collect(const std::string& out, const ReportOptions& o) {
   }
   if (d.heldout.lights.empty())
     d.notes.push_back("no held-out lights (bake/heldout/heldout.json): no held-out errors");
+  // What the bake did not render as a glTF viewer would (scene.hpp Scene::warnings).
+  if (m.params.contains("scene_warnings") && m.params["scene_warnings"].is_array())
+    for (const auto& w : m.params["scene_warnings"])
+      if (w.is_string()) d.notes.push_back("scene: " + w.get<std::string>());
 
   const bool has_pack = fs::exists(join(out, "pack/pack.json"));
   if (fs::exists(join(out, "fit/fit.json"))) {
