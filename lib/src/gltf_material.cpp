@@ -151,14 +151,13 @@ struct Loader {
     return idx;
   }
 
-  // A texture reference; `ext` is its textureInfo's extensions object (or null).
-  TextureRef ref(int tex, int texcoord, const tinygltf::Value* ext, bool srgb,
+  // A texture reference; `transform` is its textureInfo's KHR_texture_transform object (or
+  // null when it has none).
+  TextureRef ref(int tex, int texcoord, const tinygltf::Value* transform, bool srgb,
                  const std::string& what) {
     TextureRef r;
     if (tex < 0) return r;
-    if (ext && ext->IsObject() && ext->Has("KHR_texture_transform"))
-      texture_transform(ext->Get("KHR_texture_transform"), &r, &texcoord,
-                        what + " KHR_texture_transform");
+    if (transform) texture_transform(*transform, &r, &texcoord, what + " KHR_texture_transform");
     if (texcoord != 0 && texcoord != 1)
       throw_input(file, "{}: texCoord {} not supported (0 or 1)", what, texcoord);
     r.texture = texture(tex, srgb, what);
@@ -168,8 +167,9 @@ struct Loader {
 
   template <class Info>
   TextureRef ref(const Info& info, bool srgb, const std::string& what) {
-    tinygltf::Value ext(info.extensions);
-    return ref(info.index, info.texCoord, &ext, srgb, what);
+    auto it = info.extensions.find("KHR_texture_transform");
+    return ref(info.index, info.texCoord, it == info.extensions.end() ? nullptr : &it->second, srgb,
+               what);
   }
 
   TextureRef ref(const tinygltf::Value& info, bool srgb, const std::string& what) {
@@ -177,8 +177,10 @@ struct Loader {
     const auto& idx = info.Get("index");
     if (!idx.IsInt()) throw_input(file, "{}: texture index missing", what);
     const auto& tc = info.Get("texCoord");
-    return ref(idx.GetNumberAsInt(), tc.IsInt() ? tc.GetNumberAsInt() : 0, &info.Get("extensions"),
-               srgb, what);
+    const auto& ext = info.Get("extensions");
+    const bool has = ext.IsObject() && ext.Has("KHR_texture_transform");
+    return ref(idx.GetNumberAsInt(), tc.IsInt() ? tc.GetNumberAsInt() : 0,
+               has ? &ext.Get("KHR_texture_transform") : nullptr, srgb, what);
   }
 
   // KHR_texture_transform: u' = offset + R·(scale ⊙ uv), R = [cos sin; −sin cos] (TextureRef).
