@@ -5,8 +5,8 @@ include(GoogleTest)
 
 add_library(pano_testutil STATIC testutil.cpp golden.cpp)
 target_include_directories(pano_testutil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pano_testutil PUBLIC panorelight GTest::gtest
-  PRIVATE pano_warnings OpenImageIO::OpenImageIO)
+target_link_libraries(pano_testutil PUBLIC panorelight GTest::gtest OpenImageIO::OpenImageIO
+  PRIVATE pano_warnings)
 target_compile_definitions(pano_testutil PUBLIC
   PANO_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
   PANO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

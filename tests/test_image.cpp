@@ -1,4 +1,7 @@
-// Image I/O: round trip with metadata, and corrupt EXR headers refused before allocation.
+// Image I/O: round trip with metadata; every storage OIIO reads (half, float, per-channel
+// types, tiles, data-window offsets, strips, 8/16-bit PNG) read as OIIO's own float read does;
+// corrupt EXR headers and declared sizes the file cannot hold refused before allocation.
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -55,4 +58,111 @@ TEST(Image, HugeAttributeSizeRefused) {
     EXPECT_EQ(e.code(), Exit::BadInput);
     EXPECT_NE(std::string(e.what()).find("corrupt EXR header"), std::string::npos) << e.what();
   }
+}
+
+namespace {
+
+// Writes `spec` with deterministic pixel values (every channel, in its own type) via OIIO.
+void write_pattern(const std::string& path, OIIO::ImageSpec spec) {
+  const size_t n = size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels);
+  std::vector<float> v(n);
+  for (size_t i = 0; i < n; ++i) v[i] = float((i * 2654435761u) % 1000u) / 999.0f;
+  auto out = OIIO::ImageOutput::create(path);
+  ASSERT_TRUE(out && out->open(path, spec)) << OIIO::geterror();
+  ASSERT_TRUE(out->write_image(OIIO::TypeFloat, v.data())) << out->geterror();
+  ASSERT_TRUE(out->close());
+}
+
+// The reference: OIIO's own whole-image float read.
+std::vector<float> oiio_read(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  EXPECT_TRUE(in) << OIIO::geterror();
+  if (!in) return {};
+  const OIIO::ImageSpec& s = in->spec();
+  std::vector<float> v(size_t(s.width) * size_t(s.height) * size_t(s.nchannels));
+  EXPECT_TRUE(in->read_image(0, 0, 0, s.nchannels, OIIO::TypeFloat, v.data()));
+  return v;
+}
+
+void expect_same_as_oiio(const std::string& path, int w, int h, int nch) {
+  SCOPED_TRACE(path);
+  Image img = read_image(path);
+  ASSERT_EQ(img.width, w);
+  ASSERT_EQ(img.height, h);
+  ASSERT_EQ(img.nch(), nch);
+  std::vector<float> ref = oiio_read(path);
+  ASSERT_EQ(img.data.size(), ref.size());
+  EXPECT_TRUE(img.data == ref);  // bit-identical: the same conversion functions
+  size_t distinct = 0;           // and not trivially so
+  for (size_t i = 1; i < ref.size(); ++i) distinct += ref[i] != ref[i - 1];
+  EXPECT_GT(distinct, ref.size() / 2);
+}
+
+}  // namespace
+
+TEST(Image, ReadsEveryStorageAsOiioDoes) {
+  std::string dir = test::temp_dir("image-storage");
+  {  // half, zip, several 16 MiB strips (1024 x 300 x 40 halves = 80 KiB a row)
+    OIIO::ImageSpec s(1024, 300, 40, OIIO::TypeHalf);
+    s.attribute("compression", "zip");
+    write_pattern(dir + "/strips.exr", s);
+    expect_same_as_oiio(dir + "/strips.exr", 1024, 300, 40);
+  }
+  {  // per-channel types: half, float, uint32
+    OIIO::ImageSpec s(37, 23, 3, OIIO::TypeHalf);
+    s.channelformats.assign(3, OIIO::TypeDesc(OIIO::TypeDesc::HALF));
+    s.channelformats[1] = OIIO::TypeDesc(OIIO::TypeDesc::FLOAT);
+    s.channelformats[2] = OIIO::TypeDesc(OIIO::TypeDesc::UINT32);
+    s.channelnames = {"R", "Z", "id"};
+    write_pattern(dir + "/mixed.exr", s);
+    expect_same_as_oiio(dir + "/mixed.exr", 37, 23, 3);
+  }
+  {  // tiled, edge tiles partial, data window offset
+    OIIO::ImageSpec s(100, 70, 4, OIIO::TypeHalf);
+    s.tile_width = 32;
+    s.tile_height = 16;
+    s.x = 5;
+    s.y = -3;
+    s.full_width = 100;
+    s.full_height = 70;
+    write_pattern(dir + "/tiled.exr", s);
+    expect_same_as_oiio(dir + "/tiled.exr", 100, 70, 4);
+  }
+  {  // scanline float with a data window offset: read in place
+    OIIO::ImageSpec s(19, 11, 2, OIIO::TypeFloat);
+    s.x = -4;
+    s.y = 7;
+    write_pattern(dir + "/offset.exr", s);
+    expect_same_as_oiio(dir + "/offset.exr", 19, 11, 2);
+  }
+  for (auto t : {OIIO::TypeUInt8, OIIO::TypeUInt16}) {
+    OIIO::ImageSpec s(33, 17, 3, t);
+    std::string p = dir + "/rgb" + std::to_string(t.size() * 8) + ".png";
+    write_pattern(p, s);
+    expect_same_as_oiio(p, 33, 17, 3);
+  }
+}
+
+// Found by fuzz_artifacts: a 1,999-byte zip EXR declaring 3801104x8 pixels made OIIO allocate
+// 3.9 GB for its conversion buffer. Refused from the header, before any pixel is allocated.
+TEST(Image, DeclaredSizeTheFileCannotHoldRefused) {
+  std::string path = test::data_path("bad/exr_declared_size_beyond_file.exr");
+  try {
+    read_image(path);
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), Exit::BadInput);
+    EXPECT_EQ(e.file(), path);
+    EXPECT_NE(std::string(e.what()).find("declares 3801104x8 pixels x 1 channels"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("(openexr, zip) holds at most"), std::string::npos)
+        << e.what();
+  }
+  // The same header over enough bytes is not refused by the size rule: only by the data.
+  std::string dir = test::temp_dir("image-declared");
+  OIIO::ImageSpec s(300, 8, 1, OIIO::TypeFloat);
+  s.attribute("compression", "none");
+  write_pattern(dir + "/ok.exr", s);
+  EXPECT_EQ(read_image(dir + "/ok.exr").data.size(), 2400u);
 }

@@ -97,6 +97,9 @@ const std::map<std::string, std::string>& expected() {
       {"truncated_chunk.glb", "truncated .glb chunk: JSON chunk"},
       {"unnormalized_uv.gltf", "integer TEXCOORD_0 must be normalized"},
       {"uri_outside_folder.gltf", "uri '../good/quad.bin' resolves outside the scene folder"},
+      {"texture_declared_size.gltf",
+       "image 0 ('texture_declared_size.png'): declares 4096x4096 pixels x 3 channels (50331648 "
+       "bytes) but a 69-byte file (png) holds at most"},
       {"wrong_component_type.gltf", "wrong componentType 5123 (UNSIGNED_SHORT) for POSITION"},
       {"wrong_type.gltf", "accessor 0 (POSITION): type VEC2 not allowed"},
       {"zero_bytes.gltf", "empty file (0 bytes)"},

@@ -17,6 +17,7 @@
 #include <map>
 
 #include "gltf_internal.hpp"
+#include "image_oiio.hpp"
 #include "panorelight/error.hpp"
 #include "panorelight/image.hpp"
 
@@ -296,12 +297,8 @@ Texture decode_image(const std::vector<unsigned char>& bytes, const std::string&
   if (uint64_t(spec.width) * uint64_t(spec.height) > max_texels)
     throw_input(file, "{}: {}x{} exceeds the limit of {} texels", label, spec.width, spec.height,
                 max_texels);
-  uint64_t n = uint64_t(spec.width) * uint64_t(spec.height) * uint64_t(spec.nchannels);
-  std::vector<float> px(n);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeFloat, px.data())) {
-    std::string e = in->geterror();
-    throw_input(file, "{}: corrupt or truncated image: {}", label, one_line(e));
-  }
+  oiio::check_declared_size(*in, bytes.size(), file, label + ": ");
+  std::vector<float> px = oiio::read_pixels(*in, file, label + ": ");
   if (in->has_error())
     throw_input(file, "{}: corrupt or truncated image: {}", label, one_line(in->geterror()));
   Texture t;

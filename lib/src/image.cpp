@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "image_oiio.hpp"
 #include "panorelight/error.hpp"
 #include "panorelight/fsutil.hpp"
 
@@ -99,16 +100,12 @@ Image read_image_header(const std::string& path) {
 Image read_image(const std::string& path) {
   auto in = open_input(path);
   const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth != 1)
-    throw_input(path, "unsupported image dimensions");
+  std::error_code ec;
+  oiio::check_declared_size(*in, uint64_t(std::filesystem::file_size(path, ec)), path);
   if (uint64_t(spec.width) * spec.height * spec.nchannels > (uint64_t(1) << 31))
     throw_input(path, "image too large ({}x{}x{})", spec.width, spec.height, spec.nchannels);
   Image img = header_from_spec(spec);
-  img.data.resize(img.npixels() * img.channels.size());
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeFloat, img.data.data())) {
-    std::string err = in->geterror();
-    throw_input(path, "corrupt image: {}", err.empty() ? "read failed" : err);
-  }
+  img.data = oiio::read_pixels(*in, path);
   in->close();
   return img;
 }

@@ -375,6 +375,12 @@ def bad():
          chunk(b"IHDR", struct.pack(">IIBBBBB", 100000, 100000, 8, 2, 0, 0, 0)) +
          chunk(b"IDAT", zlib.compress(b"\x00" * 64)) + chunk(b"IEND", b""))
     case("huge_texture.gltf", textured("huge_texture.png"))
+    # Within the texel limit, but 4096 x 4096 RGB (48 MiB) cannot come out of a 60-byte PNG:
+    # refused before the pixels are allocated (image_oiio.hpp).
+    case("texture_declared_size.png", b"\x89PNG\r\n\x1a\n" +
+         chunk(b"IHDR", struct.pack(">IIBBBBB", 4096, 4096, 8, 2, 0, 0, 0)) +
+         chunk(b"IDAT", zlib.compress(b"\x00" * 64)) + chunk(b"IEND", b""))
+    case("texture_declared_size.gltf", textured("texture_declared_size.png"))
     case("image_outside_folder.gltf", textured("../good/quad%204x4.png"))
     j = textured("missing.png")
     j["textures"][0]["source"] = 5

@@ -1,0 +1,162 @@
+// Bounded-memory pixel reads through OpenImageIO (image_oiio.hpp).
+#include "image_oiio.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstddef>
+
+#include "panorelight/error.hpp"
+
+namespace pano::oiio {
+
+namespace {
+
+constexpr uint64_t kStripBytes = uint64_t(16) << 20;   // native bytes per strip read
+constexpr uint64_t kProbeBytes = uint64_t(256) << 20;  // above: decode the last strip first
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+// Reads rows [y0, y1) (data-window coordinates) of every channel as float into `dst`,
+// through a native strip buffer; false on a read failure.
+bool read_rows(OIIO::ImageInput& in, int y0, int y1, std::vector<std::byte>& strip, float* dst) {
+  const OIIO::ImageSpec& s = in.spec();
+  const size_t nch = size_t(s.nchannels), W = size_t(s.width);
+  const size_t pixel_bytes = s.pixel_bytes(true), row_bytes = W * pixel_bytes;
+  const int rows_per_strip =
+      int(std::max<uint64_t>(1, kStripBytes / std::max<size_t>(row_bytes, 1)));
+  const bool same = s.channelformats.empty() && s.format == OIIO::TypeFloat;
+  for (int y = y0; y < y1; y += rows_per_strip) {
+    const int ye = std::min(y1, y + rows_per_strip), rows = ye - y;
+    float* out = dst + size_t(y - y0) * W * nch;
+    if (same) {  // the file's own type: OIIO reads straight into place
+      if (!in.read_scanlines(0, 0, y, ye, 0, 0, s.nchannels, OIIO::TypeUnknown, out)) return false;
+      continue;
+    }
+    strip.resize(size_t(rows) * row_bytes);
+    if (!in.read_scanlines(0, 0, y, ye, 0, 0, s.nchannels, OIIO::TypeUnknown, strip.data()))
+      return false;
+    if (s.channelformats.empty()) {
+      if (!OIIO::convert_pixel_values(s.format, strip.data(), OIIO::TypeFloat, out,
+                                      int(size_t(rows) * W * nch)))
+        return false;
+      continue;
+    }
+    size_t offset = 0;  // per-channel formats: one channel at a time
+    for (size_t c = 0; c < nch; ++c) {
+      const OIIO::TypeDesc f = s.channelformats[c];
+      if (!OIIO::convert_image(1, s.width, rows, 1, strip.data() + offset, f,
+                               OIIO::stride_t(pixel_bytes), OIIO::stride_t(row_bytes),
+                               OIIO::AutoStride, out + c, OIIO::TypeFloat,
+                               OIIO::stride_t(nch * sizeof(float)),
+                               OIIO::stride_t(W * nch * sizeof(float)), OIIO::AutoStride))
+        return false;
+      offset += f.size();
+    }
+  }
+  return true;
+}
+
+// Tiled files: one row of tiles at a time, native, then converted as above.
+bool read_tile_rows(OIIO::ImageInput& in, std::vector<std::byte>& strip, float* dst) {
+  const OIIO::ImageSpec& s = in.spec();
+  const size_t nch = size_t(s.nchannels), W = size_t(s.width);
+  const size_t pixel_bytes = s.pixel_bytes(true), row_bytes = W * pixel_bytes;
+  for (int y = s.y; y < s.y + s.height; y += s.tile_height) {
+    const int ye = std::min(s.y + s.height, y + s.tile_height), rows = ye - y;
+    float* out = dst + size_t(y - s.y) * W * nch;
+    strip.resize(size_t(rows) * row_bytes);
+    if (!in.read_tiles(0, 0, s.x, s.x + s.width, y, ye, s.z, s.z + 1, 0, s.nchannels,
+                       OIIO::TypeUnknown, strip.data()))
+      return false;
+    size_t offset = 0;
+    for (size_t c = 0; c < nch; ++c) {
+      const OIIO::TypeDesc f = s.channelformats.empty() ? s.format : s.channelformats[c];
+      if (!OIIO::convert_image(1, s.width, rows, 1, strip.data() + offset, f,
+                               OIIO::stride_t(pixel_bytes), OIIO::stride_t(row_bytes),
+                               OIIO::AutoStride, out + c, OIIO::TypeFloat,
+                               OIIO::stride_t(nch * sizeof(float)),
+                               OIIO::stride_t(W * nch * sizeof(float)), OIIO::AutoStride))
+        return false;
+      offset += f.size();
+    }
+  }
+  return true;
+}
+
+[[noreturn]] void throw_read(OIIO::ImageInput& in, const std::string& file,
+                             const std::string& what) {
+  std::string err = in.geterror();
+  std::replace(err.begin(), err.end(), '\n', ' ');  // OIIO joins several messages by newlines
+  throw_input(file, "{}corrupt image: {}", what, err.empty() ? "read failed" : err);
+}
+
+}  // namespace
+
+double max_compression_ratio(const OIIO::ImageSpec& spec, const std::string& format_name) {
+  const std::string fmt = lower(format_name);
+  if (fmt == "openexr") {
+    std::string c = lower(spec.get_string_attribute("compression", "none"));
+    c = c.substr(0, c.find(':'));  // "dwaa:45", "zip:4"
+    if (c == "none") return 1;
+    if (c == "rle") return 64;
+    if (c == "zip" || c == "zips" || c == "piz") return 1100;
+    if (c == "pxr24") return 1400;
+    if (c == "b44" || c == "b44a") return 16;
+    return 65536;
+  }
+  if (fmt == "png" || fmt == "jpeg" || fmt == "hdr" || fmt == "targa" || fmt == "bmp") return 4096;
+  return double(1 << 20);
+}
+
+void check_declared_size(OIIO::ImageInput& in, uint64_t file_bytes, const std::string& file,
+                         const std::string& what) {
+  const OIIO::ImageSpec& s = in.spec();
+  if (s.width <= 0 || s.height <= 0 || s.nchannels <= 0 || s.depth != 1)
+    throw_input(file, "{}unsupported image dimensions {}x{}x{}, {} channels", what, s.width,
+                s.height, s.depth, s.nchannels);
+  const double raw = double(s.width) * double(s.height) * double(s.pixel_bytes(true));
+  const double ratio = max_compression_ratio(s, in.format_name());
+  const double limit = double(file_bytes) * ratio;
+  if (raw > limit) {
+    std::string how = in.format_name();
+    if (how == "openexr") how += ", " + std::string(s.get_string_attribute("compression", "none"));
+    throw_input(file,
+                "{}declares {}x{} pixels x {} channels ({:.0f} bytes) but a {}-byte file ({}) "
+                "holds at most {:.0f} ({:.0f} per byte)",
+                what, s.width, s.height, s.nchannels, raw, file_bytes, how, limit, ratio);
+  }
+  if (s.tile_width > 0) {
+    const double tile = double(s.tile_width) * double(std::max(s.tile_height, 1)) *
+                        double(std::max(s.tile_depth, 1)) * double(s.pixel_bytes(true));
+    if (tile > std::max(raw, double(kStripBytes)))
+      throw_input(file, "{}tile {}x{} is larger than the image and 16 MiB", what, s.tile_width,
+                  s.tile_height);
+  }
+}
+
+std::vector<float> read_pixels(OIIO::ImageInput& in, const std::string& file,
+                               const std::string& what) {
+  const OIIO::ImageSpec& s = in.spec();
+  const size_t W = size_t(s.width), nch = size_t(s.nchannels);
+  const size_t n = W * size_t(s.height) * nch;
+  std::vector<std::byte> strip;
+  std::vector<float> px;
+  if (s.tile_width > 0) {
+    px.resize(n);
+    if (!read_tile_rows(in, strip, px.data())) throw_read(in, file, what);
+    return px;
+  }
+  if (n * sizeof(float) > kProbeBytes) {
+    std::vector<float> last(W * nch);
+    const int y = s.y + s.height - 1;
+    if (!read_rows(in, y, y + 1, strip, last.data())) throw_read(in, file, what);
+  }
+  px.resize(n);
+  if (!read_rows(in, s.y, s.y + s.height, strip, px.data())) throw_read(in, file, what);
+  return px;
+}
+
+}  // namespace pano::oiio

@@ -1,0 +1,45 @@
+// panorelight — reading pixels through OpenImageIO with bounded memory, shared by image.cpp
+// and gltf_material.cpp. Not a public header.
+//
+// Two things OIIO 2.4 does not guard against (both found by fuzz_artifacts):
+// - A header may declare any size: a 2 KB EXR saying 3801104x8 made us allocate its pixels
+//   before the read failed. check_declared_size refuses a declared size the file's bytes
+//   cannot hold in its compression, before anything is allocated.
+// - ImageInput::read_image/read_scanlines, asked for another pixel type than the file's,
+//   convert through a buffer of max(256, 64 MiB / row) rows of the file's width whatever the
+//   image's height (imageinput.cpp), so that 8-row image made it allocate 3.9 GB.
+//   read_pixels reads native rows in strips of at most 16 MiB and converts them itself (OIIO's
+//   own convert functions: the same values as OIIO's conversion path).
+#pragma once
+#include <OpenImageIO/imageio.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pano::oiio {
+
+// Upper bound on uncompressed bytes per stored byte for a file of this format and, for
+// OpenEXR, its "compression" attribute: none 1, rle 64 (a 128-byte run in 2 bytes), zip /
+// zips / piz 1100 (deflate's 1032; PIZ's Huffman run codes ~450), pxr24 1400 (deflate after
+// 32 → 24 bits), b44 / b44a 16 (float channels are stored raw; a flat half block is 3 bytes
+// for 32), dwaa / dwab and any other 65536 (a zlib'd DC value and an end-of-block code per
+// 8x8 block of halves: ~33000). PNG, JPEG, HDR, Targa, BMP: 4096 (deflate 1032, JPEG ~1024
+// with one DC and one EOB code per block, RLE 64). Other formats: 1 << 20.
+double max_compression_ratio(const OIIO::ImageSpec& spec, const std::string& format_name);
+
+// Throws Error BadInput naming `file` ("<what>declares WxH x C channels (N bytes) but a
+// <compression> file of B bytes holds at most M") when the native pixel bytes exceed
+// file_bytes x max_compression_ratio, when the image is not 2-D, or when a tile is larger
+// than both the image and 16 MiB.
+void check_declared_size(OIIO::ImageInput& in, uint64_t file_bytes, const std::string& file,
+                         const std::string& what = "");
+
+// Reads every channel of subimage 0 as float, interleaved, row 0 at the top of the data
+// window: width x height x nchannels values. Images of more than 256 MiB decode their last
+// strip before the whole buffer is allocated, so a truncated or corrupt file fails first.
+// Throws Error BadInput naming `file` ("<what>corrupt image: ...") on a read failure.
+std::vector<float> read_pixels(OIIO::ImageInput& in, const std::string& file,
+                               const std::string& what = "");
+
+}  // namespace pano::oiio
