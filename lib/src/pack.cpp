@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "image_oiio.hpp"
 #include "panorelight/error.hpp"
 #include "panorelight/fsutil.hpp"
 #include "panorelight/hash.hpp"
@@ -242,6 +243,8 @@ std::vector<uint16_t> read_png_raw(const std::string& path, int w, int h, int nc
   if (s.width != w || s.height != h || s.nchannels != nch || fbits != bits)
     throw_input(path, "is {}x{} x{} channels {}-bit, pack.json says {}x{} x{} {}-bit", s.width,
                 s.height, s.nchannels, fbits, w, h, nch, bits);
+  std::error_code ec;
+  oiio::check_declared_size(*in, uint64_t(fs::file_size(path, ec)), path);
   std::vector<uint16_t> out(size_t(w) * h * nch);
   bool ok;
   if (bits == 8) {
