@@ -166,3 +166,38 @@ TEST(Image, DeclaredSizeTheFileCannotHoldRefused) {
   write_pattern(dir + "/ok.exr", s);
   EXPECT_EQ(read_image(dir + "/ok.exr").data.size(), 2400u);
 }
+
+// Above 256 MiB of floats the reader decodes the last strip before allocating the image: a
+// file cut short fails there (exit 2), a whole one reads as usual.
+TEST(Image, LargeImageReadsAndItsTruncatedCopyIsRefused) {
+  std::string dir = test::temp_dir("image-large");
+  const int W = 8192, H = 2080, C = 4;  // 260 MiB as float
+  {
+    OIIO::ImageSpec s(W, H, C, OIIO::TypeHalf);
+    s.attribute("compression", "zip");
+    std::vector<float> row(size_t(W) * H * C, 0.5f);
+    for (int c = 0; c < C; ++c) row[(size_t(H - 1) * W + (W - 1)) * C + c] = float(c);
+    auto out = OIIO::ImageOutput::create(dir + "/big.exr");
+    ASSERT_TRUE(out && out->open(dir + "/big.exr", s));
+    ASSERT_TRUE(out->write_image(OIIO::TypeFloat, row.data()));
+    ASSERT_TRUE(out->close());
+  }
+  {
+    Image img = read_image(dir + "/big.exr");
+    ASSERT_EQ(img.data.size(), size_t(W) * H * C);
+    EXPECT_EQ(img.px(0, 0)[0], 0.5f);
+    EXPECT_EQ(img.px(W - 1, H - 1)[3], 3.0f);
+  }
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(dir + "/big.exr", ec);
+  ASSERT_FALSE(ec);
+  std::filesystem::copy_file(dir + "/big.exr", dir + "/cut.exr");
+  std::filesystem::resize_file(dir + "/cut.exr", size - 1000);  // the last chunks
+  try {
+    read_image(dir + "/cut.exr");
+    ADD_FAILURE() << "read a truncated file";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), Exit::BadInput);
+    EXPECT_NE(std::string(e.what()).find("corrupt image"), std::string::npos) << e.what();
+  }
+}

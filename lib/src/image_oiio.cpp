@@ -19,69 +19,54 @@ std::string lower(std::string s) {
   return s;
 }
 
-// Reads rows [y0, y1) (data-window coordinates) of every channel as float into `dst`,
-// through a native strip buffer; false on a read failure.
-bool read_rows(OIIO::ImageInput& in, int y0, int y1, std::vector<std::byte>& strip, float* dst) {
-  const OIIO::ImageSpec& s = in.spec();
+// Rows per read: one row of tiles, or as many scanlines as fit in kStripBytes.
+int strip_rows(const OIIO::ImageSpec& s) {
+  if (s.tile_width > 0) return std::max(s.tile_height, 1);
+  const uint64_t row_bytes = uint64_t(s.width) * s.pixel_bytes(true);
+  return int(std::max<uint64_t>(1, kStripBytes / std::max<uint64_t>(row_bytes, 1)));
+}
+
+// Converts `rows` native rows (OIIO's native layout: channels interleaved, each in its own
+// type when the file has per-channel types) to interleaved float.
+bool convert_rows(const OIIO::ImageSpec& s, const std::byte* native, int rows, float* out) {
   const size_t nch = size_t(s.nchannels), W = size_t(s.width);
-  const size_t pixel_bytes = s.pixel_bytes(true), row_bytes = W * pixel_bytes;
-  const int rows_per_strip =
-      int(std::max<uint64_t>(1, kStripBytes / std::max<size_t>(row_bytes, 1)));
-  const bool same = s.channelformats.empty() && s.format == OIIO::TypeFloat;
-  for (int y = y0; y < y1; y += rows_per_strip) {
-    const int ye = std::min(y1, y + rows_per_strip), rows = ye - y;
-    float* out = dst + size_t(y - y0) * W * nch;
-    if (same) {  // the file's own type: OIIO reads straight into place
-      if (!in.read_scanlines(0, 0, y, ye, 0, 0, s.nchannels, OIIO::TypeUnknown, out)) return false;
-      continue;
-    }
-    strip.resize(size_t(rows) * row_bytes);
-    if (!in.read_scanlines(0, 0, y, ye, 0, 0, s.nchannels, OIIO::TypeUnknown, strip.data()))
+  if (s.channelformats.empty())
+    return OIIO::convert_pixel_values(s.format, native, OIIO::TypeFloat, out,
+                                      int(size_t(rows) * W * nch));
+  const size_t pixel_bytes = s.pixel_bytes(true);
+  size_t offset = 0;
+  for (size_t c = 0; c < nch; ++c) {
+    const OIIO::TypeDesc f = s.channelformats[c];
+    if (!OIIO::convert_image(1, s.width, rows, 1, native + offset, f, OIIO::stride_t(pixel_bytes),
+                             OIIO::stride_t(W * pixel_bytes), OIIO::AutoStride, out + c,
+                             OIIO::TypeFloat, OIIO::stride_t(nch * sizeof(float)),
+                             OIIO::stride_t(W * nch * sizeof(float)), OIIO::AutoStride))
       return false;
-    if (s.channelformats.empty()) {
-      if (!OIIO::convert_pixel_values(s.format, strip.data(), OIIO::TypeFloat, out,
-                                      int(size_t(rows) * W * nch)))
-        return false;
-      continue;
-    }
-    size_t offset = 0;  // per-channel formats: one channel at a time
-    for (size_t c = 0; c < nch; ++c) {
-      const OIIO::TypeDesc f = s.channelformats[c];
-      if (!OIIO::convert_image(1, s.width, rows, 1, strip.data() + offset, f,
-                               OIIO::stride_t(pixel_bytes), OIIO::stride_t(row_bytes),
-                               OIIO::AutoStride, out + c, OIIO::TypeFloat,
-                               OIIO::stride_t(nch * sizeof(float)),
-                               OIIO::stride_t(W * nch * sizeof(float)), OIIO::AutoStride))
-        return false;
-      offset += f.size();
-    }
+    offset += f.size();
   }
   return true;
 }
 
-// Tiled files: one row of tiles at a time, native, then converted as above.
-bool read_tile_rows(OIIO::ImageInput& in, std::vector<std::byte>& strip, float* dst) {
+// Reads rows [y0, y1) (data-window coordinates; y0 on a strip boundary) of every channel as
+// float into `dst`, a strip at a time; false on a read failure.
+bool read_rows(OIIO::ImageInput& in, int y0, int y1, std::vector<std::byte>& strip, float* dst) {
   const OIIO::ImageSpec& s = in.spec();
-  const size_t nch = size_t(s.nchannels), W = size_t(s.width);
-  const size_t pixel_bytes = s.pixel_bytes(true), row_bytes = W * pixel_bytes;
-  for (int y = s.y; y < s.y + s.height; y += s.tile_height) {
-    const int ye = std::min(s.y + s.height, y + s.tile_height), rows = ye - y;
-    float* out = dst + size_t(y - s.y) * W * nch;
-    strip.resize(size_t(rows) * row_bytes);
-    if (!in.read_tiles(0, 0, s.x, s.x + s.width, y, ye, s.z, s.z + 1, 0, s.nchannels,
-                       OIIO::TypeUnknown, strip.data()))
-      return false;
-    size_t offset = 0;
-    for (size_t c = 0; c < nch; ++c) {
-      const OIIO::TypeDesc f = s.channelformats.empty() ? s.format : s.channelformats[c];
-      if (!OIIO::convert_image(1, s.width, rows, 1, strip.data() + offset, f,
-                               OIIO::stride_t(pixel_bytes), OIIO::stride_t(row_bytes),
-                               OIIO::AutoStride, out + c, OIIO::TypeFloat,
-                               OIIO::stride_t(nch * sizeof(float)),
-                               OIIO::stride_t(W * nch * sizeof(float)), OIIO::AutoStride))
-        return false;
-      offset += f.size();
+  const size_t W = size_t(s.width), nch = size_t(s.nchannels);
+  const int step = strip_rows(s);
+  const bool in_place = s.channelformats.empty() && s.format == OIIO::TypeFloat;
+  for (int y = y0; y < y1; y += step) {
+    const int ye = std::min(y1, y + step), rows = ye - y;
+    float* out = dst + size_t(y - y0) * W * nch;
+    void* buf = out;  // the file's own type: OIIO reads straight into place
+    if (!in_place) {
+      strip.resize(size_t(rows) * W * s.pixel_bytes(true));
+      buf = strip.data();
     }
+    const bool ok = s.tile_width > 0
+                        ? in.read_tiles(0, 0, s.x, s.x + s.width, y, ye, s.z, s.z + 1, 0,
+                                        s.nchannels, OIIO::TypeUnknown, buf)
+                        : in.read_scanlines(0, 0, y, ye, 0, 0, s.nchannels, OIIO::TypeUnknown, buf);
+    if (!ok || (!in_place && !convert_rows(s, strip.data(), rows, out))) return false;
   }
   return true;
 }
@@ -140,22 +125,16 @@ void check_declared_size(OIIO::ImageInput& in, uint64_t file_bytes, const std::s
 std::vector<float> read_pixels(OIIO::ImageInput& in, const std::string& file,
                                const std::string& what) {
   const OIIO::ImageSpec& s = in.spec();
-  const size_t W = size_t(s.width), nch = size_t(s.nchannels);
-  const size_t n = W * size_t(s.height) * nch;
+  const size_t n = size_t(s.width) * size_t(s.height) * size_t(s.nchannels);
+  const int y_end = s.y + s.height;
   std::vector<std::byte> strip;
-  std::vector<float> px;
-  if (s.tile_width > 0) {
-    px.resize(n);
-    if (!read_tile_rows(in, strip, px.data())) throw_read(in, file, what);
-    return px;
+  if (n * sizeof(float) > kProbeBytes) {  // the last strip first
+    const int step = strip_rows(s), y_last = s.y + (s.height - 1) / step * step;
+    std::vector<float> last(size_t(y_end - y_last) * size_t(s.width) * size_t(s.nchannels));
+    if (!read_rows(in, y_last, y_end, strip, last.data())) throw_read(in, file, what);
   }
-  if (n * sizeof(float) > kProbeBytes) {
-    std::vector<float> last(W * nch);
-    const int y = s.y + s.height - 1;
-    if (!read_rows(in, y, y + 1, strip, last.data())) throw_read(in, file, what);
-  }
-  px.resize(n);
-  if (!read_rows(in, s.y, s.y + s.height, strip, px.data())) throw_read(in, file, what);
+  std::vector<float> px(n);
+  if (!read_rows(in, s.y, y_end, strip, px.data())) throw_read(in, file, what);
   return px;
 }
 
