@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "panorelight/cubemap.hpp"
 #include "panorelight/error.hpp"
 #include "panorelight/image.hpp"
 #include "testutil.hpp"
@@ -199,5 +200,38 @@ TEST(Image, LargeImageReadsAndItsTruncatedCopyIsRefused) {
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), Exit::BadInput);
     EXPECT_NE(std::string(e.what()).find("corrupt image"), std::string::npos) << e.what();
+  }
+}
+
+// The header walk (exr_header.hpp) reads the envmap attribute as OpenEXR writes it, and
+// refuses a value OpenEXR does not define.
+TEST(Image, ExrEnvmapAttributeWalkedAndCheckedWithoutOpenExr) {
+  std::string dir = test::temp_dir("image-envmap");
+  Image img(6, 36, {"R", "G", "B"});
+  WriteOptions o;
+  o.attributes = {{"textureformat", "CubeFace Environment"}};  // OIIO writes envmap = cube
+  write_image(dir + "/cube.exr", img, o);
+  EXPECT_EQ(read_exr_envmap(dir + "/cube.exr"), "cube");
+  std::string bytes;
+  {
+    std::ifstream f(dir + "/cube.exr", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  }
+  const std::string key("envmap\0envmap\0", 14);
+  size_t p = bytes.find(key);
+  ASSERT_NE(p, std::string::npos);
+  p += key.size() + 4;  // the int32 size, then the one-byte value
+  ASSERT_EQ(bytes[p], 1);
+  bytes[p] = 7;
+  {
+    std::ofstream f(dir + "/bad.exr", std::ios::binary);
+    f << bytes;
+  }
+  try {
+    read_exr_envmap(dir + "/bad.exr");
+    ADD_FAILURE() << "accepted envmap value 7";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), Exit::BadInput);
+    EXPECT_NE(std::string(e.what()).find("envmap value 7"), std::string::npos) << e.what();
   }
 }

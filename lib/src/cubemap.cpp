@@ -1,14 +1,11 @@
 // Cube-maps: OpenEXR envmap layout, GL faces, Y_i basis cube-maps (cubemap.hpp).
 #include "panorelight/cubemap.hpp"
 
-#include <OpenEXR/ImfEnvmapAttribute.h>
-#include <OpenEXR/ImfHeader.h>
-#include <OpenEXR/ImfInputFile.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 
+#include "exr_header.hpp"
 #include "panorelight/error.hpp"
 #include "panorelight/fsutil.hpp"
 #include "panorelight/hash.hpp"
@@ -293,14 +290,7 @@ json write_ycube(const std::string& out_dir, const YcubeOptions& o, const std::s
 std::string read_exr_envmap(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw_io(path, "no such file");
-  try {
-    Imf::InputFile in(path.c_str());
-    const auto* a = in.header().findTypedAttribute<Imf::EnvmapAttribute>("envmap");
-    if (!a) return "";
-    return a->value() == Imf::ENVMAP_CUBE ? "cube" : "latlong";
-  } catch (const std::exception& e) {
-    throw_input(path, "cannot read EXR header: {}", e.what());
-  }
+  return exr::read_header(path).envmap;
 }
 
 }  // namespace pano

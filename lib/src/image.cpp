@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "exr_header.hpp"
 #include "image_oiio.hpp"
 #include "panorelight/error.hpp"
 #include "panorelight/fsutil.hpp"
@@ -41,36 +42,18 @@ Image header_from_spec(const OIIO::ImageSpec& spec) {
   return img;
 }
 
-// OpenEXR 3.1 allocates each header attribute's declared size before reading it, so a
-// corrupt size makes it allocate (and clear) gigabytes (found by fuzz_artifacts). Walk the
-// first header ourselves and refuse any attribute larger than the rest of the file.
+// OpenEXR trusts its header (exr_header.hpp): walk it first, and refuse a data window the
+// file's bytes cannot hold before OpenEXR allocates line buffers for it.
 void check_exr_header(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  unsigned char magic[8];
-  if (!f.read(reinterpret_cast<char*>(magic), 8)) return;
-  if (!(magic[0] == 0x76 && magic[1] == 0x2f && magic[2] == 0x31 && magic[3] == 0x01)) return;
-  f.seekg(0, std::ios::end);
-  const uint64_t file_size = uint64_t(f.tellg());
-  f.seekg(8);
-  for (int attr = 0; attr < 100000; ++attr) {
-    std::string name, type;
-    char c;
-    while (f.get(c) && c != 0 && name.size() < 256) name += c;
-    if (!f) throw_input(path, "corrupt EXR header: truncated");
-    if (name.empty()) return;  // end of the header
-    while (f.get(c) && c != 0 && type.size() < 256) type += c;
-    unsigned char sz[4];
-    if (!f || !f.read(reinterpret_cast<char*>(sz), 4))
-      throw_input(path, "corrupt EXR header: truncated attribute '{}'", name);
-    uint32_t size =
-        uint32_t(sz[0]) | uint32_t(sz[1]) << 8 | uint32_t(sz[2]) << 16 | uint32_t(sz[3]) << 24;
-    uint64_t pos = uint64_t(f.tellg());
-    if (int32_t(size) < 0 || pos + size > file_size)
-      throw_input(path, "corrupt EXR header: attribute '{}' declares {} bytes, file has {}", name,
-                  size, file_size - pos);
-    f.seekg(std::streamoff(pos + size));
-  }
-  throw_input(path, "corrupt EXR header: too many attributes");
+  const exr::Header h = exr::read_header(path);
+  if (!h.is_exr || h.deep_or_multipart || !h.has_data_window) return;
+  const int64_t w = int64_t(h.xmax) - h.xmin + 1, ht = int64_t(h.ymax) - h.ymin + 1;
+  if (w <= 0 || ht <= 0)
+    throw_input(path, "corrupt EXR header: dataWindow ({}, {}) - ({}, {}) is empty", h.xmin, h.ymin,
+                h.xmax, h.ymax);
+  oiio::check_declared_bytes(path, "", w, ht, h.channels,
+                             double(w) * double(ht) * h.bytes_per_pixel, h.file_bytes, "openexr",
+                             h.compression);
 }
 
 std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path) {

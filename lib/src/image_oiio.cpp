@@ -80,10 +80,9 @@ bool read_rows(OIIO::ImageInput& in, int y0, int y1, std::vector<std::byte>& str
 
 }  // namespace
 
-double max_compression_ratio(const OIIO::ImageSpec& spec, const std::string& format_name) {
-  const std::string fmt = lower(format_name);
-  if (fmt == "openexr") {
-    std::string c = lower(spec.get_string_attribute("compression", "none"));
+double max_compression_ratio(const std::string& format_name, const std::string& compression) {
+  if (lower(format_name) == "openexr") {
+    std::string c = lower(compression);
     c = c.substr(0, c.find(':'));  // "dwaa:45", "zip:4"
     if (c == "none") return 1;
     if (c == "rle") return 64;
@@ -92,8 +91,23 @@ double max_compression_ratio(const OIIO::ImageSpec& spec, const std::string& for
     if (c == "b44" || c == "b44a") return 16;
     return 65536;
   }
-  if (fmt == "png" || fmt == "jpeg" || fmt == "hdr" || fmt == "targa" || fmt == "bmp") return 4096;
+  const std::string f = lower(format_name);
+  if (f == "png" || f == "jpeg" || f == "hdr" || f == "targa" || f == "bmp") return 4096;
   return double(1 << 20);
+}
+
+void check_declared_bytes(const std::string& file, const std::string& what, int64_t width,
+                          int64_t height, int channels, double raw_bytes, uint64_t file_bytes,
+                          const std::string& format_name, const std::string& compression) {
+  const double ratio = max_compression_ratio(format_name, compression);
+  const double limit = double(file_bytes) * ratio;
+  if (raw_bytes <= limit) return;
+  std::string how = format_name;
+  if (lower(format_name) == "openexr") how += ", " + (compression.empty() ? "none" : compression);
+  throw_input(file,
+              "{}declares {}x{} pixels x {} channels ({:.0f} bytes) but a {}-byte file ({}) "
+              "holds at most {:.0f} ({:.0f} per byte)",
+              what, width, height, channels, raw_bytes, file_bytes, how, limit, ratio);
 }
 
 void check_declared_size(OIIO::ImageInput& in, uint64_t file_bytes, const std::string& file,
@@ -103,16 +117,9 @@ void check_declared_size(OIIO::ImageInput& in, uint64_t file_bytes, const std::s
     throw_input(file, "{}unsupported image dimensions {}x{}x{}, {} channels", what, s.width,
                 s.height, s.depth, s.nchannels);
   const double raw = double(s.width) * double(s.height) * double(s.pixel_bytes(true));
-  const double ratio = max_compression_ratio(s, in.format_name());
-  const double limit = double(file_bytes) * ratio;
-  if (raw > limit) {
-    std::string how = in.format_name();
-    if (how == "openexr") how += ", " + std::string(s.get_string_attribute("compression", "none"));
-    throw_input(file,
-                "{}declares {}x{} pixels x {} channels ({:.0f} bytes) but a {}-byte file ({}) "
-                "holds at most {:.0f} ({:.0f} per byte)",
-                what, s.width, s.height, s.nchannels, raw, file_bytes, how, limit, ratio);
-  }
+  check_declared_bytes(file, what, s.width, s.height, s.nchannels, raw, file_bytes,
+                       std::string(in.format_name()),
+                       s.get_string_attribute("compression", "none"));
   if (s.tile_width > 0) {
     const double tile = double(s.tile_width) * double(std::max(s.tile_height, 1)) *
                         double(std::max(s.tile_depth, 1)) * double(s.pixel_bytes(true));

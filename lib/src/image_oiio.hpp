@@ -4,7 +4,8 @@
 // Two things OIIO 2.4 does not guard against (both found by fuzz_artifacts):
 // - A header may declare any size: a 2 KB EXR saying 3801104x8 made us allocate its pixels
 //   before the read failed. check_declared_size refuses a declared size the file's bytes
-//   cannot hold in its compression, before anything is allocated.
+//   cannot hold in its compression, before anything is allocated (for OpenEXR, image.cpp
+//   applies the rule to exr_header.hpp's walk before OIIO even opens the file).
 // - ImageInput::read_image/read_scanlines, asked for another pixel type than the file's,
 //   convert through a buffer of max(256, 64 MiB / row) rows of the file's width whatever the
 //   image's height (imageinput.cpp), so that 8-row image made it allocate 3.9 GB.
@@ -19,19 +20,25 @@
 
 namespace pano::oiio {
 
-// Upper bound on uncompressed bytes per stored byte for a file of this format and, for
-// OpenEXR, its "compression" attribute: none 1, rle 64 (a 128-byte run in 2 bytes), zip /
-// zips / piz 1100 (deflate's 1032; PIZ's Huffman run codes ~450), pxr24 1400 (deflate after
-// 32 → 24 bits), b44 / b44a 16 (float channels are stored raw; a flat half block is 3 bytes
-// for 32), dwaa / dwab and any other 65536 (a zlib'd DC value and an end-of-block code per
-// 8x8 block of halves: ~33000). PNG, JPEG, HDR, Targa, BMP: 4096 (deflate 1032, JPEG ~1024
-// with one DC and one EOB code per block, RLE 64). Other formats: 1 << 20.
-double max_compression_ratio(const OIIO::ImageSpec& spec, const std::string& format_name);
+// Upper bound on uncompressed bytes per stored byte for a file of OIIO format `format_name`
+// and, for OpenEXR, `compression` (OIIO's / OpenEXR's name, any ":level" suffix ignored):
+// none 1, rle 64 (a 128-byte run in 2 bytes), zip / zips / piz 1100 (deflate's 1032; PIZ's
+// Huffman run codes ~450), pxr24 1400 (deflate after 32 → 24 bits), b44 / b44a 16 (float
+// channels are stored raw; a flat half block is 3 bytes for 32), dwaa / dwab and any other
+// 65536 (a zlib'd DC value and an end-of-block code per 8x8 block of halves: ~33000). PNG,
+// JPEG, HDR, Targa, BMP: 4096 (deflate 1032, JPEG ~1024 with one DC and one EOB code per
+// block, RLE 64). Other formats: 1 << 20.
+double max_compression_ratio(const std::string& format_name, const std::string& compression);
 
-// Throws Error BadInput naming `file` ("<what>declares WxH x C channels (N bytes) but a
-// <compression> file of B bytes holds at most M") when the native pixel bytes exceed
-// file_bytes x max_compression_ratio, when the image is not 2-D, or when a tile is larger
-// than both the image and 16 MiB.
+// Throws Error BadInput naming `file` ("<what>declares WxH pixels x C channels (N bytes) but
+// a B-byte file (<format>, <compression>) holds at most M") when raw_bytes exceed
+// file_bytes x max_compression_ratio.
+void check_declared_bytes(const std::string& file, const std::string& what, int64_t width,
+                          int64_t height, int channels, double raw_bytes, uint64_t file_bytes,
+                          const std::string& format_name, const std::string& compression);
+
+// The same rule for an opened image (its native pixel bytes), and: the image must be 2-D, and
+// a tile no larger than both the image and 16 MiB.
 void check_declared_size(OIIO::ImageInput& in, uint64_t file_bytes, const std::string& file,
                          const std::string& what = "");
 

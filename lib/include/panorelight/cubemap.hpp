@@ -95,8 +95,9 @@ struct YcubeOptions {
 nlohmann::ordered_json write_ycube(const std::string& out_dir, const YcubeOptions& opt,
                                    const std::string& tool);
 
-// The OpenEXR `envmap` header attribute of an EXR file read with the OpenEXR library itself:
-// "cube", "latlong", or "" when absent. Throws Error IO/BadInput.
+// The OpenEXR `envmap` header attribute of an EXR file (its first header, walked without
+// OpenEXR, which allocates line buffers for the declared size when it opens a file):
+// "cube", "latlong", or "" when absent or not an EXR. Throws Error IO/BadInput.
 std::string read_exr_envmap(const std::string& path);
 
 }  // namespace pano

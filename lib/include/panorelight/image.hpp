@@ -35,7 +35,8 @@ struct WriteOptions {
   PixelType type = PixelType::Half;
   // EXR compression; "zip" is lossless and deterministic.
   std::string compression = "zip";
-  // Extra plain string attributes (e.g. {"envmap","cube"}).
+  // Extra plain string attributes (e.g. {"textureformat", "CubeFace Environment"}: OIIO then
+  // writes the OpenEXR envmap attribute = cube).
   std::vector<std::pair<std::string, std::string>> attributes;
 };
 
