@@ -89,6 +89,13 @@ TEST(Rebin, RefFromAnotherBakeRefused) {
   r = test::run_tool("pano-rebin", {d + "/bake", "-o", d + "/tiles"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("0005.exr"), std::string::npos) << r.err;
+  // A header declaring more pixels than the file holds (the fuzz case): refused from the
+  // header, before OpenEXR opens it.
+  fs::copy_file(test::data_path("bad/exr_declared_size_beyond_file.exr"), d + "/bake/ref/0005.exr",
+                fs::copy_options::overwrite_existing);
+  r = test::run_tool("pano-rebin", {d + "/bake", "-o", d + "/tiles"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("0005.exr: declares 3801104x8 pixels"), std::string::npos) << r.err;
   // Missing.
   fs::remove(d + "/bake/ref/0005.exr");
   r = test::run_tool("pano-rebin", {d + "/bake", "-o", d + "/tiles"});

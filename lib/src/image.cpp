@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 
-#include "exr_header.hpp"
 #include "image_oiio.hpp"
 #include "panorelight/error.hpp"
 #include "panorelight/fsutil.hpp"
@@ -42,24 +41,10 @@ Image header_from_spec(const OIIO::ImageSpec& spec) {
   return img;
 }
 
-// OpenEXR trusts its header (exr_header.hpp): walk it first, and refuse a data window the
-// file's bytes cannot hold before OpenEXR allocates line buffers for it.
-void check_exr_header(const std::string& path) {
-  const exr::Header h = exr::read_header(path);
-  if (!h.is_exr || h.deep_or_multipart || !h.has_data_window) return;
-  const int64_t w = int64_t(h.xmax) - h.xmin + 1, ht = int64_t(h.ymax) - h.ymin + 1;
-  if (w <= 0 || ht <= 0)
-    throw_input(path, "corrupt EXR header: dataWindow ({}, {}) - ({}, {}) is empty", h.xmin, h.ymin,
-                h.xmax, h.ymax);
-  oiio::check_declared_bytes(path, "", w, ht, h.channels,
-                             double(w) * double(ht) * h.bytes_per_pixel, h.file_bytes, "openexr",
-                             h.compression);
-}
-
 std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw_io(path, "no such file");
-  check_exr_header(path);
+  oiio::check_exr_header(path);
   // Alpha is data here (masks, packed coefficients): never let OIIO premultiply it.
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);

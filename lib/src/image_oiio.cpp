@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cstddef>
 
+#include "exr_header.hpp"
 #include "panorelight/error.hpp"
 
 namespace pano::oiio {
@@ -143,6 +144,17 @@ std::vector<float> read_pixels(OIIO::ImageInput& in, const std::string& file,
   std::vector<float> px(n);
   if (!read_rows(in, s.y, y_end, strip, px.data())) throw_read(in, file, what);
   return px;
+}
+
+void check_exr_header(const std::string& path) {
+  const exr::Header h = exr::read_header(path);
+  if (!h.is_exr || h.deep_or_multipart || !h.has_data_window) return;
+  const int64_t w = int64_t(h.xmax) - h.xmin + 1, ht = int64_t(h.ymax) - h.ymin + 1;
+  if (w <= 0 || ht <= 0)
+    throw_input(path, "corrupt EXR header: dataWindow ({}, {}) - ({}, {}) is empty", h.xmin, h.ymin,
+                h.xmax, h.ymax);
+  check_declared_bytes(path, "", w, ht, h.channels, double(w) * double(ht) * h.bytes_per_pixel,
+                       h.file_bytes, "openexr", h.compression);
 }
 
 }  // namespace pano::oiio

@@ -42,6 +42,11 @@ void check_declared_bytes(const std::string& file, const std::string& what, int6
 void check_declared_size(OIIO::ImageInput& in, uint64_t file_bytes, const std::string& file,
                          const std::string& what = "");
 
+// For an OpenEXR file (else nothing): walks its first header (exr_header.hpp) and applies
+// check_declared_bytes to its data window and channels. Call before OIIO or OpenEXR opens the
+// file: OpenEXR allocates line buffers for the declared width when it opens one.
+void check_exr_header(const std::string& path);
+
 // Reads every channel of subimage 0 as float, interleaved, row 0 at the top of the data
 // window: width x height x nchannels values. Images of more than 256 MiB decode their last
 // strip before the whole buffer is allocated, so a truncated or corrupt file fails first.

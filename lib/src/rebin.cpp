@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <numbers>
 
+#include "image_oiio.hpp"
 #include "panorelight/error.hpp"
 #include "panorelight/fsutil.hpp"
 #include "panorelight/image.hpp"
@@ -103,6 +104,7 @@ std::unique_ptr<OIIO::ImageInput> open_ref(const std::string& path) {
 }
 
 void check_ref(const std::string& path, const BakeManifest& m) {
+  if (std::error_code ec; fs::exists(path, ec)) oiio::check_exr_header(path);
   auto in = open_ref(path);
   const OIIO::ImageSpec& s = in->spec();
   if (s.width != m.pano.width || s.height != m.pano.height)
