@@ -136,6 +136,24 @@ TEST(Image, ReadsEveryStorageAsOiioDoes) {
     write_pattern(dir + "/offset.exr", s);
     expect_same_as_oiio(dir + "/offset.exr", 19, 11, 2);
   }
+  {  // multi-part: the first part is read (and size-checked from the first header)
+    OIIO::ImageSpec a(21, 13, 3, OIIO::TypeHalf), b(9, 5, 1, OIIO::TypeFloat);
+    a.attribute("compression", "piz");
+    b.full_width = a.full_width;  // parts share a display window
+    b.full_height = a.full_height;
+    std::vector<float> va(21 * 13 * 3), vb(9 * 5);
+    for (size_t i = 0; i < va.size(); ++i) va[i] = float(i % 97) / 8.0f;
+    const std::string p = dir + "/parts.exr";
+    auto out = OIIO::ImageOutput::create(p);
+    ASSERT_TRUE(out && out->supports("multiimage"));
+    OIIO::ImageSpec specs[2] = {a, b};
+    ASSERT_TRUE(out->open(p, 2, specs)) << out->geterror();
+    ASSERT_TRUE(out->write_image(OIIO::TypeFloat, va.data()));
+    ASSERT_TRUE(out->open(p, b, OIIO::ImageOutput::AppendSubimage));
+    ASSERT_TRUE(out->write_image(OIIO::TypeFloat, vb.data()));
+    ASSERT_TRUE(out->close());
+    expect_same_as_oiio(p, 21, 13, 3);
+  }
   for (auto t : {OIIO::TypeUInt8, OIIO::TypeUInt16}) {
     OIIO::ImageSpec s(33, 17, 3, t);
     std::string p = dir + "/rgb" + std::to_string(t.size() * 8) + ".png";

@@ -51,8 +51,9 @@ Header read_header(const std::string& path) {
   if (!f.read(reinterpret_cast<char*>(start), 8)) return h;
   if (!(start[0] == 0x76 && start[1] == 0x2f && start[2] == 0x31 && start[3] == 0x01)) return h;
   h.is_exr = true;
-  h.tiled = (start[5] & 0x02) != 0;              // bit 9
-  h.deep_or_multipart = (start[5] & 0x18) != 0;  // bits 11, 12
+  h.tiled = (start[5] & 0x02) != 0;      // bit 9
+  h.deep = (start[5] & 0x08) != 0;       // bit 11
+  h.multipart = (start[5] & 0x10) != 0;  // bit 12
   f.seekg(0, std::ios::end);
   h.file_bytes = uint64_t(f.tellg());
   f.seekg(8);
@@ -81,7 +82,9 @@ Header read_header(const std::string& path) {
     std::vector<unsigned char> v(static_cast<size_t>(size));
     if (!f.read(reinterpret_cast<char*>(v.data()), size))
       throw_input(path, "corrupt EXR header: truncated attribute '{}'", name);
-    if (type == "chlist") {
+    if (type == "string") {
+      h.deep = h.deep || std::string(v.begin(), v.end()).rfind("deep", 0) == 0;
+    } else if (type == "chlist") {
       parse_channels(v, h, path);
     } else if (type == "box2i") {
       if (v.size() != 16) throw_input(path, "corrupt EXR header: dataWindow is {} bytes", size);

@@ -148,7 +148,7 @@ std::vector<float> read_pixels(OIIO::ImageInput& in, const std::string& file,
 
 void check_exr_header(const std::string& path) {
   const exr::Header h = exr::read_header(path);
-  if (!h.is_exr || h.deep_or_multipart || !h.has_data_window) return;
+  if (!h.is_exr || h.deep || !h.has_data_window) return;
   const int64_t w = int64_t(h.xmax) - h.xmin + 1, ht = int64_t(h.ymax) - h.ymin + 1;
   if (w <= 0 || ht <= 0)
     throw_input(path, "corrupt EXR header: dataWindow ({}, {}) - ({}, {}) is empty", h.xmin, h.ymin,
