@@ -15,6 +15,20 @@
 
 using namespace pano;
 
+namespace {
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+
+void write_bytes(const std::string& path, const std::string& bytes) {
+  std::ofstream f(path, std::ios::binary);
+  f << bytes;
+}
+
+}  // namespace
+
 TEST(Image, RoundTripWithMetadata) {
   std::string dir = test::temp_dir("image-rt");
   Image img(4, 2, {"R", "G", "B"});
@@ -34,11 +48,7 @@ TEST(Image, HugeAttributeSizeRefused) {
   std::string dir = test::temp_dir("image-bad");
   Image img(4, 2, {"R", "G", "B"});
   write_image(dir + "/a.exr", img, {PixelType::Half});
-  std::string bytes;
-  {
-    std::ifstream f(dir + "/a.exr", std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-  }
+  std::string bytes = file_bytes(dir + "/a.exr");
   // First attribute: name\0 type\0 size(int32 LE) after the 8-byte magic+version.
   size_t p = 8;
   p = bytes.find('\0', p) + 1;
@@ -48,10 +58,7 @@ TEST(Image, HugeAttributeSizeRefused) {
   bytes[p + 1] = char(0xff);
   bytes[p + 2] = char(0xff);
   bytes[p + 3] = char(0x7f);
-  {
-    std::ofstream f(dir + "/bad.exr", std::ios::binary);
-    f << bytes;
-  }
+  write_bytes(dir + "/bad.exr", bytes);
   try {
     read_image(dir + "/bad.exr");
     ADD_FAILURE() << "accepted a corrupt EXR";
@@ -230,21 +237,14 @@ TEST(Image, ExrEnvmapAttributeWalkedAndCheckedWithoutOpenExr) {
   o.attributes = {{"textureformat", "CubeFace Environment"}};  // OIIO writes envmap = cube
   write_image(dir + "/cube.exr", img, o);
   EXPECT_EQ(read_exr_envmap(dir + "/cube.exr"), "cube");
-  std::string bytes;
-  {
-    std::ifstream f(dir + "/cube.exr", std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-  }
+  std::string bytes = file_bytes(dir + "/cube.exr");
   const std::string key("envmap\0envmap\0", 14);
   size_t p = bytes.find(key);
   ASSERT_NE(p, std::string::npos);
   p += key.size() + 4;  // the int32 size, then the one-byte value
   ASSERT_EQ(bytes[p], 1);
   bytes[p] = 7;
-  {
-    std::ofstream f(dir + "/bad.exr", std::ios::binary);
-    f << bytes;
-  }
+  write_bytes(dir + "/bad.exr", bytes);
   try {
     read_exr_envmap(dir + "/bad.exr");
     ADD_FAILURE() << "accepted envmap value 7";
