@@ -253,3 +253,15 @@ TEST(Image, ExrEnvmapAttributeWalkedAndCheckedWithoutOpenExr) {
     EXPECT_NE(std::string(e.what()).find("envmap value 7"), std::string::npos) << e.what();
   }
 }
+
+// The size rule must not refuse valid files: a 2 KB 1-bit palette PNG legitimately expands to
+// 48 MiB of RGB8 (24 per bit-packed byte on top of deflate's 1032).
+TEST(Image, HighlyCompressedValidPngIsRead) {
+  Image img = read_image(test::data_path("good/palette_1bit_4096.png"));
+  ASSERT_EQ(img.width, 4096);
+  ASSERT_EQ(img.height, 4096);
+  ASSERT_EQ(img.nch(), 3);
+  EXPECT_FLOAT_EQ(img.px(0, 0)[0], 10.0f / 255.0f);
+  EXPECT_FLOAT_EQ(img.px(4095, 4095)[1], 200.0f / 255.0f);
+  EXPECT_FLOAT_EQ(img.px(0, 4095)[2], 1.0f);  // palette index 1
+}

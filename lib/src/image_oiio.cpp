@@ -93,7 +93,8 @@ double max_compression_ratio(const std::string& format_name, const std::string& 
     return 65536;
   }
   const std::string f = lower(format_name);
-  if (f == "png" || f == "jpeg" || f == "hdr" || f == "targa" || f == "bmp") return 4096;
+  if (f == "png") return 65536;
+  if (f == "hdr" || f == "targa") return 4096;
   return double(1 << 20);
 }
 
@@ -118,9 +119,11 @@ void check_declared_size(OIIO::ImageInput& in, uint64_t file_bytes, const std::s
     throw_input(file, "{}unsupported image dimensions {}x{}x{}, {} channels", what, s.width,
                 s.height, s.depth, s.nchannels);
   const double raw = double(s.width) * double(s.height) * double(s.pixel_bytes(true));
-  check_declared_bytes(file, what, s.width, s.height, s.nchannels, raw, file_bytes,
-                       std::string(in.format_name()),
-                       s.get_string_attribute("compression", "none"));
+  // OpenEXR: checked from the header walk before opening (check_exr_header / _bytes), which
+  // counts subsampled channels as stored; OIIO's native size counts them at full resolution.
+  if (std::string(in.format_name()) != "openexr")
+    check_declared_bytes(file, what, s.width, s.height, s.nchannels, raw, file_bytes,
+                         std::string(in.format_name()), "");
   if (s.tile_width > 0) {
     const double tile = double(s.tile_width) * double(std::max(s.tile_height, 1)) *
                         double(std::max(s.tile_depth, 1)) * double(s.pixel_bytes(true));
@@ -146,15 +149,27 @@ std::vector<float> read_pixels(OIIO::ImageInput& in, const std::string& file,
   return px;
 }
 
-void check_exr_header(const std::string& path) {
-  const exr::Header h = exr::read_header(path);
+namespace {
+
+void check_exr(const exr::Header& h, const std::string& file, const std::string& what) {
   if (!h.is_exr || h.deep || !h.has_data_window) return;
   const int64_t w = int64_t(h.xmax) - h.xmin + 1, ht = int64_t(h.ymax) - h.ymin + 1;
   if (w <= 0 || ht <= 0)
-    throw_input(path, "corrupt EXR header: dataWindow ({}, {}) - ({}, {}) is empty", h.xmin, h.ymin,
-                h.xmax, h.ymax);
-  check_declared_bytes(path, "", w, ht, h.channels, double(w) * double(ht) * h.bytes_per_pixel,
+    throw_input(file, "{}corrupt EXR header: dataWindow ({}, {}) - ({}, {}) is empty", what, h.xmin,
+                h.ymin, h.xmax, h.ymax);
+  check_declared_bytes(file, what, w, ht, h.channels, double(w) * double(ht) * h.bytes_per_pixel,
                        h.file_bytes, "openexr", h.compression);
+}
+
+}  // namespace
+
+void check_exr_header(const std::string& path) {
+  check_exr(exr::read_header(path), path, "");
+}
+
+void check_exr_bytes(const unsigned char* data, size_t size, const std::string& file,
+                     const std::string& what) {
+  check_exr(exr::read_header(data, size, file, what), file, what);
 }
 
 }  // namespace pano::oiio

@@ -25,9 +25,10 @@ namespace pano::oiio {
 // none 1, rle 64 (a 128-byte run in 2 bytes), zip / zips / piz 1100 (deflate's 1032; PIZ's
 // Huffman run codes ~450), pxr24 1400 (deflate after 32 → 24 bits), b44 / b44a 16 (float
 // channels are stored raw; a flat half block is 3 bytes for 32), dwaa / dwab and any other
-// 65536 (a zlib'd DC value and an end-of-block code per 8x8 block of halves: ~33000). PNG,
-// JPEG, HDR, Targa, BMP: 4096 (deflate 1032, JPEG ~1024 with one DC and one EOB code per
-// block, RLE 64). Other formats: 1 << 20.
+// 65536 (a zlib'd DC value and an end-of-block code per 8x8 block of halves: ~33000). PNG:
+// 65536 (deflate 1032 x the expansion of 1-bit palette indices to RGBA8, 32). HDR, Targa:
+// 4096 (RGBE and Targa RLE: ≤ 256 with their expansion to float or RGBA). Other formats,
+// JPEG among them (arithmetic-coded JPEG has no useful bound): 1 << 20.
 double max_compression_ratio(const std::string& format_name, const std::string& compression);
 
 // Throws Error BadInput naming `file` ("<what>declares WxH pixels x C channels (N bytes) but
@@ -37,8 +38,9 @@ void check_declared_bytes(const std::string& file, const std::string& what, int6
                           int64_t height, int channels, double raw_bytes, uint64_t file_bytes,
                           const std::string& format_name, const std::string& compression);
 
-// The same rule for an opened image (its native pixel bytes), and: the image must be 2-D, and
-// a tile no larger than both the image and 16 MiB.
+// The same rule for an opened image other than OpenEXR (its native pixel bytes; OpenEXR files
+// are checked from their header before opening, below), and: the image must be 2-D, and a
+// tile no larger than both the image and 16 MiB.
 void check_declared_size(OIIO::ImageInput& in, uint64_t file_bytes, const std::string& file,
                          const std::string& what = "");
 
@@ -46,6 +48,9 @@ void check_declared_size(OIIO::ImageInput& in, uint64_t file_bytes, const std::s
 // check_declared_bytes to its data window and channels. Call before OIIO or OpenEXR opens the
 // file: OpenEXR allocates line buffers for the declared width when it opens one.
 void check_exr_header(const std::string& path);
+// The same for an image in memory (a glTF texture); errors name `file`, prefixed by `what`.
+void check_exr_bytes(const unsigned char* data, size_t size, const std::string& file,
+                     const std::string& what);
 
 // Reads every channel of subimage 0 as float, interleaved, row 0 at the top of the data
 // window: width x height x nchannels values. Images of more than 256 MiB decode their last

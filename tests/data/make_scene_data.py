@@ -184,6 +184,18 @@ def good():
             row += [128, 64, 255] if (x, y) == (0, 0) else [64 * x, 64 * y, 255]
         pixels.append(row)
     write(os.path.join(GOOD, "quad 4x4.png"), png(4, 4, pixels, 3))
+    # 4096 x 4096, 1-bit palette (colour 0 = (10, 200, 30), colour 1 = white): 2 MiB of
+    # indices deflate to ~2 KiB, and OIIO reads 48 MiB of RGB8 from it (~24000 per file
+    # byte): the declared-size bound for PNG must allow the 24x expansion (image_oiio.hpp).
+    def chunk(tag, data):
+        c = struct.pack(">I", len(data)) + tag + data
+        return c + struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF)
+    rows = b"".join(b"\x00" + (b"\x80" if y == 4095 else b"\x00") + bytes(511)
+                    for y in range(4096))
+    write(os.path.join(GOOD, "palette_1bit_4096.png"),
+          b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 4096, 4096, 1, 3, 0, 0, 0))
+          + chunk(b"PLTE", bytes([10, 200, 30, 255, 255, 255]))
+          + chunk(b"IDAT", zlib.compress(rows, 9)) + chunk(b"IEND", b""))
     g = Gltf()
     pos = g.vec3([(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)])
     uv0 = g.vec2([(0, 1), (1, 1), (1, 0), (0, 0)])
@@ -381,6 +393,9 @@ def bad():
          chunk(b"IHDR", struct.pack(">IIBBBBB", 4096, 4096, 8, 2, 0, 0, 0)) +
          chunk(b"IDAT", zlib.compress(b"\x00" * 64)) + chunk(b"IEND", b""))
     case("texture_declared_size.gltf", textured("texture_declared_size.png"))
+    # An EXR texture (the fuzz-found header declaring 3801104x8 pixels in 1,999 bytes, a file
+    # of this folder): refused from its header before OpenEXR allocates for it.
+    case("texture_exr_declared_size.gltf", textured("exr_declared_size_beyond_file.exr"))
     case("image_outside_folder.gltf", textured("../good/quad%204x4.png"))
     j = textured("missing.png")
     j["textures"][0]["source"] = 5
