@@ -100,6 +100,9 @@ const std::map<std::string, std::string>& expected() {
       {"texture_declared_size.gltf",
        "image 0 ('texture_declared_size.png'): declares 4096x4096 pixels x 3 channels (50331648 "
        "bytes) but a 69-byte file (png) holds at most"},
+      {"texture_exr_declared_size.gltf",
+       "image 0 ('exr_declared_size_beyond_file.exr'): declares 3801104x8 pixels x 1 channels "
+       "(121635328 bytes) but a 1999-byte file (openexr, zip) holds at most"},
       {"wrong_component_type.gltf", "wrong componentType 5123 (UNSIGNED_SHORT) for POSITION"},
       {"wrong_type.gltf", "accessor 0 (POSITION): type VEC2 not allowed"},
       {"zero_bytes.gltf", "empty file (0 bytes)"},

@@ -8,7 +8,9 @@
 // 2 KB file declaring 3801104 pixels a row: 243 MB per buffer, seconds per open). This walk
 // bounds every attribute by the file and reports what the size check needs.
 #pragma once
+#include <cstddef>
 #include <cstdint>
+#include <iosfwd>
 #include <string>
 
 namespace pano::exr {
@@ -31,7 +33,12 @@ struct Header {
 // Reads the header of `path` (no pixel data). A file that is not OpenEXR gives is_exr = false.
 // Throws Error BadInput naming the file ("corrupt EXR header: ...") when an attribute is
 // truncated or declares more bytes than the file has left, or a known attribute has the
-// wrong size; Error IO when the file cannot be opened.
+// wrong size or value; Error IO when the file cannot be opened.
 Header read_header(const std::string& path);
+// The same over an open stream or bytes in memory (a glTF texture): errors name `file`,
+// their message prefixed by `what`.
+Header read_header(std::istream& in, const std::string& file, const std::string& what);
+Header read_header(const unsigned char* data, size_t size, const std::string& file,
+                   const std::string& what);
 
 }  // namespace pano::exr

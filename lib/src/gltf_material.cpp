@@ -285,6 +285,7 @@ Texture decode_image(const std::vector<unsigned char>& bytes, const std::string&
   std::string ext = sniff_extension(bytes, hint);
   if (ext == "png") check_png(bytes, label, file);
   std::string name = "texture." + ext;
+  oiio::check_exr_bytes(bytes.data(), bytes.size(), file, label + ": ");  // before OpenEXR
   auto in = OIIO::ImageInput::open(name, nullptr, &mem);
   if (!in) {
     std::string e = OIIO::geterror();
