@@ -53,9 +53,7 @@ Header read_header(std::istream& f, const std::string& file, const std::string& 
   if (!f.read(reinterpret_cast<char*>(start), 8)) return h;
   if (!(start[0] == 0x76 && start[1] == 0x2f && start[2] == 0x31 && start[3] == 0x01)) return h;
   h.is_exr = true;
-  h.tiled = (start[5] & 0x02) != 0;      // bit 9
-  h.deep = (start[5] & 0x08) != 0;       // bit 11
-  h.multipart = (start[5] & 0x10) != 0;  // bit 12
+  h.deep = (start[5] & 0x08) != 0;  // bit 11
   f.seekg(0, std::ios::end);
   h.file_bytes = uint64_t(f.tellg());
   f.seekg(8);

@@ -15,11 +15,10 @@
 
 namespace pano::exr {
 
+// Of a multi-part file, the first part's.
 struct Header {
-  bool is_exr = false;     // the file starts with OpenEXR's magic number
-  bool tiled = false;      // version flag bit 9 (single-part tiled)
-  bool multipart = false;  // bit 12; the fields below are the first part's
-  bool deep = false;       // bit 11 or a "deep..." type: sample counts, no fixed size
+  bool is_exr = false;  // the file starts with OpenEXR's magic number
+  bool deep = false;    // bit 11 or a "deep..." type: sample counts, no fixed size
   bool has_data_window = false;
   int32_t xmin = 0, ymin = 0, xmax = -1, ymax = -1;  // dataWindow (inclusive)
   double bytes_per_pixel = 0;                        // Σ channel bytes / (xSampling · ySampling)

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 
 #include "image_oiio.hpp"
 #include "panorelight/error.hpp"
