@@ -15,4 +15,5 @@ $SUDO apt-get install -y --no-install-recommends \
   zlib1g-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
   assimp-testmodels gnuplot-nox chromium \
+  blender python3-numpy \
   clang clang-format libclang-rt-14-dev
