@@ -6,13 +6,12 @@
 
 #include "panorelight/error.hpp"
 #include "panorelight/lights.hpp"
+#include "panorelight/metadata.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string text(reinterpret_cast<const char*>(data), size);
-  nlohmann::ordered_json j = nlohmann::ordered_json::parse(text, nullptr, false);
-  if (j.is_discarded()) return 0;
   try {
-    auto lights = pano::parse_lights(j, "fuzz.json");
+    auto lights = pano::parse_lights(pano::parse_json(text, "fuzz.json"), "fuzz.json");
     for (const auto& l : lights)
       if (!std::isfinite(l.direction.x + l.direction.y + l.direction.z + l.intensity))
         __builtin_trap();  // the parser must refuse non-finite values

@@ -18,6 +18,7 @@
 #include "panorelight/error.hpp"
 #include "panorelight/fsutil.hpp"
 #include "panorelight/hash.hpp"
+#include "panorelight/metadata.hpp"
 
 namespace fs = std::filesystem;
 
@@ -122,7 +123,8 @@ void check_uri(const FsContext& ctx, const std::string& what, const std::string&
 
 bool supported_required_extension(const std::string& e) {
   return e == "KHR_materials_emissive_strength" || e == "KHR_materials_specular" ||
-         e == "KHR_materials_ior" || e == "KHR_texture_transform" || e == "KHR_mesh_quantization";
+         e == "KHR_materials_ior" || e == "KHR_texture_transform" || e == "KHR_mesh_quantization" ||
+         e == "KHR_lights_punctual";
 }
 
 namespace {
@@ -310,12 +312,14 @@ LoadedModel read_gltf(const std::string& path) {
   for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   bool binary = bytes.compare(0, 4, "glTF") == 0 || ext == ".glb";
   std::string json_text = binary ? glb_json(path, bytes) : bytes;
+  check_json_depth(json_text, path);  // before nlohmann and tinygltf recurse through it
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(json_text);
   } catch (const nlohmann::json::exception& e) {
     throw_input(path, "not valid glTF JSON: {}", e.what());
   }
+  check_schema(j, path, lm.warnings);  // types first: prepass and tinygltf trust them
   prepass(ctx, j);
 
   tinygltf::TinyGLTF loader;

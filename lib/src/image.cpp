@@ -11,6 +11,7 @@
 #include "image_oiio.hpp"
 #include "panorelight/error.hpp"
 #include "panorelight/fsutil.hpp"
+#include "panorelight/metadata.hpp"
 
 namespace pano {
 
@@ -22,7 +23,7 @@ int Image::channel_index(const std::string& name) const {
 
 namespace {
 
-Image header_from_spec(const OIIO::ImageSpec& spec) {
+Image header_from_spec(const OIIO::ImageSpec& spec, const std::string& path) {
   Image img;
   img.width = spec.width;
   img.height = spec.height;
@@ -31,6 +32,7 @@ Image header_from_spec(const OIIO::ImageSpec& spec) {
     std::string name = p.name().string();
     if (name.rfind("pano:", 0) != 0 || p.type() != OIIO::TypeString) continue;
     std::string v = p.get_string();
+    check_json_depth(v, path);  // a deeper value is bad input, not a plain string
     try {
       img.meta[name.substr(5)] = nlohmann::ordered_json::parse(v);
     } catch (...) {
@@ -59,7 +61,7 @@ std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path) {
 
 Image read_image_header(const std::string& path) {
   auto in = open_input(path);
-  Image img = header_from_spec(in->spec());
+  Image img = header_from_spec(in->spec(), path);
   in->close();
   return img;
 }
@@ -71,7 +73,7 @@ Image read_image(const std::string& path) {
   oiio::check_declared_size(*in, uint64_t(std::filesystem::file_size(path, ec)), path);
   if (uint64_t(spec.width) * spec.height * spec.nchannels > (uint64_t(1) << 31))
     throw_input(path, "image too large ({}x{}x{})", spec.width, spec.height, spec.nchannels);
-  Image img = header_from_spec(spec);
+  Image img = header_from_spec(spec, path);
   img.data = oiio::read_pixels(*in, path);
   in->close();
   return img;

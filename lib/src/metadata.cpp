@@ -38,13 +38,39 @@ json provenance_json(const std::string& tool) {
   return json{{"tool", tool}, {"version", PANO_VERSION}};
 }
 
-json read_json_file(const std::string& path) {
-  std::string text = read_file(path);
+void check_json_depth(std::string_view text, const std::string& file) {
+  int depth = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\')
+        ++i;  // the escaped character cannot end the string
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth)
+        throw_input(file, "JSON nested deeper than the limit of {} levels (at byte {})",
+                    kMaxJsonDepth, i);
+    } else if (c == ']' || c == '}') {
+      --depth;  // unbalanced brackets are the parser's to report
+    }
+  }
+}
+
+json parse_json(std::string_view text, const std::string& file) {
+  check_json_depth(text, file);
   try {
     return json::parse(text);
   } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999 (fuzz_artifacts)
-    throw_input(path, "invalid JSON: {}", e.what());
+    throw_input(file, "invalid JSON: {}", e.what());
   }
+}
+
+json read_json_file(const std::string& path) {
+  return parse_json(read_file(path), path);
 }
 
 void write_json_file(const std::string& path, const json& j) {

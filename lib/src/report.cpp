@@ -178,11 +178,7 @@ OutData collect(const std::string& out, const ReportOptions& o) {
     std::string line;
     while (std::getline(in, line)) {
       if (line.empty()) continue;
-      try {
-        d.verify.push_back(json::parse(line));
-      } catch (const json::exception& e) {
-        throw_input(vj, "not JSON lines: {}", e.what());
-      }
+      d.verify.push_back(parse_json(line, vj));
     }
   }
   return d;

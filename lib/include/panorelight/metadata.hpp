@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <string_view>
 
 namespace pano {
 
@@ -17,6 +18,19 @@ json conventions_json();
 // {"tool": tool, "version": PANO_VERSION}
 json provenance_json(const std::string& tool);
 
+// JSON nesting deeper than this many levels (arrays and objects) is refused before parsing:
+// nlohmann's parser and destructor, and tinygltf's value parser, recurse once per level, so an
+// unbounded depth would end in a stack overflow. Real files nest fewer than 10 levels.
+inline constexpr int kMaxJsonDepth = 256;
+
+// Throws Error BadInput naming `file` when `text` nests arrays/objects deeper than
+// kMaxJsonDepth (a scan that skips strings and escapes; it does not validate the JSON).
+void check_json_depth(std::string_view text, const std::string& file);
+
+// Every JSON text the project reads goes through these: the depth check, then nlohmann's
+// parser; any parse error (and out_of_range for numbers like 1e999) is Error BadInput
+// naming `file`.
+json parse_json(std::string_view text, const std::string& file);
 // Parses a JSON file; throws Error BadInput naming the file on a parse error, IO if missing.
 json read_json_file(const std::string& path);
 // Writes JSON (2-space indent, trailing newline) atomically.
