@@ -249,7 +249,7 @@ TEST(BakeAnalytic, HeldOutGridDirectionEqualsRef) {
   o.pano.height = 32;
   o.grid = "latlong:4x8";
   o.eye = glm::dvec3(0, 0, 0);
-  o.lights_file = out + "/lights.json";
+  o.lights = {out + "/lights.json"};
   BakeResult r = run_bake(s, out + "/bake", o);
   EXPECT_EQ(r.manifest.heldout_count, 2);
   Image ref = read_image(out + "/bake/" + ref_name(9));

@@ -125,34 +125,47 @@ TEST(Relight, PointLightSphereMatchesClosedForm) {
   for (int k : {9, 25}) {
     ShMaps maps = test::sphere_maps(s, k);
     for (size_t p = 0; p < maps.emissive.size() / 3; ++p) maps.emissive[p * 3 + 1] = 0.25f;
-    for (Falloff f : {Falloff::InverseSquare, Falloff::Inverse, Falloff::None}) {
-      for (glm::dvec3 S : {glm::dvec3(0.5, 1.0, 4.0), glm::dvec3(0.5, -0.25, -3.0)}) {
-        Light l;
-        l.type = LightType::Point;
-        l.position = S;
-        l.falloff = f;
-        l.intensity = 10;
-        l.color = {1, 0.5, 0.25};
-        Image img = relight_one(maps, l, &pm);
-        for (size_t p = 0; p < img.npixels(); ++p) {
-          const float* P = &pts.data[p * 4];
-          glm::dvec3 L = S - glm::dvec3(P[0], P[1], P[2]);
-          double dist = glm::length(L);
-          for (int c = 0; c < 3; ++c) {
-            double em = c == 1 ? 0.25 : 0.0;
-            if (Sphere::miss(p)) {
-              ASSERT_EQ(img.data[p * 3 + c], float(em)) << "miss pixel " << p;
-              continue;
+    // shape 0: plain; 1: KHR_lights_punctual spot cone aimed at the sphere's centre, cutting
+    // through it; 2: range window shorter than the farthest pixel (lights.hpp).
+    for (int shape = 0; shape < 3; ++shape)
+      for (Falloff f : {Falloff::InverseSquare, Falloff::Inverse, Falloff::None}) {
+        for (glm::dvec3 S : {glm::dvec3(0.5, 1.0, 4.0), glm::dvec3(0.5, -0.25, -3.0)}) {
+          Light l;
+          l.type = LightType::Point;
+          l.position = S;
+          l.falloff = f;
+          l.intensity = 10;
+          l.color = {1, 0.5, 0.25};
+          if (shape == 1) {
+            l.spot = true;
+            l.cone.axis = glm::normalize(-S);
+            l.cone.inner = 0.05;
+            l.cone.outer = 0.15;
+          }
+          if (shape == 2) l.range = glm::length(S) + 0.3;
+          Image img = relight_one(maps, l, &pm);
+          for (size_t p = 0; p < img.npixels(); ++p) {
+            const float* P = &pts.data[p * 4];
+            glm::dvec3 L = S - glm::dvec3(P[0], P[1], P[2]);
+            double dist = glm::length(L);
+            for (int c = 0; c < 3; ++c) {
+              double em = c == 1 ? 0.25 : 0.0;
+              if (Sphere::miss(p)) {
+                ASSERT_EQ(img.data[p * 3 + c], float(em)) << "miss pixel " << p;
+                continue;
+              }
+              double t = glm::dot(s.normal(p), L / dist);
+              double scale = l.scale_toward(L, dist) * l.color[c];
+              double want = s.albedo[c] * test::lambert_kernel(k, t) * scale + em;
+              // The cone's slope (angle_scale ≈ 100 here) magnifies float rounding of L.
+              double cone_tol = l.spot ? 1e-6 * l.cone.angle_scale() * l.scale_at(dist) : 0.0;
+              ASSERT_NEAR(img.data[p * 3 + c], want,
+                          1e-5 * s.albedo[c] * scale + cone_tol * s.albedo[c] * l.color[c] + 1e-7)
+                  << "k " << k << " pixel " << p << " falloff " << falloff_name(f);
             }
-            double t = glm::dot(s.normal(p), L / dist);
-            double scale = l.scale_at(dist) * l.color[c];
-            double want = s.albedo[c] * test::lambert_kernel(k, t) * scale + em;
-            ASSERT_NEAR(img.data[p * 3 + c], want, 1e-5 * s.albedo[c] * scale + 1e-7)
-                << "k " << k << " pixel " << p << " falloff " << falloff_name(f);
           }
         }
       }
-    }
   }
 }
 

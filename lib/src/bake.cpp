@@ -88,6 +88,50 @@ glm::dvec3 resolve_eye(const Scene& scene, const std::string& scene_file, const 
   return e;
 }
 
+namespace {
+
+// The held-out lights of --lights sources (BakeOptions::lights), in order.
+struct HeldoutLights {
+  std::vector<Light> lights;
+  std::vector<std::string> names;  // "scene:<name>" for the scene's own lights, else ""
+  json sources;                    // manifest: null, the one file (as before), or the list
+  std::string hash;                // the one file's hash, else the lights' JSON's
+};
+
+HeldoutLights gather_heldout(const Scene& scene, const std::string& scene_file,
+                             const std::vector<std::string>& sources) {
+  HeldoutLights h;
+  h.sources = nullptr;
+  if (sources.empty()) return h;
+  for (const std::string& src : sources) {
+    if (src == "scene") {
+      if (scene.lights.empty())
+        throw_input(scene_file, "--lights scene: the file has no KHR_lights_punctual lights");
+      for (const SceneLight& l : scene.lights) {
+        h.lights.push_back(l.light);
+        h.names.push_back("scene:" + l.name);
+      }
+    } else {
+      for (const Light& l : read_lights(src)) {
+        h.lights.push_back(l);
+        h.names.emplace_back();
+      }
+    }
+  }
+  if (sources.size() == 1 && sources[0] != "scene") {
+    h.sources = sources[0];
+    h.hash = hash_file(sources[0]);
+  } else {
+    h.sources = sources;
+    Hasher hs;
+    hs.add(lights_to_json(h.lights).dump());
+    h.hash = hs.hex();
+  }
+  return h;
+}
+
+}  // namespace
+
 BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const std::string& out_dir,
                       const BakeOptions& o, const std::string& tool, Progress& progress,
                       const WarnFn& warn) {
@@ -106,12 +150,9 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
   if (!o.tiles_dir.empty() && (o.tile_w < 1 || o.tile_h < 1 || o.tile_w > 4096 || o.tile_h > 4096))
     throw_usage("tile size {}x{} out of range (1..4096)", o.tile_w, o.tile_h);
 
-  std::vector<Light> heldout;
-  std::string lights_hash;
-  if (!o.lights_file.empty()) {
-    heldout = read_lights(o.lights_file);
-    lights_hash = hash_file(o.lights_file);
-  }
+  HeldoutLights held = gather_heldout(scene, scene_file, o.lights);
+  const std::vector<Light>& heldout = held.lights;
+  const std::string& lights_hash = held.hash;
   m.heldout_count = int(heldout.size());
 
   // Every option that changes a value (not --threads, -q or which files are written).
@@ -120,7 +161,7 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
               {"grid", m.grid.spec()},
               {"eye_source", eye_source},
               {"camera", m.camera},
-              {"heldout_lights", o.lights_file.empty() ? json(nullptr) : json(o.lights_file)},
+              {"heldout_lights", held.sources},
               {"heldout_lights_hash", lights_hash.empty() ? json(nullptr) : json(lights_hash)},
               {"brdf", "glTF 2.0 Appendix B + KHR_materials_specular; alpha >= 1e-3"},
               {"shadow_offset", "1e-4 * max(t, 0.01 * scene diagonal) along Ng"},
@@ -275,9 +316,11 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
     json hj;
     hj["provenance"] = provenance_json(tool);
     hj["bake_hash"] = m.bake_hash;
-    hj["lights_file"] = o.lights_file;
+    hj["lights_file"] = held.sources;
     hj["lights_hash"] = lights_hash;
     hj["lights"] = lights_to_json(heldout)["lights"];
+    for (size_t i = 0; i < heldout.size(); ++i)
+      if (!held.names[i].empty()) hj["lights"][i]["name"] = held.names[i];
     json files = json::array();
     for (size_t i = 0; i < heldout.size(); ++i) files.push_back(heldout_name(i));
     hj["files"] = files;

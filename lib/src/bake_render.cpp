@@ -126,7 +126,7 @@ int Baker::make_packet(const Light& light, size_t p0, int n, RayPacket16& pk, fl
       if (!(dist > 0.0)) continue;
       l = glm::vec3(to / dist);
       tfar = float(dist * (1.0 - 1e-4));
-      s = float(light.scale_at(dist));
+      s = float(light.scale_toward(to, dist));
     }
     float nl = d.nx[i] * l.x + d.ny[i] * l.y + d.nz[i] * l.z;
     float gl = d.gx[i] * l.x + d.gy[i] * l.y + d.gz[i] * l.z;

@@ -5,10 +5,12 @@
 // Error BadInput with the scene file; nothing is allocated from a declared count before the
 // count has been checked against the data that backs it.
 #pragma once
+#include <nlohmann/json_fwd.hpp>
 #include <tiny_gltf.h>
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,12 +23,24 @@ struct LoadedModel {
   tinygltf::Model model;
   std::map<int, std::vector<unsigned char>> raw_images;  // image index -> encoded bytes
   std::string source_hash;  // scene file bytes, then every external file read, in order
+  std::vector<std::string> warnings;  // for Scene::warnings (from check_schema)
 };
 
 // Reads the file, pre-validates what tinygltf would trust (URIs, image bufferViews), and runs
 // tinygltf with file-system callbacks confined to the scene's folder and an image loader that
 // keeps the encoded bytes. Throws Error IO (unreadable) or BadInput.
 LoadedModel read_gltf(const std::string& path);
+
+// ---- the glTF 2.0 core schema (gltf_schema.cpp) -------------------------------------------
+
+// Refuses (Error BadInput) what the Khronos glTF-Validator reports as a schema error in the
+// glTF JSON `j`: wrong JSON types, missing required properties, negative or non-integer
+// indices, out-of-range numbers, wrong array lengths, duplicates, naming the property by its
+// JSON path ("materials[0].pbrMetallicRoughness: expected an object, got an array"). What the
+// validator only warns about (properties glTF does not define, enum values it does not list)
+// and empty arrays are appended to `warnings`.
+void check_schema(const nlohmann::json& j, const std::string& file,
+                  std::vector<std::string>& warnings);
 
 // ---- accessors (gltf_accessor.cpp) --------------------------------------------------------
 
@@ -62,6 +76,15 @@ void load_materials(const LoadedModel& lm, Scene& scene, const std::string& file
 // `hint` (MIME type or URI) names the format when the magic bytes do not.
 Texture decode_image(const std::vector<unsigned char>& bytes, const std::string& label,
                      const std::string& hint, const std::string& file, uint64_t max_texels);
+
+// ---- KHR_lights_punctual (gltf_lights.cpp) ------------------------------------------------
+
+// The light node `node_index` carries (its KHR_lights_punctual extension), placed by the
+// node's world transform, or none when the node has no light. Throws BadInput for a light
+// index out of range, an unknown type, negative or non-finite values, bad cone angles or a
+// transform that collapses the light's direction.
+std::optional<SceneLight> node_light(const tinygltf::Model& m, int node_index,
+                                     const glm::dmat4& world, const std::string& file);
 
 // ---- geometry (scene_geometry.cpp) --------------------------------------------------------
 

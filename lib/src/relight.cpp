@@ -221,6 +221,13 @@ void relight_point(const BlockedShMaps& maps, const PointMap& points, const Ligh
                          _mm256_set1_ps(float(light.color.y * light.intensity)),
                          _mm256_set1_ps(float(light.color.z * light.intensity))};
   const Falloff falloff = light.falloff;
+  const bool range = light.range > 0, spot = light.spot;
+  const __m256 inv_range = _mm256_set1_ps(range ? float(1.0 / light.range) : 0.0f);
+  const __m256 ax = _mm256_set1_ps(float(light.cone.axis.x)),
+               ay = _mm256_set1_ps(float(light.cone.axis.y)),
+               az = _mm256_set1_ps(float(light.cone.axis.z));
+  const __m256 cone_scale = _mm256_set1_ps(float(light.cone.angle_scale())),
+               cone_offset = _mm256_set1_ps(float(light.cone.angle_offset()));
   parallel_blocks(maps.blocks, kGrainBlocks, [&](size_t b0, size_t b1) {
     alignas(32) float dx[kLanes], dy[kLanes], dz[kLanes];
     alignas(32) float y[kMaxCoeffs * kLanes];
@@ -253,6 +260,20 @@ void relight_point(const BlockedShMaps& maps, const PointMap& points, const Ligh
         default:
           scale = one;
           break;
+      }
+      if (range) {  // KHR_lights_punctual's window (lights.hpp)
+        __m256 r = _mm256_mul_ps(d, inv_range);
+        r = _mm256_mul_ps(r, r);
+        __m256 w = _mm256_max_ps(zero, _mm256_sub_ps(one, _mm256_mul_ps(r, r)));
+        scale = _mm256_mul_ps(scale, _mm256_mul_ps(w, w));
+      }
+      if (spot) {  // cd = axis·(P − S)/|P − S| = −axis·L̂
+        __m256 cd = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(ax, _mm256_load_ps(dx)),
+                                                _mm256_mul_ps(ay, _mm256_load_ps(dy))),
+                                  _mm256_mul_ps(az, _mm256_load_ps(dz)));
+        __m256 a = _mm256_fmadd_ps(_mm256_sub_ps(zero, cd), cone_scale, cone_offset);
+        a = _mm256_min_ps(one, _mm256_max_ps(zero, a));
+        scale = _mm256_mul_ps(scale, _mm256_mul_ps(a, a));
       }
       scale = _mm256_and_ps(scale, ok);
       sh_eval_fast8(dx, dy, dz, k, y);

@@ -29,27 +29,15 @@ std::string numbered(size_t i) {
   return fmt::format("{:04d}", i);
 }
 
-bool near_equal(double a, double b) {
-  return std::fabs(a - b) <= 1e-6 * std::max(1.0, std::fabs(b));
-}
-bool near3(const glm::dvec3& a, const glm::dvec3& b) {
-  return near_equal(a.x, b.x) && near_equal(a.y, b.y) && near_equal(a.z, b.z);
-}
-
 // Refuses a lights file that differs from the held-out lights (count, type, geometry,
-// colour, intensity, falloff; numbers to 1e-6 relative).
+// colour, intensity, falloff, range, cone; numbers to 1e-6 relative).
 void check_same_lights(const std::vector<Light>& a, const std::vector<Light>& b,
                        const std::string& file, const std::string& heldout_json) {
   if (a.size() != b.size())
     throw_input(file, "{} lights, but {} lists {}", a.size(), heldout_json, b.size());
-  for (size_t i = 0; i < a.size(); ++i) {
-    const Light &x = a[i], &y = b[i];
-    bool same = x.type == y.type && near3(x.color, y.color) && near_equal(x.intensity, y.intensity);
-    if (same && x.type == LightType::Directional) same = near3(x.direction, y.direction);
-    if (same && x.type == LightType::Point)
-      same = near3(x.position, y.position) && x.falloff == y.falloff;
-    if (!same) throw_input(file, "light {} differs from light {} of {}", i, i, heldout_json);
-  }
+  for (size_t i = 0; i < a.size(); ++i)
+    if (!same_light(a[i], b[i]))
+      throw_input(file, "light {} differs from light {} of {}", i, i, heldout_json);
 }
 
 // Refuses an artifact stamped with another bake than the SH maps' (when both are stamped).

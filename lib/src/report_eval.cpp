@@ -55,6 +55,7 @@ HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_fil
     for (size_t i = 0; match && i < tl.size(); ++i) match = same_kind(tl[i], lights[i]);
     if (match) tags = t["lights"];
   }
+  if (tags.empty()) tags = hj["lights"];  // names the bake gave (e.g. "scene:<name>")
   h.points = read_image(join(bake_dir, "points.exr"));
   h.mask = hit_mask(h.points, join(bake_dir, "points.exr"));
   h.width = h.points.width;

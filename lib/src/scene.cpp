@@ -344,12 +344,7 @@ std::vector<std::string> feature_warnings(const tinygltf::Model& m, const Scene&
   std::vector<std::string> w;
   for (const std::string& e : m.extensionsUsed) {
     if (supported_required_extension(e)) continue;
-    if (e == "KHR_lights_punctual")
-      w.push_back(
-          "KHR_lights_punctual: the file's lights are ignored (the bake lights the "
-          "scene with its light grid and --lights)");
-    else
-      w.push_back(fmt::format("extension {} is not supported: ignored", e));
+    w.push_back(fmt::format("extension {} is not supported: ignored", e));
   }
   std::set<uint32_t> used(scene.triangle_material.begin(), scene.triangle_material.end());
   for (uint32_t i : used)
@@ -418,6 +413,7 @@ Scene load_scene(const std::string& path, const LoadOptions& opt) {
                     m.cameras.size());
       cams.push_back({item.node, glm::dvec3(world[3])});
     }
+    if (auto l = node_light(m, item.node, world, path)) scene.lights.push_back(*l);
     const auto& ch = node.children;
     for (auto it = ch.rbegin(); it != ch.rend(); ++it)
       stack.push_back({*it, item.depth + 1, world});
@@ -438,7 +434,9 @@ Scene load_scene(const std::string& path, const LoadOptions& opt) {
     scene.cameras.push_back({name, c.pos});
   }
 
-  scene.warnings = feature_warnings(m, scene, morphed, skinned);
+  scene.warnings = lm.warnings;  // the schema check's (gltf_schema.cpp)
+  for (std::string& w : feature_warnings(m, scene, morphed, skinned))
+    scene.warnings.push_back(std::move(w));
 
   scene.bounds_min = scene.bounds_max = glm::dvec3(scene.positions[0]);
   for (const auto& p : scene.positions) {

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cli.hpp"
 #include "panorelight/bake.hpp"
@@ -20,7 +21,8 @@ struct Options {
   std::string mapping = "cylindrical";
   std::string size = "1024x256";
   std::string grid = "latlong:16x32";
-  std::string camera, eye, lights;
+  std::string camera, eye;
+  std::vector<std::string> lights;
   std::string compression = "zip:1";
   std::string tiles, tile = "16x16";
   bool no_ref = false;
@@ -46,7 +48,11 @@ int main(int argc, char** argv) {
                              "Camera node name (default: the scene's first camera; none: the "
                              "centre of the scene's bounds)");
   app.add_option("--eye", o.eye, "Eye position x,y,z (instead of a camera)")->excludes(cam);
-  app.add_option("--lights", o.lights, "Held-out lights (JSON light list) rendered to heldout/");
+  app.add_option("--lights", o.lights,
+                 "Held-out lights rendered to heldout/: a JSON light list, or 'scene' for the "
+                 "scene file's own KHR_lights_punctual lights; repeat to merge, in order")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_flag("--no-ref", o.no_ref, "Do not write the per-light panoramas ref/NNNN.exr");
   app.add_option("--tiles", o.tiles,
                  "Also write the pixel-major tile store (OUT/tiles) during the bake; with "
@@ -71,7 +77,7 @@ int main(int argc, char** argv) {
     (void)pano::make_grid(o.grid);  // bad spec: usage error before any work
     b.camera = o.camera;
     if (!o.eye.empty()) b.eye = pano::parse_vec3(o.eye);
-    b.lights_file = o.lights;
+    b.lights = o.lights;
     b.write_ref = !o.no_ref;
     b.compression = o.compression;
     b.tiles_dir = o.tiles;

@@ -80,8 +80,10 @@ struct BakeOptions {
   std::string grid = "latlong:16x32";
   std::string camera;             // camera node name; "" = the first (or --eye)
   std::optional<glm::dvec3> eye;  // overrides the camera
-  std::string lights_file;        // held-out lights ("" = none)
-  bool write_ref = true;          // ref/NNNN.exr
+  // Held-out light sources, rendered in this order to heldout/: light-list JSON files, or
+  // "scene" for the scene file's own KHR_lights_punctual lights (Scene::lights). Empty = none.
+  std::vector<std::string> lights;
+  bool write_ref = true;  // ref/NNNN.exr
   std::string compression =
       "zip:1";            // EXR compression (lossless: zip[:level], zips, piz, rle, none)
   std::string tiles_dir;  // fused tile store ("" = none)

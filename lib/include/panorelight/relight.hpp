@@ -3,7 +3,8 @@
 //   directional light from unit L0:  I_c(p) = Σ_i C_ic(p) · Y_i(L0) · colour_c · intensity
 //   point light at S:                L(p) = S − P(p) (P from the intersection map),
 //                                    I_c(p) = Σ_i C_ic(p) · Y_i(L(p)/|L(p)|) · colour_c ·
-//                                             Light::scale_at(|L(p)|)   (falloff, lights.hpp)
+//                                             Light::scale_toward(L(p), |L(p)|)
+//                                             (falloff, range window, spot cone: lights.hpp)
 //                                    pixels with A = 0 (miss) or |L(p)| ≤ 1e-6 give 0
 //   environment radiance E(ω):       I_c(p) = (1/π) Σ_i C_ic(p) · E_ic, E_ic = ∫ E_c Y_i dω
 //                                    (envmap.hpp); the 1/π because T_p is defined per unit

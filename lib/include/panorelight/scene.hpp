@@ -15,10 +15,12 @@
 // mesh in its node's transform). KHR_texture_transform is applied per texture reference (see
 // TextureRef); KHR_mesh_quantization's integer attributes are read (normalized ones mapped to
 // [0, 1] / [−1, 1]). A file listing any other extension than these two and
-// KHR_materials_emissive_strength, KHR_materials_specular, KHR_materials_ior in
-// extensionsRequired is refused. Generated tangents: T along +u, and the bitangent
-// cross(N, T) * w along -v (glTF v runs down the image, so -v is the normal map's +Y).
-// Mirrored transforms (negative determinant) swap each triangle's last two vertices.
+// KHR_materials_emissive_strength, KHR_materials_specular, KHR_materials_ior and
+// KHR_lights_punctual in extensionsRequired is refused. KHR_lights_punctual's lights are read
+// into Scene::lights (SceneLight; the bake uses them with --lights scene). Generated
+// tangents: T along +u, and the bitangent cross(N, T) * w along -v (glTF v runs down the image, so
+// -v is the normal map's +Y). Mirrored transforms (negative determinant) swap each triangle's last
+// two vertices.
 #pragma once
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
@@ -28,6 +30,8 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "panorelight/lights.hpp"
 
 namespace pano {
 
@@ -85,6 +89,19 @@ struct Camera {
   glm::dvec3 position;  // world
 };
 
+// A light of the file's own (KHR_lights_punctual), in world space and the project's units
+// (lights.hpp). The extension's photometric units map to ours with 1 lux of illuminance
+// = irradiance 1: a white Lambertian surface facing a directional light of E lux has
+// radiance E/π, so intensity = E/π; a point or spot light of I candela gives E = I/d², so
+// intensity = I/π (falloff inverse-square, the extension's range window when it has a
+// range). The light shines along its node's local −Z: a directional light's `direction`
+// (toward the light) is the world +Z of that node, a spot's axis its world −Z.
+struct SceneLight {
+  std::string name;  // the light's name, else its node's, else "light<i>"
+  int node = -1;     // the node carrying it
+  Light light;
+};
+
 struct Scene {
   // Vertex attributes, world space, one entry per vertex.
   std::vector<glm::vec3> positions, normals;
@@ -97,10 +114,11 @@ struct Scene {
   std::vector<Material> materials;  // always at least the glTF default material
   std::vector<Texture> textures;
   std::vector<Camera> cameras;
+  std::vector<SceneLight> lights;  // KHR_lights_punctual of the default scene, by node index
   glm::dvec3 bounds_min{0}, bounds_max{0};
   std::string source_hash;  // content hash of the scene file and every file it references
   // Features used by the file but not rendered as a glTF viewer would (unsupported optional
-  // extensions, KHR_lights_punctual, alphaMode BLEND, morph targets, skins); pano-bake prints
+  // extensions, alphaMode BLEND, morph targets, skins); pano-bake prints
   // them as warnings and records them in the manifest.
   std::vector<std::string> warnings;
 };

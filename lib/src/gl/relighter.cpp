@@ -25,12 +25,29 @@ std::string render_path_name(RenderPath p) {
 
 namespace {
 
-// Shared GLSL: falloff per lights.hpp (0 inverse-square, 1 inverse, 2 none).
+// Shared GLSL: falloff per lights.hpp (0 inverse-square, 1 inverse, 2 none), times
+// KHR_lights_punctual's range window (uRange > 0) and spot cone (uSpot != 0), as
+// Light::scale_toward computes them; L is the unit vector toward the light.
 const char* kFalloffGlsl = R"(
-float falloff(float d, int kind) {
-  if (kind == 0) return 1.0 / (d * d);
-  if (kind == 1) return 1.0 / d;
-  return 1.0;
+uniform float uRange;
+uniform int uSpot;
+uniform vec3 uSpotAxis;
+uniform float uSpotScale;
+uniform float uSpotOffset;
+float falloff(float d, int kind, vec3 L) {
+  float s = 1.0;
+  if (kind == 0) s = 1.0 / (d * d);
+  if (kind == 1) s = 1.0 / d;
+  if (uRange > 0.0) {
+    float r = d / uRange;
+    float w = clamp(1.0 - r * r * r * r, 0.0, 1.0);
+    s *= w * w;
+  }
+  if (uSpot != 0) {
+    float a = clamp(-dot(uSpotAxis, L) * uSpotScale + uSpotOffset, 0.0, 1.0);
+    s *= a * a;
+  }
+  return s;
 }
 )";
 
@@ -59,7 +76,7 @@ void main() {
       s = 0.0;
     } else {
       sh_eval(L / d, Y);
-      s *= falloff(d, uFalloff);
+      s *= falloff(d, uFalloff, L / d);
     }
   }
   vec3 sum = vec3(0.0);
@@ -96,7 +113,7 @@ void main() {
       return;
     }
     L /= d;
-    s *= falloff(d, uFalloff);
+    s *= falloff(d, uFalloff, L);
   }
   float Y = uYBias + uYScale * texture(uY, L).r;
   oColor = vec4(C * Y * uColor * s, 0.0);
@@ -148,6 +165,12 @@ struct Relighter::Impl {
     glProgramUniform3f(prog.id(), loc(prog, "uLightPos"), float(light.position.x),
                        float(light.position.y), float(light.position.z));
     glProgramUniform1i(prog.id(), loc(prog, "uFalloff"), falloff_code(light.falloff));
+    glProgramUniform1f(prog.id(), loc(prog, "uRange"), float(light.range));
+    glProgramUniform1i(prog.id(), loc(prog, "uSpot"), light.spot ? 1 : 0);
+    glProgramUniform3f(prog.id(), loc(prog, "uSpotAxis"), float(light.cone.axis.x),
+                       float(light.cone.axis.y), float(light.cone.axis.z));
+    glProgramUniform1f(prog.id(), loc(prog, "uSpotScale"), float(light.cone.angle_scale()));
+    glProgramUniform1f(prog.id(), loc(prog, "uSpotOffset"), float(light.cone.angle_offset()));
   }
 };
 
