@@ -168,8 +168,8 @@ TEST(BakeCli, FusedTileStoreEqualsRebin) {
 }
 
 // Features the bake does not render as a viewer would are printed as warnings (unless -q) and
-// recorded in the manifest (tests/data/good/alpha_mask.gltf: KHR_lights_punctual, an
-// unsupported extension, a BLEND material).
+// recorded in the manifest (tests/data/good/alpha_mask.gltf: an unsupported extension and a
+// BLEND material; its KHR_lights_punctual light is read, not warned about).
 TEST(BakeCli, SceneWarningsPrintedAndRecorded) {
   const std::string dir = temp_dir("bake_cli_warnings"), scene = data_path("good/alpha_mask.gltf");
   RunResult r = run_tool("pano-bake", {scene, "-o", dir + "/bake", "--size", "16x4", "--grid",
@@ -183,7 +183,8 @@ TEST(BakeCli, SceneWarningsPrintedAndRecorded) {
             std::string::npos);
   BakeManifest m = read_manifest(dir + "/bake");
   ASSERT_TRUE(m.params.contains("scene_warnings"));
-  EXPECT_EQ(m.params["scene_warnings"].size(), 3u);
+  EXPECT_EQ(m.params["scene_warnings"].size(), 2u) << m.params["scene_warnings"].dump();
+  EXPECT_EQ(r.err.find("KHR_lights_punctual"), std::string::npos) << r.err;
   r = run_tool("pano-bake", {scene, "-o", dir + "/quiet", "--size", "16x4", "--grid", "latlong:2x2",
                              "--eye", "0.2,0.2,1", "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -248,8 +248,9 @@ TEST(Blender, ExportedRoomBakesWithItsOwnLights) {
   EXPECT_LT(glm::length(vec3(hsun["direction"]) - L), 1e-5) << hsun.dump();
   EXPECT_LT(glm::length(vec3(hpoint["position"]) - vec3(e["point"]["position"])), 1e-5)
       << hpoint.dump();
-  const double sun_int = e["sun"]["gltf_intensity"].get<double>() / kPi;
-  const double point_int = e["point"]["gltf_intensity"].get<double>() / kPi;
+  // pano-bake's default photometric units: 683 lm/W (scene.hpp SceneLight).
+  const double sun_int = e["sun"]["gltf_intensity"].get<double>() / (683 * kPi);
+  const double point_int = e["point"]["gltf_intensity"].get<double>() / (683 * kPi);
   EXPECT_NEAR(hsun["intensity"].get<double>(), sun_int, 1e-6 * sun_int) << hsun.dump();
   EXPECT_NEAR(hpoint["intensity"].get<double>(), point_int, 1e-6 * point_int) << hpoint.dump();
   EXPECT_EQ(hpoint.value("falloff", ""), "inverse-square") << hpoint.dump();

@@ -1,5 +1,6 @@
 // KHR_lights_punctual: a file's directional, point and spot lights are read in world space
-// and converted to the project's units (scene.hpp SceneLight: intensity = lux/π or cd/π), and
+// and converted to the project's units (scene.hpp SceneLight: intensity = lux/(683π) or cd/(683π);
+// value/π when unitless), and
 // `--lights scene` renders them as held-out truth that matches the closed form on a white
 // Lambertian floor: ρ·cosθ·I/(π d²) for a point light, times the extension's cone for a spot,
 // ρ·cosθ·E/π for the sun. Bad light definitions are refused naming the JSON path.
@@ -141,14 +142,20 @@ TEST(GltfLights, ReadInWorldSpaceAndProjectUnits) {
   EXPECT_NEAR(sun.direction.x, 0, 1e-12);
   EXPECT_NEAR(sun.direction.y, std::sin(kPi / 3), 1e-12);
   EXPECT_NEAR(sun.direction.z, std::cos(kPi / 3), 1e-12);
-  EXPECT_NEAR(sun.intensity, 3.0 / kPi, 1e-15);
+  EXPECT_NEAR(sun.intensity, 3.0 / (683 * kPi), 1e-15);  // lux at 683 lm/W
   EXPECT_EQ(sun.color, glm::dvec3(1, 0.5, 0.25));
   const SceneLight& bulb = s.lights[1];
   EXPECT_EQ(bulb.name, "bulb");  // the node's name when the light has none
   EXPECT_EQ(bulb.light.type, LightType::Point);
   EXPECT_FALSE(bulb.light.spot);
   EXPECT_EQ(bulb.light.position, glm::dvec3(1, 2, -1));
-  EXPECT_NEAR(bulb.light.intensity, 8.0 / kPi, 1e-15);
+  EXPECT_NEAR(bulb.light.intensity, 8.0 / (683 * kPi), 1e-15);  // candela at 683 lm/W
+  LoadOptions unitless;
+  unitless.light_units = LightUnits::Unitless;
+  Scene su = load_scene(
+      write_scene(temp_dir("khr_read_u"), floor_scene(three_lights(), three_nodes())), unitless);
+  EXPECT_NEAR(su.lights[0].light.intensity, 3.0 / kPi, 1e-15);
+  EXPECT_NEAR(su.lights[2].light.intensity, 20.0 / kPi, 1e-15);
   EXPECT_EQ(bulb.light.falloff, Falloff::InverseSquare);
   EXPECT_EQ(bulb.light.range, 0.0);
   const Light& lamp = s.lights[2].light;
@@ -166,9 +173,9 @@ TEST(GltfLights, BakeScenesLightsMatchClosedForms) {
   const std::string scene = write_scene(d, floor_scene(three_lights(), three_nodes()));
   const std::string extra = d + "/extra.json";
   std::ofstream(extra) << R"({"lights": [{"type": "directional", "direction": [0, 1, 0]}]})";
-  RunResult r = run_tool("pano-bake",
-                         {scene, "-o", d + "/bake", "--mapping", "equirect", "--size", "256x128",
-                          "--grid", "latlong:2x4", "--lights", "scene", "--lights", extra, "-q"});
+  RunResult r = run_tool("pano-bake", {scene, "-o", d + "/bake", "--mapping", "equirect", "--size",
+                                       "256x128", "--grid", "latlong:2x4", "--lights", "scene",
+                                       "--lights", extra, "--light-units", "unitless", "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   json hj = read_json_file(d + "/bake/heldout/heldout.json");
   ASSERT_EQ(hj["lights"].size(), 4u);
@@ -185,7 +192,10 @@ TEST(GltfLights, BakeScenesLightsMatchClosedForms) {
             iy = pts.channel_index("P.Y"), iz = pts.channel_index("P.Z");
   std::vector<Image> truth;
   for (int i = 0; i < 4; ++i) truth.push_back(read_image(d + "/bake/" + heldout_name(size_t(i))));
-  Scene s = load_scene(scene);
+  LoadOptions unitless;
+  unitless.light_units = LightUnits::Unitless;
+  Scene s = load_scene(scene, unitless);
+  EXPECT_EQ(m.params["khr_light_units"], "unitless");
   size_t floor_pixels = 0, in_cone = 0, in_penumbra = 0, outside = 0;
   for (size_t p = 0; p < pts.npixels(); ++p) {
     const float* v = &pts.data[p * pts.nch()];

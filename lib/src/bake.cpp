@@ -3,6 +3,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -170,6 +171,9 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
   if (eye_source == "bounds-centre")
     m.params["warning"] = "no camera and no --eye: eye at the centre of the scene's bounds";
   if (!scene.warnings.empty()) m.params["scene_warnings"] = scene.warnings;
+  if (std::count(o.lights.begin(), o.lights.end(), "scene") > 0)
+    m.params["khr_light_units"] =
+        o.light_units == LightUnits::Photometric ? "photometric (683 lm/W)" : "unitless";
   m.bake_hash = compute_bake_hash(m);
 
   check_max_memory(
@@ -333,7 +337,9 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
 
 BakeResult bake(const std::string& scene_file, const std::string& out_dir, const BakeOptions& o,
                 const std::string& tool, Progress& progress, const WarnFn& warn) {
-  Scene scene = load_scene(scene_file);
+  LoadOptions lo;
+  lo.light_units = o.light_units;
+  Scene scene = load_scene(scene_file, lo);
   return bake_scene(scene, scene_file, out_dir, o, tool, progress, warn);
 }
 

@@ -5,8 +5,8 @@
 // Error BadInput with the scene file; nothing is allocated from a declared count before the
 // count has been checked against the data that backs it.
 #pragma once
-#include <nlohmann/json_fwd.hpp>
 #include <tiny_gltf.h>
+#include <nlohmann/json_fwd.hpp>
 
 #include <cstdint>
 #include <map>
@@ -22,7 +22,7 @@ namespace pano::gltf {
 struct LoadedModel {
   tinygltf::Model model;
   std::map<int, std::vector<unsigned char>> raw_images;  // image index -> encoded bytes
-  std::string source_hash;  // scene file bytes, then every external file read, in order
+  std::string source_hash;            // scene file bytes, then every external file read, in order
   std::vector<std::string> warnings;  // for Scene::warnings (from check_schema)
 };
 
@@ -84,7 +84,8 @@ Texture decode_image(const std::vector<unsigned char>& bytes, const std::string&
 // index out of range, an unknown type, negative or non-finite values, bad cone angles or a
 // transform that collapses the light's direction.
 std::optional<SceneLight> node_light(const tinygltf::Model& m, int node_index,
-                                     const glm::dmat4& world, const std::string& file);
+                                     const glm::dmat4& world, LightUnits units,
+                                     const std::string& file);
 
 // ---- geometry (scene_geometry.cpp) --------------------------------------------------------
 

@@ -12,6 +12,8 @@
 namespace pano::gltf {
 namespace {
 
+constexpr double kLumensPerWatt = 683.0;
+
 bool finite_vec(const glm::dvec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
@@ -29,7 +31,8 @@ glm::dvec3 world_axis(const glm::dmat4& world, const glm::dvec3& local, const st
 }  // namespace
 
 std::optional<SceneLight> node_light(const tinygltf::Model& m, int node_index,
-                                     const glm::dmat4& world, const std::string& file) {
+                                     const glm::dmat4& world, LightUnits units,
+                                     const std::string& file) {
   const tinygltf::Node& node = m.nodes[size_t(node_index)];
   auto ext = node.extensions.find("KHR_lights_punctual");
   if (ext == node.extensions.end()) return std::nullopt;
@@ -57,7 +60,9 @@ std::optional<SceneLight> node_light(const tinygltf::Model& m, int node_index,
   }
   if (!std::isfinite(gl.intensity) || gl.intensity < 0)
     throw_input(file, "{}.intensity: must be finite and ≥ 0, got {}", what, gl.intensity);
-  L.intensity = gl.intensity / std::numbers::pi;  // lux or candela → ours (scene.hpp)
+  // lux or candela → ours (scene.hpp): 683 lm/W, then 1/π (irradiance π = value 1).
+  const double lm_per_w = units == LightUnits::Photometric ? kLumensPerWatt : 1.0;
+  L.intensity = gl.intensity / (lm_per_w * std::numbers::pi);
   if (gl.type == "directional") {
     L.type = LightType::Directional;
     L.direction = world_axis(world, {0, 0, 1}, what, file);  // toward the light: local +Z

@@ -413,7 +413,7 @@ Scene load_scene(const std::string& path, const LoadOptions& opt) {
                     m.cameras.size());
       cams.push_back({item.node, glm::dvec3(world[3])});
     }
-    if (auto l = node_light(m, item.node, world, path)) scene.lights.push_back(*l);
+    if (auto l = node_light(m, item.node, world, opt.light_units, path)) scene.lights.push_back(*l);
     const auto& ch = node.children;
     for (auto it = ch.rbegin(); it != ch.rend(); ++it)
       stack.push_back({*it, item.depth + 1, world});

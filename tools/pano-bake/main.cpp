@@ -23,6 +23,7 @@ struct Options {
   std::string grid = "latlong:16x32";
   std::string camera, eye;
   std::vector<std::string> lights;
+  std::string light_units = "photometric";
   std::string compression = "zip:1";
   std::string tiles, tile = "16x16";
   bool no_ref = false;
@@ -53,6 +54,11 @@ int main(int argc, char** argv) {
                  "scene file's own KHR_lights_punctual lights; repeat to merge, in order")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--light-units", o.light_units,
+                 "Units of the scene's KHR_lights_punctual intensities: photometric (lux, "
+                 "candela at 683 lm/W, as glTF and Blender's default export) or unitless (W/m², "
+                 "W/sr, as Blender's 'Unitless' export)")
+      ->check(CLI::IsMember({"photometric", "unitless"}));
   app.add_flag("--no-ref", o.no_ref, "Do not write the per-light panoramas ref/NNNN.exr");
   app.add_option("--tiles", o.tiles,
                  "Also write the pixel-major tile store (OUT/tiles) during the bake; with "
@@ -78,6 +84,8 @@ int main(int argc, char** argv) {
     b.camera = o.camera;
     if (!o.eye.empty()) b.eye = pano::parse_vec3(o.eye);
     b.lights = o.lights;
+    b.light_units =
+        o.light_units == "unitless" ? pano::LightUnits::Unitless : pano::LightUnits::Photometric;
     b.write_ref = !o.no_ref;
     b.compression = o.compression;
     b.tiles_dir = o.tiles;

@@ -83,7 +83,8 @@ struct BakeOptions {
   // Held-out light sources, rendered in this order to heldout/: light-list JSON files, or
   // "scene" for the scene file's own KHR_lights_punctual lights (Scene::lights). Empty = none.
   std::vector<std::string> lights;
-  bool write_ref = true;  // ref/NNNN.exr
+  LightUnits light_units = LightUnits::Photometric;  // of the scene's KHR lights (scene.hpp)
+  bool write_ref = true;                             // ref/NNNN.exr
   std::string compression =
       "zip:1";            // EXR compression (lossless: zip[:level], zips, piz, rle, none)
   std::string tiles_dir;  // fused tile store ("" = none)

@@ -90,12 +90,17 @@ struct Camera {
 };
 
 // A light of the file's own (KHR_lights_punctual), in world space and the project's units
-// (lights.hpp). The extension's photometric units map to ours with 1 lux of illuminance
-// = irradiance 1: a white Lambertian surface facing a directional light of E lux has
-// radiance E/π, so intensity = E/π; a point or spot light of I candela gives E = I/d², so
-// intensity = I/π (falloff inverse-square, the extension's range window when it has a
-// range). The light shines along its node's local −Z: a directional light's `direction`
-// (toward the light) is the world +Z of that node, a spot's axis its world −Z.
+// (lights.hpp). The extension's photometric units become radiometric at 683 lm/W (the
+// luminous efficacy Blender's exporter and the photometric definition use): a directional
+// light of E lux is an irradiance of E/683 W/m², which makes a white Lambertian surface facing
+// it E/(683π) bright, so intensity = E/(683π); a point or spot light of I candela
+// (I/683 W/sr) gives intensity I/(683π) with inverse-square falloff (and the extension's
+// range window when it has a range). So a Blender sun of S W/m² exported in the exporter's
+// default ("Standard") lighting mode bakes as Cycles renders it (intensity S/π), and a point
+// lamp of P W as P/(4π²). LightUnits::Unitless reads the numbers as W/m² and W/sr instead
+// (intensity = value/π): for files exported in Blender's "Unitless" mode, or engines that
+// treat the numbers as relative. The light shines along its node's local −Z: a directional
+// light's `direction` (toward the light) is that node's world +Z, a spot's axis its world −Z.
 struct SceneLight {
   std::string name;  // the light's name, else its node's, else "light<i>"
   int node = -1;     // the node carrying it
@@ -123,7 +128,10 @@ struct Scene {
   std::vector<std::string> warnings;
 };
 
+enum class LightUnits { Photometric, Unitless };  // KHR_lights_punctual: see SceneLight
+
 struct LoadOptions {
+  LightUnits light_units = LightUnits::Photometric;
   // Refuse declared element counts beyond this many (before any allocation).
   uint64_t max_elements = uint64_t(1) << 31;
   int max_node_depth = 1024;
