@@ -82,7 +82,7 @@ inline pano::Image cpu_relight(const Synthetic& s, const pano::Light& L) {
         scale = 0;
       } else {
         pano::sh_eval(v / d, m.k, Y);
-        scale = L.scale_at(d);
+        scale = L.scale_toward(v, d);  // falloff, range window, spot cone
       }
     }
     for (int c = 0; c < 3; ++c) {

@@ -45,6 +45,14 @@ std::vector<Light> test_lights() {
   ls[3].position = {-1.0, 0.2, 0.7};
   ls[3].falloff = Falloff::Inverse;
   ls[3].color = {0.2, 1.0, 0.5};
+  // A KHR_lights_punctual spot with a range window, aimed at the origin (lights.hpp).
+  Light spot = ls[2];
+  spot.spot = true;
+  spot.cone.axis = glm::normalize(-spot.position);
+  spot.cone.inner = 0.2;
+  spot.cone.outer = 0.9;
+  spot.range = 3.0;
+  ls.push_back(spot);
   return ls;
 }
 

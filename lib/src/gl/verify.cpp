@@ -74,7 +74,7 @@ double frame_tolerance(RenderPath path, const Light& light, double peak, const S
       glm::dvec3 L = light.position - glm::dvec3(v[ix], v[iy], v[iz]);
       double d = std::sqrt(L.x * L.x + L.y * L.y + L.z * L.z);
       if (d <= 1e-6) continue;
-      fmax = std::max(fmax, light.scale_at(d));
+      fmax = std::max(fmax, light.scale_toward(L, d));
     }
     smax = fmax * cmax;
   }
