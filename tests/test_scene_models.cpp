@@ -32,7 +32,7 @@ const std::map<std::string, std::string>& expected_failures() {
       {"IndexOutOfRange/IndexOutOfRange.gltf", "index 255 (element 0 of accessor 0) out of range"},
       {"MissingBin/BoxTextured.gltf", "buffer 0: file 'BoxTextured0.bin' not found"},
       {"RecursiveNodes/RecursiveNodes.gltf", "node cycle"},
-      {"SchemaFailures/sceneWrongType.gltf", "BoxTextured0.bin"},
+      {"SchemaFailures/sceneWrongType.gltf", "scene: expected an integer ≥ 0, got \"hello\""},
       {"TestNoRootNode/NoScene.gltf", "default scene 0 out of range (0 scenes)"},
       {"TestNoRootNode/SceneWithoutNodes.gltf", "nothing to render"},
       {"draco/2CylinderEngine.gltf", "requires extension \"KHR_draco_mesh_compression\""},
@@ -45,7 +45,19 @@ const std::map<std::string, std::string>& expected_failures() {
       {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_08.gltf", "nothing to render"},
       {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_09.gltf", "nothing to render"},
       {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_10.gltf", "nothing to render"},
-      {"wrongTypes/badArray.gltf", "nothing to render"},
+      // glTF 2.0 schema type errors (gltf_schema.cpp), named by their JSON path.
+      {"wrongTypes/badArray.gltf",
+       "meshes[0].primitives: expected an array of objects, got an object"},
+      {"wrongTypes/badExtension.gltf",
+       "materials[0].pbrMetallicRoughness.baseColorTexture.extensions.KHR_texture_transform: "
+       "expected an object, got \"Not an object\""},
+      {"wrongTypes/badNumber.gltf",
+       "materials[0].normalTexture.index: missing (a required property in glTF 2.0)"},
+      {"wrongTypes/badObject.gltf",
+       "materials[0].pbrMetallicRoughness: expected an object, got an array"},
+      {"wrongTypes/badString.gltf", "scenes[0].name: expected a string, got 42"},
+      {"wrongTypes/badUint.gltf",
+       "materials[0].pbrMetallicRoughness.baseColorTexture.index: expected an integer ≥ 0, got -1"},
   };
   return m;
 }

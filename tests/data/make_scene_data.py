@@ -559,6 +559,52 @@ def bad():
     j["extensionsUsed"] = j["extensionsRequired"] = ["KHR_draco_mesh_compression"]
     case("required_extension.gltf", j)
 
+    # glTF 2.0 schema type errors (lib/src/gltf_schema.cpp): tinygltf would read each as the
+    # property's default; the loader refuses it naming the JSON path.
+    j = textured("missing.png")
+    j["materials"][0]["pbrMetallicRoughness"] = [j["materials"][0]["pbrMetallicRoughness"]]
+    case("pbr_not_object.gltf", j)
+    j = textured("missing.png")
+    j["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["index"] = -1
+    case("texture_index_negative.gltf", j)
+    j = textured("missing.png")
+    j["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["index"] = 0.0
+    case("texture_index_float.gltf", j)
+    j = tri_json()
+    j["accessors"][0]["count"] = "3"
+    case("accessor_count_string.gltf", j)
+    j = tri_json()
+    del j["accessors"][0]["componentType"]
+    case("accessor_component_type_missing.gltf", j)
+    j = tri_json()
+    j["nodes"] = [{"children": 1}, {"mesh": 0}]
+    case("children_not_array.gltf", j)
+    j = tri_json()
+    j["nodes"][0]["extensions"] = ["KHR_lights_punctual"]
+    case("extensions_not_object.gltf", j)
+    j = tri_json()
+    j["bufferViews"][0]["byteStride"] = 14
+    case("stride_not_multiple_of_4.gltf", j)
+    j = tri_json()
+    j["materials"] = [{"pbrMetallicRoughness": {"baseColorFactor": [2, 0, 0, 1]}}]
+    j["meshes"][0]["primitives"][0]["material"] = 0
+    case("base_color_factor_out_of_range.gltf", j)
+    j = tri_json()
+    j["materials"] = [{"doubleSided": "yes"}]
+    j["meshes"][0]["primitives"][0]["material"] = 0
+    case("double_sided_not_boolean.gltf", j)
+    j = tri_json()
+    j["scenes"][0]["nodes"] = [0, 0]
+    case("scene_node_twice.gltf", j)
+    j = tri_json()
+    j["asset"]["version"] = "3.0"
+    case("asset_version_3.gltf", j)
+    j = tri_json()
+    j["cameras"] = [{"type": "perspective", "perspective": {"yfov": 0, "znear": 0.1}}]
+    j["nodes"].append({"camera": 0})
+    j["scenes"][0]["nodes"].append(1)
+    case("camera_yfov_zero.gltf", j)
+
 
 if __name__ == "__main__":
     good()
