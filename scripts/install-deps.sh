@@ -17,3 +17,7 @@ $SUDO apt-get install -y --no-install-recommends \
   assimp-testmodels gnuplot-nox chromium \
   blender python3-numpy \
   clang clang-format libclang-rt-14-dev
+# The Khronos glTF-Validator for tests/test_gltf_validator.cpp (pinned by its package-lock.json).
+command -v npm > /dev/null || $SUDO apt-get install -y --no-install-recommends nodejs npm
+npm ci --prefix "$(dirname "$0")/../tests/validator" --prefer-offline --no-audit --no-fund ||
+  echo "install-deps.sh: warning: npm ci failed (offline?): test_gltf_validator will be skipped" >&2
