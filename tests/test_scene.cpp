@@ -243,12 +243,12 @@ TEST(Scene, MeshQuantizationIntegerAttributes) {
 
 TEST(Scene, MaterialsAlphaModesAndExtensions) {
   Scene s = load_scene(good("alpha_mask.gltf"));
-  // What is used but not rendered as a viewer would: one warning each, in this order.
-  ASSERT_EQ(s.warnings.size(), 3u);
-  EXPECT_NE(s.warnings[0].find("KHR_lights_punctual: the file's lights are ignored"),
-            std::string::npos);
-  EXPECT_EQ(s.warnings[1], "extension KHR_materials_clearcoat is not supported: ignored");
-  EXPECT_EQ(s.warnings[2], "material 1 ('blend'): alphaMode BLEND is rendered opaque");
+  // What is used but not rendered as a viewer would: one warning each, in this order
+  // (KHR_lights_punctual, listed in extensionsUsed, is supported: no warning, no lights).
+  ASSERT_EQ(s.warnings.size(), 2u);
+  EXPECT_EQ(s.warnings[0], "extension KHR_materials_clearcoat is not supported: ignored");
+  EXPECT_EQ(s.warnings[1], "material 1 ('blend'): alphaMode BLEND is rendered opaque");
+  EXPECT_TRUE(s.lights.empty());
   EXPECT_TRUE(load_scene(good("textured_quad.gltf")).warnings.empty());
   ASSERT_EQ(s.materials.size(), 3u);  // mask, blend, and the default for the third primitive
   EXPECT_EQ(s.triangle_material, (std::vector<uint32_t>{0, 1, 2}));
