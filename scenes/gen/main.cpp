@@ -86,6 +86,21 @@ int main(int argc, char** argv) {
   large->add_option("-o,--output", lo.out, "Output .gltf or .glb");
   large->add_option("--triangles", lo.triangles, "Triangle budget N (at least N are written)");
 
+  // courtyard
+  auto* courtyard = cli.app.add_subcommand(
+      "courtyard",
+      "Outdoor scene: a walled court with halls on platforms, colonnades, tiled hipped and "
+      "gabled roofs, a gate, bronzes and alpha-masked trees (>= N triangles); camera "
+      "'viewpoint' at 4,1.6,1");
+  scenegen::CourtyardOptions co;
+  co.out = "courtyard.glb";
+  courtyard->add_option("-o,--output", co.out, "Output .gltf or .glb");
+  courtyard->add_option("--triangles", co.triangles,
+                        "Triangle budget N (at least N are written; roof tiles take the rest)");
+  courtyard->add_option("--trees", co.trees, "Trees in the court (0..8)");
+  courtyard->add_option("--leaves", co.leaves, "Alpha-masked leaf cards per tree");
+  courtyard->add_option("--seed", co.seed, "Seed of the trees' jitter, branches and leaves");
+
   // sphere
   auto* sphere = cli.app.add_subcommand(
       "sphere", "UV sphere (poles on +-Y), smooth analytic normals; 2*S*(S/2-1) triangles");
@@ -160,6 +175,9 @@ int main(int argc, char** argv) {
     } else if (large->parsed()) {
       tris = scenegen::write_large(lo);
       path = lo.out;
+    } else if (courtyard->parsed()) {
+      tris = scenegen::write_courtyard(co);
+      path = co.out;
     } else if (sphere->parsed()) {
       so.out = path = sphere_out;
       so.centre = parse_triple(sphere_centre, "--center", false);

@@ -6,6 +6,7 @@
 #pragma once
 #include <glm/vec3.hpp>
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -79,11 +80,23 @@ struct LargeOptions {
   long triangles = 600000;  // at least this many
 };
 
+// The outdoor courtyard (courtyard.cpp): halls, colonnades, tiled roofs, a gate, paving,
+// bronzes and alpha-masked trees; the roof tiles' rows are sized so that the scene has at
+// least `triangles` triangles. Camera 'viewpoint' at (4, 1.6, 1) in the court.
+struct CourtyardOptions {
+  std::string out;
+  long triangles = 500000;  // at least this many
+  int trees = 4;            // 0..8 trees in the court
+  int leaves = 1500;        // leaf cards per tree
+  uint32_t seed = 1;        // tree jitter, branches and leaf cards
+};
+
 size_t write_sphere(const SphereOptions& o);
 size_t write_sphere_plane(const SpherePlaneOptions& o);
 size_t write_box(const BoxOptions& o);
 size_t write_quad(const QuadOptions& o);
 size_t write_attic(const AtticOptions& o);
 size_t write_large(const LargeOptions& o);
+size_t write_courtyard(const CourtyardOptions& o);
 
 }  // namespace scenegen
