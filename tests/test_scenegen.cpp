@@ -1,6 +1,7 @@
-// pano-scenegen: the committed attic never drifts from its generator; every scene parses, has
-// the triangle and vertex counts its definition gives, and loads through pano::load_scene;
-// bad options are refused with exit 1 and unwritable outputs with exit 3.
+// pano-scenegen: the committed attic never drifts from its generator; the generated courtyard
+// is deterministic and large; every scene parses, has the triangle and vertex counts its
+// definition gives, and loads through pano::load_scene; bad options are refused with exit 1
+// and unwritable outputs with exit 3.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -380,6 +381,74 @@ TEST(Scenegen, LargeSceneHasAtLeastHalfAMillionTriangles) {
   json h = gltf_json(dir + "/small.glb");
   EXPECT_GE(triangles(h), 20000u);
   EXPECT_LT(triangles(h), 30000u);
+}
+
+// The courtyard (Makefile.assets generates it into scenes/courtyard/, never committed): the same
+// arguments give the same bytes, the defaults give at least 500k triangles, and the file loads
+// with no warnings: an open sky above the eye, sunlit paving, the materials the brief asks for.
+TEST(Scenegen, CourtyardIsDeterministicLargeAndLoads) {
+  const std::string dir = temp_dir("scenegen-courtyard");
+  fs::create_directories(dir + "/a");
+  fs::create_directories(dir + "/b");
+  generate({"-q", "courtyard", "-o", dir + "/a/courtyard.glb"});
+  generate({"-q", "courtyard", "-o", dir + "/b/courtyard.glb"});
+  const std::string path = dir + "/a/courtyard.glb";
+  EXPECT_TRUE(slurp(path) == slurp(dir + "/b/courtyard.glb")) << "two runs differ";
+  json g = gltf_json(path);
+  const size_t tris = triangles(g);
+  EXPECT_GE(tris, 500000u);
+  EXPECT_LT(tris, 520000u);  // measured: 504,264
+  const json* cam = camera_node(g, "viewpoint");
+  ASSERT_NE(cam, nullptr);
+  EXPECT_DOUBLE_EQ((*cam)["translation"][1].get<double>(), 1.6);
+  int mask = 0, metal = 0, glossy = 0, textured = 0;
+  for (const auto& m : g["materials"]) {
+    const auto& pbr = m["pbrMetallicRoughness"];
+    if (m.value("alphaMode", "") == "MASK" && pbr.contains("baseColorTexture")) ++mask;
+    if (pbr.value("metallicFactor", 1.0) == 1.0) ++metal;
+    if (pbr.value("roughnessFactor", 1.0) <= 0.35 && m.contains("extensions")) ++glossy;
+    if (pbr.contains("baseColorTexture")) ++textured;
+  }
+  EXPECT_GE(mask, 2);  // leaves and lattice
+  EXPECT_GE(metal, 1);
+  EXPECT_GE(glossy, 2);  // lacquer, glazed tiles
+  EXPECT_GE(textured, 8);
+  EXPECT_EQ(g["images"].size(), 8u);
+
+  pano::Scene s = pano::load_scene(path);
+  EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+  EXPECT_EQ(s.triangles.size(), tris);
+  ASSERT_FALSE(s.cameras.empty());
+  EXPECT_EQ(s.cameras[0].name, "viewpoint");
+  // The compound: 59.2 m wall to wall in x (the side halls' eaves reach 30 m), 45.2 m in z
+  // plus the gate roof, main hall ridge ornaments near 15 m.
+  EXPECT_NEAR(s.bounds_max.x - s.bounds_min.x, 60.0, 1.0);
+  EXPECT_NEAR(s.bounds_max.z - s.bounds_min.z, 49.3, 1.0);
+  EXPECT_NEAR(s.bounds_max.y, 15.0, 1.5);
+  pano::RayTracer rt(s);
+  const glm::vec3 eye(s.cameras[0].position);
+  EXPECT_FALSE(rt.intersect(eye, {0, 1, 0}).valid()) << "no open sky above the viewpoint";
+  const pano::Hit down = rt.intersect(eye, {0, -1, 0});
+  ASSERT_TRUE(down.valid());
+  EXPECT_NEAR(down.t, 1.6f, 1e-3f);
+  const glm::vec3 noon = glm::normalize(glm::vec3(0.007f, 0.921f, 0.391f));
+  EXPECT_FALSE(rt.occluded(eye - glm::vec3(0, 1.6f - 1e-3f, 0), noon, 0.0f, 1e30f));
+
+  // A smaller budget is a lower bound too; bad options are refused.
+  fs::create_directories(dir + "/c");
+  generate({"-q", "courtyard", "-o", dir + "/c/courtyard.glb", "--triangles", "250000", "--trees",
+            "2", "--seed", "7"});
+  const size_t small = triangles(gltf_json(dir + "/c/courtyard.glb"));
+  EXPECT_GE(small, 250000u);
+  EXPECT_LT(small, 260000u);
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"courtyard", "-o", dir + "/x.glb", "--triangles", "10"},
+        {"courtyard", "-o", dir + "/x.glb", "--trees", "9"},
+        {"courtyard", "-o", dir + "/x.glb", "--leaves", "0"}}) {
+    auto r = run_tool("pano-scenegen", args);
+    EXPECT_EQ(r.exit_code, 1) << args[4] << "\n" << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/x.glb"));
 }
 
 TEST(Scenegen, BadOptionsAreRefused) {
