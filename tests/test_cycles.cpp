@@ -422,7 +422,7 @@ TEST_P(BlenderCycles, BakeMatchesCyclesDiffuseBounces) {
   const double total_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf(
-      "[ cycles   ] N = %d: relative RMSE %.4f of %dx%d block means (tolerance %.2f; RMSE %.3g, "
+      "[ cycles   ] N = %d: relative RMSE %.3g of %dx%d block means (tolerance %.2f; RMSE %.3g, "
       "Cycles RMS %.3g) over %zu of %d blocks away from edges and misses (%zu directly lit); "
       "per pixel %.4f; Cycles %d samples, Blender %.1f s (render %.1f s), total %.1f s\n",
       n, c.rel_rmse, kBlock, kBlock, kTolerance, c.rmse, c.rms, c.kept,
