@@ -60,7 +60,7 @@ Image render_view(const Image& pano, const PanoramaSpec& spec, const ViewSpec& v
     for (int x = 0; x < view.width; ++x) {
       double sx = t * (2.0 * (x + 0.5) / view.width - 1.0);
       double sy = t * double(view.height) / view.width * (1.0 - 2.0 * (y + 0.5) / view.height);
-      auto uv = spec.project(f + sx * r + sy * u);
+      auto uv = spec.project_local(f + sx * r + sy * u);
       float* dst = out.px(x, y);
       if (!uv) continue;  // outside a cylindrical panorama: black
       // Bilinear between pixel centres: x wraps, y clamps.
