@@ -13,6 +13,7 @@
 // zero scale cannot make them infinite) and are normalised; missing or zero-length normals are
 // generated (scene_geometry.cpp). File tangents follow the upper 3x3 with w negated under
 // mirroring; they are ignored and generated when the file has no normals.
+#include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -37,6 +38,29 @@ bool finite(const glm::dmat4& m) {
     for (int r = 0; r < 4; ++r)
       if (!std::isfinite(m[c][r])) return false;
   return true;
+}
+
+// A camera node's world rotation (scene.hpp Camera): Gram–Schmidt on the world matrix's upper
+// 3x3, keeping its −Z (the view direction), then +Y; degenerate or mirrored ones are refused.
+glm::dmat3 camera_orientation(const glm::dmat4& world, const std::string& node,
+                              const std::string& file) {
+  const glm::dvec3 ax(world[0]), ay(world[1]), az(world[2]);
+  const double lx = glm::length(ax), ly = glm::length(ay), lz = glm::length(az);
+  auto usable = [](double l) { return l > 0 && std::isfinite(l); };
+  if (!usable(lx) || !usable(ly) || !usable(lz))
+    throw_input(file, "{}: camera transform is degenerate (an axis of zero length)", node);
+  // Volume of the unit-length axes: 1 for orthogonal axes, 0 for coplanar ones.
+  const double vol = glm::dot(glm::cross(ax / lx, ay / ly), az / lz);
+  if (!(std::abs(vol) >= 1e-6))
+    throw_input(file, "{}: camera transform is degenerate (its axes are coplanar)", node);
+  if (vol < 0)
+    throw_input(file,
+                "{}: camera transform is mirrored (negative determinant); a panorama "
+                "cannot be oriented by a reflection",
+                node);
+  const glm::dvec3 z = az / lz;
+  const glm::dvec3 y = glm::normalize(ay - glm::dot(ay, z) * z);
+  return glm::dmat3(glm::cross(y, z), y, z);
 }
 
 glm::dmat4 local_matrix(const tinygltf::Node& n, int index, const std::string& file) {
@@ -380,6 +404,7 @@ Scene load_scene(const std::string& path, const LoadOptions& opt) {
   struct Cam {
     int node;
     glm::dvec3 pos;
+    glm::dmat3 rot;
   };
   std::vector<Cam> cams;
   std::set<int> morphed, skinned;  // for the warnings below
@@ -411,7 +436,9 @@ Scene load_scene(const std::string& path, const LoadOptions& opt) {
       if (size_t(node.camera) >= m.cameras.size())
         throw_input(path, "node {}: camera {} out of range ({} cameras)", item.node, node.camera,
                     m.cameras.size());
-      cams.push_back({item.node, glm::dvec3(world[3])});
+      std::string label = fmt::format("node {}", item.node);
+      if (!node.name.empty()) label += fmt::format(" ('{}')", node.name);
+      cams.push_back({item.node, glm::dvec3(world[3]), camera_orientation(world, label, path)});
     }
     if (auto l = node_light(m, item.node, world, opt.light_units, path)) scene.lights.push_back(*l);
     const auto& ch = node.children;
@@ -431,7 +458,7 @@ Scene load_scene(const std::string& path, const LoadOptions& opt) {
     std::string name = node.name;
     if (name.empty()) name = m.cameras[size_t(node.camera)].name;
     if (name.empty()) name = fmt::format("camera{}", scene.cameras.size());
-    scene.cameras.push_back({name, c.pos});
+    scene.cameras.push_back({name, c.pos, c.rot});
   }
 
   scene.warnings = lm.warnings;  // the schema check's (gltf_schema.cpp)

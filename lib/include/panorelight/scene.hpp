@@ -22,6 +22,7 @@
 // -v is the normal map's +Y). Mirrored transforms (negative determinant) swap each triangle's last
 // two vertices.
 #pragma once
+#include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -84,9 +85,15 @@ struct Material {
   bool double_sided = false;
 };
 
+// A camera node. glTF cameras look down their local −Z with +Y up; orientation is the node's
+// world rotation (columns: its +X, +Y, +Z in world), the upper 3x3 of its world matrix with
+// scale removed by Gram–Schmidt (the −Z axis kept, then +Y made orthogonal to it). A camera
+// whose world matrix is degenerate (an axis of zero length, axes (nearly) coplanar) or
+// mirrored (negative determinant) is refused with Error BadInput naming its node.
 struct Camera {
-  std::string name;     // node name (or camera name when the node has none)
-  glm::dvec3 position;  // world
+  std::string name;             // node name (or camera name when the node has none)
+  glm::dvec3 position;          // world
+  glm::dmat3 orientation{1.0};  // world-from-camera rotation (PanoramaSpec::orientation)
 };
 
 // A light of the file's own (KHR_lights_punctual), in world space and the project's units
