@@ -89,6 +89,23 @@ glm::dvec3 resolve_eye(const Scene& scene, const std::string& scene_file, const 
   return e;
 }
 
+glm::dmat3 resolve_orientation(const Scene& scene, const std::string& scene_file,
+                               const BakeOptions& o, const std::string& camera,
+                               std::string& orientation_camera) {
+  orientation_camera.clear();
+  if (o.orient == Orient::World || (o.orient == Orient::Default && camera.empty()))
+    return glm::dmat3(1.0);
+  const std::string name = !camera.empty() ? camera : o.camera;
+  if (name.empty() && scene.cameras.empty())
+    throw_input(scene_file, "--orient camera: the scene has no camera");
+  for (const Camera& c : scene.cameras)
+    if (name.empty() || c.name == name) {
+      orientation_camera = c.name;
+      return c.orientation;
+    }
+  throw_input(scene_file, "--orient camera: no camera named '{}'", name);
+}
+
 namespace {
 
 // The held-out lights of --lights sources (BakeOptions::lights), in order.
@@ -145,6 +162,7 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
   m.grid = make_grid(o.grid);
   std::string eye_source;
   m.eye = resolve_eye(scene, scene_file, o, m.camera, eye_source, warn);
+  m.pano.orientation = resolve_orientation(scene, scene_file, o, m.camera, m.orientation_camera);
   if (warn)
     for (const std::string& w : scene.warnings) warn(fmt::format("{}: {}", scene_file, w));
   m.has_ref = o.write_ref;
@@ -195,7 +213,7 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
     remove_stale_temporaries((fs::path(out_dir) / sub).string());
 
   auto t0 = std::chrono::steady_clock::now();
-  Baker baker(scene, o.pano, m.eye);
+  Baker baker(scene, m.pano, m.eye);
   res.seconds_primary = seconds_since(t0);
   const PrimaryData& d = baker.primary();
   const int W = o.pano.width, H = o.pano.height;
@@ -207,6 +225,7 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
   base_meta["scene_hash"] = m.scene_hash;
   base_meta["eye"] = {m.eye.x, m.eye.y, m.eye.z};
   base_meta["mapping"] = mapping_name(o.pano.mapping);
+  base_meta["orientation"] = orientation_to_json(m.pano.orientation);
   base_meta["params"] = m.params;
 
   auto path = [&](const std::string& rel) { return (fs::path(out_dir) / rel).string(); };

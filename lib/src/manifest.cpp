@@ -28,6 +28,13 @@ std::string compute_bake_hash(const BakeManifest& m) {
   h.add(num(m.eye.x) + "," + num(m.eye.y) + "," + num(m.eye.z) + "\n");
   h.add(mapping_name(m.pano.mapping) + "\n");
   h.add(fmt::format("{}x{}\n", m.pano.width, m.pano.height));
+  if (m.pano.oriented()) {  // world-aligned bakes keep the hashes they had before orientations
+    const glm::dmat3& r = m.pano.orientation;
+    h.add(std::string_view("orientation"));
+    for (int i = 0; i < 3; ++i)
+      for (int c = 0; c < 3; ++c) h.add(" " + num(r[c][i]));
+    h.add(std::string_view("\n"));
+  }
   h.add(m.grid.spec() + "\n");
   h.add(m.params.dump());
   return h.hex();
@@ -38,6 +45,27 @@ std::string ref_name(size_t i) {
 }
 std::string heldout_name(size_t i) {
   return fmt::format("heldout/{:04d}.exr", i);
+}
+
+nlohmann::ordered_json orientation_to_json(const glm::dmat3& r) {
+  json rows = json::array();
+  for (int i = 0; i < 3; ++i) rows.push_back({r[0][i], r[1][i], r[2][i]});
+  return rows;
+}
+
+glm::dmat3 orientation_from_json(const nlohmann::ordered_json& j, const std::string& file) {
+  auto is_row = [](const json& row) {
+    return row.is_array() && row.size() == 3 && row[0].is_number() && row[1].is_number() &&
+           row[2].is_number();
+  };
+  if (!j.is_array() || j.size() != 3 || !is_row(j[0]) || !is_row(j[1]) || !is_row(j[2]))
+    throw_input(file, "'orientation' is not three rows of three numbers");
+  glm::dmat3 r;
+  for (int i = 0; i < 3; ++i)
+    for (int c = 0; c < 3; ++c) r[c][i] = j[size_t(i)][size_t(c)].get<double>();
+  if (std::string why = rotation_problem(r); !why.empty())
+    throw_input(file, "'orientation' is not a rotation: {}", why);
+  return r;
 }
 
 nlohmann::ordered_json manifest_to_json(const BakeManifest& m, const std::string& tool) {
@@ -53,6 +81,8 @@ nlohmann::ordered_json manifest_to_json(const BakeManifest& m, const std::string
   j["mapping"] = mapping_name(m.pano.mapping);
   j["width"] = m.pano.width;
   j["height"] = m.pano.height;
+  j["orientation"] = orientation_to_json(m.pano.orientation);
+  j["orientation_camera"] = m.orientation_camera;
   j["has_ref"] = m.has_ref;
   j["ref_count"] = m.has_ref ? m.grid.size() : 0;
   j["heldout_count"] = m.heldout_count;
@@ -103,6 +133,12 @@ BakeManifest read_manifest(const std::string& bake_dir) {
   m.pano.height = require_int(j, "height", file);
   if (m.pano.width < 1 || m.pano.height < 1 || m.pano.width > 16384 || m.pano.height > 16384)
     throw_input(file, "panorama size {}x{} out of range", m.pano.width, m.pano.height);
+  if (j.contains("orientation")) m.pano.orientation = orientation_from_json(j["orientation"], file);
+  if (j.contains("orientation_camera")) {
+    m.orientation_camera = require_string(j, "orientation_camera", file);
+    if (!m.orientation_camera.empty() && !j.contains("orientation"))
+      throw_input(file, "'orientation_camera' without 'orientation'");
+  }
   m.grid = grid_from_json(require(j, "grid", file), file);
   const json& has_ref = require(j, "has_ref", file);
   if (!has_ref.is_boolean()) throw_input(file, "'has_ref' is not a boolean");

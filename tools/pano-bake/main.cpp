@@ -22,6 +22,7 @@ struct Options {
   std::string size = "1024x256";
   std::string grid = "latlong:16x32";
   std::string camera, eye;
+  std::string orient = "default";
   std::vector<std::string> lights;
   std::string light_units = "photometric";
   std::string compression = "zip:1";
@@ -49,6 +50,11 @@ int main(int argc, char** argv) {
                              "Camera node name (default: the scene's first camera; none: the "
                              "centre of the scene's bounds)");
   app.add_option("--eye", o.eye, "Eye position x,y,z (instead of a camera)")->excludes(cam);
+  app.add_option("--orient", o.orient,
+                 "Panorama axes: camera (the camera node's rotation: the centre column looks "
+                 "down its -Z; with --eye, the first camera's), world (the centre column looks "
+                 "down world -Z), or default (camera when the eye is a camera's, else world)")
+      ->check(CLI::IsMember({"default", "camera", "world"}));
   app.add_option("--lights", o.lights,
                  "Held-out lights rendered to heldout/: a JSON light list, or 'scene' for the "
                  "scene file's own KHR_lights_punctual lights; repeat to merge, in order")
@@ -83,6 +89,9 @@ int main(int argc, char** argv) {
     (void)pano::make_grid(o.grid);  // bad spec: usage error before any work
     b.camera = o.camera;
     if (!o.eye.empty()) b.eye = pano::parse_vec3(o.eye);
+    b.orient = o.orient == "camera"  ? pano::Orient::Camera
+               : o.orient == "world" ? pano::Orient::World
+                                     : pano::Orient::Default;
     b.lights = o.lights;
     b.light_units =
         o.light_units == "unitless" ? pano::LightUnits::Unitless : pano::LightUnits::Photometric;

@@ -75,11 +75,17 @@ class Baker {
   PrimaryData prim_;
 };
 
+// Which axes the panorama takes (panorama.hpp orientation): Default = the camera's when the
+// eye is a camera's, else world axes; Camera = the rotation of --camera NAME (or the first
+// camera) even with --eye; World = world axes always.
+enum class Orient { Default, Camera, World };
+
 struct BakeOptions {
   PanoramaSpec pano;  // cylindrical 1024x256
   std::string grid = "latlong:16x32";
-  std::string camera;             // camera node name; "" = the first (or --eye)
-  std::optional<glm::dvec3> eye;  // overrides the camera
+  std::string camera;               // camera node name; "" = the first (or --eye)
+  std::optional<glm::dvec3> eye;    // overrides the camera
+  Orient orient = Orient::Default;  // --orient (the bake sets pano.orientation from it)
   // Held-out light sources, rendered in this order to heldout/: light-list JSON files, or
   // "scene" for the scene file's own KHR_lights_punctual lights (Scene::lights). Empty = none.
   std::vector<std::string> lights;
@@ -104,6 +110,13 @@ using WarnFn = std::function<void(const std::string&)>;
 // else the first camera, else the centre of the scene's bounds (with a warning).
 glm::dvec3 resolve_eye(const Scene& scene, const std::string& scene_file, const BakeOptions& o,
                        std::string& camera, std::string& source, const WarnFn& warn);
+
+// Resolves the panorama's orientation (BakeOptions::orient) given resolve_eye's camera ("" for
+// --eye or the bounds' centre); sets orientation_camera to the camera used ("" = world axes).
+// Orient::Camera without a camera in the scene, or naming an unknown one: Error BadInput.
+glm::dmat3 resolve_orientation(const Scene& scene, const std::string& scene_file,
+                               const BakeOptions& o, const std::string& camera,
+                               std::string& orientation_camera);
 
 // Bakes a loaded scene into out_dir (DESIGN.md "Files between stages"); the manifest is
 // written last. Throws Error.
