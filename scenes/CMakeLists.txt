@@ -2,7 +2,8 @@
 # pano-scenegen: deterministic glTF 2.0 scenes (scenes/gen/). The committed default scene
 # lives in scenes/attic/ (regenerate with `pano-scenegen attic -o scenes/attic/attic.gltf`;
 # tests/test_scenegen.cpp checks it never drifts); the large benchmark scene is generated at
-# build time into <build>/scenes/large.glb.
+# build time into <build>/scenes/large.glb; the outdoor courtyard (~15 MB) by Makefile.assets
+# into scenes/courtyard/courtyard.glb (git-ignored), where the make-driven build looks for it.
 file(GLOB PANO_SCENEGEN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gen/*.cpp)
 list(REMOVE_ITEM PANO_SCENEGEN_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/gen/main.cpp)
 add_library(pano_scenegen STATIC ${PANO_SCENEGEN_SOURCES})
