@@ -9,6 +9,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include "panorelight/bake_env.hpp"
+#include "panorelight/env_light.hpp"
 #include "panorelight/error.hpp"
 #include "panorelight/fsutil.hpp"
 #include "panorelight/hash.hpp"
@@ -111,6 +113,7 @@ namespace {
 // The held-out lights of --lights sources (BakeOptions::lights), in order.
 struct HeldoutLights {
   std::vector<Light> lights;
+  std::vector<EnvLight> envs;      // environment and sky entries (env_light.hpp)
   std::vector<std::string> names;  // "scene:<name>" for the scene's own lights, else ""
   json sources;                    // manifest: null, the one file (as before), or the list
   std::string hash;                // the one file's hash, else the lights' JSON's
@@ -130,7 +133,9 @@ HeldoutLights gather_heldout(const Scene& scene, const std::string& scene_file,
         h.names.push_back("scene:" + l.name);
       }
     } else {
-      for (const Light& l : read_lights(src)) {
+      LightList list = read_light_list(src);
+      for (EnvLight& e : list.envs) h.envs.push_back(std::move(e));
+      for (const Light& l : list.lights) {
         h.lights.push_back(l);
         h.names.emplace_back();
       }
@@ -189,6 +194,15 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
   if (eye_source == "bounds-centre")
     m.params["warning"] = "no camera and no --eye: eye at the centre of the scene's bounds";
   if (!scene.warnings.empty()) m.params["scene_warnings"] = scene.warnings;
+  if (!held.envs.empty()) {
+    m.params["heldout_environments"] = json::array();
+    for (const EnvLight& e : held.envs)
+      m.params["heldout_environments"].push_back(env_light_to_json(e));
+  }
+  // Direct-only bakes keep the manifest (and bake hash) they had before --bounces existed.
+  if (o.gi.bounces < 0 || o.gi.bounces > 16)
+    throw_usage("--bounces {} out of range (0..16)", o.gi.bounces);
+  if (o.gi.bounces > 0) m.params["gi"] = o.gi.to_json();
   if (std::count(o.lights.begin(), o.lights.end(), "scene") > 0)
     m.params["khr_light_units"] =
         o.light_units == LightUnits::Photometric ? "photometric (683 lm/W)" : "unitless";
@@ -207,7 +221,7 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
   std::error_code ec;
   fs::remove(fs::path(out_dir) / "manifest.json", ec);
   if (o.write_ref) make_dirs((fs::path(out_dir) / "ref").string());
-  if (!heldout.empty()) make_dirs((fs::path(out_dir) / "heldout").string());
+  if (!heldout.empty() || !held.envs.empty()) make_dirs((fs::path(out_dir) / "heldout").string());
   // Temporaries a killed (kill -9) earlier run left behind.
   for (const char* sub : {"", "ref", "heldout"})
     remove_stale_temporaries((fs::path(out_dir) / sub).string());
@@ -215,6 +229,10 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
   auto t0 = std::chrono::steady_clock::now();
   Baker baker(scene, m.pano, m.eye);
   res.seconds_primary = seconds_since(t0);
+  auto tg = std::chrono::steady_clock::now();
+  baker.enable_indirect(scene, o.gi);
+  res.seconds_gi_setup = seconds_since(tg);
+  if (baker.indirect()) res.gi_stats = baker.indirect()->stats();
   const PrimaryData& d = baker.primary();
   const int W = o.pano.width, H = o.pano.height;
 
@@ -308,6 +326,15 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
     writer.set_bake_dir(out_dir);
     writer.set_params({{"tile", fmt::format("{}x{}", o.tile_w, o.tile_h)}, {"fused", true}});
     const size_t nl = m.grid.size();
+    // With bounces, each grid light's final gather once (sample count x 3 floats per light).
+    std::vector<std::vector<float>> gathered(baker.indirect() ? nl : 0);
+    tbb::parallel_for(size_t(0), gathered.size(), [&](size_t j) {
+      Light l;
+      l.direction = m.grid.dirs[j];
+      uint64_t r = 0;
+      gathered[j] = baker.indirect()->gather(l, &r);
+      rays += r;
+    });
     tbb::parallel_for(size_t(0), ntiles, [&](size_t t) {
       int x0, y0, tw, th;
       layout.tile_rect(t, x0, y0, tw, th);
@@ -318,7 +345,8 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
         l.direction = m.grid.dirs[j];
         for (int y = 0; y < th; ++y) {
           size_t begin = size_t(y0 + y) * W + x0;
-          r += baker.render_range(l, begin, begin + tw, row.data());
+          r += baker.render_range(l, begin, begin + tw, row.data(),
+                                  gathered.empty() ? nullptr : &gathered[j]);
           for (int x = 0; x < tw; ++x) {
             float* dst = &tile[((size_t(y) * tw + x) * nl + j) * 3];
             dst[0] = row[3 * x], dst[1] = row[3 * x + 1], dst[2] = row[3 * x + 2];
@@ -331,11 +359,18 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
     });
     writer.commit();
   }
+  // Held-out environments (bake_env.hpp): after the lights, each in parallel over its pixels.
+  uint64_t env_rays = 0;
+  const json env_entries =
+      held.envs.empty()
+          ? json::array()
+          : bake_environments(baker, held.envs, out_dir, base_meta, o.compression, &env_rays);
+  rays += env_rays;
   progress.finish();
   res.shadow_rays = rays;
   res.seconds_lights = seconds_since(t1);
 
-  if (!heldout.empty()) {
+  if (!heldout.empty() || !held.envs.empty()) {
     json hj;
     hj["provenance"] = provenance_json(tool);
     hj["bake_hash"] = m.bake_hash;
@@ -348,6 +383,7 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
     for (size_t i = 0; i < heldout.size(); ++i) files.push_back(heldout_name(i));
     hj["files"] = files;
     hj["pixel_type"] = "float";
+    if (!held.envs.empty()) hj["environments"] = env_entries;
     write_json_file(path("heldout/heldout.json"), hj);
   }
   write_manifest(out_dir, m, tool);  // last: its existence means the bake is complete

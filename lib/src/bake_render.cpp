@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "panorelight/bake.hpp"
 #include "panorelight/parallel.hpp"
@@ -148,7 +149,13 @@ int Baker::make_packet(const Light& light, size_t p0, int n, RayPacket16& pk, fl
   return active;
 }
 
-uint64_t Baker::render_range(const Light& light, size_t begin, size_t end, float* rgb) const {
+void Baker::enable_indirect(const Scene& scene, const GiOptions& opt) {
+  gi_.reset();
+  if (opt.bounces > 0) gi_ = std::make_unique<IndirectLight>(scene, tracer_, prim_, opt);
+}
+
+uint64_t Baker::render_range(const Light& light, size_t begin, size_t end, float* rgb,
+                             const std::vector<float>* gathered) const {
   const PrimaryData& d = prim_;
   const glm::vec3 col(light.color);
   uint64_t rays = 0;
@@ -175,6 +182,10 @@ uint64_t Baker::render_range(const Light& light, size_t begin, size_t end, float
       o[2] = c.z;
     }
   }
+  if (gi_) {
+    if (!gathered) throw std::logic_error("Baker::render_range: indirect light needs gather()");
+    gi_->add_range(*gathered, begin, end, rgb);
+  }
   return rays;
 }
 
@@ -182,10 +193,12 @@ uint64_t Baker::render(const Light& light, float* rgb) const {
   const size_t n = prim_.count;
   const size_t blocks = (n + kBlock - 1) / kBlock;
   std::vector<uint64_t> rays(blocks, 0);
-  parallel_blocks(n, kBlock, [&](size_t b, size_t e) {
-    rays[b / kBlock] = render_range(light, b, e, rgb + 3 * b);
-  });
   uint64_t total = 0;
+  std::vector<float> gathered;
+  if (gi_) gathered = gi_->gather(light, &total);
+  parallel_blocks(n, kBlock, [&](size_t b, size_t e) {
+    rays[b / kBlock] = render_range(light, b, e, rgb + 3 * b, gi_ ? &gathered : nullptr);
+  });
   for (uint64_t r : rays) total += r;
   return total;
 }

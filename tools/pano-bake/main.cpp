@@ -25,6 +25,7 @@ struct Options {
   std::string orient = "default";
   std::vector<std::string> lights;
   std::string light_units = "photometric";
+  pano::GiOptions gi;
   std::string compression = "zip:1";
   std::string tiles, tile = "16x16";
   bool no_ref = false;
@@ -60,6 +61,23 @@ int main(int argc, char** argv) {
                  "scene file's own KHR_lights_punctual lights; repeat to merge, in order")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--bounces", o.gi.bounces,
+                 "Diffuse interreflections after the first hit, for every grid, held-out and "
+                 "environment light (0: direct light only; gi.hpp)")
+      ->check(CLI::Range(0, 16));
+  app.add_option("--gi-seed", o.gi.seed, "Seed of the global-illumination rays (noise checks)");
+  app.add_option("--gi-cache", o.gi.cache_points, "Target number of surface cache points")
+      ->check(CLI::Range(size_t(16), size_t(1) << 24));
+  app.add_option("--gi-gather", o.gi.gather_rays, "Final-gather rays per sample pixel")
+      ->check(CLI::Range(1, 1 << 16));
+  app.add_option("--gi-cache-rays", o.gi.cache_rays, "Gather rays per cache point")
+      ->check(CLI::Range(1, 1 << 16));
+  app.add_option("--gi-stride", o.gi.stride,
+                 "Final-gather sample spacing in pixels (0: a grid ~256 samples wide)")
+      ->check(CLI::Range(0, 64));
+  app.add_option("--gi-denoise", o.gi.denoise_levels,
+                 "Edge-aware a-trous levels over the final-gather samples")
+      ->check(CLI::Range(0, 6));
   app.add_option("--light-units", o.light_units,
                  "Units of the scene's KHR_lights_punctual intensities: photometric (lux, "
                  "candela at 683 lm/W, as glTF and Blender's default export) or unitless (W/m², "
@@ -93,6 +111,7 @@ int main(int argc, char** argv) {
                : o.orient == "world" ? pano::Orient::World
                                      : pano::Orient::Default;
     b.lights = o.lights;
+    b.gi = o.gi;
     b.light_units =
         o.light_units == "unitless" ? pano::LightUnits::Unitless : pano::LightUnits::Photometric;
     b.write_ref = !o.no_ref;
@@ -107,5 +126,10 @@ int main(int argc, char** argv) {
     cli.info(fmt::format("{}: {}x{}, {} lights, {} shadow rays, primary {:.2f} s, lights {:.2f} s",
                          o.out, b.pano.width, b.pano.height, r.manifest.grid.size(), r.shadow_rays,
                          r.seconds_primary, r.seconds_lights));
+    if (o.gi.bounces > 0)
+      cli.info(fmt::format("{}: {} bounces: {} cache points, {} samples, setup {:.2f} s ({})",
+                           o.out, o.gi.bounces, r.gi_stats["cache_points"].get<size_t>(),
+                           r.gi_stats["samples"].get<size_t>(), r.seconds_gi_setup,
+                           r.gi_stats.dump()));
   });
 }

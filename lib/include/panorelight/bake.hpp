@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "panorelight/gi.hpp"
 #include "panorelight/image.hpp"
 #include "panorelight/lights.hpp"
 #include "panorelight/manifest.hpp"
@@ -58,12 +59,18 @@ class Baker {
   Baker(const Scene& scene, const PanoramaSpec& pano, const glm::dvec3& eye);
   const PrimaryData& primary() const { return prim_; }
   const RayTracer& tracer() const { return tracer_; }
+  // Builds the global-illumination operators (gi.hpp) when opt.bounces > 0: from then on
+  // every render adds the light's N diffuse bounces.
+  void enable_indirect(const Scene& scene, const GiOptions& opt);
+  const IndirectLight* indirect() const { return gi_.get(); }
   // Renders `light` into rgb (W·H·3 floats) in parallel over fixed pixel blocks; returns the
   // number of shadow rays traced.
   uint64_t render(const Light& light, float* rgb) const;
   // Renders pixels [begin, end) only (no parallelism) into rgb[0 .. 3·(end − begin));
-  // returns shadow rays traced.
-  uint64_t render_range(const Light& light, size_t begin, size_t end, float* rgb) const;
+  // returns shadow rays traced. With indirect light enabled, `gathered` must be
+  // indirect()->gather(light) (computed once per light for all ranges).
+  uint64_t render_range(const Light& light, size_t begin, size_t end, float* rgb,
+                        const std::vector<float>* gathered = nullptr) const;
   // The shadow-ray packets render() traces for `light` (for benchmarks).
   std::vector<RayPacket16> shadow_packets(const Light& light) const;
 
@@ -73,6 +80,7 @@ class Baker {
                   float* lz, float* scale) const;
   RayTracer tracer_;
   PrimaryData prim_;
+  std::unique_ptr<IndirectLight> gi_;
 };
 
 // Which axes the panorama takes (panorama.hpp orientation): Default = the camera's when the
@@ -90,7 +98,8 @@ struct BakeOptions {
   // "scene" for the scene file's own KHR_lights_punctual lights (Scene::lights). Empty = none.
   std::vector<std::string> lights;
   LightUnits light_units = LightUnits::Photometric;  // of the scene's KHR lights (scene.hpp)
-  bool write_ref = true;                             // ref/NNNN.exr
+  GiOptions gi;           // gi.bounces = N diffuse bounces (0: direct light only), gi.hpp
+  bool write_ref = true;  // ref/NNNN.exr
   std::string compression =
       "zip:1";            // EXR compression (lossless: zip[:level], zips, piz, rle, none)
   std::string tiles_dir;  // fused tile store ("" = none)
@@ -101,7 +110,8 @@ struct BakeOptions {
 struct BakeResult {
   BakeManifest manifest;
   uint64_t shadow_rays = 0;
-  double seconds_primary = 0, seconds_lights = 0;
+  double seconds_primary = 0, seconds_lights = 0, seconds_gi_setup = 0;
+  nlohmann::ordered_json gi_stats;  // IndirectLight::stats() when bounces > 0
 };
 
 using WarnFn = std::function<void(const std::string&)>;
