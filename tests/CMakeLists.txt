@@ -24,8 +24,15 @@ foreach(src ${PANO_TESTS})
   if(name MATCHES "^test_gl")
     target_link_libraries(${name} PRIVATE panorelight_gl)
   endif()
-  # Integration tests need the tools built first.
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+  # Integration tests need the tools built first. The comparisons with Blender (its export
+  # and Cycles renders, minutes of Blender time) run in the plain build only: label
+  # no-sanitize (scripts/sanitize.sh excludes it); the pano-bake paths they drive run under
+  # the sanitizers in the other bake tests.
+  set(labels "")
+  if(name MATCHES "^test_(cycles|blender)$")
+    set(labels no-sanitize)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS "${labels}"
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endforeach()
 

@@ -30,7 +30,6 @@
 // the per-pixel figure, ours/Cycles and the relative RMSE in the sun and in shadow, and the
 // figure away from creases and occlusion edges too.
 //
-// The N ≥ 1 cases are skipped, saying so, while pano-bake has no --bounces option.
 // PANO_KEEP_TMP=1 keeps the renders, the bakes and sRGB PNG previews (cycles.png, ours.png,
 // diff.png: |ours − cycles| x 10, signed.png: 20 x (ours − cycles) of the kept pixels' mean of
 // R, G, B, red where ours is brighter, blue where darker, dark green where masked; kept.png: the
@@ -163,11 +162,6 @@ RunResult cycles_render(const std::string& blender, const std::string& dir, cons
                       "--threads",
                       std::to_string(threads)},
                      exr + ".log");
-}
-
-bool bake_has_bounces() {
-  RunResult r = run_tool("pano-bake", {"--help"});
-  return r.exit_code == 0 && r.out.find("--bounces") != std::string::npos;
 }
 
 RunResult bake(const std::string& gltf, const std::string& out, int bounces,
@@ -363,10 +357,6 @@ TEST_P(BlenderCycles, BakeMatchesCyclesDiffuseBounces) {
   if (!blender)
     GTEST_SKIP() << "blender not installed (apt-get install blender): the comparison with "
                     "Cycles is skipped";
-  const bool bounces_opt = bake_has_bounces();
-  if (n >= 1 && !bounces_opt)
-    GTEST_SKIP() << "pano-bake has no --bounces option yet (issue 12): N = " << n
-                 << " against Cycles is skipped";
   const auto t0 = std::chrono::steady_clock::now();
   const std::string dir = temp_dir(fmt::format("cycles-N{}", n));
   const std::string gltf = dir + "/scene.gltf", cycles_exr = dir + "/cycles.exr";
@@ -379,7 +369,7 @@ TEST_P(BlenderCycles, BakeMatchesCyclesDiffuseBounces) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // 2. pano-bake: N bounces (--bounces only once it exists), and direct light for the edge mask.
-  RunResult r = bake(gltf, dir + "/bake", bounces_opt ? n : -1);
+  RunResult r = bake(gltf, dir + "/bake", n);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string direct_dir = n == 0 ? dir + "/bake" : dir + "/direct";
   if (n != 0) {
