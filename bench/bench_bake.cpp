@@ -1,6 +1,7 @@
 // pano-bench group "bake": our bake's shadow-ray throughput on the large scene against raw
 // Embree packet occlusion (rtcOccluded16 on the same rays, no shading) in the same run, and
-// the wall time of the default bake of the attic and of the large scene.
+// the wall time of the default bake of the attic and of the large scene, and of the attic with
+// two diffuse bounces (bake.gi) against 4x its direct-only bake.
 #include <embree3/rtcore.h>
 #include <fmt/format.h>
 
@@ -116,6 +117,7 @@ std::vector<Figure> run(const Context& c) {
   }
   std::string size = c.quick ? " --size 256x64 --grid latlong:4x8" : "";
   std::string thr = c.threads > 0 ? fmt::format(" --threads {}", c.threads) : "";
+  double attic_direct = 0;
   for (const auto& [name, scene] : {std::pair<std::string, std::string>{"bake.wall_attic", attic},
                                     {"bake.wall_large", large}}) {
     std::string out = (fs::path(c.work_dir) / (name + "-out")).string();
@@ -130,6 +132,25 @@ std::vector<Figure> run(const Context& c) {
         "wall seconds of `pano-bake{}{}` (default 1024x256, 512 lights); "
         "limit = the 10 s goal, ratio < 1 meets it",
         size, thr);
+    fs::remove_all(out);
+    if (name == "bake.wall_attic") attic_direct = f.ours;
+    figs.push_back(f);
+  }
+  {
+    // Global illumination: the same attic bake with 2 diffuse bounces (every grid and
+    // held-out light), against 4x the direct-only bake just measured (the budget).
+    std::string out = (fs::path(c.work_dir) / "bake.gi-out").string();
+    std::string cmd = fmt::format("'{}/pano-bake' '{}' -o '{}' -q --bounces 2{}{}", c.bin_dir,
+                                  attic, out, size, thr);
+    Figure f;
+    f.name = "bake.gi";
+    f.unit = "s";
+    f.ours = wall_of(cmd);
+    f.limit = 4.0 * attic_direct;
+    f.note = fmt::format(
+        "wall seconds of `pano-bake --bounces 2{}{}` on the attic; limit = 4x the direct-only "
+        "bake of the same run ({:.2f} s); ratio < 1 meets the budget",
+        size, thr, attic_direct);
     fs::remove_all(out);
     figs.push_back(f);
   }
