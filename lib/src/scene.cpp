@@ -203,13 +203,15 @@ struct Builder {
   uint32_t default_material;  // index in scene.materials (appended on first use)
   bool quantized = false;     // KHR_mesh_quantization in extensionsUsed
   bool default_used = false;
+  std::set<std::string> warnings;  // appended to Scene::warnings
 
   int attribute(const tinygltf::Primitive& p, const char* name) {
     auto it = p.attributes.find(name);
     return it == p.attributes.end() ? -1 : it->second;
   }
 
-  void primitive(const tinygltf::Primitive& p, const glm::dmat4& world, const std::string& what) {
+  void primitive(const tinygltf::Primitive& p, const glm::dmat4& world, const std::string& what,
+                 const std::string& path) {
     int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
     if (mode >= TINYGLTF_MODE_POINTS && mode <= TINYGLTF_MODE_LINE_STRIP) return;  // 0..3
     if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
@@ -251,6 +253,25 @@ struct Builder {
     }
     if (scene.positions.size() + nv > (uint64_t(1) << 32) - 1)
       throw_input(file, "{}: the scene exceeds 2^32 vertices", what);
+    // What the glTF-Validator calls errors but the bake can still render: warned by path
+    // (each mesh once, however many nodes draw it).
+    if (iuv1 >= 0 && iuv0 < 0)
+      warnings.insert(path +
+                      ".attributes: TEXCOORD_1 without TEXCOORD_0 (glTF-Validator: "
+                      "MESH_PRIMITIVE_INDEXED_SEMANTIC_CONTINUITY)");
+    if (p.material >= 0) {  // a texture read through a TEXCOORD set the primitive lacks
+      const Material& mm = scene.materials[mat];
+      for (const TextureRef* t :
+           {&mm.base_color_texture, &mm.metallic_roughness_texture, &mm.normal_texture,
+            &mm.emissive_texture, &mm.specular_texture, &mm.specular_color_texture}) {
+        if (t->texture < 0 || (t->texcoord == 0 ? iuv0 : iuv1) >= 0) continue;
+        warnings.insert(fmt::format(
+            "{}.material: material {} samples TEXCOORD_{}, which the primitive does not have "
+            "(read as (0, 0); glTF-Validator: MESH_PRIMITIVE_TOO_FEW_TEXCOORDS)",
+            path, mat, t->texcoord));
+        break;
+      }
+    }
 
     // Indices and triangles (local vertex numbers).
     std::vector<uint32_t> idx;
@@ -427,7 +448,8 @@ Scene load_scene(const std::string& path, const LoadOptions& opt) {
       const auto& mesh = m.meshes[size_t(node.mesh)];
       for (size_t p = 0; p < mesh.primitives.size(); ++p) {
         b.primitive(mesh.primitives[p], world,
-                    fmt::format("mesh {} primitive {} (node {})", node.mesh, p, item.node));
+                    fmt::format("mesh {} primitive {} (node {})", node.mesh, p, item.node),
+                    fmt::format("meshes[{}].primitives[{}]", node.mesh, p));
         if (!mesh.primitives[p].targets.empty()) morphed.insert(node.mesh);
       }
       if (node.skin >= 0) skinned.insert(item.node);
@@ -464,6 +486,7 @@ Scene load_scene(const std::string& path, const LoadOptions& opt) {
   scene.warnings = lm.warnings;  // the schema check's (gltf_schema.cpp)
   for (std::string& w : feature_warnings(m, scene, morphed, skinned))
     scene.warnings.push_back(std::move(w));
+  scene.warnings.insert(scene.warnings.end(), b.warnings.begin(), b.warnings.end());
 
   scene.bounds_min = scene.bounds_max = glm::dvec3(scene.positions[0]);
   for (const auto& p : scene.positions) {
