@@ -421,7 +421,9 @@ TEST(EnvBake, SkyAloneNoise) {
     const double noise = std::sqrt(se / s2);
     std::printf("sky alone, %d samples/pixel: noise %.4f%% of the image RMS\n", samples,
                 100 * noise);
-    if (samples >= 256) EXPECT_LT(noise, 0.01);
+    if (samples >= 256) {
+      EXPECT_LT(noise, 0.01);
+    }
   }
 }
 
@@ -450,6 +452,34 @@ TEST(EnvBakeCli, WritesTruthSkyAndHeldoutJson) {
   EXPECT_EQ(sky.height, kHeldoutSkyWidth / 2);
   // pano-relight --env takes the sky image as it is.
   EXPECT_NO_THROW(load_env(dir + "/bake/heldout/env-0000.sky.exr", 9));
+}
+
+// bake (a sky only, with a bounce) → rebin → SH fit → pano-relight --compare: the environment
+// truth is relit from its own sky image and compared (compare.json "environments"). A unit or
+// scale slip (π, the sun's pixel) would show as a relative RMSE near or above 1; on this
+// open, gently lit floor SH k = 9 holds the sky's light to well under 0.2.
+TEST(EnvBakeCli, RelightCompareMeasuresEnvironmentTruths) {
+  const std::string dir = temp_dir("sky-compare");
+  write_text(dir + "/l.json", R"({"lights": [
+      {"type": "sky", "sun": [0.4, 0.8, 0.3], "turbidity": 3, "samples": 64}]})");
+  auto r = run_tool("pano-bake", {data_path("good/fold.gltf"), "-o", dir + "/bake", "--size",
+                                  "64x32", "--mapping", "equirect", "--grid", "latlong:6x12",
+                                  "--lights", dir + "/l.json", "--bounces", "1", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(run_tool("pano-rebin", {dir + "/bake", "-o", dir + "/tiles", "-q"}).exit_code, 0);
+  ASSERT_EQ(run_tool("pano-shfit", {dir + "/tiles", "-o", dir + "/fit", "-k", "9", "-q"}).exit_code,
+            0);
+  r = run_tool("pano-relight",
+               {dir + "/fit", "-o", dir + "/relit", "--compare", dir + "/bake/heldout", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::ordered_json c = read_json_file(dir + "/relit/compare.json");
+  EXPECT_TRUE(c["lights"].empty());
+  ASSERT_EQ(c["environments"].size(), 1u);
+  const double rel = c["environments"][0]["rel_rmse"].get<double>();
+  std::printf("sky relit from its image, k = 9: relative RMSE %.4f\n", rel);
+  EXPECT_LT(rel, 0.2);
+  EXPECT_TRUE(fs::exists(dir + "/relit/env-0000.exr"));
+  EXPECT_TRUE(fs::exists(dir + "/relit/error/env-0000.exr"));
 }
 
 TEST(EnvBakeCli, BadEnvironmentListsExit2) {

@@ -49,6 +49,41 @@ void check_bake(const json& meta, const std::string& maps_hash, const std::strin
                 maps_hash);
 }
 
+// An environment truth of the compared bake (heldout.json "environments", bake_env.hpp):
+// the radiance the relight takes, scaled, and the truth image.
+struct HeldoutEnv {
+  size_t index = 0;
+  EnvCoeffs env;
+  double intensity = 1;
+  std::string env_file, truth;
+  json entry;
+};
+
+std::vector<HeldoutEnv> heldout_environments(const json& hj, const std::string& file,
+                                             const std::string& heldout_dir, int k) {
+  std::vector<HeldoutEnv> out;
+  if (!hj.is_object() || !hj.contains("environments")) return out;
+  const json& envs = hj["environments"];
+  if (!envs.is_array()) throw_input(file, "'environments' is not an array");
+  // Paths in the entries are relative to the bake folder (heldout/..'s parent).
+  const fs::path bake = fs::path(heldout_dir).parent_path();
+  for (size_t i = 0; i < envs.size(); ++i) {
+    const json& e = envs[i];
+    HeldoutEnv h;
+    h.index = i;
+    h.entry = e;
+    const std::string env = require_string(e, "env", file), truth = require_string(e, "file", file);
+    h.env_file = fs::path(env).is_absolute() ? env : (bake / env).string();
+    h.truth = fs::path(truth).is_absolute() ? truth : (bake / truth).string();
+    h.intensity = e.contains("env_intensity") ? require_number(e, "env_intensity", file) : 1.0;
+    if (!std::isfinite(h.intensity) || h.intensity < 0)
+      throw_input(file, "environments[{}]: env_intensity must be finite and ≥ 0", i);
+    h.env = load_env(h.env_file, k);
+    out.push_back(std::move(h));
+  }
+  return out;
+}
+
 struct Inputs {
   ShMaps maps;
   std::vector<Light> lights;
@@ -56,6 +91,7 @@ struct Inputs {
   std::optional<Image> points;
   std::string points_path;
   json hashes = json::object();
+  std::vector<HeldoutEnv> heldout_envs;  // --compare: the bake's environment truths
 };
 
 Inputs load_inputs(const RelightJob& job) {
@@ -72,8 +108,12 @@ Inputs load_inputs(const RelightJob& job) {
     std::string hj = join(job.compare_dir, "heldout.json");
     json hjson = read_json_file(hj);
     check_bake(hjson, in.maps.bake_hash, hj);
-    std::vector<Light> held = parse_lights(hjson, hj);
+    // A bake may hold only environments ("lights": [] and "environments": [...]).
+    const bool no_lights = hjson.is_object() && hjson.contains("lights") &&
+                           hjson["lights"].is_array() && hjson["lights"].empty();
+    std::vector<Light> held = no_lights ? std::vector<Light>{} : parse_lights(hjson, hj);
     in.hashes["heldout.json"] = hash_file(hj);
+    in.heldout_envs = heldout_environments(hjson, hj, job.compare_dir, in.maps.k);
     if (in.lights.empty())
       in.lights = held;
     else
@@ -83,7 +123,7 @@ Inputs load_inputs(const RelightJob& job) {
     in.env = load_env(job.env_file, in.maps.k);
     in.hashes["env"] = in.env->hash;
   }
-  if (in.lights.empty() && !in.env)
+  if (in.lights.empty() && !in.env && in.heldout_envs.empty())
     throw_usage("nothing to relight: give --lights, --env or --compare");
   bool need_points = false;
   for (const Light& l : in.lights) need_points |= l.type == LightType::Point;
@@ -186,7 +226,7 @@ RelightResult run_relight(const RelightJob& job) {
 
   Progress bar("relight", in.lights.size() + (in.env ? 1 : 0), job.progress);
   RelightAccum acc(maps.width, maps.height);
-  std::vector<Image> relit;  // kept for --compare only
+  std::vector<Image> relit, relit_env;  // kept for --compare only
   if (job.sum) {
     for (const Light& l : in.lights) {
       add_light(l, acc);
@@ -214,6 +254,19 @@ RelightResult run_relight(const RelightJob& job) {
       emit("env", acc, env_json);
       bar.advance();
     }
+    for (const HeldoutEnv& h : in.heldout_envs) {  // --compare: the bake's environment truths
+      acc.clear();
+      std::vector<float> w = env_weights(h.env);
+      for (float& x : w) x = float(double(x) * h.intensity);
+      relight_weights(blocked, w.data(), acc);
+      json what = {{"index", h.index},
+                   {"type", "environment"},
+                   {"env", h.env_file},
+                   {"env_intensity", h.intensity},
+                   {"layout", env_layout_name(h.env.layout)},
+                   {"hash", h.env.hash}};
+      relit_env.push_back(emit(fmt::format("env-{:04d}", h.index), acc, what));
+    }
   }
   bar.finish();
 
@@ -227,32 +280,39 @@ RelightResult run_relight(const RelightJob& job) {
   std::string verify_fail;
   if (!job.compare_dir.empty()) {
     make_dirs(join(job.out_dir, "error"));
-    json per = json::array();
-    for (size_t i = 0; i < relit.size(); ++i) {
-      std::string tpath = join(job.compare_dir, numbered(i) + ".exr");
+    json per = json::array(), per_env = json::array();
+    auto compare_one = [&](const Image& img, const std::string& stem, const std::string& tpath,
+                           size_t i, json& list, const char* what) {
       Image truth = read_image(tpath);
       check_bake(truth.meta, maps.bake_hash, tpath);
       if (truth.width != maps.width || truth.height != maps.height)
         throw_input(tpath, "size {}x{}, the SH maps are {}x{}", truth.width, truth.height,
                     maps.width, maps.height);
-      CompareStats s = compare_images(relit[i], truth, mask, tpath);
-      Image err = error_map(relit[i], truth, mask, tpath);
+      CompareStats s = compare_images(img, truth, mask, tpath);
+      Image err = error_map(img, truth, mask, tpath);
       err.meta = base_meta;
-      err.meta["error_map"] = {{"relit", numbered(i) + ".exr"},
+      err.meta["error_map"] = {{"relit", stem + ".exr"},
                                {"truth", tpath},
                                {"value", "|relit - truth| per channel, 0 on miss pixels"}};
-      write_image(join(job.out_dir, "error/" + numbered(i) + ".exr"), err,
-                  WriteOptions{PixelType::Float});
+      write_image(join(job.out_dir, "error/" + stem + ".exr"), err, WriteOptions{PixelType::Float});
       json j = {{"index", i},
                 {"truth", tpath},
                 {"truth_hash", hash_file(tpath)},
-                {"error_map", "error/" + numbered(i) + ".exr"}};
+                {"error_map", "error/" + stem + ".exr"}};
       j.update(stats_to_json(s));
-      per.push_back(j);
+      list.push_back(j);
       if (job.max_rmse >= 0 && s.rmse > job.max_rmse && verify_fail.empty())
-        verify_fail =
-            fmt::format("light {}: RMSE {:.6g} exceeds --max-rmse {:.6g}", i, s.rmse, job.max_rmse);
+        verify_fail = fmt::format("{} {}: RMSE {:.6g} exceeds --max-rmse {:.6g}", what, i, s.rmse,
+                                  job.max_rmse);
+    };
+    for (size_t e = 0; e < relit_env.size(); ++e) {
+      const HeldoutEnv& h = in.heldout_envs[e];
+      compare_one(relit_env[e], fmt::format("env-{:04d}", h.index), h.truth, h.index, per_env,
+                  "environment");
     }
+    for (size_t i = 0; i < relit.size(); ++i)
+      compare_one(relit[i], numbered(i), join(job.compare_dir, numbered(i) + ".exr"), i, per,
+                  "light");
     json cmp = {{"provenance", provenance_json(job.tool)},
                 {"conventions", conventions_json()},
                 {"metrics", metrics_conventions_json()},
@@ -262,6 +322,7 @@ RelightResult run_relight(const RelightJob& job) {
                                    : std::string("all pixels (no points.exr)")},
                 {"max_rmse", job.max_rmse >= 0 ? json(job.max_rmse) : json(nullptr)},
                 {"lights", per}};
+    if (!per_env.empty()) cmp["environments"] = per_env;
     write_json_file(join(job.out_dir, "compare.json"), cmp);
     summary["compare"] = "compare.json";
   }
