@@ -392,7 +392,9 @@ class Checker {
       }
       value(*it, p.spec, join(path, p.name));
     }
-    for (const auto& [key, item] : v.items()) {
+    for (const auto& kv : v.items()) {  // not a structured binding: clang 14 cannot capture one
+      const std::string& key = kv.key();
+      const nlohmann::json& item = kv.value();
       if (key == "extensions") {
         extensions(item, join(path, key));
       } else if (key != "extras" &&
