@@ -480,6 +480,20 @@ TEST(EnvBakeCli, RelightCompareMeasuresEnvironmentTruths) {
   EXPECT_LT(rel, 0.2);
   EXPECT_TRUE(fs::exists(dir + "/relit/env-0000.exr"));
   EXPECT_TRUE(fs::exists(dir + "/relit/error/env-0000.exr"));
+  // pano-report measures the same: report.json's evaluation of fit/ lists the environment.
+  r = run_tool("pano-report", {dir, "-o", dir + "/report", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::ordered_json rep = read_json_file(dir + "/report/report.json");
+  bool found = false;
+  for (const auto& sc : rep["scenes"])
+    for (const auto& ev : sc["evaluations"])
+      if (ev["dir"] == "fit") {
+        ASSERT_EQ(ev["environments"].size(), 1u);
+        EXPECT_NEAR(ev["environments"][0]["rel_rmse"].get<double>(), rel, 1e-9);
+        EXPECT_NEAR(ev["rel_rmse_environment_mean"].get<double>(), rel, 1e-9);
+        found = true;
+      }
+  EXPECT_TRUE(found) << rep.dump(1).substr(0, 2000);
 }
 
 TEST(EnvBakeCli, BadEnvironmentListsExit2) {

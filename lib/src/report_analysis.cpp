@@ -38,6 +38,13 @@ json eval_to_json(const MapsEval& e) {
     per.push_back(l);
   }
   j["lights"] = per;
+  if (!e.envs.empty()) {  // environment and sky truths (heldout.json "environments")
+    json pe = json::array();
+    for (const CompareStats& s : e.envs) pe.push_back(stats_to_json(s));
+    j["environments"] = pe;
+    j["srgb_psnr_environment_mean_db"] = num_or_null(e.srgb_psnr_env);
+    j["rel_rmse_environment_mean"] = num_or_null(e.rel_rmse_env);
+  }
   if (e.meta.contains("condition_number")) j["condition_number"] = e.meta["condition_number"];
   if (e.meta.contains("fit_condition_number"))
     j["fit_condition_number"] = e.meta["fit_condition_number"];

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include "panorelight/env_light.hpp"
+#include "panorelight/envmap.hpp"
 #include "panorelight/error.hpp"
 #include "panorelight/image.hpp"
 #include "panorelight/manifest.hpp"
@@ -46,14 +48,23 @@ HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_fil
   const std::string hj_path = join(bake_dir, "heldout/heldout.json");
   if (!fs::exists(hj_path)) return h;  // no held-out lights: sections say so
   const json hj = read_json_file(hj_path);
-  std::vector<Light> lights = parse_lights(hj, hj_path);
+  // A bake may hold only environments ("lights": []).
+  const bool no_lights =
+      hj.is_object() && hj.contains("lights") && hj["lights"].is_array() && hj["lights"].empty();
+  std::vector<Light> lights = no_lights ? std::vector<Light>{} : parse_lights(hj, hj_path);
   json tags = json::array();
   if (!tags_file.empty()) {
     const json t = read_json_file(tags_file);
-    std::vector<Light> tl = parse_lights(t, tags_file);
+    // A light list may mix environments and skies in (env_light.hpp): tag the lights only.
+    std::vector<Light> tl = parse_light_list(t, tags_file).lights;
+    json light_entries = json::array();
+    for (const json& l : t["lights"]) {
+      const std::string type = l.value("type", "");
+      if (type != "environment" && type != "sky") light_entries.push_back(l);
+    }
     bool match = tl.size() == lights.size();
     for (size_t i = 0; match && i < tl.size(); ++i) match = same_kind(tl[i], lights[i]);
-    if (match) tags = t["lights"];
+    if (match) tags = light_entries;
   }
   if (tags.empty()) tags = hj["lights"];  // names the bake gave (e.g. "scene:<name>")
   h.points = read_image(join(bake_dir, "points.exr"));
@@ -76,6 +87,28 @@ HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_fil
                   h.width, h.height);
     h.lights.push_back(l);
     h.truth.push_back(std::move(t));
+  }
+  if (hj.contains("environments") && hj["environments"].is_array()) {
+    const json& envs = hj["environments"];
+    for (size_t i = 0; i < envs.size(); ++i) {
+      const json& en = envs[i];
+      HeldoutEnvTruth et;
+      const std::string env = require_string(en, "env", hj_path),
+                        file = require_string(en, "file", hj_path);
+      et.env_file = fs::path(env).is_absolute() ? env : join(bake_dir, env);
+      et.intensity =
+          en.contains("env_intensity") ? require_number(en, "env_intensity", hj_path) : 1.0;
+      et.name = en.contains("light") && en["light"].is_object() && en["light"].contains("name") &&
+                        en["light"]["name"].is_string()
+                    ? en["light"]["name"].get<std::string>()
+                    : fmt::format("env-{}", i);
+      const std::string tp = fs::path(file).is_absolute() ? file : join(bake_dir, file);
+      et.truth = read_image(tp);
+      if (et.truth.width != h.width || et.truth.height != h.height || et.truth.nch() < 3)
+        throw_input(tp, "size {}x{} ({} channels), points.exr is {}x{}", et.truth.width,
+                    et.truth.height, et.truth.nch(), h.width, h.height);
+      h.envs.push_back(std::move(et));
+    }
   }
   return h;
 }
@@ -111,7 +144,7 @@ MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_s
     }
     for (int l = 0; l <= band; ++l) e.band_rms[l] = cnt[l] ? std::sqrt(sum[l] / cnt[l]) : 0.0;
   }
-  if (h.lights.empty()) return e;
+  if (h.lights.empty() && h.envs.empty()) return e;
   if (maps.width != h.width || maps.height != h.height)
     throw_input(dir, "SH maps {}x{}, held-out truth {}x{}", maps.width, maps.height, h.width,
                 h.height);
@@ -207,6 +240,24 @@ MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_s
     e.min_value = kNaN;
   }
   if (n_pt) e.psnr_point = s_ppsnr / n_pt;
+  // Environment and sky truths: relit from their radiance images (as pano-relight --env).
+  double s_esrgb = 0, s_erel = 0;
+  for (const HeldoutEnvTruth& et : h.envs) {
+    EnvCoeffs env = load_env(et.env_file, maps.k);
+    std::vector<float> w = env_weights(env);
+    for (float& x : w) x = float(double(x) * et.intensity);
+    acc.clear();
+    relight_weights(blocked, w.data(), acc);
+    Image relit = acc.to_image(maps.emissive, false);
+    CompareStats s = compare_images(relit, et.truth, h.mask, dir);
+    e.envs.push_back(s);
+    s_esrgb += s.srgb_psnr;
+    s_erel += s.rel_rmse;
+  }
+  if (!h.envs.empty()) {
+    e.srgb_psnr_env = s_esrgb / double(h.envs.size());
+    e.rel_rmse_env = s_erel / double(h.envs.size());
+  }
 
   // Relight speed: one directional light over the whole panorama.
   Light probe;

@@ -332,12 +332,18 @@ void section_recommend(ReportCtx& c, const OutData& d, json& sj) {
   j["rule"] = r.rule;
   j["met"] = r.met;
   auto figures = [&](const MapsEval& e) {
-    return fmt::format(
+    std::string f = fmt::format(
         "sRGB PSNR {}, linear PSNR {}, SSIM {}, relative RMSE {}, <b>{:.2f} MB</b> on disk, "
         "<b>{} frames/s</b> CPU relight; point lights {} dB",
         metric_str(Metric::SrgbPsnr, e.srgb_psnr_dir), metric_str(Metric::Psnr, e.psnr_dir),
         fmt_num(e.ssim_dir, 4), fmt_num(e.rel_rmse_dir, 4), double(e.bytes) / 1e6,
         fmt_num(e.fps, 0), fmt_num(e.psnr_point));
+    if (!e.envs.empty())
+      f += fmt::format(
+          "; environments and skies (relit from their images): sRGB PSNR {}, "
+          "relative RMSE {}",
+          metric_str(Metric::SrgbPsnr, e.srgb_psnr_env), fmt_num(e.rel_rmse_env, 4));
+    return f;
   };
   if (r.met) {
     const MapsEval& e = d.evals[r.eval];

@@ -24,14 +24,24 @@ struct HeldoutLight {
   bool directional() const { return light.type == LightType::Directional; }
 };
 
+// An environment or sky truth of the bake (heldout.json "environments", bake_env.hpp): the
+// radiance image the relight takes (scaled by `intensity`) and the ray-traced truth.
+struct HeldoutEnvTruth {
+  std::string name;      // the entry's "name", else "env-<i>"
+  std::string env_file;  // absolute or relative to the working folder
+  double intensity = 1;
+  Image truth;  // heldout/env-NNNN.exr
+};
+
 // One bake's held-out ground truth, read once and shared by every evaluation.
 struct HeldoutSet {
   std::string bake_dir;
   int width = 0, height = 0;
   std::vector<HeldoutLight> lights;
   std::vector<Image> truth;  // heldout/NNNN.exr
-  Image points;              // bake/points.exr
-  PixelMask mask;            // hit pixels
+  std::vector<HeldoutEnvTruth> envs;
+  Image points;    // bake/points.exr
+  PixelMask mask;  // hit pixels
   int tile_w = 16, tile_h = 16;
   int tiles_x() const { return (width + tile_w - 1) / tile_w; }
   int tiles_y() const { return (height + tile_h - 1) / tile_h; }
@@ -54,6 +64,8 @@ struct MapsEval {
   std::vector<CompareStats> lights;
   double psnr_dir = kNaN, ssim_dir = kNaN, rmse_dir = kNaN, psnr_point = kNaN, min_value = kNaN;
   double srgb_psnr_dir = kNaN, rel_rmse_dir = kNaN;  // means over directional lights
+  std::vector<CompareStats> envs;                    // per environment truth
+  double srgb_psnr_env = kNaN, rel_rmse_env = kNaN;  // means over environment truths
   int black_lights = 0;               // held-out lights whose truth is black (peak 0): no PSNR
   std::vector<double> tile_nmse;      // per tile: mean over directional lights of MSE / peak²
   std::vector<double> tile_srgb_mse;  // per tile: mean of the sRGB-encoded squared error
