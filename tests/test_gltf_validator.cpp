@@ -257,107 +257,107 @@ const Difference* difference(const std::string& file, const std::string& code,
   return nullptr;
 }
 
- }  // namespace
+}  // namespace
 
- TEST(GltfValidator, PointerToPath) {
-   EXPECT_EQ(pointer_to_path(""), "");
-   EXPECT_EQ(pointer_to_path("/scene"), "scene");
-   EXPECT_EQ(pointer_to_path("/materials/0/pbrMetallicRoughness/baseColorTexture/index"),
-             "materials[0].pbrMetallicRoughness.baseColorTexture.index");
-   EXPECT_EQ(pointer_to_path("/meshes/0/primitives/1/attributes/TEXCOORD_0"),
-             "meshes[0].primitives[1].attributes.TEXCOORD_0");
- }
+TEST(GltfValidator, PointerToPath) {
+  EXPECT_EQ(pointer_to_path(""), "");
+  EXPECT_EQ(pointer_to_path("/scene"), "scene");
+  EXPECT_EQ(pointer_to_path("/materials/0/pbrMetallicRoughness/baseColorTexture/index"),
+            "materials[0].pbrMetallicRoughness.baseColorTexture.index");
+  EXPECT_EQ(pointer_to_path("/meshes/0/primitives/1/attributes/TEXCOORD_0"),
+            "meshes[0].primitives[1].attributes.TEXCOORD_0");
+}
 
- TEST(GltfValidator, LoaderAgreesWithTheKhronosValidator) {
-   std::string why;
-   if (!have_validator(&why)) GTEST_SKIP() << why;
-   std::vector<File> files = corpus_files();
-   ASSERT_GE(files.size(), 100u);  // 172 at the time of writing
-   std::vector<Report> reports = validate(files, &why);
-   ASSERT_EQ(reports.size(), files.size()) << why;
+TEST(GltfValidator, LoaderAgreesWithTheKhronosValidator) {
+  std::string why;
+  if (!have_validator(&why)) GTEST_SKIP() << why;
+  std::vector<File> files = corpus_files();
+  ASSERT_GE(files.size(), 100u);  // 172 at the time of writing
+  std::vector<Report> reports = validate(files, &why);
+  ASSERT_EQ(reports.size(), files.size()) << why;
 
-   std::set<const Difference*> used;
-   size_t refused = 0, loaded = 0;
-   for (size_t i = 0; i < files.size(); ++i) {
-     const File& f = files[i];
-     const Report& r = reports[i];
-     SCOPED_TRACE(f.name);
-     try {
-       Scene s = load_scene(f.path);
-       ++loaded;
-       for (const Issue& e : r.errors) {
-         std::string path = pointer_to_path(e.pointer);
-         bool warned = !path.empty() &&
-                       std::any_of(s.warnings.begin(), s.warnings.end(), [&](const std::string& w) {
-                         return w.rfind(path + ":", 0) == 0;
-                       });
-         if (warned || difference(f.name, e.code, used)) continue;
-         ADD_FAILURE() << f.name << " loads, but the validator reports " << e.code << " at '"
-                       << e.pointer << "': " << e.message << "\nRefuse it, warn naming '" << path
-                       << "', or add it to kDifferences with the reason.";
-       }
-     } catch (const Error& e) {
-       ++refused;
-       EXPECT_EQ(e.code(), Exit::BadInput) << e.what();
-       if (r.errors.empty() && !difference(f.name, "", used))
-         ADD_FAILURE() << f.name << " is refused (" << e.what()
-                       << ") but the validator finds no error; accept it, or add it to "
-                          "kDifferences with the reason.";
-     }
-   }
-   // An entry for a file this machine lacks (e.g. without assimp-testmodels) is not checked.
-   std::set<std::string> names;
-   for (const File& f : files) names.insert(f.name);
-   for (const Difference& d : kDifferences)
-     EXPECT_TRUE(used.count(&d) || !names.count(d.file))
-         << "kDifferences entry {" << d.file << ", '" << d.code
-         << "'} matches no disagreement any more: remove it";
-   std::printf("%zu files: %zu loaded, %zu refused\n", files.size(), loaded, refused);
- }
+  std::set<const Difference*> used;
+  size_t refused = 0, loaded = 0;
+  for (size_t i = 0; i < files.size(); ++i) {
+    const File& f = files[i];
+    const Report& r = reports[i];
+    SCOPED_TRACE(f.name);
+    try {
+      Scene s = load_scene(f.path);
+      ++loaded;
+      for (const Issue& e : r.errors) {
+        std::string path = pointer_to_path(e.pointer);
+        bool warned = !path.empty() &&
+                      std::any_of(s.warnings.begin(), s.warnings.end(), [&](const std::string& w) {
+                        return w.rfind(path + ":", 0) == 0;
+                      });
+        if (warned || difference(f.name, e.code, used)) continue;
+        ADD_FAILURE() << f.name << " loads, but the validator reports " << e.code << " at '"
+                      << e.pointer << "': " << e.message << "\nRefuse it, warn naming '" << path
+                      << "', or add it to kDifferences with the reason.";
+      }
+    } catch (const Error& e) {
+      ++refused;
+      EXPECT_EQ(e.code(), Exit::BadInput) << e.what();
+      if (r.errors.empty() && !difference(f.name, "", used))
+        ADD_FAILURE() << f.name << " is refused (" << e.what()
+                      << ") but the validator finds no error; accept it, or add it to "
+                         "kDifferences with the reason.";
+    }
+  }
+  // An entry for a file this machine lacks (e.g. without assimp-testmodels) is not checked.
+  std::set<std::string> names;
+  for (const File& f : files) names.insert(f.name);
+  for (const Difference& d : kDifferences)
+    EXPECT_TRUE(used.count(&d) || !names.count(d.file))
+        << "kDifferences entry {" << d.file << ", '" << d.code
+        << "'} matches no disagreement any more: remove it";
+  std::printf("%zu files: %zu loaded, %zu refused\n", files.size(), loaded, refused);
+}
 
- namespace {
+namespace {
 
- // Writes `json` as a .gltf in a fresh folder and loads it.
- Scene load_json(const std::string& name, const nlohmann::json& json) {
-   std::string path = test::temp_dir("schema-" + name) + "/" + name + ".gltf";
-   std::FILE* f = std::fopen(path.c_str(), "wb");
-   std::string text = json.dump();
-   std::fwrite(text.data(), 1, text.size(), f);
-   std::fclose(f);
-   return load_scene(path);
- }
+// Writes `json` as a .gltf in a fresh folder and loads it.
+Scene load_json(const std::string& name, const nlohmann::json& json) {
+  std::string path = test::temp_dir("schema-" + name) + "/" + name + ".gltf";
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  std::string text = json.dump();
+  std::fwrite(text.data(), 1, text.size(), f);
+  std::fclose(f);
+  return load_scene(path);
+}
 
- }  // namespace
+}  // namespace
 
- // What the validator only warns about loads, with a Scene warning naming the property; no
- // validator needed.
- TEST(GltfValidator, SchemaWarningsNameTheProperty) {
-   std::FILE* f = std::fopen(test::data_path("good/triangle.gltf").c_str(), "rb");
-   ASSERT_TRUE(f);
-   std::string text;
-   char buf[4096];
-   for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
-   std::fclose(f);
-   nlohmann::json j = nlohmann::json::parse(text);
-   EXPECT_TRUE(load_json("plain", j).warnings.empty());
+// What the validator only warns about loads, with a Scene warning naming the property; no
+// validator needed.
+TEST(GltfValidator, SchemaWarningsNameTheProperty) {
+  std::FILE* f = std::fopen(test::data_path("good/triangle.gltf").c_str(), "rb");
+  ASSERT_TRUE(f);
+  std::string text;
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
+  std::fclose(f);
+  nlohmann::json j = nlohmann::json::parse(text);
+  EXPECT_TRUE(load_json("plain", j).warnings.empty());
 
-   j["nodes"][0]["children"] = nlohmann::json::array();
-   j["nodes"][0]["colour"] = "red";
-   j["bufferViews"][0]["target"] = 1;
-   j["nodes"][0]["extras"] = "any value";  // extras may be anything: no warning
-   Scene s = load_json("warned", j);
-   std::vector<std::string> want{
-       "nodes[0].children: empty array (glTF 2.0 requires at least one item; read as absent)",
-       "nodes[0].colour: property not defined by glTF 2.0 (ignored)",
-       "bufferViews[0].target: value 1 is not one glTF 2.0 defines"};
-   for (const std::string& w : want)
-     EXPECT_NE(std::find(s.warnings.begin(), s.warnings.end(), w), s.warnings.end())
-         << "missing warning: " << w;
-   EXPECT_EQ(s.warnings.size(), want.size());
+  j["nodes"][0]["children"] = nlohmann::json::array();
+  j["nodes"][0]["colour"] = "red";
+  j["bufferViews"][0]["target"] = 1;
+  j["nodes"][0]["extras"] = "any value";  // extras may be anything: no warning
+  Scene s = load_json("warned", j);
+  std::vector<std::string> want{
+      "nodes[0].children: empty array (glTF 2.0 requires at least one item; read as absent)",
+      "nodes[0].colour: property not defined by glTF 2.0 (ignored)",
+      "bufferViews[0].target: value 1 is not one glTF 2.0 defines"};
+  for (const std::string& w : want)
+    EXPECT_NE(std::find(s.warnings.begin(), s.warnings.end(), w), s.warnings.end())
+        << "missing warning: " << w;
+  EXPECT_EQ(s.warnings.size(), want.size());
 
-   // Many of them: the first 20, then one line counting the rest.
-   for (int i = 0; i < 30; ++i) j["asset"]["x" + std::to_string(100 + i)] = i;
-   s = load_json("many", j);
-   ASSERT_EQ(s.warnings.size(), 21u);
-   EXPECT_EQ(s.warnings.back(), "... and 13 more glTF schema warnings");
- }
+  // Many of them: the first 20, then one line counting the rest.
+  for (int i = 0; i < 30; ++i) j["asset"]["x" + std::to_string(100 + i)] = i;
+  s = load_json("many", j);
+  ASSERT_EQ(s.warnings.size(), 21u);
+  EXPECT_EQ(s.warnings.back(), "... and 13 more glTF schema warnings");
+}
