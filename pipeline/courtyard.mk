@@ -15,3 +15,6 @@ BUDGET  ?= 30
 # (install, build, both scenes' `all`) has a 15-minute CI budget. SWEEP_K='1 4 9 16 25 36 49'
 # on the command line restores it.
 SWEEP_K ?= 1 4 9 16 25 36
+# GL verification (pano-glview --verify on Mesa's llvmpipe, ~1.5 min here) runs on the attic
+# in `make all`; VERIFY=1 on the command line runs it for the courtyard too.
+VERIFY  ?= 0

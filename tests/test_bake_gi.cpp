@@ -164,10 +164,11 @@ TEST(BakeGi, IntegratingSphereWithOpening) {
       }
     const double mean = sum / double(used),
                  sd = std::sqrt(std::max(0.0, sq / double(used) - mean * mean));
-    // Mean within 3% (measured −2.2% at N = 1..3: the cache's cells, ~5 cm on a 2 m sphere,
-    // carry one representative's direct light each, so the spot's edge is resolved to a
-    // cell); the spread over the wall (noise and any non-uniformity) within 3% of the mean.
-    EXPECT_NEAR(mean / want, 1.0, 0.03) << "N = " << n;
+    // Mean within 2% (measured −0.5% to −0.7% at N = 1..3: the cache's cells, ~5 cm on a 2 m
+    // sphere, carry the mean of 4 surface samples' direct light each, so the spot's edge is
+    // resolved to a fraction of a cell); the spread over the wall (noise and any
+    // non-uniformity) within 3% of the mean.
+    EXPECT_NEAR(mean / want, 1.0, 0.02) << "N = " << n;
     EXPECT_LT(sd / mean, 0.03) << "N = " << n;
     std::printf("open sphere N=%d (f=%.4f): wall mean/closed form %.4f, spread %.4f\n", n, f,
                 mean / want, sd / mean);

@@ -28,6 +28,7 @@ nlohmann::ordered_json GiOptions::to_json() const {
           {"stride", stride},
           {"filter", filter},
           {"denoise_levels", denoise_levels},
+          {"cell_samples", cell_samples},
           {"seed", seed}};
 }
 
@@ -121,6 +122,11 @@ struct IndirectLight::Impl {
   const RayTracer* tracer = nullptr;
   // Cache points (sorted by cell key).
   std::vector<glm::vec3> org, n, ng;  // representative: shadow-ray origin, normals
+  // The surface samples that carry each cell's direct light (up to cell_samples per cell,
+  // contiguous per cell): B₀(x) is ρ(x) times their mean value, so a cell on a shadow's edge
+  // is partly lit instead of all or nothing.
+  std::vector<glm::vec3> ls_org, ls_n, ls_ng;
+  std::vector<uint32_t> cell_first;  // cell c's samples: [cell_first[c], cell_first[c + 1])
   std::vector<glm::vec3> rho;
   glm::dvec3 lo{0};
   double cell = 1;
@@ -344,9 +350,16 @@ void IndirectLight::Impl::build_cache(const Scene& s) {
     org.push_back(kept[i].org);
     n.push_back(kept[i].n);
     ng.push_back(kept[i].ng);
+    cell_first.push_back(uint32_t(ls_org.size()));
+    for (size_t k = i; k < j && k < i + size_t(std::max(1, opt.cell_samples)); ++k) {
+      ls_org.push_back(kept[k].org);
+      ls_n.push_back(kept[k].n);
+      ls_ng.push_back(kept[k].ng);
+    }
     rho.push_back(glm::vec3(sum / double(j - i)));
     i = j;
   }
+  cell_first.push_back(uint32_t(ls_org.size()));
   index.build(keys);
 }
 
@@ -540,16 +553,14 @@ size_t IndirectLight::sample_count() const {
 
 std::vector<float> IndirectLight::gather(const Light& light, uint64_t* rays) const {
   const Impl& m = *impl_;
-  const size_t C = m.org.size();
-  // B₀: direct value at every cache point (shadow rays in packets of 16).
-  std::vector<float> b0(C * 3, 0.0f);
-  std::vector<uint64_t> traced((C + 1023) / 1024, 0);
+  const size_t C = m.org.size(), S = m.ls_org.size();
+  // The light's value (white surface) at every cell sample (shadow rays in packets of 16).
+  std::vector<float> val(S, 0.0f);
+  std::vector<uint64_t> traced((S + 1023) / 1024, 0);
   const bool point = light.type == LightType::Point;
-  const glm::vec3 col(light.color);
-  parallel_blocks(C, 1024, [&](size_t b, size_t e) {
+  parallel_blocks(S, 1024, [&](size_t b, size_t e) {
     RayPacket16 pk;
     float scale[16];
-    glm::vec3 l[16];
     uint64_t r = 0;
     for (size_t i0 = b; i0 < e; i0 += 16) {
       const int cnt = int(std::min<size_t>(16, e - i0));
@@ -568,39 +579,47 @@ std::vector<float> IndirectLight::gather(const Light& light, uint64_t* rays) con
         if (k >= cnt) continue;
         const size_t i = i0 + size_t(k);
         glm::vec3 dir = glm::vec3(light.direction);
-        float tfar = std::numeric_limits<float>::infinity(), s = float(light.intensity);
+        float tfar = std::numeric_limits<float>::infinity(), sc = float(light.intensity);
         if (point) {
-          glm::dvec3 to = light.position - glm::dvec3(m.org[i]);
+          glm::dvec3 to = light.position - glm::dvec3(m.ls_org[i]);
           double dist = glm::length(to);
           if (!(dist > 0.0)) continue;
           dir = glm::vec3(to / dist);
           tfar = float(dist * (1.0 - 1e-4));
-          s = float(light.scale_toward(to, dist));
+          sc = float(light.scale_toward(to, dist));
         }
-        const float nl = glm::dot(m.n[i], dir), gl = glm::dot(m.ng[i], dir);
-        if (!(nl > 0.0f) || !(gl > 0.0f) || !(s > 0.0f)) continue;
+        const float nl = glm::dot(m.ls_n[i], dir), gl = glm::dot(m.ls_ng[i], dir);
+        if (!(nl > 0.0f) || !(gl > 0.0f) || !(sc > 0.0f)) continue;
         pk.valid[k] = -1;
-        pk.org_x[k] = m.org[i].x, pk.org_y[k] = m.org[i].y, pk.org_z[k] = m.org[i].z;
+        pk.org_x[k] = m.ls_org[i].x, pk.org_y[k] = m.ls_org[i].y, pk.org_z[k] = m.ls_org[i].z;
         pk.dir_x[k] = dir.x, pk.dir_y[k] = dir.y, pk.dir_z[k] = dir.z;
         pk.tfar[k] = tfar;
-        scale[k] = s * nl;
-        l[k] = dir;
+        scale[k] = sc * nl;
         ++active;
       }
       if (active == 0) continue;
       m.tracer->occluded16(pk);
       r += uint64_t(active);
-      for (int k = 0; k < cnt; ++k) {
-        if (!pk.valid[k] || pk.tfar[k] == -std::numeric_limits<float>::infinity()) continue;
-        const size_t i = i0 + size_t(k);
-        const glm::vec3 v = m.rho[i] * col * scale[k];
-        b0[i * 3] = v.x, b0[i * 3 + 1] = v.y, b0[i * 3 + 2] = v.z;
-      }
+      for (int k = 0; k < cnt; ++k)
+        if (pk.valid[k] && pk.tfar[k] != -std::numeric_limits<float>::infinity())
+          val[i0 + size_t(k)] = scale[k];
     }
     traced[b / 1024] = r;
   });
   if (rays)
     for (uint64_t r : traced) *rays += r;
+  // B₀(x) = ρ(x) · colour · mean over the cell's samples (a fixed order: same bytes always).
+  std::vector<float> b0(C * 3, 0.0f);
+  const glm::vec3 col(light.color);
+  parallel_blocks(C, 4096, [&](size_t b, size_t e) {
+    for (size_t c = b; c < e; ++c) {
+      float sum = 0;
+      for (uint32_t k = m.cell_first[c]; k < m.cell_first[c + 1]; ++k) sum += val[k];
+      const float mean = sum / float(std::max<uint32_t>(1, m.cell_first[c + 1] - m.cell_first[c]));
+      const glm::vec3 v = m.rho[c] * col * mean;
+      b0[c * 3] = v.x, b0[c * 3 + 1] = v.y, b0[c * 3 + 2] = v.z;
+    }
+  });
   return gather_cache(std::move(b0));
 }
 
@@ -685,6 +704,7 @@ nlohmann::ordered_json IndirectLight::stats() const {
   return {{"cell_size", m.cell},
           {"stride", m.opt.stride},
           {"cache_points", m.org.size()},
+          {"cell_light_samples", m.ls_org.size()},
           {"samples", m.sample_pixel.size()},
           {"transport_entries", m.t_idx.size()},
           {"gather_entries", m.g_idx.size()},

@@ -37,16 +37,16 @@
 //      samples is similar takes the most similar sample within ±2 spacings. The panorama's
 //      columns wrap around.
 //
-// Per light ℓ: B₀(x) = ρ(x) · direct value at x (shadow rays from every cache point, the
-// light's falloff and cone, lights.hpp); B_{n+1} = T·B_n; indirect at pixel p =
-// ρ_d(p) · Σ_s W(p, s) (A Σ_y G(s, y) Σ_{n<N} B_n(y)) with A the denoising levels. N = 1 is one
-// bounce (the final gather of the direct light at the cache), N = 2 adds one cache-to-cache bounce,
-// and so on. ρ_d(p) is the diffuse part of the pixel's glTF BRDF at normal incidence, (1 −
-// metallic)·(1 − specular·max(F0))·baseColor: glossy and metallic surfaces keep their full direct
-// response (shading.hpp) and receive indirect light only through that diffuse part; every surface
-// passes light on as a Lambertian reflector of its diffuse albedo (1 − metallic)·baseColor
-// (specular interreflection is not modelled). Emissive surfaces do not light the scene (emissive
-// stays light-independent and out of the tiles).
+// Per light ℓ: B₀(x) = ρ(x) · direct value at x, the mean over up to `cell_samples` of the
+// cell's surface samples (shadow rays from each; the light's falloff and cone, lights.hpp); B_{n+1}
+// = T·B_n; indirect at pixel p = ρ_d(p) · Σ_s W(p, s) (A Σ_y G(s, y) Σ_{n<N} B_n(y)) with A the
+// denoising levels. N = 1 is one bounce (the final gather of the direct light at the cache), N = 2
+// adds one cache-to-cache bounce, and so on. ρ_d(p) is the diffuse part of the pixel's glTF BRDF at
+// normal incidence, (1 − metallic)·(1 − specular·max(F0))·baseColor: glossy and metallic surfaces
+// keep their full direct response (shading.hpp) and receive indirect light only through that
+// diffuse part; every surface passes light on as a Lambertian reflector of its diffuse albedo (1 −
+// metallic)·baseColor (specular interreflection is not modelled). Emissive surfaces do not light
+// the scene (emissive stays light-independent and out of the tiles).
 //
 // Random numbers come from a counter-based hash of (seed, point, ray), with stratified
 // (rotated R2) ray directions, and every sum runs in a fixed order: the same inputs give the
@@ -76,6 +76,7 @@ struct GiOptions {
   int stride = 0;               // sample pixels every `stride` pixels; 0 = max(1, W / 256)
   double filter = 1.5;          // interpolation tent radius, in sample spacings
   int denoise_levels = 2;       // edge-aware à-trous levels on the samples (steps 1, 2)
+  int cell_samples = 4;         // surface samples per cell that carry its direct light
   uint64_t seed = 1;
   nlohmann::ordered_json to_json() const;
 };
