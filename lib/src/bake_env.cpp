@@ -1,5 +1,6 @@
 // Environment truths in the bake (bake_env.hpp).
 #include "panorelight/bake_env.hpp"
+#include "hemisphere_sampling.hpp"
 
 #include <glm/geometric.hpp>
 
@@ -23,32 +24,9 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr size_t kBlock = 256;  // pixels (or cache points) per parallel block
 
-uint64_t mix64(uint64_t z) {  // splitmix64's finaliser
-  z += 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-double unit(uint64_t h) {  // [0, 1)
-  return double(h >> 11) * (1.0 / 9007199254740992.0);
-}
-
-// An orthonormal frame around unit n and its cosine-weighted direction of (u, v) ∈ [0, 1)².
-struct Frame {
-  glm::vec3 t, b, n;
-  explicit Frame(const glm::vec3& nn) : n(nn) {
-    const glm::vec3 a = std::fabs(n.x) > 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
-    t = glm::normalize(glm::cross(a, n));
-    b = glm::cross(n, t);
-  }
-  glm::vec3 cosine_dir(double u, double v) const {
-    const double r = std::sqrt(u), phi = 2.0 * 3.14159265358979323846 * v;
-    const float x = float(r * std::cos(phi)), y = float(r * std::sin(phi));
-    const float z = float(std::sqrt(std::max(0.0, 1.0 - u)));
-    return glm::normalize(t * x + b * y + n * z);
-  }
-};
+using sampling::Frame;
+using sampling::mix64;
+constexpr auto unit = sampling::unit01;
 
 // One point's hemisphere estimate: Σ over `count` (= s²) stratified cosine samples of
 // weight(ω)·V(ω) / count, for ω with n·ω > 0 and ng·ω > 0. `stream` separates pixels from

@@ -1,6 +1,7 @@
 // Global illumination of the bake: surface cache, transport, final gather, interpolation
 // (gi.hpp states the method and its conventions).
 #include "panorelight/gi.hpp"
+#include "hemisphere_sampling.hpp"
 
 #include <glm/geometric.hpp>
 
@@ -37,16 +38,9 @@ namespace {
 constexpr float kPi = 3.14159265358979323846f;
 constexpr uint32_t kNone = UINT32_MAX;
 
-uint64_t mix64(uint64_t z) {  // splitmix64's finaliser
-  z += 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-double unit(uint64_t h) {  // [0, 1)
-  return double(h >> 11) * (1.0 / 9007199254740992.0);
-}
+using sampling::Frame;
+using sampling::mix64;
+constexpr auto unit = sampling::unit01;
 
 // Stratified ray k of `count` from a point: R2 sequence rotated by the point's hash.
 glm::dvec2 r2(uint64_t point_hash, int k) {
@@ -55,23 +49,6 @@ glm::dvec2 r2(uint64_t point_hash, int k) {
   double u = std::fmod(r1 + a1 * (k + 1), 1.0), v = std::fmod(rr2 + a2 * (k + 1), 1.0);
   return {u, v};
 }
-
-// An orthonormal frame (t, b, n) around unit n.
-struct Frame {
-  glm::vec3 t, b, n;
-  explicit Frame(const glm::vec3& nn) : n(nn) {
-    const glm::vec3 a = std::fabs(n.x) > 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
-    t = glm::normalize(glm::cross(a, n));
-    b = glm::cross(n, t);
-  }
-  // Cosine-weighted direction from (u, v) ∈ [0, 1)².
-  glm::vec3 cosine_dir(glm::dvec2 uv) const {
-    const double r = std::sqrt(uv.x), phi = 2.0 * 3.14159265358979323846 * uv.y;
-    const float x = float(r * std::cos(phi)), y = float(r * std::sin(phi));
-    const float z = float(std::sqrt(std::max(0.0, 1.0 - uv.x)));
-    return glm::normalize(t * x + b * y + n * z);
-  }
-};
 
 // Cell key → cache point: open addressing, linear probing, built once, read-only after.
 class CellIndex {
@@ -383,7 +360,8 @@ void IndirectLight::Impl::build_rows(
       double inv_sum = 0;  // Σ 1/t over the rays that hit (harmonic mean distance)
       int hits = 0;
       for (int k = 0; k < rays; ++k) {
-        glm::vec3 dir = frame.cosine_dir(r2(ph, k));
+        const glm::dvec2 uv = r2(ph, k);
+        glm::vec3 dir = frame.cosine_dir(uv.x, uv.y);
         if (!(glm::dot(dir, g) > 0.0f)) continue;  // below the geometric surface: no light
         Hit h = tracer->intersect(o, dir);
         if (!h.valid() || !std::isfinite(h.t)) continue;  // escapes: no environment here
