@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "mesh.hpp"
+#include "textures.hpp"
 
 namespace scenegen {
 
@@ -15,39 +16,11 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-Texture8 make(const std::string& name, int size, int channels) {
-  Texture8 t;
-  t.name = name;
-  t.width = t.height = size;
-  t.channels = channels;
-  t.pixels.assign(size_t(size) * size * channels, 0);
-  return t;
-}
-
-uint8_t to8(double v) {
-  return uint8_t(std::clamp(std::lround(v * 255.0), 0l, 255l));
-}
-
-void put(Texture8& t, int x, int y, double r, double g, double b, double a = 1.0) {
-  uint8_t* p = t.px(x, y);
-  p[0] = to8(r);
-  p[1] = to8(g);
-  p[2] = to8(b);
-  if (t.channels == 4) p[3] = to8(a);
-}
-
-// Fractal value noise, 3 octaves, in [0, 1); periodic inputs are the caller's business.
-double fbm(double x, double y, uint32_t seed) {
-  return (value_noise(x, y, seed) * 4 + value_noise(2 * x, 2 * y, seed + 1) * 2 +
-          value_noise(4 * x, 4 * y, seed + 2)) /
-         7.0;
-}
-
 }  // namespace
 
 Texture8 paving_texture(int size) {
   // 8 courses of 4 slabs each in running bond, grey granite with dark joints.
-  Texture8 t = make("paving", size, 3);
+  Texture8 t = blank_texture("paving", size, size, 3);
   const int rows = 8, cols = 4, slab_h = size / rows, slab_w = size / cols;
   const int joint = std::max(1, size / 128);
   for (int y = 0; y < size; ++y) {
@@ -57,11 +30,11 @@ Texture8 paving_texture(int size) {
       const bool j = (y % slab_h) < joint || (xs % slab_w) < joint;
       const double n = fbm(x * 0.12, y * 0.12, 201);
       if (j) {
-        put(t, x, y, 0.28, 0.27, 0.26);
+        put_texel(t, x, y, 0.28, 0.27, 0.26);
       } else {
         double v = 0.52 + 0.12 * hash01(row, col, 202) + 0.12 * (n - 0.5);
         v += 0.04 * (hash01(x, y, 203) - 0.5);  // grain
-        put(t, x, y, v, v * 0.98, v * 0.94);
+        put_texel(t, x, y, v, v * 0.98, v * 0.94);
       }
     }
   }
@@ -70,26 +43,26 @@ Texture8 paving_texture(int size) {
 
 Texture8 marble_texture(int size) {
   // White marble with soft grey veins (platforms, steps, balustrades, plinths).
-  Texture8 t = make("marble", size, 3);
+  Texture8 t = blank_texture("marble", size, size, 3);
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {
       const double n = fbm(x * 0.04, y * 0.04, 211);
       const double vein = std::pow(std::abs(std::sin((x + y) * 0.03 + n * 9.0)), 12.0);
       const double v = 0.86 - 0.22 * vein + 0.06 * (fbm(x * 0.3, y * 0.3, 214) - 0.5);
-      put(t, x, y, v, v * 0.98, v * 0.95);
+      put_texel(t, x, y, v, v * 0.98, v * 0.95);
     }
   return t;
 }
 
 Texture8 lacquer_texture(int size) {
   // Deep red lacquer with faint brush streaks and a few dark cracks.
-  Texture8 t = make("lacquer", size, 3);
+  Texture8 t = blank_texture("lacquer", size, size, 3);
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {
       const double streak = fbm(x * 0.02, y * 0.5, 221);
       const double crack = std::abs(fbm(x * 0.07, y * 0.07, 224) - 0.5) < 0.006 ? 0.6 : 1.0;
       const double k = (0.85 + 0.25 * streak) * crack;
-      put(t, x, y, 0.62 * k, 0.09 * k, 0.07 * k);
+      put_texel(t, x, y, 0.62 * k, 0.09 * k, 0.07 * k);
     }
   return t;
 }
@@ -97,7 +70,7 @@ Texture8 lacquer_texture(int size) {
 Texture8 roof_tiles_texture(int size) {
   // Neutral glazed tiles (tinted by the material): 4 tube columns across (u) and 4 courses
   // down (v), each course darker toward its lower lip, where the next course overlaps it.
-  Texture8 t = make("roof_tiles", size, 3);
+  Texture8 t = blank_texture("roof_tiles", size, size, 3);
   const int course = size / 4;
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {
@@ -107,27 +80,27 @@ Texture8 roof_tiles_texture(int size) {
       double v = 0.78 + 0.12 * cu - 0.25 * cv * cv + 0.08 * (hash01(col, row, 231) - 0.5);
       if (y % course == course - 1) v *= 0.55;  // the shadowed lip
       v += 0.04 * (fbm(x * 0.2, y * 0.2, 232) - 0.5);
-      put(t, x, y, v, v, v);
+      put_texel(t, x, y, v, v, v);
     }
   return t;
 }
 
 Texture8 painted_texture(int size) {
   // Painted beams: blue-green bands along u with gold and white stripes between them.
-  Texture8 t = make("painted", size, 3);
+  Texture8 t = blank_texture("painted", size, size, 3);
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {
       const double v = (y + 0.5) / size;
       const double band = std::fmod(v * 4.0, 1.0);
       const double n = 0.9 + 0.1 * fbm(x * 0.1, y * 0.1, 241);
       if (band < 0.08)
-        put(t, x, y, 0.85 * n, 0.68 * n, 0.25 * n);  // gold
+        put_texel(t, x, y, 0.85 * n, 0.68 * n, 0.25 * n);  // gold
       else if (band < 0.14)
-        put(t, x, y, 0.9 * n, 0.9 * n, 0.85 * n);  // white
+        put_texel(t, x, y, 0.9 * n, 0.9 * n, 0.85 * n);  // white
       else if (int(v * 4.0) % 2 == 0)
-        put(t, x, y, 0.12 * n, 0.35 * n, 0.45 * n);  // blue
+        put_texel(t, x, y, 0.12 * n, 0.35 * n, 0.45 * n);  // blue
       else
-        put(t, x, y, 0.1 * n, 0.42 * n, 0.3 * n);  // green
+        put_texel(t, x, y, 0.1 * n, 0.42 * n, 0.3 * n);  // green
     }
   return t;
 }
@@ -135,7 +108,7 @@ Texture8 painted_texture(int size) {
 Texture8 leaf_cluster_texture(int size) {
   // RGBA: 18 pointed leaves (alpha 1) on a transparent background, scattered in the card's
   // inscribed disc with hashed orientations and shades, drawn in order (later ones on top).
-  Texture8 t = make("leaves", size, 4);
+  Texture8 t = blank_texture("leaves", size, size, 4);
   struct Leaf {
     double cx, cy, c, s, len, wid, shade;
   };
@@ -162,12 +135,12 @@ Texture8 leaf_cluster_texture(int size) {
         }
       }
       if (!hit) {
-        put(t, x, y, 0.12, 0.25, 0.08, 0.0);
+        put_texel(t, x, y, 0.12, 0.25, 0.08, 0.0);
         continue;
       }
       const double k = hit->shade * (0.85 + 0.15 * fbm(x * 0.15, y * 0.15, 252)) *
                        (std::abs(along) < 0.08 ? 1.25 : 1.0);  // the midrib
-      put(t, x, y, 0.13 * k, 0.33 * k, 0.09 * k, 1.0);
+      put_texel(t, x, y, 0.13 * k, 0.33 * k, 0.09 * k, 1.0);
     }
   return t;
 }

@@ -12,9 +12,7 @@
 
 namespace scenegen {
 
-namespace {
-
-Texture8 make(const std::string& name, int w, int h, int c) {
+Texture8 blank_texture(const std::string& name, int w, int h, int c) {
   Texture8 t;
   t.name = name;
   t.width = w;
@@ -28,7 +26,7 @@ uint8_t to8(double v) {
   return uint8_t(std::clamp(std::lround(v * 255.0), 0l, 255l));
 }
 
-void put(Texture8& t, int x, int y, double r, double g, double b, double a = 1.0) {
+void put_texel(Texture8& t, int x, int y, double r, double g, double b, double a) {
   uint8_t* p = t.px(x, y);
   p[0] = to8(r);
   p[1] = to8(g);
@@ -36,14 +34,11 @@ void put(Texture8& t, int x, int y, double r, double g, double b, double a = 1.0
   if (t.channels == 4) p[3] = to8(a);
 }
 
-// Fractal value noise, 3 octaves, in [0, 1).
 double fbm(double x, double y, uint32_t seed) {
   return (value_noise(x, y, seed) * 4 + value_noise(2 * x, 2 * y, seed + 1) * 2 +
           value_noise(4 * x, 4 * y, seed + 2)) /
          7.0;
 }
-
-}  // namespace
 
 std::string encode_png(const Texture8& t) {
   std::vector<unsigned char> bytes;
@@ -60,7 +55,7 @@ std::string encode_png(const Texture8& t) {
 }
 
 Texture8 planks_texture(int size) {
-  Texture8 t = make("planks", size, size, 3);
+  Texture8 t = blank_texture("planks", size, size, 3);
   const int rows = 8, board = size / rows;
   for (int y = 0; y < size; ++y) {
     int row = y / board;
@@ -73,14 +68,14 @@ Texture8 planks_texture(int size) {
       double ring = 0.5 + 0.5 * std::sin(grain * 18.0);
       bool gap = (y % board) == 0 || std::fmod(xs, size / 2.0) < 1.0;
       double k = gap ? 0.25 : tone * (0.8 + 0.2 * ring);
-      put(t, x, y, 0.62 * k, 0.43 * k, 0.26 * k);
+      put_texel(t, x, y, 0.62 * k, 0.43 * k, 0.26 * k);
     }
   }
   return t;
 }
 
 Texture8 bricks_texture(int size) {
-  Texture8 t = make("bricks", size, size, 3);
+  Texture8 t = blank_texture("bricks", size, size, 3);
   const int bh = size / 8, bw = size / 4, mortar = std::max(1, size / 64);
   for (int y = 0; y < size; ++y) {
     int row = y / bh;
@@ -92,10 +87,10 @@ Texture8 bricks_texture(int size) {
       double n = fbm(x * 0.15, y * 0.15, 21);
       if (m) {
         double g = 0.72 + 0.1 * n;
-        put(t, x, y, g, g * 0.97, g * 0.9);
+        put_texel(t, x, y, g, g * 0.97, g * 0.9);
       } else {
         double v = 0.8 + 0.2 * hash01(row, col, 22) + 0.1 * (n - 0.5);
-        put(t, x, y, 0.6 * v, 0.27 * v, 0.2 * v);
+        put_texel(t, x, y, 0.6 * v, 0.27 * v, 0.2 * v);
       }
     }
   }
@@ -103,20 +98,20 @@ Texture8 bricks_texture(int size) {
 }
 
 Texture8 wood_texture(int size) {
-  Texture8 t = make("wood", size, size, 3);
+  Texture8 t = blank_texture("wood", size, size, 3);
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {
       double g = fbm(x * 0.03, y * 0.4, 31);
       double ring = 0.5 + 0.5 * std::sin(g * 25.0 + x * 0.05);
       double k = 0.7 + 0.3 * ring;
-      put(t, x, y, 0.55 * k, 0.38 * k, 0.22 * k);
+      put_texel(t, x, y, 0.55 * k, 0.38 * k, 0.22 * k);
     }
   return t;
 }
 
 Texture8 checker_texture(const std::string& name, int size, int n, const uint8_t a[3],
                          const uint8_t b[3]) {
-  Texture8 t = make(name, size, size, 3);
+  Texture8 t = blank_texture(name, size, size, 3);
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {
       int i = x * n / size, j = y * n / size;
@@ -130,7 +125,7 @@ Texture8 checker_texture(const std::string& name, int size, int n, const uint8_t
 }
 
 Texture8 lattice_texture(int size) {
-  Texture8 t = make("lattice", size, size, 4);
+  Texture8 t = blank_texture("lattice", size, size, 4);
   const double period = size / 4.0, bar = period * 0.22;
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {
@@ -138,13 +133,13 @@ Texture8 lattice_texture(int size) {
       double d1 = std::fmod(cx + cy, period), d2 = std::fmod(cx - cy + size, period);
       bool on = d1 < bar || d2 < bar;
       double n = 0.85 + 0.15 * fbm(x * 0.1, y * 0.1, 41);
-      put(t, x, y, 0.35 * n, 0.24 * n, 0.14 * n, on ? 1.0 : 0.0);
+      put_texel(t, x, y, 0.35 * n, 0.24 * n, 0.14 * n, on ? 1.0 : 0.0);
     }
   return t;
 }
 
 Texture8 leaf_texture(int size) {
-  Texture8 t = make("leaf", size, size, 4);
+  Texture8 t = blank_texture("leaf", size, size, 4);
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {
       double u = (x + 0.5) / size - 0.5, v = (y + 0.5) / size - 0.5;
@@ -152,9 +147,9 @@ Texture8 leaf_texture(int size) {
       bool vein = std::abs(u) < 0.01 && inside;
       double n = 0.8 + 0.2 * fbm(x * 0.08, y * 0.08, 51);
       if (vein)
-        put(t, x, y, 0.5, 0.6, 0.3, 1.0);
+        put_texel(t, x, y, 0.5, 0.6, 0.3, 1.0);
       else
-        put(t, x, y, 0.15 * n, 0.45 * n, 0.12 * n, inside ? 1.0 : 0.0);
+        put_texel(t, x, y, 0.15 * n, 0.45 * n, 0.12 * n, inside ? 1.0 : 0.0);
     }
   return t;
 }

@@ -18,6 +18,14 @@ struct Texture8 {
 // PNG bytes of a texture (zlib via libpng; no time stamps or other varying chunks).
 std::string encode_png(const Texture8& t);
 
+// Helpers of the texture generators (textures.cpp, courtyard_textures.cpp): a zeroed texture,
+// a [0, 1] value to a byte (rounded, clamped), one texel's RGB(A), and fractal value noise
+// (3 octaves of mesh.hpp's value_noise, in [0, 1)).
+Texture8 blank_texture(const std::string& name, int w, int h, int c);
+uint8_t to8(double v);
+void put_texel(Texture8& t, int x, int y, double r, double g, double b, double a = 1.0);
+double fbm(double x, double y, uint32_t seed);
+
 // Wooden floor boards running along u, `size` x `size`.
 Texture8 planks_texture(int size);
 // Red bricks in running bond with light mortar.
