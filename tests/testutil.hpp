@@ -1,5 +1,6 @@
 // Test helpers: run a tool as a subprocess, temporary folders.
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,5 +18,9 @@ RunResult run_tool(const std::string& tool, const std::vector<std::string>& args
 std::string temp_dir(const std::string& name);
 std::string data_path(const std::string& rel);  // tests/data/<rel>
 std::string bin_path(const std::string& tool);
+// The executable `name` on PATH, if any (for tests that need an external program).
+std::optional<std::string> find_on_path(const std::string& name);
+// Runs args[0] (a full path) with stdout and stderr together in the file `log`; out = the log.
+RunResult run_program(const std::vector<std::string>& args, const std::string& log);
 
 }  // namespace pano::test
