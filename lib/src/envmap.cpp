@@ -136,20 +136,39 @@ EnvCoeffs project_env(const Image& env, int k, const std::string& file, EnvLayou
   return out;
 }
 
-EnvCoeffs load_env(const std::string& path, int k) {
-  Image env = read_image(path);
+EnvImage read_env_image(const std::string& path) {
+  EnvImage e;
+  e.image = read_image(path);
+  e.file = path;
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
-  EnvLayout layout = EnvLayout::Equirect;
   if (ext == ".exr") {
     std::string envmap = read_exr_envmap(path);
-    if (envmap == "cube") layout = EnvLayout::ExrCube;
-    if (envmap == "latlong") layout = EnvLayout::ExrLatLong;
+    if (envmap == "cube") e.layout = EnvLayout::ExrCube;
+    if (envmap == "latlong") e.layout = EnvLayout::ExrLatLong;
   }
-  EnvCoeffs e = project_env(env, k, path, layout);
+  check_env_size(e.layout, e.image.width, e.image.height, path);
+  const int nc = e.image.nch();
+  for (size_t p = 0; p < e.image.npixels(); ++p)
+    for (int c = 0; c < (nc < 3 ? 1 : 3); ++c) {
+      float v = e.image.data[p * nc + c];
+      if (!std::isfinite(v) || v < 0)
+        throw_input(path, "radiance at pixel ({}, {}) is {} (must be finite and >= 0)",
+                    p % e.image.width, p / e.image.width, v);
+    }
   e.hash = hash_file(path);
   return e;
+}
+
+EnvCoeffs project_env(const EnvImage& env, int k) {
+  EnvCoeffs c = project_env(env.image, k, env.file, env.layout);
+  c.hash = env.hash;
+  return c;
+}
+
+EnvCoeffs load_env(const std::string& path, int k) {
+  return project_env(read_env_image(path), k);
 }
 
 std::vector<float> env_weights(const EnvCoeffs& env) {

@@ -12,8 +12,8 @@
 #include "panorelight/memlimit.hpp"
 #include "panorelight/metadata.hpp"
 #include "panorelight/metrics.hpp"
+#include "panorelight/model.hpp"
 #include "panorelight/progress.hpp"
-#include "panorelight/relight.hpp"
 #include "panorelight/view.hpp"
 
 namespace fs = std::filesystem;
@@ -40,12 +40,12 @@ void check_same_lights(const std::vector<Light>& a, const std::vector<Light>& b,
       throw_input(file, "light {} differs from light {} of {}", i, i, heldout_json);
 }
 
-// Refuses an artifact stamped with another bake than the SH maps' (when both are stamped).
+// Refuses an artifact stamped with another bake than the model's (when both are stamped).
 void check_bake(const json& meta, const std::string& maps_hash, const std::string& file) {
   if (maps_hash.empty() || !meta.is_object() || !meta.contains("bake_hash")) return;
   const json& h = meta["bake_hash"];
   if (h.is_string() && h.get<std::string>() != maps_hash)
-    throw_input(file, "from bake {}, but the SH maps are from bake {}", h.get<std::string>(),
+    throw_input(file, "from bake {}, but the model is from bake {}", h.get<std::string>(),
                 maps_hash);
 }
 
@@ -53,14 +53,14 @@ void check_bake(const json& meta, const std::string& maps_hash, const std::strin
 // the radiance the relight takes, scaled, and the truth image.
 struct HeldoutEnv {
   size_t index = 0;
-  EnvCoeffs env;
+  EnvImage env;
   double intensity = 1;
   std::string env_file, truth;
   json entry;
 };
 
 std::vector<HeldoutEnv> heldout_environments(const json& hj, const std::string& file,
-                                             const std::string& heldout_dir, int k) {
+                                             const std::string& heldout_dir) {
   std::vector<HeldoutEnv> out;
   if (!hj.is_object() || !hj.contains("environments")) return out;
   const json& envs = hj["environments"];
@@ -78,16 +78,16 @@ std::vector<HeldoutEnv> heldout_environments(const json& hj, const std::string& 
     h.intensity = e.contains("env_intensity") ? require_number(e, "env_intensity", file) : 1.0;
     if (!std::isfinite(h.intensity) || h.intensity < 0)
       throw_input(file, "environments[{}]: env_intensity must be finite and ≥ 0", i);
-    h.env = load_env(h.env_file, k);
+    h.env = read_env_image(h.env_file);
     out.push_back(std::move(h));
   }
   return out;
 }
 
 struct Inputs {
-  ShMaps maps;
+  std::unique_ptr<RelightModel> model;
   std::vector<Light> lights;
-  std::optional<EnvCoeffs> env;
+  std::optional<EnvImage> env;
   std::optional<Image> points;
   std::string points_path;
   json hashes = json::object();
@@ -96,10 +96,11 @@ struct Inputs {
 
 Inputs load_inputs(const RelightJob& job) {
   Inputs in;
-  in.maps = load_shmaps(job.maps_dir);
-  for (const char* f : {"fit.json", "pack.json", "shmaps.exr"})
+  in.model = load_model(job.maps_dir);
+  const RelightModel& model = *in.model;
+  for (const char* f : {"fit.json", "pack.json", "shmaps.exr", "cpca.exr", "bases.exr"})
     if (fs::exists(join(job.maps_dir, f))) in.hashes[f] = hash_file(join(job.maps_dir, f));
-  in.hashes["bake_hash"] = in.maps.bake_hash;
+  in.hashes["bake_hash"] = model.bake_hash;
   if (!job.lights_file.empty()) {
     in.lights = read_lights(job.lights_file);
     in.hashes["lights"] = hash_file(job.lights_file);
@@ -107,20 +108,20 @@ Inputs load_inputs(const RelightJob& job) {
   if (!job.compare_dir.empty()) {
     std::string hj = join(job.compare_dir, "heldout.json");
     json hjson = read_json_file(hj);
-    check_bake(hjson, in.maps.bake_hash, hj);
+    check_bake(hjson, model.bake_hash, hj);
     // A bake may hold only environments ("lights": [] and "environments": [...]).
     const bool no_lights = hjson.is_object() && hjson.contains("lights") &&
                            hjson["lights"].is_array() && hjson["lights"].empty();
     std::vector<Light> held = no_lights ? std::vector<Light>{} : parse_lights(hjson, hj);
     in.hashes["heldout.json"] = hash_file(hj);
-    in.heldout_envs = heldout_environments(hjson, hj, job.compare_dir, in.maps.k);
+    in.heldout_envs = heldout_environments(hjson, hj, job.compare_dir);
     if (in.lights.empty())
       in.lights = held;
     else
       check_same_lights(in.lights, held, job.lights_file, hj);
   }
   if (!job.env_file.empty()) {
-    in.env = load_env(job.env_file, in.maps.k);
+    in.env = read_env_image(job.env_file);
     in.hashes["env"] = in.env->hash;
   }
   if (in.lights.empty() && !in.env && in.heldout_envs.empty())
@@ -132,10 +133,10 @@ Inputs load_inputs(const RelightJob& job) {
   if (need_points || !job.points_file.empty() ||
       (!job.compare_dir.empty() && fs::exists(in.points_path))) {
     in.points = read_image(in.points_path);
-    check_bake(in.points->meta, in.maps.bake_hash, in.points_path);
-    if (in.points->width != in.maps.width || in.points->height != in.maps.height)
-      throw_input(in.points_path, "size {}x{}, the SH maps are {}x{}", in.points->width,
-                  in.points->height, in.maps.width, in.maps.height);
+    check_bake(in.points->meta, model.bake_hash, in.points_path);
+    if (in.points->width != model.width || in.points->height != model.height)
+      throw_input(in.points_path, "size {}x{}, the model is {}x{}", in.points->width,
+                  in.points->height, model.width, model.height);
     in.hashes["points"] = hash_file(in.points_path);
   }
   return in;
@@ -149,14 +150,18 @@ RelightResult run_relight(const RelightJob& job) {
   std::optional<ViewSpec> view;
   if (!job.view.empty()) view = parse_view(job.view);
   Inputs in = load_inputs(job);
-  const ShMaps& maps = in.maps;
-  check_max_memory(
-      job.maps_dir, relight_memory_estimate(maps.width, maps.height, maps.k, bool(in.points)),
-      job.max_memory, fmt::format("{}x{} pixels, k = {} SH maps", maps.width, maps.height, maps.k));
+  const RelightModel& maps = *in.model;
+  const bool sh = maps.basis() == "sh";
+  const int k = sh ? maps.meta.value("k", 0) : 0;
+  check_max_memory(job.maps_dir,
+                   sh ? relight_memory_estimate(maps.width, maps.height, k, bool(in.points))
+                      : 2 * maps.memory_bytes() +
+                            relight_memory_estimate(maps.width, maps.height, 0, bool(in.points)),
+                   job.max_memory,
+                   fmt::format("{}x{} pixels, {}", maps.width, maps.height, maps.describe()));
   make_dirs(job.out_dir);
   check_writable_dir(job.out_dir);
 
-  BlockedShMaps blocked = block_shmaps(maps);
   std::optional<PointMap> pmap;
   if (in.points) pmap = block_points(*in.points, in.points_path);
   PixelMask mask;
@@ -170,8 +175,10 @@ RelightResult run_relight(const RelightJob& job) {
                  {"clamp", job.clamp},
                  {"mode", job.sum ? "sum" : "each"},
                  {"view", job.view},
-                 {"k", maps.k},
+                 {"basis", maps.basis()},
+                 {"model", maps.describe()},
                  {"maps_source", maps.source}};
+  if (sh) params["k"] = k;
   json base_meta = {{"provenance", provenance_json(job.tool)},
                     {"conventions", conventions_json()},
                     {"params", params},
@@ -205,24 +212,20 @@ RelightResult run_relight(const RelightJob& job) {
   };
 
   auto add_light = [&](const Light& l, RelightAccum& acc) {
-    if (l.type == LightType::Directional) {
-      std::vector<float> w = directional_weights(l, maps.k);
-      relight_weights(blocked, w.data(), acc);
-    } else {
-      relight_point(blocked, *pmap, l, acc);
-    }
+    if (l.type == LightType::Directional)
+      maps.add_directional(l, acc);
+    else
+      maps.add_point(*pmap, l, acc);
   };
-  std::vector<float> env_w;
-  if (in.env) env_w = env_weights(*in.env);
   json env_json;
   if (in.env) {
     env_json = {{"type", "environment"},
                 {"file", job.env_file},
                 {"layout", env_layout_name(in.env->layout)},
                 {"hash", in.env->hash},
-                {"size", {in.env->width, in.env->height}},
-                {"E", in.env->e}};
+                {"size", {in.env->image.width, in.env->image.height}}};
   }
+  auto add_env = [&](RelightAccum& acc) { env_json.update(maps.add_environment(*in.env, 1.0, acc)); };
 
   Progress bar("relight", in.lights.size() + (in.env ? 1 : 0), job.progress);
   RelightAccum acc(maps.width, maps.height);
@@ -233,7 +236,7 @@ RelightResult run_relight(const RelightJob& job) {
       bar.advance();
     }
     if (in.env) {
-      relight_weights(blocked, env_w.data(), acc);
+      add_env(acc);
       bar.advance();
     }
     json what = {{"mode", "sum"}, {"lights", lights_to_json(in.lights)["lights"]}};
@@ -250,15 +253,13 @@ RelightResult run_relight(const RelightJob& job) {
     }
     if (in.env) {
       acc.clear();
-      relight_weights(blocked, env_w.data(), acc);
+      add_env(acc);
       emit("env", acc, env_json);
       bar.advance();
     }
     for (const HeldoutEnv& h : in.heldout_envs) {  // --compare: the bake's environment truths
       acc.clear();
-      std::vector<float> w = env_weights(h.env);
-      for (float& x : w) x = float(double(x) * h.intensity);
-      relight_weights(blocked, w.data(), acc);
+      maps.add_environment(h.env, h.intensity, acc);
       json what = {{"index", h.index},
                    {"type", "environment"},
                    {"env", h.env_file},
@@ -286,7 +287,7 @@ RelightResult run_relight(const RelightJob& job) {
       Image truth = read_image(tpath);
       check_bake(truth.meta, maps.bake_hash, tpath);
       if (truth.width != maps.width || truth.height != maps.height)
-        throw_input(tpath, "size {}x{}, the SH maps are {}x{}", truth.width, truth.height,
+        throw_input(tpath, "size {}x{}, the model is {}x{}", truth.width, truth.height,
                     maps.width, maps.height);
       CompareStats s = compare_images(img, truth, mask, tpath);
       Image err = error_map(img, truth, mask, tpath);

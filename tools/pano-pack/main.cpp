@@ -1,9 +1,12 @@
-// pano-pack: quantise SH maps (OUT/fit) into engine formats (OUT/pack) with per-map scale
-// and bias; reports the quantisation error in coefficient space and after relighting.
+// pano-pack: quantise a fit (OUT/fit) into engine formats (OUT/pack): SH maps with per-map
+// scale and bias (pack.hpp; reports the quantisation error in coefficient space and after
+// relighting), or a CPCA model (cpca.hpp).
 #include <fmt/format.h>
 
 #include "cli.hpp"
+#include "panorelight/cpca.hpp"
 #include "panorelight/error.hpp"
+#include "panorelight/model.hpp"
 #include "panorelight/pack.hpp"
 
 namespace {
@@ -17,7 +20,8 @@ struct Options {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pano::Cli cli("pano-pack", "Pack SH maps (OUT/fit) into 8-bit, 16-bit or half maps for engines");
+  pano::Cli cli("pano-pack",
+                "Pack a fit (OUT/fit: SH maps or CPCA) into 8-bit, 16-bit or half maps for engines");
   Options o;
   cli.app.add_option("fit", o.fit_dir, "Fit folder (shmaps.exr, fit.json)")->required();
   cli.app.add_option("-o,--output", o.out_dir, "Output pack folder")->required();
@@ -34,6 +38,15 @@ int main(int argc, char** argv) {
                   "Off-grid directions of the relight error check")
       ->check(CLI::Range(1, 4096));
   return cli.run(argc, argv, [&] {
+    if (pano::model_basis(o.fit_dir) == "cpca") {
+      if (sb_opt->count() > 0)
+        throw pano::Error(pano::Exit::Usage, "", "--scale-bias applies to SH maps only");
+      auto j = pano::pack_cpca(o.fit_dir, o.out_dir, o.format, o.png_level, cli.tool());
+      cli.info(fmt::format("cpca {} clusters x {} terms, {}: {} bytes on disk",
+                           j["clusters"].get<int>(), j["terms"].get<int>(),
+                           j["format"].get<std::string>(), j["size_on_disk"].get<uint64_t>()));
+      return;
+    }
     pano::PackOptions po;
     po.format = pano::parse_pack_format(o.format);
     po.scale_bias = pano::parse_pack_scale_bias(o.scale_bias);

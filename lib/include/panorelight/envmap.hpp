@@ -71,6 +71,19 @@ EnvCoeffs project_env(const Image& env, int k, const std::string& file,
 // attribute (none, or not an EXR: equirect). Error IO/BadInput naming the file.
 EnvCoeffs load_env(const std::string& path, int k);
 
+// An environment as read, before any projection: the radiance image and its layout (from
+// the OpenEXR `envmap` attribute as load_env decides it), for bases that are not SH.
+struct EnvImage {
+  Image image;
+  EnvLayout layout = EnvLayout::Equirect;
+  std::string file, hash;
+};
+// Reads an environment file and checks it as project_env does (size for the layout, finite
+// radiance ≥ 0). Error IO/BadInput naming the file.
+EnvImage read_env_image(const std::string& path);
+// The SH projection of an environment already read.
+EnvCoeffs project_env(const EnvImage& env, int k);
+
 // Relight weights w[i·3 + c] = E_ic / π (float), for relight_weights (relight.hpp).
 std::vector<float> env_weights(const EnvCoeffs& env);
 

@@ -1,5 +1,6 @@
-// panorelight — the pano-relight job: load SH maps, relight them under a light list and/or an
-// environment, write the images, optionally compare them with held-out ground truth.
+// panorelight — the pano-relight job: load a model (model.hpp: SH or CPCA), relight it under a
+// light list and/or an environment, write the images, optionally compare them with held-out
+// ground truth.
 //
 // Outputs under out_dir (all atomic; EXRs float32 R G B with pano:* provenance, conventions,
 // parameters, light and input hashes; relight.json written last):
@@ -12,7 +13,7 @@
 //                     conventions) against DIR/NNNN.exr with DIR/heldout.json's lights.
 // Miss pixels are those with A = 0 in the intersection map (points.exr). The intersection map,
 // heldout.json and the truth images are refused (exit 2) when stamped with another bake_hash
-// than the SH maps'.
+// than the model's.
 #pragma once
 #include <nlohmann/json.hpp>
 

@@ -1,0 +1,99 @@
+// pano-fit: fits a basis to a tile store (OUT/tiles -> OUT/fit): SH (shfit.hpp) or clustered
+// PCA (cpca.hpp). pano-shfit is the SH-only name of the same fit.
+#include "cli.hpp"
+#include "panorelight/cpca.hpp"
+#include "panorelight/error.hpp"
+#include "panorelight/memlimit.hpp"
+#include "panorelight/progress.hpp"
+#include "panorelight/sh.hpp"
+#include "panorelight/shfit.hpp"
+
+#ifndef PANO_FIT_TOOL
+#define PANO_FIT_TOOL "pano-fit"
+#endif
+
+namespace {
+struct Options {
+  std::string tiles, out;
+  std::string basis = "sh";
+  int k = 16;
+  std::string method = "auto";  // lsq, or ridge on ill-conditioned grids
+  std::string window = "none";
+  std::string max_memory = "none";
+  pano::CpcaOptions cpca;
+};
+
+std::string num(const nlohmann::ordered_json& v) {
+  return v.is_number() ? fmt::format("{:.4g}", v.get<double>()) : std::string("undefined");
+}
+
+void fit_sh(const pano::Cli& cli, const Options& o) {
+  pano::FitOptions fo;
+  fo.k = o.k;
+  fo.max_memory = pano::parse_max_memory(o.max_memory);
+  if (pano::sh_band_for_count(o.k) < 0) pano::throw_usage("k must be a square 1..64 (got {})", o.k);
+  if (o.method != "auto") pano::parse_fit_method(o.method, fo);
+  pano::parse_window(o.window, fo);
+  pano::Progress bar("fit", 0, cli.progress() && pano::Progress::stderr_is_tty());
+  auto fj = pano::fit_tile_store(
+      o.tiles, o.out, fo, cli.tool(), [&](const std::string& m) { cli.warn(m); }, &bar);
+  cli.info(fmt::format(
+      "sh k = {} ({}), condition {}, residual RMS {} (relative {}), LOO RMS {} (relative {}), "
+      "{:.2f} s",
+      fj["k"].get<int>(), fj["params"]["method"].get<std::string>(), num(fj["condition_number"]),
+      num(fj["residual_rms"]), num(fj["residual_rms_relative"]), num(fj["loo_rms"]),
+      num(fj["loo_rms_relative"]), fj["seconds"].get<double>()));
+}
+
+void fit_cpca(const pano::Cli& cli, const Options& o) {
+  pano::CpcaOptions co = o.cpca;
+  co.max_memory = pano::parse_max_memory(o.max_memory);
+  pano::Progress bar("fit", 0, cli.progress() && pano::Progress::stderr_is_tty());
+  auto fj = pano::fit_cpca(o.tiles, o.out, co, cli.tool(), &bar);
+  cli.info(fmt::format("cpca {} clusters x {} terms, residual relative {} (colour {}, basis {}), "
+                       "{:.2f} s",
+                       fj["clusters"].get<int>(), fj["terms"].get<int>(),
+                       num(fj["residual_rms_relative"]), num(fj["colour_residual_relative"]),
+                       num(fj["basis_residual_relative"]), fj["seconds"].get<double>()));
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  pano::Cli cli(PANO_FIT_TOOL, "Fit a basis (SH or clustered PCA) to a tile store "
+                               "(OUT/tiles -> OUT/fit)");
+  Options o;
+  cli.app.add_option("tiles", o.tiles, "Tile store folder (pano-rebin's output)")->required();
+  cli.app.add_option("-o,--output", o.out, "Output folder (fit.json, the basis's files, "
+                                           "emissive.exr, points.exr)")
+      ->required();
+  auto* basis = cli.app.add_option("--basis", o.basis,
+                                   "sh: k spherical-harmonic maps (the seed's); cpca: clustered "
+                                   "PCA (per pixel a cluster, a colour and --terms "
+                                   "coefficients; per cluster --terms+1 functions over light "
+                                   "directions)");
+  basis->check(CLI::IsMember({"sh", "cpca"}));
+  cli.app.add_option("-k", o.k, "sh: number of SH coefficients, a square (L+1)^2 from 1 to 64");
+  cli.app.add_option("--method", o.method,
+                     "sh: auto | quadrature | lsq | ridge:LAMBDA (auto: lsq, or ridge:0.01 on "
+                     "ill-conditioned/hemisphere grids)");
+  cli.app.add_option("--window", o.window, "sh: none | hanning | lanczos | sloan:LAMBDA");
+  cli.app.add_option("--clusters", o.cpca.clusters, "cpca: pixel clusters (1..65535)");
+  cli.app.add_option("--terms", o.cpca.terms, "cpca: coefficients per pixel (1..64)");
+  cli.app.add_option("--reduce", o.cpca.reduce,
+                     "cpca: dimensions of the global PCA the clustering works in");
+  cli.app.add_option("--iterations", o.cpca.iterations,
+                     "cpca: reassignment rounds after k-means");
+  cli.app.add_option("--kmeans-iterations", o.cpca.kmeans_iterations,
+                     "cpca: spherical k-means iterations");
+  cli.app.add_option("--seed", o.cpca.seed, "cpca: k-means++ seed");
+  cli.app.add_option(
+      "--max-memory", o.max_memory,
+      "Refuse up front (exit 1, before any output) when the estimated peak memory exceeds this: "
+      "none, or bytes with K/M/G suffixes (binary)");
+  return cli.run(argc, argv, [&] {
+    if (o.basis == "sh")
+      fit_sh(cli, o);
+    else
+      fit_cpca(cli, o);
+  });
+}
