@@ -212,7 +212,7 @@ GridTaps GridInterpolator::ring_taps(const glm::dvec3& d) const {
   double w[4] = {(1 - fu) * (1 - fv), fu * (1 - fv), (1 - fu) * fv, fu * fv};
   GridTaps g;
   for (int k = 0; k < 4; ++k) {
-    if (w[k] == 0.0) continue;
+    if (float(w[k]) == 0.0f) continue;  // also what rounds to 0 in float: index 0
     int slot = k;
     for (int m = 0; m < k; ++m)
       if (g.weight[m] > 0 && g.index[m] == idx[k]) slot = m;
@@ -237,7 +237,7 @@ GridTaps GridInterpolator::hull_taps(const glm::dvec3& d) const {
   }
   for (int k = 0; k < 3; ++k) {
     double w = s[k] / sum;
-    if (w == 0.0) continue;
+    if (float(w) == 0.0f) continue;  // also what rounds to 0 in float: index 0
     g.index[k] = v[k];
     g.weight[k] = float(w);
   }

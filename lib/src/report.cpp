@@ -136,6 +136,15 @@ OutData collect(const std::string& out, const ReportOptions& o) {
     if (fs::exists(join(sw, s + "/pack.json")))
       try_eval(d, join(sw, s), "sweep/" + s, "sweep", o, false, false);
 
+  // The floor of the main grid: the held-out lights relit from the tile store.
+  if (fs::exists(join(out, "tiles/tiles.json")) && !d.heldout.lights.empty()) {
+    try {
+      d.floors.push_back(evaluate_floor(join(out, "tiles"), bake));
+      d.floor_scope.push_back("main");
+    } catch (const Error& err) {
+      d.notes.push_back(fmt::format("tiles: no floor: {}", err.what()));
+    }
+  }
   if (d.main_fit >= 0 && fs::exists(join(out, "tiles/tiles.json"))) {
     try {
       d.dirs.push_back(direction_errors(join(out, "tiles"), d.evals[d.main_fit].meta));
@@ -162,6 +171,14 @@ OutData collect(const std::string& out, const ReportOptions& o) {
           ge.dirs.push_back(direction_errors(join(gd, "tiles"), tmp.evals.back().meta));
       }
       ge.fits = std::move(tmp.evals);
+      if (fs::exists(join(gd, "tiles/tiles.json")) && !tmp.heldout.lights.empty()) {
+        try {
+          d.floors.push_back(evaluate_floor(join(gd, "tiles"), join(gd, "bake")));
+          d.floor_scope.push_back("sweep/" + g);
+        } catch (const Error& err) {
+          d.notes.push_back(fmt::format("sweep/{}: no floor: {}", g, err.what()));
+        }
+      }
       for (auto& n : tmp.notes) d.notes.push_back(n);
       d.grids.push_back(std::move(ge));
     } catch (const Error& err) {

@@ -46,7 +46,7 @@ std::string datablock(const std::string& name, const Series& s) {
 
 bool line_chart(const ReportCtx& c, const std::string& name, const std::vector<Series>& ss,
                 const std::string& xl, const std::string& yl, int col, const std::string& extra,
-                bool labels, const std::string& style) {
+                bool labels, const std::string& style, const std::string& more) {
   std::string script = "set termoption noenhanced\n";
   std::string plot;
   int n = 0;
@@ -64,7 +64,8 @@ bool line_chart(const ReportCtx& c, const std::string& name, const std::vector<S
     ++n;
   }
   if (!n) return false;
-  script += fmt::format("set xlabel {}\nset ylabel {}\n{}\nplot {}\n", gq(xl), gq(yl), extra, plot);
+  script += fmt::format("set xlabel {}\nset ylabel {}\n{}\nplot {}{}\n", gq(xl), gq(yl), extra,
+                        plot, more);
   gnuplot_svg(c.opt.gnuplot, c.charts, c.prefix + name, script);
   return true;
 }
@@ -165,14 +166,18 @@ void section_k(ReportCtx& c, const OutData& d, json& sj) {
         "nohead dt 2 lc rgb '#aa0000'\n",
         b.value, lo, hi);
   };
+  // The grid's floor (report_floor.cpp) on every directional error chart: dotted blue.
   line_chart(c, "srgb_psnr_vs_k", ss, "k (SH coefficients)", "sRGB PSNR, held-out directional (dB)",
-             6, budget_line(Metric::SrgbPsnr));
+             6, budget_line(Metric::SrgbPsnr), false, "lp", floor_plot(d, "srgb_psnr"));
   line_chart(c, "psnr_vs_k", ss, "k (SH coefficients)", "linear PSNR, held-out directional (dB)", 2,
-             budget_line(Metric::Psnr));
-  line_chart(c, "ssim_vs_k", ss, "k", "SSIM, held-out directional", 3, budget_line(Metric::Ssim));
+             budget_line(Metric::Psnr), false, "lp", floor_plot(d, "psnr"));
+  line_chart(c, "ssim_vs_k", ss, "k", "SSIM, held-out directional", 3, budget_line(Metric::Ssim),
+             false, "lp", floor_plot(d, "ssim"));
   line_chart(c, "rel_rmse_vs_k", ss, "k", "relative RMSE, held-out directional", 7,
-             "set logscale y\n" + budget_line(Metric::RelRmse));
-  line_chart(c, "rmse_vs_k", ss, "k", "RMSE, held-out directional (linear)", 4, "set logscale y");
+             "set logscale y\n" + budget_line(Metric::RelRmse), false, "lp",
+             floor_plot(d, "rel_rmse"));
+  line_chart(c, "rmse_vs_k", ss, "k", "RMSE, held-out directional (linear)", 4, "set logscale y",
+             false, "lp", floor_plot(d, "rmse"));
   line_chart(c, "psnr_point_vs_k", sp, "k", "linear PSNR, held-out point lights (dB)", 5,
              budget_line(Metric::Psnr));
   c.h +=
@@ -181,7 +186,9 @@ void section_k(ReportCtx& c, const OutData& d, json& sj) {
       "relative RMSE = RMSE / RMS of the truth; hit pixels only; a light whose truth is black "
       "is left out). Budget metric: <b>" +
       metric_name(b.metric) + "</b>; dashed red on its chart: the budget (" +
-      metric_str(b.metric, b.value) + ").</p>\n<div class=\"row\">";
+      metric_str(b.metric, b.value) +
+      "); dotted blue on every directional chart: the grid's floor (below).</p>\n"
+      "<div class=\"row\">";
   for (const char* n : {"srgb_psnr_vs_k", "psnr_vs_k", "ssim_vs_k", "rel_rmse_vs_k", "rmse_vs_k",
                         "psnr_point_vs_k"})
     if (fs::exists(join(c.charts, c.prefix + n + ".svg")))
@@ -237,7 +244,7 @@ void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
     c.h += "<p class=\"nodata\">No data: no packs or fits with held-out errors.</p>\n";
   } else {
     if (line_chart(c, "rate_distortion", ss, "size on disk (MB)", "PSNR, held-out directional (dB)",
-                   2, "set logscale x", true))
+                   2, "set logscale x", true, "lp", floor_plot(d, "psnr")))
       c.h += "<p>Size: the map files (pack.json size_on_disk; for fits, shmaps.exr).</p>" +
              img_tag("charts/" + c.prefix + "rate_distortion.svg", "rate-distortion") + "\n";
   }
@@ -256,7 +263,8 @@ void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
     c.h += "<p class=\"nodata\">No data: nothing was relit.</p>\n";
   } else {
     if (line_chart(c, "speed", sp, "CPU relight, frames/s (one directional light)",
-                   "PSNR, held-out directional (dB)", 2, "set logscale x", true))
+                   "PSNR, held-out directional (dB)", 2, "set logscale x", true, "lp",
+                   floor_plot(d, "psnr")))
       c.h += fmt::format(
                  "<p>CPU: relight_weights (relight.hpp) for one directional light over the "
                  "{}x{} panorama, {} thread(s), u8 packs on the 8-bit path, others in "

@@ -175,6 +175,7 @@ nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
     sj["heldout_lights"] = hl;
     c.h += fmt::format("<h2>{}</h2>\n", html_escape(d.scene));
     c.h += summary_box(d, opt);
+    c.h += floor_summary(d, report_budget(opt.metric, opt.budget));
     c.h += fmt::format(
         "<table><tr><th>scene</th><td>{}</td></tr><tr><th>build folder</th><td>{}</td></tr>"
         "<tr><th>panorama</th><td>{} {}x{}</td></tr><tr><th>light grid</th><td>{}</td></tr>"
@@ -201,6 +202,7 @@ nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
     for (const std::string& n : d.notes) c.h += "<p class=\"nodata\">" + html_escape(n) + "</p>\n";
     sj["notes"] = d.notes;
     section_k(c, d, sj);
+    section_floor(c, d, sj);
     section_rd_speed(c, d, sj);
     section_grid(c, d, sj);
     section_stability(c, d, sj);

@@ -113,9 +113,17 @@ void section_grid(ReportCtx& c, const OutData& d, json& sj) {
     c.h +=
         "<p class=\"nodata\">Only the main grid has data: other grids are baked by "
         "<code>make -f Makefile.assets sweep</code> (OUT/sweep/grid-*).</p>\n";
+  // Each grid's floor (floor.hpp) beside its fits.
+  Series floors;
+  floors.title = "floor (grid samples, interpolated)";
+  for (const FloorEval& f : d.floors)
+    if (std::isfinite(f.psnr)) {
+      floors.rows.push_back({double(f.grid_lights), f.psnr});
+      floors.labels.push_back("floor " + f.spec);
+    }
   if (pts.rows.size() >= 1) {
     std::sort(pts.rows.begin(), pts.rows.end());
-    if (line_chart(c, "grids", {pts}, "grid lights", "PSNR, held-out directional (dB)", 2,
+    if (line_chart(c, "grids", {pts, floors}, "grid lights", "PSNR, held-out directional (dB)", 2,
                    "set logscale x", true, "p"))
       c.h += img_tag("charts/" + c.prefix + "grids.svg", "grids");
   }

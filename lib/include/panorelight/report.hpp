@@ -17,6 +17,11 @@
 // black everywhere, peak 0, have no PSNR and are left out of every mean; point lights are outside
 // what the tiles saw and are reported apart; the rule is printed in the report). Nothing is
 // invented: a section with no data says so.
+// The floor (floor.hpp) of every grid with a tile store (OUT/tiles, OUT/sweep/grid-*/tiles):
+// the held-out directional lights relit from the uncompressed grid samples; report.json
+// "floor" (per grid: spec, means and per-light figures) and "floor_limit" (whether k, the
+// basis or the grid limits each fit method, report_floor.cpp's rule), drawn dotted blue on
+// every directional error chart.
 //
 // Outputs (atomic): report/index.html, report/report.json (written last), report/charts/*.svg
 // (gnuplot, terminal svg, fixed size and font: deterministic for equal data),

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "panorelight/floor.hpp"
 #include "panorelight/image.hpp"
 #include "panorelight/lights.hpp"
 #include "panorelight/metrics.hpp"
@@ -114,6 +115,11 @@ struct OutData {
   std::vector<Image> main_relit;      // of the main pack (else fit), per held-out light
   std::vector<DirectionErrors> dirs;  // of the main fit
   std::vector<GridEval> grids;
+  // The floor (floor.hpp) of every grid with a tile store: the main grid's first (when
+  // OUT/tiles exists), then the sweep grids' in folder order. `floor_scope`: "main" | the
+  // sweep folder ("sweep/grid-...").
+  std::vector<FloorEval> floors;
+  std::vector<std::string> floor_scope;
   std::vector<std::string> notes;  // what could not be read, and why
 };
 

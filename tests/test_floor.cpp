@@ -1,0 +1,236 @@
+// The floor (floor.hpp): held-out directional lights relit from the tile store's grid samples
+// equal an independent interpolation of the bake's reference panoramas (ref/NNNN.exr: the
+// same half values), with interpolation weights computed here from the formulas (bilinear in
+// (u, v) on lat-long grids, planar barycentric over a brute-force convex hull on Fibonacci
+// grids), not by GridInterpolator; and pano-report's report.json carries the same figures.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <glm/geometric.hpp>
+#include <numbers>
+
+#include "panorelight/error.hpp"
+#include "panorelight/floor.hpp"
+#include "panorelight/fsutil.hpp"
+#include "panorelight/lights.hpp"
+#include "panorelight/manifest.hpp"
+#include "panorelight/metadata.hpp"
+#include "panorelight/rebin.hpp"
+#include "panorelight/report.hpp"
+#include "test_rebin_bake.hpp"
+#include "testutil.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pano {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr int kW = 24, kH = 12;
+
+// A pixel's value under a unit light from d: smooth in d (affine plus a bump), per pixel.
+double g(int x, int y, int c, const glm::dvec3& d) {
+  const glm::dvec3 a[3] = {{0.3, -0.2, 0.4}, {-0.1, 0.35, 0.2}, {0.25, 0.1, -0.3}};
+  return 0.6 + glm::dot(d, a[c]) * (1.0 + 0.03 * x) + 0.2 * d.z * d.z + 0.01 * y;
+}
+
+std::vector<Light> heldout_lights() {
+  std::vector<Light> ls;
+  for (glm::dvec3 d : {glm::dvec3(0.3, 0.5, 0.81), glm::dvec3(-0.7, 0.2, -0.3),
+                       glm::dvec3(0.05, -0.02, 0.999), glm::dvec3(0.9, -0.4, 0.1)}) {
+    Light l;
+    l.direction = glm::normalize(d);
+    ls.push_back(l);
+  }
+  ls[1].color = {1.0, 0.5, 0.25};
+  ls[3].intensity = 2.0;
+  Light p;  // a point light: outside the floor
+  p.type = LightType::Point;
+  p.position = {0, 2, 0};
+  p.intensity = 3;
+  ls.insert(ls.begin() + 2, p);
+  return ls;
+}
+
+// bake (refs, emissive, points, held-out truth = g at the light + emissive) and its tiles.
+void make_out(const std::string& out, const std::string& spec) {
+  const LightGrid grid = make_grid(spec);
+  const std::string bake = out + "/bake";
+  const BakeManifest m = test::write_synthetic_bake(
+      bake, kW, kH, spec,
+      [&](int x, int y, size_t j, int c) { return float(g(x, y, c, grid.dirs[j])); }, spec);
+  const std::vector<Light> ls = heldout_lights();
+  const Image em = read_image(bake + "/emissive.exr");
+  fs::create_directories(bake + "/heldout");
+  for (size_t i = 0; i < ls.size(); ++i) {
+    Image t(kW, kH, {"R", "G", "B"});
+    for (int y = 0; y < kH; ++y)
+      for (int x = 0; x < kW; ++x)
+        for (int c = 0; c < 3; ++c)
+          t.px(x, y)[c] =
+              ls[i].type == LightType::Directional
+                  ? float(g(x, y, c, ls[i].direction) * ls[i].color[c] * ls[i].intensity) +
+                        em.px(x, y)[c]
+                  : 0.5f;
+    write_image(bake + "/" + heldout_name(i), t, WriteOptions{PixelType::Float});
+  }
+  nlohmann::ordered_json hj = lights_to_json(ls);
+  hj["bake_hash"] = m.bake_hash;
+  write_json_file(bake + "/heldout/heldout.json", hj);
+  RebinOptions ro;
+  ro.tile_w = 8;  // 3x2 tiles, the last row short
+  ro.tile_h = 8;
+  rebin(bake, out + "/tiles", ro, "test_floor");
+}
+
+// Independent weights: lat-long bilinear from the header formulas.
+std::vector<std::pair<size_t, double>> latlong_weights(const LightGrid& gr, glm::dvec3 d) {
+  double phi = std::atan2(d.y, d.x);
+  if (phi < 0) phi += 2 * kPi;
+  const double theta = std::acos(std::clamp(d.z, -1.0, 1.0));
+  const double u = phi / (2 * kPi) * gr.n_phi - 0.5;
+  const double v = std::clamp(theta / kPi * gr.n_theta - 0.5, 0.0, double(gr.n_theta - 1));
+  const int i0 = int(std::floor(u)), j0 = int(std::floor(v));
+  const double fu = u - i0, fv = v - j0;
+  auto wrap = [&](int i) { return size_t(((i % gr.n_phi) + gr.n_phi) % gr.n_phi); };
+  const int j1 = std::min(j0 + 1, gr.n_theta - 1);
+  return {{size_t(j0) * gr.n_phi + wrap(i0), (1 - fu) * (1 - fv)},
+          {size_t(j0) * gr.n_phi + wrap(i0 + 1), fu * (1 - fv)},
+          {size_t(j1) * gr.n_phi + wrap(i0), (1 - fu) * fv},
+          {size_t(j1) * gr.n_phi + wrap(i0 + 1), fu * fv}};
+}
+
+// Independent weights on a point grid: the brute-force hull facet the ray along d crosses,
+// planar barycentric coordinates of the crossing point.
+std::vector<std::pair<size_t, double>> hull_weights(const LightGrid& gr, glm::dvec3 d) {
+  const auto& P = gr.dirs;
+  const size_t n = P.size();
+  for (size_t a = 0; a < n; ++a)
+    for (size_t b = a + 1; b < n; ++b)
+      for (size_t c = b + 1; c < n; ++c) {
+        glm::dvec3 nrm = glm::cross(P[b] - P[a], P[c] - P[a]);
+        const double off = glm::dot(nrm, P[a]);
+        if (off < 0) nrm = -nrm;
+        bool facet = true;
+        for (size_t q = 0; q < n && facet; ++q) facet = glm::dot(nrm, P[q] - P[a]) <= 1e-12;
+        if (!facet) continue;
+        const double t = glm::dot(nrm, P[a]) / glm::dot(nrm, d);
+        if (!(t > 0)) continue;
+        const glm::dvec3 p = t * d;
+        const double area = glm::dot(glm::cross(P[b] - P[a], P[c] - P[a]), nrm);
+        const double wa = glm::dot(glm::cross(P[b] - p, P[c] - p), nrm) / area;
+        const double wb = glm::dot(glm::cross(P[c] - p, P[a] - p), nrm) / area;
+        const double wc = 1 - wa - wb;
+        if (wa >= -1e-9 && wb >= -1e-9 && wc >= -1e-9) return {{a, wa}, {b, wb}, {c, wc}};
+      }
+  ADD_FAILURE() << "no facet";
+  return {};
+}
+
+Image independent_floor(const std::string& bake, const LightGrid& gr, const Light& L) {
+  const auto w = gr.kind == GridKind::LatLong ? latlong_weights(gr, L.direction)
+                                              : hull_weights(gr, L.direction);
+  Image out = read_image(bake + "/emissive.exr");
+  for (const auto& [j, wj] : w) {
+    const Image ref = read_image(bake + "/" + ref_name(j));
+    for (size_t p = 0; p < out.npixels(); ++p)
+      for (int c = 0; c < 3; ++c)
+        out.data[p * 3 + c] += float(wj * ref.data[p * 3 + c] * L.color[c] * L.intensity);
+  }
+  return out;
+}
+
+class Floor : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Floor, EqualsIndependentInterpolationOfTheReferences) {
+  const std::string spec = GetParam();
+  const std::string out = test::temp_dir(std::string("floor-") + (spec[0] == 'l' ? "ll" : "fib"));
+  make_out(out, spec);
+  const FloorEval f = evaluate_floor(out + "/tiles", "", true);
+  EXPECT_EQ(f.spec, spec);
+  const std::vector<Light> ls = heldout_lights();
+  ASSERT_EQ(f.heldout, (std::vector<size_t>{0, 1, 3, 4}));  // the point light (2) left out
+  ASSERT_EQ(f.images.size(), 4u);
+  const LightGrid gr = make_grid(spec);
+  const Image pts = read_image(out + "/bake/points.exr");
+  double s_srgb = 0;
+  for (size_t k = 0; k < f.heldout.size(); ++k) {
+    const Image ind = independent_floor(out + "/bake", gr, ls[f.heldout[k]]);
+    double worst = 0;
+    for (size_t q = 0; q < ind.data.size(); ++q)
+      worst = std::max(worst, double(std::abs(ind.data[q] - f.images[k].data[q])) /
+                                  (1.0 + std::abs(ind.data[q])));
+    // Same half samples on both sides: only float rounding (half precision would be 1e-3).
+    EXPECT_LT(worst, 1e-5) << spec << " light " << f.heldout[k];
+    const Image truth = read_image(out + "/bake/" + heldout_name(f.heldout[k]));
+    const CompareStats s = compare_images(ind, truth, hit_mask(pts, ""));
+    EXPECT_NEAR(f.stats[k].srgb_psnr, s.srgb_psnr, 1e-3);
+    EXPECT_NEAR(f.stats[k].rel_rmse, s.rel_rmse, 1e-5);
+    EXPECT_GT(s.srgb_psnr, 20.0);  // a smooth function: the interpolation is close
+    s_srgb += s.srgb_psnr;
+  }
+  EXPECT_NEAR(f.srgb_psnr, s_srgb / 4, 1e-3);
+  EXPECT_EQ(f.black_lights, 0);
+  // JSON carries the same figures.
+  const auto j = floor_to_json(f);
+  EXPECT_EQ(j["spec"], spec);
+  EXPECT_NEAR(j["mean"]["srgb_psnr"].get<double>(), f.srgb_psnr, 1e-12);
+  EXPECT_EQ(j["lights"].size(), 4u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Grids, Floor, ::testing::Values("latlong:4x8", "fibonacci:24"));
+
+TEST(FloorBad, TilesOfAnotherBakeRefused) {
+  const std::string out = test::temp_dir("floor-bad");
+  make_out(out, "latlong:2x4");
+  test::write_synthetic_bake(out + "/other", kW, kH, "latlong:2x4", test::exact_half_value,
+                             "other");
+  try {
+    evaluate_floor(out + "/tiles", out + "/other");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), Exit::BadInput);
+    EXPECT_NE(std::string(e.what()).find("bake"), std::string::npos) << e.what();
+  }
+  Light p;
+  p.type = LightType::Point;
+  EXPECT_THROW(relight_floor(TileStoreReader(out + "/tiles"), {p}), Error);
+}
+
+// pano-report's library: report.json "floor" per grid (the main grid and a swept grid) with
+// the figures evaluate_floor gives, and the verdict (no fits here: no methods).
+TEST(FloorReport, ReportJsonCarriesEveryGridsFloor) {
+  const std::string out = test::temp_dir("floor-report");
+  make_out(out, "latlong:4x8");
+  make_out(out + "/sweep/grid-fibonacci-24", "fibonacci:24");
+  ReportOptions o;
+  o.outs = {out};
+  o.out_dir = out + "/report";
+  const auto rj = build_report(o, "test_floor");
+  const auto& fl = rj["scenes"][0]["floor"];
+  ASSERT_EQ(fl.size(), 2u) << rj["scenes"][0]["notes"].dump();
+  const FloorEval a = evaluate_floor(out + "/tiles"),
+                  b = evaluate_floor(out + "/sweep/grid-fibonacci-24/tiles");
+  EXPECT_EQ(fl[0]["spec"], "latlong:4x8");
+  EXPECT_EQ(fl[0]["scope"], "main");
+  EXPECT_EQ(fl[1]["spec"], "fibonacci:24");
+  EXPECT_EQ(fl[1]["scope"], "sweep/grid-fibonacci-24");
+  for (const char* k : {"srgb_psnr", "psnr", "rel_rmse", "rmse", "ssim"}) {
+    EXPECT_TRUE(fl[0]["mean"][k].is_number()) << k;
+    EXPECT_TRUE(fl[0]["lights"][0].contains(k)) << k;
+  }
+  EXPECT_DOUBLE_EQ(fl[0]["mean"]["srgb_psnr"].get<double>(), a.srgb_psnr);
+  EXPECT_DOUBLE_EQ(fl[0]["mean"]["rel_rmse"].get<double>(), a.rel_rmse);
+  EXPECT_DOUBLE_EQ(fl[1]["mean"]["srgb_psnr"].get<double>(), b.srgb_psnr);
+  EXPECT_DOUBLE_EQ(fl[1]["mean"]["psnr"].get<double>(), b.psnr);
+  const auto& lim = rj["scenes"][0]["floor_limit"];
+  EXPECT_EQ(lim["grid"], "latlong:4x8");
+  EXPECT_TRUE(lim["methods"].empty());
+  EXPECT_TRUE(lim["floor_meets_budget"].is_boolean());
+  const std::string html = read_file(out + "/report/index.html");
+  EXPECT_NE(html.find("The grid's floor"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pano
