@@ -13,6 +13,23 @@ target_compile_definitions(pano_testutil PUBLIC
   PANO_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   PANO_BUILD_DIR="${CMAKE_BINARY_DIR}")
 
+# ctest labels, one kind per test file, so a developer can run a set (ctest -L unit):
+#   unit         the library called in-process, seconds in all;
+#   integration  the tools run as subprocesses (and make, and pano-bench --quick);
+#   golden       images compared with references in tests/data/golden;
+#   slow         a file whose tests take over ~30 s here (added to its kind);
+#   no-sanitize  the comparisons with Blender (its export and Cycles renders, minutes of
+#                Blender time): the plain build only (scripts/sanitize.sh excludes the label);
+#                the pano-bake paths they drive run under the sanitizers in the other bake tests.
+# A test file in no list below is integration.
+set(PANO_UNIT_TESTS test_bake_analytic test_envmap test_gl_relight test_gl_sh test_image
+  test_lightgrid test_metrics test_raytrace test_relight test_relight_view test_scene
+  test_scene_bad test_scene_models test_sh test_shading test_shfit test_tiles)
+set(PANO_GOLDEN_TESTS test_golden)
+set(PANO_SLOW_TESTS test_bake_cli test_bake_gi test_blender test_cycles test_faults test_make
+  test_relight_cli test_report test_scenegen)
+set(PANO_NO_SANITIZE_TESTS test_blender test_cycles)
+
 file(GLOB PANO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${PANO_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -24,20 +41,41 @@ foreach(src ${PANO_TESTS})
   if(name MATCHES "^test_gl")
     target_link_libraries(${name} PRIVATE panorelight_gl)
   endif()
-  # Integration tests need the tools built first. The comparisons with Blender (its export
-  # and Cycles renders, minutes of Blender time) run in the plain build only: label
-  # no-sanitize (scripts/sanitize.sh excludes it); the pano-bake paths they drive run under
-  # the sanitizers in the other bake tests.
-  set(labels "")
-  if(name MATCHES "^test_(cycles|blender)$")
-    set(labels no-sanitize)
+  if(name IN_LIST PANO_UNIT_TESTS)
+    set(labels unit)
+  elseif(name IN_LIST PANO_GOLDEN_TESTS)
+    set(labels golden)
+  else()
+    set(labels integration)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS "${labels}"
-    WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  if(name IN_LIST PANO_SLOW_TESTS)
+    list(APPEND labels slow)
+  endif()
+  if(name IN_LIST PANO_NO_SANITIZE_TESTS)
+    list(APPEND labels no-sanitize)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR} TEST_LIST ${name}_TESTS)
+  # gtest_discover_tests' PROPERTIES cannot carry a list (two labels): set the labels from a
+  # script ctest includes after the discovered tests' own.
+  set(label_script ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+  file(WRITE ${label_script} "if(${name}_TESTS)\n"
+    "  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${labels}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${label_script})
 endforeach()
+
+# The README's benchmark command works: pano-bench --quick (about 20 s here; its figures are
+# not checked, the full run is `pano-bench --json`).
+if(PANO_BUILD_BENCH)
+  add_test(NAME bench_quick COMMAND ${CMAKE_BINARY_DIR}/bin/pano-bench --quick
+    --work ${CMAKE_BINARY_DIR}/bench-quick-work)
+  set_tests_properties(bench_quick PROPERTIES LABELS integration TIMEOUT 300
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()
 
 # Formatting is a file (.clang-format), checked like a test.
 find_program(PANO_CLANG_FORMAT clang-format)
 if(PANO_CLANG_FORMAT)
   add_test(NAME format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format.sh)
+  set_tests_properties(format PROPERTIES LABELS unit)
 endif()

@@ -23,6 +23,12 @@ namespace {
 const std::string kEngine =
     "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
 
+// Tests that bake the engine skip with this message where assimp-testmodels is absent (CI
+// installs it: scripts/install-deps.sh).
+#define SKIP_WITHOUT_ENGINE() \
+  if (!fs::exists(kEngine))   \
+  GTEST_SKIP() << kEngine << " missing: apt-get install assimp-testmodels (CI installs it)"
+
 std::string slurp(const std::string& p) {
   std::ifstream f(p, std::ios::binary);
   std::stringstream ss;
@@ -51,6 +57,7 @@ TEST(BakeCli, HelpShowsDefaultsAndVersion) {
 }
 
 TEST(BakeCli, BadUsageExitsOne) {
+  SKIP_WITHOUT_ENGINE();
   std::string out = temp_dir("bake-cli-usage");
   const std::vector<std::vector<std::string>> cases = {
       {kEngine, "-o", out, "--bogus"},
@@ -74,6 +81,7 @@ TEST(BakeCli, BadUsageExitsOne) {
 }
 
 TEST(BakeCli, IoAndInputErrors) {
+  SKIP_WITHOUT_ENGINE();
   std::string dir = temp_dir("bake-cli-io");
   // Missing scene: I/O error naming the file, nothing written.
   RunResult r = run_tool("pano-bake", {dir + "/nope.glb", "-o", dir + "/out"});
@@ -99,6 +107,7 @@ TEST(BakeCli, IoAndInputErrors) {
 }
 
 TEST(BakeCli, RealModelAndThreadDeterminism) {
+  SKIP_WITHOUT_ENGINE();
   std::string dir = temp_dir("bake-cli-engine");
   std::string eye = engine_eye();
   std::vector<std::string> args = {kEngine,       "--size", "128x32", "--grid",
@@ -141,6 +150,7 @@ TEST(BakeCli, RealModelAndThreadDeterminism) {
 }
 
 TEST(BakeCli, FusedTileStoreEqualsRebin) {
+  SKIP_WITHOUT_ENGINE();
   // The tile store written during the bake (tile-major) holds exactly the values pano-rebin
   // gathers from the ref panoramas (same half samples, byte for byte), with edge tiles.
   std::string dir = temp_dir("bake-cli-tiles");

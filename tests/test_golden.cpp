@@ -25,14 +25,14 @@ class Golden : public ::testing::Test {
     dir_ = new std::string(temp_dir("golden"));
     const std::string d = *dir_, lights = data_path("golden/lights.json");
     auto run = [](const std::string& tool, const std::vector<std::string>& args) {
-      RunResult r = run_tool(tool, args);
-      ASSERT_EQ(r.exit_code, 0) << tool << ": " << r.err;
+      return exited_ok(run_tool(tool, args), tool);
     };
-    run("pano-bake", {std::string(PANO_SOURCE_DIR) + "/scenes/attic/attic.gltf", "-o", d + "/bake",
-                      "--size", "128x32", "--grid", "latlong:6x12", "--lights", lights, "-q"});
-    run("pano-rebin", {d + "/bake", "-o", d + "/tiles", "-q"});
-    run("pano-shfit", {d + "/tiles", "-o", d + "/fit", "-k", "9", "-q"});
-    run("pano-relight", {d + "/fit", "--lights", lights, "-o", d + "/relight", "-q"});
+    ASSERT_TRUE(run("pano-bake",
+                    {std::string(PANO_SOURCE_DIR) + "/scenes/attic/attic.gltf", "-o", d + "/bake",
+                     "--size", "128x32", "--grid", "latlong:6x12", "--lights", lights, "-q"}));
+    ASSERT_TRUE(run("pano-rebin", {d + "/bake", "-o", d + "/tiles", "-q"}));
+    ASSERT_TRUE(run("pano-shfit", {d + "/tiles", "-o", d + "/fit", "-k", "9", "-q"}));
+    ASSERT_TRUE(run("pano-relight", {d + "/fit", "--lights", lights, "-o", d + "/relight", "-q"}));
   }
   static void TearDownTestSuite() { delete dir_; }
   static std::string path(const std::string& rel) { return *dir_ + "/" + rel; }

@@ -113,7 +113,7 @@ TEST(Image, ReadsEveryStorageAsOiioDoes) {
   {  // half, zip, several 16 MiB strips (1024 x 300 x 40 halves = 80 KiB a row)
     OIIO::ImageSpec s(1024, 300, 40, OIIO::TypeHalf);
     s.attribute("compression", "zip");
-    write_pattern(dir + "/strips.exr", s);
+    ASSERT_NO_FATAL_FAILURE(write_pattern(dir + "/strips.exr", s));
     expect_same_as_oiio(dir + "/strips.exr", 1024, 300, 40);
   }
   {  // per-channel types: half, float, uint32
@@ -122,7 +122,7 @@ TEST(Image, ReadsEveryStorageAsOiioDoes) {
     s.channelformats[1] = OIIO::TypeDesc(OIIO::TypeDesc::FLOAT);
     s.channelformats[2] = OIIO::TypeDesc(OIIO::TypeDesc::UINT32);
     s.channelnames = {"R", "Z", "id"};
-    write_pattern(dir + "/mixed.exr", s);
+    ASSERT_NO_FATAL_FAILURE(write_pattern(dir + "/mixed.exr", s));
     expect_same_as_oiio(dir + "/mixed.exr", 37, 23, 3);
   }
   {  // tiled, edge tiles partial, data window offset
@@ -133,14 +133,14 @@ TEST(Image, ReadsEveryStorageAsOiioDoes) {
     s.y = -3;
     s.full_width = 100;
     s.full_height = 70;
-    write_pattern(dir + "/tiled.exr", s);
+    ASSERT_NO_FATAL_FAILURE(write_pattern(dir + "/tiled.exr", s));
     expect_same_as_oiio(dir + "/tiled.exr", 100, 70, 4);
   }
   {  // scanline float with a data window offset: read in place
     OIIO::ImageSpec s(19, 11, 2, OIIO::TypeFloat);
     s.x = -4;
     s.y = 7;
-    write_pattern(dir + "/offset.exr", s);
+    ASSERT_NO_FATAL_FAILURE(write_pattern(dir + "/offset.exr", s));
     expect_same_as_oiio(dir + "/offset.exr", 19, 11, 2);
   }
   {  // multi-part: the first part is read (and size-checked from the first header)
@@ -164,7 +164,7 @@ TEST(Image, ReadsEveryStorageAsOiioDoes) {
   for (auto t : {OIIO::TypeUInt8, OIIO::TypeUInt16}) {
     OIIO::ImageSpec s(33, 17, 3, t);
     std::string p = dir + "/rgb" + std::to_string(t.size() * 8) + ".png";
-    write_pattern(p, s);
+    ASSERT_NO_FATAL_FAILURE(write_pattern(p, s));
     expect_same_as_oiio(p, 33, 17, 3);
   }
 }
@@ -189,7 +189,7 @@ TEST(Image, DeclaredSizeTheFileCannotHoldRefused) {
   std::string dir = test::temp_dir("image-declared");
   OIIO::ImageSpec s(300, 8, 1, OIIO::TypeFloat);
   s.attribute("compression", "none");
-  write_pattern(dir + "/ok.exr", s);
+  ASSERT_NO_FATAL_FAILURE(write_pattern(dir + "/ok.exr", s));
   EXPECT_EQ(read_image(dir + "/ok.exr").data.size(), 2400u);
 }
 

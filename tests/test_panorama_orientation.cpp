@@ -210,14 +210,13 @@ TEST(BakeOrientation, YawedCameraBakeIsTheWorldBakeShifted) {
       std::vector<std::string> args = {scene, "-o", out};
       args.insert(args.end(), common.begin(), common.end());
       args.insert(args.end(), extra.begin(), extra.end());
-      RunResult r = run_tool("pano-bake", args);
-      ASSERT_EQ(r.exit_code, 0) << r.err;
+      return exited_ok(run_tool("pano-bake", args), "pano-bake " + out);
     };
     const std::string e = fmt::format("{},{},{}", kEye.x, kEye.y, kEye.z);
-    bake(cam, {});  // the default: the camera's axes
-    bake(world, {"--orient", "world"});
-    bake(eye, {"--eye", e});  // --eye keeps world axes
-    bake(eyecam, {"--eye", e, "--orient", "camera"});
+    ASSERT_TRUE(bake(cam, {}));  // the default: the camera's axes
+    ASSERT_TRUE(bake(world, {"--orient", "world"}));
+    ASSERT_TRUE(bake(eye, {"--eye", e}));  // --eye keeps world axes
+    ASSERT_TRUE(bake(eyecam, {"--eye", e, "--orient", "camera"}));
 
     BakeManifest mc = read_manifest(cam), mw = read_manifest(world), me = read_manifest(eye),
                  mec = read_manifest(eyecam);

@@ -71,8 +71,10 @@ TEST(RelightAttic, HeldOutAccuracyAtK9K16K25) {
         EXPECT_LE(rr, loo) << "k " << k << " light " << i;
         EXPECT_GT(l["ssim"].get<double>(), 0.4);  // measured 0.50 .. 0.64
       } else {
-        // Point light: better than a black image (rel 1) with 5 % margin.
-        EXPECT_LT(rr, 1.05) << "k " << k;
+        // Point light near the attic's surfaces (the known limit: a grid of directional lights
+        // cannot hold its per-pixel direction and falloff), yet better than a black image
+        // (rel 1.0): measured 0.959 (k 9), 0.961 (k 16), 0.968 (k 25).
+        EXPECT_LT(rr, 0.98) << "k " << k;
       }
       // Truncated SH rings below zero at hard shadow edges: reported, not hidden.
       EXPECT_LT(l["min_value"].get<double>(), 0.0);

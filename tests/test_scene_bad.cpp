@@ -5,6 +5,8 @@
 // expects.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -234,16 +236,41 @@ TEST(SceneBad, EveryTruncationOfAGlbIsRefused) {
   EXPECT_TRUE(load_or_refuse(dir + "/t.glb", glb));
 }
 
-TEST(SceneBad, ByteFlipsInAGlbNeverCrash) {
-  // Each byte of the .glb XOR 0xFF in turn: loads or is refused with pano::Error.
+TEST(SceneBad, ByteFlipsInAGlbAreRefusedOrLoadAsTheirRegionSays) {
+  // Each byte of quad.glb XOR 0xFF in turn, never a crash, and each flip asserts what its
+  // region of the file makes of it:
+  //   12-byte header and the JSON chunk's 8-byte header: refused (magic, version, length,
+  //     chunk length or type no longer match);
+  //   the JSON chunk (660 bytes of ASCII, no padding): refused (a byte >= 0x80 is invalid
+  //     UTF-8 or not JSON wherever it lands);
+  //   the BIN chunk's header: refused;
+  //   the BIN chunk's positions (bufferView 0, 4 x VEC3 float): load (a flipped byte of 0.0,
+  //     1.0 or -1.0 is still a finite float: the quad only moves);
+  //   the BIN chunk's indices (bufferView 1, 6 x uint16 in 0..3): refused (any flipped byte
+  //     makes an index >= 255, out of range).
   std::string glb = read_file(test::data_path("good/quad.glb"));
+  auto u32 = [&](size_t at) {
+    uint32_t v = 0;
+    std::memcpy(&v, glb.data() + at, 4);
+    return size_t(v);
+  };
+  ASSERT_EQ(glb.size(), u32(8));
+  const size_t json_begin = 20, json_end = json_begin + u32(12);
+  const size_t bin_begin = json_end + 8, bin_end = bin_begin + u32(json_end);
+  ASSERT_EQ(bin_end, glb.size());
+  const size_t positions_end = bin_begin + 4 * 12;  // bufferView 0: byteOffset 0, length 48
+  ASSERT_EQ(bin_end - positions_end, 6u * 2u);      // bufferView 1: 6 uint16 indices
   std::string dir = test::temp_dir("scene-bad-flip");
-  int loaded = 0;
   for (size_t i = 0; i < glb.size(); ++i) {
+    const char* region = i < json_begin      ? "header"
+                         : i < json_end      ? "JSON chunk"
+                         : i < bin_begin     ? "BIN chunk header"
+                         : i < positions_end ? "positions"
+                                             : "indices";
+    const bool loads = i >= bin_begin && i < positions_end;
     std::string b = glb;
     b[i] = char(b[i] ^ 0xFF);
-    loaded += load_or_refuse(dir + "/f.glb", b);
+    EXPECT_EQ(load_or_refuse(dir + "/f.glb", b), loads)
+        << "byte " << i << " (" << region << ") " << (loads ? "refused" : "loaded");
   }
-  // Flips in padding, float mantissas and the like still load; most bytes matter.
-  EXPECT_LT(loaded, int(glb.size()));
 }

@@ -102,7 +102,10 @@ void check_sane(const Scene& s, const std::string& name) {
 }  // namespace
 
 TEST(SceneModels, AssimpGltf2ModelsLoadOrAreRefused) {
-  ASSERT_TRUE(fs::is_directory(kRoot)) << kRoot << " missing: install assimp-testmodels";
+  if (!fs::is_directory(kRoot))
+    GTEST_SKIP() << kRoot
+                 << " missing: apt-get install assimp-testmodels (CI installs it: "
+                    "scripts/install-deps.sh)";
   std::vector<std::string> files = model_files();
   EXPECT_GE(files.size(), 40u);  // 46 in Debian 12's assimp-testmodels
   for (const auto& [name, msg] : expected_failures())

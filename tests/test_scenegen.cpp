@@ -20,6 +20,7 @@
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using pano::test::exited_ok;
 using pano::test::run_tool;
 using pano::test::temp_dir;
 
@@ -73,9 +74,9 @@ const json* camera_node(const json& g, const std::string& name) {
   return nullptr;
 }
 
-void generate(const std::vector<std::string>& args) {
-  auto r = run_tool("pano-scenegen", args);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+// For ASSERT_TRUE(generate(...)): a failed generator run stops the test.
+::testing::AssertionResult generate(const std::vector<std::string>& args) {
+  return exited_ok(run_tool("pano-scenegen", args), "pano-scenegen");
 }
 
 }  // namespace
@@ -84,7 +85,7 @@ void generate(const std::vector<std::string>& args) {
 // intended generator change: pano-scenegen attic -o scenes/attic/attic.gltf
 TEST(Scenegen, AtticMatchesCommittedFiles) {
   const std::string dir = temp_dir("scenegen-attic");
-  generate({"-q", "attic", "-o", dir + "/attic.gltf"});
+  ASSERT_TRUE(generate({"-q", "attic", "-o", dir + "/attic.gltf"}));
   const fs::path committed = fs::path(PANO_SOURCE_DIR) / "scenes" / "attic";
   std::set<std::string> made, kept;
   for (const auto& e : fs::recursive_directory_iterator(dir))
@@ -211,8 +212,9 @@ TEST(Scenegen, SphereCountsAndAnalyticNormals) {
   const std::string dir = temp_dir("scenegen-sphere");
   for (int S : {4, 16, 64}) {
     const std::string out = dir + "/s" + std::to_string(S) + ".gltf";
-    generate({"-q", "sphere", "-o", out, "--radius", "0.5", "--center", "1,2,-3", "--segments",
-              std::to_string(S), "--albedo", "0.5", "--lambert", "--camera", "0,2,0"});
+    ASSERT_TRUE(
+        generate({"-q", "sphere", "-o", out, "--radius", "0.5", "--center", "1,2,-3", "--segments",
+                  std::to_string(S), "--albedo", "0.5", "--lambert", "--camera", "0,2,0"}));
     json g = gltf_json(out);
     EXPECT_EQ(triangles(g), size_t(2 * S * (S / 2 - 1))) << S;
     EXPECT_EQ(vertices_of_mesh(g, 0), size_t((S + 1) * (S / 2 + 1))) << S;
@@ -247,40 +249,40 @@ TEST(Scenegen, SphereCountsAndAnalyticNormals) {
 
 TEST(Scenegen, SphereAsGlbParsesAndLoads) {
   const std::string dir = temp_dir("scenegen-glb");
-  generate({"-q", "sphere", "-o", dir + "/s.glb", "--segments", "8"});
+  ASSERT_TRUE(generate({"-q", "sphere", "-o", dir + "/s.glb", "--segments", "8"}));
   json g = gltf_json(dir + "/s.glb");
   EXPECT_EQ(triangles(g), 2u * 8 * 3);
   EXPECT_FALSE(g["buffers"][0].contains("uri"));
   EXPECT_EQ(pano::load_scene(dir + "/s.glb").triangles.size(), 48u);
   // Same arguments, same bytes.
   fs::create_directories(dir + "/again");
-  generate({"-q", "sphere", "-o", dir + "/again/s.glb", "--segments", "8"});
+  ASSERT_TRUE(generate({"-q", "sphere", "-o", dir + "/again/s.glb", "--segments", "8"}));
   EXPECT_TRUE(slurp(dir + "/s.glb") == slurp(dir + "/again/s.glb"));
 }
 
 TEST(Scenegen, SpherePlane) {
   const std::string dir = temp_dir("scenegen-sp");
   const std::string out = dir + "/sp.gltf";
-  generate({"-q",
-            "sphere-plane",
-            "-o",
-            out,
-            "--segments",
-            "32",
-            "--radius",
-            "1",
-            "--center",
-            "0,2,0",
-            "--plane-size",
-            "10",
-            "--plane-height",
-            "0.5",
-            "--lambert",
-            "--plane-lambert",
-            "--plane-albedo",
-            "0.25",
-            "--camera",
-            "3,1.5,3"});
+  ASSERT_TRUE(generate({"-q",
+                        "sphere-plane",
+                        "-o",
+                        out,
+                        "--segments",
+                        "32",
+                        "--radius",
+                        "1",
+                        "--center",
+                        "0,2,0",
+                        "--plane-size",
+                        "10",
+                        "--plane-height",
+                        "0.5",
+                        "--lambert",
+                        "--plane-lambert",
+                        "--plane-albedo",
+                        "0.25",
+                        "--camera",
+                        "3,1.5,3"}));
   json g = gltf_json(out);
   EXPECT_EQ(triangles(g), size_t(2 * 32 * 15 + 2));
   pano::Scene s = pano::load_scene(out);
@@ -298,8 +300,8 @@ TEST(Scenegen, SpherePlane) {
 TEST(Scenegen, BoxIsClosedAndFacesInward) {
   const std::string dir = temp_dir("scenegen-box");
   const std::string out = dir + "/box.gltf";
-  generate({"-q", "box", "-o", out, "--size", "4,3,5", "--center", "0,1.5,0", "--camera", "0,1.5,0",
-            "--lambert"});
+  ASSERT_TRUE(generate({"-q", "box", "-o", out, "--size", "4,3,5", "--center", "0,1.5,0",
+                        "--camera", "0,1.5,0", "--lambert"}));
   json g = gltf_json(out);
   EXPECT_EQ(triangles(g), 12u);
   pano::Scene s = pano::load_scene(out);
@@ -321,8 +323,8 @@ TEST(Scenegen, BoxIsClosedAndFacesInward) {
 TEST(Scenegen, QuadTextureAndAlphaMaskHaveTheKnownPattern) {
   const std::string dir = temp_dir("scenegen-quad");
   const std::string out = dir + "/quad.gltf";
-  generate({"-q", "quad", "-o", out, "--texture", "--alpha-mask", "--checks", "4", "--texture-size",
-            "32", "--normal", "+y", "--double-sided"});
+  ASSERT_TRUE(generate({"-q", "quad", "-o", out, "--texture", "--alpha-mask", "--checks", "4",
+                        "--texture-size", "32", "--normal", "+y", "--double-sided"}));
   json g = gltf_json(out);
   EXPECT_EQ(triangles(g), 2u);
   ASSERT_EQ(g["images"].size(), 1u);
@@ -345,7 +347,8 @@ TEST(Scenegen, QuadTextureAndAlphaMaskHaveTheKnownPattern) {
     }
   EXPECT_GT(opaque, 400);  // pi * 0.16 * 1024 = 515 texels
   const std::string plain = dir + "/plain.gltf";
-  generate({"-q", "quad", "-o", plain, "--texture", "--checks", "4", "--texture-size", "32"});
+  ASSERT_TRUE(
+      generate({"-q", "quad", "-o", plain, "--texture", "--checks", "4", "--texture-size", "32"}));
   json gp = gltf_json(plain);
   EXPECT_FALSE(gp["materials"][0].contains("alphaMode"));
   pano::Image chk = pano::read_image(dir + "/" + gp["images"][0]["uri"].get<std::string>());
@@ -368,7 +371,7 @@ TEST(Scenegen, QuadTextureAndAlphaMaskHaveTheKnownPattern) {
 
 TEST(Scenegen, LargeSceneHasAtLeastHalfAMillionTriangles) {
   const std::string dir = temp_dir("scenegen-large");
-  generate({"-q", "large", "-o", dir + "/large.glb"});
+  ASSERT_TRUE(generate({"-q", "large", "-o", dir + "/large.glb"}));
   json g = gltf_json(dir + "/large.glb");
   EXPECT_GE(triangles(g), 600000u);
   ASSERT_NE(camera_node(g, "viewpoint"), nullptr);
@@ -377,7 +380,7 @@ TEST(Scenegen, LargeSceneHasAtLeastHalfAMillionTriangles) {
   ASSERT_TRUE(fs::exists(built)) << built << " missing: build the 'all' target";
   EXPECT_TRUE(slurp(built) == slurp(dir + "/large.glb"));
   // A smaller budget is honoured as a lower bound too.
-  generate({"-q", "large", "-o", dir + "/small.glb", "--triangles", "20000"});
+  ASSERT_TRUE(generate({"-q", "large", "-o", dir + "/small.glb", "--triangles", "20000"}));
   json h = gltf_json(dir + "/small.glb");
   EXPECT_GE(triangles(h), 20000u);
   EXPECT_LT(triangles(h), 30000u);
@@ -390,8 +393,8 @@ TEST(Scenegen, CourtyardIsDeterministicLargeAndLoads) {
   const std::string dir = temp_dir("scenegen-courtyard");
   fs::create_directories(dir + "/a");
   fs::create_directories(dir + "/b");
-  generate({"-q", "courtyard", "-o", dir + "/a/courtyard.glb"});
-  generate({"-q", "courtyard", "-o", dir + "/b/courtyard.glb"});
+  ASSERT_TRUE(generate({"-q", "courtyard", "-o", dir + "/a/courtyard.glb"}));
+  ASSERT_TRUE(generate({"-q", "courtyard", "-o", dir + "/b/courtyard.glb"}));
   const std::string path = dir + "/a/courtyard.glb";
   EXPECT_TRUE(slurp(path) == slurp(dir + "/b/courtyard.glb")) << "two runs differ";
   json g = gltf_json(path);
@@ -436,8 +439,8 @@ TEST(Scenegen, CourtyardIsDeterministicLargeAndLoads) {
 
   // A smaller budget is a lower bound too; bad options are refused.
   fs::create_directories(dir + "/c");
-  generate({"-q", "courtyard", "-o", dir + "/c/courtyard.glb", "--triangles", "250000", "--trees",
-            "2", "--seed", "7"});
+  ASSERT_TRUE(generate({"-q", "courtyard", "-o", dir + "/c/courtyard.glb", "--triangles", "250000",
+                        "--trees", "2", "--seed", "7"}));
   const size_t small = triangles(gltf_json(dir + "/c/courtyard.glb"));
   EXPECT_GE(small, 250000u);
   EXPECT_LT(small, 260000u);

@@ -21,18 +21,18 @@ using namespace pano;
 // terminator of a 64-segment UV sphere; the value seen is printed.
 TEST(ShFitChain, LambertianSphereMatchesFunkHecke) {
   std::string d = test::temp_dir("shfit-chain");
-  auto ok = [](const test::RunResult& r, const char* what) {
-    ASSERT_EQ(r.exit_code, 0) << what << ": " << r.err;
-  };
-  ok(test::run_tool("pano-scenegen",
-                    {"sphere", "-o", d + "/sphere.gltf", "--lambert", "--albedo", "0.8"}),
-     "scenegen");
-  ok(test::run_tool("pano-bake",
-                    {d + "/sphere.gltf", "-o", d + "/bake", "--mapping", "equirect", "--size",
-                     "96x48", "--grid", "latlong:16x32", "--eye", "0,0,1.8", "-q"}),
-     "bake");
-  ok(test::run_tool("pano-rebin", {d + "/bake", "-o", d + "/tiles", "-q"}), "rebin");
-  ok(test::run_tool("pano-shfit", {d + "/tiles", "-o", d + "/fit", "-k", "16", "-q"}), "shfit");
+  ASSERT_TRUE(test::exited_ok(test::run_tool("pano-scenegen", {"sphere", "-o", d + "/sphere.gltf",
+                                                               "--lambert", "--albedo", "0.8"}),
+                              "scenegen"));
+  ASSERT_TRUE(test::exited_ok(
+      test::run_tool("pano-bake",
+                     {d + "/sphere.gltf", "-o", d + "/bake", "--mapping", "equirect", "--size",
+                      "96x48", "--grid", "latlong:16x32", "--eye", "0,0,1.8", "-q"}),
+      "bake"));
+  ASSERT_TRUE(test::exited_ok(test::run_tool("pano-rebin", {d + "/bake", "-o", d + "/tiles", "-q"}),
+                              "rebin"));
+  ASSERT_TRUE(test::exited_ok(
+      test::run_tool("pano-shfit", {d + "/tiles", "-o", d + "/fit", "-k", "16", "-q"}), "shfit"));
   ShMaps s = load_shmaps(d + "/fit");
   ASSERT_EQ(s.k, 16);
   Image pts = read_image(d + "/bake/points.exr");

@@ -56,6 +56,11 @@ static std::string slurp(const std::string& path) {
   return ss.str();
 }
 
+::testing::AssertionResult exited_ok(const RunResult& r, const std::string& what) {
+  if (r.exit_code == 0) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << what << " exited " << r.exit_code << ": " << r.err;
+}
+
 RunResult run_tool(const std::string& tool, const std::vector<std::string>& args) {
   static int counter = 0;
   std::string base = (fs::path(PANO_BUILD_DIR) / "test-tmp").string();

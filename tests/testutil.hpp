@@ -1,5 +1,7 @@
 // Test helpers: run a tool as a subprocess, temporary folders.
 #pragma once
+#include <gtest/gtest.h>
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +15,10 @@ struct RunResult {
 
 // Runs <build>/bin/<tool> with args (no shell), capturing stdout and stderr.
 RunResult run_tool(const std::string& tool, const std::vector<std::string>& args);
+// Success if r exited 0, else a failure naming `what`, the exit code and stderr. Use it as
+// ASSERT_TRUE(exited_ok(run_tool(...), "pano-bake")): an ASSERT inside a lambda or a helper
+// returns from that only, and the test goes on.
+::testing::AssertionResult exited_ok(const RunResult& r, const std::string& what);
 // A fresh empty folder under the build tree, removed when the test process exits unless
 // PANO_KEEP_TMP=1.
 std::string temp_dir(const std::string& name);
