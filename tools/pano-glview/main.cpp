@@ -1,4 +1,5 @@
-// pano-glview: relight SH maps in OpenGL (gl/glview.hpp, gl/window.hpp). Thin front end.
+// pano-glview: relight SH maps or a CPCA model in OpenGL (gl/glview.hpp, gl/window.hpp). Thin front
+// end.
 #include <cstdio>
 
 #include "cli.hpp"
@@ -8,11 +9,12 @@
 
 int main(int argc, char** argv) {
   pano::Cli cli("pano-glview",
-                "Relight SH maps in OpenGL 4.5 (headless EGL or a GLFW window): seed (8-bit, "
-                "pass per coefficient) and modern (float, one pass) paths");
+                "Relight SH maps or a CPCA model in OpenGL 4.5 (headless EGL or a GLFW window): "
+                "seed (SH, 8-bit, pass per coefficient) and modern (float, one pass) paths");
   pano::gl::GlviewOptions o;
-  std::string path = "modern";
-  cli.app.add_option("maps", o.maps_dir, "SH maps folder: OUT/pack or OUT/fit")->required();
+  std::string path = "modern", cpca_dir = "buffer", cpca_layout = "auto";
+  cli.app.add_option("maps", o.maps_dir, "Model folder (SH or CPCA): OUT/pack or OUT/fit")
+      ->required();
   cli.app.add_option("--lights", o.lights_file, "Light list JSON (DESIGN.md)")->required();
   cli.app.add_option("--ycube", o.ycube_dir,
                      "Y_i cube-maps folder from pano-ycube (seed path; empty = generate them)");
@@ -33,8 +35,20 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   cli.app.add_option("--cube-size", o.cube_size, "Face size of generated Y_i cube-maps")
       ->check(CLI::Range(2, 4096));
+  cli.app
+      .add_option("--cpca-directional", cpca_dir,
+                  "CPCA directional light: buffer (functions interpolated at L on the CPU) or "
+                  "lookup (filtered texture lookups per pixel)")
+      ->check(CLI::IsMember({"buffer", "lookup"}));
+  cli.app
+      .add_option("--cpca-layout", cpca_layout,
+                  "CPCA function textures: auto, single (one R32F layer per function) or packed "
+                  "(4 per RGBA32F layer; auto packs when the layer limit is exceeded)")
+      ->check(CLI::IsMember({"auto", "single", "packed"}));
   return cli.run(argc, argv, [&] {
     o.path = pano::gl::parse_render_path(path);
+    o.cpca.directional = pano::gl::parse_cpca_directional(cpca_dir);
+    o.cpca.layout = pano::gl::parse_cpca_layout(cpca_layout);
     const bool headless =
         o.bench || !o.verify_dir.empty() || !o.screenshot.empty() || !pano::gl::display_available();
     if (headless)

@@ -13,6 +13,7 @@
 #include "panorelight/hash.hpp"
 #include "panorelight/image.hpp"
 #include "panorelight/metadata.hpp"
+#include "panorelight/model.hpp"
 
 namespace pano::gl {
 
@@ -20,7 +21,12 @@ namespace fs = std::filesystem;
 
 RelightInputs GlviewData::inputs() const {
   RelightInputs in;
-  in.maps = &maps;
+  if (basis == "cpca") {
+    in.cpca = &cpca;
+    in.cpca_options = cpca_options;
+  } else {
+    in.maps = &maps;
+  }
   in.points = has_points ? &points : nullptr;
   in.seed = has_seed ? &seed : nullptr;
   in.cubes = has_seed ? &cubes : nullptr;
@@ -35,7 +41,15 @@ GlviewData load_glview_data(const GlviewOptions& o, bool need_seed) {
   std::error_code ec;
   if (!fs::is_directory(o.maps_dir, ec))
     throw_io(o.maps_dir, "no such folder (want OUT/pack or OUT/fit)");
-  d.maps = load_shmaps(o.maps_dir);
+  d.basis = model_basis(o.maps_dir);
+  if (d.basis == "cpca") {
+    const bool pack = fs::exists(fs::path(o.maps_dir) / "pack.json", ec);
+    d.cpca = pack ? load_cpca_pack(o.maps_dir) : load_cpca_fit(o.maps_dir);
+    d.cpca_options = o.cpca;
+    need_seed = false;
+  } else {
+    d.maps = load_shmaps(o.maps_dir);
+  }
   const std::string pf = (fs::path(o.maps_dir) / "points.exr").string();
   if (fs::exists(pf, ec)) {
     d.points = read_image(pf);
@@ -102,11 +116,12 @@ void write_screenshot(const std::string& path, Image frame, const GlviewOptions&
                     {"params",
                      {{"path", render_path_name(o.path)},
                       {"light", lights_to_json({d.lights.front()})["lights"][0]},
-                      {"k", d.maps.k}}},
+                      {"basis", d.basis},
+                      {"k", d.k()}}},
                     {"inputs",
                      {{"maps", o.maps_dir},
-                      {"maps_source", d.maps.source},
-                      {"bake_hash", d.maps.bake_hash},
+                      {"maps_source", d.source()},
+                      {"bake_hash", d.bake_hash()},
                       {"lights_hash", d.lights_hash}}}};
   if (ext == ".exr")
     write_image(path, frame, WriteOptions{PixelType::Float});
@@ -131,6 +146,9 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
   }
   const bool need_seed = o.path == RenderPath::Seed || o.bench;
   GlviewData d = load_glview_data(o, need_seed);
+  if (d.basis != "sh" && o.path == RenderPath::Seed)
+    throw_usage("--path seed relights SH maps only; {} holds a {} model (use --path modern)",
+                o.maps_dir, d.basis);
   HeadlessContext ctx;
   Relighter r(d.inputs());
   const std::string renderer = gl_description();
@@ -153,11 +171,12 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
       const std::string ref_file = verify_reference_path(o.verify_dir, i);
       Image ref = read_image(ref_file);
       const double peak = image_peak(ref);
-      const double tol = o.tolerance > 0
-                             ? o.tolerance * peak
+      const Image* pts = d.has_points ? &d.points : nullptr;
+      const double tol = o.tolerance > 0 ? o.tolerance * peak
+                         : r.cpca()
+                             ? cpca_frame_tolerance(d.cpca, L, peak, r.cpca()->filters(L), pts)
                              : frame_tolerance(o.path, L, peak, d.has_seed ? &d.seed : nullptr,
-                                               d.has_seed ? &d.cubes : nullptr,
-                                               d.has_points ? &d.points : nullptr);
+                                               d.has_seed ? &d.cubes : nullptr, pts);
       FrameCheck c = compare_frame(frame, ref, tol, ref_file);
       line["verify"] = {{"reference", ref_file},
                         {"ok", c.ok},
@@ -187,17 +206,42 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
       for (LightType t : {LightType::Directional, LightType::Point}) {
         if (t == LightType::Point && !d.has_points) continue;
         Light L = bench_light(d, t);
-        int n = o.bench_frames;
-        if (n <= 0) {
-          double probe = r.time_frames(p, L, 3);
-          n = int(std::clamp(1.0 / std::max(probe, 1e-6), 10.0, 2000.0));
+        // CPCA directional: both variants (the buffer of values, the texture lookups).
+        std::vector<CpcaDirectional> variants{CpcaDirectional::Buffer};
+        if (r.cpca() && t == LightType::Directional)
+          variants = {CpcaDirectional::Buffer, CpcaDirectional::Lookup};
+        const CpcaDirectional chosen = r.cpca() ? r.cpca()->directional() : variants[0];
+        for (CpcaDirectional v : variants) {
+          if (r.cpca()) r.cpca()->set_directional(v);
+          int n = o.bench_frames;
+          if (n <= 0) {
+            double probe = r.time_frames(p, L, 3);
+            n = int(std::clamp(1.0 / std::max(probe, 1e-6), 10.0, 2000.0));
+          }
+          double spf = r.time_frames(p, L, n);
+          json b{{"bench", "glview"},
+                 {"basis", r.basis()},
+                 {"path", render_path_name(p)},
+                 {"light", type_name(t)},
+                 {"width", r.width()},
+                 {"height", r.height()},
+                 {"k", r.k()},
+                 {"frames", n},
+                 {"ms_per_frame", spf * 1e3},
+                 {"fps", 1.0 / spf},
+                 {"renderer", renderer}};
+          if (r.cpca()) {
+            const CpcaGlLayout& lay = r.cpca()->layout();
+            b["clusters"] = d.cpca.clusters;
+            b["variant"] = t == LightType::Point ? "lookup" : cpca_directional_name(v);
+            b["textures"] = {
+                {"coefficients", lay.coeff_format}, {"colour", lay.colour_format},
+                {"functions", lay.function_format}, {"function_layers", lay.function_layers},
+                {"max_layers", lay.max_layers},     {"bytes", lay.texture_bytes}};
+          }
+          out(b.dump());
         }
-        double spf = r.time_frames(p, L, n);
-        json b{{"bench", "glview"},   {"path", render_path_name(p)}, {"light", type_name(t)},
-               {"width", r.width()},  {"height", r.height()},        {"k", r.k()},
-               {"frames", n},         {"ms_per_frame", spf * 1e3},   {"fps", 1.0 / spf},
-               {"renderer", renderer}};
-        out(b.dump());
+        if (r.cpca()) r.cpca()->set_directional(chosen);
       }
     }
   }

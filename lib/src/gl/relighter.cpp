@@ -8,6 +8,7 @@
 
 #include "panorelight/error.hpp"
 #include "panorelight/gl/context.hpp"
+#include "panorelight/gl/light_glsl.hpp"
 #include "panorelight/gl/sh_glsl.hpp"
 #include "panorelight/sh.hpp"
 
@@ -24,32 +25,6 @@ std::string render_path_name(RenderPath p) {
 }
 
 namespace {
-
-// Shared GLSL: falloff per lights.hpp (0 inverse-square, 1 inverse, 2 none), times
-// KHR_lights_punctual's range window (uRange > 0) and spot cone (uSpot != 0), as
-// Light::scale_toward computes them; L is the unit vector toward the light.
-const char* kFalloffGlsl = R"(
-uniform float uRange;
-uniform int uSpot;
-uniform vec3 uSpotAxis;
-uniform float uSpotScale;
-uniform float uSpotOffset;
-float falloff(float d, int kind, vec3 L) {
-  float s = 1.0;
-  if (kind == 0) s = 1.0 / (d * d);
-  if (kind == 1) s = 1.0 / d;
-  if (uRange > 0.0) {
-    float r = d / uRange;
-    float w = clamp(1.0 - r * r * r * r, 0.0, 1.0);
-    s *= w * w;
-  }
-  if (uSpot != 0) {
-    float a = clamp(-dot(uSpotAxis, L) * uSpotScale + uSpotOffset, 0.0, 1.0);
-    s *= a * a;
-  }
-  return s;
-}
-)";
 
 const char* kModernFs = R"(
 layout(binding = 0) uniform sampler2DArray uMaps;
@@ -126,18 +101,6 @@ out vec4 oColor;
 void main() { oColor = vec4(texelFetch(uEmissive, ivec2(gl_FragCoord.xy), 0).rgb, 1.0); }
 )";
 
-int falloff_code(Falloff f) {
-  switch (f) {
-    case Falloff::InverseSquare:
-      return 0;
-    case Falloff::Inverse:
-      return 1;
-    case Falloff::None:
-      return 2;
-  }
-  return 0;
-}
-
 GLint loc(const Name& prog, const char* name) {
   return glGetUniformLocation(prog.id(), name);
 }
@@ -156,48 +119,38 @@ struct Relighter::Impl {
   std::vector<MapCode> map_codes, cube_codes;
   bool cubes_u8 = true;
   Name seed_prog, emissive_prog;
-
-  void set_light_uniforms(const Name& prog, const Light& light) {
-    glProgramUniform1i(prog.id(), loc(prog, "uPoint"), light.type == LightType::Point ? 1 : 0);
-    glProgramUniform3f(prog.id(), loc(prog, "uColor"), float(light.color.x), float(light.color.y),
-                       float(light.color.z));
-    glProgramUniform1f(prog.id(), loc(prog, "uIntensity"), float(light.intensity));
-    glProgramUniform3f(prog.id(), loc(prog, "uLightPos"), float(light.position.x),
-                       float(light.position.y), float(light.position.z));
-    glProgramUniform1i(prog.id(), loc(prog, "uFalloff"), falloff_code(light.falloff));
-    glProgramUniform1f(prog.id(), loc(prog, "uRange"), float(light.range));
-    glProgramUniform1i(prog.id(), loc(prog, "uSpot"), light.spot ? 1 : 0);
-    glProgramUniform3f(prog.id(), loc(prog, "uSpotAxis"), float(light.cone.axis.x),
-                       float(light.cone.axis.y), float(light.cone.axis.z));
-    glProgramUniform1f(prog.id(), loc(prog, "uSpotScale"), float(light.cone.angle_scale()));
-    glProgramUniform1f(prog.id(), loc(prog, "uSpotOffset"), float(light.cone.angle_offset()));
-  }
+  // cpca
+  std::unique_ptr<CpcaPass> cpca;
 };
 
 Relighter::Relighter(const RelightInputs& in) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
-  if (!in.maps) throw_usage("Relighter: no SH maps");
-  const ShMaps& maps = *in.maps;
-  m.w = maps.width;
-  m.h = maps.height;
-  m.k = maps.k;
-  if (m.w < 1 || m.h < 1 || m.k < 1 || m.k > kMaxCoeffs)
-    throw_input(maps.source, "bad SH maps {}x{} k = {}", m.w, m.h, m.k);
+  if (!in.maps && !in.cpca) throw_usage("Relighter: no SH maps or CPCA model");
+  if (in.maps && in.cpca) throw_usage("Relighter: SH maps and a CPCA model at once");
+  const ShMaps empty_maps;
+  const ShMaps& maps = in.maps ? *in.maps : empty_maps;
+  const std::string source = in.cpca ? in.cpca->source : maps.source;
+  m.w = in.cpca ? in.cpca->width : maps.width;
+  m.h = in.cpca ? in.cpca->height : maps.height;
+  m.k = in.cpca ? in.cpca->terms : maps.k;
+  if (m.w < 1 || m.h < 1 || m.k < 1 || (!in.cpca && m.k > kMaxCoeffs))
+    throw_input(source, "bad {} {}x{} k = {}", in.cpca ? "CPCA model" : "SH maps", m.w, m.h, m.k);
   GLint max_size = 0;
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
   if (m.w > max_size || m.h > max_size)
-    throw_input(maps.source, "{}x{} exceeds the GL texture limit {}", m.w, m.h, max_size);
+    throw_input(source, "{}x{} exceeds the GL texture limit {}", m.w, m.h, max_size);
   const size_t np = size_t(m.w) * m.h;
   m.target.create(m.w, m.h);
   m.vao = make_vertex_array();
   std::vector<float> em(np * 3, 0.0f);
-  if (maps.emissive.size() == np * 3) em = maps.emissive;
+  const std::vector<float>& emissive = in.cpca ? in.cpca->emissive : maps.emissive;
+  if (emissive.size() == np * 3) em = emissive;
   m.emissive = upload_rgb_float(m.w, m.h, em.data());
   m.emissive_prog = make_program(fullscreen_vs(), kEmissiveFs, "emissive");
   if (in.points) {
     const Image& P = *in.points;
     if (P.width != m.w || P.height != m.h)
-      throw_input("points.exr", "intersection map is {}x{}, the SH maps {}x{}", P.width, P.height,
+      throw_input("points.exr", "intersection map is {}x{}, the model {}x{}", P.width, P.height,
                   m.w, m.h);
     int ch[4] = {P.channel_index("P.X"), P.channel_index("P.Y"), P.channel_index("P.Z"),
                  P.channel_index("A")};
@@ -211,7 +164,11 @@ Relighter::Relighter(const RelightInputs& in) : impl_(std::make_unique<Impl>()) 
     glTextureSubImage2D(m.points.id(), 0, 0, 0, m.w, m.h, GL_RGBA, GL_FLOAT, rgba.data());
     check_gl("points upload");
   }
-  if (maps.coeffs.size() == np * m.k * 3) {
+  if (in.cpca) {
+    m.cpca = std::make_unique<CpcaPass>(*in.cpca, in.cpca_options);
+    m.modern = true;
+  }
+  if (!in.cpca && maps.coeffs.size() == np * m.k * 3) {
     m.maps_array = make_texture(GL_TEXTURE_2D_ARRAY);
     glTextureStorage3D(m.maps_array.id(), 1, GL_RGB32F, m.w, m.h, m.k);
     glTextureParameteri(m.maps_array.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
@@ -232,11 +189,11 @@ Relighter::Relighter(const RelightInputs& in) : impl_(std::make_unique<Impl>()) 
           "  if (uK > {0}) sum += texelFetch(uMaps, ivec3(p, {0}), 0).rgb * Y[{0}];\n", i);
     std::string body = kModernFs;
     body.replace(body.find("@ACCUM@"), 7, accum);
-    std::string fs = "#version 450 core\n" + sh_glsl(m.k) + kFalloffGlsl + body;
+    std::string fs = "#version 450 core\n" + sh_glsl(m.k) + falloff_glsl() + body;
     m.modern_prog = make_program(fullscreen_vs(), fs, "modern relight");
     m.modern = true;
   }
-  if (in.seed && in.cubes) {
+  if (!in.cpca && in.seed && in.cubes) {
     const SeedMaps& s = *in.seed;
     const SeedCubes& cb = *in.cubes;
     if (s.width != m.w || s.height != m.h || s.k != m.k)
@@ -273,7 +230,7 @@ Relighter::Relighter(const RelightInputs& in) : impl_(std::make_unique<Impl>()) 
     m.map_codes = s.codes;
     m.cubes_u8 = cb.u8;
     m.cube_codes = cb.u8 ? cb.codes : std::vector<MapCode>(size_t(cb.k), MapCode{1, 0});
-    std::string fs = std::string("#version 450 core\n") + kFalloffGlsl + kSeedFs;
+    std::string fs = std::string("#version 450 core\n") + falloff_glsl() + kSeedFs;
     m.seed_prog = make_program(fullscreen_vs(), fs, "seed relight pass");
     m.seed = true;
   }
@@ -291,6 +248,12 @@ int Relighter::height() const {
 }
 int Relighter::k() const {
   return impl_->k;
+}
+std::string Relighter::basis() const {
+  return impl_->cpca ? "cpca" : "sh";
+}
+CpcaPass* Relighter::cpca() const {
+  return impl_->cpca.get();
 }
 bool Relighter::has_path(RenderPath p) const {
   return p == RenderPath::Seed ? impl_->seed : impl_->modern;
@@ -311,10 +274,12 @@ void Relighter::render(RenderPath path, const Light& light, int k_used) {
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.target.fbo.id());
   glViewport(0, 0, m.w, m.h);
   glBindVertexArray(m.vao.id());
-  if (path == RenderPath::Modern) {
+  if (path == RenderPath::Modern && m.cpca) {
+    m.cpca->draw(light, m.points ? m.points.id() : 0, m.emissive.id(), k);
+  } else if (path == RenderPath::Modern) {
     glDisable(GL_BLEND);
     const Name& prog = m.modern_prog;
-    m.set_light_uniforms(prog, light);
+    set_light_uniforms(prog.id(), light);
     glProgramUniform1i(prog.id(), loc(prog, "uK"), k);
     if (light.type == LightType::Directional) {
       double y[kMaxCoeffs];
@@ -338,7 +303,7 @@ void Relighter::render(RenderPath path, const Light& light, int k_used) {
     glBlendEquation(GL_FUNC_ADD);
     glBlendFunc(GL_ONE, GL_ONE);
     const Name& prog = m.seed_prog;
-    m.set_light_uniforms(prog, light);
+    set_light_uniforms(prog.id(), light);
     glProgramUniform3f(prog.id(), loc(prog, "uDir"), float(light.direction.x),
                        float(light.direction.y), float(light.direction.z));
     glUseProgram(prog.id());

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "panorelight/error.hpp"
+#include "panorelight/grid_interp.hpp"
 
 namespace pano::gl {
 
@@ -93,6 +94,61 @@ double frame_tolerance(RenderPath path, const Light& light, double peak, const S
     sum += dc * (ymax + dy) + cm * dy;
   }
   return smax * sum + base;
+}
+
+double cpca_frame_tolerance(const CpcaModel& m, const Light& light, double peak, bool filters,
+                            const Image* points) {
+  const double base = peak > 0 ? 1e-3 * peak : 1e-6;
+  if (!filters) return base;
+  const size_t P = m.npixels(), T = size_t(m.terms);
+  const int np = m.grid.n_phi, nt = m.grid.n_theta;
+  const GridInterpolator interp(m.grid);
+  const double cmax = std::max({light.color.x, light.color.y, light.color.z});
+  int ix = -1, iy = -1, iz = -1, ia = -1;
+  if (light.type == LightType::Point) {
+    if (!points) throw_input("points.exr", "a point light needs the intersection map");
+    ix = points->channel_index("P.X"), iy = points->channel_index("P.Y"),
+    iz = points->channel_index("P.Z"), ia = points->channel_index("A");
+    if (ix < 0 || iy < 0 || iz < 0 || ia < 0 || points->npixels() != P)
+      throw_input("points.exr",
+                  "intersection map needs channels P.X P.Y P.Z A at the model's size");
+  }
+  double worst = 0;
+  for (size_t p = 0; p < P; ++p) {
+    double s = light.intensity * cmax;
+    glm::dvec3 L = light.direction;
+    if (light.type == LightType::Point) {
+      const float* v = &points->data[p * size_t(points->nch())];
+      if (v[ia] <= 0.5f) continue;
+      L = light.position - glm::dvec3(v[ix], v[iy], v[iz]);
+      const double d = std::sqrt(L.x * L.x + L.y * L.y + L.z * L.z);
+      if (!(d > 1e-6)) continue;
+      s = cmax * light.scale_toward(L, d);
+    }
+    // grid_interp.hpp's footprint of L.
+    double u = 0, v = 0;
+    interp.ring_coords(L, u, v);
+    v = std::clamp(v, 0.0, double(nt - 1));
+    int i0 = int(std::floor(u)) % np;
+    if (i0 < 0) i0 += np;
+    const int i1 = (i0 + 1) % np, j0 = std::min(int(std::floor(v)), nt - 1),
+              j1 = std::min(j0 + 1, nt - 1);
+    const float* w = &m.coeffs[p * T];
+    auto g = [&](int i, int j) {
+      const float* f = m.function_row(m.cluster[p], size_t(j) * size_t(np) + size_t(i));
+      double x = f[T];
+      for (size_t k = 0; k < T; ++k) x += double(w[k]) * f[k];
+      return x;
+    };
+    const double g00 = g(i0, j0), g10 = g(i1, j0), g01 = g(i0, j1), g11 = g(i1, j1);
+    const double e = (std::max(std::abs(g10 - g00), std::abs(g11 - g01)) +
+                      std::max(std::abs(g01 - g00), std::abs(g11 - g10))) /
+                     256.0;
+    const double a = std::max(
+        {std::abs(m.colour[p * 3]), std::abs(m.colour[p * 3 + 1]), std::abs(m.colour[p * 3 + 2])});
+    worst = std::max(worst, std::abs(s) * a * e);
+  }
+  return worst + base;
 }
 
 std::string verify_reference_path(const std::string& dir, size_t i) {

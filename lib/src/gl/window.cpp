@@ -147,8 +147,8 @@ void run_window(const GlviewOptions& o, const std::string& tool) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  const int w = std::min(d.maps.width, 1600);
-  const int h = std::max(1, int(std::lround(double(d.maps.height) * w / d.maps.width)));
+  const int w = std::min(d.width(), 1600);
+  const int h = std::max(1, int(std::lround(double(d.height()) * w / d.width())));
   GLFWwindow* win = glfwCreateWindow(w, h, tool.c_str(), nullptr, nullptr);
   if (!win) throw_io("OpenGL", "cannot open a window with an OpenGL 4.5 core context");
   struct Destroy {

@@ -1,7 +1,11 @@
-// panorelight — pano-glview's work: load SH maps (OUT/pack or OUT/fit), the intersection map
-// and the seed path's 8-bit inputs, then relight every light of a light list in OpenGL —
-// headless (EGL) for --verify, --bench and --screenshot or when no display is there, or in a
-// GLFW window (window.hpp).
+// panorelight — pano-glview's work: load a model (OUT/pack or OUT/fit) of either basis, the
+// intersection map and the seed path's 8-bit inputs, then relight every light of a light list
+// in OpenGL — headless (EGL) for --verify, --bench and --screenshot or when no display is
+// there, or in a GLFW window (window.hpp).
+//
+// The basis is model.hpp's model_basis(dir): "sh" (SH maps, both paths) or "cpca" (cpca.hpp:
+// load_cpca_pack for a pack, load_cpca_fit for a fit; the modern path only, gl/cpca_gl.hpp,
+// with --cpca-directional and --cpca-layout choosing its variants).
 //
 // Inputs: load_shmaps(dir) (shmap.hpp) for the float maps and emissive; dir/points.exr for
 // point lights; for the seed path the u8 maps of OUT/pack read directly (seed_inputs.hpp) or,
@@ -11,8 +15,10 @@
 //
 // Headless outputs (stdout, one JSON object per line):
 //   {"frame": i, "path": ..., "light": "directional"|"point", "peak": ..., ["verify": {...}]}
-//   {"bench": "glview", "path", "light", "width", "height", "k", "frames", "ms_per_frame",
-//    "fps", "renderer"}  for each loaded path × {directional, point (when points.exr is there)}
+//   {"bench": "glview", "basis", "path", "light", "width", "height", "k", "frames",
+//    "ms_per_frame", "fps", "renderer"}  for each loaded path × {directional, point (when
+//    points.exr is there)}; CPCA: "k" = terms, plus "clusters", "variant" (directional: both
+//    "buffer" and "lookup" are timed; point: "lookup") and "textures" (CpcaGlLayout)
 // --verify DIR compares frame i to DIR/NNNN.exr (verify.hpp tolerances; --tolerance X
 // replaces them by X·peak); a disagreement throws Error Verify (exit 4) naming the worst
 // frame's reference, with its worst pixel, values and error.
@@ -40,11 +46,15 @@ struct GlviewOptions {
   int bench_frames = 0;  // 0 = as many as fit in about a second (at least 10)
   int cube_size = 64;    // generated cube-map face size
   bool window = false;   // interactive window (needs a display)
+  CpcaGlOptions cpca;    // CPCA models: directional variant, function layout
 };
 
 // Everything pano-glview loads from disk, CPU side.
 struct GlviewData {
-  ShMaps maps;
+  std::string basis;  // "sh" or "cpca"
+  ShMaps maps;        // sh
+  CpcaModel cpca;     // cpca
+  CpcaGlOptions cpca_options;
   Image points;  // empty when the folder has no points.exr
   bool has_points = false;
   SeedMaps seed;
@@ -53,9 +63,15 @@ struct GlviewData {
   std::vector<Light> lights;
   std::string lights_hash;
   RelightInputs inputs() const;
+  int width() const { return basis == "cpca" ? cpca.width : maps.width; }
+  int height() const { return basis == "cpca" ? cpca.height : maps.height; }
+  int k() const { return basis == "cpca" ? cpca.terms : maps.k; }
+  const std::string& source() const { return basis == "cpca" ? cpca.source : maps.source; }
+  const std::string& bake_hash() const { return basis == "cpca" ? cpca.bake_hash : maps.bake_hash; }
 };
 
-// Loads maps, points, lights and (when `need_seed`) the seed inputs. Throws Error.
+// Loads the model, points, lights and (when `need_seed` and the basis is sh) the seed inputs.
+// Throws Error.
 GlviewData load_glview_data(const GlviewOptions& o, bool need_seed);
 
 // Runs the headless work; `out` receives each stdout line. Throws Error (Verify on a failed

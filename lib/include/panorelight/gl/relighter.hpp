@@ -16,11 +16,14 @@
 //   applying its scale/bias (C = bias + scale·t), and the Y_i cube-map (R8 + scale/bias, or
 //   R32F) looked up — bilinear, seamless — at L0 (directional) or normalize(S − P(p)) (point).
 //   The emissive pass comes first and overwrites (no clear needed).
-// `k_used` ≤ k renders with the first k_used coefficients (the window's k key).
+// `cpca`: a CPCA model (cpca.hpp) instead of SH maps, on the modern path only (gl/cpca_gl.hpp:
+//   one pass, the functions as filtered light-direction textures); the seed path is SH's.
+// `k_used` ≤ k renders with the first k_used coefficients (CPCA: terms) (the window's k key).
 #pragma once
 #include <memory>
 #include <string>
 
+#include "panorelight/gl/cpca_gl.hpp"
 #include "panorelight/gl/glutil.hpp"
 #include "panorelight/gl/seed_inputs.hpp"
 #include "panorelight/image.hpp"
@@ -38,6 +41,8 @@ struct RelightInputs {
   const Image* points = nullptr;     // intersection map, needed for point lights
   const SeedMaps* seed = nullptr;    // seed path
   const SeedCubes* cubes = nullptr;  // seed path
+  const CpcaModel* cpca = nullptr;   // a CPCA model instead of `maps` (modern path)
+  CpcaGlOptions cpca_options;
 };
 
 class Relighter {
@@ -51,7 +56,9 @@ class Relighter {
 
   int width() const;
   int height() const;
-  int k() const;
+  int k() const;              // SH: k; CPCA: terms per pixel
+  std::string basis() const;  // "sh" or "cpca"
+  CpcaPass* cpca() const;     // the CPCA pass, null for SH
   bool has_path(RenderPath p) const;
   bool has_points() const;
   // Renders one frame into the target (not waiting for it). Throws Error BadInput for a point

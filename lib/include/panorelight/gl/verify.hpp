@@ -15,10 +15,34 @@
 //           addition theorem), ΔY_i = y_step_i + filter_error_i (seed_inputs.hpp: the cube's
 //           quantisation/resampling and bilinear-filtering bounds). The 1e−3·peak term covers
 //           float rounding and a half-float reference, as for modern.
+//   cpca:   (the modern path on a CPCA model, gl/cpca_gl.hpp) float GL against the CPU's float
+//           relight of the same decoded model, so 1e−3·peak as for modern, plus, for frames
+//           that read the function textures through GL_LINEAR (point lights; directional with
+//           --cpca-directional lookup), the bound on 8-bit sub-texel filter weights (OpenGL
+//           only requires 8 bits, as the seed path's filter_error assumes; real GPUs use 8;
+//           llvmpipe filters float textures with float weights, so it stays at float rounding).
+//           Every function of a pixel is sampled at the same (s, t) in layers of one texture,
+//           so with the same (perturbed) weights: the GL value is the filtered pixel response
+//           g_p(l) = Σ_{j<t} w_j(p) B_{c(p),j}(l) + B_{c(p),t}(l) over the 2×2 texels around
+//           L(p), and a weight off by at most 1/256 per axis moves it by at most
+//             e(p) = (max(|g10 − g00|, |g11 − g01|) + max(|g01 − g00|, |g11 − g10|)) / 256
+//           (gij: texel (i0+i, j0+j) of grid_interp.hpp's bilinear footprint). Then
+//             tol = max_p s(p) · max_c |a'_c(p)| · e(p) + 1e−3·peak
+//           with s(p) = intensity·max colour (directional) or max colour · scale_toward(L(p))
+//           (point, hit pixels; miss pixels are exact zeros). The float (s, t) of the shader is
+//           within ~1e−5 texel of the CPU's double one away from the poles, far inside 1/256.
+//           Directional frames from the CPU-interpolated buffer (the default) do no filtering:
+//           1e−3·peak. The u8 pack's SRGB8 colour is used only when this GL's sRGB decode is
+//           within 1e−4 of srgb_to_linear (relative, measured at upload), inside 1e−3·peak.
+//           Not covered: a point light's direction within ~1e−6 rad of the poles ±Z, where the
+//           float φ of L = S − P (GL) and its double φ (CPU) may differ arbitrarily; the taps
+//           then lie on the first or last ring and the bound above does not hold (no pixel of
+//           the attic or the tests comes near it).
 #pragma once
 #include <string>
 #include <vector>
 
+#include "panorelight/cpca.hpp"
 #include "panorelight/gl/relighter.hpp"
 #include "panorelight/gl/seed_inputs.hpp"
 #include "panorelight/image.hpp"
@@ -43,6 +67,11 @@ FrameCheck compare_frame(const Image& frame, const Image& ref, double tolerance,
 // point lights).
 double frame_tolerance(RenderPath path, const Light& light, double peak, const SeedMaps* seed,
                        const SeedCubes* cubes, const Image* points);
+
+// The cpca tolerance above; `filters`: whether the frame looked up the function textures
+// (CpcaPass::filters); `points` needed for point lights.
+double cpca_frame_tolerance(const CpcaModel& m, const Light& light, double peak, bool filters,
+                            const Image* points);
 
 // Peak of |value| over the first three channels.
 double image_peak(const Image& img);

@@ -1,0 +1,60 @@
+// The light's parameters in GLSL (gl/light_glsl.hpp).
+#include "panorelight/gl/light_glsl.hpp"
+
+namespace pano::gl {
+
+const char* falloff_glsl() {
+  return R"(
+uniform float uRange;
+uniform int uSpot;
+uniform vec3 uSpotAxis;
+uniform float uSpotScale;
+uniform float uSpotOffset;
+float falloff(float d, int kind, vec3 L) {
+  float s = 1.0;
+  if (kind == 0) s = 1.0 / (d * d);
+  if (kind == 1) s = 1.0 / d;
+  if (uRange > 0.0) {
+    float r = d / uRange;
+    float w = clamp(1.0 - r * r * r * r, 0.0, 1.0);
+    s *= w * w;
+  }
+  if (uSpot != 0) {
+    float a = clamp(-dot(uSpotAxis, L) * uSpotScale + uSpotOffset, 0.0, 1.0);
+    s *= a * a;
+  }
+  return s;
+}
+)";
+}
+
+int falloff_code(Falloff f) {
+  switch (f) {
+    case Falloff::InverseSquare:
+      return 0;
+    case Falloff::Inverse:
+      return 1;
+    case Falloff::None:
+      return 2;
+  }
+  return 0;
+}
+
+void set_light_uniforms(GLuint prog, const Light& light) {
+  auto loc = [&](const char* name) { return glGetUniformLocation(prog, name); };
+  glProgramUniform1i(prog, loc("uPoint"), light.type == LightType::Point ? 1 : 0);
+  glProgramUniform3f(prog, loc("uColor"), float(light.color.x), float(light.color.y),
+                     float(light.color.z));
+  glProgramUniform1f(prog, loc("uIntensity"), float(light.intensity));
+  glProgramUniform3f(prog, loc("uLightPos"), float(light.position.x), float(light.position.y),
+                     float(light.position.z));
+  glProgramUniform1i(prog, loc("uFalloff"), falloff_code(light.falloff));
+  glProgramUniform1f(prog, loc("uRange"), float(light.range));
+  glProgramUniform1i(prog, loc("uSpot"), light.spot ? 1 : 0);
+  glProgramUniform3f(prog, loc("uSpotAxis"), float(light.cone.axis.x), float(light.cone.axis.y),
+                     float(light.cone.axis.z));
+  glProgramUniform1f(prog, loc("uSpotScale"), float(light.cone.angle_scale()));
+  glProgramUniform1f(prog, loc("uSpotOffset"), float(light.cone.angle_offset()));
+}
+
+}  // namespace pano::gl
