@@ -55,9 +55,9 @@ std::string floor_plot(const OutData& d, const std::string& what) {
   if (what == "rel_rmse") v = f->rel_rmse;
   if (what == "rmse") v = f->rmse;
   if (!std::isfinite(v) || ((what == "rel_rmse" || what == "rmse") && !(v > 0))) return "";
-  return fmt::format(", {:.9g} w l dt 3 lw 2 lc rgb '#1f5fbf' t {}", v,
-                     gq(fmt::format("floor: {} grid samples, interpolated ({}{})", f->spec,
-                                    fmt_num(v, unit.empty() ? 4 : 2), unit)));
+  return fmt::format(
+      ", {:.9g} w l dt 3 lw 2 lc rgb '#1f5fbf' t {}", v,
+      gq(fmt::format("floor {}: {}{}", f->spec, fmt_num(v, unit.empty() ? 3 : 1), unit)));
 }
 
 json floor_limit_json(const OutData& d, const Budget& b) {
@@ -83,9 +83,10 @@ json floor_limit_json(const OutData& d, const Budget& b) {
   json ms = json::array();
   std::string text;
   for (auto& [method, v] : by_method) {
-    std::sort(v.begin(), v.end(), [](const MapsEval* a, const MapsEval* b) { return a->k < b->k; });
+    std::stable_sort(v.begin(), v.end(),
+                     [](const MapsEval* x, const MapsEval* y) { return x->k < y->k; });
     v.erase(std::unique(v.begin(), v.end(),
-                        [](const MapsEval* a, const MapsEval* b) { return a->k == b->k; }),
+                        [](const MapsEval* x, const MapsEval* y) { return x->k == y->k; }),
             v.end());
     const MapsEval& top = *v.back();
     const double val = metric_value(top, m), gap = fv - val;
@@ -141,7 +142,7 @@ json floor_limit_json(const OutData& d, const Budget& b) {
              ? fmt::format("The floor ({}) meets the budget ({}): this grid can hold it.",
                            metric_str(b.metric, fb), metric_str(b.metric, b.value))
              : fmt::format("The floor itself ({}) does not meet the budget ({}): no model on this "
-                           "grid can; a denser grid is needed.",
+                           "grid is expected to; a denser grid is needed.",
                            metric_str(b.metric, fb), metric_str(b.metric, b.value)));
   }
   // A denser swept grid that raises the floor.
@@ -165,12 +166,44 @@ std::string floor_summary(const OutData& d, const Budget& b) {
          "interpolated between neighbouring grid lights; see \"The grid's floor\")</span></p>\n";
 }
 
+namespace {
+
+// The fit with the best sRGB PSNR on floor i's grid (the main evals for the main grid, that
+// sweep grid's fits otherwise); nullptr when none.
+const MapsEval* best_fit_on(const OutData& d, size_t i) {
+  const FloorEval& f = d.floors[i];
+  const MapsEval* best = nullptr;
+  auto consider = [&](const MapsEval& e) {
+    if (e.kind != "fit" || !std::isfinite(e.srgb_psnr_dir)) return;
+    if (!best || e.srgb_psnr_dir > best->srgb_psnr_dir) best = &e;
+  };
+  if (d.floor_scope[i] == "main") {
+    for (const MapsEval& e : d.evals)
+      if (e.grid.empty() || e.grid == f.spec) consider(e);
+  } else {
+    for (const GridEval& g : d.grids)
+      if (g.spec == f.spec)
+        for (const MapsEval& e : g.fits) consider(e);
+  }
+  return best;
+}
+
+}  // namespace
+
 void section_floor(ReportCtx& c, const OutData& d, json& sj) {
   c.h += "<h3>The grid's floor: what the light grid itself holds</h3>\n";
   json jf = json::array();
   for (size_t i = 0; i < d.floors.size(); ++i) {
     json e = floor_to_json(d.floors[i]);
     e["scope"] = d.floor_scope[i];
+    const MapsEval* b = best_fit_on(d, i);
+    e["best_fit"] =
+        b ? json{{"dir", b->label},
+                 {"method", b->method},
+                 {"k", b->k},
+                 {"srgb_psnr", num_or_null(b->srgb_psnr_dir)},
+                 {"below_floor_db", num_or_null(d.floors[i].srgb_psnr - b->srgb_psnr_dir)}}
+          : json(nullptr);
     jf.push_back(e);
   }
   sj["floor"] = jf;
@@ -192,15 +225,21 @@ void section_floor(ReportCtx& c, const OutData& d, json& sj) {
       "Dotted blue on the error charts.</p>\n";
   c.h +=
       "<table><tr><th>grid</th><th>lights</th><th>sRGB PSNR (dB)</th><th>linear PSNR (dB)</th>"
-      "<th>rel. RMSE</th><th>SSIM</th><th>RMSE</th><th>lights counted</th><th>folder</th></tr>\n";
+      "<th>rel. RMSE</th><th>SSIM</th><th>RMSE</th><th>lights counted</th><th>folder</th>"
+      "<th>best fit on the grid</th><th>its sRGB PSNR (dB)</th><th>below the floor (dB)</th>"
+      "</tr>\n";
   for (size_t i = 0; i < d.floors.size(); ++i) {
     const FloorEval& f = d.floors[i];
+    const MapsEval* bf = best_fit_on(d, i);
     c.h += fmt::format(
         "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-        "<td>{}</td><td>{}</td></tr>\n",
+        "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
         html_escape(f.spec), f.grid_lights, fmt_num(f.srgb_psnr), fmt_num(f.psnr),
         fmt_num(f.rel_rmse, 3), fmt_num(f.ssim, 4), fmt_num(f.rmse, 5), f.counted(),
-        html_escape(d.floor_scope[i] == "main" ? "tiles" : d.floor_scope[i] + "/tiles"));
+        html_escape(d.floor_scope[i] == "main" ? "tiles" : d.floor_scope[i] + "/tiles"),
+        bf ? html_escape(fmt::format("{} k = {} ({})", bf->method, bf->k, bf->label)) : "–",
+        bf ? fmt_num(bf->srgb_psnr_dir) : "–",
+        bf ? fmt_num(f.srgb_psnr - bf->srgb_psnr_dir, 1) : "–");
   }
   c.h += "</table>\n";
   // Per light, the main grid's floor beside the main model's error.
