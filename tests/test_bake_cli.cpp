@@ -56,6 +56,37 @@ TEST(BakeCli, HelpShowsDefaultsAndVersion) {
   EXPECT_NE(v.out.find("pano-bake"), std::string::npos);
 }
 
+// -o,--output is every tool's output flag; pano-bake's and pano-relight's old --out is a
+// hidden, deprecated alias (old Makefiles), refused together with -o.
+TEST(BakeCli, OutIsADeprecatedAliasOfOutput) {
+  for (const char* tool : {"pano-bake", "pano-relight"}) {
+    RunResult h = run_tool(tool, {"--help"});
+    EXPECT_NE(h.out.find("-o,--output"), std::string::npos) << tool << h.out;
+    EXPECT_EQ(h.out.find("--out "), std::string::npos) << tool << h.out;
+  }
+  const std::string dir = temp_dir("bake-cli-out"), scene = data_path("good/triangle.gltf");
+  const std::vector<std::string> args = {scene,         "--size", "16x4",     "--grid",
+                                         "latlong:2x2", "--eye",  "0.2,0.2,1"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = args;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return run_tool("pano-bake", a);
+  };
+  RunResult r = with({"--output", dir + "/new", "-q"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = with({"--out", dir + "/old"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("pano-bake: warning: --out is deprecated: use -o,--output"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(slurp(dir + "/old/depth.exr"), slurp(dir + "/new/depth.exr"));
+  r = with({"-o", dir + "/a", "--out", dir + "/b"});  // both: refused
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  r = with({});  // neither: refused, naming the flag
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("-o,--output is required"), std::string::npos) << r.err;
+}
+
 TEST(BakeCli, BadUsageExitsOne) {
   SKIP_WITHOUT_ENGINE();
   std::string out = temp_dir("bake-cli-usage");

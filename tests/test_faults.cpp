@@ -336,7 +336,7 @@ TEST_F(Faults, MaxMemoryRefusedUpFront) {
     EXPECT_NE(r.err.find("--max-memory"), std::string::npos) << c.tool << ": " << r.err;
     EXPECT_FALSE(fs::exists(out)) << c.tool << " wrote " << out;
   }
-  // The cap parses like rebin's --memory (bytes, K, M, G); a bad one is a usage error.
+  // The cap parses like rebin's --max-memory (bytes, K, M, G); a bad one is a usage error.
   RunResult bad =
       run_tool("pano-shfit", {root + "/tiles", "-o", dir + "/bad", "--max-memory", "lots", "-q"});
   EXPECT_EQ(bad.exit_code, 1) << bad.err;

@@ -60,13 +60,22 @@ TEST(Rebin, ExactTileStore) {
 TEST(Rebin, MemoryCapRefusedUpFront) {
   std::string d = test::temp_dir("rebin-mem");
   test::write_synthetic_bake(d + "/bake", 16, 8, "latlong:2x4", test::exact_half_value);
-  auto r = test::run_tool("pano-rebin", {d + "/bake", "-o", d + "/tiles", "--memory", "1M"});
+  auto r = test::run_tool("pano-rebin", {d + "/bake", "-o", d + "/tiles", "--max-memory", "1M"});
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("--memory"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--max-memory"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(d + "/tiles/tiles.json"));
   EXPECT_FALSE(fs::exists(d + "/tiles/tiles.bin"));
-  r = test::run_tool("pano-rebin", {d + "/bake", "-o", d + "/tiles", "--memory", "lots"});
+  r = test::run_tool("pano-rebin", {d + "/bake", "-o", d + "/tiles", "--max-memory", "lots"});
   EXPECT_EQ(r.exit_code, 1) << r.err;
+  // The old name --memory is a hidden, deprecated alias: still the same cap, with a warning.
+  r = test::run_tool("pano-rebin", {d + "/bake", "-o", d + "/tiles", "--memory", "1M"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("pano-rebin: warning: --memory is deprecated: use --max-memory"),
+            std::string::npos)
+      << r.err;
+  r = test::run_tool("pano-rebin", {"--help"});
+  EXPECT_NE(r.out.find("--max-memory"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("--memory"), std::string::npos) << r.out;
   r = test::run_tool("pano-rebin", {d + "/bake", "-o", d + "/tiles", "--tile", "0x16"});
   EXPECT_EQ(r.exit_code, 1) << r.err;
 }

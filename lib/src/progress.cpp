@@ -8,7 +8,7 @@
 namespace pano {
 
 Progress::Progress(std::string label, uint64_t total, bool enabled)
-    : label_(std::move(label)), total_(total), enabled_(enabled && stderr_is_tty()) {
+    : label_(std::move(label)), total_(total), enabled_(enabled) {
   start_ = last_ = std::chrono::steady_clock::now();
 }
 

@@ -144,7 +144,7 @@ RebinStats rebin(const std::string& bake_dir, const std::string& tiles_dir, cons
   if (st.working_set > o.memory)
     throw_usage(
         "estimated working set {} bytes ({} MiB: one band of {} lights, {}x{} pixels, {} "
-        "threads) exceeds --memory/--max-memory {} bytes",
+        "threads) exceeds --max-memory {} bytes",
         st.working_set, (st.working_set + 1048575) >> 20, N, L.width, L.tile_h, threads, o.memory);
 
   // Every ref image checked before anything is written.

@@ -8,6 +8,7 @@
 #include "panorelight/fsutil.hpp"
 #include "panorelight/memlimit.hpp"
 #include "panorelight/parallel.hpp"
+#include "panorelight/progress.hpp"
 
 namespace pano {
 
@@ -21,9 +22,32 @@ Cli::Cli(std::string tool, std::string description) : app(description, tool), to
   app.allow_extras(false);
 }
 
+bool Cli::progress() const {
+  return !quiet && Progress::stderr_is_tty();
+}
+
+CLI::Option* Cli::add_output(std::string& dir, const std::string& help) {
+  return app.add_option("-o,--output", dir, help)->required();
+}
+
+void Cli::deprecated_alias(CLI::Option* current, const std::string& old_name, std::string& var) {
+  CLI::Option* old =
+      app.add_option(old_name, var, "Deprecated name of " + current->get_name(false, true))
+          ->group("");
+  old->excludes(current);
+  if (current->get_required()) {
+    current->required(false);
+    required_.emplace_back(current, old);
+  }
+  aliases_.push_back({current, old, old_name});
+}
+
 int Cli::run(int argc, char** argv, const std::function<void()>& body) {
   try {
     app.parse(argc, argv);
+    for (const auto& [current, old] : required_)
+      if (current->count() == 0 && old->count() == 0)
+        throw CLI::RequiredError(current->get_name(false, true));
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
@@ -35,6 +59,9 @@ int Cli::run(int argc, char** argv, const std::function<void()>& body) {
                  e.what());
     return int(Exit::Usage);
   }
+  for (const Alias& a : aliases_)
+    if (a.old->count() > 0)
+      warn(a.old_name + " is deprecated: use " + a.current->get_name(false, true));
   set_threads(threads);
   install_signal_cleanup();
   keep_freed_memory();

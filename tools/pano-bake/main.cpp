@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
   Options o;
   auto& app = cli.app;
   app.add_option("scene", o.scene, "Scene (.gltf or .glb)")->required();
-  app.add_option("-o,--out", o.out, "Output folder (OUT/bake)")->required();
+  cli.deprecated_alias(cli.add_output(o.out, "Output folder (OUT/bake)"), "--out", o.out);
   app.add_option("--mapping", o.mapping, "Panorama mapping: equirect or cylindrical")
       ->check(CLI::IsMember({"equirect", "cylindrical"}));
   app.add_option("--size", o.size, "Panorama size WxH");
@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
     pano::parse_size(o.tile, b.tile_w, b.tile_h);
     if (o.no_ref && o.tiles.empty() && o.lights.empty())
       cli.warn("--no-ref without --tiles or --lights: only the primary maps are written");
-    pano::Progress progress("lights", 0, cli.progress() && pano::Progress::stderr_is_tty());
+    pano::Progress progress("lights", 0, cli.progress());
     pano::BakeResult r = pano::bake(o.scene, o.out, b, cli.tool(), progress,
                                     [&](const std::string& w) { cli.warn(w); });
     cli.info(fmt::format("{}: {}x{}, {} lights, {} shadow rays, primary {:.2f} s, lights {:.2f} s",

@@ -10,7 +10,7 @@ namespace {
 struct Options {
   std::string input, out;
   std::string tile = "16x16";
-  std::string memory = "1G";
+  std::string max_memory = "1G";
   std::string mosaic;
 };
 }  // namespace
@@ -24,13 +24,13 @@ int main(int argc, char** argv) {
       .add_option("input", o.input,
                   "Bake folder (manifest.json, ref/); with --mosaic also a tile folder")
       ->required();
-  cli.app
-      .add_option("-o,--output", o.out, "Tile store folder; with --mosaic a .exr file or a folder")
-      ->required();
+  cli.add_output(o.out, "Tile store folder; with --mosaic a .exr file or a folder");
   cli.app.add_option("--tile", o.tile, "Tile size WxH in pixels");
-  cli.app.add_option("--memory,--max-memory", o.memory,
-                     "Working-set cap (bytes or K/M/G suffixes, binary); an estimate above it "
-                     "is refused up front with exit 1");
+  cli.deprecated_alias(
+      cli.app.add_option("--max-memory", o.max_memory,
+                         "Working-set cap (bytes or K/M/G suffixes, binary); an estimate above "
+                         "it is refused up front with exit 1"),
+      "--memory", o.max_memory);
   cli.app.add_option("--mosaic", o.mosaic,
                      "X,Y: write pixel (X, Y)'s tile as an image over light directions instead");
   return cli.run(argc, argv, [&] {
@@ -45,8 +45,8 @@ int main(int argc, char** argv) {
     }
     pano::RebinOptions ro;
     pano::parse_tile_size(o.tile, ro.tile_w, ro.tile_h);
-    ro.memory = pano::parse_memory_size(o.memory);
-    pano::Progress bar("rebin", 0, cli.progress() && pano::Progress::stderr_is_tty());
+    ro.memory = pano::parse_memory_size(o.max_memory);
+    pano::Progress bar("rebin", 0, cli.progress());
     pano::RebinStats st = pano::rebin(o.input, o.out, ro, cli.tool(), &bar);
     cli.info(fmt::format(
         "{} lights, {} bands, {:.1f} MiB written in {:.2f} s ({:.1f} MiB/s); "

@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
   app.add_option("maps", job.maps_dir, "SH maps folder: OUT/fit or OUT/pack")->required();
   app.add_option("--lights", job.lights_file,
                  "Light list JSON (default: heldout.json's lights with --compare)");
-  app.add_option("-o,--out", job.out_dir, "Output folder (OUT/relight)")->required();
+  cli.deprecated_alias(cli.add_output(job.out_dir, "Output folder (OUT/relight)"), "--out",
+                       job.out_dir);
   app.add_option("--points", job.points_file,
                  "Intersection map P.X P.Y P.Z A (default: <maps>/points.exr)");
   app.add_option(

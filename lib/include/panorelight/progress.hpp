@@ -1,5 +1,6 @@
 // panorelight — progress reporting. Long work reports through a Progress; tools create a
-// bar on stderr (with ETA) that is quiet with -q or when stderr is not a terminal.
+// bar on stderr (with ETA), enabled by pano::Cli::progress() (tools/common: quiet with -q or
+// when stderr is not a terminal, asked there only).
 #pragma once
 #include <atomic>
 #include <chrono>
@@ -11,7 +12,8 @@ namespace pano {
 
 class Progress {
  public:
-  // enabled=false makes every call a no-op (the default for library users and tests).
+  // enabled=false makes every call a no-op (the default for library users and tests);
+  // enabled=true draws on stderr whatever it is.
   Progress(std::string label = "", uint64_t total = 0, bool enabled = false);
   ~Progress();
   void set_total(uint64_t total, std::string label = "");

@@ -6,7 +6,7 @@
 // and closed; the band of all N images (N × W × tile_h × 3 × 2 bytes: 50 MB for the seed's
 // 1024×256 × 512 lights at 16×16 tiles) is then cut into tiles, written with pwrite, and the
 // next band follows. Memory ≈ band + one tile buffer per thread, independent of the image
-// height; --memory caps it and is checked up front. Pure data movement: the bytes do not
+// height; --max-memory caps it and is checked up front. Pure data movement: the bytes do not
 // depend on the thread count.
 //
 // Checks every ref image before writing: exists, size W×H, channels exactly R G B, and its
@@ -32,7 +32,7 @@ struct RebinOptions {
 struct RebinStats {
   uint64_t bytes_written = 0;  // tiles.bin size
   uint64_t band_bytes = 0;     // one band of every ref image
-  uint64_t working_set = 0;    // the estimate checked against --memory
+  uint64_t working_set = 0;    // the estimate checked against --max-memory
   size_t bands = 0, lights = 0;
   double seconds = 0;
   uint64_t peak_rss = 0;  // peak resident set of this process (VmHWM), bytes
