@@ -88,7 +88,10 @@ void make_out(const std::string& out, const std::string& spec) {
 std::vector<std::pair<size_t, double>> latlong_weights(const LightGrid& gr, glm::dvec3 d) {
   double phi = std::atan2(d.y, d.x);
   if (phi < 0) phi += 2 * kPi;
-  const double theta = std::acos(std::clamp(d.z, -1.0, 1.0));
+  // hemi-latlong: rings uniform in θ' = acos(2 cosθ − 1), below the horizon clamped.
+  const double theta = gr.kind == GridKind::HemiLatLong
+                           ? std::acos(std::clamp(2 * d.z - 1, -1.0, 1.0))
+                           : std::acos(std::clamp(d.z, -1.0, 1.0));
   const double u = phi / (2 * kPi) * gr.n_phi - 0.5;
   const double v = std::clamp(theta / kPi * gr.n_theta - 0.5, 0.0, double(gr.n_theta - 1));
   const int i0 = int(std::floor(u)), j0 = int(std::floor(v));
@@ -129,8 +132,8 @@ std::vector<std::pair<size_t, double>> hull_weights(const LightGrid& gr, glm::dv
 }
 
 Image independent_floor(const std::string& bake, const LightGrid& gr, const Light& L) {
-  const auto w = gr.kind == GridKind::LatLong ? latlong_weights(gr, L.direction)
-                                              : hull_weights(gr, L.direction);
+  const auto w = gr.kind == GridKind::Fibonacci ? hull_weights(gr, L.direction)
+                                                : latlong_weights(gr, L.direction);
   Image out = read_image(bake + "/emissive.exr");
   for (const auto& [j, wj] : w) {
     const Image ref = read_image(bake + "/" + ref_name(j));
@@ -145,7 +148,7 @@ class Floor : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(Floor, EqualsIndependentInterpolationOfTheReferences) {
   const std::string spec = GetParam();
-  const std::string out = test::temp_dir(std::string("floor-") + (spec[0] == 'l' ? "ll" : "fib"));
+  const std::string out = test::temp_dir(std::string("floor-") + spec.substr(0, 3));
   make_out(out, spec);
   const FloorEval f = evaluate_floor(out + "/tiles", "", true);
   EXPECT_EQ(f.spec, spec);
@@ -167,7 +170,10 @@ TEST_P(Floor, EqualsIndependentInterpolationOfTheReferences) {
     const CompareStats s = compare_images(ind, truth, hit_mask(pts, ""));
     EXPECT_NEAR(f.stats[k].srgb_psnr, s.srgb_psnr, 1e-3);
     EXPECT_NEAR(f.stats[k].rel_rmse, s.rel_rmse, 1e-5);
-    EXPECT_GT(s.srgb_psnr, 20.0);  // a smooth function: the interpolation is close
+    // A smooth function: the interpolation is close (not below the hemisphere's horizon).
+    if (ls[f.heldout[k]].direction.z > 0 || !gr.hemisphere()) {
+      EXPECT_GT(s.srgb_psnr, 20.0) << spec << " light " << f.heldout[k];
+    }
     s_srgb += s.srgb_psnr;
   }
   EXPECT_NEAR(f.srgb_psnr, s_srgb / 4, 1e-3);
@@ -179,7 +185,8 @@ TEST_P(Floor, EqualsIndependentInterpolationOfTheReferences) {
   EXPECT_EQ(j["lights"].size(), 4u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Grids, Floor, ::testing::Values("latlong:4x8", "fibonacci:24"));
+INSTANTIATE_TEST_SUITE_P(Grids, Floor,
+                         ::testing::Values("latlong:4x8", "fibonacci:24", "hemi-latlong:3x8"));
 
 TEST(FloorBad, TilesOfAnotherBakeRefused) {
   const std::string out = test::temp_dir("floor-bad");
