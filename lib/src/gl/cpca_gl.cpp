@@ -36,6 +36,52 @@ std::string cpca_layout_name(CpcaFunctionLayout l) {
                                        : (l == CpcaFunctionLayout::Single ? "single" : "packed");
 }
 
+double srgb8_decode_error(double* max_abs) {
+  std::vector<uint8_t> q(256 * 3);
+  for (int i = 0; i < 256; ++i)
+    q[size_t(i) * 3] = q[size_t(i) * 3 + 1] = q[size_t(i) * 3 + 2] = uint8_t(i);
+  Name tex = make_texture(GL_TEXTURE_2D);
+  glTextureStorage2D(tex.id(), 1, GL_SRGB8, 256, 1);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage2D(tex.id(), 0, 0, 0, 256, 1, GL_RGB, GL_UNSIGNED_BYTE, q.data());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  FloatTarget t;
+  t.create(256, 1);
+  Name prog = make_program(fullscreen_vs(), R"(#version 450 core
+layout(binding = 0) uniform sampler2D uTex;
+out vec4 oColor;
+void main() { oColor = vec4(texelFetch(uTex, ivec2(gl_FragCoord.xy), 0).rgb, 1.0); }
+)",
+                           "sRGB decode check");
+  Name vao = make_vertex_array();
+  GLint vp[4];
+  glGetIntegerv(GL_VIEWPORT, vp);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.fbo.id());
+  glViewport(0, 0, 256, 1);
+  glDisable(GL_BLEND);
+  glUseProgram(prog.id());
+  glBindVertexArray(vao.id());
+  glBindTextureUnit(0, tex.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  glViewport(vp[0], vp[1], vp[2], vp[3]);
+  Image img = t.read_rgb();
+  const double floor = srgb_to_linear(1.0f / 255.0f);
+  double worst = 0, worst_abs = 0;
+  for (int i = 0; i < 256; ++i) {
+    const double ref = srgb_to_linear(float(i) / 255.0f);
+    for (int c = 0; c < 3; ++c) {
+      double e = std::abs(double(img.data[size_t(i) * 3 + size_t(c)]) - ref) / std::max(ref, floor);
+      if (!std::isfinite(e)) e = INFINITY;
+      worst = std::max(worst, e);
+      worst_abs = std::max(worst_abs, std::abs(double(img.data[size_t(i) * 3 + size_t(c)]) - ref));
+    }
+  }
+  check_gl("sRGB decode check");
+  if (max_abs) *max_abs = worst_abs;
+  return worst;
+}
+
 namespace {
 
 const char* kCpcaFs = R"(
@@ -127,52 +173,6 @@ const char* kLookupPacked = R"(    v = 0.0;
       }
     }
 )";
-
-// 256 texels of codes 0..255 in an SRGB8 texture, decoded by this GL (texelFetch) into a float
-// target: the largest |decoded − srgb_to_linear(q/255)| relative to max(value, 1/255 decoded).
-double measure_srgb_decode() {
-  std::vector<uint8_t> q(256 * 3);
-  for (int i = 0; i < 256; ++i)
-    q[size_t(i) * 3] = q[size_t(i) * 3 + 1] = q[size_t(i) * 3 + 2] = uint8_t(i);
-  Name tex = make_texture(GL_TEXTURE_2D);
-  glTextureStorage2D(tex.id(), 1, GL_SRGB8, 256, 1);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTextureSubImage2D(tex.id(), 0, 0, 0, 256, 1, GL_RGB, GL_UNSIGNED_BYTE, q.data());
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  FloatTarget t;
-  t.create(256, 1);
-  Name prog = make_program(fullscreen_vs(), R"(#version 450 core
-layout(binding = 0) uniform sampler2D uTex;
-out vec4 oColor;
-void main() { oColor = vec4(texelFetch(uTex, ivec2(gl_FragCoord.xy), 0).rgb, 1.0); }
-)",
-                           "sRGB decode check");
-  Name vao = make_vertex_array();
-  GLint vp[4];
-  glGetIntegerv(GL_VIEWPORT, vp);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.fbo.id());
-  glViewport(0, 0, 256, 1);
-  glDisable(GL_BLEND);
-  glUseProgram(prog.id());
-  glBindVertexArray(vao.id());
-  glBindTextureUnit(0, tex.id());
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-  glViewport(vp[0], vp[1], vp[2], vp[3]);
-  Image img = t.read_rgb();
-  const double floor = srgb_to_linear(1.0f / 255.0f);
-  double worst = 0;
-  for (int i = 0; i < 256; ++i) {
-    const double ref = srgb_to_linear(float(i) / 255.0f);
-    for (int c = 0; c < 3; ++c) {
-      double e = std::abs(double(img.data[size_t(i) * 3 + size_t(c)]) - ref) / std::max(ref, floor);
-      if (!std::isfinite(e)) e = INFINITY;
-      worst = std::max(worst, e);
-    }
-  }
-  check_gl("sRGB decode check");
-  return worst;
-}
 
 // The unorm codes q (0..Q) whose q/Q (float) are exactly `v`, or empty when one is not.
 std::vector<uint16_t> unorm_codes(const std::vector<float>& v, uint32_t Q, float scale = 1.0f) {
@@ -295,7 +295,7 @@ CpcaPass::CpcaPass(const CpcaModel& m, const CpcaGlOptions& o) : impl_(std::make
           q[i] = b;
       }
       if (!q.empty()) {
-        s.layout.srgb_decode_error = measure_srgb_decode();
+        s.layout.srgb_decode_error = srgb8_decode_error();
         if (!(s.layout.srgb_decode_error <= 1e-4)) q.clear();
       }
     } else if (u16) {

@@ -234,10 +234,13 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
             const CpcaGlLayout& lay = r.cpca()->layout();
             b["clusters"] = d.cpca.clusters;
             b["variant"] = t == LightType::Point ? "lookup" : cpca_directional_name(v);
-            b["textures"] = {
-                {"coefficients", lay.coeff_format}, {"colour", lay.colour_format},
-                {"functions", lay.function_format}, {"function_layers", lay.function_layers},
-                {"max_layers", lay.max_layers},     {"bytes", lay.texture_bytes}};
+            b["textures"] = {{"coefficients", lay.coeff_format},
+                             {"colour", lay.colour_format},
+                             {"functions", lay.function_format},
+                             {"function_layers", lay.function_layers},
+                             {"max_layers", lay.max_layers},
+                             {"bytes", lay.texture_bytes},
+                             {"srgb_decode_error", lay.srgb_decode_error}};
           }
           out(b.dump());
         }

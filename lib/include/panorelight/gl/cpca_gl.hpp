@@ -97,4 +97,9 @@ class CpcaPass {
   std::unique_ptr<Impl> impl_;
 };
 
+// This GL's decode of the 256 SRGB8 codes (texelFetch into a float target) against image.hpp's
+// srgb_to_linear(q/255): the largest error relative to max(value, decode of code 1); the
+// largest absolute error in *max_abs. Needs a current context.
+double srgb8_decode_error(double* max_abs = nullptr);
+
 }  // namespace pano::gl
