@@ -1,0 +1,260 @@
+// Clustered PCA (cpca.hpp) through the tools: the Lambertian sphere's closed form at off-grid
+// lights (as the SH chain reproduces Funk–Hecke), a hard-shadow scene where it must beat SH
+// k = 16 at no more bytes, the same bytes at any thread count, and bad input.
+#include <gtest/gtest.h>
+
+#include <glm/geometric.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "panorelight/cpca.hpp"
+#include "panorelight/error.hpp"
+#include "panorelight/fsutil.hpp"
+#include "panorelight/hash.hpp"
+#include "panorelight/image.hpp"
+#include "panorelight/metadata.hpp"
+#include "panorelight/model.hpp"
+#include "panorelight/pack.hpp"
+#include "testutil.hpp"
+
+using namespace pano;
+namespace fs = std::filesystem;
+
+namespace {
+
+::testing::AssertionResult tool_ok(const std::string& tool, const std::vector<std::string>& args) {
+  return test::exited_ok(test::run_tool(tool, args), tool);
+}
+
+// A Lambertian sphere seen from outside (direct light only), baked on latlong:16x32.
+const std::string& sphere_tiles() {
+  static const std::string d = [] {
+    std::string dir = test::temp_dir("cpca-sphere");
+    EXPECT_TRUE(tool_ok("pano-scenegen", {"sphere", "-o", dir + "/sphere.gltf", "--lambert",
+                                          "--albedo", "0.8,0.5,0.25"}));
+    EXPECT_TRUE(tool_ok("pano-bake", {dir + "/sphere.gltf", "-o", dir + "/bake", "--mapping",
+                                      "equirect", "--size", "96x48", "--grid", "latlong:16x32",
+                                      "--eye", "0,0,1.8", "-q"}));
+    EXPECT_TRUE(tool_ok("pano-rebin", {dir + "/bake", "-o", dir + "/tiles", "-q"}));
+    return dir;
+  }();
+  return d;
+}
+
+// Relative RMS error (over hit pixels, channels and `dirs`) of a model against the closed
+// form a·max(0, N·L), with N and a from the bake's normals and albedo.
+double lambert_error(const RelightModel& m, const std::string& bake,
+                     const std::vector<glm::dvec3>& dirs) {
+  Image pts = read_image(bake + "/points.exr"), nrm = read_image(bake + "/normals.exr"),
+        alb = read_image(bake + "/albedo.exr");
+  const int ia = pts.channel_index("A");
+  const int in[3] = {nrm.channel_index("N.X"), nrm.channel_index("N.Y"), nrm.channel_index("N.Z")};
+  const int ic[3] = {alb.channel_index("R"), alb.channel_index("G"), alb.channel_index("B")};
+  double e2 = 0, t = 0;
+  size_t n = 0;
+  for (const glm::dvec3& d : dirs) {
+    Light l;
+    l.direction = glm::normalize(d);
+    RelightAccum acc(m.width, m.height);
+    m.add_directional(l, acc);
+    Image img = acc.to_image({}, false);
+    for (int y = 0; y < m.height; ++y)
+      for (int x = 0; x < m.width; ++x) {
+        if (pts.px(x, y)[ia] != 1.0f) continue;
+        const float* N = nrm.px(x, y);
+        const double c = std::max(0.0, N[in[0]] * l.direction.x + N[in[1]] * l.direction.y +
+                                           N[in[2]] * l.direction.z);
+        for (int ch = 0; ch < 3; ++ch) {
+          const double truth = alb.px(x, y)[ic[ch]] * c, v = img.px(x, y)[ch];
+          e2 += (v - truth) * (v - truth);
+          t += truth;
+          ++n;
+        }
+      }
+  }
+  return std::sqrt(e2 / double(n)) / (t / double(n));
+}
+
+const std::vector<glm::dvec3> kOffGrid = {{0.3, 0.2, 0.93}, {-0.6, 0.5, 0.62}, {0.1, -0.8, 0.59},
+                                          {0.9, 0.05, 0.4}, {-0.2, -0.3, 0.93}};
+
+double mean_srgb_psnr(const std::string& compare_json) {
+  json j = read_json_file(compare_json);
+  double s = 0;
+  for (const auto& l : j["lights"]) s += l["psnr_srgb"].get<double>();
+  return s / double(j["lights"].size());
+}
+
+}  // namespace
+
+// Relative RMS error against a·max(0, N·L) at 5 off-grid lights (measured here: SH k = 16
+// 0.059 — the clamped cosine's bands above 3, which SH k = 16 drops, ring most at the
+// terminator; CPCA 16 clusters x 3 terms 0.012 as a float fit and as a u8 pack). Tolerances:
+// SH 0.07, CPCA 0.02 and never worse than SH. CPCA's error sources: the bilinear
+// interpolation of max(0, N·L) between 11.25° grid lights, its truncation, half tiles.
+TEST(Cpca, LambertianSphereMatchesClosedFormAsShDoes) {
+  const std::string d = sphere_tiles();
+  ASSERT_TRUE(tool_ok("pano-fit", {d + "/tiles", "-o", d + "/fit-sh", "--basis", "sh", "-k", "16",
+                                   "-q"}));
+  ASSERT_TRUE(tool_ok("pano-fit", {d + "/tiles", "-o", d + "/fit-cpca", "--basis", "cpca",
+                                   "--clusters", "16", "--terms", "3", "-q"}));
+  ASSERT_TRUE(tool_ok("pano-pack", {d + "/fit-cpca", "-o", d + "/pack-cpca", "--format", "u8",
+                                    "-q"}));
+  const double sh = lambert_error(*load_model(d + "/fit-sh"), d + "/bake", kOffGrid);
+  const double fit = lambert_error(*load_model(d + "/fit-cpca"), d + "/bake", kOffGrid);
+  const double pack = lambert_error(*load_model(d + "/pack-cpca"), d + "/bake", kOffGrid);
+  std::printf("Lambertian sphere, relative RMS vs a max(0, N.L): sh k=16 %.4f, cpca fit %.4f, "
+              "cpca u8 pack %.4f\n",
+              sh, fit, pack);
+  EXPECT_LT(sh, 0.07);
+  EXPECT_LT(fit, 0.02);
+  EXPECT_LT(pack, 0.02);
+  EXPECT_LE(fit, sh);
+  EXPECT_LE(pack, sh);
+  json fj = read_json_file(d + "/fit-cpca/fit.json");
+  EXPECT_EQ(fj["basis"], "cpca");
+  EXPECT_EQ(fj["clusters"], 16);
+  EXPECT_EQ(fj["terms"], 3);
+  EXPECT_EQ(model_basis(d + "/pack-cpca"), "cpca");
+}
+
+TEST(Cpca, SameBytesAtAnyThreadCount) {
+  const std::string d = sphere_tiles();
+  for (const char* t : {"1", "2"})
+    ASSERT_TRUE(tool_ok("pano-fit", {d + "/tiles", "-o", d + "/fit-t" + std::string(t), "--basis",
+                                     "cpca", "--clusters", "12", "--terms", "2", "--threads", t,
+                                     "-q"}));
+  for (const char* f : {"fit.json", "cpca.exr", "bases.exr"})
+    EXPECT_EQ(read_file(d + "/fit-t1/" + f), read_file(d + "/fit-t2/" + f)) << f;
+}
+
+// Hard shadows: a sphere over a plane under 6 off-grid suns; the shadow edges are what SH
+// rings on. CPCA (24 clusters x 4 terms, u8) must beat SH k = 16 (u8) by ≥ 2 dB mean sRGB
+// PSNR at no more bytes on disk (measured here: SH 19.26 dB at 28,812 bytes, CPCA 22.26 dB
+// at 27,158 bytes).
+TEST(Cpca, BeatsShOnHardShadowsAtEqualBytes) {
+  const std::string d = test::temp_dir("cpca-shadow");
+  {
+    std::ofstream f(d + "/lights.json");
+    f << R"({"lights": [)"
+         R"({"type": "directional", "direction": [0.3, 0.9, 0.2]},)"
+         R"({"type": "directional", "direction": [-0.5, 0.7, 0.4]},)"
+         R"({"type": "directional", "direction": [0.6, 0.6, -0.5]},)"
+         R"({"type": "directional", "direction": [-0.1, 0.8, -0.6]},)"
+         R"({"type": "directional", "direction": [0.75, 0.45, 0.3]},)"
+         R"({"type": "directional", "direction": [-0.7, 0.5, -0.3]}]})";
+  }
+  ASSERT_TRUE(tool_ok("pano-scenegen", {"sphere-plane", "-o", d + "/scene.gltf", "--plane-size",
+                                        "8", "--center", "0,1.2,0", "--plane-lambert", "--lambert"}));
+  ASSERT_TRUE(tool_ok("pano-bake", {d + "/scene.gltf", "-o", d + "/bake", "--mapping",
+                                    "equirect", "--size", "128x64", "--grid", "latlong:16x32",
+                                    "--eye", "0,3.2,2.5", "--lights", d + "/lights.json", "-q"}));
+  ASSERT_TRUE(tool_ok("pano-rebin", {d + "/bake", "-o", d + "/tiles", "-q"}));
+  ASSERT_TRUE(tool_ok("pano-fit", {d + "/tiles", "-o", d + "/fit-sh", "-k", "16", "-q"}));
+  ASSERT_TRUE(tool_ok("pano-fit", {d + "/tiles", "-o", d + "/fit-cpca", "--basis", "cpca",
+                                   "--clusters", "24", "--terms", "4", "-q"}));
+  for (const char* b : {"sh", "cpca"}) {
+    const std::string s(b);
+    ASSERT_TRUE(tool_ok("pano-pack", {d + "/fit-" + s, "-o", d + "/pack-" + s, "-q"}));
+    ASSERT_TRUE(tool_ok("pano-relight", {d + "/pack-" + s, "--compare", d + "/bake/heldout",
+                                         "--out", d + "/rel-" + s, "-q"}));
+  }
+  const double sh = mean_srgb_psnr(d + "/rel-sh/compare.json");
+  const double cp = mean_srgb_psnr(d + "/rel-cpca/compare.json");
+  const uint64_t sh_bytes = read_json_file(d + "/pack-sh/pack.json")["size_on_disk"];
+  const uint64_t cp_bytes = read_json_file(d + "/pack-cpca/pack.json")["size_on_disk"];
+  std::printf("hard shadows: sh k=16 u8 %.2f dB at %llu bytes, cpca 24x4 u8 %.2f dB at %llu "
+              "bytes\n",
+              sh, (unsigned long long)sh_bytes, cp, (unsigned long long)cp_bytes);
+  EXPECT_LE(cp_bytes, sh_bytes);
+  EXPECT_GE(cp - sh, 2.0);
+}
+
+// Bad input: exit 2 naming the file, and nothing written.
+TEST(Cpca, BadInputIsRefusedNamingTheFile) {
+  const std::string d = sphere_tiles();
+  ASSERT_TRUE(tool_ok("pano-fit", {d + "/tiles", "-o", d + "/bad-fit", "--basis", "cpca",
+                                   "--clusters", "8", "--terms", "2", "-q"}));
+  ASSERT_TRUE(tool_ok("pano-pack", {d + "/bad-fit", "-o", d + "/bad-pack", "-q"}));
+  auto refused = [&](const std::string& tool, const std::vector<std::string>& args, int code,
+                     const std::string& names, const std::string& out) {
+    test::RunResult r = test::run_tool(tool, args);
+    EXPECT_EQ(r.exit_code, code) << tool << ": " << r.err;
+    EXPECT_NE(r.err.find(names), std::string::npos) << r.err;
+    if (!out.empty()) {
+      EXPECT_FALSE(fs::exists(out)) << out << " was written";
+    }
+  };
+  // Terms or clusters out of range: usage (exit 1).
+  refused("pano-fit", {d + "/tiles", "-o", d + "/x1", "--basis", "cpca", "--terms", "0"}, 1,
+          "--terms", d + "/x1");
+  refused("pano-fit", {d + "/tiles", "-o", d + "/x2", "--basis", "cpca", "--clusters", "0"}, 1,
+          "--clusters", d + "/x2");
+  refused("pano-fit", {d + "/tiles", "-o", d + "/x3", "--basis", "cpca", "--terms", "600"}, 1,
+          "--terms", d + "/x3");
+  refused("pano-fit", {d + "/tiles", "-o", d + "/x4", "--basis", "pca"}, 1, "pca", d + "/x4");
+  // A missing basis file.
+  fs::copy(d + "/bad-fit", d + "/no-bases", fs::copy_options::recursive);
+  fs::remove(d + "/no-bases/bases.exr");
+  refused("pano-pack", {d + "/no-bases", "-o", d + "/x5"}, 3, "bases.exr", d + "/x5/pack.json");
+  refused("pano-relight", {d + "/no-bases", "--compare", d + "/bake/heldout", "--out", d + "/x6"},
+          3, "bases.exr", d + "/x6/relight.json");
+  // Bases from another fit (another bake: its stamp differs).
+  fs::copy(d + "/bad-fit", d + "/mixed", fs::copy_options::recursive);
+  {
+    Image b = read_image(d + "/mixed/bases.exr");
+    b.meta["bake_hash"] = "ffffffffffffffff";
+    write_image(d + "/mixed/bases.exr", b, WriteOptions{PixelType::Float});
+  }
+  refused("pano-pack", {d + "/mixed", "-o", d + "/x7"}, 2, "bases.exr", d + "/x7/pack.json");
+  // A cluster id out of range.
+  fs::copy(d + "/bad-fit", d + "/bad-id", fs::copy_options::recursive);
+  {
+    Image px = read_image(d + "/bad-id/cpca.exr");
+    px.data[px.channel_index("cluster")] = 8.0f;  // pixel (0, 0), 8 clusters: ids 0..7
+    write_image(d + "/bad-id/cpca.exr", px, WriteOptions{PixelType::Float});
+  }
+  refused("pano-pack", {d + "/bad-id", "-o", d + "/x8"}, 2, "cpca.exr", d + "/x8/pack.json");
+  // Terms in fit.json that disagree with cpca.exr's channels.
+  fs::copy(d + "/bad-fit", d + "/bad-terms", fs::copy_options::recursive);
+  {
+    json fj = read_json_file(d + "/bad-terms/fit.json");
+    fj["terms"] = 3;
+    write_json_file(d + "/bad-terms/fit.json", fj);
+  }
+  refused("pano-relight", {d + "/bad-terms", "--compare", d + "/bake/heldout", "--out", d + "/x9"},
+          2, "cpca.exr", d + "/x9/relight.json");
+  // A pack whose basis the reader does not know.
+  fs::copy(d + "/bad-pack", d + "/alien", fs::copy_options::recursive);
+  {
+    json pj = read_json_file(d + "/alien/pack.json");
+    pj["basis"] = "wavelet";
+    write_json_file(d + "/alien/pack.json", pj);
+  }
+  refused("pano-relight", {d + "/alien", "--compare", d + "/bake/heldout", "--out", d + "/x10"},
+          2, "pack.json", d + "/x10/relight.json");
+  // A cpca pack's cluster ids out of range (PNG edited): named.
+  fs::copy(d + "/bad-pack", d + "/alien-id", fs::copy_options::recursive);
+  {
+    std::vector<uint16_t> ids = read_png_raw(d + "/alien-id/cluster.png", 96, 48, 1, 8);
+    ids[5] = 200;
+    write_png_raw(d + "/alien-id/cluster.png", 96, 48, 1, 8, ids, 9);
+    json pj = read_json_file(d + "/alien-id/pack.json");  // keep the hashes consistent
+    for (auto& f : pj["files"])
+      if (f["name"] == "cluster.png") f["hash"] = hash_file(d + "/alien-id/cluster.png");
+    write_json_file(d + "/alien-id/pack.json", pj);
+  }
+  refused("pano-relight", {d + "/alien-id", "--compare", d + "/bake/heldout", "--out",
+                           d + "/x11"},
+          2, "cluster.png", d + "/x11/relight.json");
+  // Gauss and Fibonacci grids: refused with a reason.
+  std::string g = test::temp_dir("cpca-fib");
+  ASSERT_TRUE(tool_ok("pano-bake", {d + "/sphere.gltf", "-o", g + "/bake", "--mapping", "equirect",
+                                    "--size", "16x8", "--grid", "fibonacci:64", "--eye", "0,0,1.8",
+                                    "-q"}));
+  ASSERT_TRUE(tool_ok("pano-rebin", {g + "/bake", "-o", g + "/tiles", "-q"}));
+  refused("pano-fit", {g + "/tiles", "-o", g + "/fit", "--basis", "cpca"}, 2, "lat-long grid",
+          g + "/fit/fit.json");
+}
