@@ -12,6 +12,7 @@
 #include "panorelight/fsutil.hpp"
 #include "panorelight/hash.hpp"
 #include "panorelight/image.hpp"
+#include "panorelight/parse.hpp"
 #include "panorelight/scene.hpp"
 #include "panorelight/shading.hpp"
 #include "testutil.hpp"

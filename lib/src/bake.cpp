@@ -34,15 +34,6 @@ json light_json(const Light& l) {
   return lights_to_json({l})["lights"][0];
 }
 
-void check_compression(const std::string& c) {
-  static const char* ok[] = {"zip",   "zips",  "piz",   "rle",   "none",  "zip:1", "zip:2",
-                             "zip:3", "zip:4", "zip:5", "zip:6", "zip:7", "zip:8", "zip:9"};
-  for (const char* k : ok)
-    if (c == k) return;
-  throw_usage("EXR compression '{}' is not one of the lossless zip[:level], zips, piz, rle, none",
-              c);
-}
-
 WriteOptions write_opts(PixelType t, const std::string& compression) {
   WriteOptions w;
   w.type = t;
@@ -158,7 +149,7 @@ HeldoutLights gather_heldout(const Scene& scene, const std::string& scene_file,
 BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const std::string& out_dir,
                       const BakeOptions& o, const std::string& tool, Progress& progress,
                       const WarnFn& warn) {
-  check_compression(o.compression);
+  check_lossless_exr_compression(o.compression);
   BakeResult res;
   BakeManifest& m = res.manifest;
   m.scene_file = scene_file;
@@ -220,11 +211,10 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
   check_writable_dir(out_dir);
   std::error_code ec;
   fs::remove(fs::path(out_dir) / "manifest.json", ec);
-  if (o.write_ref) make_dirs((fs::path(out_dir) / "ref").string());
-  if (!heldout.empty() || !held.envs.empty()) make_dirs((fs::path(out_dir) / "heldout").string());
+  if (o.write_ref) make_dirs(path_join(out_dir, "ref"));
+  if (!heldout.empty() || !held.envs.empty()) make_dirs(path_join(out_dir, "heldout"));
   // Temporaries a killed (kill -9) earlier run left behind.
-  for (const char* sub : {"", "ref", "heldout"})
-    remove_stale_temporaries((fs::path(out_dir) / sub).string());
+  for (const char* sub : {"", "ref", "heldout"}) remove_stale_temporaries(path_join(out_dir, sub));
 
   auto t0 = std::chrono::steady_clock::now();
   Baker baker(scene, m.pano, m.eye);
@@ -246,7 +236,7 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
   base_meta["orientation"] = orientation_to_json(m.pano.orientation);
   base_meta["params"] = m.params;
 
-  auto path = [&](const std::string& rel) { return (fs::path(out_dir) / rel).string(); };
+  auto path = [&](const std::string& rel) { return path_join(out_dir, rel); };
   auto write_map = [&](const std::string& name, std::vector<std::string> ch, const char* what,
                        const std::function<void(size_t, float*)>& fill) {
     Image img(W, H, std::move(ch));

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "panorelight/error.hpp"
+#include "panorelight/fsutil.hpp"
 #include "panorelight/hash.hpp"
 #include "panorelight/metadata.hpp"
 #include "panorelight/parallel.hpp"
@@ -169,7 +170,7 @@ json bake_environments(const Baker& baker, const std::vector<EnvLight>& envs,
                        const std::string& compression, uint64_t* rays) {
   json out = json::array();
   const PrimaryData& d = baker.primary();
-  auto path = [&](const std::string& rel) { return (fs::path(out_dir) / rel).string(); };
+  auto path = [&](const std::string& rel) { return path_join(out_dir, rel); };
   WriteOptions wo;
   wo.type = PixelType::Float;
   wo.compression = compression;

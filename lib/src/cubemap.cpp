@@ -235,7 +235,7 @@ json write_ycube(const std::string& out_dir, const YcubeOptions& o, const std::s
   uint64_t total = 0;
   for (int i = 0; i < k; ++i) {
     std::string name = fmt::format("Y{:02d}.{}", i, o.format == YcubeFormat::Float ? "exr" : "png");
-    std::string path = (std::filesystem::path(out_dir) / name).string();
+    std::string path = path_join(out_dir, name);
     json m{{"i", i}, {"file", name}};
     if (o.format == YcubeFormat::Float) {
       Image img(s, 6 * s, {"Y"});
@@ -283,7 +283,7 @@ json write_ycube(const std::string& out_dir, const YcubeOptions& o, const std::s
   j["maps"] = maps;
   j["files"] = files;
   j["size_on_disk"] = total;
-  write_json_file((std::filesystem::path(out_dir) / "ycube.json").string(), j);
+  write_json_file(path_join(out_dir, "ycube.json"), j);
   return j;
 }
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "panorelight/error.hpp"
+#include "panorelight/fsutil.hpp"
 #include "panorelight/manifest.hpp"
 #include "panorelight/metadata.hpp"
 #include "panorelight/parallel.hpp"
@@ -17,10 +18,6 @@ namespace fs = std::filesystem;
 namespace pano {
 
 namespace {
-
-std::string join(const std::string& a, const std::string& b) {
-  return (fs::path(a) / b).string();
-}
 
 nlohmann::ordered_json num_json(double v) {
   return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
@@ -95,12 +92,13 @@ FloorEval evaluate_floor(const std::string& tiles_dir, const std::string& bake_d
   f.spec = tiles.bake().grid.spec();
   f.grid_lights = tiles.bake().grid.size();
   if (f.bake_dir.empty())
-    throw_input(join(tiles_dir, "tiles.json"), "no bake folder recorded: give the bake folder");
+    throw_input(path_join(tiles_dir, "tiles.json"),
+                "no bake folder recorded: give the bake folder");
   const BakeManifest m = read_manifest(f.bake_dir);
   if (m.bake_hash != tiles.bake().bake_hash)
-    throw_input(join(tiles_dir, "tiles.json"), "tiles of bake {}, but {} is bake {}",
+    throw_input(path_join(tiles_dir, "tiles.json"), "tiles of bake {}, but {} is bake {}",
                 tiles.bake().bake_hash, f.bake_dir, m.bake_hash);
-  const std::string hj_path = join(f.bake_dir, "heldout/heldout.json");
+  const std::string hj_path = path_join(f.bake_dir, "heldout/heldout.json");
   if (!fs::exists(hj_path)) return f;
   const nlohmann::ordered_json hj = read_json_file(hj_path);
   std::vector<Light> all;
@@ -115,14 +113,14 @@ FloorEval evaluate_floor(const std::string& tiles_dir, const std::string& bake_d
   if (dir.empty()) return f;
 
   const TileLayout& L = tiles.layout();
-  const std::string pts_path = join(f.bake_dir, "points.exr");
+  const std::string pts_path = path_join(f.bake_dir, "points.exr");
   const Image points = read_image(pts_path);
   if (points.width != L.width || points.height != L.height)
     throw_input(pts_path, "size {}x{}, the tiles are {}x{}", points.width, points.height, L.width,
                 L.height);
   const PixelMask mask = hit_mask(points, pts_path);
   std::vector<float> emissive;
-  const std::string em_path = join(f.bake_dir, "emissive.exr");
+  const std::string em_path = path_join(f.bake_dir, "emissive.exr");
   if (fs::exists(em_path)) {
     const Image e = read_image(em_path);
     if (e.width != L.width || e.height != L.height)
@@ -138,7 +136,7 @@ FloorEval evaluate_floor(const std::string& tiles_dir, const std::string& bake_d
   double s_srgb = 0, s_psnr = 0, s_rel = 0, s_rmse = 0, s_ssim = 0;
   int n = 0;
   for (size_t k = 0; k < dir.size(); ++k) {
-    const std::string tp = join(f.bake_dir, heldout_name(f.heldout[k]));
+    const std::string tp = path_join(f.bake_dir, heldout_name(f.heldout[k]));
     const Image truth = read_image(tp);
     if (truth.width != L.width || truth.height != L.height || truth.nch() < 3)
       throw_input(tp, "size {}x{} ({} channels), the tiles are {}x{}", truth.width, truth.height,

@@ -84,6 +84,10 @@ void install_signal_cleanup() {
   sigaction(SIGHUP, &sa, nullptr);
 }
 
+std::string path_join(const std::string& dir, const std::string& name) {
+  return (fs::path(dir) / name).string();
+}
+
 void write_file_atomic(const std::string& path, std::string_view bytes) {
   AtomicFile af(path);
   {
@@ -134,7 +138,7 @@ int remove_stale_temporaries(const std::string& dir) {
 }
 
 void check_writable_dir(const std::string& dir) {
-  std::string probe = (fs::path(dir) / (".pano-probe." + std::to_string(getpid()))).string();
+  std::string probe = path_join(dir, ".pano-probe." + std::to_string(getpid()));
   int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) throw_io(dir, "output folder is not writable: {}", errno_text());
   ::close(fd);

@@ -15,6 +15,20 @@
 
 namespace pano {
 
+const std::vector<std::string>& lossless_exr_compressions() {
+  static const std::vector<std::string> all = {"zip",   "zips",  "piz",   "rle",   "none",
+                                               "zip:1", "zip:2", "zip:3", "zip:4", "zip:5",
+                                               "zip:6", "zip:7", "zip:8", "zip:9"};
+  return all;
+}
+
+void check_lossless_exr_compression(const std::string& c) {
+  for (const std::string& k : lossless_exr_compressions())
+    if (c == k) return;
+  throw_usage("EXR compression '{}' is not one of the lossless zip[:level], zips, piz, rle, none",
+              c);
+}
+
 int Image::channel_index(const std::string& name) const {
   for (size_t i = 0; i < channels.size(); ++i)
     if (channels[i] == name) return int(i);

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "panorelight/error.hpp"
+#include "panorelight/fsutil.hpp"
 #include "panorelight/hash.hpp"
 #include "panorelight/metadata.hpp"
 
@@ -100,12 +101,11 @@ nlohmann::ordered_json manifest_to_json(const BakeManifest& m, const std::string
 }
 
 void write_manifest(const std::string& bake_dir, const BakeManifest& m, const std::string& tool) {
-  write_json_file((std::filesystem::path(bake_dir) / "manifest.json").string(),
-                  manifest_to_json(m, tool));
+  write_json_file(path_join(bake_dir, "manifest.json"), manifest_to_json(m, tool));
 }
 
 BakeManifest read_manifest(const std::string& bake_dir) {
-  std::string file = (std::filesystem::path(bake_dir) / "manifest.json").string();
+  std::string file = path_join(bake_dir, "manifest.json");
   json j = read_json_file(file);
   if (!j.is_object()) throw_input(file, "not a bake manifest (not a JSON object)");
   if (require_string(j, "format", file) != kFormat)

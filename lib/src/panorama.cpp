@@ -9,6 +9,7 @@
 #include <glm/matrix.hpp>
 
 #include "panorelight/error.hpp"
+#include "panorelight/parse.hpp"
 
 namespace pano {
 
@@ -76,17 +77,7 @@ std::string rotation_problem(const glm::dmat3& r) {
 }
 
 void parse_size(const std::string& s, int& w, int& h) {
-  size_t x = s.find('x');
-  auto num = [&](const std::string& t) {
-    if (t.empty() || t.size() > 5 || t.find_first_not_of("0123456789") != std::string::npos)
-      throw_usage("bad size '{}': expected WxH, e.g. 1024x256", s);
-    int v = std::stoi(t);
-    if (v < 1 || v > 16384) throw_usage("bad size '{}': each side must be 1..16384", s);
-    return v;
-  };
-  if (x == std::string::npos) throw_usage("bad size '{}': expected WxH, e.g. 1024x256", s);
-  w = num(s.substr(0, x));
-  h = num(s.substr(x + 1));
+  parse_wxh(s, w, h, "size", 16384, "1024x256");
 }
 
 }  // namespace pano

@@ -3,7 +3,6 @@
 #include "panorelight/rebin.hpp"
 
 #include <OpenImageIO/imageio.h>
-#include <sys/resource.h>
 
 #include <chrono>
 #include <cmath>
@@ -16,6 +15,7 @@
 #include "panorelight/fsutil.hpp"
 #include "panorelight/image.hpp"
 #include "panorelight/manifest.hpp"
+#include "panorelight/memlimit.hpp"
 #include "panorelight/metadata.hpp"
 #include "panorelight/parallel.hpp"
 #include "panorelight/progress.hpp"
@@ -24,63 +24,6 @@
 namespace fs = std::filesystem;
 
 namespace pano {
-
-uint64_t peak_rss_bytes() {
-  // VmHWM belongs to this process image; ru_maxrss can carry a (v)forking parent's peak
-  // across exec, so it is only the fallback.
-  if (FILE* f = std::fopen("/proc/self/status", "r")) {
-    char line[256];
-    unsigned long long kb = 0;
-    bool found = false;
-    while (std::fgets(line, sizeof line, f))
-      if (std::sscanf(line, "VmHWM: %llu kB", &kb) == 1) {
-        found = true;
-        break;
-      }
-    std::fclose(f);
-    if (found) return uint64_t(kb) * 1024;
-  }
-  struct rusage ru {};
-  getrusage(RUSAGE_SELF, &ru);
-  return uint64_t(ru.ru_maxrss) * 1024;  // Linux: kilobytes
-}
-
-uint64_t parse_memory_size(const std::string& s, const std::string& option) {
-  if (s.empty()) throw_usage("bad {} '': expected e.g. 1G, 512M, 64K or bytes", option);
-  size_t n = s.size();
-  uint64_t mult = 1;
-  char last = char(std::toupper(static_cast<unsigned char>(s[n - 1])));
-  if (last == 'K' || last == 'M' || last == 'G' || last == 'T') {
-    mult = last == 'K'   ? (1ull << 10)
-           : last == 'M' ? (1ull << 20)
-           : last == 'G' ? (1ull << 30)
-                         : (1ull << 40);
-    --n;
-  }
-  if (n == 0 || n > 12) throw_usage("bad {} '{}': expected e.g. 1G, 512M, 64K or bytes", option, s);
-  uint64_t v = 0;
-  for (size_t i = 0; i < n; ++i) {
-    if (s[i] < '0' || s[i] > '9')
-      throw_usage("bad {} '{}': expected e.g. 1G, 512M, 64K or bytes", option, s);
-    v = v * 10 + uint64_t(s[i] - '0');
-  }
-  if (v == 0) throw_usage("bad {} '{}': must be positive", option, s);
-  return v * mult;
-}
-
-void parse_tile_size(const std::string& s, int& w, int& h) {
-  size_t x = s.find('x');
-  auto num = [&](const std::string& t) {
-    if (t.empty() || t.size() > 4 || t.find_first_not_of("0123456789") != std::string::npos)
-      throw_usage("bad --tile '{}': expected WxH, e.g. 16x16", s);
-    int v = std::stoi(t);
-    if (v < 1 || v > 4096) throw_usage("bad --tile '{}': sizes must be 1..4096", s);
-    return v;
-  };
-  if (x == std::string::npos) throw_usage("bad --tile '{}': expected WxH, e.g. 16x16", s);
-  w = num(s.substr(0, x));
-  h = num(s.substr(x + 1));
-}
 
 uint64_t rebin_working_set(int width, int tile_w, int tile_h, size_t lights, int threads) {
   uint64_t band = uint64_t(width) * uint64_t(tile_h) * lights * 6;
@@ -92,7 +35,7 @@ uint64_t rebin_working_set(int width, int tile_w, int tile_h, size_t lights, int
 namespace {
 
 std::string ref_path(const std::string& bake_dir, size_t i) {
-  return (fs::path(bake_dir) / ref_name(i)).string();
+  return path_join(bake_dir, ref_name(i));
 }
 
 std::unique_ptr<OIIO::ImageInput> open_ref(const std::string& path) {
@@ -126,7 +69,7 @@ RebinStats rebin(const std::string& bake_dir, const std::string& tiles_dir, cons
                  const std::string& tool, Progress* progress) {
   auto t0 = std::chrono::steady_clock::now();
   BakeManifest m = read_manifest(bake_dir);
-  const std::string manifest_path = (fs::path(bake_dir) / "manifest.json").string();
+  const std::string manifest_path = path_join(bake_dir, "manifest.json");
   if (!m.has_ref) throw_input(manifest_path, "this bake has no ref/ images (a fused --tiles bake)");
   TileLayout L;
   L.width = m.pano.width;
@@ -280,7 +223,7 @@ std::string write_mosaic(const std::string& dir, int x, int y, const std::string
   std::string ext = fs::path(out).extension().string();
   if (ext != ".exr") {
     make_dirs(out);
-    path = (fs::path(out) / fmt::format("mosaic_{}_{}.exr", x, y)).string();
+    path = path_join(out, fmt::format("mosaic_{}_{}.exr", x, y));
   }
   write_image(path, img, WriteOptions{PixelType::Float, "zip", {{"DateTime", ""}}});
   return path;

@@ -20,7 +20,6 @@
 #include <glm/mat3x3.hpp>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <set>
@@ -494,26 +493,6 @@ Scene load_scene(const std::string& path, const LoadOptions& opt) {
     scene.bounds_max = glm::max(scene.bounds_max, glm::dvec3(p));
   }
   return scene;
-}
-
-glm::dvec3 parse_vec3(const std::string& s) {
-  glm::dvec3 v(0);
-  size_t start = 0;
-  for (int i = 0; i < 3; ++i) {
-    size_t end = s.find(',', start);
-    if ((i < 2) != (end != std::string::npos))
-      throw_usage("invalid vector '{}': expected x,y,z", s);
-    std::string part = s.substr(start, end == std::string::npos ? std::string::npos : end - start);
-    char* stop = nullptr;
-    errno = 0;
-    double x = std::strtod(part.c_str(), &stop);
-    if (part.empty() || std::isspace(static_cast<unsigned char>(part[0])) ||
-        stop != part.c_str() + part.size() || errno == ERANGE || !std::isfinite(x))
-      throw_usage("invalid vector '{}': component {} '{}' is not a finite number", s, i + 1, part);
-    v[i] = x;
-    start = end + 1;
-  }
-  return v;
 }
 
 }  // namespace pano

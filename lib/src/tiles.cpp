@@ -156,7 +156,7 @@ TileStoreWriter::TileStoreWriter(const std::string& dir, const TileLayout& layou
     throw_input(dir, "tile store: bake_hash '{}' is not 16 hex digits", bake.bake_hash);
   make_dirs(dir);
   remove_stale_temporaries(dir);  // left by a killed (kill -9) earlier run
-  std::string bin_path = (fs::path(dir) / "tiles.bin").string();
+  std::string bin_path = path_join(dir, "tiles.bin");
   impl_->bin = std::make_unique<AtomicFile>(bin_path);
   impl_->fd = ::open(impl_->bin->tmp_path().c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (impl_->fd < 0) throw_io(bin_path, "cannot open for writing: {}", errno_text());
@@ -248,7 +248,7 @@ void TileStoreWriter::commit() {
   j["params"] = m.params;
   j["conventions"] = conventions_json();
   m.bin->commit();
-  write_json_file((fs::path(m.dir) / "tiles.json").string(), j);
+  write_json_file(path_join(m.dir, "tiles.json"), j);
   m.committed = true;
 }
 
@@ -265,8 +265,8 @@ TileStoreReader::TileStoreReader(const std::string& dir) : impl_(new Impl) {
   std::unique_ptr<Impl> guard(impl_);
   Impl& m = *impl_;
   m.dir = dir;
-  m.json_path = (fs::path(dir) / "tiles.json").string();
-  m.bin_path = (fs::path(dir) / "tiles.bin").string();
+  m.json_path = path_join(dir, "tiles.json");
+  m.bin_path = path_join(dir, "tiles.bin");
   const std::string& f = m.json_path;
   json j = read_json_file(f);
   if (!j.is_object() || j.value("format", "") != "panorelight-tiles")
@@ -313,7 +313,7 @@ TileStoreReader::TileStoreReader(const std::string& dir) : impl_(new Impl) {
   if (b.grid.size() != m.layout.lights)
     throw_input(f, "grid has {} lights, layout {}", b.grid.size(), m.layout.lights);
   std::string bd = j.value("bake_dir", "");
-  if (!bd.empty()) m.bake_dir = fs::path(bd).is_absolute() ? bd : (fs::path(dir) / bd).string();
+  if (!bd.empty()) m.bake_dir = fs::path(bd).is_absolute() ? bd : path_join(dir, bd);
 
   // tiles.bin: size and header must match tiles.json.
   m.fd = ::open(m.bin_path.c_str(), O_RDONLY);

@@ -8,9 +8,11 @@
 
 #include "cli.hpp"
 #include "panorelight/bake.hpp"
+#include "panorelight/image.hpp"
 #include "panorelight/lightgrid.hpp"
 #include "panorelight/memlimit.hpp"
 #include "panorelight/panorama.hpp"
+#include "panorelight/parse.hpp"
 #include "panorelight/progress.hpp"
 #include "panorelight/scene.hpp"
 
@@ -90,8 +92,7 @@ int main(int argc, char** argv) {
   app.add_option("--tile", o.tile, "Tile size WxH for --tiles");
   app.add_option("--compression", o.compression,
                  "EXR compression (lossless: zip[:level 1-9], zips, piz, rle, none)")
-      ->check(CLI::IsMember({"zip", "zips", "piz", "rle", "none", "zip:1", "zip:2", "zip:3",
-                             "zip:4", "zip:5", "zip:6", "zip:7", "zip:8", "zip:9"}));
+      ->check(CLI::IsMember(pano::lossless_exr_compressions()));
 
   app.add_option(
       "--max-memory", o.max_memory,
@@ -117,7 +118,7 @@ int main(int argc, char** argv) {
     b.write_ref = !o.no_ref;
     b.compression = o.compression;
     b.tiles_dir = o.tiles;
-    pano::parse_size(o.tile, b.tile_w, b.tile_h);
+    pano::parse_tile_size(o.tile, b.tile_w, b.tile_h);
     if (o.no_ref && o.tiles.empty() && o.lights.empty())
       cli.warn("--no-ref without --tiles or --lights: only the primary maps are written");
     pano::Progress progress("lights", 0, cli.progress());

@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   Options o;
   cli.app.add_option("-k", o.k, "Number of SH coefficients, a square 1..64");
   cli.app.add_option("--size", o.size, "Cube face size in texels (image is size x 6*size)");
-  cli.app.add_option("-o,--output", o.out_dir, "Output folder")->required();
+  cli.add_output(o.out_dir, "Output folder");
   cli.app.add_option("--format", o.format,
                      "float (Y00.exr float32) or u8 (Y00.png with per-map scale/bias)");
   return cli.run(argc, argv, [&] {

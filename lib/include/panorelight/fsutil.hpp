@@ -30,6 +30,10 @@ class AtomicFile {
 // re-raise the signal. Called once by each tool.
 void install_signal_cleanup();
 
+// `dir`/`name` as std::filesystem joins them (an absolute `name` replaces `dir`): the one
+// path join of the library.
+std::string path_join(const std::string& dir, const std::string& name);
+
 // Writes `bytes` to `path` atomically.
 void write_file_atomic(const std::string& path, std::string_view bytes);
 // Reads a whole file; throws Error IO (missing/unreadable) naming the file.

@@ -31,6 +31,12 @@ struct Image {
 
 enum class PixelType { Half, Float, U8, U16 };
 
+// The lossless EXR compressions a tool may be asked for (pano-bake --compression), in the
+// order --help lists them: zip (OIIO's default level), zips, piz, rle, none, zip:1..zip:9.
+const std::vector<std::string>& lossless_exr_compressions();
+// Throws Error Usage unless `c` is one of lossless_exr_compressions().
+void check_lossless_exr_compression(const std::string& c);
+
 struct WriteOptions {
   PixelType type = PixelType::Half;
   // EXR compression; "zip" is lossless and deterministic.

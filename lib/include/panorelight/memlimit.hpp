@@ -11,8 +11,10 @@ namespace pano {
 
 struct BakeOptions;
 
-// --max-memory's value: "none" (0, no cap) or bytes with K/M/G/T suffixes (binary), as
-// rebin's --memory; throws Error Usage.
+// Parses "1G", "512M", "64K", "1000000" (binary multiples: K = 1024, up to T); throws Error
+// Usage naming `option`.
+uint64_t parse_memory_size(const std::string& s, const std::string& option = "--max-memory");
+// --max-memory's value: "none" (0, no cap) or parse_memory_size's; throws Error Usage.
 uint64_t parse_max_memory(const std::string& s);
 // Throws Error Usage naming `file` when cap > 0 and estimate > cap:
 // "estimated peak memory N MiB (detail) exceeds --max-memory M MiB".
@@ -30,6 +32,9 @@ uint64_t fit_memory_estimate(int width, int height, int k, int tile_w, int tile_
 // pano-relight: the SH maps read and blocked (2 × W·H·3k floats), the point map read and
 // blocked (2 × W·H·4 floats, when used), + one accumulator and its output image in flight.
 uint64_t relight_memory_estimate(int width, int height, int k, bool points);
+
+// Peak resident set size of this process: /proc/self/status VmHWM (else ru_maxrss).
+uint64_t peak_rss_bytes();
 
 // glibc malloc: keep freed blocks up to 256 MiB in the heap (mmap threshold 256 MiB, trim
 // threshold 1 GiB) instead of handing them back to the kernel and faulting them in again.

@@ -62,7 +62,7 @@ struct PanoramaSpec {
 // it is not, else "".
 std::string rotation_problem(const glm::dmat3& r);
 
-// Parses "1024x256" (1..16384 each); throws Error Usage.
+// Parses a panorama size "1024x256" (1..16384 each, parse.hpp's parse_wxh); throws Error Usage.
 void parse_size(const std::string& s, int& w, int& h);
 
 }  // namespace pano

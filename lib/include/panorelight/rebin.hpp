@@ -19,6 +19,8 @@
 #include <vector>
 
 #include "panorelight/lightgrid.hpp"
+#include "panorelight/memlimit.hpp"  // parse_memory_size, peak_rss_bytes
+#include "panorelight/parse.hpp"     // parse_tile_size
 
 namespace pano {
 
@@ -37,11 +39,6 @@ struct RebinStats {
   double seconds = 0;
   uint64_t peak_rss = 0;  // peak resident set of this process (VmHWM), bytes
 };
-
-// Parses "1G", "512M", "64K", "1000000" (binary multiples: K = 1024); throws Error Usage.
-uint64_t parse_memory_size(const std::string& s, const std::string& option = "--memory");
-// Parses "16x16" (1..4096 each); throws Error Usage.
-void parse_tile_size(const std::string& s, int& w, int& h);
 
 // The working set rebin needs for these sizes (band + per-thread tile buffers + slack).
 uint64_t rebin_working_set(int width, int tile_w, int tile_h, size_t lights, int threads);
@@ -62,8 +59,5 @@ std::vector<float> pixel_tile(const std::string& dir, int x, int y, LightGrid& g
 // `out` is a .exr file or a folder (then <out>/mosaic_X_Y.exr). Returns the path written.
 std::string write_mosaic(const std::string& dir, int x, int y, const std::string& out,
                          const std::string& tool);
-
-// Peak resident set size of this process: /proc/self/status VmHWM (else ru_maxrss).
-uint64_t peak_rss_bytes();
 
 }  // namespace pano

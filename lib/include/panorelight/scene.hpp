@@ -150,7 +150,4 @@ struct LoadOptions {
 // to render) or IO (unreadable) naming the file.
 Scene load_scene(const std::string& path, const LoadOptions& opt = {});
 
-// Parses "x,y,z" (finite numbers); throws Error Usage.
-glm::dvec3 parse_vec3(const std::string& s);
-
 }  // namespace pano
