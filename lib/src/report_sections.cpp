@@ -115,7 +115,7 @@ void section_grid(ReportCtx& c, const OutData& d, json& sj) {
         "<code>make -f Makefile.assets sweep</code> (OUT/sweep/grid-*).</p>\n";
   // Each grid's floor (floor.hpp) beside its fits.
   Series floors;
-  floors.title = "floor (grid samples, interpolated)";
+  floors.title = "floor (grid samples)";
   for (const FloorEval& f : d.floors)
     if (std::isfinite(f.psnr)) {
       floors.rows.push_back({double(f.grid_lights), f.psnr});
