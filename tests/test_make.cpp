@@ -1,11 +1,13 @@
 // Integration test of Makefile.assets: the make-driven build on a small scene (sphere on a
 // plane, 64x16 cylindrical, latlong:8x16 grid) in a temporary folder: every stage's output
-// exists, a second make rebuilds nothing, and a new K re-runs the fit but not the bake.
+// exists, a second make rebuilds nothing, and a new K re-runs the fit but not the bake; make -n
+// and make clean write nothing, and a rebuilt tool re-runs its stage.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <map>
 
+#include "panorelight/fsutil.hpp"
 #include "panorelight/metadata.hpp"
 #include "test_make_util.hpp"
 #include "testutil.hpp"
@@ -65,6 +67,60 @@ TEST(Make, BuildsNothingTwiceAndKReRunsOnlyTheFit) {
   EXPECT_NE(fs::last_write_time(out + "/bake/manifest.json"),
             after.at(out + "/bake/manifest.json"));
   EXPECT_EQ(pano::read_json_file(out + "/bake/manifest.json")["grid"]["spec"], "latlong:6x12");
+}
+
+// make -n and make clean write nothing (the parameter stamps included); a rebuilt tool re-runs
+// its stage and what follows, not what comes before. The tools are this build's, linked into a
+// folder of the test's own (BIN=) where pano-pack is a copy whose time the test sets.
+TEST(Make, DryRunAndCleanWriteNothingAndARebuiltToolReRunsItsStage) {
+  const std::string dir = temp_dir("make-tools");
+  const std::string scene = small_scene(dir);
+  ASSERT_TRUE(fs::exists(scene));
+  const std::string out = dir + "/out", bin = dir + "/bin";
+  fs::create_directories(bin);
+  for (const auto& e : fs::directory_iterator(PANO_BIN_DIR)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("pano-", 0) != 0) continue;
+    if (name == "pano-pack")
+      fs::copy_file(e.path(), bin + "/" + name);
+    else
+      fs::create_symlink(e.path(), bin + "/" + name);
+  }
+  const std::string BIN = "BIN=" + bin;
+
+  ShellResult r = run_make(scene, out, {BIN}, "pack", "-n");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("pano-bake"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out)) << "make -n wrote into OUT";
+  r = run_make(scene, out, {BIN}, "clean");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(out)) << "make clean wrote into OUT";
+
+  r = run_make(scene, out, {BIN}, "pack");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto before = mtimes(out);
+  // A changed parameter under make -n: the plan shows the fit, the stamp keeps its value.
+  const std::string fit_stamp = pano::read_file(out + "/.params/fit");
+  r = run_make(scene, out, {BIN, "K=9"}, "pack", "-n");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("-k 9"), std::string::npos) << r.output;
+  EXPECT_EQ(pano::read_file(out + "/.params/fit"), fit_stamp);
+  EXPECT_EQ(mtimes(out), before);
+
+  // pano-pack rebuilt (its binary newer than the pack): the pack re-runs, the fit does not.
+  fs::last_write_time(bin + "/pano-pack", fs::file_time_type::clock::now());
+  EXPECT_EQ(run_make(scene, out, {BIN}, "pack", "-q").exit_code, 1);
+  r = run_make(scene, out, {BIN}, "pack");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto after = mtimes(out);
+  EXPECT_NE(after.at(out + "/pack/pack.json"), before.at(out + "/pack/pack.json"));
+  for (const char* f : {"bake/manifest.json", "tiles/tiles.json", "fit/fit.json"})
+    EXPECT_EQ(after.at(out + "/" + f), before.at(out + "/" + f)) << f << " was rebuilt";
+  EXPECT_EQ(run_make(scene, out, {BIN}, "pack", "-q").exit_code, 0);
+
+  r = run_make(scene, out, {BIN}, "clean");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace
