@@ -34,9 +34,9 @@ const std::string& sphere_tiles() {
     std::string dir = test::temp_dir("cpca-sphere");
     EXPECT_TRUE(tool_ok("pano-scenegen", {"sphere", "-o", dir + "/sphere.gltf", "--lambert",
                                           "--albedo", "0.8,0.5,0.25"}));
-    EXPECT_TRUE(tool_ok("pano-bake", {dir + "/sphere.gltf", "-o", dir + "/bake", "--mapping",
-                                      "equirect", "--size", "96x48", "--grid", "latlong:16x32",
-                                      "--eye", "0,0,1.8", "-q"}));
+    EXPECT_TRUE(tool_ok(
+        "pano-bake", {dir + "/sphere.gltf", "-o", dir + "/bake", "--mapping", "equirect", "--size",
+                      "96x48", "--grid", "latlong:16x32", "--eye", "0,0,1.8", "-q"}));
     EXPECT_TRUE(tool_ok("pano-rebin", {dir + "/bake", "-o", dir + "/tiles", "-q"}));
     return dir;
   }();
@@ -64,8 +64,8 @@ double lambert_error(const RelightModel& m, const std::string& bake,
       for (int x = 0; x < m.width; ++x) {
         if (pts.px(x, y)[ia] != 1.0f) continue;
         const float* N = nrm.px(x, y);
-        const double c = std::max(0.0, N[in[0]] * l.direction.x + N[in[1]] * l.direction.y +
-                                           N[in[2]] * l.direction.z);
+        const double c = std::max(
+            0.0, N[in[0]] * l.direction.x + N[in[1]] * l.direction.y + N[in[2]] * l.direction.z);
         for (int ch = 0; ch < 3; ++ch) {
           const double truth = alb.px(x, y)[ic[ch]] * c, v = img.px(x, y)[ch];
           e2 += (v - truth) * (v - truth);
@@ -77,8 +77,8 @@ double lambert_error(const RelightModel& m, const std::string& bake,
   return std::sqrt(e2 / double(n)) / (t / double(n));
 }
 
-const std::vector<glm::dvec3> kOffGrid = {{0.3, 0.2, 0.93}, {-0.6, 0.5, 0.62}, {0.1, -0.8, 0.59},
-                                          {0.9, 0.05, 0.4}, {-0.2, -0.3, 0.93}};
+const std::vector<glm::dvec3> kOffGrid = {
+    {0.3, 0.2, 0.93}, {-0.6, 0.5, 0.62}, {0.1, -0.8, 0.59}, {0.9, 0.05, 0.4}, {-0.2, -0.3, 0.93}};
 
 double mean_srgb_psnr(const std::string& compare_json) {
   json j = read_json_file(compare_json);
@@ -96,18 +96,19 @@ double mean_srgb_psnr(const std::string& compare_json) {
 // interpolation of max(0, N·L) between 11.25° grid lights, its truncation, half tiles.
 TEST(Cpca, LambertianSphereMatchesClosedFormAsShDoes) {
   const std::string d = sphere_tiles();
-  ASSERT_TRUE(tool_ok("pano-fit", {d + "/tiles", "-o", d + "/fit-sh", "--basis", "sh", "-k", "16",
-                                   "-q"}));
+  ASSERT_TRUE(
+      tool_ok("pano-fit", {d + "/tiles", "-o", d + "/fit-sh", "--basis", "sh", "-k", "16", "-q"}));
   ASSERT_TRUE(tool_ok("pano-fit", {d + "/tiles", "-o", d + "/fit-cpca", "--basis", "cpca",
                                    "--clusters", "16", "--terms", "3", "-q"}));
-  ASSERT_TRUE(tool_ok("pano-pack", {d + "/fit-cpca", "-o", d + "/pack-cpca", "--format", "u8",
-                                    "-q"}));
+  ASSERT_TRUE(
+      tool_ok("pano-pack", {d + "/fit-cpca", "-o", d + "/pack-cpca", "--format", "u8", "-q"}));
   const double sh = lambert_error(*load_model(d + "/fit-sh"), d + "/bake", kOffGrid);
   const double fit = lambert_error(*load_model(d + "/fit-cpca"), d + "/bake", kOffGrid);
   const double pack = lambert_error(*load_model(d + "/pack-cpca"), d + "/bake", kOffGrid);
-  std::printf("Lambertian sphere, relative RMS vs a max(0, N.L): sh k=16 %.4f, cpca fit %.4f, "
-              "cpca u8 pack %.4f\n",
-              sh, fit, pack);
+  std::printf(
+      "Lambertian sphere, relative RMS vs a max(0, N.L): sh k=16 %.4f, cpca fit %.4f, "
+      "cpca u8 pack %.4f\n",
+      sh, fit, pack);
   EXPECT_LT(sh, 0.07);
   EXPECT_LT(fit, 0.02);
   EXPECT_LT(pack, 0.02);
@@ -123,9 +124,9 @@ TEST(Cpca, LambertianSphereMatchesClosedFormAsShDoes) {
 TEST(Cpca, SameBytesAtAnyThreadCount) {
   const std::string d = sphere_tiles();
   for (const char* t : {"1", "2"})
-    ASSERT_TRUE(tool_ok("pano-fit", {d + "/tiles", "-o", d + "/fit-t" + std::string(t), "--basis",
-                                     "cpca", "--clusters", "12", "--terms", "2", "--threads", t,
-                                     "-q"}));
+    ASSERT_TRUE(
+        tool_ok("pano-fit", {d + "/tiles", "-o", d + "/fit-t" + std::string(t), "--basis", "cpca",
+                             "--clusters", "12", "--terms", "2", "--threads", t, "-q"}));
   for (const char* f : {"fit.json", "cpca.exr", "bases.exr"})
     EXPECT_EQ(read_file(d + "/fit-t1/" + f), read_file(d + "/fit-t2/" + f)) << f;
 }
@@ -146,11 +147,12 @@ TEST(Cpca, BeatsShOnHardShadowsAtEqualBytes) {
          R"({"type": "directional", "direction": [0.75, 0.45, 0.3]},)"
          R"({"type": "directional", "direction": [-0.7, 0.5, -0.3]}]})";
   }
-  ASSERT_TRUE(tool_ok("pano-scenegen", {"sphere-plane", "-o", d + "/scene.gltf", "--plane-size",
-                                        "8", "--center", "0,1.2,0", "--plane-lambert", "--lambert"}));
-  ASSERT_TRUE(tool_ok("pano-bake", {d + "/scene.gltf", "-o", d + "/bake", "--mapping",
-                                    "equirect", "--size", "128x64", "--grid", "latlong:16x32",
-                                    "--eye", "0,3.2,2.5", "--lights", d + "/lights.json", "-q"}));
+  ASSERT_TRUE(
+      tool_ok("pano-scenegen", {"sphere-plane", "-o", d + "/scene.gltf", "--plane-size", "8",
+                                "--center", "0,1.2,0", "--plane-lambert", "--lambert"}));
+  ASSERT_TRUE(tool_ok("pano-bake", {d + "/scene.gltf", "-o", d + "/bake", "--mapping", "equirect",
+                                    "--size", "128x64", "--grid", "latlong:16x32", "--eye",
+                                    "0,3.2,2.5", "--lights", d + "/lights.json", "-q"}));
   ASSERT_TRUE(tool_ok("pano-rebin", {d + "/bake", "-o", d + "/tiles", "-q"}));
   ASSERT_TRUE(tool_ok("pano-fit", {d + "/tiles", "-o", d + "/fit-sh", "-k", "16", "-q"}));
   ASSERT_TRUE(tool_ok("pano-fit", {d + "/tiles", "-o", d + "/fit-cpca", "--basis", "cpca",
@@ -165,9 +167,10 @@ TEST(Cpca, BeatsShOnHardShadowsAtEqualBytes) {
   const double cp = mean_srgb_psnr(d + "/rel-cpca/compare.json");
   const uint64_t sh_bytes = read_json_file(d + "/pack-sh/pack.json")["size_on_disk"];
   const uint64_t cp_bytes = read_json_file(d + "/pack-cpca/pack.json")["size_on_disk"];
-  std::printf("hard shadows: sh k=16 u8 %.2f dB at %llu bytes, cpca 24x4 u8 %.2f dB at %llu "
-              "bytes\n",
-              sh, (unsigned long long)sh_bytes, cp, (unsigned long long)cp_bytes);
+  std::printf(
+      "hard shadows: sh k=16 u8 %.2f dB at %llu bytes, cpca 24x4 u8 %.2f dB at %llu "
+      "bytes\n",
+      sh, (unsigned long long)sh_bytes, cp, (unsigned long long)cp_bytes);
   EXPECT_LE(cp_bytes, sh_bytes);
   EXPECT_GE(cp - sh, 2.0);
 }
@@ -233,8 +236,8 @@ TEST(Cpca, BadInputIsRefusedNamingTheFile) {
     pj["basis"] = "wavelet";
     write_json_file(d + "/alien/pack.json", pj);
   }
-  refused("pano-relight", {d + "/alien", "--compare", d + "/bake/heldout", "--out", d + "/x10"},
-          2, "pack.json", d + "/x10/relight.json");
+  refused("pano-relight", {d + "/alien", "--compare", d + "/bake/heldout", "--out", d + "/x10"}, 2,
+          "pack.json", d + "/x10/relight.json");
   // A cpca pack's cluster ids out of range (PNG edited): named.
   fs::copy(d + "/bad-pack", d + "/alien-id", fs::copy_options::recursive);
   {
@@ -246,14 +249,13 @@ TEST(Cpca, BadInputIsRefusedNamingTheFile) {
       if (f["name"] == "cluster.png") f["hash"] = hash_file(d + "/alien-id/cluster.png");
     write_json_file(d + "/alien-id/pack.json", pj);
   }
-  refused("pano-relight", {d + "/alien-id", "--compare", d + "/bake/heldout", "--out",
-                           d + "/x11"},
+  refused("pano-relight", {d + "/alien-id", "--compare", d + "/bake/heldout", "--out", d + "/x11"},
           2, "cluster.png", d + "/x11/relight.json");
   // Gauss and Fibonacci grids: refused with a reason.
   std::string g = test::temp_dir("cpca-fib");
-  ASSERT_TRUE(tool_ok("pano-bake", {d + "/sphere.gltf", "-o", g + "/bake", "--mapping", "equirect",
-                                    "--size", "16x8", "--grid", "fibonacci:64", "--eye", "0,0,1.8",
-                                    "-q"}));
+  ASSERT_TRUE(
+      tool_ok("pano-bake", {d + "/sphere.gltf", "-o", g + "/bake", "--mapping", "equirect",
+                            "--size", "16x8", "--grid", "fibonacci:64", "--eye", "0,0,1.8", "-q"}));
   ASSERT_TRUE(tool_ok("pano-rebin", {g + "/bake", "-o", g + "/tiles", "-q"}));
   refused("pano-fit", {g + "/tiles", "-o", g + "/fit", "--basis", "cpca"}, 2, "lat-long grid",
           g + "/fit/fit.json");

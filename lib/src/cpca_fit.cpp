@@ -41,9 +41,9 @@ struct Rng {
 // Step 1: per pixel colour a(p) and weighted scalar response x̃_p(l) = √w_l · a·T_p(L_l).
 struct Responses {
   size_t P = 0, N = 0;
-  MatF X;                        // P × N
-  std::vector<float> colour;     // P·3
-  std::vector<float> norm;       // |x̃_p|
+  MatF X;                                  // P × N
+  std::vector<float> colour;               // P·3
+  std::vector<float> norm;                 // |x̃_p|
   double energy = 0, colour_residual = 0;  // Σ_p Σ_l w_l |T|², and what the colour loses
 };
 
@@ -67,8 +67,8 @@ Responses read_responses(const TileStoreReader& reader, const LightGrid& grid, P
       int x0, y0, tw, th;
       L.tile_rect(t, x0, y0, tw, th);
       for (size_t q = 0; q < size_t(tw) * size_t(th); ++q) {
-        const size_t p = size_t(y0 + int(q / size_t(tw))) * size_t(L.width) +
-                         size_t(x0 + int(q % size_t(tw)));
+        const size_t p =
+            size_t(y0 + int(q / size_t(tw))) * size_t(L.width) + size_t(x0 + int(q % size_t(tw)));
         const float* T = &rgb[q * r.N * 3];
         Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
         for (size_t l = 0; l < r.N; ++l) {
@@ -417,8 +417,8 @@ json fit_cpca(const std::string& tiles_dir, const std::string& out_dir, const Cp
       MatF Xc = gather_rows(r.X, m[c]);
       MatF W = Xc * F[c];
       for (size_t i = 0; i < m[c].size(); ++i) {
-        for (int j = 0; j < t; ++j) coeffs[size_t(m[c][i]) * size_t(t) + size_t(j)] =
-            W(Eigen::Index(i), j);
+        for (int j = 0; j < t; ++j)
+          coeffs[size_t(m[c][i]) * size_t(t) + size_t(j)] = W(Eigen::Index(i), j);
         kept_energy[c] += double(W.row(Eigen::Index(i)).squaredNorm());
         cluster_energy[c] += double(Xc.row(Eigen::Index(i)).squaredNorm());
       }
@@ -478,8 +478,7 @@ json fit_cpca(const std::string& tiles_dir, const std::string& out_dir, const Cp
   fj["tile_rms"] = std::sqrt(e / (double(P) * 3.0 * 4.0 * M_PI));
   fj["colour_residual_relative"] = finite_or_null(std::sqrt(r.colour_residual / e));
   fj["basis_residual_relative"] = finite_or_null(std::sqrt(basis_residual / e));
-  fj["residual_rms_relative"] =
-      finite_or_null(std::sqrt((r.colour_residual + basis_residual) / e));
+  fj["residual_rms_relative"] = finite_or_null(std::sqrt((r.colour_residual + basis_residual) / e));
   fj["residual_definition"] =
       "sqrt of the quadrature-weighted squared error over pixels, channels and grid lights "
       "relative to the same sum of T: colour factor, then the cluster functions";

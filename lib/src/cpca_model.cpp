@@ -54,7 +54,8 @@ void check_bake_stamp(const Image& img, const CpcaModel& m, const std::string& f
   if (!img.meta.contains("bake_hash")) return;
   const json& h = img.meta["bake_hash"];
   const std::string s = h.is_string() ? h.get<std::string>() : h.dump();
-  if (s != m.bake_hash) throw_input(file, "from bake {}, but the model is for bake {}", s, m.bake_hash);
+  if (s != m.bake_hash)
+    throw_input(file, "from bake {}, but the model is for bake {}", s, m.bake_hash);
 }
 
 int channel(const Image& img, const std::string& name, const std::string& file) {
@@ -69,8 +70,8 @@ void read_pixels(const std::string& path, CpcaModel& m) {
   if (img.width != m.width || img.height != m.height)
     throw_input(path, "size {}x{}, the model is {}x{}", img.width, img.height, m.width, m.height);
   if (img.nch() != 4 + m.terms)
-    throw_input(path, "{} channels, expected {} (cluster, a.R a.G a.B, w00 .. w{:02d})",
-                img.nch(), 4 + m.terms, m.terms - 1);
+    throw_input(path, "{} channels, expected {} (cluster, a.R a.G a.B, w00 .. w{:02d})", img.nch(),
+                4 + m.terms, m.terms - 1);
   check_bake_stamp(img, m, path);
   std::vector<int> src;
   for (const std::string& c : cpca_channels(m.terms)) src.push_back(channel(img, c, path));
@@ -106,7 +107,8 @@ void set_basis(const std::vector<float>& img, CpcaModel& m) {
 void check_basis_image(const Image& img, const CpcaModel& m, const std::string& path) {
   const int rows = m.grid.n_theta * m.clusters * m.functions();
   if (img.width != m.grid.n_phi || img.height != rows || img.nch() != 1)
-    throw_input(path, "{}x{} with {} channels, expected {}x{} with one (Y) for {} clusters x {} "
+    throw_input(path,
+                "{}x{} with {} channels, expected {}x{} with one (Y) for {} clusters x {} "
                 "functions on {}",
                 img.width, img.height, img.nch(), m.grid.n_phi, rows, m.clusters, m.functions(),
                 m.grid.spec());
@@ -179,8 +181,12 @@ json pack_cpca(const std::string& fit_dir, const std::string& out_dir, const std
     total += bytes;
     files.push_back({{"name", name}, {"bytes", bytes}, {"hash", hash_file(path)}});
   };
-  json meta = {{"bake_hash", m.bake_hash}, {"basis", "cpca"},       {"format", format},
-               {"clusters", m.clusters},   {"terms", m.terms},      {"provenance", provenance_json(tool)},
+  json meta = {{"bake_hash", m.bake_hash},
+               {"basis", "cpca"},
+               {"format", format},
+               {"clusters", m.clusters},
+               {"terms", m.terms},
+               {"provenance", provenance_json(tool)},
                {"conventions", m.meta.contains("conventions") ? m.meta["conventions"] : json()}};
   json j;
   j["format"] = format;
@@ -215,7 +221,8 @@ json pack_cpca(const std::string& fit_dir, const std::string& out_dir, const std
               m.basis[(c * N + l) * F + k];
     for (Image* img : {&px, &b}) {
       for (float v : img->data)
-        if (std::abs(v) > 65504.0f) throw_input(in_dir(fit_dir, "cpca.exr"), "value {} beyond half's range", v);
+        if (std::abs(v) > 65504.0f)
+          throw_input(in_dir(fit_dir, "cpca.exr"), "value {} beyond half's range", v);
       img->meta = meta;
     }
     const WriteOptions wo{PixelType::Half, "zip", {{"DateTime", ""}}};
@@ -244,8 +251,10 @@ json pack_cpca(const std::string& fit_dir, const std::string& out_dir, const std
     }
     std::vector<MapCode> coef_code(C * t);
     for (size_t ck = 0; ck < C * t; ++ck)
-      if (lo[ck] <= hi[ck]) coef_code[ck] = {hi[ck] - lo[ck], lo[ck]};
-      else coef_code[ck] = {0.0f, 0.0f};  // an empty cluster
+      if (lo[ck] <= hi[ck])
+        coef_code[ck] = {hi[ck] - lo[ck], lo[ck]};
+      else
+        coef_code[ck] = {0.0f, 0.0f};  // an empty cluster
     // Coefficient images wNN.png, RGBA, terms 4·NN .. 4·NN+3.
     const size_t nimg = (t + 3) / 4;
     std::vector<float> qval(P * t);  // q/Q as a relighter reads it
@@ -309,13 +318,15 @@ json pack_cpca(const std::string& fit_dir, const std::string& out_dir, const std
     std::vector<uint16_t> buf(C * F * N);
     for (size_t f = 0; f < C * F; ++f) {
       float a = 1e30f, z = -1e30f;
-      for (size_t l = 0; l < N; ++l) a = std::min(a, folded[f * N + l]), z = std::max(z, folded[f * N + l]);
+      for (size_t l = 0; l < N; ++l)
+        a = std::min(a, folded[f * N + l]), z = std::max(z, folded[f * N + l]);
       MapCode code{z - a, a};
       fcodes.push_back({code.scale, code.bias});
       for (size_t l = 0; l < N; ++l) {
         const size_t c = f / F, k = f % F;
         const size_t row = (c * F + k) * size_t(nt) + l / size_t(np);
-        buf[row * size_t(np) + l % size_t(np)] = uint16_t(pack_quantise(folded[f * N + l], code, Q));
+        buf[row * size_t(np) + l % size_t(np)] =
+            uint16_t(pack_quantise(folded[f * N + l], code, Q));
       }
     }
     write_png_raw(in_dir(out_dir, "bases.png"), np, nt * m.clusters * int(F), 1, bits, buf,
@@ -375,8 +386,9 @@ CpcaModel load_cpca_pack(const std::string& dir) {
     m.cluster.resize(P);
     for (size_t p = 0; p < P; ++p) {
       if (cid[p] >= m.clusters)
-        throw_input(in_dir(dir, "cluster.png"), "cluster id {} at pixel ({}, {}) out of range 0..{}",
-                    cid[p], p % size_t(W), p / size_t(W), m.clusters - 1);
+        throw_input(in_dir(dir, "cluster.png"),
+                    "cluster id {} at pixel ({}, {}) out of range 0..{}", cid[p], p % size_t(W),
+                    p / size_t(W), m.clusters - 1);
       m.cluster[p] = cid[p];
     }
     const double cscale = require_number(j, "colour_scale", pj);
@@ -389,7 +401,8 @@ CpcaModel load_cpca_pack(const std::string& dir) {
     }
     m.coeffs.assign(P * t, 0.0f);
     for (size_t i = 0; i < (t + 3) / 4; ++i) {
-      std::vector<uint16_t> w = read_png_raw(in_dir(dir, fmt::format("w{:02d}.png", i)), W, H, 4, bits);
+      std::vector<uint16_t> w =
+          read_png_raw(in_dir(dir, fmt::format("w{:02d}.png", i)), W, H, 4, bits);
       for (size_t p = 0; p < P; ++p)
         for (size_t ch = 0; ch < 4 && 4 * i + ch < t; ++ch)
           m.coeffs[p * t + 4 * i + ch] = float(w[p * 4 + ch]) / float(Q);

@@ -11,6 +11,7 @@
 // at any thread count.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -64,28 +65,54 @@ class CpcaRelightModel : public RelightModel {
     });
   }
 
+  // Point lights on a ring grid: the bilinear rule of grid_interp.hpp evaluated in float per
+  // pixel (φ = atan2f(y, x), θ = atan2f(√(x²+y²), z); hemi-latlong: acosf(2 cosθ − 1)), the
+  // four taps' t+1 values blended, then the pixel's coefficients. Agrees with
+  // GridInterpolator's double evaluation to float rounding of the angles (~1e-6 rad).
   void add_point(const PointMap& pts, const Light& light, RelightAccum& acc) const override {
-    const size_t F = size_t(m_.functions());
+    const int nt = m_.grid.n_theta, np = m_.grid.n_phi, t = m_.terms;
+    const bool hemi = m_.grid.kind == GridKind::HemiLatLong;
+    const float su = float(np) / (2.0f * std::numbers::pi_v<float>),
+                sv = float(nt) / std::numbers::pi_v<float>;
     const float lc[3] = {float(light.color.x), float(light.color.y), float(light.color.z)};
+    const glm::vec3 S(light.position);
+    const bool plain = !light.spot && light.range == 0.0;
     for_pixels(acc, [&](size_t p, float out[3]) {
       out[0] = out[1] = out[2] = 0.0f;
       const size_t b = p / kL, lane = p % kL;
       const float* d = &pts.data[b * 4 * kL];
       if (!(d[3 * kL + lane] > 0.5f)) return;
-      const glm::dvec3 P(d[lane], d[kL + lane], d[2 * kL + lane]);
-      const glm::dvec3 L = light.position - P;
-      const double dist = std::sqrt(L.x * L.x + L.y * L.y + L.z * L.z);
-      if (!(dist > 1e-6)) return;
-      const float scale = float(light.scale_toward(L, dist));
+      const float x = S.x - d[lane], y = S.y - d[kL + lane], z = S.z - d[2 * kL + lane];
+      const float r2 = x * x + y * y + z * z;
+      if (!(r2 > 1e-12f)) return;
+      float scale;
+      if (plain && light.falloff == Falloff::InverseSquare) {
+        scale = float(light.intensity) / r2;
+      } else {
+        const double dist = std::sqrt(double(r2));
+        scale = float(light.scale_toward(glm::dvec3(x, y, z), dist));
+      }
       if (scale == 0.0f) return;
-      const GridTaps tp = interp_.taps(L);
+      float phi = std::atan2(y, x);
+      if (phi < 0.0f) phi += 2.0f * std::numbers::pi_v<float>;
+      const float rxy = std::sqrt(x * x + y * y);
+      const float th = hemi ? std::acos(std::clamp(2.0f * z / std::sqrt(r2) - 1.0f, -1.0f, 1.0f))
+                            : std::atan2(rxy, z);
+      const float u = phi * su - 0.5f;
+      const float v = std::clamp(th * sv - 0.5f, 0.0f, float(nt - 1));
+      const float u0 = std::floor(u), v0 = std::floor(v);
+      const float fu = u - u0, fv = v - v0;
+      int i0 = int(u0) % np;
+      if (i0 < 0) i0 += np;
+      const int i1 = (i0 + 1) % np;
+      const int j0 = std::min(int(v0), nt - 1), j1 = std::min(j0 + 1, nt - 1);
       const uint32_t c = m_.cluster[p];
-      const float* w = &m_.coeffs[p * size_t(m_.terms)];
-      float s = 0;
-      for (int k = 0; k < 4; ++k)
-        if (tp.weight[k] != 0.0f)
-          s += tp.weight[k] * dot_with_offset(w, m_.function_row(c, tp.index[k]));
-      (void)F;
+      const float* w = &m_.coeffs[p * size_t(t)];
+      const float s =
+          (1 - fu) * (1 - fv) * dot_with_offset(w, m_.function_row(c, size_t(j0 * np + i0))) +
+          fu * (1 - fv) * dot_with_offset(w, m_.function_row(c, size_t(j0 * np + i1))) +
+          (1 - fu) * fv * dot_with_offset(w, m_.function_row(c, size_t(j1 * np + i0))) +
+          fu * fv * dot_with_offset(w, m_.function_row(c, size_t(j1 * np + i1)));
       for (int q = 0; q < 3; ++q) out[q] = m_.colour[p * 3 + size_t(q)] * s * scale * lc[q];
     });
   }

@@ -64,7 +64,7 @@ std::string model_basis(const std::string& dir) {
       throw_input(path, "unknown basis '{}' (this reader knows sh and cpca)", b);
     return b;
   }
-  throw_input(dir, "neither fit.json nor pack.json: not a fit or pack folder");
+  return "sh";  // neither: the SH readers report what is missing, as they always have
 }
 
 std::unique_ptr<RelightModel> make_model(ShMaps maps) {

@@ -50,21 +50,25 @@ void fit_cpca(const pano::Cli& cli, const Options& o) {
   co.max_memory = pano::parse_max_memory(o.max_memory);
   pano::Progress bar("fit", 0, cli.progress() && pano::Progress::stderr_is_tty());
   auto fj = pano::fit_cpca(o.tiles, o.out, co, cli.tool(), &bar);
-  cli.info(fmt::format("cpca {} clusters x {} terms, residual relative {} (colour {}, basis {}), "
-                       "{:.2f} s",
-                       fj["clusters"].get<int>(), fj["terms"].get<int>(),
-                       num(fj["residual_rms_relative"]), num(fj["colour_residual_relative"]),
-                       num(fj["basis_residual_relative"]), fj["seconds"].get<double>()));
+  cli.info(
+      fmt::format("cpca {} clusters x {} terms, residual relative {} (colour {}, basis {}), "
+                  "{:.2f} s",
+                  fj["clusters"].get<int>(), fj["terms"].get<int>(),
+                  num(fj["residual_rms_relative"]), num(fj["colour_residual_relative"]),
+                  num(fj["basis_residual_relative"]), fj["seconds"].get<double>()));
 }
 }  // namespace
 
 int main(int argc, char** argv) {
-  pano::Cli cli(PANO_FIT_TOOL, "Fit a basis (SH or clustered PCA) to a tile store "
-                               "(OUT/tiles -> OUT/fit)");
+  pano::Cli cli(PANO_FIT_TOOL,
+                "Fit a basis (SH or clustered PCA) to a tile store "
+                "(OUT/tiles -> OUT/fit)");
   Options o;
   cli.app.add_option("tiles", o.tiles, "Tile store folder (pano-rebin's output)")->required();
-  cli.app.add_option("-o,--output", o.out, "Output folder (fit.json, the basis's files, "
-                                           "emissive.exr, points.exr)")
+  cli.app
+      .add_option("-o,--output", o.out,
+                  "Output folder (fit.json, the basis's files, "
+                  "emissive.exr, points.exr)")
       ->required();
   auto* basis = cli.app.add_option("--basis", o.basis,
                                    "sh: k spherical-harmonic maps (the seed's); cpca: clustered "
@@ -81,8 +85,7 @@ int main(int argc, char** argv) {
   cli.app.add_option("--terms", o.cpca.terms, "cpca: coefficients per pixel (1..64)");
   cli.app.add_option("--reduce", o.cpca.reduce,
                      "cpca: dimensions of the global PCA the clustering works in");
-  cli.app.add_option("--iterations", o.cpca.iterations,
-                     "cpca: reassignment rounds after k-means");
+  cli.app.add_option("--iterations", o.cpca.iterations, "cpca: reassignment rounds after k-means");
   cli.app.add_option("--kmeans-iterations", o.cpca.kmeans_iterations,
                      "cpca: spherical k-means iterations");
   cli.app.add_option("--seed", o.cpca.seed, "cpca: k-means++ seed");

@@ -20,8 +20,9 @@ struct Options {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pano::Cli cli("pano-pack",
-                "Pack a fit (OUT/fit: SH maps or CPCA) into 8-bit, 16-bit or half maps for engines");
+  pano::Cli cli(
+      "pano-pack",
+      "Pack a fit (OUT/fit: SH maps or CPCA) into 8-bit, 16-bit or half maps for engines");
   Options o;
   cli.app.add_option("fit", o.fit_dir, "Fit folder (shmaps.exr, fit.json)")->required();
   cli.app.add_option("-o,--output", o.out_dir, "Output pack folder")->required();

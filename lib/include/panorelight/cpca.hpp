@@ -68,11 +68,11 @@ namespace pano {
 class Progress;
 
 struct CpcaOptions {
-  int clusters = 256;    // C
-  int terms = 8;         // t per pixel
-  int reduce = 64;       // dimensions of the global PCA used for clustering
+  int clusters = 256;  // C
+  int terms = 8;       // t per pixel
+  int reduce = 64;     // dimensions of the global PCA used for clustering
   int kmeans_iterations = 8;
-  int iterations = 4;    // CPCA reassignment rounds
+  int iterations = 4;  // CPCA reassignment rounds
   int power_iterations = 3;
   uint64_t seed = 1;
   uint64_t max_memory = 0;  // refuse up front above it (0 = no cap)
@@ -90,7 +90,7 @@ struct CpcaModel {
   // Functions sampled at the grid lights: basis[(c·N + l)·(t+1) + j] (cluster, light, function:
   // a relighter's taps read t+1 consecutive floats).
   std::vector<float> basis;
-  std::vector<float> emissive;  // W·H·3, zero when absent
+  std::vector<float> emissive;    // W·H·3, zero when absent
   std::string bake_hash, source;  // source: "fit" or "pack:<format>"
   nlohmann::ordered_json meta;    // fit.json or pack.json
   size_t npixels() const { return size_t(width) * size_t(height); }
@@ -118,7 +118,6 @@ CpcaModel load_cpca_pack(const std::string& pack_dir);
 // Packs a cpca fit into OUT/pack (format "u8", "u16" or "half"; PNG zlib `png_level`).
 // Returns pack.json (also written last).
 nlohmann::ordered_json pack_cpca(const std::string& fit_dir, const std::string& out_dir,
-                                 const std::string& format, int png_level,
-                                 const std::string& tool);
+                                 const std::string& format, int png_level, const std::string& tool);
 
 }  // namespace pano

@@ -49,7 +49,8 @@ class RelightModel {
   nlohmann::ordered_json meta;  // fit.json or pack.json
 };
 
-// The basis recorded in OUT/fit/fit.json or OUT/pack/pack.json ("sh" when absent).
+// The basis recorded in OUT/pack/pack.json or OUT/fit/fit.json ("sh" when it names none, or
+// when neither file exists: the SH readers then report what is missing).
 std::string model_basis(const std::string& dir);
 // Loads OUT/fit or OUT/pack of any basis. Throws Error BadInput/IO naming the file.
 std::unique_ptr<RelightModel> load_model(const std::string& dir);
