@@ -190,6 +190,40 @@ Image error_map(const Image& a, const Image& b, const PixelMask& mask, const std
   return e;
 }
 
+TileErrors tile_errors(const Image& a, const Image& b, const PixelMask& mask, int tile_w,
+                       int tile_h, const std::string& file) {
+  check_pair(a, b, mask, file);
+  if (tile_w < 1 || tile_h < 1)
+    throw_usage("tile size {}x{}: must be at least 1x1", tile_w, tile_h);
+  TileErrors t;
+  t.tiles_x = (a.width + tile_w - 1) / tile_w;
+  t.tiles_y = (a.height + tile_h - 1) / tile_h;
+  const size_t n = size_t(t.tiles_x) * size_t(t.tiles_y);
+  t.pixels.assign(n, 0);
+  t.se.assign(n, 0.0);
+  t.srgb_se.assign(n, 0.0);
+  t.truth2.assign(n, 0.0);
+  t.ssim.assign(n, 0.0);
+  const std::vector<double> smap = ssim_map(a, b, file);
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      const size_t p = size_t(y) * a.width + x;
+      if (!counted(mask, p)) continue;
+      const float* pa = &a.data[p * a.nch()];
+      const float* pb = &b.data[p * b.nch()];
+      const size_t i = size_t(y / tile_h) * t.tiles_x + x / tile_w;
+      for (int c = 0; c < 3; ++c) {
+        const double d = double(pa[c]) - pb[c], e = enc(pa[c]) - enc(pb[c]);
+        t.se[i] += d * d;
+        t.srgb_se[i] += e * e;
+        t.truth2[i] += double(pb[c]) * pb[c];
+      }
+      t.ssim[i] += smap[p];
+      ++t.pixels[i];
+    }
+  return t;
+}
+
 CompareStats compare_images(const Image& relit, const Image& truth, const PixelMask& mask,
                             const std::string& file) {
   check_pair(relit, truth, mask, file);

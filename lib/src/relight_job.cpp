@@ -13,6 +13,7 @@
 #include "panorelight/metadata.hpp"
 #include "panorelight/metrics.hpp"
 #include "panorelight/model.hpp"
+#include "panorelight/model_util.hpp"
 #include "panorelight/progress.hpp"
 #include "panorelight/view.hpp"
 
@@ -211,12 +212,6 @@ RelightResult run_relight(const RelightJob& job) {
     return img;
   };
 
-  auto add_light = [&](const Light& l, RelightAccum& acc) {
-    if (l.type == LightType::Directional)
-      maps.add_directional(l, acc);
-    else
-      maps.add_point(*pmap, l, acc);
-  };
   json env_json;
   if (in.env) {
     env_json = {{"type", "environment"},
@@ -225,14 +220,16 @@ RelightResult run_relight(const RelightJob& job) {
                 {"hash", in.env->hash},
                 {"size", {in.env->image.width, in.env->image.height}}};
   }
-  auto add_env = [&](RelightAccum& acc) { env_json.update(maps.add_environment(*in.env, 1.0, acc)); };
+  auto add_env = [&](RelightAccum& acc) {
+    env_json.update(maps.add_environment(*in.env, 1.0, acc));
+  };
 
   Progress bar("relight", in.lights.size() + (in.env ? 1 : 0), job.progress);
   RelightAccum acc(maps.width, maps.height);
   std::vector<Image> relit, relit_env;  // kept for --compare only
   if (job.sum) {
     for (const Light& l : in.lights) {
-      add_light(l, acc);
+      add_light(maps, pmap ? &*pmap : nullptr, l, acc);
       bar.advance();
     }
     if (in.env) {
@@ -245,7 +242,7 @@ RelightResult run_relight(const RelightJob& job) {
   } else {
     for (size_t i = 0; i < in.lights.size(); ++i) {
       acc.clear();
-      add_light(in.lights[i], acc);
+      add_light(maps, pmap ? &*pmap : nullptr, in.lights[i], acc);
       json what = {{"index", i}, {"light", lights_to_json({in.lights[i]})["lights"][0]}};
       Image img = emit(numbered(i), acc, what);
       if (!job.compare_dir.empty()) relit.push_back(std::move(img));
@@ -287,8 +284,8 @@ RelightResult run_relight(const RelightJob& job) {
       Image truth = read_image(tpath);
       check_bake(truth.meta, maps.bake_hash, tpath);
       if (truth.width != maps.width || truth.height != maps.height)
-        throw_input(tpath, "size {}x{}, the model is {}x{}", truth.width, truth.height,
-                    maps.width, maps.height);
+        throw_input(tpath, "size {}x{}, the model is {}x{}", truth.width, truth.height, maps.width,
+                    maps.height);
       CompareStats s = compare_images(img, truth, mask, tpath);
       Image err = error_map(img, truth, mask, tpath);
       err.meta = base_meta;

@@ -68,6 +68,20 @@ struct CompareStats {
   double max_abs_error = 0;
 };
 
+// Per-tile sums of one comparison of a against b (the truth), for maps of the error over the
+// panorama (pano-report's adaptive k): tiles of tile_w x tile_h pixels in row-major order (the
+// last column and row of tiles short), over the counted pixels of each tile:
+//   pixels; se = sum over R G B of (a - b)^2; srgb_se = the same on sRGB-encoded values clamped
+//   to [0, 1] (as srgb_psnr); truth2 = sum over R G B of b^2; ssim = sum of ssim_map's values.
+struct TileErrors {
+  int tiles_x = 0, tiles_y = 0;
+  std::vector<size_t> pixels;
+  std::vector<double> se, srgb_se, truth2, ssim;
+};
+// tile_w, tile_h >= 1 (Error Usage otherwise).
+TileErrors tile_errors(const Image& a, const Image& b, const PixelMask& mask, int tile_w,
+                       int tile_h, const std::string& file = "");
+
 // Every metric above for `relit` against `truth`.
 CompareStats compare_images(const Image& relit, const Image& truth, const PixelMask& mask = {},
                             const std::string& file = "");
