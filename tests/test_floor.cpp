@@ -6,18 +6,22 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <glm/geometric.hpp>
 #include <numbers>
 
+#include "panorelight/cpca.hpp"
 #include "panorelight/error.hpp"
 #include "panorelight/floor.hpp"
 #include "panorelight/fsutil.hpp"
 #include "panorelight/lights.hpp"
 #include "panorelight/manifest.hpp"
 #include "panorelight/metadata.hpp"
+#include "panorelight/pack.hpp"
 #include "panorelight/rebin.hpp"
 #include "panorelight/report.hpp"
+#include "panorelight/shfit.hpp"
 #include "test_rebin_bake.hpp"
 #include "testutil.hpp"
 
@@ -237,6 +241,99 @@ TEST(FloorReport, ReportJsonCarriesEveryGridsFloor) {
   EXPECT_TRUE(lim["floor_meets_budget"].is_boolean());
   const std::string html = read_file(out + "/report/index.html");
   EXPECT_NE(html.find("The grid's floor"), std::string::npos);
+}
+
+// pano-report compares models of every basis: a synthetic OUT with an SH fit and u8 pack
+// (OUT/fit, OUT/pack) and a CPCA fit and u8 pack (sweep folders whose names say nothing: the
+// report reads fit.json / pack.json) yields both in report.json "comparison", the
+// recommendation picks the smaller one of those meeting the budget (or the better one when
+// only it does; when none does, the best within the main SH pack's bytes, saying so), and the
+// rate-distortion chart carries the floor's line.
+TEST(FloorReport, ComparesShAndCpcaModels) {
+  const std::string out = test::temp_dir("floor-compare");
+  make_out(out, "latlong:4x8");
+  FitOptions fo;
+  fo.k = 9;
+  fit_tile_store(out + "/tiles", out + "/fit", fo, "test_floor", [](const std::string&) {});
+  pack_shmaps(out + "/fit", out + "/pack", PackOptions{}, "test_floor");
+  CpcaOptions co;
+  co.clusters = 2;
+  co.terms = 2;
+  co.reduce = 8;
+  fit_cpca(out + "/tiles", out + "/sweep/fit-other", co, "test_floor");
+  pack_cpca(out + "/sweep/fit-other", out + "/sweep/pack-other", "u8", 9, "test_floor");
+
+  auto report = [&](double budget) {
+    ReportOptions o;
+    o.outs = {out};
+    o.out_dir = out + "/report";
+    o.budget = budget;
+    o.fps_seconds = 0.01;
+    return build_report(o, "test_floor")["scenes"][0];
+  };
+  const auto s0 = report(30);
+  const auto& models = s0["comparison"]["models"];
+  ASSERT_EQ(models.size(), 4u) << s0["notes"].dump();
+  struct M {
+    std::string folder, basis, kind;
+    uint64_t bytes;
+    double value;
+  };
+  std::vector<M> packs;
+  bool sh = false, cpca = false;
+  for (const auto& m : models) {
+    sh |= m["basis"] == "sh";
+    cpca |= m["basis"] == "cpca";
+    EXPECT_TRUE(m["srgb_psnr_directional_mean_db"].is_number()) << m.dump();
+    EXPECT_TRUE(m["psnr_point_mean_db"].is_number()) << m.dump();
+    EXPECT_TRUE(m["cpu_fps"].is_number()) << m.dump();
+    EXPECT_GT(m["bytes"].get<uint64_t>(), 0u);
+    if (m["kind"] == "pack")
+      packs.push_back({m["folder"], m["basis"], m["kind"], m["bytes"], m["value"]});
+  }
+  EXPECT_TRUE(sh && cpca) << models.dump();
+  ASSERT_EQ(packs.size(), 2u);
+  EXPECT_NE(packs[0].basis, packs[1].basis);
+  EXPECT_NE(packs[0].value, packs[1].value);
+  const M& small = packs[0].bytes < packs[1].bytes ? packs[0] : packs[1];
+  const M& large = packs[0].bytes < packs[1].bytes ? packs[1] : packs[0];
+  const M& good = packs[0].value > packs[1].value ? packs[0] : packs[1];
+  const M& worse = packs[0].value > packs[1].value ? packs[1] : packs[0];
+  std::printf("synthetic OUT: %s %llu bytes %.2f dB, %s %llu bytes %.2f dB\n",
+              packs[0].basis.c_str(), (unsigned long long)packs[0].bytes, packs[0].value,
+              packs[1].basis.c_str(), (unsigned long long)packs[1].bytes, packs[1].value);
+  {  // both meet it: the smaller
+    const auto s = report(worse.value - 1);
+    const auto& r = s["recommendation"];
+    EXPECT_EQ(r["folder"], small.folder) << r.dump();
+    EXPECT_EQ(r["basis"], small.basis);
+    EXPECT_EQ(r["bytes"].get<uint64_t>(), small.bytes);
+    EXPECT_TRUE(r["meets_budget"].get<bool>());
+    EXPECT_TRUE(r["heldout"]["srgb_psnr_directional_mean_db"].is_number());
+    EXPECT_FALSE(r["sentence"].get<std::string>().empty());
+    // The floor: dotted on the rate-distortion chart, and the best model's verdict.
+    const std::string gp = read_file(out + "/report/charts/s0-rate_distortion.gp");
+    EXPECT_NE(gp.find("floor latlong:4x8"), std::string::npos) << gp;
+    EXPECT_TRUE(s["floor_limit"]["best_model"].is_object()) << s["floor_limit"].dump();
+    EXPECT_NE(read_file(out + "/report/index.html").find("-best.png"), std::string::npos);
+  }
+  {  // only the better one meets it
+    const auto s = report((good.value + worse.value) / 2);
+    const auto& r = s["recommendation"];
+    EXPECT_EQ(r["folder"], good.folder) << r.dump();
+    EXPECT_TRUE(r["meets_budget"].get<bool>());
+  }
+  {  // none meets it: the best within the main SH pack's bytes
+    const auto s = report(good.value + 10);
+    const auto& r = s["recommendation"];
+    EXPECT_FALSE(r["meets_budget"].get<bool>());
+    EXPECT_FALSE(r["met"].get<bool>());
+    const uint64_t cap = r["reference"]["bytes"];
+    const M& want = large.bytes <= cap ? good : small;  // the reference is one of the two
+    EXPECT_EQ(r["folder"], want.folder) << r.dump();
+    EXPECT_NE(r["sentence"].get<std::string>().find("No model meets the budget"),
+              std::string::npos);
+  }
 }
 
 }  // namespace

@@ -39,7 +39,7 @@ std::string fit_method(const json& fit) {
 }
 
 void label_fit(MapsEval& e, const json& fit) {
-  e.method = fit_method(fit);
+  e.method = e.basis == "sh" ? fit_method(fit) : e.basis;
   if (fit.contains("grid") && fit["grid"].is_object()) {
     e.grid = fit["grid"].value("spec", std::string());
     e.grid_lights = fit["grid"].value("count", size_t(0));
@@ -183,6 +183,18 @@ OutData collect(const std::string& out, const ReportOptions& o) {
       d.grids.push_back(std::move(ge));
     } catch (const Error& err) {
       d.notes.push_back(fmt::format("sweep/{}: not read: {}", g, err.what()));
+    }
+  }
+  // The model shown beside the main one in the images (report_analysis.hpp best_model).
+  d.best_eval = best_model(d, report_budget(o.metric, o.budget));
+  if (d.best_eval >= 0 && !d.heldout.lights.empty()) {
+    try {
+      MapsEval tmp;
+      d.best_relit = relight_heldout(*load_eval_model(d.evals[d.best_eval].dir, tmp), d.heldout);
+    } catch (const Error& err) {
+      d.notes.push_back(
+          fmt::format("{}: not relit for the images: {}", d.evals[d.best_eval].label, err.what()));
+      d.best_eval = -1;
     }
   }
   if (fs::exists(join(out, "relight/compare.json")))

@@ -14,6 +14,12 @@ namespace pano {
 json eval_to_json(const MapsEval& e) {
   json j;
   j["dir"] = e.label;
+  j["label"] = e.name;
+  j["basis"] = e.basis;
+  if (e.basis == "cpca") {
+    j["clusters"] = e.clusters;
+    j["terms"] = e.terms;
+  }
   j["kind"] = e.kind;
   j["scope"] = e.scope;
   j["k"] = e.k;
@@ -128,6 +134,20 @@ bool meets_budget(Metric m, double value, double budget) {
   return metric_higher_is_better(m) ? value >= budget : value <= budget;
 }
 
+std::string metric_axis(Metric m) {
+  switch (m) {
+    case Metric::Psnr:
+      return "linear PSNR (dB)";
+    case Metric::SrgbPsnr:
+      return "sRGB PSNR (dB)";
+    case Metric::RelRmse:
+      return "relative RMSE";
+    case Metric::Ssim:
+      return "SSIM";
+  }
+  return "?";
+}
+
 std::string metric_str(Metric m, double v) {
   if (m == Metric::Psnr || m == Metric::SrgbPsnr) return fmt_num(v, 2) + " dB";
   return fmt_num(v, 4);
@@ -157,43 +177,184 @@ bool better(Metric m, double a, double b) {
 }
 }  // namespace
 
+namespace {
+
+bool on_main_grid(const OutData& d, const MapsEval& e) {
+  return e.grid.empty() || e.grid == d.grid;
+}
+
+// The reference size: the SH k=16 u8 pack of the main grid, else the main pack.
+int reference_pack(const OutData& d) {
+  for (size_t i = 0; i < d.evals.size(); ++i) {
+    const MapsEval& e = d.evals[i];
+    if (e.kind == "pack" && e.basis == "sh" && e.k == 16 && e.format == "u8" && on_main_grid(d, e))
+      return int(i);
+  }
+  return d.main_pack;
+}
+
+std::string model_size(const MapsEval& e) {
+  return fmt::format("{:.2f} MB", double(e.bytes) / 1e6);
+}
+
+}  // namespace
+
 Recommendation recommend(const OutData& d, const Budget& b) {
   Recommendation r;
   r.rule = fmt::format(
-      "among the packed SH maps of the main grid (OUT/pack and OUT/sweep/pack-*), the smallest "
-      "size on disk whose mean {} over the held-out directional lights {} the budget {} "
-      "(ties: smaller k); the grid: the one with the fewest lights among the main grid and the "
+      "among the packed models of every basis on the main grid (OUT/pack and "
+      "OUT/sweep/pack-*: SH maps, CPCA), the one with the fewest bytes on disk whose mean {} "
+      "over the held-out directional lights {} the budget {} (ties: the better value, then "
+      "smaller k); for SH, the grid: the one with the fewest lights among the main grid and the "
       "swept grids whose float fit at the same k also meets the budget; when none meets it, "
-      "none is recommended and the best measured one is named",
+      "none meets the budget and the best one within the bytes of the SH k=16 u8 pack (else "
+      "the main pack) is named instead",
       metric_name(b.metric),
       metric_higher_is_better(b.metric) ? "is >=" : "is <=", metric_str(b.metric, b.value));
   for (size_t i = 0; i < d.evals.size(); ++i) {
     const MapsEval& e = d.evals[i];
     const double v = metric_value(e, b.metric);
-    if (e.kind != "pack" || std::isnan(v) || (!e.grid.empty() && e.grid != d.grid)) continue;
+    if (e.kind != "pack" || std::isnan(v) || !on_main_grid(d, e)) continue;
     if (meets_budget(b.metric, v, b.value)) {
-      if (r.eval < 0 || e.bytes < d.evals[r.eval].bytes ||
-          (e.bytes == d.evals[r.eval].bytes && e.k < d.evals[r.eval].k))
+      const MapsEval* c = r.eval >= 0 ? &d.evals[r.eval] : nullptr;
+      if (!c || e.bytes < c->bytes ||
+          (e.bytes == c->bytes && (better(b.metric, v, metric_value(*c, b.metric)) ||
+                                   (v == metric_value(*c, b.metric) && e.k < c->k))))
         r.eval = int(i);
     } else if (r.best < 0 || better(b.metric, v, metric_value(d.evals[r.best], b.metric))) {
       r.best = int(i);
     }
   }
   r.met = r.eval >= 0;
+  r.reference = reference_pack(d);
+  if (!r.met && r.reference >= 0) {
+    const uint64_t cap = d.evals[r.reference].bytes;
+    for (size_t i = 0; i < d.evals.size(); ++i) {
+      const MapsEval& e = d.evals[i];
+      const double v = metric_value(e, b.metric);
+      if (e.kind != "pack" || std::isnan(v) || !on_main_grid(d, e) || e.bytes > cap) continue;
+      if (r.within < 0 || better(b.metric, v, metric_value(d.evals[r.within], b.metric)))
+        r.within = int(i);
+    }
+  }
+  r.chosen = r.met ? r.eval : r.within >= 0 ? r.within : r.best;
   r.grid = d.grid;
   r.grid_lights = d.manifest.contains("grid") ? d.manifest["grid"].value("count", size_t(0)) : 0;
-  if (r.met) {
+  if (r.met && d.evals[r.eval].basis == "sh") {
     const int k = d.evals[r.eval].k;
     for (const GridEval& g : d.grids)
       for (const MapsEval& f : g.fits)
-        if (f.k == k && meets_budget(b.metric, metric_value(f, b.metric), b.value) &&
-            f.grid_lights > 0 && f.grid_lights < r.grid_lights) {
+        if (f.basis == "sh" && f.k == k &&
+            meets_budget(b.metric, metric_value(f, b.metric), b.value) && f.grid_lights > 0 &&
+            f.grid_lights < r.grid_lights) {
           r.grid = g.spec;
           r.grid_lights = f.grid_lights;
           r.grid_eval_label = f.label;
         }
   }
+  if (r.chosen >= 0) {
+    const MapsEval& e = d.evals[r.chosen];
+    const std::string what =
+        fmt::format("{} ({}, {} on disk, {} {})", e.name, e.label, model_size(e),
+                    metric_name(b.metric), metric_str(b.metric, metric_value(e, b.metric)));
+    if (r.met) {
+      r.sentence = fmt::format("{} is the smallest model that meets the budget ({} {}).", what,
+                               metric_name(b.metric), metric_str(b.metric, b.value));
+    } else if (r.within >= 0) {
+      const MapsEval& ref = d.evals[r.reference];
+      r.sentence = fmt::format(
+          "No model meets the budget ({} {}); the best within the bytes of {} ({}) is {}{}.",
+          metric_name(b.metric), metric_str(b.metric, b.value), ref.name, model_size(ref), what,
+          r.within == r.reference
+              ? ""
+              : fmt::format(", against {} for {}",
+                            metric_str(b.metric, metric_value(ref, b.metric)), ref.name));
+    } else {
+      r.sentence = fmt::format(
+          "No model meets the budget ({} {}) and there is no SH k=16 u8 pack to size against; "
+          "the best measured is {}.",
+          metric_name(b.metric), metric_str(b.metric, b.value), what);
+    }
+  }
   return r;
+}
+
+json recommendation_json(const OutData& d, const Budget& b, const Recommendation& r) {
+  json j = budget_json(b);
+  j["rule"] = r.rule;
+  j["met"] = r.met;
+  if (r.met) {
+    const MapsEval& e = d.evals[r.eval];
+    j["k"] = e.k;
+    j["format"] = e.format;
+    j["grid"] = r.grid;
+    j["grid_lights"] = r.grid_lights;
+    j["method"] = e.method;
+    j["value"] = num_or_null(metric_value(e, b.metric));
+    j["psnr_db"] = num_or_null(e.psnr_dir);
+    j["srgb_psnr_db"] = num_or_null(e.srgb_psnr_dir);
+    j["rel_rmse"] = num_or_null(e.rel_rmse_dir);
+    j["ssim"] = num_or_null(e.ssim_dir);
+    j["bytes"] = e.bytes;
+    j["cpu_fps"] = num_or_null(e.fps);
+    j["psnr_point_db"] = num_or_null(e.psnr_point);
+    j["dir"] = e.label;
+  } else if (r.best >= 0) {
+    j["best"] = eval_to_json(d.evals[r.best]);
+  }
+  j["meets_budget"] = r.met;
+  if (r.chosen < 0) {
+    j["folder"] = nullptr;
+    j["sentence"] = "No packed model with held-out errors: nothing to recommend.";
+    return j;
+  }
+  const MapsEval& e = d.evals[r.chosen];
+  j["folder"] = e.dir;
+  j["label"] = e.name;
+  j["basis"] = e.basis;
+  if (e.basis == "cpca") {
+    j["clusters"] = e.clusters;
+    j["terms"] = e.terms;
+  } else {
+    j["k"] = e.k;
+  }
+  j["format"] = e.format;
+  j["grid"] = r.met ? r.grid : (e.grid.empty() ? d.grid : e.grid);
+  j["bytes"] = e.bytes;
+  j["value"] = num_or_null(metric_value(e, b.metric));
+  j["heldout"] = {{"srgb_psnr_directional_mean_db", num_or_null(e.srgb_psnr_dir)},
+                  {"psnr_directional_mean_db", num_or_null(e.psnr_dir)},
+                  {"rel_rmse_directional_mean", num_or_null(e.rel_rmse_dir)},
+                  {"ssim_directional_mean", num_or_null(e.ssim_dir)},
+                  {"psnr_point_mean_db", num_or_null(e.psnr_point)},
+                  {"srgb_psnr_environment_mean_db", num_or_null(e.srgb_psnr_env)},
+                  {"rel_rmse_environment_mean", num_or_null(e.rel_rmse_env)}};
+  j["cpu_fps"] = num_or_null(e.fps);
+  j["choice"] = r.met           ? "smallest meeting the budget"
+                : r.within >= 0 ? "best within the SH k=16 u8 pack's bytes"
+                                : "best measured";
+  if (r.reference >= 0)
+    j["reference"] = {{"folder", d.evals[r.reference].dir},
+                      {"label", d.evals[r.reference].name},
+                      {"bytes", d.evals[r.reference].bytes},
+                      {"value", num_or_null(metric_value(d.evals[r.reference], b.metric))}};
+  j["sentence"] = r.sentence;
+  return j;
+}
+
+int best_model(const OutData& d, const Budget& b) {
+  const Recommendation r = recommend(d, b);
+  const int main = d.main_pack >= 0 ? d.main_pack : d.main_fit;
+  if (r.chosen >= 0 && r.chosen != main) return r.chosen;
+  int best = -1;
+  for (size_t i = 0; i < d.evals.size(); ++i) {
+    const MapsEval& e = d.evals[i];
+    if (int(i) == main || !on_main_grid(d, e) || std::isnan(metric_value(e, b.metric))) continue;
+    if (best < 0 ||
+        better(b.metric, metric_value(e, b.metric), metric_value(d.evals[best], b.metric)))
+      best = int(i);
+  }
+  return best;
 }
 
 AdaptiveK adaptive_k(const OutData& d, const Budget& b) {
@@ -203,7 +364,7 @@ AdaptiveK adaptive_k(const OutData& d, const Budget& b) {
   a.method = method;
   std::vector<const MapsEval*> fits;
   for (const MapsEval& e : d.evals)
-    if (e.kind == "fit" && e.method == method && !e.tile_nmse.empty() &&
+    if (e.kind == "fit" && e.basis == "sh" && e.method == method && !e.tile_nmse.empty() &&
         (e.grid.empty() || e.grid == d.grid)) {
       bool dup = false;
       for (const MapsEval* f : fits) dup = dup || f->k == e.k;

@@ -1,4 +1,4 @@
-// The report's evaluation of SH-map folders against held-out truth (report_data.hpp).
+// The report's evaluation of model folders (any basis) against held-out truth (report_data.hpp).
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
 
@@ -13,6 +13,8 @@
 #include "panorelight/image.hpp"
 #include "panorelight/manifest.hpp"
 #include "panorelight/metadata.hpp"
+#include "panorelight/model.hpp"
+#include "panorelight/model_util.hpp"
 #include "panorelight/relight.hpp"
 #include "panorelight/report_data.hpp"
 #include "panorelight/sh.hpp"
@@ -26,11 +28,6 @@ namespace {
 
 std::string join(const std::string& a, const std::string& b) {
   return (fs::path(a) / b).string();
-}
-
-// sRGB-encoded value in [0, 1], as metrics.hpp's sRGB PSNR encodes.
-double srgb01(float v) {
-  return double(linear_to_srgb(std::clamp(v, 0.0f, 1.0f)));
 }
 
 bool same_kind(const Light& a, const Light& b) {
@@ -104,6 +101,7 @@ HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_fil
                     : fmt::format("env-{}", i);
       const std::string tp = fs::path(file).is_absolute() ? file : join(bake_dir, file);
       et.truth = read_image(tp);
+      et.env = read_env_image(et.env_file);
       if (et.truth.width != h.width || et.truth.height != h.height || et.truth.nch() < 3)
         throw_input(tp, "size {}x{} ({} channels), points.exr is {}x{}", et.truth.width,
                     et.truth.height, et.truth.nch(), h.width, h.height);
@@ -113,63 +111,85 @@ HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_fil
   return h;
 }
 
+namespace {
+
+// RMS of the SH coefficients per band l (over pixels and RGB).
+std::vector<double> band_rms(const ShMaps& maps) {
+  const int band = sh_band_for_count(maps.k);
+  std::vector<double> sum(size_t(band) + 1, 0.0), r(size_t(band) + 1, 0.0);
+  std::vector<size_t> cnt(size_t(band) + 1, 0);
+  const size_t np = size_t(maps.width) * maps.height;
+  for (size_t p = 0; p < np; ++p) {
+    const float* c = maps.pixel(p);
+    for (int l = 0, i = 0; l <= band; ++l)
+      for (int m = -l; m <= l; ++m, ++i)
+        for (int ch = 0; ch < 3; ++ch) sum[l] += double(c[i * 3 + ch]) * c[i * 3 + ch];
+    for (int l = 0; l <= band; ++l) cnt[l] += size_t(2 * l + 1) * 3;
+  }
+  for (int l = 0; l <= band; ++l) r[l] = cnt[l] ? std::sqrt(sum[l] / cnt[l]) : 0.0;
+  return r;
+}
+
+}  // namespace
+
+std::unique_ptr<RelightModel> load_eval_model(const std::string& dir, MapsEval& e) {
+  e.dir = dir;
+  e.basis = model_basis(dir);
+  std::unique_ptr<RelightModel> model;
+  if (e.basis == "sh") {
+    ShMaps maps = load_shmaps(dir);
+    e.band_rms = band_rms(maps);
+    model = make_model(std::move(maps));
+  } else {
+    model = load_model(dir);
+  }
+  e.meta = model->meta;
+  e.kind = fs::exists(join(dir, "pack.json")) ? "pack" : "fit";
+  if (e.kind == "pack") e.format = e.meta.value("format", std::string("?"));
+  e.bytes = model_bytes(dir, e.meta);
+  e.name = model_label(e.meta);
+  if (e.basis == "sh") {
+    e.k = e.meta.value("k", 0);
+  } else {
+    e.method = e.basis;
+    e.clusters = e.meta.value("clusters", 0);
+    e.terms = e.meta.value("terms", 0);
+  }
+  return model;
+}
+
+std::vector<Image> relight_heldout(const RelightModel& model, const HeldoutSet& h) {
+  const PointMap pm = block_points(h.points, join(h.bake_dir, "points.exr"));
+  RelightAccum acc(model.width, model.height);
+  std::vector<Image> out;
+  for (const HeldoutLight& l : h.lights) {
+    acc.clear();
+    add_light(model, &pm, l.light, acc);
+    out.push_back(acc.to_image(model.emissive, false));
+  }
+  return out;
+}
+
 MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_seconds,
                        std::vector<Image>* keep_relit) {
   MapsEval e;
-  e.dir = dir;
-  ShMaps maps = load_shmaps(dir);
-  e.k = maps.k;
-  e.meta = maps.meta;
-  const bool packed = fs::exists(join(dir, "pack.json"));
-  e.kind = packed ? "pack" : "fit";
-  if (packed) {
-    e.format = maps.meta.value("format", std::string("?"));
-    e.bytes = maps.meta.value("size_on_disk", uint64_t(0));
-  } else {
-    e.bytes = fs::file_size(join(dir, "shmaps.exr"));
-  }
-  // Coefficient RMS per band.
-  const int band = sh_band_for_count(maps.k);
-  e.band_rms.assign(size_t(band) + 1, 0.0);
-  {
-    std::vector<double> sum(size_t(band) + 1, 0.0);
-    std::vector<size_t> cnt(size_t(band) + 1, 0);
-    const size_t np = size_t(maps.width) * maps.height;
-    for (size_t p = 0; p < np; ++p) {
-      const float* c = maps.pixel(p);
-      for (int l = 0, i = 0; l <= band; ++l)
-        for (int m = -l; m <= l; ++m, ++i)
-          for (int ch = 0; ch < 3; ++ch) sum[l] += double(c[i * 3 + ch]) * c[i * 3 + ch];
-      for (int l = 0; l <= band; ++l) cnt[l] += size_t(2 * l + 1) * 3;
-    }
-    for (int l = 0; l <= band; ++l) e.band_rms[l] = cnt[l] ? std::sqrt(sum[l] / cnt[l]) : 0.0;
-  }
+  const std::unique_ptr<RelightModel> model = load_eval_model(dir, e);
+  const RelightModel& m = *model;
   if (h.lights.empty() && h.envs.empty()) return e;
-  if (maps.width != h.width || maps.height != h.height)
-    throw_input(dir, "SH maps {}x{}, held-out truth {}x{}", maps.width, maps.height, h.width,
-                h.height);
+  if (m.width != h.width || m.height != h.height)
+    throw_input(dir, "model {}x{}, held-out truth {}x{}", m.width, m.height, h.width, h.height);
 
-  const BlockedShMaps blocked = block_shmaps(maps);
-  const PointMap pm = block_points(h.points, join(h.bake_dir, "points.exr"));
-  RelightAccum acc(maps.width, maps.height);
-  const int tx = h.tiles_x(), ty = h.tiles_y();
-  const size_t ntiles = size_t(tx) * ty;
-  std::vector<double> tile_sum(ntiles, 0.0), tile_srgb(ntiles, 0.0), tile_se(ntiles, 0.0),
+  RelightAccum acc(m.width, m.height);
+  const size_t ntiles = size_t(h.tiles_x()) * h.tiles_y();
+  std::vector<double> tile_nmse(ntiles, 0.0), tile_srgb(ntiles, 0.0), tile_se(ntiles, 0.0),
       tile_t2(ntiles, 0.0), tile_ss(ntiles, 0.0);
   std::vector<size_t> tile_cnt(ntiles, 0);
   double s_psnr = 0, s_ssim = 0, s_rmse = 0, s_ppsnr = 0, s_srgb = 0, s_rel = 0;
   int n_dir = 0, n_pt = 0;
   e.min_value = std::numeric_limits<double>::infinity();
+  std::vector<Image> images = relight_heldout(m, h);
   for (size_t i = 0; i < h.lights.size(); ++i) {
-    const Light& L = h.lights[i].light;
-    acc.clear();
-    if (L.type == LightType::Directional) {
-      const std::vector<float> w = directional_weights(L, maps.k);
-      relight_weights(blocked, w.data(), acc);
-    } else {
-      relight_point(blocked, pm, L, acc);
-    }
-    Image relit = acc.to_image(maps.emissive, false);
+    Image& relit = images[i];
     CompareStats s = compare_images(relit, h.truth[i], h.mask, dir);
     e.lights.push_back(s);
     if (h.lights[i].directional() && !(s.peak > 0)) {
@@ -184,29 +204,16 @@ MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_s
       s_srgb += s.srgb_psnr;
       s_rel += s.rel_rmse;
       e.min_value = std::min(e.min_value, s.min_value);
-      const double inv_peak2 = s.peak > 0 ? 1.0 / (s.peak * s.peak) : 0.0;
-      const std::vector<double> smap = ssim_map(relit, h.truth[i], dir);
-      for (int y = 0; y < h.height; ++y)
-        for (int x = 0; x < h.width; ++x) {
-          const size_t p = size_t(y) * h.width + x;
-          if (!h.mask.empty() && !h.mask[p]) continue;
-          const float* a = relit.px(x, y);
-          const float* b = h.truth[i].px(x, y);
-          double se = 0, sse = 0, t2 = 0;
-          for (int c = 0; c < 3; ++c) {
-            se += double(a[c] - b[c]) * (a[c] - b[c]);
-            const double d = srgb01(a[c]) - srgb01(b[c]);
-            sse += d * d;
-            t2 += double(b[c]) * b[c];
-          }
-          const size_t t = size_t(y / h.tile_h) * tx + x / h.tile_w;
-          tile_sum[t] += se * inv_peak2 / 3.0;
-          tile_srgb[t] += sse / 3.0;
-          tile_se[t] += se;
-          tile_t2[t] += t2;
-          tile_ss[t] += smap[p];
-          tile_cnt[t] += 1;
-        }
+      const TileErrors te = tile_errors(relit, h.truth[i], h.mask, h.tile_w, h.tile_h, dir);
+      const double inv_peak2 = 1.0 / (s.peak * s.peak);
+      for (size_t t = 0; t < ntiles; ++t) {
+        tile_nmse[t] += te.se[t] * inv_peak2 / 3.0;
+        tile_srgb[t] += te.srgb_se[t] / 3.0;
+        tile_se[t] += te.se[t];
+        tile_t2[t] += te.truth2[t];
+        tile_ss[t] += te.ssim[t];
+        tile_cnt[t] += te.pixels[t];
+      }
     } else if (s.peak > 0) {
       ++n_pt;
       s_ppsnr += s.psnr;
@@ -228,7 +235,7 @@ MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_s
     for (size_t t = 0; t < ntiles; ++t) {
       // tile_cnt counts pixels × lights: the mean over both.
       const double n = double(tile_cnt[t]);
-      e.tile_nmse[t] = tile_cnt[t] ? tile_sum[t] / n : kNaN;
+      e.tile_nmse[t] = tile_cnt[t] ? tile_nmse[t] / n : kNaN;
       e.tile_srgb_mse[t] = tile_cnt[t] ? tile_srgb[t] / n : kNaN;
       e.tile_rel_rmse[t] = !tile_cnt[t]     ? kNaN
                            : tile_t2[t] > 0 ? std::sqrt(tile_se[t] / tile_t2[t])
@@ -240,15 +247,12 @@ MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_s
     e.min_value = kNaN;
   }
   if (n_pt) e.psnr_point = s_ppsnr / n_pt;
-  // Environment and sky truths: relit from their radiance images (as pano-relight --env).
+  // Environment and sky truths: relit from their radiance images (as pano-relight --compare).
   double s_esrgb = 0, s_erel = 0;
   for (const HeldoutEnvTruth& et : h.envs) {
-    EnvCoeffs env = load_env(et.env_file, maps.k);
-    std::vector<float> w = env_weights(env);
-    for (float& x : w) x = float(double(x) * et.intensity);
     acc.clear();
-    relight_weights(blocked, w.data(), acc);
-    Image relit = acc.to_image(maps.emissive, false);
+    m.add_environment(et.env, et.intensity, acc);
+    Image relit = acc.to_image(m.emissive, false);
     CompareStats s = compare_images(relit, et.truth, h.mask, dir);
     e.envs.push_back(s);
     s_esrgb += s.srgb_psnr;
@@ -259,23 +263,17 @@ MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_s
     e.rel_rmse_env = s_erel / double(h.envs.size());
   }
 
-  // Relight speed: one directional light over the whole panorama.
+  // Relight speed: one directional light over the whole panorama, through the model's own
+  // add_directional (every basis timed the same way, from the model as loaded).
   Light probe;
   probe.direction = glm::normalize(glm::dvec3(0.3, 0.8, 0.5));
-  const std::vector<float> w = directional_weights(probe, maps.k);
-  const bool u8 = packed && e.format == "u8";
-  BlockedShMapsU8 q8;
-  if (u8) q8 = quantise_u8(maps);
   using clk = std::chrono::steady_clock;
   int frames = 0;
   const auto t0 = clk::now();
   double secs = 0;
   while (frames < 3 || secs < fps_seconds) {
     acc.clear();
-    if (u8)
-      relight_weights(q8, w.data(), acc);
-    else
-      relight_weights(blocked, w.data(), acc);
+    m.add_directional(probe, acc);
     ++frames;
     secs = std::chrono::duration<double>(clk::now() - t0).count();
   }

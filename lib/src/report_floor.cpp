@@ -77,7 +77,7 @@ json floor_limit_json(const OutData& d, const Budget& b) {
       kGridLimitDb, kFlatGainDb);
   std::map<std::string, std::vector<const MapsEval*>> by_method;
   for (const MapsEval& e : d.evals)
-    if (e.kind == "fit" && (e.grid.empty() || e.grid == d.grid) &&
+    if (e.kind == "fit" && e.basis == "sh" && (e.grid.empty() || e.grid == d.grid) &&
         std::isfinite(metric_value(e, m)))
       by_method[e.method].push_back(&e);
   json ms = json::array();
@@ -132,6 +132,69 @@ json floor_limit_json(const OutData& d, const Budget& b) {
     text += (text.empty() ? "" : " ") + t;
   }
   j["methods"] = ms;
+  // The best model of any basis on the main grid (fit or pack): the same rule, with "k" read
+  // as the model's size within its basis (SH k, CPCA clusters x terms): the largest gain from
+  // the next smaller model of the same basis and kind.
+  const MapsEval* best = nullptr;
+  for (const MapsEval& e : d.evals)
+    if ((e.grid.empty() || e.grid == d.grid) && std::isfinite(metric_value(e, m)) &&
+        (!best || metric_value(e, m) > metric_value(*best, m)))
+      best = &e;
+  if (best) {
+    const double val = metric_value(*best, m), gap = fv - val;
+    const MapsEval* prev = nullptr;  // the largest smaller model of its basis, kind, format
+    for (const MapsEval& e : d.evals)
+      if (&e != best && e.basis == best->basis && e.kind == best->kind &&
+          e.format == best->format && e.method == best->method && e.bytes < best->bytes &&
+          (e.grid.empty() || e.grid == d.grid) && std::isfinite(metric_value(e, m)) &&
+          (!prev || e.bytes > prev->bytes))
+        prev = &e;
+    const double gain = prev ? val - metric_value(*prev, m) : kNaN;
+    double best_sh = kNaN;
+    for (const MapsEval& e : d.evals)
+      if (e.basis == "sh" && (e.grid.empty() || e.grid == d.grid) &&
+          std::isfinite(metric_value(e, m)) && !(metric_value(e, m) <= best_sh))
+        best_sh = metric_value(e, m);
+    std::string limit, t;
+    const std::string who = fmt::format("The best model, {} ({}),", best->name, best->label);
+    if (gap <= kGridLimitDb) {
+      limit = "grid";
+      t = fmt::format("{} is {} the grid's floor: the grid is the limit; a denser grid is needed.",
+                      who,
+                      gap >= 0 ? fmt::format("within {} dB of ({:.1f} dB below)", kGridLimitDb, gap)
+                               : fmt::format("{:.1f} dB above", -gap));
+    } else if (prev && gain >= kFlatGainDb) {
+      limit = "k";
+      t = fmt::format(
+          "{} is {:.1f} dB below the grid's floor and the step from {} gains {:.1f} dB: the "
+          "model's size (k, clusters or terms) is the limit; a larger {} model helps.",
+          who, gap, prev->name, gain, best->basis);
+    } else {
+      limit = "basis";
+      t = fmt::format(
+          "{} is {:.1f} dB below the grid's floor{}: the basis is the limit (it does not hold "
+          "what the grid's samples hold).",
+          who, gap,
+          prev ? fmt::format(" and the step from {} gains only {:.1f} dB", prev->name, gain)
+               : std::string(" (no smaller model of its basis to tell k from the basis)"));
+    }
+    if (best->basis != "sh" && std::isfinite(best_sh))
+      t += fmt::format(" It is {:.1f} dB above the best SH model.", val - best_sh);
+    j["best_model"] = {{"dir", best->label},
+                       {"label", best->name},
+                       {"basis", best->basis},
+                       {"bytes", best->bytes},
+                       {"value", num_or_null(val)},
+                       {"below_floor_db", num_or_null(gap)},
+                       {"prev", prev ? json(prev->label) : json(nullptr)},
+                       {"gain_db", num_or_null(gain)},
+                       {"above_best_sh_db", num_or_null(val - best_sh)},
+                       {"limit", limit},
+                       {"text", t}};
+    text += (text.empty() ? "" : " ") + t;
+  } else {
+    j["best_model"] = nullptr;
+  }
   // Does the grid itself meet the budget?
   const double fb = floor_metric(*f, b.metric);
   j["floor_meets_budget"] = std::isfinite(fb) ? json(meets_budget(b.metric, fb, b.value)) : json();
@@ -199,6 +262,8 @@ void section_floor(ReportCtx& c, const OutData& d, json& sj) {
     const MapsEval* b = best_fit_on(d, i);
     e["best_fit"] =
         b ? json{{"dir", b->label},
+                 {"label", b->name},
+                 {"basis", b->basis},
                  {"method", b->method},
                  {"k", b->k},
                  {"srgb_psnr", num_or_null(b->srgb_psnr_dir)},
@@ -237,7 +302,7 @@ void section_floor(ReportCtx& c, const OutData& d, json& sj) {
         html_escape(f.spec), f.grid_lights, fmt_num(f.srgb_psnr), fmt_num(f.psnr),
         fmt_num(f.rel_rmse, 3), fmt_num(f.ssim, 4), fmt_num(f.rmse, 5), f.counted(),
         html_escape(d.floor_scope[i] == "main" ? "tiles" : d.floor_scope[i] + "/tiles"),
-        bf ? html_escape(fmt::format("{} k = {} ({})", bf->method, bf->k, bf->label)) : "–",
+        bf ? html_escape(fmt::format("{} ({})", bf->name, bf->label)) : "–",
         bf ? fmt_num(bf->srgb_psnr_dir) : "–",
         bf ? fmt_num(f.srgb_psnr - bf->srgb_psnr_dir, 1) : "–");
   }

@@ -115,7 +115,8 @@ void section_k(ReportCtx& c, const OutData& d, json& sj) {
   c.h += "<h3>1. Held-out error against k, per fit method</h3>\n";
   std::map<std::string, Series> by_method;
   for (const MapsEval& e : d.evals) {
-    if (e.kind != "fit" || (!e.grid.empty() && e.grid != d.grid) || !std::isfinite(e.psnr_dir))
+    if (e.kind != "fit" || e.basis != "sh" || (!e.grid.empty() && e.grid != d.grid) ||
+        !std::isfinite(e.psnr_dir))
       continue;
     Series& s = by_method[e.method];
     s.title = e.method;
@@ -211,65 +212,186 @@ void section_k(ReportCtx& c, const OutData& d, json& sj) {
         "sweep</code> for quadrature, lsq and ridge.</p>\n";
 }
 
-// ---- section 2 and 3: rate-distortion and accuracy against speed ----------------------------
+// ---- section 2 and 3: the models compared: rate-distortion and accuracy against speed ----
+namespace {
+
+// The floor line for the budget metric (floor_plot's names).
+std::string floor_what(Metric m) {
+  switch (m) {
+    case Metric::Psnr:
+      return "psnr";
+    case Metric::SrgbPsnr:
+      return "srgb_psnr";
+    case Metric::RelRmse:
+      return "rel_rmse";
+    case Metric::Ssim:
+      return "ssim";
+  }
+  return "";
+}
+
+// A point's label on the charts: "k16", "256x4".
+std::string short_size(const MapsEval& e) {
+  return e.basis == "cpca" ? fmt::format("{}x{}", e.clusters, e.terms) : fmt::format("k{}", e.k);
+}
+
+}  // namespace
+
 void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
-  c.h += "<h3>2. Rate–distortion: bytes on disk against PSNR</h3>\n";
+  const Budget b = report_budget(c.opt.metric, c.opt.budget);
+  const Metric m = b.metric;
+  c.h += "<h3>2. The models compared: held-out error against bytes on disk</h3>\n";
+  // Every model of the main grid (SH fits: the main fit method only; one point per model).
   std::map<std::string, Series> rd;
-  json jr = json::array();
+  std::map<std::string, std::vector<std::string>> seen;
+  json jr = json::array(), jc = json::array();
   for (const MapsEval& e : d.evals) {
-    if (!std::isfinite(e.psnr_dir) || (!e.grid.empty() && e.grid != d.grid)) continue;
-    if (e.kind == "fit" && d.main_fit >= 0 && e.method != d.evals[d.main_fit].method) continue;
-    const std::string f = e.kind == "pack" ? e.format : "float32 EXR (fit)";
+    if (!std::isfinite(metric_value(e, m)) || (!e.grid.empty() && e.grid != d.grid)) continue;
+    jc.push_back({{"dir", e.label},
+                  {"folder", e.dir},
+                  {"label", e.name},
+                  {"basis", e.basis},
+                  {"kind", e.kind},
+                  {"format", e.format},
+                  {"k", e.basis == "sh" ? json(e.k) : json(nullptr)},
+                  {"clusters", e.basis == "cpca" ? json(e.clusters) : json(nullptr)},
+                  {"terms", e.basis == "cpca" ? json(e.terms) : json(nullptr)},
+                  {"bytes", e.bytes},
+                  {"value", num_or_null(metric_value(e, m))},
+                  {"srgb_psnr_directional_mean_db", num_or_null(e.srgb_psnr_dir)},
+                  {"psnr_directional_mean_db", num_or_null(e.psnr_dir)},
+                  {"rel_rmse_directional_mean", num_or_null(e.rel_rmse_dir)},
+                  {"ssim_directional_mean", num_or_null(e.ssim_dir)},
+                  {"psnr_point_mean_db", num_or_null(e.psnr_point)},
+                  {"srgb_psnr_environment_mean_db", num_or_null(e.srgb_psnr_env)},
+                  {"rel_rmse_environment_mean", num_or_null(e.rel_rmse_env)},
+                  {"cpu_fps", num_or_null(e.fps)}});
+    if (e.kind == "fit" && e.basis == "sh" && d.main_fit >= 0 &&
+        e.method != d.evals[d.main_fit].method)
+      continue;
+    const std::string f = e.basis + " " + (e.kind == "pack" ? e.format : "float (fit)");
+    const std::string id = short_size(e);
+    auto& ids = seen[f];
+    if (std::find(ids.begin(), ids.end(), id) != ids.end()) continue;
+    ids.push_back(id);
     Series& s = rd[f];
     s.title = f;
-    bool dup = false;
-    for (auto& r : s.rows) dup = dup || int(r[3]) == e.k;
-    if (dup) continue;
-    s.rows.push_back({double(e.bytes) / 1e6, e.psnr_dir, e.fps, double(e.k)});
-    jr.push_back({{"format", f},
+    s.rows.push_back({double(e.bytes) / 1e6, metric_value(e, m), e.fps});
+    s.labels.push_back(id);
+    jr.push_back({{"format", e.kind == "pack" ? e.format : "float32 EXR (fit)"},
+                  {"basis", e.basis},
+                  {"label", e.name},
                   {"k", e.k},
                   {"bytes", e.bytes},
                   {"psnr_db", e.psnr_dir},
+                  {"srgb_psnr_db", num_or_null(e.srgb_psnr_dir)},
+                  {"value", num_or_null(metric_value(e, m))},
                   {"cpu_fps", num_or_null(e.fps)},
                   {"dir", e.label}});
   }
   sj["rate_distortion"] = jr;
+  sj["comparison"] = {{"metric", metric_name(m)},
+                      {"floor",
+                       [&] {
+                         const FloorEval* f = main_floor(d);
+                         if (!f) return json(nullptr);
+                         const double v = m == Metric::Psnr       ? f->psnr
+                                          : m == Metric::SrgbPsnr ? f->srgb_psnr
+                                          : m == Metric::RelRmse  ? f->rel_rmse
+                                                                  : f->ssim;
+                         return json{{"grid", f->spec}, {"value", num_or_null(v)}};
+                       }()},
+                      {"models", jc}};
+  // Sort each series by size, keeping the labels with their rows.
   std::vector<Series> ss;
   for (auto& [f, s] : rd) {
-    std::sort(s.rows.begin(), s.rows.end());
-    for (auto& r : s.rows) s.labels.push_back(fmt::format("k{}", int(r[3])));
-    ss.push_back(s);
+    std::vector<size_t> o(s.rows.size());
+    for (size_t i = 0; i < o.size(); ++i) o[i] = i;
+    std::sort(o.begin(), o.end(), [&](size_t x, size_t y) { return s.rows[x] < s.rows[y]; });
+    Series t;
+    t.title = s.title;
+    for (size_t i : o) {
+      t.rows.push_back(s.rows[i]);
+      t.labels.push_back(s.labels[i]);
+    }
+    ss.push_back(t);
   }
+  const std::string ylab = metric_axis(m) + ", held-out directional";
+  const std::string ylog = m == Metric::RelRmse ? "set logscale y\n" : "";
+  const std::string budget_line = fmt::format(
+      "set arrow from graph 0, first {0} to graph 1, first {0} nohead dt 2 lc rgb '#aa0000'\n",
+      b.value);
   if (ss.empty()) {
     c.h += "<p class=\"nodata\">No data: no packs or fits with held-out errors.</p>\n";
   } else {
-    if (line_chart(c, "rate_distortion", ss, "size on disk (MB)", "PSNR, held-out directional (dB)",
-                   2, "set logscale x", true, "lp", floor_plot(d, "psnr")))
-      c.h += "<p>Size: the map files (pack.json size_on_disk; for fits, shmaps.exr).</p>" +
+    if (line_chart(c, "rate_distortion", ss, "size on disk (MB)", ylab, 2,
+                   "set logscale x\nset key below\n" + ylog + budget_line, true, "lp",
+                   floor_plot(d, floor_what(m))))
+      c.h += fmt::format(
+                 "<p>Every model of the main grid, one series per basis and format (labels: SH "
+                 "k, CPCA clusters x terms): the budget metric ({}) against the bytes it needs "
+                 "on disk (pack.json size_on_disk; for a fit, the files fit.json lists, emissive "
+                 "and intersection map excluded). Dashed red: the budget ({}); dotted blue: the "
+                 "grid's floor.</p>",
+                 metric_name(m), metric_str(m, b.value)) +
              img_tag("charts/" + c.prefix + "rate_distortion.svg", "rate-distortion") + "\n";
+    std::string rows;
+    for (const json& r : jc)
+      rows += fmt::format(
+          "<tr><td>{}</td><td>{}</td><td>{:.3f}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+          "<td>{}</td><td>{}</td><td>{}</td></tr>\n",
+          html_escape(r["label"].get<std::string>()), html_escape(r["dir"].get<std::string>()),
+          double(r["bytes"].get<uint64_t>()) / 1e6,
+          fmt_num(r["srgb_psnr_directional_mean_db"].is_number()
+                      ? r["srgb_psnr_directional_mean_db"].get<double>()
+                      : kNaN),
+          fmt_num(r["psnr_directional_mean_db"].is_number()
+                      ? r["psnr_directional_mean_db"].get<double>()
+                      : kNaN),
+          fmt_num(r["rel_rmse_directional_mean"].is_number()
+                      ? r["rel_rmse_directional_mean"].get<double>()
+                      : kNaN,
+                  4),
+          fmt_num(r["psnr_point_mean_db"].is_number() ? r["psnr_point_mean_db"].get<double>()
+                                                      : kNaN),
+          fmt_num(r["srgb_psnr_environment_mean_db"].is_number()
+                      ? r["srgb_psnr_environment_mean_db"].get<double>()
+                      : kNaN),
+          fmt_num(r["cpu_fps"].is_number() ? r["cpu_fps"].get<double>() : kNaN, 0),
+          r["kind"].get<std::string>());
+    c.h +=
+        "<table><tr><th>model</th><th>folder</th><th>MB on disk</th><th>sRGB PSNR dir "
+        "(dB)</th><th>linear PSNR dir (dB)</th><th>rel. RMSE dir</th><th>PSNR point "
+        "(dB)</th><th>sRGB PSNR env (dB)</th><th>CPU frames/s</th><th>kind</th></tr>\n" +
+        rows + "</table>\n";
   }
 
   c.h += "<h3>3. Accuracy against speed</h3>\n";
-  // Speed chart: x = fps, y = psnr; re-use the rows with column 3 as x.
+  // Speed chart: x = fps, y = the metric.
   std::vector<Series> sp;
-  for (auto s : ss) {
-    for (auto& r : s.rows) r = {r[2], r[1], r[3]};
-    std::sort(s.rows.begin(), s.rows.end());
-    s.labels.clear();
-    for (auto& r : s.rows) s.labels.push_back(fmt::format("k{}", int(r[2])));
-    sp.push_back(s);
+  for (Series s : ss) {
+    std::vector<size_t> o(s.rows.size());
+    for (size_t i = 0; i < o.size(); ++i) o[i] = i;
+    std::sort(o.begin(), o.end(), [&](size_t x, size_t y) { return s.rows[x][2] < s.rows[y][2]; });
+    Series t;
+    t.title = s.title;
+    for (size_t i : o) {
+      t.rows.push_back({s.rows[i][2], s.rows[i][1]});
+      t.labels.push_back(s.labels[i]);
+    }
+    sp.push_back(t);
   }
   if (sp.empty()) {
     c.h += "<p class=\"nodata\">No data: nothing was relit.</p>\n";
   } else {
-    if (line_chart(c, "speed", sp, "CPU relight, frames/s (one directional light)",
-                   "PSNR, held-out directional (dB)", 2, "set logscale x", true, "lp",
-                   floor_plot(d, "psnr")))
+    if (line_chart(c, "speed", sp, "CPU relight, frames/s (one directional light)", ylab, 2,
+                   "set logscale x\nset key below\n" + ylog + budget_line, true, "lp",
+                   floor_plot(d, floor_what(m))))
       c.h += fmt::format(
-                 "<p>CPU: relight_weights (relight.hpp) for one directional light over the "
-                 "{}x{} panorama, {} thread(s), u8 packs on the 8-bit path, others in "
-                 "float; the frame rate is measured by this report (at least {} s per "
-                 "point).</p>",
+                 "<p>CPU: the model's add_directional (model.hpp) for one directional light "
+                 "over the {}x{} panorama, {} thread(s), every basis the same way from the "
+                 "model as loaded (packs dequantised to float); the frame rate is measured by "
+                 "this report (at least {} s per point).</p>",
                  d.width, d.height, c.threads, c.opt.fps_seconds) +
              img_tag("charts/" + c.prefix + "speed.svg", "speed") + "\n";
   }

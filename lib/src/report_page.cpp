@@ -28,7 +28,7 @@ th { background: #eef; } td:first-child { text-align: left; }
 .row { display: flex; flex-wrap: wrap; gap: 6px; }
 img.chart { width: 720px; max-width: 48%; height: auto; border: 1px solid #ddd; }
 img.wide { width: 900px; max-width: 100%; height: auto; }
-img.pano { width: 33%; height: auto; image-rendering: pixelated; }
+img.pano { width: 33%; height: auto; image-rendering: pixelated; } span.pano { width: 33%; }
 .trip { display: flex; gap: 4px; margin-bottom: 8px; }
 .rec { background: #e8f6e8; border: 1px solid #7b7; padding: 0.6em 1em; font-size: 1.05em; }
 .rec.fail { background: #fbeaea; border-color: #c77; }
@@ -60,7 +60,8 @@ std::string flat_psnr_note(const OutData& d) {
   double pmin = INFINITY, pmax = -INFINITY, smin = INFINITY, smax = -INFINITY;
   int n = 0;
   for (const MapsEval& e : d.evals)
-    if (e.kind == "fit" && std::isfinite(e.psnr_dir) && (e.grid.empty() || e.grid == d.grid)) {
+    if (e.kind == "fit" && e.basis == "sh" && std::isfinite(e.psnr_dir) &&
+        (e.grid.empty() || e.grid == d.grid)) {
       pmin = std::min(pmin, e.psnr_dir);
       pmax = std::max(pmax, e.psnr_dir);
       smin = std::min(smin, e.ssim_dir);
@@ -83,24 +84,17 @@ std::string summary_box(const OutData& d, const ReportOptions& opt) {
   const Budget b = report_budget(opt.metric, opt.budget);
   const Recommendation r = recommend(d, b);
   std::string s = "<div class=\"rec" + std::string(r.met ? "" : " fail") + "\">";
-  if (r.met) {
-    const MapsEval& e = d.evals[r.eval];
+  if (r.chosen >= 0) {
+    const MapsEval& e = d.evals[r.chosen];
     s += fmt::format(
-        "Recommended: <b>k = {}, grid {}, format {}</b> — held-out {} <b>{}</b> (budget {}), "
-        "linear PSNR {}, SSIM {}, <b>{:.2f} MB</b>, <b>{} frames/s</b> (CPU).",
-        e.k, html_escape(r.grid), html_escape(e.format), metric_name(b.metric),
-        metric_str(b.metric, metric_value(e, b.metric)), metric_str(b.metric, b.value),
-        metric_str(Metric::Psnr, e.psnr_dir), fmt_num(e.ssim_dir, 4), double(e.bytes) / 1e6,
-        fmt_num(e.fps, 0));
-  } else if (r.best >= 0) {
-    const MapsEval& e = d.evals[r.best];
-    s += fmt::format(
-        "No configuration meets the budget ({} {}); best is k = {}, {} at {} ({:.2f} MB). "
-        "Nothing is recommended.",
-        metric_name(b.metric), metric_str(b.metric, b.value), e.k, html_escape(e.format),
-        metric_str(b.metric, metric_value(e, b.metric)), double(e.bytes) / 1e6);
+        "{}: <b>{}</b> — held-out {} <b>{}</b> (budget {}), linear PSNR {}, SSIM {}, "
+        "<b>{:.2f} MB</b>, <b>{} frames/s</b> (CPU). {}",
+        r.met ? "Recommended" : "Not met; best within the reference size", html_escape(e.name),
+        metric_name(b.metric), metric_str(b.metric, metric_value(e, b.metric)),
+        metric_str(b.metric, b.value), metric_str(Metric::Psnr, e.psnr_dir), fmt_num(e.ssim_dir, 4),
+        double(e.bytes) / 1e6, fmt_num(e.fps, 0), html_escape(r.sentence));
   } else {
-    s += "No recommendation: no packed maps with held-out errors.";
+    s += "No recommendation: no packed models with held-out errors.";
   }
   return s + "</div>\n" + (b.metric == Metric::Psnr ? flat_psnr_note(d) : std::string());
 }
@@ -180,7 +174,7 @@ nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
         "<table><tr><th>scene</th><td>{}</td></tr><tr><th>build folder</th><td>{}</td></tr>"
         "<tr><th>panorama</th><td>{} {}x{}</td></tr><tr><th>light grid</th><td>{}</td></tr>"
         "<tr><th>held-out lights</th><td>{} ({} directional)</td></tr>"
-        "<tr><th>SH-map folders evaluated</th><td>{}</td></tr></table>\n",
+        "<tr><th>model folders evaluated</th><td>{}</td></tr></table>\n",
         html_escape(d.scene), html_escape(d.out), html_escape(d.mapping), d.width, d.height,
         html_escape(d.grid), d.heldout.lights.size(),
         std::count_if(d.heldout.lights.begin(), d.heldout.lights.end(),

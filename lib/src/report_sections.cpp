@@ -61,18 +61,30 @@ void direction_map(ReportCtx& c, const std::string& name, const DirectionErrors&
   gnuplot_svg(c.opt.gnuplot, c.charts, c.prefix + name, s, 760, 440);
 }
 
+// Truth | main model | best other model (report_analysis.hpp best_model), then their error
+// maps below the relit images; one exposure for all (0.9 / 99th percentile of the truth).
 void write_triplet(ReportCtx& c, const OutData& d, size_t i, std::string& html) {
   const Image& truth = d.heldout.truth[i];
   const Image& relit = d.main_relit[i];
+  const bool best = d.best_eval >= 0 && i < d.best_relit.size();
   const double e = 0.9 / p99_max_channel(truth, d.heldout.mask);
   const std::string base = fmt::format("{}light{:02d}", c.prefix, i);
   write_preview_png(join(c.img, base + "-truth.png"), truth, float(e));
   write_preview_png(join(c.img, base + "-relit.png"), relit, float(e));
   Image err = error_map(relit, truth, d.heldout.mask, "");
   write_preview_png(join(c.img, base + "-error.png"), err, float(4 * e));
-  html += "<div class=\"trip\">" + img_tag("img/" + base + "-truth.png", "truth", "pano") +
-          img_tag("img/" + base + "-relit.png", "relit", "pano") +
-          img_tag("img/" + base + "-error.png", "error", "pano") + "</div>\n";
+  std::string row1 = img_tag("img/" + base + "-truth.png", "truth", "pano") +
+                     img_tag("img/" + base + "-relit.png", "relit", "pano");
+  std::string row2 =
+      "<span class=\"pano\"></span>" + img_tag("img/" + base + "-error.png", "error", "pano");
+  if (best) {
+    write_preview_png(join(c.img, base + "-best.png"), d.best_relit[i], float(e));
+    Image berr = error_map(d.best_relit[i], truth, d.heldout.mask, "");
+    write_preview_png(join(c.img, base + "-best-error.png"), berr, float(4 * e));
+    row1 += img_tag("img/" + base + "-best.png", "best model", "pano");
+    row2 += img_tag("img/" + base + "-best-error.png", "best model error", "pano");
+  }
+  html += "<div class=\"trip\">" + row1 + "</div>\n<div class=\"trip\">" + row2 + "</div>\n";
 }
 
 }  // namespace
@@ -203,26 +215,43 @@ void section_stability(ReportCtx& c, const OutData& d, json& sj) {
        "lights it anyway."}};
   json jc = json::object();
   const std::string model = held->kind == "pack" ? "pack (" + held->format + ")" : "fit";
+  const MapsEval* other =
+      d.best_eval >= 0 && !d.best_relit.empty() ? &d.evals[d.best_eval] : nullptr;
   c.h += fmt::format(
-      "<p>Main build: {} k = {}, {}. Images: truth | relit | |error|×4, same "
-      "exposure (0.9 / 99th percentile of the truth), sRGB.</p>\n",
-      html_escape(model), held->k, html_escape(held->method));
+      "<p>Main build: {} ({}, {}){}. Images, top row: truth | {}{}; below each relit image its "
+      "|error|×4; same exposure (0.9 / 99th percentile of the truth), sRGB.</p>\n",
+      html_escape(held->name), html_escape(model), html_escape(held->method),
+      other ? fmt::format("; beside it the best other model, <b>{}</b> ({}, {:.2f} MB)",
+                          html_escape(other->name), html_escape(other->label),
+                          double(other->bytes) / 1e6)
+            : std::string(),
+      html_escape(held->name), other ? " | " + html_escape(other->name) : std::string());
+  sj["images_models"] = {{"main", held->label},
+                         {"best", other ? json(other->label) : json(nullptr)}};
   for (auto& [kase, idx] : cases) {
     auto it = what.find(kase);
     c.h += "<h4>" + html_escape(kase) + "</h4>\n<p>" +
            html_escape(it != what.end() ? it->second : "Held-out lights of this kind.") + "</p>\n";
     c.h +=
         "<table><tr><th>light</th><th>PSNR (dB)</th><th>sRGB PSNR</th><th>SSIM</th>"
-        "<th>rel RMSE</th><th>min value</th><th>negative px</th></tr>\n";
+        "<th>rel RMSE</th><th>min value</th><th>negative px</th>" +
+        (other ? "<th>" + html_escape(other->name) + ": sRGB PSNR</th><th>rel RMSE</th>"
+               : std::string()) +
+        "</tr>\n";
     json jl = json::array();
     for (size_t i : idx) {
       const CompareStats& s = held->lights[i];
+      const bool ob = other && i < other->lights.size();
       c.h += fmt::format(
           "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-          "<td>{}</td></tr>\n",
+          "<td>{}</td>{}</tr>\n",
           html_escape(d.heldout.lights[i].name), fmt_num(s.psnr), fmt_num(s.srgb_psnr),
-          fmt_num(s.ssim, 4), fmt_num(s.rel_rmse, 4), fmt_num(s.min_value, 4), s.negative_pixels);
+          fmt_num(s.ssim, 4), fmt_num(s.rel_rmse, 4), fmt_num(s.min_value, 4), s.negative_pixels,
+          ob ? fmt::format("<td>{}</td><td>{}</td>", fmt_num(other->lights[i].srgb_psnr),
+                           fmt_num(other->lights[i].rel_rmse, 4))
+             : std::string());
       json l = stats_to_json(s);
+      if (ob) l["best_model"] = stats_to_json(other->lights[i]);
       l["index"] = i;
       l["name"] = d.heldout.lights[i].name;
       jl.push_back(l);
@@ -240,8 +269,8 @@ void section_stability(ReportCtx& c, const OutData& d, json& sj) {
   Series mn;
   mn.title = "min relit value (directional)";
   for (const MapsEval& e : d.evals)
-    if (e.kind == "fit" && (e.grid.empty() || e.grid == d.grid) && std::isfinite(e.min_value) &&
-        d.main_fit >= 0 && e.method == d.evals[d.main_fit].method) {
+    if (e.kind == "fit" && e.basis == "sh" && (e.grid.empty() || e.grid == d.grid) &&
+        std::isfinite(e.min_value) && d.main_fit >= 0 && e.method == d.evals[d.main_fit].method) {
       bool dup = false;
       for (auto& r : mn.rows) dup = dup || int(r[0]) == e.k;
       if (!dup) mn.rows.push_back({double(e.k), e.min_value});
@@ -299,7 +328,7 @@ void section_stability(ReportCtx& c, const OutData& d, json& sj) {
         "</tr>\n" +
         hrows + "</table>\n";
 
-  // 8-bit quantisation: packs against the float fit at the same k.
+  // 8-bit quantisation: packs against the float fit of the same model (basis, k or C x t).
   c.h += "<h4>8-bit quantisation</h4>\n";
   std::string qrows;
   json jq = json::array();
@@ -307,16 +336,20 @@ void section_stability(ReportCtx& c, const OutData& d, json& sj) {
     if (e.kind != "pack") continue;
     double fpsnr = kNaN;
     for (const MapsEval& f : d.evals)
-      if (f.kind == "fit" && f.k == e.k && f.method == e.method) fpsnr = f.psnr_dir;
+      if (f.kind == "fit" && f.basis == e.basis && f.k == e.k && f.clusters == e.clusters &&
+          f.terms == e.terms && f.method == e.method)
+        fpsnr = f.psnr_dir;
     const json qe = e.meta.contains("quantisation")
                         ? e.meta["quantisation"].value("rms_error", json(nullptr))
                         : json(nullptr);
     qrows += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-                         html_escape(e.format), e.k,
+                         html_escape(e.format), html_escape(e.name),
                          qe.is_number() ? fmt::format("{:.3g}", qe.get<double>()) : "–",
                          fmt_num(e.psnr_dir), fmt_num(fpsnr));
     jq.push_back({{"format", e.format},
                   {"k", e.k},
+                  {"basis", e.basis},
+                  {"label", e.name},
                   {"quantisation_rms", qe},
                   {"psnr_db", num_or_null(e.psnr_dir)},
                   {"float_psnr_db", num_or_null(fpsnr)}});
@@ -326,7 +359,7 @@ void section_stability(ReportCtx& c, const OutData& d, json& sj) {
     c.h += "<p class=\"nodata\">No packs.</p>\n";
   else
     c.h +=
-        "<table><tr><th>format</th><th>k</th><th>coefficient RMS error (pack.json)</th>"
+        "<table><tr><th>format</th><th>model</th><th>coefficient RMS error (pack.json)</th>"
         "<th>PSNR packed (dB)</th><th>PSNR float fit (dB)</th></tr>\n" +
         qrows + "</table>\n";
 }
@@ -336,9 +369,7 @@ void section_recommend(ReportCtx& c, const OutData& d, json& sj) {
   c.h += "<h3>6. Recommendation</h3>\n";
   const Budget b = report_budget(c.opt.metric, c.opt.budget);
   const Recommendation r = recommend(d, b);
-  json j = budget_json(b);
-  j["rule"] = r.rule;
-  j["met"] = r.met;
+  json j = recommendation_json(d, b, r);
   auto figures = [&](const MapsEval& e) {
     std::string f = fmt::format(
         "sRGB PSNR {}, linear PSNR {}, SSIM {}, relative RMSE {}, <b>{:.2f} MB</b> on disk, "
@@ -353,36 +384,18 @@ void section_recommend(ReportCtx& c, const OutData& d, json& sj) {
           metric_str(Metric::SrgbPsnr, e.srgb_psnr_env), fmt_num(e.rel_rmse_env, 4));
     return f;
   };
-  if (r.met) {
-    const MapsEval& e = d.evals[r.eval];
-    j["k"] = e.k;
-    j["format"] = e.format;
-    j["grid"] = r.grid;
-    j["grid_lights"] = r.grid_lights;
-    j["method"] = e.method;
-    j["value"] = num_or_null(metric_value(e, b.metric));
-    j["psnr_db"] = num_or_null(e.psnr_dir);
-    j["srgb_psnr_db"] = num_or_null(e.srgb_psnr_dir);
-    j["rel_rmse"] = num_or_null(e.rel_rmse_dir);
-    j["ssim"] = num_or_null(e.ssim_dir);
-    j["bytes"] = e.bytes;
-    j["cpu_fps"] = num_or_null(e.fps);
-    j["psnr_point_db"] = num_or_null(e.psnr_point);
-    j["dir"] = e.label;
+  if (r.chosen >= 0) {
+    const MapsEval& e = d.evals[r.chosen];
+    const std::string grid = r.met && e.basis == "sh"
+                                 ? fmt::format("grid {} ({} lights)", r.grid, r.grid_lights)
+                                 : fmt::format("grid {}", e.grid.empty() ? d.grid : e.grid);
     c.h += fmt::format(
-        "<div class=\"rec\"><b>k = {}, grid {} ({} lights), format {}</b> ({}): held-out "
-        "directional {} <b>{}</b> (budget {}); {}.</div>\n",
-        e.k, html_escape(r.grid), r.grid_lights, html_escape(e.format), html_escape(e.method),
+        "<div class=\"rec{}\"><b>{}</b>, {} ({}): held-out directional {} <b>{}</b> (budget "
+        "{}{}); {}.<br>{}</div>\n",
+        r.met ? "" : " fail", html_escape(e.name), html_escape(grid), html_escape(e.label),
         metric_name(b.metric), metric_str(b.metric, metric_value(e, b.metric)),
-        metric_str(b.metric, b.value), figures(e));
-  } else if (r.best >= 0) {
-    const MapsEval& e = d.evals[r.best];
-    j["best"] = eval_to_json(e);
-    c.h += fmt::format(
-        "<div class=\"rec fail\">No configuration meets the budget ({} {}); best is k = {}, "
-        "{} ({}) at {}: {}. Nothing is recommended.</div>\n",
-        metric_name(b.metric), metric_str(b.metric, b.value), e.k, html_escape(e.format),
-        html_escape(e.method), metric_str(b.metric, metric_value(e, b.metric)), figures(e));
+        metric_str(b.metric, b.value), r.met ? ": met" : ": not met", figures(e),
+        html_escape(r.sentence));
   } else {
     c.h += "<p class=\"nodata\">No data: no packs with held-out errors.</p>\n";
   }

@@ -6,12 +6,19 @@
 //   OUT/sweep/fit-<method>-k<K>/      fits of the main tiles ("ridge:0.01" written "ridge-0.01")
 //   OUT/sweep/pack-<fmt>-k<K>/        packs of those fits
 //   OUT/sweep/grid-<spec>/bake|tiles|fit-<method>/   other light grids (same scene and eye)
-// Every SH-map folder found (OUT/fit, OUT/pack, each sweep fit and pack) is evaluated here
-// through the library, against the bake's held-out truth, exactly as pano-relight --compare
-// does (relight.hpp, metrics.hpp conventions): relit = Σ C_i Y_i (directional) or the point
-// formula, + emissive, unclamped; metrics over hit pixels. Relit frames/s: the time of
-// relight_weights for one directional light over the whole panorama (float maps; the 8-bit
-// byte path for u8 packs), repeated for at least `fps_seconds`, at the process's thread count.
+// Every model folder found (OUT/fit, OUT/pack, each sweep fit and pack, of any basis: SH maps,
+// CPCA; model.hpp) is evaluated here through the library, against the bake's held-out truth,
+// exactly as pano-relight --compare does: the model's own add_directional / add_point /
+// add_environment, + emissive, unclamped; metrics.hpp over hit pixels. What a folder is comes
+// from its fit.json / pack.json (basis, k or clusters and terms, format, size_on_disk), never
+// from its name. Relit frames/s: the time of the model's add_directional for one directional
+// light over the whole panorama (the model as loaded: a pack dequantised to float), repeated
+// for at least `fps_seconds`, at the process's thread count, the same for every basis.
+// The models are compared on one rate-distortion chart (the budget metric against bytes on
+// disk, one series per basis and format, the floor as a line) and on the metric against
+// relight frames/s; the images show truth, the main pack and the best other model per
+// held-out light. report.json "comparison" lists every model, "recommendation" the chosen one
+// (report_analysis.hpp).
 // The budget is met when the MEAN of the chosen metric (--metric, default srgb-psnr; see
 // report_analysis.hpp) over the held-out DIRECTIONAL lights meets the budget (lights whose truth is
 // black everywhere, peak 0, have no PSNR and are left out of every mean; point lights are outside

@@ -1,6 +1,7 @@
 // panorelight — the report's conclusions from measured data (report.hpp): the
-// recommendation (the smallest (k, grid, format) meeting the budget in the chosen metric) and
-// adaptive k (per tile the smallest k meeting it). Internal to report*.cpp.
+// recommendation (the smallest packed model of any basis, fewest bytes on disk, meeting the
+// budget in the chosen metric; when none does, the best one within the bytes of the SH k=16 u8
+// pack) and adaptive k (per tile the smallest SH k meeting it). Internal to report*.cpp.
 //
 // Budget metrics (ReportOptions::metric), each the MEAN over the held-out directional lights
 // with a non-black truth (report.hpp), per-light values as metrics.hpp defines them:
@@ -55,11 +56,28 @@ struct Recommendation {
   bool met = false;
   int eval = -1;  // index into OutData::evals of the chosen pack (when met)
   int best = -1;  // when not met: the pack closest to the budget (best in the metric)
+  // The reference size: the SH k=16 u8 pack of the main grid (else the main pack; -1: none).
+  int reference = -1;
+  // When not met: the best pack in the metric whose bytes are at most the reference's.
+  int within = -1;
+  // The pack the recommendation names (report.json recommendation.folder): eval when met,
+  // else within, else best; -1 when no pack has held-out errors.
+  int chosen = -1;
+  std::string sentence;  // the recommendation in words
   std::string grid, grid_eval_label;
   size_t grid_lights = 0;
   std::string rule;
 };
 Recommendation recommend(const OutData& d, const Budget& b);
+// The recommendation as report.json "recommendation" (keys of the SH-only report kept: metric,
+// budget, unit, higher_is_better, rule, met, and k/format/grid/... or best).
+json recommendation_json(const OutData& d, const Budget& b, const Recommendation& r);
+// The model shown beside the main one in the images: the recommendation's pack, or when that
+// is the main model itself (or none), the best other pack or fit of the main grid in the
+// metric; -1 when there is none.
+int best_model(const OutData& d, const Budget& b);
+// The metric's name for a chart axis: "sRGB PSNR (dB)", "relative RMSE", ...
+std::string metric_axis(Metric m);
 
 struct AdaptiveK {
   std::string method;

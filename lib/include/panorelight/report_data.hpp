@@ -1,19 +1,22 @@
 // panorelight — the report's measured data (report.hpp): held-out truth, the evaluation of
-// one SH-map folder against it, errors over the sphere of directions, and the chart writer.
-// Internal to pano-report's library files (report*.cpp).
+// one model folder (fit or pack, any basis: model.hpp) against it, errors over the sphere of
+// directions, and the chart writer. Internal to pano-report's library files (report*.cpp).
 #pragma once
 #include <glm/vec3.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "panorelight/envmap.hpp"
 #include "panorelight/floor.hpp"
 #include "panorelight/image.hpp"
 #include "panorelight/lights.hpp"
 #include "panorelight/metrics.hpp"
+#include "panorelight/model.hpp"
 
 namespace pano {
 
@@ -31,7 +34,8 @@ struct HeldoutEnvTruth {
   std::string name;      // the entry's "name", else "env-<i>"
   std::string env_file;  // absolute or relative to the working folder
   double intensity = 1;
-  Image truth;  // heldout/env-NNNN.exr
+  EnvImage env;  // the radiance image, read once (envmap.hpp)
+  Image truth;   // heldout/env-NNNN.exr
 };
 
 // One bake's held-out ground truth, read once and shared by every evaluation.
@@ -52,16 +56,19 @@ struct HeldoutSet {
 // `tags_file` when its list has the same length and types (else untagged). Throws Error.
 HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_file);
 
-// One SH-map folder evaluated against held-out truth.
+// One model folder (any basis) evaluated against held-out truth.
 struct MapsEval {
-  std::string dir, label;  // label: path relative to its OUT
-  std::string kind;        // "fit" | "pack"
-  std::string scope;       // "main" | "sweep" | "grid"
-  std::string method, format = "float", grid;
-  int k = 0;
+  std::string dir, label;    // label: path relative to its OUT
+  std::string name;          // model_label (model_util.hpp): "sh k=16 u8", "cpca 1024x2 u8"
+  std::string basis = "sh";  // fit.json / pack.json "basis"
+  std::string kind;          // "fit" | "pack"
+  std::string scope;         // "main" | "sweep" | "grid"
+  std::string method, format = "float", grid;  // method: the SH fit method ("cpca" for CPCA)
+  int k = 0;                                   // SH coefficients (0 for other bases)
+  int clusters = 0, terms = 0;                 // CPCA
   size_t grid_lights = 0;
-  uint64_t bytes = 0;  // the map files on disk (pack: size_on_disk; fit: shmaps.exr)
-  double fps = kNaN;   // CPU directional relight frames/s
+  uint64_t bytes = 0;  // the model's files on disk (model_bytes: pack size_on_disk; fit files)
+  double fps = kNaN;   // CPU directional relight frames/s (RelightModel::add_directional)
   std::vector<CompareStats> lights;
   double psnr_dir = kNaN, ssim_dir = kNaN, rmse_dir = kNaN, psnr_point = kNaN, min_value = kNaN;
   double srgb_psnr_dir = kNaN, rel_rmse_dir = kNaN;  // means over directional lights
@@ -72,14 +79,20 @@ struct MapsEval {
   std::vector<double> tile_srgb_mse;  // per tile: mean of the sRGB-encoded squared error
   std::vector<double> tile_rel_rmse;  // per tile: sqrt(Σ se / Σ truth²) over lights, pixels
   std::vector<double> tile_ssim;      // per tile: mean of the SSIM maps over lights, pixels
-  std::vector<double> band_rms;       // RMS of the coefficients of each band l (over pixels, RGB)
+  std::vector<double> band_rms;       // SH: RMS of the coefficients of each band l (pixels, RGB)
   nlohmann::ordered_json meta;        // fit.json or pack.json
 };
 
-// Loads `dir` (load_shmaps), relights every held-out light, compares (metrics.hpp), times
-// the directional relight. `keep_relit` receives the relit images when non-null.
+// Loads `dir` (load_model, any basis), relights every held-out light and environment truth
+// through the model's methods, compares (metrics.hpp: compare_images, tile_errors), times the
+// directional relight (add_directional). `keep_relit` receives the relit images when non-null.
 MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_seconds,
                        std::vector<Image>* keep_relit = nullptr);
+// The first half of evaluate_maps: loads the model of `dir` and fills e's description (dir,
+// basis, kind, format, bytes, name, k or clusters/terms, meta, SH band RMS).
+std::unique_ptr<RelightModel> load_eval_model(const std::string& dir, MapsEval& e);
+// The held-out lights relit by `model` (add_light, + emissive, unclamped), in heldout order.
+std::vector<Image> relight_heldout(const RelightModel& model, const HeldoutSet& h);
 
 // The fit's error per grid light, from the tiles (sampled pixels: every 3rd tile, every 5th
 // pixel of it): r_j = T_j − Σ_i C_i Y_i(L_j), its leave-one-out r_j/(1 − H_jj) (shfit.hpp).
@@ -112,7 +125,11 @@ struct OutData {
   HeldoutSet heldout;
   std::vector<MapsEval> evals;  // main fit, main pack, sweep fits and packs
   int main_fit = -1, main_pack = -1;
-  std::vector<Image> main_relit;      // of the main pack (else fit), per held-out light
+  std::vector<Image> main_relit;  // of the main pack (else fit), per held-out light
+  // The model shown beside the main one (the recommendation, or the best other model when the
+  // recommendation is the main model itself): index into evals (-1: none) and its relit images.
+  int best_eval = -1;
+  std::vector<Image> best_relit;
   std::vector<DirectionErrors> dirs;  // of the main fit
   std::vector<GridEval> grids;
   // The floor (floor.hpp) of every grid with a tile store: the main grid's first (when
