@@ -1,6 +1,6 @@
 // pano-bench group "relight.cpca": the CPU relight of a clustered-PCA model (cpca.hpp,
 // cpca_relight.cpp) against the memory read bandwidth measured in the same run. Workload: the
-// seed's 1024x256 panorama, the Makefile's default model (1024 clusters x 2 terms on
+// seed's 1024x256 panorama, the Makefile's default model (768 clusters x 2 terms on
 // latlong:16x32), random values; hot (one model relit repeatedly, the interactive case).
 //   relight.cpca.directional  bytes per second moved by a frame (the model's per-pixel
 //                             arrays read + the accumulator read and written) vs memory.read
@@ -40,7 +40,7 @@ CpcaModel random_cpca(int w, int h, int clusters, int terms) {
 }
 
 const bool reg = add("relight.cpca", [](const Context& c) {
-  const int W = 1024, H = 256, C = 1024, t = 2;
+  const int W = 1024, H = 256, C = 768, t = 2;
   const int reps = c.quick ? 5 : 30;
   auto model = make_model(random_cpca(W, H, C, t));
   PointMap pts;

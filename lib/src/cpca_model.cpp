@@ -139,6 +139,24 @@ void copy_into(const std::string& from_dir, const std::string& to_dir, const std
   write_file_atomic(in_dir(to_dir, name), read_file(from));
 }
 
+// Functions in integer packs: signed square-root companding per function, M = max |B'|:
+//   y = sign(B')·√(|B'|/M),  q = round(y·h) + h,  h = 2^(bits−1) − 1  (q in [0, 2h], 0 → h);
+//   decode B' = sign(y)·y²·M, y = (q − h)/h.
+// A function's range is set by its peak (a sun patch), and linear 8 bits left every other
+// direction an error of range/510: per-cluster blotches on the attic (28.42 dB against 28.61
+// dB at half). Companding keeps small values to (1/h)²·M and costs the peak ≈ 2/h relative.
+uint16_t function_encode(float v, float M, int bits) {
+  const double h = double((1u << (bits - 1)) - 1);
+  if (!(M > 0)) return uint16_t(h);
+  const double y = std::copysign(std::sqrt(std::min(1.0, std::abs(double(v)) / M)), double(v));
+  return uint16_t(std::lround(y * h) + long(h));
+}
+
+float function_decode(uint16_t q, float M, int bits) {
+  const double h = double((1u << (bits - 1)) - 1), y = (double(q) - h) / h;
+  return float(std::copysign(y * y, y) * M);
+}
+
 uint32_t levels_of(const std::string& format) {
   return format == "u16" ? 65535u : 255u;
 }
@@ -317,16 +335,13 @@ json pack_cpca(const std::string& fit_dir, const std::string& out_dir, const std
     json fcodes = json::array();
     std::vector<uint16_t> buf(C * F * N);
     for (size_t f = 0; f < C * F; ++f) {
-      float a = 1e30f, z = -1e30f;
-      for (size_t l = 0; l < N; ++l)
-        a = std::min(a, folded[f * N + l]), z = std::max(z, folded[f * N + l]);
-      MapCode code{z - a, a};
-      fcodes.push_back({code.scale, code.bias});
+      float M = 0;
+      for (size_t l = 0; l < N; ++l) M = std::max(M, std::abs(folded[f * N + l]));
+      fcodes.push_back(M);
       for (size_t l = 0; l < N; ++l) {
         const size_t c = f / F, k = f % F;
         const size_t row = (c * F + k) * size_t(nt) + l / size_t(np);
-        buf[row * size_t(np) + l % size_t(np)] =
-            uint16_t(pack_quantise(folded[f * N + l], code, Q));
+        buf[row * size_t(np) + l % size_t(np)] = function_encode(folded[f * N + l], M, bits);
       }
     }
     write_png_raw(in_dir(out_dir, "bases.png"), np, nt * m.clusters * int(F), 1, bits, buf,
@@ -336,11 +351,12 @@ json pack_cpca(const std::string& fit_dir, const std::string& out_dir, const std
     j["colour_transfer"] = srgb ? "srgb" : "linear";
     j["colour_clamped"] = clamped;
     j["coefficient_images"] = nimg;
+    j["function_encoding"] = "signed-sqrt";
     j["function_codes"] = fcodes;
     j["decode"] = fmt::format(
         "a' = colour_scale * {}(q/Q); coefficient j = q/Q from wNN.png channel j%4 (NN = j/4); "
-        "function f = c*(t+1)+j: B'_f = bias_f + scale_f * q/Q (function_codes[f] = [scale, "
-        "bias]); relit = a' (sum_{{j<t}} coeff_j B'_j(L) + B'_t(L)); Q = {}",
+        "function f = c*(t+1)+j: y = (q - h)/h, h = 2^(bits-1) - 1, B'_f = sign(y) y^2 M_f "
+        "(function_codes[f] = M_f); relit = a' (sum_{{j<t}} coeff_j B'_j(L) + B'_t(L)); Q = {}",
         srgb ? "srgb_to_linear" : "", Q);
   }
   copy_into(fit_dir, out_dir, "emissive.exr");
@@ -409,18 +425,18 @@ CpcaModel load_cpca_pack(const std::string& dir) {
     }
     const json& fc = require(j, "function_codes", pj);
     if (!fc.is_array() || fc.size() != C * F)
-      throw_input(pj, "'function_codes' must list {} [scale, bias] pairs", C * F);
+      throw_input(pj, "'function_codes' must list {} peaks M (one per function)", C * F);
     const int rows = nt * m.clusters * int(F);
     std::vector<uint16_t> bq = read_png_raw(in_dir(dir, "bases.png"), np, rows, 1, bits);
     std::vector<float> img(bq.size());
     for (size_t f = 0; f < C * F; ++f) {
-      if (!fc[f].is_array() || fc[f].size() != 2 || !fc[f][0].is_number() || !fc[f][1].is_number())
-        throw_input(pj, "function_codes[{}] is not [scale, bias]", f);
-      MapCode code{fc[f][0].get<float>(), fc[f][1].get<float>()};
+      if (!fc[f].is_number() || !std::isfinite(fc[f].get<double>()) || fc[f].get<double>() < 0)
+        throw_input(pj, "function_codes[{}] is not a finite peak M >= 0", f);
+      const float M = fc[f].get<float>();
       for (size_t r = 0; r < size_t(nt); ++r)
         for (size_t x = 0; x < size_t(np); ++x) {
           const size_t i = (f * size_t(nt) + r) * size_t(np) + x;
-          img[i] = pack_dequantise(bq[i], code, Q);
+          img[i] = function_decode(bq[i], M, bits);
         }
     }
     set_basis(img, m);

@@ -44,8 +44,9 @@
 //     u8/u16: cluster.png (8-bit if C ≤ 256 else 16-bit, one channel), colour.png (RGB; u8:
 //       sRGB-encoded a'/colour_scale, decoded by the sRGB transfer as an sRGB texture does;
 //       u16: linear a'/colour_scale), wNN.png (RGBA: terms 4·NN .. 4·NN+3, unused channels
-//       0), bases.png (one channel; per function scale and bias in pack.json, as pack.hpp's
-//       per-map code: B' = bias + scale·q/Q), pack.json.
+//       0), bases.png (one channel, signed square-root companding per function:
+//       B' = sign(y)·y²·M, y = (q − h)/h, h = 2^(bits−1) − 1, M = max |B'| in pack.json's
+//       function_codes; linear codes left per-cluster blotches), pack.json.
 //     half: cpca.exr (half: cluster, a.R a.G a.B, w00 ..) and bases.exr (half), unquantised.
 //   A model's size is every byte of these files (size_on_disk in pack.json).
 //
@@ -68,8 +69,10 @@ namespace pano {
 class Progress;
 
 struct CpcaOptions {
-  int clusters = 256;  // C
-  int terms = 8;       // t per pixel
+  // Defaults: measured on the attic at 1024x256 (latlong:16x32), the u8 pack fits in SH k=16
+  // u8's bytes (1.23 MB against 1.29 MB) at 28.3 dB held-out sRGB PSNR (SH: 22.7 dB).
+  int clusters = 768;  // C
+  int terms = 2;       // t per pixel
   int reduce = 64;     // dimensions of the global PCA used for clustering
   int kmeans_iterations = 8;
   int iterations = 4;  // CPCA reassignment rounds
