@@ -142,13 +142,18 @@ json floor_limit_json(const OutData& d, const Budget& b) {
       best = &e;
   if (best) {
     const double val = metric_value(*best, m), gap = fv - val;
-    const MapsEval* prev = nullptr;  // the largest smaller model of its basis, kind, format
-    for (const MapsEval& e : d.evals)
-      if (&e != best && e.basis == best->basis && e.kind == best->kind &&
-          e.format == best->format && e.method == best->method && e.bytes < best->bytes &&
-          (e.grid.empty() || e.grid == d.grid) && std::isfinite(metric_value(e, m)) &&
-          (!prev || e.bytes > prev->bytes))
-        prev = &e;
+    // The step to it: the largest smaller model of its basis, kind and format that differs in
+    // one size parameter only (SH: k; CPCA: clusters at the same terms, else terms at the same
+    // clusters).
+    const MapsEval* prev = nullptr;
+    for (int pass = 0; pass < 2 && !prev; ++pass)
+      for (const MapsEval& e : d.evals)
+        if (&e != best && e.basis == best->basis && e.kind == best->kind &&
+            e.format == best->format && e.method == best->method && e.bytes < best->bytes &&
+            (e.grid.empty() || e.grid == d.grid) && std::isfinite(metric_value(e, m)) &&
+            (pass == 0 ? e.terms == best->terms : e.clusters == best->clusters) &&
+            (!prev || e.bytes > prev->bytes))
+          prev = &e;
     const double gain = prev ? val - metric_value(*prev, m) : kNaN;
     double best_sh = kNaN;
     for (const MapsEval& e : d.evals)
