@@ -338,14 +338,6 @@ json finite_or_null(double v) {
   return std::isfinite(v) ? json(v) : json(nullptr);
 }
 
-void copy_from_bake(const std::string& bake_dir, const std::string& out_dir,
-                    const std::string& name) {
-  const std::string from = (fs::path(bake_dir) / name).string();
-  std::error_code ec;
-  if (!fs::exists(from, ec)) throw_io(from, "no such file (needed to make the fit self-contained)");
-  write_file_atomic((fs::path(out_dir) / name).string(), read_file(from));
-}
-
 void check_options(const CpcaOptions& o, size_t lights, const std::string& file) {
   if (o.clusters < 1 || o.clusters > 65535)
     throw_usage("--clusters must be 1..65535 (got {})", o.clusters);
@@ -501,8 +493,9 @@ json fit_cpca(const std::string& tiles_dir, const std::string& out_dir, const Cp
   make_dirs(out_dir);
   const std::string bake_dir = reader.bake_dir();
   if (bake_dir.empty()) throw_input(tiles_json, "no bake_dir recorded (needed for emissive.exr)");
-  copy_from_bake(bake_dir, out_dir, "emissive.exr");
-  copy_from_bake(bake_dir, out_dir, "points.exr");
+  for (const char* name : {"emissive.exr", "points.exr"})
+    copy_file_atomic(path_join(bake_dir, name), path_join(out_dir, name),
+                     "needed to make the fit self-contained");
   for (Image* img : {&px, &bases}) {
     img->meta["bake_hash"] = bake.bake_hash;
     img->meta["tiles_hash"] = tiles_hash;

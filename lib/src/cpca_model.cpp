@@ -19,10 +19,6 @@ namespace fs = std::filesystem;
 namespace pano {
 namespace {
 
-std::string in_dir(const std::string& dir, const std::string& name) {
-  return (fs::path(dir) / name).string();
-}
-
 // Shared by the fit and pack readers: size, mapping, grid, counts from fit.json/pack.json.
 void read_header(const json& j, const std::string& file, CpcaModel& m) {
   if (!j.contains("basis") || !j["basis"].is_string() || j["basis"].get<std::string>() != "cpca")
@@ -118,7 +114,7 @@ void check_basis_image(const Image& img, const CpcaModel& m, const std::string& 
 }
 
 void read_emissive_into(const std::string& dir, CpcaModel& m) {
-  const std::string path = in_dir(dir, "emissive.exr");
+  const std::string path = path_join(dir, "emissive.exr");
   m.emissive.assign(m.npixels() * 3, 0.0f);
   if (!fs::exists(path)) return;
   Image e = read_image(path);
@@ -131,12 +127,6 @@ void read_emissive_into(const std::string& dir, CpcaModel& m) {
     m.emissive[p * 3 + 1] = e.data[p * size_t(e.nch()) + size_t(g)];
     m.emissive[p * 3 + 2] = e.data[p * size_t(e.nch()) + size_t(b)];
   }
-}
-
-void copy_into(const std::string& from_dir, const std::string& to_dir, const std::string& name) {
-  const std::string from = in_dir(from_dir, name);
-  if (!fs::exists(from)) throw_io(from, "no such file (a pack carries it)");
-  write_file_atomic(in_dir(to_dir, name), read_file(from));
 }
 
 // Functions in integer packs: signed square-root companding per function, M = max |B'|:
@@ -164,12 +154,12 @@ uint32_t levels_of(const std::string& format) {
 }  // namespace
 
 CpcaModel load_cpca_fit(const std::string& dir) {
-  const std::string fj = in_dir(dir, "fit.json");
+  const std::string fj = path_join(dir, "fit.json");
   CpcaModel m;
   read_header(read_json_file(fj), fj, m);
   m.source = "fit";
-  read_pixels(in_dir(dir, "cpca.exr"), m);
-  const std::string bp = in_dir(dir, "bases.exr");
+  read_pixels(path_join(dir, "cpca.exr"), m);
+  const std::string bp = path_join(dir, "bases.exr");
   Image b = read_image(bp);
   check_basis_image(b, m, bp);
   set_basis(b.data, m);
@@ -194,7 +184,7 @@ json pack_cpca(const std::string& fit_dir, const std::string& out_dir, const std
   json files = json::array();
   uint64_t total = 0;
   auto record = [&](const std::string& name) {
-    const std::string path = in_dir(out_dir, name);
+    const std::string path = path_join(out_dir, name);
     uint64_t bytes = fs::file_size(path);
     total += bytes;
     files.push_back({{"name", name}, {"bytes", bytes}, {"hash", hash_file(path)}});
@@ -218,9 +208,9 @@ json pack_cpca(const std::string& fit_dir, const std::string& out_dir, const std
   j["mapping"] = mapping_name(m.pano.mapping);
   j["bake_hash"] = m.bake_hash;
   j["fit"] = {{"dir", fit_dir},
-              {"fit_json_hash", hash_file(in_dir(fit_dir, "fit.json"))},
-              {"cpca_hash", hash_file(in_dir(fit_dir, "cpca.exr"))},
-              {"bases_hash", hash_file(in_dir(fit_dir, "bases.exr"))}};
+              {"fit_json_hash", hash_file(path_join(fit_dir, "fit.json"))},
+              {"cpca_hash", hash_file(path_join(fit_dir, "cpca.exr"))},
+              {"bases_hash", hash_file(path_join(fit_dir, "bases.exr"))}};
 
   if (format == "half") {
     // The fit's values as IEEE half (no scale/bias).
@@ -240,13 +230,13 @@ json pack_cpca(const std::string& fit_dir, const std::string& out_dir, const std
     for (Image* img : {&px, &b}) {
       for (float v : img->data)
         if (std::abs(v) > 65504.0f)
-          throw_input(in_dir(fit_dir, "cpca.exr"), "value {} beyond half's range", v);
+          throw_input(path_join(fit_dir, "cpca.exr"), "value {} beyond half's range", v);
       img->meta = meta;
     }
     const WriteOptions wo{PixelType::Half, "zip", {{"DateTime", ""}}};
-    write_image(in_dir(out_dir, "cpca.exr"), px, wo);
+    write_image(path_join(out_dir, "cpca.exr"), px, wo);
     record("cpca.exr");
-    write_image(in_dir(out_dir, "bases.exr"), b, wo);
+    write_image(path_join(out_dir, "bases.exr"), b, wo);
     record("bases.exr");
     j["decode"] = "values as stored (half); a' = a, coefficients w, functions B";
   } else {
@@ -287,7 +277,7 @@ json pack_cpca(const std::string& fit_dir, const std::string& out_dir, const std
           qval[p * t + k] = float(q) / float(Q);
         }
       const std::string name = fmt::format("w{:02d}.png", i);
-      write_png_raw(in_dir(out_dir, name), W, H, 4, bits, buf, png_level);
+      write_png_raw(path_join(out_dir, name), W, H, 4, bits, buf, png_level);
       record(name);
     }
     // Cluster ids.
@@ -295,7 +285,7 @@ json pack_cpca(const std::string& fit_dir, const std::string& out_dir, const std
       const int cbits = m.clusters <= 256 ? 8 : 16;
       std::vector<uint16_t> buf(P);
       for (size_t p = 0; p < P; ++p) buf[p] = uint16_t(m.cluster[p]);
-      write_png_raw(in_dir(out_dir, "cluster.png"), W, H, 1, cbits, buf, png_level);
+      write_png_raw(path_join(out_dir, "cluster.png"), W, H, 1, cbits, buf, png_level);
       record("cluster.png");
       j["cluster_bits"] = cbits;
     }
@@ -316,7 +306,7 @@ json pack_cpca(const std::string& fit_dir, const std::string& out_dir, const std
           if (srgb) v = linear_to_srgb(v);
           buf[p * 3 + size_t(c)] = uint16_t(std::lround(double(v) * Q));
         }
-      write_png_raw(in_dir(out_dir, "colour.png"), W, H, 3, bits, buf, png_level);
+      write_png_raw(path_join(out_dir, "colour.png"), W, H, 3, bits, buf, png_level);
       record("colour.png");
     }
     // Functions with the coefficient codes folded in, then quantised per function.
@@ -344,7 +334,7 @@ json pack_cpca(const std::string& fit_dir, const std::string& out_dir, const std
         buf[row * size_t(np) + l % size_t(np)] = function_encode(folded[f * N + l], M, bits);
       }
     }
-    write_png_raw(in_dir(out_dir, "bases.png"), np, nt * m.clusters * int(F), 1, bits, buf,
+    write_png_raw(path_join(out_dir, "bases.png"), np, nt * m.clusters * int(F), 1, bits, buf,
                   png_level);
     record("bases.png");
     j["colour_scale"] = cscale;
@@ -359,18 +349,18 @@ json pack_cpca(const std::string& fit_dir, const std::string& out_dir, const std
         "(function_codes[f] = M_f); relit = a' (sum_{{j<t}} coeff_j B'_j(L) + B'_t(L)); Q = {}",
         srgb ? "srgb_to_linear" : "", Q);
   }
-  copy_into(fit_dir, out_dir, "emissive.exr");
-  copy_into(fit_dir, out_dir, "points.exr");
+  for (const char* name : {"emissive.exr", "points.exr"})
+    copy_file_atomic(path_join(fit_dir, name), path_join(out_dir, name), "a pack carries it");
   j["files"] = files;
   j["size_on_disk"] = total;
   j["extra_files"] = {"emissive.exr", "points.exr"};
   j["conventions"] = meta["conventions"];
-  write_json_file(in_dir(out_dir, "pack.json"), j);  // last: the pack is complete
+  write_json_file(path_join(out_dir, "pack.json"), j);  // last: the pack is complete
   return j;
 }
 
 CpcaModel load_cpca_pack(const std::string& dir) {
-  const std::string pj = in_dir(dir, "pack.json");
+  const std::string pj = path_join(dir, "pack.json");
   const json j = read_json_file(pj);
   CpcaModel m;
   read_header(j, pj, m);
@@ -379,7 +369,7 @@ CpcaModel load_cpca_pack(const std::string& dir) {
   const json& files = require(j, "files", pj);
   if (!files.is_array()) throw_input(pj, "'files' must be an array");
   for (const auto& f : files) {
-    const std::string path = in_dir(dir, require_string(f, "name", pj));
+    const std::string path = path_join(dir, require_string(f, "name", pj));
     if (!fs::exists(path)) throw_input(pj, "lists {}, which is missing", path);
     if (hash_file(path) != require_string(f, "hash", pj))
       throw_input(path, "content differs from the hash in {}", pj);
@@ -388,8 +378,8 @@ CpcaModel load_cpca_pack(const std::string& dir) {
                C = size_t(m.clusters), N = m.grid.size();
   const int W = m.width, H = m.height, np = m.grid.n_phi, nt = m.grid.n_theta;
   if (format == "half") {
-    read_pixels(in_dir(dir, "cpca.exr"), m);
-    const std::string bp = in_dir(dir, "bases.exr");
+    read_pixels(path_join(dir, "cpca.exr"), m);
+    const std::string bp = path_join(dir, "bases.exr");
     Image b = read_image(bp);
     check_basis_image(b, m, bp);
     set_basis(b.data, m);
@@ -398,18 +388,18 @@ CpcaModel load_cpca_pack(const std::string& dir) {
     const int bits = format == "u16" ? 16 : 8;
     const int cbits = require_int(j, "cluster_bits", pj);
     if (cbits != 8 && cbits != 16) throw_input(pj, "cluster_bits must be 8 or 16");
-    std::vector<uint16_t> cid = read_png_raw(in_dir(dir, "cluster.png"), W, H, 1, cbits);
+    std::vector<uint16_t> cid = read_png_raw(path_join(dir, "cluster.png"), W, H, 1, cbits);
     m.cluster.resize(P);
     for (size_t p = 0; p < P; ++p) {
       if (cid[p] >= m.clusters)
-        throw_input(in_dir(dir, "cluster.png"),
+        throw_input(path_join(dir, "cluster.png"),
                     "cluster id {} at pixel ({}, {}) out of range 0..{}", cid[p], p % size_t(W),
                     p / size_t(W), m.clusters - 1);
       m.cluster[p] = cid[p];
     }
     const double cscale = require_number(j, "colour_scale", pj);
     const bool srgb = require_string(j, "colour_transfer", pj) == "srgb";
-    std::vector<uint16_t> col = read_png_raw(in_dir(dir, "colour.png"), W, H, 3, bits);
+    std::vector<uint16_t> col = read_png_raw(path_join(dir, "colour.png"), W, H, 3, bits);
     m.colour.resize(P * 3);
     for (size_t i = 0; i < P * 3; ++i) {
       float v = float(col[i]) / float(Q);
@@ -418,7 +408,7 @@ CpcaModel load_cpca_pack(const std::string& dir) {
     m.coeffs.assign(P * t, 0.0f);
     for (size_t i = 0; i < (t + 3) / 4; ++i) {
       std::vector<uint16_t> w =
-          read_png_raw(in_dir(dir, fmt::format("w{:02d}.png", i)), W, H, 4, bits);
+          read_png_raw(path_join(dir, fmt::format("w{:02d}.png", i)), W, H, 4, bits);
       for (size_t p = 0; p < P; ++p)
         for (size_t ch = 0; ch < 4 && 4 * i + ch < t; ++ch)
           m.coeffs[p * t + 4 * i + ch] = float(w[p * 4 + ch]) / float(Q);
@@ -427,7 +417,7 @@ CpcaModel load_cpca_pack(const std::string& dir) {
     if (!fc.is_array() || fc.size() != C * F)
       throw_input(pj, "'function_codes' must list {} peaks M (one per function)", C * F);
     const int rows = nt * m.clusters * int(F);
-    std::vector<uint16_t> bq = read_png_raw(in_dir(dir, "bases.png"), np, rows, 1, bits);
+    std::vector<uint16_t> bq = read_png_raw(path_join(dir, "bases.png"), np, rows, 1, bits);
     std::vector<float> img(bq.size());
     for (size_t f = 0; f < C * F; ++f) {
       if (!fc[f].is_number() || !std::isfinite(fc[f].get<double>()) || fc[f].get<double>() < 0)

@@ -33,10 +33,6 @@ std::string chan(int i, int c) {
   return fmt::format("c{:02d}.{}", i, kRGBA[c]);
 }
 
-std::string join(const std::string& dir, const std::string& name) {
-  return (fs::path(dir) / name).string();
-}
-
 uint32_t levels(PackFormat f) {
   return f == PackFormat::U16 ? 65535u : 255u;
 }
@@ -62,14 +58,6 @@ void read_emissive(const std::string& path, ShMaps& m) {
     m.emissive[p * 3 + 1] = e.data[p * e.nch() + g];
     m.emissive[p * 3 + 2] = e.data[p * e.nch() + b];
   }
-}
-
-void copy_file_atomic(const std::string& src, const std::string& dst) {
-  AtomicFile af(dst);
-  std::error_code ec;
-  fs::copy_file(src, af.tmp_path(), fs::copy_options::overwrite_existing, ec);
-  if (ec) throw_io(dst, "cannot copy from {}: {}", src, ec.message());
-  af.commit();
 }
 
 // The relight check's directions: spherical Fibonacci rotated off every grid.
@@ -266,7 +254,7 @@ ShMaps read_fit_for_pack(const std::string& fit_dir) {
   // emissive.exr are checked by the fit branch of load_shmaps (shmap.cpp); packing also
   // requires the EXR to name its bake and finite coefficients.
   ShMaps m = load_fit_shmaps(fit_dir);
-  const std::string epath = join(fit_dir, "shmaps.exr");
+  const std::string epath = path_join(fit_dir, "shmaps.exr");
   Image h = read_image_header(epath);
   if (!h.meta.contains("bake_hash") || !h.meta["bake_hash"].is_string() ||
       h.meta["bake_hash"].get<std::string>().empty())
@@ -298,7 +286,7 @@ json pack_shmaps(const std::string& fit_dir, const std::string& out_dir, const P
   if (o.format == PackFormat::Half) {
     for (size_t j = 0; j < m.coeffs.size(); ++j) {
       if (std::abs(m.coeffs[j]) > 65504.0f)
-        throw_input(join(fit_dir, "shmaps.exr"), "coefficient {} exceeds half's range",
+        throw_input(path_join(fit_dir, "shmaps.exr"), "coefficient {} exceeds half's range",
                     m.coeffs[j]);
       deq[j] = float(Imath::half(m.coeffs[j]));
     }
@@ -316,7 +304,7 @@ json pack_shmaps(const std::string& fit_dir, const std::string& out_dir, const P
   json files = json::array();
   uint64_t total = 0;
   auto record = [&](const std::string& name, json& list) {
-    std::string path = join(out_dir, name);
+    std::string path = path_join(out_dir, name);
     uint64_t bytes = fs::file_size(path);
     list.push_back({{"name", name}, {"bytes", bytes}, {"hash", hash_file(path)}});
     return bytes;
@@ -332,7 +320,7 @@ json pack_shmaps(const std::string& fit_dir, const std::string& out_dir, const P
     img.meta["format"] = "half";
     img.meta["mapping"] = mapping_name(m.pano.mapping);
     // An empty DateTime keeps OIIO from stamping the wall-clock time (same inputs, same bytes).
-    write_image(join(out_dir, "shmaps.exr"), img,
+    write_image(path_join(out_dir, "shmaps.exr"), img,
                 WriteOptions{PixelType::Half, "zip", {{"DateTime", ""}}});
     total += record("shmaps.exr", files);
   } else {
@@ -348,15 +336,15 @@ json pack_shmaps(const std::string& fit_dir, const std::string& out_dir, const P
         for (size_t p = 0; p < np; ++p) buf[p * per + ch] = q[p * ns + s];
       }
       std::string name = map_file(o.format, o.layout, n * per).first;
-      write_png_raw(join(out_dir, name), W, H, per, bits, buf, o.png_level);
+      write_png_raw(path_join(out_dir, name), W, H, per, bits, buf, o.png_level);
       total += record(name, files);
     }
   }
   json extra = json::array();
   for (const char* name : {"emissive.exr", "points.exr"}) {
-    std::string src = join(fit_dir, name);
+    std::string src = path_join(fit_dir, name);
     if (!fs::exists(src)) continue;
-    copy_file_atomic(src, join(out_dir, name));
+    copy_file_atomic(src, path_join(out_dir, name), "a pack carries it");
     record(name, extra);
   }
 
@@ -418,8 +406,8 @@ json pack_shmaps(const std::string& fit_dir, const std::string& out_dir, const P
   j["mapping"] = mapping_name(m.pano.mapping);
   j["bake_hash"] = m.bake_hash;
   j["fit"] = {{"dir", fit_dir},
-              {"shmaps_hash", hash_file(join(fit_dir, "shmaps.exr"))},
-              {"fit_json_hash", hash_file(join(fit_dir, "fit.json"))}};
+              {"shmaps_hash", hash_file(path_join(fit_dir, "shmaps.exr"))},
+              {"fit_json_hash", hash_file(path_join(fit_dir, "fit.json"))}};
   j["maps"] = maps;
   j["files"] = files;
   j["size_on_disk"] = total;
@@ -446,14 +434,14 @@ json pack_shmaps(const std::string& fit_dir, const std::string& out_dir, const P
                  {"relight_dirs", o.relight_dirs}};
   j["provenance"] = provenance_json(tool);
   j["conventions"] = conventions_json();
-  write_json_file(join(out_dir, "pack.json"), j);
+  write_json_file(path_join(out_dir, "pack.json"), j);
   return j;
 }
 
 // ---- loading -------------------------------------------------------------------------------
 
 ShMaps load_packed_shmaps(const std::string& dir) {
-  const std::string jpath = join(dir, "pack.json");
+  const std::string jpath = path_join(dir, "pack.json");
   json j = read_json_file(jpath);
   PackFormat f;
   try {
@@ -473,7 +461,7 @@ ShMaps load_packed_shmaps(const std::string& dir) {
     throw_input(jpath, "'maps' must list {} maps (3k)", ns);
   if (!files.is_array()) throw_input(jpath, "'files' must be an array");
   for (const auto& fl : files) {
-    std::string name = require_string(fl, "name", jpath), path = join(dir, name);
+    std::string name = require_string(fl, "name", jpath), path = path_join(dir, name);
     if (!fs::exists(path)) throw_io(path, "no such file (listed in pack.json)");
     if (hash_file(path) != require_string(fl, "hash", jpath))
       throw_input(path, "content hash differs from pack.json's (stale or replaced file)");
@@ -495,7 +483,7 @@ ShMaps load_packed_shmaps(const std::string& dir) {
   m.coeffs.assign(size_t(W) * H * ns, 0.0f);
   const size_t np = size_t(W) * H;
   if (f == PackFormat::Half) {
-    std::string path = join(dir, "shmaps.exr");
+    std::string path = path_join(dir, "shmaps.exr");
     Image img = read_image(path);
     if (img.width != W || img.height != H || img.channels != expected_channels(k))
       throw_input(path, "size or channels differ from pack.json (k = {}, {}x{})", k, W, H);
@@ -513,7 +501,7 @@ ShMaps load_packed_shmaps(const std::string& dir) {
       MapCode code{float(require_number(e, "scale", jpath)),
                    float(require_number(e, "bias", jpath))};
       if (file != cur) {
-        q = read_png_raw(join(dir, file), W, H, nch, bits);
+        q = read_png_raw(path_join(dir, file), W, H, nch, bits);
         cur = file;
       }
       if (ch < 0 || ch >= nch) throw_input(jpath, "map {} channel {} out of range", s, ch);
@@ -522,7 +510,7 @@ ShMaps load_packed_shmaps(const std::string& dir) {
     }
   }
   m.meta = j;
-  read_emissive(join(dir, "emissive.exr"), m);
+  read_emissive(path_join(dir, "emissive.exr"), m);
   return m;
 }
 

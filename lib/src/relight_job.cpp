@@ -22,10 +22,6 @@ namespace fs = std::filesystem;
 namespace pano {
 namespace {
 
-std::string join(const std::string& dir, const std::string& name) {
-  return (fs::path(dir) / name).string();
-}
-
 std::string numbered(size_t i) {
   return fmt::format("{:04d}", i);
 }
@@ -100,14 +96,15 @@ Inputs load_inputs(const RelightJob& job) {
   in.model = load_model(job.maps_dir);
   const RelightModel& model = *in.model;
   for (const char* f : {"fit.json", "pack.json", "shmaps.exr", "cpca.exr", "bases.exr"})
-    if (fs::exists(join(job.maps_dir, f))) in.hashes[f] = hash_file(join(job.maps_dir, f));
+    if (fs::exists(path_join(job.maps_dir, f)))
+      in.hashes[f] = hash_file(path_join(job.maps_dir, f));
   in.hashes["bake_hash"] = model.bake_hash;
   if (!job.lights_file.empty()) {
     in.lights = read_lights(job.lights_file);
     in.hashes["lights"] = hash_file(job.lights_file);
   }
   if (!job.compare_dir.empty()) {
-    std::string hj = join(job.compare_dir, "heldout.json");
+    std::string hj = path_join(job.compare_dir, "heldout.json");
     json hjson = read_json_file(hj);
     check_bake(hjson, model.bake_hash, hj);
     // A bake may hold only environments ("lights": [] and "environments": [...]).
@@ -129,7 +126,8 @@ Inputs load_inputs(const RelightJob& job) {
     throw_usage("nothing to relight: give --lights, --env or --compare");
   bool need_points = false;
   for (const Light& l : in.lights) need_points |= l.type == LightType::Point;
-  in.points_path = job.points_file.empty() ? join(job.maps_dir, "points.exr") : job.points_file;
+  in.points_path =
+      job.points_file.empty() ? path_join(job.maps_dir, "points.exr") : job.points_file;
   // Points are needed for point lights; for --compare they give the hit mask when present.
   if (need_points || !job.points_file.empty() ||
       (!job.compare_dir.empty() && fs::exists(in.points_path))) {
@@ -192,20 +190,21 @@ RelightResult run_relight(const RelightJob& job) {
     Image img = acc.to_image(maps.emissive, job.clamp);
     img.meta = base_meta;
     img.meta["relight"] = what;
-    std::string path = join(job.out_dir, stem + ".exr");
+    std::string path = path_join(job.out_dir, stem + ".exr");
     write_image(path, img, WriteOptions{PixelType::Float});
     json o = {{"file", stem + ".exr"},
               {"relight", what},
               {"min_value", min_value(img, mask)},
               {"negative_pixels", negative_pixels(img, mask)}};
-    if (job.preview) write_preview_png(join(job.out_dir, stem + ".png"), img);
+    if (job.preview) write_preview_png(path_join(job.out_dir, stem + ".png"), img);
     if (view) {
-      make_dirs(join(job.out_dir, "view"));
+      make_dirs(path_join(job.out_dir, "view"));
       Image v = render_view(img, maps.pano, *view);
       v.meta = img.meta;
       v.meta["view"] = view_to_string(*view);
-      write_image(join(job.out_dir, "view/" + stem + ".exr"), v, WriteOptions{PixelType::Float});
-      if (job.preview) write_preview_png(join(job.out_dir, "view/" + stem + ".png"), v);
+      write_image(path_join(job.out_dir, "view/" + stem + ".exr"), v,
+                  WriteOptions{PixelType::Float});
+      if (job.preview) write_preview_png(path_join(job.out_dir, "view/" + stem + ".png"), v);
     }
     outputs.push_back(o);
     ++res.images;
@@ -277,7 +276,7 @@ RelightResult run_relight(const RelightJob& job) {
 
   std::string verify_fail;
   if (!job.compare_dir.empty()) {
-    make_dirs(join(job.out_dir, "error"));
+    make_dirs(path_join(job.out_dir, "error"));
     json per = json::array(), per_env = json::array();
     auto compare_one = [&](const Image& img, const std::string& stem, const std::string& tpath,
                            size_t i, json& list, const char* what) {
@@ -292,7 +291,8 @@ RelightResult run_relight(const RelightJob& job) {
       err.meta["error_map"] = {{"relit", stem + ".exr"},
                                {"truth", tpath},
                                {"value", "|relit - truth| per channel, 0 on miss pixels"}};
-      write_image(join(job.out_dir, "error/" + stem + ".exr"), err, WriteOptions{PixelType::Float});
+      write_image(path_join(job.out_dir, "error/" + stem + ".exr"), err,
+                  WriteOptions{PixelType::Float});
       json j = {{"index", i},
                 {"truth", tpath},
                 {"truth_hash", hash_file(tpath)},
@@ -309,7 +309,7 @@ RelightResult run_relight(const RelightJob& job) {
                   "environment");
     }
     for (size_t i = 0; i < relit.size(); ++i)
-      compare_one(relit[i], numbered(i), join(job.compare_dir, numbered(i) + ".exr"), i, per,
+      compare_one(relit[i], numbered(i), path_join(job.compare_dir, numbered(i) + ".exr"), i, per,
                   "light");
     json cmp = {{"provenance", provenance_json(job.tool)},
                 {"conventions", conventions_json()},
@@ -321,13 +321,13 @@ RelightResult run_relight(const RelightJob& job) {
                 {"max_rmse", job.max_rmse >= 0 ? json(job.max_rmse) : json(nullptr)},
                 {"lights", per}};
     if (!per_env.empty()) cmp["environments"] = per_env;
-    write_json_file(join(job.out_dir, "compare.json"), cmp);
+    write_json_file(path_join(job.out_dir, "compare.json"), cmp);
     summary["compare"] = "compare.json";
   }
-  write_json_file(join(job.out_dir, "relight.json"), summary);
+  write_json_file(path_join(job.out_dir, "relight.json"), summary);
   res.summary = summary;
   if (!verify_fail.empty())
-    throw Error(Exit::Verify, join(job.out_dir, "compare.json"), verify_fail);
+    throw Error(Exit::Verify, path_join(job.out_dir, "compare.json"), verify_fail);
   return res;
 }
 

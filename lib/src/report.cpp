@@ -28,10 +28,6 @@ nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
 
 namespace {
 
-std::string join(const std::string& a, const std::string& b) {
-  return (fs::path(a) / b).string();
-}
-
 std::string fit_method(const json& fit) {
   std::string m = fit.value("method", std::string("?"));
   if (m == "ridge") m = fmt::format("ridge:{}", fit.value("lambda", 0.0));
@@ -91,8 +87,8 @@ std::vector<std::string> sorted_subdirs(const std::string& dir, const std::strin
 OutData collect(const std::string& out, const ReportOptions& o) {
   OutData d;
   d.out = out;
-  const std::string bake = join(out, "bake");
-  const std::string mpath = join(bake, "manifest.json");
+  const std::string bake = path_join(out, "bake");
+  const std::string mpath = path_join(bake, "manifest.json");
   if (!fs::exists(mpath)) throw_input(out, "no bake/manifest.json: not a scene build folder");
   d.manifest = read_json_file(mpath);
   const BakeManifest m = read_manifest(bake);
@@ -106,8 +102,8 @@ OutData collect(const std::string& out, const ReportOptions& o) {
     tags = m.params["heldout_lights"].get<std::string>();
   if (!tags.empty() && !fs::exists(tags)) tags.clear();
   d.heldout = read_heldout(bake, tags);
-  if (fs::exists(join(out, "tiles/tiles.json"))) {
-    TileStoreReader r(join(out, "tiles"));
+  if (fs::exists(path_join(out, "tiles/tiles.json"))) {
+    TileStoreReader r(path_join(out, "tiles"));
     d.heldout.tile_w = r.layout().tile_w;
     d.heldout.tile_h = r.layout().tile_h;
   }
@@ -118,62 +114,62 @@ OutData collect(const std::string& out, const ReportOptions& o) {
     for (const auto& w : m.params["scene_warnings"])
       if (w.is_string()) d.notes.push_back("scene: " + w.get<std::string>());
 
-  const bool has_pack = fs::exists(join(out, "pack/pack.json"));
-  if (fs::exists(join(out, "fit/fit.json"))) {
-    try_eval(d, join(out, "fit"), "fit", "main", o, true, true);
+  const bool has_pack = fs::exists(path_join(out, "pack/pack.json"));
+  if (fs::exists(path_join(out, "fit/fit.json"))) {
+    try_eval(d, path_join(out, "fit"), "fit", "main", o, true, true);
     d.main_fit = int(d.evals.size()) - 1;
   }
   if (has_pack) {
     const size_t before = d.evals.size();
-    try_eval(d, join(out, "pack"), "pack", "main", o, true, false);
+    try_eval(d, path_join(out, "pack"), "pack", "main", o, true, false);
     if (d.evals.size() > before) d.main_pack = int(d.evals.size()) - 1;
   }
-  const std::string sw = join(out, "sweep");
+  const std::string sw = path_join(out, "sweep");
   for (const std::string& s : sorted_subdirs(sw, "fit-"))
-    if (fs::exists(join(sw, s + "/fit.json")))
-      try_eval(d, join(sw, s), "sweep/" + s, "sweep", o, false, false);
+    if (fs::exists(path_join(sw, s + "/fit.json")))
+      try_eval(d, path_join(sw, s), "sweep/" + s, "sweep", o, false, false);
   for (const std::string& s : sorted_subdirs(sw, "pack-"))
-    if (fs::exists(join(sw, s + "/pack.json")))
-      try_eval(d, join(sw, s), "sweep/" + s, "sweep", o, false, false);
+    if (fs::exists(path_join(sw, s + "/pack.json")))
+      try_eval(d, path_join(sw, s), "sweep/" + s, "sweep", o, false, false);
 
   // The floor of the main grid: the held-out lights relit from the tile store.
-  if (fs::exists(join(out, "tiles/tiles.json")) && !d.heldout.lights.empty()) {
+  if (fs::exists(path_join(out, "tiles/tiles.json")) && !d.heldout.lights.empty()) {
     try {
-      d.floors.push_back(evaluate_floor(join(out, "tiles"), bake));
+      d.floors.push_back(evaluate_floor(path_join(out, "tiles"), bake));
       d.floor_scope.push_back("main");
     } catch (const Error& err) {
       d.notes.push_back(fmt::format("tiles: no floor: {}", err.what()));
     }
   }
-  if (d.main_fit >= 0 && fs::exists(join(out, "tiles/tiles.json"))) {
+  if (d.main_fit >= 0 && fs::exists(path_join(out, "tiles/tiles.json"))) {
     try {
-      d.dirs.push_back(direction_errors(join(out, "tiles"), d.evals[d.main_fit].meta));
+      d.dirs.push_back(direction_errors(path_join(out, "tiles"), d.evals[d.main_fit].meta));
     } catch (const Error& err) {
       d.notes.push_back(fmt::format("tiles: no per-direction errors: {}", err.what()));
     }
   }
   for (const std::string& g : sorted_subdirs(sw, "grid-")) {
-    const std::string gd = join(sw, g);
-    if (!fs::exists(join(gd, "bake/manifest.json"))) continue;
+    const std::string gd = path_join(sw, g);
+    if (!fs::exists(path_join(gd, "bake/manifest.json"))) continue;
     try {
       GridEval ge;
-      ge.manifest = read_json_file(join(gd, "bake/manifest.json"));
-      ge.spec = read_manifest(join(gd, "bake")).grid.spec();
+      ge.manifest = read_json_file(path_join(gd, "bake/manifest.json"));
+      ge.spec = read_manifest(path_join(gd, "bake")).grid.spec();
       OutData tmp;
-      tmp.heldout = read_heldout(join(gd, "bake"), tags);
+      tmp.heldout = read_heldout(path_join(gd, "bake"), tags);
       tmp.heldout.tile_w = d.heldout.tile_w;
       tmp.heldout.tile_h = d.heldout.tile_h;
       for (const std::string& f : sorted_subdirs(gd, "fit-")) {
-        if (!fs::exists(join(gd, f + "/fit.json"))) continue;
-        try_eval(tmp, join(gd, f), "sweep/" + g + "/" + f, "grid", o, false, false);
+        if (!fs::exists(path_join(gd, f + "/fit.json"))) continue;
+        try_eval(tmp, path_join(gd, f), "sweep/" + g + "/" + f, "grid", o, false, false);
         if (!tmp.evals.empty() && tmp.evals.back().label == "sweep/" + g + "/" + f &&
-            fs::exists(join(gd, "tiles/tiles.json")))
-          ge.dirs.push_back(direction_errors(join(gd, "tiles"), tmp.evals.back().meta));
+            fs::exists(path_join(gd, "tiles/tiles.json")))
+          ge.dirs.push_back(direction_errors(path_join(gd, "tiles"), tmp.evals.back().meta));
       }
       ge.fits = std::move(tmp.evals);
-      if (fs::exists(join(gd, "tiles/tiles.json")) && !tmp.heldout.lights.empty()) {
+      if (fs::exists(path_join(gd, "tiles/tiles.json")) && !tmp.heldout.lights.empty()) {
         try {
-          d.floors.push_back(evaluate_floor(join(gd, "tiles"), join(gd, "bake")));
+          d.floors.push_back(evaluate_floor(path_join(gd, "tiles"), path_join(gd, "bake")));
           d.floor_scope.push_back("sweep/" + g);
         } catch (const Error& err) {
           d.notes.push_back(fmt::format("sweep/{}: no floor: {}", g, err.what()));
@@ -197,10 +193,10 @@ OutData collect(const std::string& out, const ReportOptions& o) {
       d.best_eval = -1;
     }
   }
-  if (fs::exists(join(out, "relight/compare.json")))
-    d.compare = read_json_file(join(out, "relight/compare.json"));
+  if (fs::exists(path_join(out, "relight/compare.json")))
+    d.compare = read_json_file(path_join(out, "relight/compare.json"));
   // pano-glview --verify --bench output: one JSON object per line.
-  const std::string vj = join(out, "verify/verify.jsonl");
+  const std::string vj = path_join(out, "verify/verify.jsonl");
   if (fs::exists(vj)) {
     d.verify = json::array();
     std::istringstream in(read_file(vj));

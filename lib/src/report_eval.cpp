@@ -10,6 +10,7 @@
 #include "panorelight/env_light.hpp"
 #include "panorelight/envmap.hpp"
 #include "panorelight/error.hpp"
+#include "panorelight/fsutil.hpp"
 #include "panorelight/image.hpp"
 #include "panorelight/manifest.hpp"
 #include "panorelight/metadata.hpp"
@@ -26,10 +27,6 @@ namespace pano {
 
 namespace {
 
-std::string join(const std::string& a, const std::string& b) {
-  return (fs::path(a) / b).string();
-}
-
 bool same_kind(const Light& a, const Light& b) {
   if (a.type != b.type) return false;
   const glm::dvec3 d =
@@ -42,7 +39,7 @@ bool same_kind(const Light& a, const Light& b) {
 HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_file) {
   HeldoutSet h;
   h.bake_dir = bake_dir;
-  const std::string hj_path = join(bake_dir, "heldout/heldout.json");
+  const std::string hj_path = path_join(bake_dir, "heldout/heldout.json");
   if (!fs::exists(hj_path)) return h;  // no held-out lights: sections say so
   const json hj = read_json_file(hj_path);
   // A bake may hold only environments ("lights": []).
@@ -64,8 +61,8 @@ HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_fil
     if (match) tags = light_entries;
   }
   if (tags.empty()) tags = hj["lights"];  // names the bake gave (e.g. "scene:<name>")
-  h.points = read_image(join(bake_dir, "points.exr"));
-  h.mask = hit_mask(h.points, join(bake_dir, "points.exr"));
+  h.points = read_image(path_join(bake_dir, "points.exr"));
+  h.mask = hit_mask(h.points, path_join(bake_dir, "points.exr"));
   h.width = h.points.width;
   h.height = h.points.height;
   for (size_t i = 0; i < lights.size(); ++i) {
@@ -77,7 +74,7 @@ HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_fil
     }
     if (l.name.empty()) l.name = fmt::format("light-{}", i);
     if (l.kase.empty()) l.kase = l.directional() ? "directional" : "point";
-    const std::string tp = join(bake_dir, heldout_name(i));
+    const std::string tp = path_join(bake_dir, heldout_name(i));
     Image t = read_image(tp);
     if (t.width != h.width || t.height != h.height || t.nch() < 3)
       throw_input(tp, "size {}x{} ({} channels), points.exr is {}x{}", t.width, t.height, t.nch(),
@@ -92,14 +89,14 @@ HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_fil
       HeldoutEnvTruth et;
       const std::string env = require_string(en, "env", hj_path),
                         file = require_string(en, "file", hj_path);
-      et.env_file = fs::path(env).is_absolute() ? env : join(bake_dir, env);
+      et.env_file = fs::path(env).is_absolute() ? env : path_join(bake_dir, env);
       et.intensity =
           en.contains("env_intensity") ? require_number(en, "env_intensity", hj_path) : 1.0;
       et.name = en.contains("light") && en["light"].is_object() && en["light"].contains("name") &&
                         en["light"]["name"].is_string()
                     ? en["light"]["name"].get<std::string>()
                     : fmt::format("env-{}", i);
-      const std::string tp = fs::path(file).is_absolute() ? file : join(bake_dir, file);
+      const std::string tp = fs::path(file).is_absolute() ? file : path_join(bake_dir, file);
       et.truth = read_image(tp);
       et.env = read_env_image(et.env_file);
       if (et.truth.width != h.width || et.truth.height != h.height || et.truth.nch() < 3)
@@ -144,7 +141,7 @@ std::unique_ptr<RelightModel> load_eval_model(const std::string& dir, MapsEval& 
     model = load_model(dir);
   }
   e.meta = model->meta;
-  e.kind = fs::exists(join(dir, "pack.json")) ? "pack" : "fit";
+  e.kind = fs::exists(path_join(dir, "pack.json")) ? "pack" : "fit";
   if (e.kind == "pack") e.format = e.meta.value("format", std::string("?"));
   e.bytes = model_bytes(dir, e.meta);
   e.name = model_label(e.meta);
@@ -159,7 +156,7 @@ std::unique_ptr<RelightModel> load_eval_model(const std::string& dir, MapsEval& 
 }
 
 std::vector<Image> relight_heldout(const RelightModel& model, const HeldoutSet& h) {
-  const PointMap pm = block_points(h.points, join(h.bake_dir, "points.exr"));
+  const PointMap pm = block_points(h.points, path_join(h.bake_dir, "points.exr"));
   RelightAccum acc(model.width, model.height);
   std::vector<Image> out;
   for (const HeldoutLight& l : h.lights) {

@@ -21,11 +21,7 @@ namespace fs = std::filesystem;
 
 namespace pano {
 
-namespace {
-std::string join(const std::string& a, const std::string& b) {
-  return (fs::path(a) / b).string();
-}
-}  // namespace
+namespace {}  // namespace
 
 // gnuplot titles: single-quoted strings, quotes doubled; '_' is literal with noenhanced.
 std::string gq(const std::string& s) {
@@ -192,7 +188,7 @@ void section_k(ReportCtx& c, const OutData& d, json& sj) {
       "<div class=\"row\">";
   for (const char* n : {"srgb_psnr_vs_k", "psnr_vs_k", "ssim_vs_k", "rel_rmse_vs_k", "rmse_vs_k",
                         "psnr_point_vs_k"})
-    if (fs::exists(join(c.charts, c.prefix + n + ".svg")))
+    if (fs::exists(path_join(c.charts, c.prefix + n + ".svg")))
       c.h += img_tag("charts/" + c.prefix + n + ".svg", n);
   c.h +=
       "</div>\n<table><tr><th>method</th><th>k</th><th>sRGB PSNR dir (dB)</th>"

@@ -8,6 +8,7 @@
 #include <map>
 #include <numbers>
 
+#include "panorelight/fsutil.hpp"
 #include "panorelight/metrics.hpp"
 #include "panorelight/report_analysis.hpp"
 #include "panorelight/report_html.hpp"
@@ -17,10 +18,6 @@ namespace fs = std::filesystem;
 namespace pano {
 
 namespace {
-
-std::string join(const std::string& a, const std::string& b) {
-  return (fs::path(a) / b).string();
-}
 
 double theta_deg(const glm::dvec3& d) {
   return std::acos(std::clamp(d.z, -1.0, 1.0)) * 180 / std::numbers::pi;
@@ -69,18 +66,18 @@ void write_triplet(ReportCtx& c, const OutData& d, size_t i, std::string& html) 
   const bool best = d.best_eval >= 0 && i < d.best_relit.size();
   const double e = 0.9 / p99_max_channel(truth, d.heldout.mask);
   const std::string base = fmt::format("{}light{:02d}", c.prefix, i);
-  write_preview_png(join(c.img, base + "-truth.png"), truth, float(e));
-  write_preview_png(join(c.img, base + "-relit.png"), relit, float(e));
+  write_preview_png(path_join(c.img, base + "-truth.png"), truth, float(e));
+  write_preview_png(path_join(c.img, base + "-relit.png"), relit, float(e));
   Image err = error_map(relit, truth, d.heldout.mask, "");
-  write_preview_png(join(c.img, base + "-error.png"), err, float(4 * e));
+  write_preview_png(path_join(c.img, base + "-error.png"), err, float(4 * e));
   std::string row1 = img_tag("img/" + base + "-truth.png", "truth", "pano") +
                      img_tag("img/" + base + "-relit.png", "relit", "pano");
   std::string row2 =
       "<span class=\"pano\"></span>" + img_tag("img/" + base + "-error.png", "error", "pano");
   if (best) {
-    write_preview_png(join(c.img, base + "-best.png"), d.best_relit[i], float(e));
+    write_preview_png(path_join(c.img, base + "-best.png"), d.best_relit[i], float(e));
     Image berr = error_map(d.best_relit[i], truth, d.heldout.mask, "");
-    write_preview_png(join(c.img, base + "-best-error.png"), berr, float(4 * e));
+    write_preview_png(path_join(c.img, base + "-best-error.png"), berr, float(4 * e));
     row1 += img_tag("img/" + base + "-best.png", "best model", "pano");
     row2 += img_tag("img/" + base + "-best-error.png", "best model error", "pano");
   }

@@ -224,12 +224,6 @@ ShProjection make_projection(const LightGrid& grid, const FitOptions& opt) {
 
 namespace {
 
-void copy_file_atomic(const std::string& from, const std::string& to) {
-  std::error_code ec;
-  if (!fs::exists(from, ec)) throw_io(from, "no such file (needed to make the fit self-contained)");
-  write_file_atomic(to, read_file(from));
-}
-
 json finite_or_null(double v) {
   return std::isfinite(v) ? json(v) : json(nullptr);
 }
@@ -389,10 +383,9 @@ json fit_tile_store(const std::string& tiles_dir, const std::string& out_dir, Fi
   make_dirs(out_dir);
   std::string bake_dir = reader.bake_dir();
   if (bake_dir.empty()) throw_input(tiles_json, "no bake_dir recorded (needed for emissive.exr)");
-  copy_file_atomic((fs::path(bake_dir) / "emissive.exr").string(),
-                   (fs::path(out_dir) / "emissive.exr").string());
-  copy_file_atomic((fs::path(bake_dir) / "points.exr").string(),
-                   (fs::path(out_dir) / "points.exr").string());
+  for (const char* name : {"emissive.exr", "points.exr"})
+    copy_file_atomic(path_join(bake_dir, name), path_join(out_dir, name),
+                     "needed to make the fit self-contained");
   maps.meta["bake_hash"] = bake.bake_hash;
   maps.meta["tiles_hash"] = tiles_hash;
   maps.meta["k"] = k;

@@ -36,6 +36,9 @@ std::string path_join(const std::string& dir, const std::string& name);
 
 // Writes `bytes` to `path` atomically.
 void write_file_atomic(const std::string& path, std::string_view bytes);
+// Copies `from` to `to` atomically (a temporary renamed into place). A missing `from` is
+// Error IO "no such file (<why>)" naming it; a failed copy is Error IO naming `to`.
+void copy_file_atomic(const std::string& from, const std::string& to, const std::string& why);
 // Reads a whole file; throws Error IO (missing/unreadable) naming the file.
 std::string read_file(const std::string& path);
 // Creates a directory (and parents); throws Error IO when impossible (e.g. unwritable).
