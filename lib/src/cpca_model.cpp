@@ -113,22 +113,6 @@ void check_basis_image(const Image& img, const CpcaModel& m, const std::string& 
     if (!std::isfinite(v)) throw_input(path, "non-finite basis value");
 }
 
-void read_emissive_into(const std::string& dir, CpcaModel& m) {
-  const std::string path = path_join(dir, "emissive.exr");
-  m.emissive.assign(m.npixels() * 3, 0.0f);
-  if (!fs::exists(path)) return;
-  Image e = read_image(path);
-  if (e.width != m.width || e.height != m.height)
-    throw_input(path, "size {}x{} differs from the model's {}x{}", e.width, e.height, m.width,
-                m.height);
-  const int r = channel(e, "R", path), g = channel(e, "G", path), b = channel(e, "B", path);
-  for (size_t p = 0; p < e.npixels(); ++p) {
-    m.emissive[p * 3 + 0] = e.data[p * size_t(e.nch()) + size_t(r)];
-    m.emissive[p * 3 + 1] = e.data[p * size_t(e.nch()) + size_t(g)];
-    m.emissive[p * 3 + 2] = e.data[p * size_t(e.nch()) + size_t(b)];
-  }
-}
-
 // Functions in integer packs: signed square-root companding per function, M = max |B'|:
 //   y = sign(B')·√(|B'|/M),  q = round(y·h) + h,  h = 2^(bits−1) − 1  (q in [0, 2h], 0 → h);
 //   decode B' = sign(y)·y²·M, y = (q − h)/h.
@@ -163,7 +147,7 @@ CpcaModel load_cpca_fit(const std::string& dir) {
   Image b = read_image(bp);
   check_basis_image(b, m, bp);
   set_basis(b.data, m);
-  read_emissive_into(dir, m);
+  m.emissive = read_emissive(path_join(dir, "emissive.exr"), m.width, m.height);
   return m;
 }
 
@@ -434,7 +418,7 @@ CpcaModel load_cpca_pack(const std::string& dir) {
     throw_input(pj, "unknown cpca pack format '{}' (u8, u16, half)", format);
   }
   (void)N;
-  read_emissive_into(dir, m);
+  m.emissive = read_emissive(path_join(dir, "emissive.exr"), m.width, m.height);
   return m;
 }
 

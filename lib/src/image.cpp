@@ -141,6 +141,21 @@ void write_image(const std::string& path, const Image& img, const WriteOptions& 
   af.commit();
 }
 
+std::vector<float> read_emissive(const std::string& path, int width, int height) {
+  std::vector<float> out(size_t(width) * size_t(height) * 3, 0.0f);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return out;
+  Image e = read_image(path);
+  if (e.width != width || e.height != height)
+    throw_input(path, "size {}x{}, the maps are {}x{}", e.width, e.height, width, height);
+  const int ci[3] = {e.channel_index("R"), e.channel_index("G"), e.channel_index("B")};
+  if (ci[0] < 0 || ci[1] < 0 || ci[2] < 0) throw_input(path, "needs channels R G B");
+  for (size_t p = 0; p < e.npixels(); ++p)
+    for (int c = 0; c < 3; ++c)
+      out[p * 3 + size_t(c)] = e.data[p * size_t(e.nch()) + size_t(ci[c])];
+  return out;
+}
+
 float linear_to_srgb(float v) {
   if (!(v > 0.0f)) return 0.0f;
   if (v <= 0.0031308f) return 12.92f * v;

@@ -44,22 +44,6 @@ std::vector<std::string> expected_channels(int k) {
   return ch;
 }
 
-void read_emissive(const std::string& path, ShMaps& m) {
-  m.emissive.assign(m.pano.width * size_t(m.pano.height) * 3, 0.0f);
-  if (!fs::exists(path)) return;
-  Image e = read_image(path);
-  if (e.width != m.width || e.height != m.height)
-    throw_input(path, "size {}x{} differs from the SH maps' {}x{}", e.width, e.height, m.width,
-                m.height);
-  int r = e.channel_index("R"), g = e.channel_index("G"), b = e.channel_index("B");
-  if (r < 0 || g < 0 || b < 0) throw_input(path, "needs channels R G B");
-  for (size_t p = 0; p < e.npixels(); ++p) {
-    m.emissive[p * 3 + 0] = e.data[p * e.nch() + r];
-    m.emissive[p * 3 + 1] = e.data[p * e.nch() + g];
-    m.emissive[p * 3 + 2] = e.data[p * e.nch() + b];
-  }
-}
-
 // The relight check's directions: spherical Fibonacci rotated off every grid.
 std::vector<glm::dvec3> relight_dirs(int n) {
   LightGrid g = make_grid(fmt::format("fibonacci:{}", n));
@@ -510,7 +494,7 @@ ShMaps load_packed_shmaps(const std::string& dir) {
     }
   }
   m.meta = j;
-  read_emissive(path_join(dir, "emissive.exr"), m);
+  m.emissive = read_emissive(path_join(dir, "emissive.exr"), m.width, m.height);
   return m;
 }
 

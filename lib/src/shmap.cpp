@@ -84,18 +84,7 @@ ShMaps load_fit_shmaps(const std::string& dir) {
   }
   img = Image();
 
-  m.emissive.assign(np * 3, 0.0f);
-  std::error_code ec;
-  if (fs::exists(emissive_path, ec)) {
-    Image e = read_image(emissive_path);
-    if (e.width != m.width || e.height != m.height)
-      throw_input(emissive_path, "size {}x{}, the SH maps are {}x{}", e.width, e.height, m.width,
-                  m.height);
-    int ci[3] = {e.channel_index("R"), e.channel_index("G"), e.channel_index("B")};
-    if (ci[0] < 0 || ci[1] < 0 || ci[2] < 0) throw_input(emissive_path, "needs channels R G B");
-    for (size_t p = 0; p < np; ++p)
-      for (int c = 0; c < 3; ++c) m.emissive[p * 3 + c] = e.data[p * e.nch() + ci[c]];
-  }
+  m.emissive = read_emissive(emissive_path, m.width, m.height);
   return m;
 }
 

@@ -55,6 +55,11 @@ Image read_image_header(const std::string& path);
 // Writes an EXR (half or float) or PNG (u8/u16; values are written as given, no encoding).
 void write_image(const std::string& path, const Image& img, const WriteOptions& opt = {});
 
+// The light-independent term of a fit or pack (emissive.exr: channels R G B, W×H), as W·H·3
+// interleaved floats; zeros when the file does not exist. Error BadInput naming the file for
+// another size or missing channels.
+std::vector<float> read_emissive(const std::string& path, int width, int height);
+
 // sRGB transfer (IEC 61966-2-1) for previews.
 float linear_to_srgb(float v);
 float srgb_to_linear(float v);
