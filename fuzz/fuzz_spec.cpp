@@ -6,6 +6,7 @@
 #include "panorelight/error.hpp"
 #include "panorelight/lightgrid.hpp"
 #include "panorelight/panorama.hpp"
+#include "panorelight/parse.hpp"
 #include "panorelight/scene.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -1,12 +1,21 @@
 #!/bin/sh
 # The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/), then each
 # libFuzzer target for FUZZ_SECONDS (default 20) on its seed corpus (build-fuzz/, clang).
+# The sanitized run leaves out the `slow` label (whole-pipeline and fault-injection runs, half of
+# the plain suite's time and 3-4x that under ASan, which kept CI over its hour): the code they
+# drive is the code the unit, golden and other integration tests run sanitized, and the plain
+# build runs them all. PANO_SANITIZE_SLOW=1 includes them.
 set -eu
 cd "$(dirname "$0")/.."
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPANO_SANITIZE=ON \
   -DPANO_BUILD_BENCH=OFF
 cmake --build build-asan -j"$(nproc)"
 # Mesa's llvmpipe and TBB keep allocations alive until exit: leaks are not checked.
+EXCLUDE="no-sanitize|slow"
+if [ "${PANO_SANITIZE_SLOW:-0}" = "1" ]; then EXCLUDE="no-sanitize"; fi
+s0=$(date +%s)
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir build-asan --output-on-failure -j2 -LE no-sanitize
+  ctest --test-dir build-asan --output-on-failure -j2 -LE "$EXCLUDE"
+echo "sanitize.sh: sanitized ctest $(( $(date +%s) - s0 )) s"
+
 ./scripts/fuzz.sh "${FUZZ_SECONDS:-20}"

@@ -300,7 +300,9 @@ void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
                       {"models", jc}};
   // Sort each series by size, keeping the labels with their rows.
   std::vector<Series> ss;
-  for (auto& [f, s] : rd) {
+  for (auto& entry : rd) {
+    // A named reference, not a structured binding: clang 14 cannot capture a binding.
+    const auto& s = entry.second;
     std::vector<size_t> o(s.rows.size());
     for (size_t i = 0; i < o.size(); ++i) o[i] = i;
     std::sort(o.begin(), o.end(), [&](size_t x, size_t y) { return s.rows[x] < s.rows[y]; });
