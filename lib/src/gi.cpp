@@ -1,6 +1,7 @@
 // Global illumination of the bake: surface cache, transport, final gather, interpolation
 // (gi.hpp states the method and its conventions).
 #include "panorelight/gi.hpp"
+#include "panorelight/indirect_operator.hpp"
 #include "hemisphere_sampling.hpp"
 
 #include <glm/geometric.hpp>
@@ -94,36 +95,14 @@ glm::vec3 reflect_albedo(const SurfacePoint& sp) {
 
 }  // namespace
 
-struct IndirectLight::Impl {
+struct IndirectLight::Impl : IndirectOperator {
   GiOptions opt;
   const RayTracer* tracer = nullptr;
-  // Cache points (sorted by cell key).
-  std::vector<glm::vec3> org, n, ng;  // representative: shadow-ray origin, normals
-  // The surface samples that carry each cell's direct light (up to cell_samples per cell,
-  // contiguous per cell): B₀(x) is ρ(x) times their mean value, so a cell on a shadow's edge
-  // is partly lit instead of all or nothing.
-  std::vector<glm::vec3> ls_org, ls_n, ls_ng;
-  std::vector<uint32_t> cell_first;  // cell c's samples: [cell_first[c], cell_first[c + 1])
-  std::vector<glm::vec3> rho;
   glm::dvec3 lo{0};
-  double cell = 1;
   CellIndex index;  // cell key → cache point
-  // Sparse operators (CSR): cache transport T (weights include ρ(x)) and final gather G.
-  std::vector<uint32_t> t_start, t_idx, g_start, g_idx;
-  std::vector<float> t_w, g_w;
-  // Samples and the per-pixel interpolation (CSR over pixels).
+  // The sample grid (sw x sh samples, every opt.stride pixels).
   int sw = 0, sh = 0;
-  std::vector<uint32_t> sample_pixel;  // sample s → pixel, kNone when the pixel misses
-  std::vector<float> harmonic;         // sample s → harmonic mean distance of its gather hits
-  std::vector<uint32_t> w_start, w_idx;
-  std::vector<float> w_w;
-  // Edge-aware à-trous levels over the sample grid (CSR each), applied after the gather.
-  struct Level {
-    std::vector<uint32_t> start, idx;
-    std::vector<float> w;
-  };
-  std::vector<Level> levels;
-  std::vector<glm::vec3> pixel_rho;  // ρ_d(p)
+  std::vector<float> harmonic;  // sample s → harmonic mean distance of its gather hits
   uint64_t build_rays = 0, lookups = 0, missing = 0;
   double seconds = 0;
 
@@ -196,7 +175,7 @@ void IndirectLight::Impl::build_levels(const PrimaryData& d) {
   levels.resize(size_t(std::max(0, opt.denoise_levels)));
   for (size_t lv = 0; lv < levels.size(); ++lv) {
     const int step = 1 << lv;
-    Level& L = levels[lv];
+    CsrOperator& L = levels[lv];
     std::vector<std::vector<std::pair<uint32_t, float>>> rows(S);
     parallel_blocks(S, 1024, [&](size_t b, size_t e) {
       for (size_t si = b; si < e; ++si) {
@@ -408,7 +387,7 @@ void IndirectLight::Impl::build_interpolation(const PrimaryData& d) {
   const int W = d.pano.width, st = opt.stride;
   const int R = int(std::ceil(opt.filter)) + 1;
   (void)W;
-  w_start.assign(d.count + 1, 0);
+  interp.start.assign(d.count + 1, 0);
   std::vector<std::vector<std::pair<uint32_t, float>>> rows(d.count);
   parallel_blocks(d.count, 1024, [&](size_t b, size_t e) {
     for (size_t p = b; p < e; ++p) {
@@ -456,13 +435,13 @@ void IndirectLight::Impl::build_interpolation(const PrimaryData& d) {
       for (auto& [s, wgt] : row) wgt /= total;
     }
   });
-  for (size_t p = 0; p < d.count; ++p) w_start[p + 1] = w_start[p] + uint32_t(rows[p].size());
-  w_idx.resize(w_start[d.count]);
-  w_w.resize(w_start[d.count]);
+  for (size_t p = 0; p < d.count; ++p) interp.start[p + 1] = interp.start[p] + uint32_t(rows[p].size());
+  interp.idx.resize(interp.start[d.count]);
+  interp.w.resize(interp.start[d.count]);
   for (size_t p = 0; p < d.count; ++p)
     for (size_t k = 0; k < rows[p].size(); ++k) {
-      w_idx[w_start[p] + k] = rows[p][k].first;
-      w_w[w_start[p] + k] = rows[p][k].second;
+      interp.idx[interp.start[p] + k] = rows[p][k].first;
+      interp.w[interp.start[p] + k] = rows[p][k].second;
     }
 }
 
@@ -475,6 +454,9 @@ IndirectLight::IndirectLight(const Scene& scene, const RayTracer& tracer, const 
   // Auto stride: a sample grid about 256 samples wide (every 4th pixel at 1024x256).
   m.opt.stride = opt.stride > 0 ? opt.stride : std::max(1, (d.pano.width + 128) / 256);
   m.opt.filter = std::max(0.5, opt.filter);
+  m.bounces = opt.bounces;
+  m.width = d.pano.width;
+  m.height = d.pano.height;
   m.tracer = &tracer;
   m.build_cache(scene);
   const size_t C = m.org.size();
@@ -485,7 +467,7 @@ IndirectLight::IndirectLight(const Scene& scene, const RayTracer& tracer, const 
           o = m.org[i], nn = m.n[i], g = m.ng[i];
           return true;
         },
-        [&](size_t) { return 1.0f; }, m.t_start, m.t_idx, m.t_w, 0x7472616e73ull);
+        [&](size_t) { return 1.0f; }, m.transport.start, m.transport.idx, m.transport.w, 0x7472616e73ull);
 
   // Sample pixels.
   const int W = d.pano.width, H = d.pano.height, st = m.opt.stride;
@@ -508,7 +490,7 @@ IndirectLight::IndirectLight(const Scene& scene, const RayTracer& tracer, const 
         g = {d.gx[p], d.gy[p], d.gz[p]};
         return true;
       },
-      [&](size_t) { return 1.0f; }, m.g_start, m.g_idx, m.g_w, 0x676174686572ull, &m.harmonic);
+      [&](size_t) { return 1.0f; }, m.gather.start, m.gather.idx, m.gather.w, 0x676174686572ull, &m.harmonic);
   m.build_levels(d);
   m.build_interpolation(d);
   m.pixel_rho.resize(d.count);
@@ -607,74 +589,16 @@ IndirectLight::CachePoint IndirectLight::cache_point(size_t i) const {
 }
 
 std::vector<float> IndirectLight::gather_cache(std::vector<float> b0) const {
-  const Impl& m = *impl_;
-  const size_t C = m.org.size();
-  if (b0.size() != C * 3) throw std::invalid_argument("gather_cache: B0 size");
-  // Σ_{n<N} B_n with B_{n+1}(x) = ρ(x) Σ_y T(x, y) B_n(y).
-  std::vector<float> total = b0, cur = std::move(b0), next(C * 3);
-  for (int bounce = 1; bounce < m.opt.bounces; ++bounce) {
-    parallel_blocks(C, 1024, [&](size_t b, size_t e) {
-      for (size_t i = b; i < e; ++i) {
-        float acc[3] = {0, 0, 0};
-        for (uint32_t k = m.t_start[i]; k < m.t_start[i + 1]; ++k) {
-          const float* src = &cur[size_t(m.t_idx[k]) * 3];
-          const float w = m.t_w[k];
-          acc[0] += w * src[0], acc[1] += w * src[1], acc[2] += w * src[2];
-        }
-        for (int c = 0; c < 3; ++c) {
-          next[i * 3 + size_t(c)] = m.rho[i][c] * acc[c];
-          total[i * 3 + size_t(c)] += next[i * 3 + size_t(c)];
-        }
-      }
-    });
-    std::swap(cur, next);
-  }
-  // Final gather at the samples.
-  const size_t S = m.sample_pixel.size();
-  std::vector<float> g(S * 3, 0.0f);
-  parallel_blocks(S, 1024, [&](size_t b, size_t e) {
-    for (size_t s = b; s < e; ++s) {
-      float acc[3] = {0, 0, 0};
-      for (uint32_t k = m.g_start[s]; k < m.g_start[s + 1]; ++k) {
-        const float* src = &total[size_t(m.g_idx[k]) * 3];
-        const float w = m.g_w[k];
-        acc[0] += w * src[0], acc[1] += w * src[1], acc[2] += w * src[2];
-      }
-      g[s * 3] = acc[0], g[s * 3 + 1] = acc[1], g[s * 3 + 2] = acc[2];
-    }
-  });
-  // Edge-aware à-trous denoising of the gathered values (fixed, light-independent weights).
-  std::vector<float> f(S * 3);
-  for (const Impl::Level& L : m.levels) {
-    parallel_blocks(S, 1024, [&](size_t b, size_t e) {
-      for (size_t s = b; s < e; ++s) {
-        float acc[3] = {0, 0, 0};
-        for (uint32_t k = L.start[s]; k < L.start[s + 1]; ++k) {
-          const float* src = &g[size_t(L.idx[k]) * 3];
-          const float w = L.w[k];
-          acc[0] += w * src[0], acc[1] += w * src[1], acc[2] += w * src[2];
-        }
-        f[s * 3] = acc[0], f[s * 3 + 1] = acc[1], f[s * 3 + 2] = acc[2];
-      }
-    });
-    std::swap(f, g);
-  }
-  return g;
+  return impl_->gather_cache(std::move(b0));
 }
 
 void IndirectLight::add_range(const std::vector<float>& g, size_t begin, size_t end,
                               float* rgb) const {
-  const Impl& m = *impl_;
-  for (size_t p = begin; p < end; ++p) {
-    float acc[3] = {0, 0, 0};
-    for (uint32_t k = m.w_start[p]; k < m.w_start[p + 1]; ++k) {
-      const float* src = &g[size_t(m.w_idx[k]) * 3];
-      const float w = m.w_w[k];
-      acc[0] += w * src[0], acc[1] += w * src[1], acc[2] += w * src[2];
-    }
-    float* o = rgb + 3 * (p - begin);
-    for (int c = 0; c < 3; ++c) o[c] += m.pixel_rho[p][c] * acc[c];
-  }
+  impl_->add_range(g, begin, end, rgb);
+}
+
+const IndirectOperator& IndirectLight::op() const {
+  return *impl_;
 }
 
 nlohmann::ordered_json IndirectLight::stats() const {
@@ -684,8 +608,8 @@ nlohmann::ordered_json IndirectLight::stats() const {
           {"cache_points", m.org.size()},
           {"cell_light_samples", m.ls_org.size()},
           {"samples", m.sample_pixel.size()},
-          {"transport_entries", m.t_idx.size()},
-          {"gather_entries", m.g_idx.size()},
+          {"transport_entries", m.transport.idx.size()},
+          {"gather_entries", m.gather.idx.size()},
           {"build_rays", m.build_rays},
           {"missing_cell_share", m.lookups ? double(m.missing) / double(m.lookups) : 0.0},
           {"seconds", m.seconds}};

@@ -67,6 +67,7 @@
 namespace pano {
 
 struct PrimaryData;
+struct IndirectOperator;
 
 struct GiOptions {
   int bounces = 0;              // N; 0 = direct light only (no cache is built)
@@ -105,6 +106,9 @@ class IndirectLight {
   CachePoint cache_point(size_t i) const;
   // Adds ρ_d(p)·Σ_s W(p, s)·gathered(s) to rgb for pixels [begin, end) (rgb[0] = pixel begin).
   void add_range(const std::vector<float>& gathered, size_t begin, size_t end, float* rgb) const;
+
+  // The light-independent operators (indirect_operator.hpp), for the point-light model.
+  const IndirectOperator& op() const;
 
   size_t cache_size() const;
   size_t sample_count() const;

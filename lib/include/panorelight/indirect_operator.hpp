@@ -1,0 +1,60 @@
+// panorelight — the light-independent operators of the bake's global illumination (gi.hpp states
+// the method): all a light needs to get its N diffuse bounces at every pixel from its direct
+// value at the surface cache, without the scene. IndirectLight builds it in pano-bake; the
+// point-light model (pointlight.hpp) stores it so that the relighter adds the indirect light of
+// point lights the bake never saw.
+//
+//   B₀(x) = ρ(x) · colour · mean over the cell's light samples of the light's value on white
+//   B_{n+1}(x) = ρ(x) Σ_y T(x, y) B_n(y)                     (n + 1 < bounces)
+//   gathered(s) = A · Σ_y G(s, y) Σ_{n<N} B_n(y)             (A: the à-trous levels, in order)
+//   indirect(p) = ρ_d(p) · Σ_s W(p, s) gathered(s)
+//
+// Every sum runs in CSR row order over fixed blocks: the same bytes at any thread count.
+#pragma once
+#include <glm/vec3.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pano {
+
+// One sparse operator, compressed rows: row r's entries are [start[r], start[r + 1]).
+struct CsrOperator {
+  std::vector<uint32_t> start, idx;
+  std::vector<float> w;
+  size_t rows() const { return start.empty() ? 0 : start.size() - 1; }
+  // y_r = Σ_k w_k · x[idx_k] for RGB vectors (3 floats per entry).
+  void apply_rgb(const std::vector<float>& x, std::vector<float>& y) const;
+};
+
+struct IndirectOperator {
+  static constexpr uint32_t kNone = UINT32_MAX;
+  int bounces = 0;
+  int width = 0, height = 0;  // the panorama the pixels index
+  double cell = 1;            // cache cell size (metres)
+  // Cache points: representative shadow-ray origin, shading and geometric normal, ρ(x).
+  std::vector<glm::vec3> org, n, ng, rho;
+  // The surface samples that carry each cell's direct light: cell c's are
+  // [cell_first[c], cell_first[c + 1]).
+  std::vector<glm::vec3> ls_org, ls_n, ls_ng;
+  std::vector<uint32_t> cell_first;
+  CsrOperator transport;               // T: cache transport (bounces ≥ 2), weights without ρ(x)
+  CsrOperator gather;                  // G: final gather: sample → cache point
+  std::vector<CsrOperator> levels;     // à-trous levels over the samples
+  CsrOperator interp;                  // W: pixel → sample interpolation
+  std::vector<uint32_t> sample_pixel;  // sample → pixel (kNone where the pixel misses)
+  std::vector<glm::vec3> pixel_rho;    // ρ_d(p)
+
+  size_t cache_size() const { return org.size(); }
+  // B₀ (3 floats per cache point) → gathered (3 floats per sample).
+  std::vector<float> gather_cache(std::vector<float> b0) const;
+  // Adds ρ_d(p)·Σ_s W(p, s)·gathered(s) to rgb for pixels [begin, end) (rgb[0] = pixel begin).
+  void add_range(const std::vector<float>& gathered, size_t begin, size_t end, float* rgb) const;
+  // Bytes of every array.
+  uint64_t bytes() const;
+  // Checks every size and index against the others; returns "" or what is wrong.
+  std::string check() const;
+};
+
+}  // namespace pano
