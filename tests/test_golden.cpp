@@ -32,7 +32,11 @@ class Golden : public ::testing::Test {
                      "--size", "128x32", "--grid", "latlong:6x12", "--lights", lights, "-q"}));
     ASSERT_TRUE(run("pano-rebin", {d + "/bake", "-o", d + "/tiles", "-q"}));
     ASSERT_TRUE(run("pano-shfit", {d + "/tiles", "-o", d + "/fit", "-k", "9", "-q"}));
-    ASSERT_TRUE(run("pano-relight", {d + "/fit", "--lights", lights, "-o", d + "/relight", "-q"}));
+    // The seed's point-light model (the tile at L = S − P) and the near-field one (default).
+    ASSERT_TRUE(run("pano-relight", {d + "/fit", "--lights", lights, "-o", d + "/relight",
+                                     "--point-model", "seed", "-q"}));
+    ASSERT_TRUE(
+        run("pano-relight", {d + "/fit", "--lights", lights, "-o", d + "/relight-nearfield", "-q"}));
   }
   static void TearDownTestSuite() { delete dir_; }
   static std::string path(const std::string& rel) { return *dir_ + "/" + rel; }
@@ -59,6 +63,11 @@ TEST_F(Golden, RelitFromTheFit) {
     EXPECT_EQ(check_golden(path(std::string("relight/") + n + ".exr"),
                            std::string("attic-relit-k9-") + n + ".exr"),
               "");
+}
+
+// Light 2 is a point light: the near-field model (pointlight.hpp) relights it.
+TEST_F(Golden, RelitPointLightNearField) {
+  EXPECT_EQ(check_golden(path("relight-nearfield/0002.exr"), "attic-relit-nearfield-0002.exr"), "");
 }
 
 // The check itself can fail: light 1's render against light 0's reference.

@@ -18,6 +18,7 @@
 #include "panorelight/memlimit.hpp"
 #include "panorelight/metadata.hpp"
 #include "panorelight/parallel.hpp"
+#include "panorelight/pointlight.hpp"
 #include "panorelight/tiles.hpp"
 
 namespace fs = std::filesystem;
@@ -262,6 +263,15 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
             "emissive radiance (factor * texture * strength), linear", [&](size_t i, float* p) {
               p[0] = d.emissive[i].x, p[1] = d.emissive[i].y, p[2] = d.emissive[i].z;
             });
+
+  // The near-field point-light model: per-pixel surface and BRDF, and the GI operators.
+  {
+    json pm;
+    pm["provenance"] = provenance_json(tool);
+    pm["conventions"] = conventions_json();
+    write_pointlight(path(kPointLightFile), make_pointlight_maps(d, baker.indirect(), m.bake_hash),
+                     pm);
+  }
 
   // Per-light panoramas: lights in parallel (each written as soon as it is shaded), pixels
   // in parallel within a light. Each value depends only on its light and pixel.

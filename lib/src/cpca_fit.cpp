@@ -14,6 +14,7 @@
 #include "panorelight/memlimit.hpp"
 #include "panorelight/metadata.hpp"
 #include "panorelight/parallel.hpp"
+#include "panorelight/pointlight.hpp"
 #include "panorelight/progress.hpp"
 #include "panorelight/tiles.hpp"
 
@@ -496,6 +497,7 @@ json fit_cpca(const std::string& tiles_dir, const std::string& out_dir, const Cp
   for (const char* name : {"emissive.exr", "points.exr"})
     copy_file_atomic(path_join(bake_dir, name), path_join(out_dir, name),
                      "needed to make the fit self-contained");
+  carry_pointlight(bake_dir, out_dir);
   for (Image* img : {&px, &bases}) {
     img->meta["bake_hash"] = bake.bake_hash;
     img->meta["tiles_hash"] = tiles_hash;

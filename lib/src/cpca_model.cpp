@@ -13,6 +13,7 @@
 #include "panorelight/image.hpp"
 #include "panorelight/metadata.hpp"
 #include "panorelight/pack.hpp"
+#include "panorelight/pointlight.hpp"
 
 namespace fs = std::filesystem;
 
@@ -338,6 +339,7 @@ json pack_cpca(const std::string& fit_dir, const std::string& out_dir, const std
   j["files"] = files;
   j["size_on_disk"] = total;
   j["extra_files"] = {"emissive.exr", "points.exr"};
+  if (carry_pointlight(fit_dir, out_dir)) j["extra_files"].push_back(kPointLightFile);
   j["conventions"] = meta["conventions"];
   write_json_file(path_join(out_dir, "pack.json"), j);  // last: the pack is complete
   return j;

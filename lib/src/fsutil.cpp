@@ -109,6 +109,19 @@ void copy_file_atomic(const std::string& from, const std::string& to, const std:
   af.commit();
 }
 
+void link_or_copy_atomic(const std::string& from, const std::string& to, const std::string& why) {
+  std::error_code ec;
+  if (!fs::exists(from, ec)) throw_io(from, "no such file ({})", why);
+  AtomicFile af(to);
+  fs::remove(af.tmp_path(), ec);
+  fs::create_hard_link(from, af.tmp_path(), ec);
+  if (ec) {
+    fs::copy_file(from, af.tmp_path(), fs::copy_options::overwrite_existing, ec);
+    if (ec) throw_io(to, "cannot copy from {}: {}", from, ec.message());
+  }
+  af.commit();
+}
+
 std::string read_file(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw_io(path, "no such file");

@@ -92,6 +92,7 @@ nlohmann::ordered_json manifest_to_json(const BakeManifest& m, const std::string
                 {"normals", "normals.exr"},
                 {"albedo", "albedo.exr"},
                 {"emissive", "emissive.exr"},
+                {"pointlight", "pointlight.bin (pointlight.hpp)"},
                 {"ref", "ref/NNNN.exr (grid light index)"},
                 {"heldout", "heldout/NNNN.exr + heldout/heldout.json"}};
   j["params"] = m.params;

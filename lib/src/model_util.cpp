@@ -13,9 +13,13 @@ namespace fs = std::filesystem;
 namespace pano {
 
 void add_light(const RelightModel& model, const PointMap* points, const Light& light,
-               RelightAccum& acc) {
+               RelightAccum& acc, const PointLightRelighter* nearfield) {
   if (light.type == LightType::Directional) {
     model.add_directional(light, acc);
+    return;
+  }
+  if (nearfield) {
+    nearfield->add(light, acc);
     return;
   }
   if (!points) throw_usage("a point light needs the intersection map (points.exr)");

@@ -20,6 +20,7 @@
 #include "panorelight/metadata.hpp"
 #include "panorelight/parallel.hpp"
 #include "panorelight/sh.hpp"
+#include "panorelight/pointlight.hpp"
 
 namespace fs = std::filesystem;
 
@@ -331,6 +332,7 @@ json pack_shmaps(const std::string& fit_dir, const std::string& out_dir, const P
     copy_file_atomic(src, path_join(out_dir, name), "a pack carries it");
     record(name, extra);
   }
+  if (carry_pointlight(fit_dir, out_dir)) record(kPointLightFile, extra);
 
   // Errors in coefficient space and after relighting.
   json maps = json::array();

@@ -89,6 +89,7 @@ struct Inputs {
   std::string points_path;
   json hashes = json::object();
   std::vector<HeldoutEnv> heldout_envs;  // --compare: the bake's environment truths
+  std::optional<PointLightRelighter> nearfield;
 };
 
 Inputs load_inputs(const RelightJob& job) {
@@ -138,6 +139,22 @@ Inputs load_inputs(const RelightJob& job) {
                   in.points->height, model.width, model.height);
     in.hashes["points"] = hash_file(in.points_path);
   }
+  // The point-light model.
+  if (job.point_model != "auto" && job.point_model != "nearfield" && job.point_model != "seed")
+    throw_usage("--point-model {}: expected auto, nearfield or seed", job.point_model);
+  const std::string pl = path_join(job.maps_dir, kPointLightFile);
+  const bool want = job.point_model == "nearfield" ||
+                    (job.point_model == "auto" && need_points && fs::exists(pl));
+  if (want) {
+    PointLightMaps m = read_pointlight(pl);
+    if (m.bake_hash != model.bake_hash)
+      throw_input(pl, "from bake {}, the model is from bake {}", m.bake_hash, model.bake_hash);
+    if (m.width != model.width || m.height != model.height)
+      throw_input(pl, "size {}x{}, the model is {}x{}", m.width, m.height, model.width,
+                  model.height);
+    in.hashes["pointlight"] = hash_file(pl);
+    in.nearfield.emplace(std::move(m));
+  }
   return in;
 }
 
@@ -153,9 +170,11 @@ RelightResult run_relight(const RelightJob& job) {
   const bool sh = maps.basis() == "sh";
   const int k = sh ? maps.meta.value("k", 0) : 0;
   check_max_memory(job.maps_dir,
-                   sh ? relight_memory_estimate(maps.width, maps.height, k, bool(in.points))
-                      : 2 * maps.memory_bytes() +
-                            relight_memory_estimate(maps.width, maps.height, 0, bool(in.points)),
+                   (in.nearfield ? in.nearfield->memory_bytes() : 0) +
+                       (sh ? relight_memory_estimate(maps.width, maps.height, k, bool(in.points))
+                           : 2 * maps.memory_bytes() + relight_memory_estimate(
+                                                           maps.width, maps.height, 0,
+                                                           bool(in.points))),
                    job.max_memory,
                    fmt::format("{}x{} pixels, {}", maps.width, maps.height, maps.describe()));
   make_dirs(job.out_dir);
@@ -178,6 +197,8 @@ RelightResult run_relight(const RelightJob& job) {
                  {"model", maps.describe()},
                  {"maps_source", maps.source}};
   if (sh) params["k"] = k;
+  const PointLightRelighter* nf = in.nearfield ? &*in.nearfield : nullptr;
+  params["point_model"] = nf ? nf->describe() : json("seed (the tile at L = S - P x falloff)");
   json base_meta = {{"provenance", provenance_json(job.tool)},
                     {"conventions", conventions_json()},
                     {"params", params},
@@ -228,7 +249,7 @@ RelightResult run_relight(const RelightJob& job) {
   std::vector<Image> relit, relit_env;  // kept for --compare only
   if (job.sum) {
     for (const Light& l : in.lights) {
-      add_light(maps, pmap ? &*pmap : nullptr, l, acc);
+      add_light(maps, pmap ? &*pmap : nullptr, l, acc, nf);
       bar.advance();
     }
     if (in.env) {
@@ -241,7 +262,7 @@ RelightResult run_relight(const RelightJob& job) {
   } else {
     for (size_t i = 0; i < in.lights.size(); ++i) {
       acc.clear();
-      add_light(maps, pmap ? &*pmap : nullptr, in.lights[i], acc);
+      add_light(maps, pmap ? &*pmap : nullptr, in.lights[i], acc, nf);
       json what = {{"index", i}, {"light", lights_to_json({in.lights[i]})["lights"][0]}};
       Image img = emit(numbered(i), acc, what);
       if (!job.compare_dir.empty()) relit.push_back(std::move(img));

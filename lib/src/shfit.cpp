@@ -16,6 +16,7 @@
 #include "panorelight/memlimit.hpp"
 #include "panorelight/metadata.hpp"
 #include "panorelight/parallel.hpp"
+#include "panorelight/pointlight.hpp"
 #include "panorelight/progress.hpp"
 #include "panorelight/sh.hpp"
 #include "panorelight/shmap.hpp"
@@ -386,6 +387,7 @@ json fit_tile_store(const std::string& tiles_dir, const std::string& out_dir, Fi
   for (const char* name : {"emissive.exr", "points.exr"})
     copy_file_atomic(path_join(bake_dir, name), path_join(out_dir, name),
                      "needed to make the fit self-contained");
+  carry_pointlight(bake_dir, out_dir);
   maps.meta["bake_hash"] = bake.bake_hash;
   maps.meta["tiles_hash"] = tiles_hash;
   maps.meta["k"] = k;

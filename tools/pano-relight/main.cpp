@@ -17,6 +17,12 @@ int main(int argc, char** argv) {
                        job.out_dir);
   app.add_option("--points", job.points_file,
                  "Intersection map P.X P.Y P.Z A (default: <maps>/points.exr)");
+  app.add_option("--point-model", job.point_model,
+                 "Point and spot lights: auto (nearfield when the folder has pointlight.bin), "
+                 "nearfield (direct BRDF, shadows from the panorama surface, the bake's bounces) "
+                 "or seed (the tile at L = S - P times the falloff)")
+      ->check(CLI::IsMember({"auto", "nearfield", "seed"}))
+      ->capture_default_str();
   app.add_option(
       "--env", job.env_file,
       "Environment radiance (linear): equirect image (.exr, .hdr; panorama.hpp's mapping), or an "

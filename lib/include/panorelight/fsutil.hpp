@@ -39,6 +39,10 @@ void write_file_atomic(const std::string& path, std::string_view bytes);
 // Copies `from` to `to` atomically (a temporary renamed into place). A missing `from` is
 // Error IO "no such file (<why>)" naming it; a failed copy is Error IO naming `to`.
 void copy_file_atomic(const std::string& from, const std::string& to, const std::string& why);
+// The same as a hard link when both lie on one file system (large files carried unchanged from
+// stage to stage: every writer here replaces a file by rename, never in place, so a link is a
+// copy), else a copy.
+void link_or_copy_atomic(const std::string& from, const std::string& to, const std::string& why);
 // Reads a whole file; throws Error IO (missing/unreadable) naming the file.
 std::string read_file(const std::string& path);
 // Creates a directory (and parents); throws Error IO when impossible (e.g. unwritable).

@@ -1,7 +1,9 @@
 // panorelight — small helpers over RelightModel (model.hpp) shared by pano-relight and
 // pano-report, so neither re-derives them:
 //   add_light     one light of a list into an accumulator: add_directional for a directional
-//                 light, add_point (with the intersection map) for a point light;
+//                 light; for a point or spot light the near-field model (pointlight.hpp) when
+//                 given, else the model's add_point (the seed's tile lookup, with the
+//                 intersection map);
 //   model_bytes   the bytes a model needs on disk, read from its metadata, never from folder
 //                 names: a pack's pack.json "size_on_disk" (every file of the model; the
 //                 emissive and intersection maps travel beside it as extra_files and are not
@@ -16,12 +18,13 @@
 #include <string>
 
 #include "panorelight/model.hpp"
+#include "panorelight/pointlight.hpp"
 
 namespace pano {
 
-// Throws Error Usage for a point light without an intersection map (`points` null).
+// Throws Error Usage for a point light with neither model (`points` and `nearfield` null).
 void add_light(const RelightModel& model, const PointMap* points, const Light& light,
-               RelightAccum& acc);
+               RelightAccum& acc, const PointLightRelighter* nearfield = nullptr);
 
 // `dir`: the model's folder (fit files are sized there); `meta`: its fit.json or pack.json.
 // Throws Error BadInput naming the file when a listed file is missing or size_on_disk absent.

@@ -11,6 +11,8 @@
 //   --view:           view/NNNN.exr (+ .png) perspective views (view.hpp);
 //   --compare DIR:    error/NNNN.exr = |relit − truth| (hit pixels), compare.json (metrics.hpp
 //                     conventions) against DIR/NNNN.exr with DIR/heldout.json's lights.
+// Point lights use the near-field model (pointlight.hpp) when the folder carries pointlight.bin
+// (point_model "auto"), and relight.json params name the model used ("point_model").
 // Miss pixels are those with A = 0 in the intersection map (points.exr). The intersection map,
 // heldout.json and the truth images are refused (exit 2) when stamped with another bake_hash
 // than the model's.
@@ -26,6 +28,10 @@ struct RelightJob {
   std::string lights_file;  // "" = none (then --env or --compare's lights)
   std::string out_dir;
   std::string points_file;  // "" = <maps_dir>/points.exr
+  // Point and spot lights: "auto" = the near-field model (pointlight.hpp) when
+  // <maps_dir>/pointlight.bin exists, else the seed's; "nearfield" (pointlight.bin required);
+  // "seed" (the tile at L = S − P times the falloff, Wong et al.).
+  std::string point_model = "auto";
   std::string env_file;     // "" = no environment
   std::string compare_dir;  // "" = no comparison
   std::string view;         // "" = no perspective view; else "yaw,pitch,fov,WxH"

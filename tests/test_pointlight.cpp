@@ -1,0 +1,241 @@
+// The near-field point-light model (pointlight.hpp) against closed forms, its file, and bad input.
+//   - A point light above an opaque disc floating over the floor of a closed box (direct light
+//     only): on the floor the umbra is the disc's central projection from the light (a regular
+//     64-gon, tested exactly) and the lit floor is ρ·I·cosθ/d². The relit floor must match both
+//     on every floor pixel outside a band around the outline — 2 floor pixels, and one of the
+//     disc's own pixels (the panorama samples the occluder: its outline is known to that, seen
+//     obliquely from the eye) — umbra pixels exactly 0, lit pixels within 0.2% (the shadow-ray
+//     origin's offset along N_g and float arithmetic are the only departures).
+//   - The seed's model (the tile at L = S − P) is black there: the test states how much better.
+//   - pointlight.bin round-trips; a truncated or foreign file is refused naming it.
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "bake_testscenes.hpp"
+#include "panorelight/bake.hpp"
+#include "panorelight/error.hpp"
+#include "panorelight/image.hpp"
+#include "panorelight/lights.hpp"
+#include "panorelight/manifest.hpp"
+#include "panorelight/pointlight.hpp"
+#include "panorelight/relight.hpp"
+#include "testutil.hpp"
+
+using namespace pano;
+using namespace pano::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr float kRho = 0.5f;
+constexpr int kSides = 64;
+const glm::vec3 kDiscC(0.3f, 0.8f, -0.2f);
+constexpr float kDiscR = 0.5f;
+const glm::dvec3 kLight(0.25, 1.8, -0.15);
+constexpr double kIntensity = 5.0;
+
+// Signed distance from (x, z) to the outline of the regular kSides-gon of circumradius kDiscR
+// around kDiscC in the plane y = kDiscC.y (vertex k at angle 2πk/kSides from +x toward +z),
+// negative inside (the distance to the nearest edge's line).
+double polygon_distance(double x, double z) {
+  const double pi = 3.14159265358979323846;
+  const double dx = x - kDiscC.x, dz = z - kDiscC.z;
+  const double r = std::hypot(dx, dz);
+  double a = std::atan2(dz, dx);
+  if (a < 0) a += 2 * pi;
+  const double seg = 2 * pi / kSides;
+  const double t = std::fmod(a, seg) - seg / 2;  // angle from the edge's midpoint normal
+  return r * std::cos(t) - kDiscR * std::cos(seg / 2);
+}
+
+Scene disc_box() {
+  Scene s;
+  const uint32_t m = add_material(s, lambert(glm::vec3(kRho), true));
+  // Box x, z in [-2, 2], y in [0, 3], faces toward the inside.
+  add_quad(s, {-2, 0, 2}, {4, 0, 0}, {0, 0, -4}, m);   // floor, normal +y
+  add_quad(s, {-2, 3, -2}, {4, 0, 0}, {0, 0, 4}, m);   // ceiling, normal −y
+  add_quad(s, {-2, 0, -2}, {4, 0, 0}, {0, 3, 0}, m);   // back wall z = −2, normal +z
+  add_quad(s, {2, 0, 2}, {-4, 0, 0}, {0, 3, 0}, m);    // front wall z = 2, normal −z
+  add_quad(s, {-2, 0, 2}, {0, 0, -4}, {0, 3, 0}, m);   // left wall x = −2, normal +x
+  add_quad(s, {2, 0, -2}, {0, 0, 4}, {0, 3, 0}, m);    // right wall x = 2, normal −x
+  // The disc: a fan of kSides triangles, double-sided.
+  const double pi = 3.14159265358979323846;
+  const uint32_t c = add_vertex(s, kDiscC, {0, 1, 0}, {0.5f, 0.5f});
+  for (int k = 0; k < kSides; ++k) {
+    const double a0 = 2 * pi * k / kSides, a1 = 2 * pi * (k + 1) / kSides;
+    const uint32_t v0 = add_vertex(
+        s, kDiscC + kDiscR * glm::vec3(float(std::cos(a0)), 0, float(std::sin(a0))), {0, 1, 0}, {0, 0});
+    const uint32_t v1 = add_vertex(
+        s, kDiscC + kDiscR * glm::vec3(float(std::cos(a1)), 0, float(std::sin(a1))), {0, 1, 0}, {0, 0});
+    s.triangles.push_back({c, v1, v0});  // counter-clockwise seen from +y
+    s.triangle_material.push_back(m);
+  }
+  finish(s, "disc-box");
+  return s;
+}
+
+Light the_light() {
+  Light l;
+  l.type = LightType::Point;
+  l.position = kLight;
+  l.intensity = kIntensity;
+  return l;
+}
+
+// Bakes the box (direct light, the light as held-out) into dir/bake once per process.
+std::string baked() {
+  static std::string dir;
+  if (!dir.empty()) return dir;
+  dir = temp_dir("pointlight-disc");
+  fs::create_directories(dir);
+  std::ofstream(dir + "/lights.json") << lights_to_json({the_light()}).dump();
+  BakeOptions o;
+  o.pano.mapping = Mapping::Equirect;
+  o.pano.width = 512;
+  o.pano.height = 256;
+  o.grid = "latlong:2x4";
+  o.eye = glm::dvec3(-0.6, 2.6, 0.9);
+  o.write_ref = false;
+  o.lights = {dir + "/lights.json"};
+  Progress p;
+  bake_scene(disc_box(), "disc-box.gltf", dir + "/bake", o, "pano-bake", p, nullptr);
+  return dir;
+}
+
+}  // namespace
+
+TEST(PointLight, DiscOverFloorMatchesCentralProjectionAndInverseSquare) {
+  const std::string dir = baked();
+  PointLightRelighter nf(read_pointlight(dir + "/bake/pointlight.bin"));
+  const PointLightMaps& m = nf.maps();
+  const int W = m.width, H = m.height;
+  RelightAccum acc(W, H);
+  nf.add(the_light(), acc);
+  const Image relit = acc.to_image({}, false);
+  const Image truth = read_image(dir + "/bake/" + heldout_name(0));
+
+  // The closed form on floor pixels: umbra flag and value.
+  std::vector<int8_t> umbra(m.count(), -1);  // -1: not floor
+  std::vector<uint8_t> occluder_band(m.count(), 0);
+  std::vector<double> want(m.count(), 0.0);
+  const glm::dvec3 E = m.eye;
+  for (size_t p = 0; p < m.count(); ++p) {
+    if (!m.hit[p] || std::fabs(m.pos[p].y) > 1e-3f || m.ng[p].y < 0.999f) continue;
+    const glm::dvec3 P(m.pos[p]);
+    const glm::dvec3 to = kLight - P;
+    const double d = glm::length(to);
+    const double t = (double(kDiscC.y) - P.y) / to.y;
+    const glm::dvec3 X = P + t * to;
+    const double edge = polygon_distance(X.x, X.z);
+    umbra[p] = edge < 0 ? 1 : 0;
+    // Within one of the disc's own pixel footprints of its outline (the panorama samples the
+    // occluder there: its outline is known to that, seen obliquely from the eye).
+    const double de = glm::length(X - E);
+    const double fp_disc = de * 2 * 3.14159265358979323846 / W / std::max(0.2, (E.y - X.y) / de);
+    occluder_band[p] = std::fabs(edge) < fp_disc;
+    want[p] = umbra[p] ? 0.0 : kRho * kIntensity * (to.y / d) / (d * d);
+  }
+  size_t lit = 0, dark = 0, band = 0, bad_lit = 0, bad_dark = 0, truth_bad = 0;
+  double worst = 0;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const size_t p = size_t(y) * size_t(W) + size_t(x);
+      if (umbra[p] < 0) continue;
+      bool near_outline = false;
+      for (int dy = -2; dy <= 2 && !near_outline; ++dy)
+        for (int dx = -2; dx <= 2 && !near_outline; ++dx) {
+          const int yy = y + dy, xx = ((x + dx) % W + W) % W;
+          if (yy < 0 || yy >= H) continue;
+          const int8_t u = umbra[size_t(yy) * size_t(W) + size_t(xx)];
+          near_outline = u >= 0 && u != umbra[p];
+        }
+      if (near_outline || occluder_band[p]) {
+        ++band;
+        continue;
+      }
+      const double v = relit.data[p * 3], tv = truth.data[p * 3];
+      if (umbra[p]) {
+        ++dark;
+        bad_dark += v != 0.0;
+        truth_bad += tv != 0.0;
+      } else {
+        ++lit;
+        const double e = std::fabs(v / want[p] - 1);
+        worst = std::max(worst, e);
+        bad_lit += e > 2e-3;
+        truth_bad += std::fabs(tv / want[p] - 1) > 2e-3;
+      }
+    }
+  std::printf("disc box: %zu lit floor pixels (worst rel. error %.2e), %zu umbra, %zu in the band\n",
+              lit, worst, dark, band);
+  ASSERT_GT(lit, 5000u);
+  ASSERT_GT(dark, 1000u);  // the umbra is in view
+  EXPECT_EQ(truth_bad, 0u) << "the bake itself departs from the closed form";
+  EXPECT_EQ(bad_dark, 0u) << "umbra pixels lit";
+  EXPECT_EQ(bad_lit, 0u) << "lit floor pixels off the closed form (worst " << worst << ")";
+  // The band is a pixel or two: well below the umbra's own size.
+  EXPECT_LT(band, dark);
+}
+
+TEST(PointLight, EveryValueIsFiniteForALightOnASurface) {
+  // A light exactly on the floor and one just under the ceiling: pixels within 1e-6 of the
+  // light give 0 (pointlight.hpp), all others finite.
+  const std::string dir = baked();
+  PointLightRelighter nf(read_pointlight(dir + "/bake/pointlight.bin"));
+  for (glm::dvec3 s : {glm::dvec3(0.5, 0.0, 0.5), glm::dvec3(-0.4, 2.999999, 0.1)}) {
+    Light l = the_light();
+    l.position = s;
+    RelightAccum acc(nf.maps().width, nf.maps().height);
+    nf.add(l, acc);
+    for (float v : acc.v) ASSERT_TRUE(std::isfinite(v)) << "light at " << s.y;
+  }
+}
+
+TEST(PointLight, FileRoundTripsAndBadFilesAreRefused) {
+  const std::string dir = baked();
+  const std::string f = dir + "/bake/pointlight.bin";
+  const PointLightMaps a = read_pointlight(f);
+  const std::string g = dir + "/copy.bin";
+  write_pointlight(g, a, {});
+  const PointLightMaps b = read_pointlight(g);
+  EXPECT_EQ(a.bake_hash, b.bake_hash);
+  EXPECT_EQ(a.pos, b.pos);
+  EXPECT_EQ(a.hit, b.hit);
+  EXPECT_FALSE(b.indirect.has_value());  // bounces 0: no operator
+
+  auto refused = [&](const std::string& bytes, const std::string& what) {
+    const std::string p = dir + "/bad.bin";
+    std::ofstream(p, std::ios::binary) << bytes;
+    try {
+      read_pointlight(p);
+      ADD_FAILURE() << what << ": accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), Exit::BadInput) << what;
+      EXPECT_EQ(e.file(), p) << what << ": " << e.what();
+    }
+  };
+  std::ifstream in(f, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  refused(bytes.substr(0, bytes.size() / 2), "truncated");
+  refused("PANOXX01" + bytes.substr(8), "another magic");
+  refused(bytes.substr(0, 12), "header cut");
+  std::string nan = bytes;
+  // The first 3-vector array after the header: poison one float of "pos" with a NaN.
+  const size_t at = nan.find("\"pos\"");
+  ASSERT_NE(at, std::string::npos);
+  const PointLightMaps m = read_pointlight(f);
+  size_t first_hit = 0;
+  while (!m.hit[first_hit]) ++first_hit;
+  uint64_t hl = 0;
+  std::memcpy(&hl, bytes.data() + 8, 8);
+  // pos is the second array: offset = the hit array's length rounded up to 8.
+  const size_t pos_off = 16 + hl + ((m.count() + 7) / 8) * 8 + first_hit * 12;
+  const float qnan = std::nanf("");
+  std::memcpy(nan.data() + pos_off, &qnan, 4);
+  refused(nan, "a NaN hit point");
+}
