@@ -35,8 +35,8 @@ class Golden : public ::testing::Test {
     // The seed's point-light model (the tile at L = S − P) and the near-field one (default).
     ASSERT_TRUE(run("pano-relight", {d + "/fit", "--lights", lights, "-o", d + "/relight",
                                      "--point-model", "seed", "-q"}));
-    ASSERT_TRUE(
-        run("pano-relight", {d + "/fit", "--lights", lights, "-o", d + "/relight-nearfield", "-q"}));
+    ASSERT_TRUE(run("pano-relight",
+                    {d + "/fit", "--lights", lights, "-o", d + "/relight-nearfield", "-q"}));
   }
   static void TearDownTestSuite() { delete dir_; }
   static std::string path(const std::string& rel) { return *dir_ + "/" + rel; }

@@ -57,21 +57,23 @@ Scene disc_box() {
   Scene s;
   const uint32_t m = add_material(s, lambert(glm::vec3(kRho), true));
   // Box x, z in [-2, 2], y in [0, 3], faces toward the inside.
-  add_quad(s, {-2, 0, 2}, {4, 0, 0}, {0, 0, -4}, m);   // floor, normal +y
-  add_quad(s, {-2, 3, -2}, {4, 0, 0}, {0, 0, 4}, m);   // ceiling, normal −y
-  add_quad(s, {-2, 0, -2}, {4, 0, 0}, {0, 3, 0}, m);   // back wall z = −2, normal +z
-  add_quad(s, {2, 0, 2}, {-4, 0, 0}, {0, 3, 0}, m);    // front wall z = 2, normal −z
-  add_quad(s, {-2, 0, 2}, {0, 0, -4}, {0, 3, 0}, m);   // left wall x = −2, normal +x
-  add_quad(s, {2, 0, -2}, {0, 0, 4}, {0, 3, 0}, m);    // right wall x = 2, normal −x
+  add_quad(s, {-2, 0, 2}, {4, 0, 0}, {0, 0, -4}, m);  // floor, normal +y
+  add_quad(s, {-2, 3, -2}, {4, 0, 0}, {0, 0, 4}, m);  // ceiling, normal −y
+  add_quad(s, {-2, 0, -2}, {4, 0, 0}, {0, 3, 0}, m);  // back wall z = −2, normal +z
+  add_quad(s, {2, 0, 2}, {-4, 0, 0}, {0, 3, 0}, m);   // front wall z = 2, normal −z
+  add_quad(s, {-2, 0, 2}, {0, 0, -4}, {0, 3, 0}, m);  // left wall x = −2, normal +x
+  add_quad(s, {2, 0, -2}, {0, 0, 4}, {0, 3, 0}, m);   // right wall x = 2, normal −x
   // The disc: a fan of kSides triangles, double-sided.
   const double pi = 3.14159265358979323846;
   const uint32_t c = add_vertex(s, kDiscC, {0, 1, 0}, {0.5f, 0.5f});
   for (int k = 0; k < kSides; ++k) {
     const double a0 = 2 * pi * k / kSides, a1 = 2 * pi * (k + 1) / kSides;
-    const uint32_t v0 = add_vertex(
-        s, kDiscC + kDiscR * glm::vec3(float(std::cos(a0)), 0, float(std::sin(a0))), {0, 1, 0}, {0, 0});
-    const uint32_t v1 = add_vertex(
-        s, kDiscC + kDiscR * glm::vec3(float(std::cos(a1)), 0, float(std::sin(a1))), {0, 1, 0}, {0, 0});
+    const uint32_t v0 =
+        add_vertex(s, kDiscC + kDiscR * glm::vec3(float(std::cos(a0)), 0, float(std::sin(a0))),
+                   {0, 1, 0}, {0, 0});
+    const uint32_t v1 =
+        add_vertex(s, kDiscC + kDiscR * glm::vec3(float(std::cos(a1)), 0, float(std::sin(a1))),
+                   {0, 1, 0}, {0, 0});
     s.triangles.push_back({c, v1, v0});  // counter-clockwise seen from +y
     s.triangle_material.push_back(m);
   }
@@ -171,8 +173,9 @@ TEST(PointLight, DiscOverFloorMatchesCentralProjectionAndInverseSquare) {
         truth_bad += std::fabs(tv / want[p] - 1) > 2e-3;
       }
     }
-  std::printf("disc box: %zu lit floor pixels (worst rel. error %.2e), %zu umbra, %zu in the band\n",
-              lit, worst, dark, band);
+  std::printf(
+      "disc box: %zu lit floor pixels (worst rel. error %.2e), %zu umbra, %zu in the band\n", lit,
+      worst, dark, band);
   ASSERT_GT(lit, 5000u);
   ASSERT_GT(dark, 1000u);  // the umbra is in view
   EXPECT_EQ(truth_bad, 0u) << "the bake itself departs from the closed form";

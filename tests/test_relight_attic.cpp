@@ -47,7 +47,10 @@ TEST(RelightAttic, HeldOutAccuracyAtK9K16K25) {
     std::string fit = dir + "/fit" + std::to_string(k), out = dir + "/relight" + std::to_string(k);
     r = run_tool("pano-shfit", {dir + "/tiles", "-o", fit, "-k", std::to_string(k), "-q"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    r = run_tool("pano-relight", {fit, "--compare", dir + "/bake/heldout", "-o", out, "-q"});
+    // Point lights by the seed's model here (the tile at L = S − P); the near-field model's
+    // figures follow the loop.
+    r = run_tool("pano-relight", {fit, "--compare", dir + "/bake/heldout", "-o", out,
+                                  "--point-model", "seed", "-q"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     json f = read_json_file(fit + "/fit.json");
     json c = read_json_file(out + "/compare.json");
@@ -84,4 +87,26 @@ TEST(RelightAttic, HeldOutAccuracyAtK9K16K25) {
   // More bands fit the directional held-out lights better (measured 0.869 → 0.762 and
   // 0.864 → 0.803 from k = 9 to 25).
   for (int i = 0; i < 2; ++i) EXPECT_LT(rel[25][i], rel[9][i]) << "light " << i;
+
+  // The near-field model (pano-relight's default with the fit's pointlight.bin): the same
+  // point light, direct light only in this bake, relit from the pixel's own BRDF and the
+  // panorama-surface shadow map. Measured rel. RMSE 0.312 (sRGB 21.0 dB) at this 256x64,
+  // direct-only bake (no cache: only surfaces the eye sees cast shadows, pixels 4x coarser than
+  // the seed's); the bound keeps a margin and is far below the seed's 0.96.
+  const std::string out = dir + "/relight-nearfield";
+  r = run_tool("pano-relight",
+               {dir + "/fit16", "--compare", dir + "/bake/heldout", "-o", out, "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json c = read_json_file(out + "/compare.json");
+  const json rj = read_json_file(out + "/relight.json");
+  EXPECT_EQ(rj["params"]["point_model"]["model"], "nearfield");
+  const json& pl = c["lights"][2];
+  std::printf("attic near-field point light: rel %.4f sRGB %.2f dB min %.4g\n",
+              pl["rel_rmse"].get<double>(), pl["psnr_srgb"].get<double>(),
+              pl["min_value"].get<double>());
+  EXPECT_LT(pl["rel_rmse"].get<double>(), 0.4);
+  EXPECT_GE(pl["min_value"].get<double>(), 0.0);  // a BRDF sum: no negative lobes
+  // The directional lights are the same as the SH fit's (the model only changes point lights).
+  for (int i = 0; i < 2; ++i)
+    EXPECT_DOUBLE_EQ(c["lights"][i]["rel_rmse"].get<double>(), rel[16][size_t(i)]);
 }

@@ -7,9 +7,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include "panorelight/fsutil.hpp"
 #include "panorelight/hash.hpp"
 #include "panorelight/image.hpp"
 #include "panorelight/metadata.hpp"
+#include "panorelight/pointlight.hpp"
 #include "panorelight/relight.hpp"
 #include "panorelight/sh.hpp"
 #include "test_relight_sphere.hpp"
@@ -330,4 +332,55 @@ TEST(RelightCli, PackedU8MapsWithinTheirErrorBound) {
   ASSERT_EQ(a.data.size(), b.data.size());
   for (size_t i = 0; i < a.data.size(); ++i) ASSERT_NEAR(a.data[i], b.data[i], bound[i % 3]) << i;
   EXPECT_EQ(b.meta["params"]["maps_source"].get<std::string>().rfind("pack", 0), 0u);
+}
+
+// --point-model: auto (near-field when the folder has pointlight.bin, else the seed's model),
+// nearfield (the file required), seed; bad values and bad files.
+TEST(RelightCli, PointModelOptionAndBadPointLightFiles) {
+  std::string fit = make_fit("relight-pointmodel", 9);
+  std::string root = fs::path(fit).parent_path().string();
+  write_text(root + "/ok.json", kLights);
+  auto relight = [&](std::vector<std::string> extra, const std::string& out) {
+    std::vector<std::string> a = {fit, "--lights", root + "/ok.json", "-o", out, "-q"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return run_tool("pano-relight", a);
+  };
+  auto r = relight({}, root + "/auto");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  json rj = read_json_file(root + "/auto/relight.json");
+  ASSERT_TRUE(rj["params"]["point_model"].is_string());
+  EXPECT_EQ(rj["params"]["point_model"].get<std::string>().rfind("seed", 0), 0u);
+  r = relight({"--point-model", "bogus"}, root + "/bogus");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  // nearfield without the file: I/O, naming it, nothing written.
+  r = relight({"--point-model", "nearfield"}, root + "/nf");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find(fit + "/pointlight.bin"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(root + "/nf/relight.json"));
+  // A model file from another bake: bad input, naming it, nothing written.
+  PointLightMaps m;
+  m.width = 16, m.height = 8;
+  {
+    json f = read_json_file(fit + "/fit.json");
+    m.width = f["size"][0].get<int>(), m.height = f["size"][1].get<int>();
+  }
+  const size_t P = m.count();
+  m.bake_hash = "another-bake";
+  m.hit.assign(P, 0);
+  m.pos.assign(P, glm::vec3(0)), m.origin = m.n = m.ng = m.v = m.pos;
+  m.brdf.assign(P, BrdfParams{});
+  write_pointlight(fit + "/pointlight.bin", m, {});
+  r = relight({}, root + "/other");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("pointlight.bin: from bake another-bake"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(root + "/other/relight.json"));
+  // Truncated: bad input.
+  const std::string bytes = read_file(fit + "/pointlight.bin");
+  write_text(fit + "/pointlight.bin", bytes.substr(0, bytes.size() - 9));
+  r = relight({}, root + "/trunc");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("truncated"), std::string::npos) << r.err;
+  // --point-model seed ignores the file.
+  r = relight({"--point-model", "seed"}, root + "/seed");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
 }

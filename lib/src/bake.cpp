@@ -269,8 +269,8 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
     json pm;
     pm["provenance"] = provenance_json(tool);
     pm["conventions"] = conventions_json();
-    write_pointlight(path(kPointLightFile), make_pointlight_maps(d, baker.indirect(), m.bake_hash),
-                     pm);
+    write_pointlight(path(kPointLightFile),
+                     make_pointlight_maps(d, baker.indirect(), baker.tracer(), m.bake_hash), pm);
   }
 
   // Per-light panoramas: lights in parallel (each written as soon as it is shaded), pixels

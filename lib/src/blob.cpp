@@ -67,7 +67,8 @@ Blob Blob::read(const std::string& path, const std::string& magic) {
       throw_input(path, "an array entry lacks name, type, count or offset");
     const std::string t = a["type"].get<std::string>();
     const size_t es = t == "u8" ? 1 : (t == "u32" || t == "f32") ? 4 : 0;
-    if (es == 0) throw_input(path, "array '{}': unknown type '{}'", a["name"].get<std::string>(), t);
+    if (es == 0)
+      throw_input(path, "array '{}': unknown type '{}'", a["name"].get<std::string>(), t);
     const uint64_t count = a["count"].get<uint64_t>(), off = a["offset"].get<uint64_t>();
     if (off > data || count > (data - off) / es)
       throw_input(path, "truncated: array '{}' ({} x {}) runs past the end",
@@ -86,8 +87,7 @@ const json& Blob::entry(const std::string& name, const char* type, size_t count)
   for (const json& a : arrays_) {
     if (a["name"] != name) continue;
     if (a["type"] != type)
-      throw_input(path_, "array '{}' is {}, expected {}", name, a["type"].get<std::string>(),
-                  type);
+      throw_input(path_, "array '{}' is {}, expected {}", name, a["type"].get<std::string>(), type);
     if (count != SIZE_MAX && a["count"].get<uint64_t>() != count)
       throw_input(path_, "array '{}' has {} elements, expected {}", name,
                   a["count"].get<uint64_t>(), count);

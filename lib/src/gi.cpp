@@ -1,8 +1,8 @@
 // Global illumination of the bake: surface cache, transport, final gather, interpolation
 // (gi.hpp states the method and its conventions).
 #include "panorelight/gi.hpp"
-#include "panorelight/indirect_operator.hpp"
 #include "hemisphere_sampling.hpp"
+#include "panorelight/indirect_operator.hpp"
 
 #include <glm/geometric.hpp>
 
@@ -435,7 +435,8 @@ void IndirectLight::Impl::build_interpolation(const PrimaryData& d) {
       for (auto& [s, wgt] : row) wgt /= total;
     }
   });
-  for (size_t p = 0; p < d.count; ++p) interp.start[p + 1] = interp.start[p] + uint32_t(rows[p].size());
+  for (size_t p = 0; p < d.count; ++p)
+    interp.start[p + 1] = interp.start[p] + uint32_t(rows[p].size());
   interp.idx.resize(interp.start[d.count]);
   interp.w.resize(interp.start[d.count]);
   for (size_t p = 0; p < d.count; ++p)
@@ -467,7 +468,8 @@ IndirectLight::IndirectLight(const Scene& scene, const RayTracer& tracer, const 
           o = m.org[i], nn = m.n[i], g = m.ng[i];
           return true;
         },
-        [&](size_t) { return 1.0f; }, m.transport.start, m.transport.idx, m.transport.w, 0x7472616e73ull);
+        [&](size_t) { return 1.0f; }, m.transport.start, m.transport.idx, m.transport.w,
+        0x7472616e73ull);
 
   // Sample pixels.
   const int W = d.pano.width, H = d.pano.height, st = m.opt.stride;
@@ -490,7 +492,8 @@ IndirectLight::IndirectLight(const Scene& scene, const RayTracer& tracer, const 
         g = {d.gx[p], d.gy[p], d.gz[p]};
         return true;
       },
-      [&](size_t) { return 1.0f; }, m.gather.start, m.gather.idx, m.gather.w, 0x676174686572ull, &m.harmonic);
+      [&](size_t) { return 1.0f; }, m.gather.start, m.gather.idx, m.gather.w, 0x676174686572ull,
+      &m.harmonic);
   m.build_levels(d);
   m.build_interpolation(d);
   m.pixel_rho.resize(d.count);

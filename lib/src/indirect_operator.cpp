@@ -75,7 +75,8 @@ std::string check_csr(const CsrOperator& o, size_t rows, size_t cols, const char
   if (o.start[0] != 0 || o.start[rows] != o.idx.size() || o.w.size() != o.idx.size())
     return fmt::format("{}: row starts do not span its {} entries", name, o.idx.size());
   for (size_t r = 0; r < rows; ++r)
-    if (o.start[r + 1] < o.start[r]) return fmt::format("{}: row {} ends before it starts", name, r);
+    if (o.start[r + 1] < o.start[r])
+      return fmt::format("{}: row {} ends before it starts", name, r);
   for (size_t k = 0; k < o.idx.size(); ++k)
     if (o.idx[k] >= cols)
       return fmt::format("{}: entry {} indexes column {} of {}", name, k, o.idx[k], cols);

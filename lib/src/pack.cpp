@@ -19,8 +19,8 @@
 #include "panorelight/lightgrid.hpp"
 #include "panorelight/metadata.hpp"
 #include "panorelight/parallel.hpp"
-#include "panorelight/sh.hpp"
 #include "panorelight/pointlight.hpp"
+#include "panorelight/sh.hpp"
 
 namespace fs = std::filesystem;
 

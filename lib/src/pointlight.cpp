@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -15,6 +16,7 @@
 #include "panorelight/fsutil.hpp"
 #include "panorelight/gi.hpp"
 #include "panorelight/parallel.hpp"
+#include "panorelight/raytrace.hpp"
 
 namespace pano {
 
@@ -25,10 +27,17 @@ namespace {
 constexpr const char* kMagic = "PANOPL01";
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr uint32_t kNoQuad = UINT32_MAX;
+constexpr uint32_t kSampleBit = 0x80000000u;  // a texel's id is a hidden cache sample's
+// A hidden sample's box half-size, in cells (samples lie about half a cell apart). Measured on
+// the attic's 7 held-out point lights (mean sRGB PSNR): 0 (points) 29.7 dB, 0.15 31.8, 0.2 31.6,
+// 0.25 31.1, 0.35 29.8, 0.5 28.2 dB — larger boxes close more gaps in hidden occluders but
+// fatten every shadow they cast; 0.2 has the lowest mean relative RMSE (0.107).
+constexpr double kHiddenRadius = 0.2;
 
 std::vector<float> flat(const std::vector<glm::vec3>& a) {
   std::vector<float> f(a.size() * 3);
-  for (size_t i = 0; i < a.size(); ++i) f[i * 3] = a[i].x, f[i * 3 + 1] = a[i].y, f[i * 3 + 2] = a[i].z;
+  for (size_t i = 0; i < a.size(); ++i)
+    f[i * 3] = a[i].x, f[i * 3 + 1] = a[i].y, f[i * 3 + 2] = a[i].z;
   return f;
 }
 std::vector<glm::vec3> vec3s(const Blob& b, const std::string& name, size_t count) {
@@ -73,7 +82,7 @@ inline bool face_uv(const glm::vec3& d, int f, float& u, float& v) {
 }  // namespace
 
 PointLightMaps make_pointlight_maps(const PrimaryData& d, const IndirectLight* gi,
-                                    const std::string& bake_hash) {
+                                    const RayTracer& tracer, const std::string& bake_hash) {
   PointLightMaps m;
   m.width = d.pano.width;
   m.height = d.pano.height;
@@ -91,7 +100,20 @@ PointLightMaps make_pointlight_maps(const PrimaryData& d, const IndirectLight* g
     m.ng[p] = {d.gx[p], d.gy[p], d.gz[p]};
     m.v[p] = {d.vx[p], d.vy[p], d.vz[p]};
   }
-  if (gi) m.indirect = gi->op();
+  if (gi) {
+    m.indirect = gi->op();
+    const auto& ls = m.indirect->ls_org;
+    m.ls_hidden.assign(ls.size(), 0);
+    const glm::vec3 e(d.eye);
+    parallel_blocks(ls.size(), 4096, [&](size_t b, size_t en) {
+      for (size_t j = b; j < en; ++j) {
+        const glm::vec3 to = ls[j] - e;
+        const float dist = glm::length(to);
+        if (!(dist > 0.0f)) continue;
+        m.ls_hidden[j] = tracer.occluded(e, to / dist, 0.0f, dist * (1.0f - 1e-4f)) ? 1 : 0;
+      }
+    });
+  }
   return m;
 }
 
@@ -127,8 +149,9 @@ uint64_t write_pointlight(const std::string& path, const PointLightMaps& m, json
   meta["width"] = m.width;
   meta["height"] = m.height;
   meta["eye"] = {m.eye.x, m.eye.y, m.eye.z};
-  meta["model"] = "near-field point light: direct BRDF x ID shadow cube map from the panorama "
-                  "surface + the bake's GI operators (pointlight.hpp)";
+  meta["model"] =
+      "near-field point light: direct BRDF x ID shadow cube map from the panorama "
+      "surface + the bake's GI operators (pointlight.hpp)";
   if (const auto& g = m.indirect) {
     w.add("gi.org", flat(g->org));
     w.add("gi.n", flat(g->n));
@@ -138,9 +161,11 @@ uint64_t write_pointlight(const std::string& path, const PointLightMaps& m, json
     w.add("gi.ls_n", flat(g->ls_n));
     w.add("gi.ls_ng", flat(g->ls_ng));
     w.add("gi.cell_first", g->cell_first);
+    w.add("gi.ls_hidden", m.ls_hidden);
     add_csr(w, "gi.t", g->transport);
     add_csr(w, "gi.g", g->gather);
-    for (size_t l = 0; l < g->levels.size(); ++l) add_csr(w, fmt::format("gi.level{}", l), g->levels[l]);
+    for (size_t l = 0; l < g->levels.size(); ++l)
+      add_csr(w, fmt::format("gi.level{}", l), g->levels[l]);
     add_csr(w, "gi.w", g->interp);
     w.add("gi.sample_pixel", g->sample_pixel);
     w.add("gi.pixel_rho", flat(g->pixel_rho));
@@ -194,7 +219,8 @@ PointLightMaps read_pointlight(const std::string& path) {
       g.cell = meta["gi"].at("cell").get<double>();
       const size_t levels = meta["gi"].at("levels").get<size_t>();
       if (levels > 16) throw_input(path, "gi: {} denoise levels", levels);
-      for (size_t l = 0; l < levels; ++l) g.levels.push_back(read_csr(b, fmt::format("gi.level{}", l)));
+      for (size_t l = 0; l < levels; ++l)
+        g.levels.push_back(read_csr(b, fmt::format("gi.level{}", l)));
     } catch (const json::exception& ex) {
       throw_input(path, "gi meta lacks bounces, cell or levels ({})", ex.what());
     }
@@ -208,6 +234,7 @@ PointLightMaps read_pointlight(const std::string& path) {
     g.ls_n = vec3s(b, "gi.ls_n", g.ls_org.size());
     g.ls_ng = vec3s(b, "gi.ls_ng", g.ls_org.size());
     g.cell_first = b.u32("gi.cell_first", g.org.size() + 1);
+    m.ls_hidden = b.u8("gi.ls_hidden", g.ls_org.size());
     g.transport = read_csr(b, "gi.t");
     g.gather = read_csr(b, "gi.g");
     g.interp = read_csr(b, "gi.w");
@@ -226,7 +253,9 @@ struct PointLightRelighter::Cube {
   int R = 0;
   glm::vec3 s{0};
   std::vector<float> depth;  // 6·R·R: smallest corner distance to S of the quads over the texel
-  std::vector<uint32_t> id;  // the nearest quad's pixel index (kNoQuad: none)
+  std::vector<uint32_t>
+      id;       // the nearest quad's pixel, or kSampleBit | hidden sample (kNoQuad: none)
+  float r = 0;  // hidden samples' box half-size
 
   size_t texel(const glm::vec3& d) const {
     const int f = face_of(d);
@@ -240,85 +269,235 @@ struct PointLightRelighter::Cube {
 
 namespace {
 
-// Draws every quad of the panorama surface into faces [f0, f1) of `c`, in pixel order.
-void draw_quads(const PointLightMaps& m, float continuity, PointLightRelighter::Cube& c, int f0,
-                int f1) {
-  const int W = m.width, H = m.height, R = c.R;
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) {
-      const size_t p = size_t(y) * size_t(W) + size_t(x);
-      if (!m.hit[p]) continue;
-      // The quad (x, y), (x+1, y), (x, y+1), (x+1, y+1) (columns wrap; the last row uses the
-      // row above mirrored). A neighbour across a depth step or a miss contributes its eye ray
-      // at this pixel's distance instead, so that every surface reaches its silhouette and the
-      // shadow map has no gaps there.
-      glm::vec3 cs[4];
+// One occluder's footprint on one face: texels [i0, i1] x [j0, j1], its depth and id.
+struct Rec {
+  float dmin;
+  uint32_t id;
+  uint16_t face, i0, i1, j0, j1;
+};
+
+// Appends the conservative bounding box of corners cs[0..nc) (relative to S) on every face one
+// of them projects to.
+void footprint(int R, const glm::vec3* cs, int nc, float dmin, uint32_t id, std::vector<Rec>& out) {
+  int faces = 0;
+  for (int k = 0; k < nc; ++k) faces |= 1 << face_of(cs[k]);
+  for (int f = 0; f < 6; ++f) {
+    if (!(faces >> f & 1)) continue;
+    float u0 = kInf, u1 = -kInf, v0 = kInf, v1 = -kInf;
+    bool ok = true;
+    for (int k = 0; k < nc && ok; ++k) {
+      float u = 0, v = 0;
+      ok = face_uv(cs[k], f, u, v);
+      u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+    }
+    if (!ok || u1 < -1.0f || u0 > 1.0f || v1 < -1.0f || v0 > 1.0f) continue;
+    auto tx = [&](float w) {
+      return uint16_t(std::clamp(int(std::floor((w + 1.0f) * 0.5f * float(R))), 0, R - 1));
+    };
+    out.push_back({dmin, id, uint16_t(f), tx(u0), tx(u1), tx(v0), tx(v1)});
+  }
+}
+
+// The light's scale at a receiver, to_light = S − x (float; the plain inverse-square point
+// light, the case that matters for speed, without the double-precision general path).
+struct PointScale {
+  const Light& l;
+  bool plain;
+  float intensity;
+  explicit PointScale(const Light& light)
+      : l(light),
+        plain(light.falloff == Falloff::InverseSquare && !(light.range > 0) && !light.spot),
+        intensity(float(light.intensity)) {}
+  float operator()(const glm::vec3& to_light, float d) const {
+    if (plain) return intensity / (d * d);
+    return float(l.scale_toward(glm::dvec3(to_light), double(d)));
+  }
+};
+
+}  // namespace
+
+// The light-independent occluder geometry (world space), built once per relighter.
+struct PointLightRelighter::Occluders {
+  // Panorama quads: corners [4·q, 4·q + count[q]) of pixel pixel[q].
+  std::vector<glm::vec3> corner;
+  std::vector<uint8_t> count;
+  std::vector<uint32_t> pixel;
+  // Hidden cache samples (PointLightMaps::ls_hidden): centre and sample index.
+  std::vector<glm::vec3> hidden;
+  std::vector<uint32_t> hidden_id;
+};
+
+namespace {
+
+// The quad (x, y), (x+1, y), (x, y+1), (x+1, y+1) of every hit pixel (columns wrap; the last
+// row uses the row above). A neighbour on another surface contributes its eye ray at this
+// pixel's distance instead (a miss: nothing), so that every surface reaches its silhouette and
+// the shadow map has no gaps there.
+void build_quads(const PointLightMaps& m, float continuity, PointLightRelighter::Occluders& o) {
+  const int W = m.width, H = m.height;
+  const glm::vec3 e(m.eye);
+  const size_t P = m.count();
+  std::vector<uint32_t> idx;
+  for (size_t p = 0; p < P; ++p)
+    if (m.hit[p]) idx.push_back(uint32_t(p));
+  o.pixel = idx;
+  o.corner.assign(idx.size() * 4, glm::vec3(0));
+  o.count.assign(idx.size(), 1);
+  parallel_blocks(idx.size(), 4096, [&](size_t b, size_t en) {
+    for (size_t k0 = b; k0 < en; ++k0) {
+      const size_t p = idx[k0];
+      const int x = int(p % size_t(W)), y = int(p / size_t(W));
+      glm::vec3* cs = &o.corner[k0 * 4];
       int nc = 1;
-      cs[0] = m.pos[p] - c.s;
+      cs[0] = m.pos[p];
       const int xr = (x + 1) % W;
       const int yd = y + 1 < H ? y + 1 : y - 1;
-      const glm::vec3 e(m.eye);
       const float de = glm::length(m.pos[p] - e);
       const float fp = de * 6.2831853f / float(W);  // the pixel's footprint at its distance
       if (yd >= 0) {
-        const size_t q[3] = {size_t(y) * size_t(W) + size_t(xr),
-                             size_t(yd) * size_t(W) + size_t(x),
+        const size_t q[3] = {size_t(y) * size_t(W) + size_t(xr), size_t(yd) * size_t(W) + size_t(x),
                              size_t(yd) * size_t(W) + size_t(xr)};
         for (int k = 0; k < 3; ++k) {
-          if (!m.hit[q[k]]) continue;  // a miss: no ray direction stored; the box spans the rest
+          if (!m.hit[q[k]]) continue;
           const glm::vec3 r = m.pos[q[k]] - e;
           const float dq = glm::length(r);
           const glm::vec3 pq = m.pos[q[k]] - m.pos[p];
           const float tol = continuity * glm::length(pq) + 1.5f * fp;
-          const bool joined = std::fabs(glm::dot(m.ng[p], pq)) <= tol &&
-                              std::fabs(glm::dot(m.ng[q[k]], pq)) <= tol;
-          cs[nc++] = (joined ? m.pos[q[k]] : e + r * (de / std::max(dq, 1e-20f))) - c.s;
+          const bool joined =
+              std::fabs(glm::dot(m.ng[p], pq)) <= tol && std::fabs(glm::dot(m.ng[q[k]], pq)) <= tol;
+          cs[nc++] = joined ? m.pos[q[k]] : e + r * (de / std::max(dq, 1e-20f));
         }
       }
-      float dmin = kInf;
-      int faces = 0;
-      for (int k = 0; k < nc; ++k) {
-        dmin = std::min(dmin, glm::length(cs[k]));
-        faces |= 1 << face_of(cs[k]);
-      }
-      for (int f = f0; f < f1; ++f) {
-        if (!(faces >> f & 1)) continue;
-        float u0 = kInf, u1 = -kInf, v0 = kInf, v1 = -kInf;
-        bool ok = true;
-        for (int k = 0; k < nc && ok; ++k) {
-          float u = 0, v = 0;
-          ok = face_uv(cs[k], f, u, v);
-          u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
-        }
-        if (!ok || u1 < -1.0f || u0 > 1.0f || v1 < -1.0f || v0 > 1.0f) continue;
-        const int i0 = std::clamp(int(std::floor((u0 + 1.0f) * 0.5f * float(R))), 0, R - 1);
-        const int i1 = std::clamp(int(std::floor((u1 + 1.0f) * 0.5f * float(R))), 0, R - 1);
-        const int j0 = std::clamp(int(std::floor((v0 + 1.0f) * 0.5f * float(R))), 0, R - 1);
-        const int j1 = std::clamp(int(std::floor((v1 + 1.0f) * 0.5f * float(R))), 0, R - 1);
-        for (int j = j0; j <= j1; ++j) {
-          const size_t row = (size_t(f) * size_t(R) + size_t(j)) * size_t(R);
-          for (int i = i0; i <= i1; ++i)
-            if (dmin < c.depth[row + size_t(i)]) {
-              c.depth[row + size_t(i)] = dmin;
-              c.id[row + size_t(i)] = uint32_t(p);
-            }
-        }
-      }
+      o.count[k0] = uint8_t(nc);
     }
+  });
+  if (!m.indirect || m.ls_hidden.empty()) return;
+  // Hidden samples of the cells the panorama's surfaces see (the final gather's columns) and
+  // the cells those see (the transport's rows): the surfaces inside the viewed space. The
+  // outer side of an enclosing shell — seen by nothing inside — never stands between an
+  // inside light and an inside surface.
+  const IndirectOperator& g = *m.indirect;
+  std::vector<uint8_t> seen(g.org.size(), 0), seen2;
+  for (uint32_t c : g.gather.idx) seen[c] = 1;
+  seen2 = seen;
+  if (g.transport.rows() == g.org.size())
+    for (size_t c = 0; c < g.org.size(); ++c)
+      if (seen[c])
+        for (uint32_t k = g.transport.start[c]; k < g.transport.start[c + 1]; ++k)
+          seen2[g.transport.idx[k]] = 1;
+  for (size_t c = 0; c < g.org.size(); ++c) {
+    if (!seen2[c]) continue;
+    for (uint32_t j = g.cell_first[c]; j < g.cell_first[c + 1]; ++j)
+      if (m.ls_hidden[j]) {
+        o.hidden.push_back(g.ls_org[j]);
+        o.hidden_id.push_back(j);
+      }
+  }
 }
 
-PointLightRelighter::Cube build_cube(const PointLightMaps& m, const ShadowOptions& opt,
+// Appends the footprint of the sphere of radius r around d (relative to S, |d| > 2r): the
+// bound |u' − u| ≤ r(1 + |u|)/(m − r) of the face coordinates over a sphere, on the face of d;
+// near a face's border, the bounding box of the sphere's enclosing cube on every face it meets.
+void sphere_footprint(int R, const glm::vec3& d, float r, float dmin, uint32_t id,
+                      std::vector<Rec>& out) {
+  const int f = face_of(d);
+  float u = 0, v = 0;
+  const int a = f / 2;
+  const float m = (f & 1) ? -d[a] : d[a];
+  face_uv(d, f, u, v);
+  const float du = r * (1.0f + std::fabs(u)) / (m - r), dv = r * (1.0f + std::fabs(v)) / (m - r);
+  if (m > 2.0f * r && u - du >= -1.0f && u + du <= 1.0f && v - dv >= -1.0f && v + dv <= 1.0f) {
+    auto tx = [&](float w) {
+      return uint16_t(std::clamp(int(std::floor((w + 1.0f) * 0.5f * float(R))), 0, R - 1));
+    };
+    out.push_back({dmin, id, uint16_t(f), tx(u - du), tx(u + du), tx(v - dv), tx(v + dv)});
+    return;
+  }
+  glm::vec3 cs[8];
+  for (int i = 0; i < 8; ++i)
+    cs[i] =
+        d + r * glm::vec3((i & 1) ? 1.0f : -1.0f, (i & 2) ? 1.0f : -1.0f, (i & 4) ? 1.0f : -1.0f);
+  footprint(R, cs, 8, dmin, id, out);
+}
+
+PointLightRelighter::Cube build_cube(const PointLightRelighter::Occluders& o, int face, float r,
                                      const glm::vec3& s) {
   PointLightRelighter::Cube c;
-  c.R = std::max(8, opt.face);
+  c.R = std::max(8, face);
   c.s = s;
-  c.depth.assign(size_t(6) * size_t(c.R) * size_t(c.R), kInf);
-  c.id.assign(c.depth.size(), kNoQuad);
-  // Each face by one block (one thread): the same bytes at any thread count.
-  parallel_blocks(6, 1, [&](size_t b, size_t e) {
-    draw_quads(m, opt.continuity, c, int(b), int(e));
+  c.r = r;
+  const int R = c.R;
+  // 1. Every occluder's footprint records, in parallel over fixed blocks, kept per block in
+  //    occluder order (quads in pixel order, then hidden samples).
+  const size_t nq = o.pixel.size(), nh = o.hidden.size(), n = nq + nh;
+  constexpr size_t kGrain = 8192;
+  std::vector<std::vector<Rec>> parts((n + kGrain - 1) / kGrain);
+  parallel_blocks(n, kGrain, [&](size_t b, size_t en) {
+    std::vector<Rec>& out = parts[b / kGrain];
+    out.reserve((en - b) + (en - b) / 8);
+    for (size_t k = b; k < en; ++k) {
+      if (k < nq) {
+        glm::vec3 cs[4];
+        const int nc = o.count[k];
+        float d2 = kInf;
+        for (int i = 0; i < nc; ++i) {
+          cs[i] = o.corner[k * 4 + size_t(i)] - s;
+          d2 = std::min(d2, glm::dot(cs[i], cs[i]));
+        }
+        footprint(R, cs, nc, std::sqrt(d2), o.pixel[k], out);
+      } else {
+        const glm::vec3 d = o.hidden[k - nq] - s;
+        const float dist = glm::length(d);
+        if (!(dist > 2.0f * r)) continue;  // the light is inside the sample's sphere
+        sphere_footprint(R, d, r, dist - r, kSampleBit | o.hidden_id[k - nq], out);
+      }
+    }
+  });
+  // 2. The texels, in parallel over (face, band of rows) tasks: each takes every record of its
+  //    face in order and keeps the nearest (strictly), so each texel's winner is the first
+  //    nearest record whatever the split.
+  c.depth.resize(size_t(6) * size_t(R) * size_t(R));
+  c.id.resize(c.depth.size());
+  constexpr int kBands = 4;
+  parallel_blocks(6 * kBands, 1, [&](size_t t0, size_t t1) {
+    for (size_t t = t0; t < t1; ++t) {
+      const int f = int(t / kBands), band = int(t % kBands);
+      const int j0b = band * R / kBands, j1b = (band + 1) * R / kBands;
+      const size_t base = size_t(f) * size_t(R) * size_t(R);
+      std::fill(c.depth.begin() + std::ptrdiff_t(base + size_t(j0b) * size_t(R)),
+                c.depth.begin() + std::ptrdiff_t(base + size_t(j1b) * size_t(R)), kInf);
+      std::fill(c.id.begin() + std::ptrdiff_t(base + size_t(j0b) * size_t(R)),
+                c.id.begin() + std::ptrdiff_t(base + size_t(j1b) * size_t(R)), kNoQuad);
+      for (const std::vector<Rec>& part : parts)
+        for (const Rec& e : part) {
+          if (e.face != f) continue;
+          const int j0 = std::max<int>(e.j0, j0b), j1 = std::min<int>(e.j1 + 1, j1b);
+          for (int j = j0; j < j1; ++j) {
+            float* dep = &c.depth[base + size_t(j) * size_t(R)];
+            uint32_t* ids = &c.id[base + size_t(j) * size_t(R)];
+            for (int i = e.i0; i <= e.i1; ++i)
+              if (e.dmin < dep[i]) dep[i] = e.dmin, ids[i] = e.id;
+          }
+        }
+    }
   });
   return c;
+}
+
+// Whether the entry `id` of texel t (the nearest occluder over it) leaves a receiver at x with
+// geometric normal ng, at distance dist from the light, lit: its point lies in the receiver's
+// tangent plane (2% of their distance plus `slack`: a plane does not shadow itself), or it is
+// no nearer than dist less 1e-3·dist + slack (+ the box's half-size for a hidden sample).
+inline bool entry_leaves_lit(const PointLightMaps& m, const PointLightRelighter::Cube& c, size_t t,
+                             const glm::vec3& x, const glm::vec3& ng, float dist, float slack) {
+  const uint32_t q = c.id[t];
+  if (q == kNoQuad) return true;
+  const bool sample = (q & kSampleBit) != 0;
+  const glm::vec3 y = sample ? m.indirect->ls_org[q & ~kSampleBit] : m.pos[q];
+  const float extra = sample ? c.r : 0.0f;
+  const glm::vec3 xy = y - x;
+  if (std::fabs(glm::dot(ng, xy)) <= 0.02f * glm::length(xy) + slack + extra) return true;
+  return c.depth[t] >= dist * (1.0f - 1e-3f) - slack - extra;
 }
 
 // Pixel p lit by the light at c.s (the shadow test only).
@@ -327,49 +506,54 @@ inline bool pixel_lit(const PointLightMaps& m, const PointLightRelighter::Cube& 
   const size_t t = c.texel(d);
   const uint32_t q = c.id[t];
   if (q == kNoQuad) return true;
-  const int W = m.width;
-  const int px = int(p % size_t(W)), py = int(p / size_t(W));
-  const int qx = int(q % uint32_t(W)), qy = int(q / uint32_t(W));
-  int dx = std::abs(px - qx);
-  dx = std::min(dx, W - dx);
-  if (dx <= 2 && std::abs(py - qy) <= 2) return true;
-  // The nearest quad on p's own tangent plane is the same surface seen at a grazing angle
-  // (a plane does not shadow itself): lit.
-  const glm::vec3 pq = m.pos[q] - m.pos[p];
-  const float fp = glm::length(m.pos[p] - glm::vec3(m.eye)) * 6.2831853f / float(W);
-  if (std::fabs(glm::dot(m.ng[p], pq)) <= 0.02f * glm::length(pq) + 2.0f * fp) return true;
-  // Else lit unless the quad is nearer by more than 2 footprints (a concave corner's other
-  // surface shares texels with it) and 1e-3 relative.
-  const float dist = glm::length(d);
-  return c.depth[t] >= dist * (1.0f - 1e-3f) - 2.0f * fp;
+  if (!(q & kSampleBit)) {  // a quad of p's own ±2-pixel neighbourhood: p's own surface
+    const int W = m.width;
+    const int px = int(p % size_t(W)), py = int(p / size_t(W));
+    const int qx = int(q % uint32_t(W)), qy = int(q / uint32_t(W));
+    int dx = std::abs(px - qx);
+    dx = std::min(dx, W - dx);
+    if (dx <= 2 && std::abs(py - qy) <= 2) return true;
+  }
+  const float fp = glm::length(m.pos[p] - glm::vec3(m.eye)) * 6.2831853f / float(m.width);
+  return entry_leaves_lit(m, c, t, m.pos[p], m.ng[p], glm::length(d), 2.0f * fp);
 }
 
-// A cache sample at x lit by the light at c.s.
-inline bool point_lit(const PointLightRelighter::Cube& c, const glm::vec3& x, float bias) {
+// A cache sample at x (geometric normal ng) lit by the light at c.s.
+inline bool point_lit(const PointLightMaps& m, const PointLightRelighter::Cube& c,
+                      const glm::vec3& x, const glm::vec3& ng, float slack) {
   const glm::vec3 d = x - c.s;
-  const float dist = glm::length(d);
-  return c.depth[c.texel(d)] + bias + 1e-3f * dist >= dist;
+  return entry_leaves_lit(m, c, c.texel(d), x, ng, glm::length(d), slack);
 }
 
 }  // namespace
 
 PointLightRelighter::PointLightRelighter(PointLightMaps maps, ShadowOptions opt)
-    : m_(std::move(maps)), opt_(opt) {}
+    : m_(std::move(maps)), opt_(opt) {
+  auto o = std::make_shared<Occluders>();
+  build_quads(m_, opt_.continuity, *o);
+  hidden_r_ = o->hidden.empty() ? 0.0f : float(kHiddenRadius * m_.indirect->cell);
+  occ_ = std::move(o);
+}
 
 std::vector<uint8_t> PointLightRelighter::visibility(const Light& light) const {
-  const Cube c = build_cube(m_, opt_, glm::vec3(light.position));
+  const Cube c = build_cube(*occ_, opt_.face, hidden_r_, glm::vec3(light.position));
   std::vector<uint8_t> vis(m_.count(), 0);
   for (size_t p = 0; p < vis.size(); ++p) vis[p] = m_.hit[p] && pixel_lit(m_, c, p) ? 1 : 0;
   return vis;
 }
 
-void PointLightRelighter::add(const Light& light, RelightAccum& acc) const {
+void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightTimes* times) const {
+  using clock = std::chrono::steady_clock;
+  auto t0 = clock::now();
   if (light.type == LightType::Directional)
     throw std::invalid_argument("PointLightRelighter: a directional light");
   if (acc.width != m_.width || acc.height != m_.height)
     throw std::invalid_argument("PointLightRelighter: accumulator size");
   const glm::dvec3 S = light.position;
-  const Cube c = build_cube(m_, opt_, glm::vec3(S));
+  const glm::vec3 s(S);
+  const PointScale scale(light);
+  const Cube c = build_cube(*occ_, opt_.face, hidden_r_, glm::vec3(S));
+  auto t1 = clock::now();
   const glm::vec3 col(light.color);
   const size_t P = m_.count();
   // Indirect first (its gathered samples), then direct + indirect per pixel in one pass.
@@ -381,26 +565,28 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc) const {
     const float bias = float(0.5 * g->cell);
     parallel_blocks(L, 4096, [&](size_t b, size_t e) {
       for (size_t i = b; i < e; ++i) {
-        const glm::dvec3 to = S - glm::dvec3(g->ls_org[i]);
-        const double dist = glm::length(to);
-        if (!(dist > 0.0)) continue;
-        const glm::vec3 l(to / dist);
-        const float sc = float(light.scale_toward(to, dist));
+        const glm::vec3 to = s - g->ls_org[i];
+        const float dist = glm::length(to);
+        if (!(dist > 0.0f)) continue;
+        const glm::vec3 l = to / dist;
+        const float sc = scale(to, dist);
         const float nl = glm::dot(g->ls_n[i], l), gl = glm::dot(g->ls_ng[i], l);
         if (!(nl > 0.0f) || !(gl > 0.0f) || !(sc > 0.0f)) continue;
-        if (point_lit(c, g->ls_org[i], bias)) val[i] = sc * nl;
+        if (point_lit(m_, c, g->ls_org[i], g->ls_ng[i], bias)) val[i] = sc * nl;
       }
     });
     std::vector<float> b0(C * 3, 0.0f);
     for (size_t x = 0; x < C; ++x) {
       float sum = 0;
       for (uint32_t k = g->cell_first[x]; k < g->cell_first[x + 1]; ++k) sum += val[k];
-      const float mean = sum / float(std::max<uint32_t>(1, g->cell_first[x + 1] - g->cell_first[x]));
+      const float mean =
+          sum / float(std::max<uint32_t>(1, g->cell_first[x + 1] - g->cell_first[x]));
       const glm::vec3 v = g->rho[x] * col * mean;
       b0[x * 3] = v.x, b0[x * 3 + 1] = v.y, b0[x * 3 + 2] = v.z;
     }
     gathered = g->gather_cache(std::move(b0));
   }
+  auto t2 = clock::now();
   parallel_blocks(acc.blocks, 64, [&](size_t b, size_t e) {
     float rgb[3 * kLanes];
     for (size_t blk = b; blk < e; ++blk) {
@@ -410,11 +596,11 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc) const {
       std::fill(rgb, rgb + 3 * kLanes, 0.0f);
       for (size_t p = p0; p < p1; ++p) {
         if (!m_.hit[p]) continue;
-        const glm::dvec3 to = S - glm::dvec3(m_.origin[p]);
-        const double dist = glm::length(to);
-        if (!(dist > 1e-6)) continue;
-        const glm::vec3 l(to / dist);
-        const float sc = float(light.scale_toward(to, dist));
+        const glm::vec3 to = s - m_.origin[p];
+        const float dist = glm::length(to);
+        if (!(dist > 1e-6f)) continue;
+        const glm::vec3 l = to / dist;
+        const float sc = scale(to, dist);
         if (!(sc > 0.0f) || !(glm::dot(m_.n[p], l) > 0.0f) || !(glm::dot(m_.ng[p], l) > 0.0f))
           continue;
         if (!pixel_lit(m_, c, p)) continue;
@@ -428,6 +614,12 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc) const {
           acc.v[(blk * 3 + size_t(ch)) * kLanes + (p - p0)] += rgb[3 * (p - p0) + size_t(ch)];
     }
   });
+  if (times) {
+    auto sec = [](clock::duration d) { return std::chrono::duration<double>(d).count(); };
+    times->cube = sec(t1 - t0);
+    times->indirect = sec(t2 - t1);
+    times->pixels = sec(clock::now() - t2);
+  }
 }
 
 uint64_t PointLightRelighter::memory_bytes() const {
@@ -438,13 +630,14 @@ uint64_t PointLightRelighter::memory_bytes() const {
 }
 
 json PointLightRelighter::describe() const {
-  return {{"model", "nearfield"},
-          {"shadow", "ID shadow cube map from the panorama surface (pointlight.hpp)"},
-          {"shadow_face", opt_.face},
-          {"continuity", opt_.continuity},
-          {"indirect", m_.indirect ? json(fmt::format("bake GI operators, {} bounces, {} cache points",
-                                                      m_.indirect->bounces, m_.indirect->org.size()))
-                                   : json("none (the bake has no bounces)")}};
+  return {
+      {"model", "nearfield"},
+      {"shadow", "ID shadow cube map from the panorama surface (pointlight.hpp)"},
+      {"shadow_face", opt_.face},
+      {"continuity", opt_.continuity},
+      {"indirect", m_.indirect ? json(fmt::format("bake GI operators, {} bounces, {} cache points",
+                                                  m_.indirect->bounces, m_.indirect->org.size()))
+                               : json("none (the bake has no bounces)")}};
 }
 
 }  // namespace pano

@@ -169,14 +169,13 @@ RelightResult run_relight(const RelightJob& job) {
   const RelightModel& maps = *in.model;
   const bool sh = maps.basis() == "sh";
   const int k = sh ? maps.meta.value("k", 0) : 0;
-  check_max_memory(job.maps_dir,
-                   (in.nearfield ? in.nearfield->memory_bytes() : 0) +
-                       (sh ? relight_memory_estimate(maps.width, maps.height, k, bool(in.points))
-                           : 2 * maps.memory_bytes() + relight_memory_estimate(
-                                                           maps.width, maps.height, 0,
-                                                           bool(in.points))),
-                   job.max_memory,
-                   fmt::format("{}x{} pixels, {}", maps.width, maps.height, maps.describe()));
+  check_max_memory(
+      job.maps_dir,
+      (in.nearfield ? in.nearfield->memory_bytes() : 0) +
+          (sh ? relight_memory_estimate(maps.width, maps.height, k, bool(in.points))
+              : 2 * maps.memory_bytes() +
+                    relight_memory_estimate(maps.width, maps.height, 0, bool(in.points))),
+      job.max_memory, fmt::format("{}x{} pixels, {}", maps.width, maps.height, maps.describe()));
   make_dirs(job.out_dir);
   check_writable_dir(job.out_dir);
 

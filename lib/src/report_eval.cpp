@@ -65,6 +65,14 @@ HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_fil
   h.mask = hit_mask(h.points, path_join(bake_dir, "points.exr"));
   h.width = h.points.width;
   h.height = h.points.height;
+  const std::string pl = path_join(bake_dir, kPointLightFile);
+  if (fs::exists(pl)) {
+    h.nearfield = std::make_shared<const PointLightRelighter>(read_pointlight(pl));
+    h.nearfield_bytes = fs::file_size(pl);
+    if (h.nearfield->maps().width != h.width || h.nearfield->maps().height != h.height)
+      throw_input(pl, "size {}x{}, points.exr is {}x{}", h.nearfield->maps().width,
+                  h.nearfield->maps().height, h.width, h.height);
+  }
   for (size_t i = 0; i < lights.size(); ++i) {
     HeldoutLight l;
     l.light = lights[i];
@@ -155,13 +163,13 @@ std::unique_ptr<RelightModel> load_eval_model(const std::string& dir, MapsEval& 
   return model;
 }
 
-std::vector<Image> relight_heldout(const RelightModel& model, const HeldoutSet& h) {
+std::vector<Image> relight_heldout(const RelightModel& model, const HeldoutSet& h, bool seed) {
   const PointMap pm = block_points(h.points, path_join(h.bake_dir, "points.exr"));
   RelightAccum acc(model.width, model.height);
   std::vector<Image> out;
   for (const HeldoutLight& l : h.lights) {
     acc.clear();
-    add_light(model, &pm, l.light, acc);
+    add_light(model, &pm, l.light, acc, seed ? nullptr : h.nearfield.get());
     out.push_back(acc.to_image(model.emissive, false));
   }
   return out;

@@ -200,6 +200,7 @@ nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
     section_rd_speed(c, d, sj);
     section_grid(c, d, sj);
     section_stability(c, d, sj);
+    section_point_lights(c, d, sj);
     section_recommend(c, d, sj);
     section_adaptive(c, d, sj);
     json ev = json::array();

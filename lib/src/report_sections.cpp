@@ -201,15 +201,15 @@ void section_stability(ReportCtx& c, const OutData& d, json& sj) {
        "An HDR spike (intensity far above 1): absolute errors scale with it; the "
        "relative RMSE shows whether the fit holds."},
       {"point-distance",
-       "Point lights at several distances: the tiles hold directional light "
-       "from outside only, so a point light's occlusion is not in the maps."},
+       "Point lights at several distances (relit by the near-field model when the bake has "
+       "pointlight.bin; the seed's tile lookup holds directional light from outside only: "
+       "see the point-light section)."},
       {"point-near-surface",
-       "Point lights near surfaces: falloff and L(p) vary fast across "
-       "pixels; the maps cannot know the light's own shadows."},
+       "Point lights near surfaces: falloff and L(p) vary fast across pixels."},
       {"point-behind-occluder",
-       "Point lights behind occluders: the truth is dark where the "
-       "occluder shadows; SH relighting (directional visibility) "
-       "lights it anyway."}};
+       "Point lights behind occluders: the truth is dark where the occluder shadows; the "
+       "near-field model's shadows come from the panorama's own surface and the hidden cache "
+       "samples (pointlight.hpp)."}};
   json jc = json::object();
   const std::string model = held->kind == "pack" ? "pack (" + held->format + ")" : "fit";
   const MapsEval* other =

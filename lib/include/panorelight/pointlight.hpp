@@ -26,8 +26,10 @@
 // 0.5·cell + 1e-3·d of the nearest quad. Cube faces: +X, −X, +Y, −Y, +Z, −Z by the major axis
 // of S → X (ties x, y, z), face coordinates the two other axes in x, y, z order over the major
 // one; texel (i, j) of a face of size R covers [2i/R − 1, 2(i + 1)/R − 1).
-// Limits: only surfaces the eye sees cast shadows (an occluder hidden in every pixel casts
-// none); a quad on the seam of two cube faces is drawn on the faces its corners project to.
+// Occluders the eye does not see: with bounces, the bake's cache light samples hidden from the
+// eye (about 2 per cell side) are drawn too, as boxes of half-size 0.2 cells (so those shadows
+// are blurred to the cache's resolution, and their boxes are tested with that much slack);
+// without bounces only surfaces the eye sees cast shadows.
 // Same bytes at any thread count: quads are drawn in pixel order, each face by one thread.
 //
 // On disk: pointlight.bin (blob.hpp, magic "PANOPL01"): the per-pixel arrays and, with
@@ -39,6 +41,7 @@
 #include <glm/vec3.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,6 +55,7 @@ namespace pano {
 
 struct PrimaryData;
 class IndirectLight;
+class RayTracer;
 
 inline constexpr const char* kPointLightFile = "pointlight.bin";
 
@@ -59,16 +63,21 @@ struct PointLightMaps {
   int width = 0, height = 0;
   std::string bake_hash;
   glm::dvec3 eye{0};
-  std::vector<uint8_t> hit;                 // 1 hit, 0 miss
-  std::vector<glm::vec3> pos, origin;       // P and the shadow-ray origin
-  std::vector<glm::vec3> n, ng, v;          // shading normal, geometric normal, toward the eye
+  std::vector<uint8_t> hit;            // 1 hit, 0 miss
+  std::vector<glm::vec3> pos, origin;  // P and the shadow-ray origin
+  std::vector<glm::vec3> n, ng, v;     // shading normal, geometric normal, toward the eye
   std::vector<BrdfParams> brdf;
   std::optional<IndirectOperator> indirect;  // with bounces
+  // Per cache light sample (indirect->ls_org): 1 where the eye does not see it (an occluder
+  // the panorama's own surface cannot show: drawn into the shadow map as a box of half-size
+  // 0.2 cells).
+  std::vector<uint8_t> ls_hidden;
   size_t count() const { return size_t(width) * size_t(height); }
 };
 
+// `tracer` finds the cache samples hidden from the eye (occlusion rays from E).
 PointLightMaps make_pointlight_maps(const PrimaryData& d, const IndirectLight* gi,
-                                    const std::string& bake_hash);
+                                    const RayTracer& tracer, const std::string& bake_hash);
 // Writes pointlight.bin atomically; `meta` (provenance, conventions) is stored with the counts.
 // Returns the bytes written.
 // Carries from_dir/pointlight.bin into to_dir (a hard link where it can) when there is one;
@@ -80,18 +89,25 @@ uint64_t write_pointlight(const std::string& path, const PointLightMaps& m,
 PointLightMaps read_pointlight(const std::string& path);
 
 struct ShadowOptions {
-  int face = 512;            // cube face size R
+  int face = 512;  // cube face size R
   // Two neighbouring pixels join into a quad when each lies within continuity·|P_q − P_p| plus
   // 1.5 pixel footprints (|P − E|·2π/W) of the other's tangent plane (N_g): one surface, not
   // an object in front of a wall (whose "skin" would cast a false wedge of shadow).
   float continuity = 0.25f;
 };
 
+// Where a relight's time went (seconds), for pano-bench.
+struct PointLightTimes {
+  double cube = 0;      // the shadow cube map: occluder footprints, then texels
+  double indirect = 0;  // cache visibility, B₀ and the operator up to the samples
+  double pixels = 0;    // direct shading and the interpolation of the indirect light
+};
+
 class PointLightRelighter {
  public:
   PointLightRelighter(PointLightMaps maps, ShadowOptions opt = {});
   // Adds the light's direct and indirect value at every pixel (emissive excluded).
-  void add(const Light& light, RelightAccum& acc) const;
+  void add(const Light& light, RelightAccum& acc, PointLightTimes* times = nullptr) const;
   // The light's visibility at every pixel (1 lit, 0 shadowed or back-facing/miss excluded:
   // only the shadow test), for tests and the report.
   std::vector<uint8_t> visibility(const Light& light) const;
@@ -100,11 +116,14 @@ class PointLightRelighter {
   uint64_t memory_bytes() const;
   nlohmann::ordered_json describe() const;
 
-  struct Cube;  // the shadow cube map of one light (pointlight.cpp)
+  struct Cube;       // the shadow cube map of one light (pointlight.cpp)
+  struct Occluders;  // the light-independent occluder geometry (pointlight.cpp)
 
  private:
   PointLightMaps m_;
   ShadowOptions opt_;
+  std::shared_ptr<const Occluders> occ_;
+  float hidden_r_ = 0;  // hidden samples' box half-size (0: none)
 };
 
 }  // namespace pano

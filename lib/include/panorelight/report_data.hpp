@@ -17,6 +17,7 @@
 #include "panorelight/lights.hpp"
 #include "panorelight/metrics.hpp"
 #include "panorelight/model.hpp"
+#include "panorelight/pointlight.hpp"
 
 namespace pano {
 
@@ -47,6 +48,10 @@ struct HeldoutSet {
   std::vector<HeldoutEnvTruth> envs;
   Image points;    // bake/points.exr
   PixelMask mask;  // hit pixels
+  // The near-field point-light model (bake/pointlight.bin, pointlight.hpp) when the bake has
+  // one: every evaluation relights point lights with it, as pano-relight does by default.
+  std::shared_ptr<const PointLightRelighter> nearfield;
+  uint64_t nearfield_bytes = 0;  // pointlight.bin on disk
   int tile_w = 16, tile_h = 16;
   int tiles_x() const { return (width + tile_w - 1) / tile_w; }
   int tiles_y() const { return (height + tile_h - 1) / tile_h; }
@@ -91,8 +96,10 @@ MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_s
 // The first half of evaluate_maps: loads the model of `dir` and fills e's description (dir,
 // basis, kind, format, bytes, name, k or clusters/terms, meta, SH band RMS).
 std::unique_ptr<RelightModel> load_eval_model(const std::string& dir, MapsEval& e);
-// The held-out lights relit by `model` (add_light, + emissive, unclamped), in heldout order.
-std::vector<Image> relight_heldout(const RelightModel& model, const HeldoutSet& h);
+// The held-out lights relit by `model` (add_light, + emissive, unclamped), in heldout order;
+// point lights by h.nearfield unless `seed` (then the model's own tile lookup).
+std::vector<Image> relight_heldout(const RelightModel& model, const HeldoutSet& h,
+                                   bool seed = false);
 
 // The fit's error per grid light, from the tiles (sampled pixels: every 3rd tile, every 5th
 // pixel of it): r_j = T_j − Σ_i C_i Y_i(L_j), its leave-one-out r_j/(1 − H_jj) (shfit.hpp).

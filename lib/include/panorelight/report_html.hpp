@@ -47,6 +47,8 @@ void section_grid(ReportCtx& c, const OutData& d, json& sj);
 void section_stability(ReportCtx& c, const OutData& d, json& sj);
 void section_recommend(ReportCtx& c, const OutData& d, json& sj);
 void section_adaptive(ReportCtx& c, const OutData& d, json& sj);
+// Held-out point lights: the near-field model against the seed's (report_point.cpp).
+void section_point_lights(ReportCtx& c, const OutData& d, json& sj);
 // The floor (report_floor.cpp, floor.hpp): the main grid's (nullptr when none); its line as a
 // plot clause for line_chart's `more` ("" when none), `what` one of srgb_psnr, psnr, ssim,
 // rel_rmse, rmse; the verdict (whether k, the basis or the grid is the limit) as JSON and as a

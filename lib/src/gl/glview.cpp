@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "panorelight/error.hpp"
+#include "panorelight/fsutil.hpp"
 #include "panorelight/gl/context.hpp"
 #include "panorelight/gl/verify.hpp"
 #include "panorelight/hash.hpp"
@@ -146,6 +147,25 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
   }
   const bool need_seed = o.path == RenderPath::Seed || o.bench;
   GlviewData d = load_glview_data(o, need_seed);
+  // GL relights point lights with the seed's model (the tile at L = S − P): a reference made
+  // with pano-relight's near-field model (pointlight.hpp) is another model, refused by name.
+  if (!o.verify_dir.empty()) {
+    const std::string rj = path_join(o.verify_dir, "relight.json");
+    bool points = false;
+    for (const Light& L : d.lights) points |= L.type != LightType::Directional;
+    std::error_code ec;
+    if (points && fs::exists(rj, ec)) {
+      const json j = read_json_file(rj);
+      const json pm = j.contains("params") && j["params"].is_object()
+                          ? j["params"].value("point_model", json(nullptr))
+                          : json(nullptr);
+      if (pm.is_object() && pm.value("model", std::string()) == "nearfield")
+        throw_input(rj,
+                    "relights point lights with the near-field model (pointlight.hpp), which "
+                    "pano-glview does not implement: verify against pano-relight --point-model "
+                    "seed");
+    }
+  }
   if (d.basis != "sh" && o.path == RenderPath::Seed)
     throw_usage("--path seed relights SH maps only; {} holds a {} model (use --path modern)",
                 o.maps_dir, d.basis);
