@@ -5,6 +5,7 @@ set -eu
 cd "$(dirname "$0")/.."
 SECS="${1:-60}"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
   -DPANO_FUZZ=ON -DPANO_BUILD_TESTS=OFF -DPANO_BUILD_BENCH=OFF -DPANO_BUILD_GL=OFF
 cmake --build build-fuzz -j"$(nproc)" --target fuzz_lights fuzz_spec fuzz_gltf fuzz_artifacts
 for t in lights spec gltf artifacts; do
