@@ -1,9 +1,9 @@
-// pano-bench group "relight.point": the near-field point-light model (pointlight.hpp) of the
+// pano-bench group "relight.nearfield": the near-field point-light model (pointlight.hpp) of the
 // default attic at the seed's 1024x256 with 2 bounces (pano-bake with a 1x2 grid: the model does
 // not depend on the grid), relighting its held-out light "point-mid-2m" hot (the model loaded
 // once, the light moved by a millimetre every frame so nothing is cached between frames).
-//   relight.point.nearfield   frames per second vs the 100 fps goal (issue 13)
-//   relight.point.direct      the same without the indirect operator (shadow map + BRDF only)
+//   relight.nearfield         frames per second vs the 100 fps goal (issue 13)
+//   relight.nearfield.direct  the same without the indirect operator (shadow map + BRDF only)
 // The note splits a frame into the shadow cube map, the indirect operator and the pixel pass.
 #include <fmt/format.h>
 
@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 namespace pano::bench {
 namespace {
 
-const bool reg = add("relight.point", [](const Context& c) {
+const bool reg = add("relight.nearfield", [](const Context& c) {
   const std::string attic = (fs::path(c.work_dir) / "attic" / "attic.gltf").string();
   if (!fs::exists(attic)) {
     std::string cmd = fmt::format("'{}/pano-scenegen' -q attic -o '{}'", c.bin_dir, attic);
@@ -57,13 +57,13 @@ const bool reg = add("relight.point", [](const Context& c) {
   nf.add(pl, acc, &split);
   std::vector<Figure> figs;
   figs.push_back(
-      {"relight.point.nearfield", 1.0 / t, 100.0, "frames/s",
+      {"relight.nearfield", 1.0 / t, 100.0, "frames/s",
        fmt::format("{}x{} attic, 2 bounces ({} cache points), shadow cube {}^2 x 6, "
                    "hot; one frame: cube {:.1f} ms, indirect {:.1f} ms, pixels {:.1f} "
                    "ms; limit = the 100 fps goal",
                    W, H, nf.maps().indirect ? nf.maps().indirect->org.size() : 0, nf.options().face,
                    split.cube * 1e3, split.indirect * 1e3, split.pixels * 1e3)});
-  figs.push_back({"relight.point.direct", 1.0 / td, 100.0, "frames/s",
+  figs.push_back({"relight.nearfield.direct", 1.0 / td, 100.0, "frames/s",
                   fmt::format("the same without the indirect operator: {:.1f} ms of the {:.1f} ms "
                               "frame are the bounces",
                               (t - td) * 1e3, t * 1e3)});
