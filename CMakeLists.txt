@@ -6,6 +6,7 @@ option(PANO_BUILD_TESTS "Build the googletest suite" ON)
 option(PANO_BUILD_BENCH "Build pano-bench" ON)
 option(PANO_BUILD_GL "Build the OpenGL relighter (pano-glview)" ON)
 option(PANO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PANO_SANITIZE_SLOW "With PANO_SANITIZE: also build the slow-label test executables" OFF)
 option(PANO_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)

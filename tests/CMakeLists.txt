@@ -37,6 +37,11 @@ foreach(src ${PANO_TESTS})
   if(name MATCHES "^test_gl" AND NOT TARGET panorelight_gl)
     continue()
   endif()
+  # The sanitized build (scripts/sanitize.sh) runs all but the slow label: it does not build
+  # those executables either (PANO_SANITIZE_SLOW=ON builds them).
+  if(PANO_SANITIZE AND NOT PANO_SANITIZE_SLOW AND name IN_LIST PANO_SLOW_TESTS)
+    continue()
+  endif()
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE pano_testutil GTest::gtest_main pano_warnings)
   if(name MATCHES "^test_gl")

@@ -96,7 +96,8 @@ uint64_t IndirectOperator::bytes() const {
 
 std::string IndirectOperator::check() const {
   const size_t C = org.size(), S = sample_pixel.size(), P = size_t(width) * size_t(height);
-  if (bounces < 1) return fmt::format("bounces {} (an operator needs at least 1)", bounces);
+  if (bounces < 1 || bounces > 16)
+    return fmt::format("bounces {} (pano-bake bakes 1 to 16)", bounces);
   if (width <= 0 || height <= 0) return fmt::format("size {}x{}", width, height);
   if (n.size() != C || ng.size() != C || rho.size() != C)
     return "cache arrays of different lengths";
