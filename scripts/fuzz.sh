@@ -1,11 +1,13 @@
 #!/bin/sh
 # Builds the libFuzzer targets with clang (build-fuzz/) and runs each for $1 seconds
 # (default 60) on a copy of its seed corpus. Crashes are saved as build-fuzz/crash-*.
+# -O0: the build (the whole library again, with clang) is most of this script's time; each
+# target runs for a fixed time either way.
 set -eu
 cd "$(dirname "$0")/.."
 SECS="${1:-60}"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O0 -gline-tables-only -DNDEBUG" \
   -DPANO_FUZZ=ON -DPANO_BUILD_TESTS=OFF -DPANO_BUILD_BENCH=OFF -DPANO_BUILD_GL=OFF
 cmake --build build-fuzz -j"$(nproc)" --target fuzz_lights fuzz_spec fuzz_gltf fuzz_artifacts
 for t in lights spec gltf artifacts; do
