@@ -27,7 +27,7 @@ set(PANO_UNIT_TESTS test_bake_analytic test_envmap test_floor test_gl_relight te
   test_relight_view test_scene test_scene_bad test_scene_models test_sh test_shading test_shfit
   test_tiles)
 set(PANO_GOLDEN_TESTS test_golden)
-set(PANO_SLOW_TESTS test_bake_cli test_bake_gi test_blender test_cycles test_faults test_make
+set(PANO_SLOW_TESTS test_bake_cli test_bake_gi test_blender test_cpca test_cycles test_faults test_make
   test_relight_cli test_report test_scenegen)
 set(PANO_NO_SANITIZE_TESTS test_blender test_cycles)
 
