@@ -535,13 +535,6 @@ PointLightRelighter::PointLightRelighter(PointLightMaps maps, ShadowOptions opt)
   occ_ = std::move(o);
 }
 
-std::vector<uint8_t> PointLightRelighter::visibility(const Light& light) const {
-  const Cube c = build_cube(*occ_, opt_.face, hidden_r_, glm::vec3(light.position));
-  std::vector<uint8_t> vis(m_.count(), 0);
-  for (size_t p = 0; p < vis.size(); ++p) vis[p] = m_.hit[p] && pixel_lit(m_, c, p) ? 1 : 0;
-  return vis;
-}
-
 void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightTimes* times) const {
   using clock = std::chrono::steady_clock;
   auto t0 = clock::now();

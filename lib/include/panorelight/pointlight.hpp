@@ -108,9 +108,6 @@ class PointLightRelighter {
   PointLightRelighter(PointLightMaps maps, ShadowOptions opt = {});
   // Adds the light's direct and indirect value at every pixel (emissive excluded).
   void add(const Light& light, RelightAccum& acc, PointLightTimes* times = nullptr) const;
-  // The light's visibility at every pixel (1 lit, 0 shadowed or back-facing/miss excluded:
-  // only the shadow test), for tests and the report.
-  std::vector<uint8_t> visibility(const Light& light) const;
   const PointLightMaps& maps() const { return m_; }
   const ShadowOptions& options() const { return opt_; }
   uint64_t memory_bytes() const;
