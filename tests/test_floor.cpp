@@ -3,14 +3,19 @@
 // same half values), with interpolation weights computed here from the formulas (bilinear in
 // (u, v) on lat-long grids, planar barycentric over a brute-force convex hull on Fibonacci
 // grids), not by GridInterpolator; and pano-report's report.json carries the same figures.
+// Without a tile store (a dense grid baked with --no-ref) the floor replays the bake
+// (evaluate_floor_replay): on a real small bake it equals the tile-store floor to the bit.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <glm/geometric.hpp>
 #include <numbers>
 
+#include "panorelight/bake.hpp"
 #include "panorelight/cpca.hpp"
 #include "panorelight/error.hpp"
 #include "panorelight/floor.hpp"
@@ -19,6 +24,7 @@
 #include "panorelight/manifest.hpp"
 #include "panorelight/metadata.hpp"
 #include "panorelight/pack.hpp"
+#include "panorelight/parallel.hpp"
 #include "panorelight/rebin.hpp"
 #include "panorelight/report.hpp"
 #include "panorelight/shfit.hpp"
@@ -207,6 +213,181 @@ TEST(FloorBad, TilesOfAnotherBakeRefused) {
   Light p;
   p.type = LightType::Point;
   EXPECT_THROW(relight_floor(TileStoreReader(out + "/tiles"), {p}), Error);
+}
+
+// ---- the floor without a tile store: a replay of a real bake -------------------------------
+
+// A small real scene (scene.gltf + scene.bin in `dir`): a grey ground quad (y = 0, 10 m) and a
+// unit cube on it that casts shadows, one dielectric material (metallic 0).
+std::string write_scene(const std::string& dir) {
+  fs::create_directories(dir);
+  std::vector<float> pos, nrm;
+  std::vector<uint16_t> idx;
+  auto quad = [&](glm::vec3 o, glm::vec3 eu, glm::vec3 ev) {
+    const glm::vec3 n = glm::normalize(glm::cross(eu, ev));
+    const uint16_t b = uint16_t(pos.size() / 3);
+    for (glm::vec3 p : {o, o + eu, o + eu + ev, o + ev}) {
+      pos.insert(pos.end(), {p.x, p.y, p.z});
+      nrm.insert(nrm.end(), {n.x, n.y, n.z});
+    }
+    idx.insert(idx.end(),
+               {b, uint16_t(b + 1), uint16_t(b + 2), b, uint16_t(b + 2), uint16_t(b + 3)});
+  };
+  quad({-5, 0, 5}, {10, 0, 0}, {0, 0, -10});            // ground, facing +y
+  const glm::vec3 c(-0.5f, 0.0f, -1.7f);                // the cube's min corner
+  quad(c + glm::vec3(0, 0, 1), {1, 0, 0}, {0, 1, 0});   // +z
+  quad(c + glm::vec3(1, 0, 0), {-1, 0, 0}, {0, 1, 0});  // -z
+  quad(c + glm::vec3(1, 0, 1), {0, 0, -1}, {0, 1, 0});  // +x
+  quad(c, {0, 0, 1}, {0, 1, 0});                        // -x
+  quad(c + glm::vec3(0, 1, 1), {1, 0, 0}, {0, 0, -1});  // +y
+  const size_t nv = pos.size() / 3;
+  std::string bin(reinterpret_cast<const char*>(pos.data()), pos.size() * 4);
+  bin.append(reinterpret_cast<const char*>(nrm.data()), nrm.size() * 4);
+  bin.append(reinterpret_cast<const char*>(idx.data()), idx.size() * 2);
+  std::ofstream(dir + "/scene.bin", std::ios::binary) << bin;
+  const nlohmann::ordered_json g = {
+      {"asset", {{"version", "2.0"}}},
+      {"buffers", {{{"byteLength", bin.size()}, {"uri", "scene.bin"}}}},
+      {"bufferViews",
+       {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", nv * 12}},
+        {{"buffer", 0}, {"byteOffset", nv * 12}, {"byteLength", nv * 12}},
+        {{"buffer", 0}, {"byteOffset", nv * 24}, {"byteLength", idx.size() * 2}}}},
+      {"accessors",
+       {{{"bufferView", 0},
+         {"componentType", 5126},
+         {"count", nv},
+         {"type", "VEC3"},
+         {"min", {-5, 0, -5}},
+         {"max", {5, 1, 5}}},
+        {{"bufferView", 1}, {"componentType", 5126}, {"count", nv}, {"type", "VEC3"}},
+        {{"bufferView", 2}, {"componentType", 5123}, {"count", idx.size()}, {"type", "SCALAR"}}}},
+      {"materials",
+       {{{"name", "grey"},
+         {"pbrMetallicRoughness",
+          {{"baseColorFactor", {0.7, 0.6, 0.5, 1.0}},
+           {"metallicFactor", 0.0},
+           {"roughnessFactor", 0.8}}}}}},
+      {"meshes",
+       {{{"primitives",
+          {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}}, {"indices", 2}, {"material", 0}}}}}}},
+      {"nodes", {{{"mesh", 0}}}},
+      {"scenes", {{{"nodes", {0}}}}},
+      {"scene", 0}};
+  std::ofstream(dir + "/scene.gltf") << g.dump(1);
+  return dir + "/scene.gltf";
+}
+
+// Bakes `scene` into dir/bake at 48x16 (cylindrical) on latlong:4x8 with one diffuse bounce
+// and the test's held-out lights; with refs and a fused tile store in dir/tiles when `tiles`,
+// else as a dense grid is baked (no refs, no tiles).
+void bake_real(const std::string& scene, const std::string& dir, bool tiles, int bounces = 1) {
+  fs::create_directories(dir);
+  std::ofstream(dir + "/lights.json") << lights_to_json(heldout_lights()).dump();
+  BakeOptions o;
+  o.pano.mapping = Mapping::Cylindrical;
+  o.pano.width = 48;
+  o.pano.height = 16;
+  o.grid = "latlong:4x8";
+  o.eye = glm::dvec3(0.1, 1.0, 1.4);
+  o.lights = {dir + "/lights.json"};
+  o.gi.bounces = bounces;
+  o.gi.cache_points = 512;
+  o.gi.cache_rays = 16;
+  o.gi.gather_rays = 32;
+  o.write_ref = tiles;
+  if (tiles) {
+    o.tiles_dir = dir + "/tiles";
+    o.tile_w = o.tile_h = 8;
+  }
+  Progress p;
+  bake(scene, dir + "/bake", o, "test_floor", p, nullptr);
+}
+
+bool same_bytes(const Image& a, const Image& b) {
+  return a.width == b.width && a.height == b.height && a.data.size() == b.data.size() &&
+         std::memcmp(a.data.data(), b.data.data(), a.data.size() * sizeof(float)) == 0;
+}
+
+// The replayed floor (grid lights rendered again, rounded to half) is the tile-store floor to
+// the bit: the same half samples summed by the same code; and a --no-ref bake of the same
+// scene and settings (no ref/, no tiles: the dense grids' case) gives the same floor, at any
+// thread count.
+TEST(FloorReplay, EqualsTheTileStoreFloorToTheBit) {
+  const std::string dir = test::temp_dir("floor-replay");
+  const std::string scene = write_scene(dir + "/scene");
+  bake_real(scene, dir + "/a", true);
+  bake_real(scene, dir + "/b", false);
+  ASSERT_TRUE(fs::exists(dir + "/a/tiles/tiles.json"));
+  ASSERT_FALSE(fs::exists(dir + "/b/bake/ref"));
+  EXPECT_FALSE(read_manifest(dir + "/b/bake").has_ref);
+  const FloorEval t = evaluate_floor(dir + "/a/tiles", dir + "/a/bake", true);
+  const FloorEval r = evaluate_floor_replay(dir + "/a/bake", true);
+  set_threads(1);
+  const FloorEval n = evaluate_floor_replay(dir + "/b/bake", true);
+  set_threads(0);
+  EXPECT_EQ(t.source, "tiles");
+  EXPECT_EQ(r.source, "replay");
+  EXPECT_TRUE(r.tiles_dir.empty());
+  ASSERT_EQ(t.heldout, (std::vector<size_t>{0, 1, 3, 4}));
+  for (const FloorEval* f : {&r, &n}) {
+    EXPECT_EQ(f->spec, "latlong:4x8");
+    EXPECT_EQ(f->grid_lights, 32u);
+    ASSERT_EQ(f->heldout, t.heldout);
+    ASSERT_EQ(f->images.size(), t.images.size());
+    for (size_t k = 0; k < t.images.size(); ++k) {
+      EXPECT_TRUE(same_bytes(f->images[k], t.images[k])) << f->bake_dir << " light " << k;
+      EXPECT_EQ(f->stats[k].srgb_psnr, t.stats[k].srgb_psnr);
+      EXPECT_EQ(f->stats[k].rel_rmse, t.stats[k].rel_rmse);
+    }
+    EXPECT_EQ(f->srgb_psnr, t.srgb_psnr);
+    EXPECT_EQ(f->psnr, t.psnr);
+    EXPECT_EQ(f->ssim, t.ssim);
+    EXPECT_EQ(f->black_lights, t.black_lights);
+  }
+  // Something was lit and the floor is near its truth (a smooth scene, a coarse grid).
+  EXPECT_TRUE(std::isfinite(t.srgb_psnr));
+  EXPECT_GT(t.srgb_psnr, 10.0);
+  const auto j = floor_to_json(r);
+  EXPECT_EQ(j["source"], "replay");
+  EXPECT_TRUE(j["tiles"].is_null());
+  EXPECT_EQ(floor_to_json(t)["source"], "tiles");
+}
+
+// A replay needs the bake's scene as it was: changed or missing is Error BadInput naming the
+// manifest; a bake without held-out directional lights is an empty floor without the scene.
+TEST(FloorReplay, SceneChangedOrMissingRefused) {
+  const std::string dir = test::temp_dir("floor-replay-bad");
+  const std::string scene = write_scene(dir + "/scene");
+  bake_real(scene, dir + "/b", false, 0);
+  EXPECT_EQ(evaluate_floor_replay(dir + "/b/bake").heldout.size(), 4u);
+  auto refused = [&](const std::string& why, const std::string& says) {
+    try {
+      evaluate_floor_replay(dir + "/b/bake");
+      ADD_FAILURE() << why << ": no error";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), Exit::BadInput) << why << ": " << e.what();
+      EXPECT_NE(e.file().find("manifest.json"), std::string::npos) << e.file();
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  {
+    auto g = read_json_file(scene);
+    g["asset"]["generator"] = "edited";
+    std::ofstream(scene) << g.dump(1);
+  }
+  refused("scene changed", "has changed since the bake");
+  fs::remove(scene);
+  refused("scene missing", "not found");
+  // No held-out directional lights: nothing to replay.
+  nlohmann::ordered_json hj = read_json_file(dir + "/b/bake/heldout/heldout.json");
+  nlohmann::ordered_json only_point = nlohmann::ordered_json::array();
+  for (const auto& l : hj["lights"])
+    if (l["type"] == "point") only_point.push_back(l);
+  hj["lights"] = only_point;
+  write_json_file(dir + "/b/bake/heldout/heldout.json", hj);
+  const FloorEval e = evaluate_floor_replay(dir + "/b/bake");
+  EXPECT_TRUE(e.heldout.empty());
+  EXPECT_TRUE(e.stats.empty());
 }
 
 // pano-report's library: report.json "floor" per grid (the main grid and a swept grid) with
