@@ -1,18 +1,26 @@
 // pano-report: the report of a small make build opened in headless Chromium (Debian's
 // chromium): a screenshot is taken, every image loads and no script error fires (the page
 // sets data-check="ok" on <html> only then); report.json holds every section, and sections
-// without data say so. Bad invocations give the documented exit codes.
+// without data say so. Bad invocations give the documented exit codes. A swept grid baked
+// without a tile store (a dense grid) gets its floor by replaying its bake, and its packs are
+// evaluated and compared with the main grid's.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "panorelight/bake.hpp"
+#include "panorelight/cpca.hpp"
 #include "panorelight/error.hpp"
+#include "panorelight/floor.hpp"
 #include "panorelight/image.hpp"
 #include "panorelight/metadata.hpp"
+#include "panorelight/pack.hpp"
+#include "panorelight/report.hpp"
 #include "panorelight/report_analysis.hpp"
 #include "panorelight/report_data.hpp"
+#include "panorelight/shfit.hpp"
 #include "test_make_util.hpp"
 #include "testutil.hpp"
 
@@ -213,6 +221,140 @@ TEST(ReportBudget, AdaptiveKCountsOnlyTilesMeetingTheBudget) {
   const pano::AdaptiveK p = pano::adaptive_k(d, pano::report_budget("psnr", 30));
   EXPECT_EQ(p.tile_k, (std::vector<int>{1, 1, 1, 0}));
   EXPECT_EQ(p.tiles_not_met, 0);
+}
+
+// ---- a swept grid without a tile store (the dense grids' layout), in-process -------------
+
+// Bakes `scene` (camera 'viewpoint') at 64x16 on `grid` with the held-out lights of `lights`
+// into `bake`: no ref/, and a fused tile store in `tiles` unless it is "".
+void bake_small(const std::string& scene, const std::string& bake, const std::string& grid,
+                const std::string& lights, const std::string& tiles) {
+  pano::BakeOptions o;
+  o.pano.width = 64;
+  o.pano.height = 16;
+  o.grid = grid;
+  o.camera = "viewpoint";
+  o.lights = {lights};
+  o.write_ref = false;
+  o.tiles_dir = tiles;
+  pano::Progress p;
+  pano::bake(scene, bake, o, "test_report", p, nullptr);
+}
+
+// OUT with a main bake, tiles, SH k=1 fit and u8 pack, and three swept grids without tiles:
+// grid-latlong-8x16 (CPCA fit and u8 pack, fitted from a tile store kept outside OUT: as
+// pano-fit streams a dense bake), grid-fibonacci-24 (a bake only: no fits, no packs) and
+// grid-latlong-2x4 (a bake whose scene is gone: no floor, a note). report.json: the swept
+// grids' floors (replayed) with evaluate_floor's figures on the same bake's tiles, the grid
+// pack in the comparison, on the rate-distortion chart and a candidate of the recommendation.
+TEST(ReportGrid, GridWithoutTilesHasItsFloorAndItsPacksEvaluated) {
+  const std::string dir = temp_dir("report-grid");
+  const std::string scene = small_scene(dir);
+  const std::string out = dir + "/out", sw = out + "/sweep";
+  {
+    std::vector<pano::Light> ls;
+    for (glm::dvec3 d :
+         {glm::dvec3(0.3, 0.8, 0.5), glm::dvec3(-0.6, 0.5, 0.2), glm::dvec3(0.1, 0.9, -0.4)}) {
+      pano::Light l;
+      l.direction = glm::normalize(d);
+      ls.push_back(l);
+    }
+    pano::Light pt;
+    pt.type = pano::LightType::Point;
+    pt.position = {1, 3, 1};
+    pt.intensity = 5;
+    ls.push_back(pt);
+    std::ofstream(dir + "/lights.json") << pano::lights_to_json(ls).dump();
+  }
+  const std::string lights = dir + "/lights.json";
+  bake_small(scene, out + "/bake", "latlong:4x8", lights, out + "/tiles");
+  pano::FitOptions fo;
+  fo.k = 1;
+  pano::fit_tile_store(out + "/tiles", out + "/fit", fo, "test_report", [](const std::string&) {});
+  pano::pack_shmaps(out + "/fit", out + "/pack", pano::PackOptions{}, "test_report");
+  const std::string g = sw + "/grid-latlong-8x16";
+  bake_small(scene, g + "/bake", "latlong:8x16", lights, dir + "/outside/tiles");
+  pano::CpcaOptions co;
+  co.clusters = 2;
+  co.terms = 2;
+  co.reduce = 8;
+  pano::fit_cpca(dir + "/outside/tiles", g + "/fit-cpca-c2-t2", co, "test_report");
+  pano::pack_cpca(g + "/fit-cpca-c2-t2", g + "/pack-u8-cpca-c2-t2", "u8", 9, "test_report");
+  bake_small(scene, sw + "/grid-fibonacci-24/bake", "fibonacci:24", lights, "");
+  {  // a bake of a scene copy that is then removed
+    fs::create_directories(dir + "/gone");
+    for (const char* f : {"sp.gltf", "sp.bin"}) fs::copy_file(dir + "/" + f, dir + "/gone/" + f);
+    bake_small(dir + "/gone/sp.gltf", sw + "/grid-latlong-2x4/bake", "latlong:2x4", lights, "");
+    fs::remove_all(dir + "/gone");
+  }
+  ASSERT_FALSE(fs::exists(g + "/tiles"));
+
+  auto report = [&](double budget) {
+    pano::ReportOptions o;
+    o.outs = {out};
+    o.out_dir = out + "/report";
+    o.budget = budget;
+    o.fps_seconds = 0.01;
+    return pano::build_report(o, "test_report")["scenes"][0];
+  };
+  const auto s = report(30);
+  // The floors: main (tiles), then the swept grids in folder order; the one whose scene is
+  // gone has none, and says why.
+  const auto& fl = s["floor"];
+  ASSERT_EQ(fl.size(), 3u) << s["notes"].dump();
+  EXPECT_EQ(fl[0]["scope"], "main");
+  EXPECT_EQ(fl[0]["source"], "tiles");
+  EXPECT_EQ(fl[1]["scope"], "sweep/grid-fibonacci-24");
+  EXPECT_EQ(fl[2]["scope"], "sweep/grid-latlong-8x16");
+  EXPECT_EQ(fl[2]["spec"], "latlong:8x16");
+  for (size_t i : {1, 2}) {
+    EXPECT_EQ(fl[i]["source"], "replay");
+    EXPECT_TRUE(fl[i]["tiles"].is_null());
+    EXPECT_EQ(fl[i]["lights"].size(), 3u);
+    EXPECT_TRUE(fl[i]["mean"]["srgb_psnr"].is_number()) << fl[i].dump();
+  }
+  const pano::FloorEval ft = pano::evaluate_floor(dir + "/outside/tiles", g + "/bake");
+  EXPECT_EQ(fl[2]["mean"]["srgb_psnr"].get<double>(), ft.srgb_psnr);
+  EXPECT_EQ(fl[2]["mean"]["rel_rmse"].get<double>(), ft.rel_rmse);
+  EXPECT_TRUE(fl[2]["best_fit"].is_object());  // the grid's CPCA fit
+  EXPECT_TRUE(fl[1]["best_fit"].is_null());
+  bool noted = false;
+  for (const auto& n : s["notes"]) {
+    const std::string t = n.get<std::string>();
+    noted |= t.find("sweep/grid-latlong-2x4: no floor:") == 0 && t.find("not found") != t.npos;
+  }
+  EXPECT_TRUE(noted) << s["notes"].dump();
+  // The grid's pack: evaluated on its grid, in the comparison and on the chart.
+  const std::string label = "sweep/grid-latlong-8x16/pack-u8-cpca-c2-t2";
+  const nlohmann::ordered_json* gp = nullptr;
+  const nlohmann::ordered_json* mp = nullptr;
+  for (const auto& m : s["comparison"]["models"]) {
+    if (m["dir"] == label) gp = &m;
+    if (m["dir"] == "pack") mp = &m;
+  }
+  ASSERT_TRUE(gp && mp) << s["comparison"].dump();
+  EXPECT_EQ((*gp)["grid"], "latlong:8x16");
+  EXPECT_EQ((*gp)["basis"], "cpca");
+  EXPECT_EQ((*mp)["grid"], "latlong:4x8");
+  EXPECT_TRUE((*gp)["srgb_psnr_directional_mean_db"].is_number());
+  bool in_evals = false;
+  for (const auto& e : s["evaluations"]) in_evals |= e["dir"] == label && e["scope"] == "grid";
+  EXPECT_TRUE(in_evals);
+  const std::string gpl = slurp(out + "/report/charts/s0-rate_distortion.gp");
+  EXPECT_NE(gpl.find("cpca u8 latlong:8x16"), std::string::npos) << gpl;
+  EXPECT_NE(gpl.find("floor latlong:8x16"), std::string::npos) << gpl;
+  // A candidate of the recommendation: the only one meeting the budget when it is the better,
+  // else (both meeting) the smaller.
+  const double vg = (*gp)["value"], vm = (*mp)["value"];
+  const uint64_t bg = (*gp)["bytes"], bm = (*mp)["bytes"];
+  std::printf("main SH k=1 u8: %llu bytes %.2f dB; grid CPCA 2x2 u8: %llu bytes %.2f dB\n",
+              (unsigned long long)bm, vm, (unsigned long long)bg, vg);
+  ASSERT_TRUE(vg > vm || bg < bm) << "the grid's pack is neither better nor smaller";
+  const auto r = report(vg)["recommendation"];
+  EXPECT_TRUE(r["meets_budget"].get<bool>()) << r.dump();
+  EXPECT_EQ(r["folder"], g + "/pack-u8-cpca-c2-t2") << r.dump();
+  EXPECT_EQ(r["grid"], "latlong:8x16");
+  EXPECT_EQ(r["grid_lights"].get<size_t>(), 128u);
 }
 
 TEST(ReportCli, RefusesBadInvocations) {

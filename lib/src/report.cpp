@@ -154,7 +154,8 @@ OutData collect(const std::string& out, const ReportOptions& o) {
     try {
       GridEval ge;
       ge.manifest = read_json_file(path_join(gd, "bake/manifest.json"));
-      ge.spec = read_manifest(path_join(gd, "bake")).grid.spec();
+      const BakeManifest gm = read_manifest(path_join(gd, "bake"));
+      ge.spec = gm.grid.spec();
       OutData tmp;
       tmp.heldout = read_heldout(path_join(gd, "bake"), tags);
       tmp.heldout.tile_w = d.heldout.tile_w;
@@ -166,10 +167,30 @@ OutData collect(const std::string& out, const ReportOptions& o) {
             fs::exists(path_join(gd, "tiles/tiles.json")))
           ge.dirs.push_back(direction_errors(path_join(gd, "tiles"), tmp.evals.back().meta));
       }
+      // The grid's packs (e.g. a dense grid's, OUT/sweep/grid-*/pack-*) join the main
+      // evaluations, scope "grid", as candidates of the comparison and the recommendation
+      // (report_analysis.hpp); against this grid's held-out truth, on this grid.
+      const size_t fits = tmp.evals.size();
+      for (const std::string& p : sorted_subdirs(gd, "pack-"))
+        if (fs::exists(path_join(gd, p + "/pack.json")))
+          try_eval(tmp, path_join(gd, p), "sweep/" + g + "/" + p, "grid", o, false, false);
+      for (size_t i = fits; i < tmp.evals.size(); ++i) {
+        MapsEval& e = tmp.evals[i];
+        if (e.grid.empty()) {  // its fit not found: the grid folder's
+          e.grid = ge.spec;
+          e.grid_lights = gm.grid.size();
+        }
+        d.evals.push_back(std::move(e));
+      }
+      tmp.evals.resize(fits);
       ge.fits = std::move(tmp.evals);
-      if (fs::exists(path_join(gd, "tiles/tiles.json")) && !tmp.heldout.lights.empty()) {
+      // The grid's floor: from its tile store, else (a dense grid baked without one) by
+      // replaying the bake (floor.hpp evaluate_floor_replay: needs the scene file unchanged).
+      if (!tmp.heldout.lights.empty()) {
         try {
-          d.floors.push_back(evaluate_floor(path_join(gd, "tiles"), path_join(gd, "bake")));
+          d.floors.push_back(fs::exists(path_join(gd, "tiles/tiles.json"))
+                                 ? evaluate_floor(path_join(gd, "tiles"), path_join(gd, "bake"))
+                                 : evaluate_floor_replay(path_join(gd, "bake")));
           d.floor_scope.push_back("sweep/" + g);
         } catch (const Error& err) {
           d.notes.push_back(fmt::format("sweep/{}: no floor: {}", g, err.what()));

@@ -183,6 +183,12 @@ bool on_main_grid(const OutData& d, const MapsEval& e) {
   return e.grid.empty() || e.grid == d.grid;
 }
 
+// A pack the recommendation may name: one of the main grid, or a swept grid's
+// (OUT/sweep/grid-*/pack-*, scope "grid": e.g. a dense grid's, baked without a tile store).
+bool candidate_pack(const OutData& d, const MapsEval& e) {
+  return e.kind == "pack" && (on_main_grid(d, e) || e.scope == "grid");
+}
+
 // The reference size: the SH k=16 u8 pack of the main grid, else the main pack.
 int reference_pack(const OutData& d) {
   for (size_t i = 0; i < d.evals.size(); ++i) {
@@ -203,8 +209,9 @@ Recommendation recommend(const OutData& d, const Budget& b) {
   Recommendation r;
   r.rule = fmt::format(
       "among the packed models of every basis on the main grid (OUT/pack and "
-      "OUT/sweep/pack-*: SH maps, CPCA), the one with the fewest bytes on disk whose mean {} "
-      "over the held-out directional lights {} the budget {} (ties: the better value, then "
+      "OUT/sweep/pack-*: SH maps, CPCA) and on the swept grids (OUT/sweep/grid-*/pack-*), "
+      "the one with the fewest bytes on disk whose mean {} over the held-out directional "
+      "lights {} the budget {} (ties: the better value, then "
       "smaller k); for SH, the grid: the one with the fewest lights among the main grid and the "
       "swept grids whose float fit at the same k also meets the budget; when none meets it, "
       "none meets the budget and the best one within the bytes of the SH k=16 u8 pack (else "
@@ -214,7 +221,7 @@ Recommendation recommend(const OutData& d, const Budget& b) {
   for (size_t i = 0; i < d.evals.size(); ++i) {
     const MapsEval& e = d.evals[i];
     const double v = metric_value(e, b.metric);
-    if (e.kind != "pack" || std::isnan(v) || !on_main_grid(d, e)) continue;
+    if (!candidate_pack(d, e) || std::isnan(v)) continue;
     if (meets_budget(b.metric, v, b.value)) {
       const MapsEval* c = r.eval >= 0 ? &d.evals[r.eval] : nullptr;
       if (!c || e.bytes < c->bytes ||
@@ -232,7 +239,7 @@ Recommendation recommend(const OutData& d, const Budget& b) {
     for (size_t i = 0; i < d.evals.size(); ++i) {
       const MapsEval& e = d.evals[i];
       const double v = metric_value(e, b.metric);
-      if (e.kind != "pack" || std::isnan(v) || !on_main_grid(d, e) || e.bytes > cap) continue;
+      if (!candidate_pack(d, e) || std::isnan(v) || e.bytes > cap) continue;
       if (r.within < 0 || better(b.metric, v, metric_value(d.evals[r.within], b.metric)))
         r.within = int(i);
     }
@@ -240,6 +247,10 @@ Recommendation recommend(const OutData& d, const Budget& b) {
   r.chosen = r.met ? r.eval : r.within >= 0 ? r.within : r.best;
   r.grid = d.grid;
   r.grid_lights = d.manifest.contains("grid") ? d.manifest["grid"].value("count", size_t(0)) : 0;
+  if (r.met && !on_main_grid(d, d.evals[r.eval])) {  // a swept grid's pack: its grid
+    r.grid = d.evals[r.eval].grid;
+    r.grid_lights = d.evals[r.eval].grid_lights;
+  }
   if (r.met && d.evals[r.eval].basis == "sh") {
     const int k = d.evals[r.eval].k;
     for (const GridEval& g : d.grids)
@@ -349,7 +360,9 @@ int best_model(const OutData& d, const Budget& b) {
   int best = -1;
   for (size_t i = 0; i < d.evals.size(); ++i) {
     const MapsEval& e = d.evals[i];
-    if (int(i) == main || !on_main_grid(d, e) || std::isnan(metric_value(e, b.metric))) continue;
+    if (int(i) == main || !(on_main_grid(d, e) || candidate_pack(d, e)) ||
+        std::isnan(metric_value(e, b.metric)))
+      continue;
     if (best < 0 ||
         better(b.metric, metric_value(e, b.metric), metric_value(d.evals[best], b.metric)))
       best = int(i);

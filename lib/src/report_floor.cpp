@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "panorelight/report_analysis.hpp"
 #include "panorelight/report_html.hpp"
@@ -44,20 +46,42 @@ const FloorEval* main_floor(const OutData& d) {
   return nullptr;
 }
 
-std::string floor_plot(const OutData& d, const std::string& what) {
-  const FloorEval* f = main_floor(d);
-  if (!f) return "";
-  double v = kNaN;
-  std::string unit;
-  if (what == "srgb_psnr") v = f->srgb_psnr, unit = " dB";
-  if (what == "psnr") v = f->psnr, unit = " dB";
-  if (what == "ssim") v = f->ssim;
-  if (what == "rel_rmse") v = f->rel_rmse;
-  if (what == "rmse") v = f->rmse;
-  if (!std::isfinite(v) || ((what == "rel_rmse" || what == "rmse") && !(v > 0))) return "";
-  return fmt::format(
-      ", {:.9g} w l dt 3 lw 2 lc rgb '#1f5fbf' t {}", v,
-      gq(fmt::format("floor {}: {}{}", f->spec, fmt_num(v, unit.empty() ? 3 : 1), unit)));
+std::string floor_plot(const OutData& d, const std::string& what,
+                       const std::vector<std::string>& grids) {
+  auto value = [&](const FloorEval& f, std::string& unit) {
+    double v = kNaN;
+    if (what == "srgb_psnr") v = f.srgb_psnr, unit = " dB";
+    if (what == "psnr") v = f.psnr, unit = " dB";
+    if (what == "ssim") v = f.ssim;
+    if (what == "rel_rmse") v = f.rel_rmse;
+    if (what == "rmse") v = f.rmse;
+    if (!std::isfinite(v) || ((what == "rel_rmse" || what == "rmse") && !(v > 0))) return kNaN;
+    return v;
+  };
+  std::string r;
+  if (const FloorEval* f = main_floor(d)) {
+    std::string unit;
+    const double v = value(*f, unit);
+    if (std::isfinite(v))
+      r += fmt::format(
+          ", {:.9g} w l dt 3 lw 2 lc rgb '#1f5fbf' t {}", v,
+          gq(fmt::format("floor {}: {}{}", f->spec, fmt_num(v, unit.empty() ? 3 : 1), unit)));
+  }
+  // The swept grids' floors: dash-dotted, one colour each.
+  static const char* kColours[] = {"#3f8f3f", "#9f5f1f", "#7f3f9f", "#3f8f8f"};
+  for (size_t g = 0; g < grids.size(); ++g)
+    for (size_t i = 0; i < d.floors.size(); ++i) {
+      const FloorEval& f = d.floors[i];
+      if (d.floor_scope[i] == "main" || f.spec != grids[g]) continue;
+      std::string unit;
+      const double v = value(f, unit);
+      if (!std::isfinite(v)) continue;
+      r += fmt::format(
+          ", {:.9g} w l dt 4 lw 2 lc rgb '{}' t {}", v, kColours[g % 4],
+          gq(fmt::format("floor {}: {}{}", f.spec, fmt_num(v, unit.empty() ? 3 : 1), unit)));
+      break;
+    }
+  return r;
 }
 
 json floor_limit_json(const OutData& d, const Budget& b) {
@@ -281,13 +305,15 @@ void section_floor(ReportCtx& c, const OutData& d, json& sj) {
   sj["floor_limit"] = floor_limit_json(d, b);
   if (d.floors.empty()) {
     c.h +=
-        "<p class=\"nodata\">No data: the floor needs the tile store (OUT/tiles) and held-out "
-        "directional lights.</p>\n";
+        "<p class=\"nodata\">No data: the floor needs the tile store (OUT/tiles; a swept grid "
+        "without one: its bake, replayed) and held-out directional lights.</p>\n";
     return;
   }
   c.h +=
       "<p>The held-out directional lights relit straight from the uncompressed grid samples "
-      "in the tile store, interpolated between neighbouring grid lights (bilinear in θ, φ on "
+      "in the tile store (a grid baked without one, e.g. a dense grid: the grid lights it "
+      "needs rendered again from its bake, rounded to half as the tile store holds them), "
+      "interpolated between neighbouring grid lights (bilinear in θ, φ on "
       "lat-long grids, as GL_LINEAR would; planar barycentric over the spherical Delaunay "
       "triangulation on Fibonacci and Gauss grids; grid_interp.hpp), + emissive, against the "
       "held-out truth over hit pixels. No model on a grid can be expected to do better than its "
@@ -306,7 +332,8 @@ void section_floor(ReportCtx& c, const OutData& d, json& sj) {
         "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
         html_escape(f.spec), f.grid_lights, fmt_num(f.srgb_psnr), fmt_num(f.psnr),
         fmt_num(f.rel_rmse, 3), fmt_num(f.ssim, 4), fmt_num(f.rmse, 5), f.counted(),
-        html_escape(d.floor_scope[i] == "main" ? "tiles" : d.floor_scope[i] + "/tiles"),
+        html_escape((d.floor_scope[i] == "main" ? "" : d.floor_scope[i] + "/") +
+                    (f.source == "replay" ? "bake (replayed)" : "tiles")),
         bf ? html_escape(fmt::format("{} ({})", bf->name, bf->label)) : "–",
         bf ? fmt_num(bf->srgb_psnr_dir) : "–",
         bf ? fmt_num(f.srgb_psnr - bf->srgb_psnr_dir, 1) : "–");

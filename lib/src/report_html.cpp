@@ -237,18 +237,25 @@ void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
   const Budget b = report_budget(c.opt.metric, c.opt.budget);
   const Metric m = b.metric;
   c.h += "<h3>2. The models compared: held-out error against bytes on disk</h3>\n";
-  // Every model of the main grid (SH fits: the main fit method only; one point per model).
+  // Every model of the main grid (SH fits: the main fit method only; one point per model), and
+  // the packs of swept grids (OUT/sweep/grid-*/pack-*, scope "grid": a series per grid).
   std::map<std::string, Series> rd;
   std::map<std::string, std::vector<std::string>> seen;
+  std::vector<std::string> rd_grids;  // the swept grids on the chart: their floors drawn too
   json jr = json::array(), jc = json::array();
   for (const MapsEval& e : d.evals) {
-    if (!std::isfinite(metric_value(e, m)) || (!e.grid.empty() && e.grid != d.grid)) continue;
+    const bool main_grid = e.grid.empty() || e.grid == d.grid;
+    if (!std::isfinite(metric_value(e, m)) ||
+        !(main_grid || (e.scope == "grid" && e.kind == "pack")))
+      continue;
+    const std::string grid = main_grid ? d.grid : e.grid;
     jc.push_back({{"dir", e.label},
                   {"folder", e.dir},
                   {"label", e.name},
                   {"basis", e.basis},
                   {"kind", e.kind},
                   {"format", e.format},
+                  {"grid", grid},
                   {"k", e.basis == "sh" ? json(e.k) : json(nullptr)},
                   {"clusters", e.basis == "cpca" ? json(e.clusters) : json(nullptr)},
                   {"terms", e.basis == "cpca" ? json(e.terms) : json(nullptr)},
@@ -265,7 +272,10 @@ void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
     if (e.kind == "fit" && e.basis == "sh" && d.main_fit >= 0 &&
         e.method != d.evals[d.main_fit].method)
       continue;
-    const std::string f = e.basis + " " + (e.kind == "pack" ? e.format : "float (fit)");
+    const std::string f = e.basis + " " + (e.kind == "pack" ? e.format : "float (fit)") +
+                          (main_grid ? "" : " " + grid);
+    if (!main_grid && std::find(rd_grids.begin(), rd_grids.end(), grid) == rd_grids.end())
+      rd_grids.push_back(grid);
     const std::string id = short_size(e);
     auto& ids = seen[f];
     if (std::find(ids.begin(), ids.end(), id) != ids.end()) continue;
@@ -277,6 +287,7 @@ void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
     jr.push_back({{"format", e.kind == "pack" ? e.format : "float32 EXR (fit)"},
                   {"basis", e.basis},
                   {"label", e.name},
+                  {"grid", grid},
                   {"k", e.k},
                   {"bytes", e.bytes},
                   {"psnr_db", e.psnr_dir},
@@ -324,13 +335,14 @@ void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
   } else {
     if (line_chart(c, "rate_distortion", ss, "size on disk (MB)", ylab, 2,
                    "set logscale x\nset key below\n" + ylog + budget_line, true, "lp",
-                   floor_plot(d, floor_what(m))))
+                   floor_plot(d, floor_what(m), rd_grids)))
       c.h += fmt::format(
-                 "<p>Every model of the main grid, one series per basis and format (labels: SH "
+                 "<p>Every model of the main grid, one series per basis and format, and the "
+                 "packs of swept grids (OUT/sweep/grid-*/pack-*), a series per grid (labels: SH "
                  "k, CPCA clusters x terms): the budget metric ({}) against the bytes it needs "
                  "on disk (pack.json size_on_disk; for a fit, the files fit.json lists, emissive "
                  "and intersection map excluded). Dashed red: the budget ({}); dotted blue: the "
-                 "grid's floor.</p>",
+                 "main grid's floor; dash-dotted: a swept grid's floor.</p>",
                  metric_name(m), metric_str(m, b.value)) +
              img_tag("charts/" + c.prefix + "rate_distortion.svg", "rate-distortion") + "\n";
     std::string rows;
@@ -384,7 +396,7 @@ void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
   } else {
     if (line_chart(c, "speed", sp, "CPU relight, frames/s (one directional light)", ylab, 2,
                    "set logscale x\nset key below\n" + ylog + budget_line, true, "lp",
-                   floor_plot(d, floor_what(m))))
+                   floor_plot(d, floor_what(m), rd_grids)))
       c.h += fmt::format(
                  "<p>CPU: the model's add_directional (model.hpp) for one directional light "
                  "over the {}x{} panorama, {} thread(s), every basis the same way from the "

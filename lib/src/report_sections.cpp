@@ -332,10 +332,17 @@ void section_stability(ReportCtx& c, const OutData& d, json& sj) {
   for (const MapsEval& e : d.evals) {
     if (e.kind != "pack") continue;
     double fpsnr = kNaN;
-    for (const MapsEval& f : d.evals)
+    // The fit of the same model on the same grid (a swept grid's pack: that grid's fits).
+    auto grid_of = [&](const MapsEval& x) { return x.grid.empty() ? d.grid : x.grid; };
+    auto same = [&](const MapsEval& f) {
       if (f.kind == "fit" && f.basis == e.basis && f.k == e.k && f.clusters == e.clusters &&
-          f.terms == e.terms && f.method == e.method)
+          f.terms == e.terms && f.method == e.method && grid_of(f) == grid_of(e))
         fpsnr = f.psnr_dir;
+    };
+    for (const MapsEval& f : d.evals) same(f);
+    if (e.scope == "grid")
+      for (const GridEval& g : d.grids)
+        for (const MapsEval& f : g.fits) same(f);
     const json qe = e.meta.contains("quantisation")
                         ? e.meta["quantisation"].value("rms_error", json(nullptr))
                         : json(nullptr);

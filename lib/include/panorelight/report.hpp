@@ -5,7 +5,9 @@
 // and the sweep folders Makefile.assets writes:
 //   OUT/sweep/fit-<method>-k<K>/      fits of the main tiles ("ridge:0.01" written "ridge-0.01")
 //   OUT/sweep/pack-<fmt>-k<K>/        packs of those fits
-//   OUT/sweep/grid-<spec>/bake|tiles|fit-<method>/   other light grids (same scene and eye)
+//   OUT/sweep/grid-<spec>/bake|tiles|fit-*|pack-*/   other light grids (same scene and eye;
+//                                     a dense grid: bake without ref/ or tiles/, fit-cpca-*,
+//                                     pack-*: make -f Makefile.assets dense)
 // Every model folder found (OUT/fit, OUT/pack, each sweep fit and pack, of any basis: SH maps,
 // CPCA; model.hpp) is evaluated here through the library, against the bake's held-out truth,
 // exactly as pano-relight --compare does: the model's own add_directional / add_point /
@@ -15,17 +17,20 @@
 // light over the whole panorama (the model as loaded: a pack dequantised to float), repeated
 // for at least `fps_seconds`, at the process's thread count, the same for every basis.
 // The models are compared on one rate-distortion chart (the budget metric against bytes on
-// disk, one series per basis and format, the floor as a line) and on the metric against
+// disk, one series per basis and format, the swept grids' packs a series per grid, the floors
+// as lines) and on the metric against
 // relight frames/s; the images show truth, the main pack and the best other model per
 // held-out light. report.json "comparison" lists every model, "recommendation" the chosen one
-// (report_analysis.hpp).
+// (report_analysis.hpp; the swept grids' packs are candidates too).
 // The budget is met when the MEAN of the chosen metric (--metric, default srgb-psnr; see
 // report_analysis.hpp) over the held-out DIRECTIONAL lights meets the budget (lights whose truth is
 // black everywhere, peak 0, have no PSNR and are left out of every mean; point lights are outside
 // what the tiles saw and are reported apart; the rule is printed in the report). Nothing is
 // invented: a section with no data says so.
-// The floor (floor.hpp) of every grid with a tile store (OUT/tiles, OUT/sweep/grid-*/tiles):
-// the held-out directional lights relit from the uncompressed grid samples; report.json
+// The floor (floor.hpp) of the main grid (OUT/tiles) and of every swept grid (its tile store,
+// else, baked without one, its bake replayed: evaluate_floor_replay, which needs the scene
+// file unchanged; a failure is a note): the held-out directional lights relit from the
+// uncompressed grid samples; report.json
 // "floor" (per grid: spec, means and per-light figures) and "floor_limit" (whether k, the
 // basis or the grid limits each fit method, report_floor.cpp's rule), drawn dotted blue on
 // every directional error chart.

@@ -1,7 +1,9 @@
 // panorelight — the report's conclusions from measured data (report.hpp): the
 // recommendation (the smallest packed model of any basis, fewest bytes on disk, meeting the
 // budget in the chosen metric; when none does, the best one within the bytes of the SH k=16 u8
-// pack) and adaptive k (per tile the smallest SH k meeting it). Internal to report*.cpp.
+// pack; candidates: the packs of the main grid and those of the swept grids, OUT/sweep/grid-*/
+// pack-*, e.g. a dense grid's) and adaptive k (per tile the smallest SH k meeting it). Internal to
+// report*.cpp.
 //
 // Budget metrics (ReportOptions::metric), each the MEAN over the held-out directional lights
 // with a non-black truth (report.hpp), per-light values as metrics.hpp defines them:
@@ -73,8 +75,8 @@ Recommendation recommend(const OutData& d, const Budget& b);
 // budget, unit, higher_is_better, rule, met, and k/format/grid/... or best).
 json recommendation_json(const OutData& d, const Budget& b, const Recommendation& r);
 // The model shown beside the main one in the images: the recommendation's pack, or when that
-// is the main model itself (or none), the best other pack or fit of the main grid in the
-// metric; -1 when there is none.
+// is the main model itself (or none), the best other pack or fit of the main grid (or pack of
+// a swept grid) in the metric; -1 when there is none.
 int best_model(const OutData& d, const Budget& b);
 // The metric's name for a chart axis: "sRGB PSNR (dB)", "relative RMSE", ...
 std::string metric_axis(Metric m);

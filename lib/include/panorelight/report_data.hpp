@@ -67,7 +67,7 @@ struct MapsEval {
   std::string name;          // model_label (model_util.hpp): "sh k=16 u8", "cpca 1024x2 u8"
   std::string basis = "sh";  // fit.json / pack.json "basis"
   std::string kind;          // "fit" | "pack"
-  std::string scope;         // "main" | "sweep" | "grid"
+  std::string scope;         // "main" | "sweep" | "grid" (OUT/sweep/grid-*/fit-* and pack-*)
   std::string method, format = "float", grid;  // method: the SH fit method ("cpca" for CPCA)
   int k = 0;                                   // SH coefficients (0 for other bases)
   int clusters = 0, terms = 0;                 // CPCA
@@ -130,7 +130,9 @@ struct OutData {
   int width = 0, height = 0;
   nlohmann::ordered_json manifest, compare, verify;  // null when absent
   HeldoutSet heldout;
-  std::vector<MapsEval> evals;  // main fit, main pack, sweep fits and packs
+  // Main fit, main pack, sweep fits and packs, then the swept grids' packs (scope "grid", on
+  // their grid, against their bake's truth; the swept grids' fits are in `grids`).
+  std::vector<MapsEval> evals;
   int main_fit = -1, main_pack = -1;
   std::vector<Image> main_relit;  // of the main pack (else fit), per held-out light
   // The model shown beside the main one (the recommendation, or the best other model when the
@@ -139,9 +141,10 @@ struct OutData {
   std::vector<Image> best_relit;
   std::vector<DirectionErrors> dirs;  // of the main fit
   std::vector<GridEval> grids;
-  // The floor (floor.hpp) of every grid with a tile store: the main grid's first (when
-  // OUT/tiles exists), then the sweep grids' in folder order. `floor_scope`: "main" | the
-  // sweep folder ("sweep/grid-...").
+  // The floor (floor.hpp) of every grid with held-out lights: the main grid's first (when
+  // OUT/tiles exists), then the sweep grids' in folder order, from their tile store or, a grid
+  // baked without one, by replaying its bake (evaluate_floor_replay). `floor_scope`: "main" |
+  // the sweep folder ("sweep/grid-...").
   std::vector<FloorEval> floors;
   std::vector<std::string> floor_scope;
   std::vector<std::string> notes;  // what could not be read, and why

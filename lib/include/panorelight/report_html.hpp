@@ -51,11 +51,13 @@ void section_adaptive(ReportCtx& c, const OutData& d, json& sj);
 void section_point_lights(ReportCtx& c, const OutData& d, json& sj);
 // The floor (report_floor.cpp, floor.hpp): the main grid's (nullptr when none); its line as a
 // plot clause for line_chart's `more` ("" when none), `what` one of srgb_psnr, psnr, ssim,
-// rel_rmse, rmse; the verdict (whether k, the basis or the grid is the limit) as JSON and as a
-// paragraph; the floor section (report.json "floor" per grid and "floor_limit").
+// rel_rmse, rmse, with the floors of the swept grids `grids` (specs) after it; the verdict (whether
+// k, the basis or the grid is the limit) as JSON and as a paragraph; the floor section (report.json
+// "floor" per grid and "floor_limit").
 struct Budget;
 const FloorEval* main_floor(const OutData& d);
-std::string floor_plot(const OutData& d, const std::string& what);
+std::string floor_plot(const OutData& d, const std::string& what,
+                       const std::vector<std::string>& grids = {});
 json floor_limit_json(const OutData& d, const Budget& b);
 std::string floor_summary(const OutData& d, const Budget& b);
 void section_floor(ReportCtx& c, const OutData& d, json& sj);
