@@ -1,7 +1,9 @@
 // Integration test of Makefile.assets: the make-driven build on a small scene (sphere on a
 // plane, 64x16 cylindrical, latlong:8x16 grid) in a temporary folder: every stage's output
 // exists, a second make rebuilds nothing, and a new K re-runs the fit but not the bake; make -n
-// and make clean write nothing, and a rebuilt tool re-runs its stage.
+// and make clean write nothing, and a rebuilt tool re-runs its stage; `dense` plans a grid
+// without a tile store (bake --no-ref, pano-fit from the bake folder, packs, the report) and is
+// not part of `all`.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -121,6 +123,39 @@ TEST(Make, DryRunAndCleanWriteNothingAndARebuiltToolReRunsItsStage) {
   r = run_make(scene, out, {BIN}, "clean");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// `dense` (make -n: the plan only; the streamed fit is pano-fit's, tested with it): per
+// DENSE_GRIDS grid a bake with --no-ref and the main bake's settings, per DENSE_CPCA model a
+// cpca fit of the bake folder and its DENSE_FORMATS packs, then the report; `all` plans none
+// of it.
+TEST(Make, DensePlansABakeWithoutTilesItsStreamedFitsAndPacks) {
+  const std::string dir = temp_dir("make-dense");
+  const std::string scene = small_scene(dir);
+  const std::string out = dir + "/out", g = out + "/sweep/grid-latlong-16x32";
+  const std::vector<std::string> vars = {"DENSE_GRIDS=latlong:16x32", "DENSE_CPCA=4x2 8x1"};
+  ShellResult r = run_make(scene, out, vars, "dense", "-n");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(out)) << "make -n wrote into OUT";
+  auto has = [&](const std::string& s) { return r.output.find(s) != std::string::npos; };
+  EXPECT_TRUE(has("pano-bake " + scene + " -o " + g +
+                  "/bake --grid latlong:16x32 --size 64x16 "
+                  "--mapping cylindrical --camera viewpoint"))
+      << r.output;
+  EXPECT_TRUE(has("--no-ref")) << r.output;
+  EXPECT_FALSE(has(g + "/tiles")) << r.output;
+  for (const char* m : {"fit-cpca-c4-t2 --basis cpca --clusters 4 --terms 2",
+                        "fit-cpca-c8-t1 --basis cpca --clusters 8 --terms 1"})
+    EXPECT_TRUE(has("pano-fit " + g + "/bake -o " + g + "/" + m)) << m << "\n" << r.output;
+  for (const char* p : {"pack-u8-cpca-c4-t2 --format u8", "pack-half-cpca-c4-t2 --format half",
+                        "pack-u8-cpca-c8-t1 --format u8", "pack-half-cpca-c8-t1 --format half"})
+    EXPECT_TRUE(has("-o " + g + "/" + p)) << p << "\n" << r.output;
+  EXPECT_TRUE(has("pano-report " + out + " -o " + out + "/report")) << r.output;
+  EXPECT_TRUE(has("touch " + out + "/report/.dense-report")) << r.output;
+  r = run_make(scene, out, vars, "all", "-n");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(has("grid-latlong-16x32")) << r.output;
+  EXPECT_FALSE(has("--no-ref")) << r.output;
 }
 
 }  // namespace
