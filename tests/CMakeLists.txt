@@ -3,7 +3,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(pano_testutil STATIC testutil.cpp golden.cpp)
+add_library(pano_testutil STATIC testutil.cpp golden.cpp lambert.cpp)
 target_include_directories(pano_testutil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pano_testutil PUBLIC panorelight GTest::gtest OpenImageIO::OpenImageIO
   PRIVATE pano_warnings)

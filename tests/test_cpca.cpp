@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "lambert.hpp"
 #include "panorelight/cpca.hpp"
 #include "panorelight/error.hpp"
 #include "panorelight/fsutil.hpp"
@@ -20,6 +21,7 @@
 #include "testutil.hpp"
 
 using namespace pano;
+using pano::test::lambert_error;
 namespace fs = std::filesystem;
 
 namespace {
@@ -43,43 +45,6 @@ const std::string& sphere_tiles() {
   return d;
 }
 
-// Relative RMS error (over hit pixels, channels and `dirs`) of a model against the closed
-// form a·max(0, N·L), with N and a from the bake's normals and albedo.
-double lambert_error(const RelightModel& m, const std::string& bake,
-                     const std::vector<glm::dvec3>& dirs) {
-  Image pts = read_image(bake + "/points.exr"), nrm = read_image(bake + "/normals.exr"),
-        alb = read_image(bake + "/albedo.exr");
-  const int ia = pts.channel_index("A");
-  const int in[3] = {nrm.channel_index("N.X"), nrm.channel_index("N.Y"), nrm.channel_index("N.Z")};
-  const int ic[3] = {alb.channel_index("R"), alb.channel_index("G"), alb.channel_index("B")};
-  double e2 = 0, t = 0;
-  size_t n = 0;
-  for (const glm::dvec3& d : dirs) {
-    Light l;
-    l.direction = glm::normalize(d);
-    RelightAccum acc(m.width, m.height);
-    m.add_directional(l, acc);
-    Image img = acc.to_image({}, false);
-    for (int y = 0; y < m.height; ++y)
-      for (int x = 0; x < m.width; ++x) {
-        if (pts.px(x, y)[ia] != 1.0f) continue;
-        const float* N = nrm.px(x, y);
-        const double c = std::max(
-            0.0, N[in[0]] * l.direction.x + N[in[1]] * l.direction.y + N[in[2]] * l.direction.z);
-        for (int ch = 0; ch < 3; ++ch) {
-          const double truth = alb.px(x, y)[ic[ch]] * c, v = img.px(x, y)[ch];
-          e2 += (v - truth) * (v - truth);
-          t += truth;
-          ++n;
-        }
-      }
-  }
-  return std::sqrt(e2 / double(n)) / (t / double(n));
-}
-
-const std::vector<glm::dvec3> kOffGrid = {
-    {0.3, 0.2, 0.93}, {-0.6, 0.5, 0.62}, {0.1, -0.8, 0.59}, {0.9, 0.05, 0.4}, {-0.2, -0.3, 0.93}};
-
 double mean_srgb_psnr(const std::string& compare_json) {
   json j = read_json_file(compare_json);
   double s = 0;
@@ -102,9 +67,11 @@ TEST(Cpca, LambertianSphereMatchesClosedFormAsShDoes) {
                                    "--clusters", "16", "--terms", "3", "-q"}));
   ASSERT_TRUE(
       tool_ok("pano-pack", {d + "/fit-cpca", "-o", d + "/pack-cpca", "--format", "u8", "-q"}));
-  const double sh = lambert_error(*load_model(d + "/fit-sh"), d + "/bake", kOffGrid);
-  const double fit = lambert_error(*load_model(d + "/fit-cpca"), d + "/bake", kOffGrid);
-  const double pack = lambert_error(*load_model(d + "/pack-cpca"), d + "/bake", kOffGrid);
+  const double sh = lambert_error(*load_model(d + "/fit-sh"), d + "/bake", test::off_grid_lights());
+  const double fit =
+      lambert_error(*load_model(d + "/fit-cpca"), d + "/bake", test::off_grid_lights());
+  const double pack =
+      lambert_error(*load_model(d + "/pack-cpca"), d + "/bake", test::off_grid_lights());
   std::printf(
       "Lambertian sphere, relative RMS vs a max(0, N.L): sh k=16 %.4f, cpca fit %.4f, "
       "cpca u8 pack %.4f\n",

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "cpca_fit_internal.hpp"
 #include "panorelight/cpca.hpp"
 #include "panorelight/error.hpp"
 #include "panorelight/fsutil.hpp"
@@ -21,11 +22,8 @@
 namespace fs = std::filesystem;
 
 namespace pano {
+namespace cpca_detail {
 namespace {
-
-using MatF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-using MatD = Eigen::MatrixXd;
-constexpr size_t kBlock = 4096;  // pixels per fixed block (reductions in block order)
 
 // splitmix64: a fixed, portable stream for k-means++ seeding.
 struct Rng {
@@ -39,23 +37,48 @@ struct Rng {
   double uniform() { return double(next() >> 11) * 0x1.0p-53; }
 };
 
-// Step 1: per pixel colour a(p) and weighted scalar response x̃_p(l) = √w_l · a·T_p(L_l).
-struct Responses {
-  size_t P = 0, N = 0;
-  MatF X;                                  // P × N
-  std::vector<float> colour;               // P·3
-  std::vector<float> norm;                 // |x̃_p|
-  double energy = 0, colour_residual = 0;  // Σ_p Σ_l w_l |T|², and what the colour loses
-};
+}  // namespace
+
+void Responses::resize(size_t pixels, size_t lights) {
+  P = pixels;
+  N = lights;
+  X.resize(Eigen::Index(P), Eigen::Index(N));
+  colour.assign(P * 3, 0.0f);
+  norm.assign(P, 0.0f);
+}
+
+void pixel_response(const float* T, const LightGrid& grid, const std::vector<double>& sw, size_t p,
+                    Responses& r, double& energy, double& colour_residual) {
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  for (size_t l = 0; l < r.N; ++l) {
+    Eigen::Vector3d v(T[l * 3], T[l * 3 + 1], T[l * 3 + 2]);
+    M += grid.weights[l] * (v * v.transpose());
+  }
+  Eigen::Vector3d a = Eigen::Vector3d::Constant(1.0 / std::sqrt(3.0));
+  double lmax = 0;
+  if (M.trace() > 0) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(M);
+    a = es.eigenvectors().col(2);
+    lmax = es.eigenvalues()(2);
+    if (a.sum() < 0) a = -a;
+  }
+  energy += M.trace();
+  colour_residual += std::max(0.0, M.trace() - lmax);
+  double n2 = 0;
+  for (size_t l = 0; l < r.N; ++l) {
+    double s = a(0) * T[l * 3] + a(1) * T[l * 3 + 1] + a(2) * T[l * 3 + 2];
+    float x = float(sw[l] * s);
+    r.X(Eigen::Index(p), Eigen::Index(l)) = x;
+    n2 += double(x) * x;
+  }
+  for (int c = 0; c < 3; ++c) r.colour[p * 3 + size_t(c)] = float(a(c));
+  r.norm[p] = float(std::sqrt(n2));
+}
 
 Responses read_responses(const TileStoreReader& reader, const LightGrid& grid, Progress* bar) {
   const TileLayout& L = reader.layout();
   Responses r;
-  r.P = size_t(L.width) * size_t(L.height);
-  r.N = L.lights;
-  r.X.resize(Eigen::Index(r.P), Eigen::Index(r.N));
-  r.colour.assign(r.P * 3, 0.0f);
-  r.norm.assign(r.P, 0.0f);
+  r.resize(size_t(L.width) * size_t(L.height), L.lights);
   std::vector<double> sw(r.N);
   for (size_t l = 0; l < r.N; ++l) sw[l] = std::sqrt(grid.weights[l]);
   const size_t ntiles = L.tile_count();
@@ -70,31 +93,8 @@ Responses read_responses(const TileStoreReader& reader, const LightGrid& grid, P
       for (size_t q = 0; q < size_t(tw) * size_t(th); ++q) {
         const size_t p =
             size_t(y0 + int(q / size_t(tw))) * size_t(L.width) + size_t(x0 + int(q % size_t(tw)));
-        const float* T = &rgb[q * r.N * 3];
-        Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
-        for (size_t l = 0; l < r.N; ++l) {
-          Eigen::Vector3d v(T[l * 3], T[l * 3 + 1], T[l * 3 + 2]);
-          M += grid.weights[l] * (v * v.transpose());
-        }
-        Eigen::Vector3d a = Eigen::Vector3d::Constant(1.0 / std::sqrt(3.0));
-        double lmax = 0;
-        if (M.trace() > 0) {
-          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(M);
-          a = es.eigenvectors().col(2);
-          lmax = es.eigenvalues()(2);
-          if (a.sum() < 0) a = -a;
-        }
-        tile_energy[t * 2] += M.trace();
-        tile_energy[t * 2 + 1] += std::max(0.0, M.trace() - lmax);
-        double n2 = 0;
-        for (size_t l = 0; l < r.N; ++l) {
-          double s = a(0) * T[l * 3] + a(1) * T[l * 3 + 1] + a(2) * T[l * 3 + 2];
-          float x = float(sw[l] * s);
-          r.X(Eigen::Index(p), Eigen::Index(l)) = x;
-          n2 += double(x) * x;
-        }
-        for (int c = 0; c < 3; ++c) r.colour[p * 3 + size_t(c)] = float(a(c));
-        r.norm[p] = float(std::sqrt(n2));
+        pixel_response(&rgb[q * r.N * 3], grid, sw, p, r, tile_energy[t * 2],
+                       tile_energy[t * 2 + 1]);
       }
       if (bar) bar->advance();
     }
@@ -350,7 +350,160 @@ void check_options(const CpcaOptions& o, size_t lights, const std::string& file)
     throw_input(file, "{} terms but the grid has only {} lights", o.terms, lights);
 }
 
-}  // namespace
+void check_grid(const LightGrid& grid, const std::string& file) {
+  if (grid.kind != GridKind::LatLong && grid.kind != GridKind::HemiLatLong)
+    throw_input(file,
+                "--basis cpca needs a lat-long grid (latlong or hemi-latlong), not '{}': its "
+                "functions are stored as lat-long light images",
+                grid.spec());
+}
+
+Clustering cluster_pixels(const Responses& r, const CpcaOptions& opt, const std::string& file,
+                          Progress* bar) {
+  Clustering k;
+  const size_t P = r.P;
+  k.active.assign(P, 0);
+  for (size_t p = 0; p < P; ++p) k.nactive += (k.active[p] = r.norm[p] > 0 ? 1 : 0);
+  if (k.nactive == 0) throw_input(file, "every pixel is black under every grid light");
+  k.C = int(std::min<size_t>(size_t(opt.clusters), k.nactive));
+  const int R = std::min<int>(opt.reduce, int(r.N));
+  k.Xn = normalised_rows(r.X, r.norm);
+  k.V = top_eigenvectors(gram(k.Xn), R).cast<float>();
+  k.Z = reduce_rows(k.Xn, k.V);
+  k.cl = spherical_kmeans(k.Z, k.active, k.C, opt.kmeans_iterations, opt.seed);
+  cpca_rounds(k.Z, k.active, k.C, opt.terms, opt.iterations, k.cl, k.U, bar);
+  return k;
+}
+
+FitResult fit_functions(const Responses& r, const Clustering& k, const CpcaOptions& opt) {
+  const size_t P = r.P, N = r.N;
+  const int C = k.C, t = opt.terms;
+  auto m = members(k.cl, k.active, C);
+  FitResult f;
+  f.F.resize(size_t(C));
+  f.coeffs.assign(P * size_t(t), 0.0f);
+  std::vector<double> kept_energy(size_t(C), 0.0), cluster_energy(size_t(C), 0.0);
+  parallel_blocks(size_t(C), 1, [&](size_t lo, size_t hi) {
+    for (size_t c = lo; c < hi; ++c) {
+      if (m[c].empty()) {
+        f.F[c] = MatF::Zero(Eigen::Index(N), t);
+        continue;
+      }
+      f.F[c] = full_functions(gather_rows(k.Xn, m[c]), k.V * k.U[c], opt.power_iterations);
+      MatF Xc = gather_rows(r.X, m[c]);
+      MatF W = Xc * f.F[c];
+      for (size_t i = 0; i < m[c].size(); ++i) {
+        for (int j = 0; j < t; ++j)
+          f.coeffs[size_t(m[c][i]) * size_t(t) + size_t(j)] = W(Eigen::Index(i), j);
+        kept_energy[c] += double(W.row(Eigen::Index(i)).squaredNorm());
+        cluster_energy[c] += double(Xc.row(Eigen::Index(i)).squaredNorm());
+      }
+    }
+  });
+  double kept = 0, clus = 0;
+  for (int c = 0; c < C; ++c) kept += kept_energy[size_t(c)], clus += cluster_energy[size_t(c)];
+  f.C = C;
+  f.t = t;
+  f.active = &k.active;
+  f.nactive = k.nactive;
+  f.cl = &k.cl;
+  f.colour = &r.colour;
+  f.energy = r.energy;
+  f.colour_residual = r.colour_residual;
+  f.basis_residual = std::max(0.0, clus - kept);
+  for (int c = 0; c < C; ++c) f.sizes.push_back(m[size_t(c)].size());
+  return f;
+}
+
+json write_fit(const FitResult& f, const std::string& out_dir, const json& params,
+               const json& source, const std::string& tool) {
+  const LightGrid& grid = *f.grid;
+  const BakeManifest& bake = *f.bake;
+  const size_t P = size_t(f.width) * size_t(f.height), N = grid.size();
+  const int C = f.C, t = f.t;
+  Image px(f.width, f.height, cpca_channels(t));
+  for (size_t p = 0; p < P; ++p) {
+    float* d = &px.data[p * size_t(4 + t)];
+    d[0] = float((*f.active)[p] ? (*f.cl)[p] : 0u);
+    for (int c = 0; c < 3; ++c) d[1 + c] = (*f.colour)[p * 3 + size_t(c)];
+    for (int j = 0; j < t; ++j) d[4 + j] = f.coeffs[p * size_t(t) + size_t(j)];
+  }
+  const int nt = grid.n_theta, np = grid.n_phi;
+  Image bases(np, nt * C * (t + 1), {"Y"});
+  for (int c = 0; c < C; ++c)
+    for (int j = 0; j < t; ++j)
+      for (size_t l = 0; l < N; ++l) {
+        const size_t row = size_t((c * (t + 1) + j) * nt) + l / size_t(np);
+        bases.data[row * size_t(np) + l % size_t(np)] =
+            float(double(f.F[size_t(c)](Eigen::Index(l), j)) / std::sqrt(grid.weights[l]));
+      }
+
+  json fj;
+  fj["format"] = "panorelight-fit";
+  fj["provenance"] = provenance_json(tool);
+  fj["basis"] = "cpca";
+  fj["clusters"] = C;
+  fj["terms"] = t;
+  fj["functions_per_cluster"] = t + 1;
+  fj["grid"] = {{"spec", grid.spec()},
+                {"count", N},
+                {"n_theta", nt},
+                {"n_phi", np},
+                {"hemisphere", grid.hemisphere()}};
+  fj["active_pixels"] = f.nactive;
+  fj["cluster_sizes"] = {{"min", *std::min_element(f.sizes.begin(), f.sizes.end())},
+                         {"max", *std::max_element(f.sizes.begin(), f.sizes.end())}};
+  const double e = f.energy;
+  fj["tile_rms"] = std::sqrt(e / (double(P) * 3.0 * 4.0 * M_PI));
+  fj["colour_residual_relative"] = finite_or_null(std::sqrt(f.colour_residual / e));
+  fj["basis_residual_relative"] = finite_or_null(std::sqrt(f.basis_residual / e));
+  fj["residual_rms_relative"] =
+      finite_or_null(std::sqrt((f.colour_residual + f.basis_residual) / e));
+  fj["residual_definition"] =
+      "sqrt of the quadrature-weighted squared error over pixels, channels and grid lights "
+      "relative to the same sum of T: colour factor, then the cluster functions";
+  fj["bake_hash"] = bake.bake_hash;
+  fj["scene_hash"] = bake.scene_hash;
+  for (const auto& [key, value] : source.items()) fj[key] = value;
+  fj["mapping"] = mapping_name(bake.pano.mapping);
+  fj["size"] = {f.width, f.height};
+  fj["eye"] = {bake.eye.x, bake.eye.y, bake.eye.z};
+  fj["params"] = params;
+  fj["files"] = {{"pixels", "cpca.exr"},
+                 {"bases", "bases.exr"},
+                 {"emissive", "emissive.exr"},
+                 {"points", "points.exr"}};
+  fj["conventions"] = conventions_json();
+  fj["conventions"]["cpca"] =
+      "T_p(L) = a(p) (sum_j w_j(p) B_{c(p),j}(L) + B_{c(p),t}(L)); B bilinear in (phi, theta) "
+      "between grid lights (grid_interp.hpp); bases.exr rows [(c*(t+1)+j)*n_theta, +n_theta)";
+
+  make_dirs(out_dir);
+  fs::remove(fs::path(out_dir) / "fit.json");  // an old fit.json must not outlive a failed run
+  for (const char* name : {"emissive.exr", "points.exr"})
+    copy_file_atomic(path_join(f.bake_dir, name), path_join(out_dir, name),
+                     "needed to make the fit self-contained");
+  carry_pointlight(f.bake_dir, out_dir);
+  for (Image* img : {&px, &bases}) {
+    img->meta["bake_hash"] = bake.bake_hash;
+    for (const auto& [key, value] : source.items()) img->meta[key] = value;
+    img->meta["basis"] = "cpca";
+    img->meta["clusters"] = C;
+    img->meta["terms"] = t;
+    img->meta["provenance"] = provenance_json(tool);
+    img->meta["params"] = params;
+    img->meta["conventions"] = fj["conventions"];
+  }
+  const WriteOptions wo{PixelType::Float, "piz", {{"DateTime", ""}}};
+  write_image((fs::path(out_dir) / "cpca.exr").string(), px, wo);
+  write_image((fs::path(out_dir) / "bases.exr").string(), bases, wo);
+  write_json_file((fs::path(out_dir) / "fit.json").string(), fj);  // last: fit complete
+  return fj;
+}
+
+}  // namespace cpca_detail
+
+using namespace cpca_detail;
 
 std::vector<std::string> cpca_channels(int terms) {
   std::vector<std::string> ch = {"cluster", "a.R", "a.G", "a.B"};
@@ -367,11 +520,7 @@ json fit_cpca(const std::string& tiles_dir, const std::string& out_dir, const Cp
   const LightGrid& grid = bake.grid;
   const std::string tiles_json = (fs::path(tiles_dir) / "tiles.json").string();
   check_options(opt, TL.lights, tiles_json);
-  if (grid.kind != GridKind::LatLong && grid.kind != GridKind::HemiLatLong)
-    throw_input(tiles_json,
-                "--basis cpca needs a lat-long grid (latlong or hemi-latlong), not '{}': its "
-                "functions are stored as lat-long light images",
-                grid.spec());
+  check_grid(grid, tiles_json);
   const size_t P = size_t(TL.width) * size_t(TL.height), N = TL.lights;
   const int t = opt.terms;
   const int R = std::min<int>(opt.reduce, int(N));
@@ -380,68 +529,18 @@ json fit_cpca(const std::string& tiles_dir, const std::string& out_dir, const Cp
                       uint64_t(P) * 64 + (64ull << 20);
   check_max_memory(tiles_json, estimate, opt.max_memory,
                    fmt::format("{}x{} pixels, {} lights", TL.width, TL.height, N));
+  const std::string bake_dir = reader.bake_dir();
+  if (bake_dir.empty()) throw_input(tiles_json, "no bake_dir recorded (needed for emissive.exr)");
 
   Responses r = read_responses(reader, grid, bar);
-  std::vector<uint8_t> active(P, 0);
-  size_t nactive = 0;
-  for (size_t p = 0; p < P; ++p) nactive += (active[p] = r.norm[p] > 0 ? 1 : 0);
-  if (nactive == 0) throw_input(tiles_json, "every pixel is black under every grid light");
-  const int C = int(std::min<size_t>(size_t(opt.clusters), nactive));
+  Clustering k = cluster_pixels(r, opt, tiles_json, bar);
 
-  MatF Xn = normalised_rows(r.X, r.norm);
-  MatF V = top_eigenvectors(gram(Xn), R).cast<float>();
-  MatF Z = reduce_rows(Xn, V);
-  std::vector<uint32_t> cl = spherical_kmeans(Z, active, C, opt.kmeans_iterations, opt.seed);
-  std::vector<MatF> U;
-  cpca_rounds(Z, active, C, t, opt.iterations, cl, U, bar);
-
-  // Full-space functions and coefficients, cluster by cluster.
-  auto m = members(cl, active, C);
-  std::vector<MatF> F(static_cast<size_t>(C));
-  std::vector<float> coeffs(P * size_t(t), 0.0f);
-  std::vector<double> kept_energy(size_t(C), 0.0), cluster_energy(size_t(C), 0.0);
-  parallel_blocks(size_t(C), 1, [&](size_t lo, size_t hi) {
-    for (size_t c = lo; c < hi; ++c) {
-      if (m[c].empty()) {
-        F[c] = MatF::Zero(Eigen::Index(N), t);
-        continue;
-      }
-      F[c] = full_functions(gather_rows(Xn, m[c]), V * U[c], opt.power_iterations);
-      MatF Xc = gather_rows(r.X, m[c]);
-      MatF W = Xc * F[c];
-      for (size_t i = 0; i < m[c].size(); ++i) {
-        for (int j = 0; j < t; ++j)
-          coeffs[size_t(m[c][i]) * size_t(t) + size_t(j)] = W(Eigen::Index(i), j);
-        kept_energy[c] += double(W.row(Eigen::Index(i)).squaredNorm());
-        cluster_energy[c] += double(Xc.row(Eigen::Index(i)).squaredNorm());
-      }
-    }
-  });
-
-  // Outputs: cpca.exr (per pixel), bases.exr (functions as lat-long light images).
-  const std::string tiles_hash = hash_file(tiles_json);
-  Image px(TL.width, TL.height, cpca_channels(t));
-  for (size_t p = 0; p < P; ++p) {
-    float* d = &px.data[p * size_t(4 + t)];
-    d[0] = float(active[p] ? cl[p] : 0u);
-    for (int c = 0; c < 3; ++c) d[1 + c] = r.colour[p * 3 + size_t(c)];
-    for (int j = 0; j < t; ++j) d[4 + j] = coeffs[p * size_t(t) + size_t(j)];
-  }
-  const int nt = grid.n_theta, np = grid.n_phi;
-  Image bases(np, nt * C * (t + 1), {"Y"});
-  for (int c = 0; c < C; ++c)
-    for (int j = 0; j < t; ++j)
-      for (size_t l = 0; l < N; ++l) {
-        const size_t row = size_t((c * (t + 1) + j) * nt) + l / size_t(np);
-        bases.data[row * size_t(np) + l % size_t(np)] =
-            float(double(F[size_t(c)](Eigen::Index(l), j)) / std::sqrt(grid.weights[l]));
-      }
-
-  double kept = 0, clus = 0;
-  for (int c = 0; c < C; ++c) kept += kept_energy[size_t(c)], clus += cluster_energy[size_t(c)];
-  double basis_residual = std::max(0.0, clus - kept);
-  std::vector<size_t> sizes(static_cast<size_t>(C));
-  for (int c = 0; c < C; ++c) sizes[size_t(c)] = m[size_t(c)].size();
+  FitResult f = fit_functions(r, k, opt);
+  f.width = TL.width;
+  f.height = TL.height;
+  f.grid = &grid;
+  f.bake = &bake;
+  f.bake_dir = bake_dir;
 
   json params = {{"basis", "cpca"},
                  {"clusters", opt.clusters},
@@ -452,69 +551,8 @@ json fit_cpca(const std::string& tiles_dir, const std::string& out_dir, const Cp
                  {"power_iterations", opt.power_iterations},
                  {"seed", opt.seed},
                  {"tiles", tiles_dir}};
-  json fj;
-  fj["format"] = "panorelight-fit";
-  fj["provenance"] = provenance_json(tool);
-  fj["basis"] = "cpca";
-  fj["clusters"] = C;
-  fj["terms"] = t;
-  fj["functions_per_cluster"] = t + 1;
-  fj["grid"] = {{"spec", grid.spec()},
-                {"count", N},
-                {"n_theta", nt},
-                {"n_phi", np},
-                {"hemisphere", grid.hemisphere()}};
-  fj["active_pixels"] = nactive;
-  fj["cluster_sizes"] = {{"min", *std::min_element(sizes.begin(), sizes.end())},
-                         {"max", *std::max_element(sizes.begin(), sizes.end())}};
-  const double e = r.energy;
-  fj["tile_rms"] = std::sqrt(e / (double(P) * 3.0 * 4.0 * M_PI));
-  fj["colour_residual_relative"] = finite_or_null(std::sqrt(r.colour_residual / e));
-  fj["basis_residual_relative"] = finite_or_null(std::sqrt(basis_residual / e));
-  fj["residual_rms_relative"] = finite_or_null(std::sqrt((r.colour_residual + basis_residual) / e));
-  fj["residual_definition"] =
-      "sqrt of the quadrature-weighted squared error over pixels, channels and grid lights "
-      "relative to the same sum of T: colour factor, then the cluster functions";
-  fj["bake_hash"] = bake.bake_hash;
-  fj["scene_hash"] = bake.scene_hash;
-  fj["tiles_hash"] = tiles_hash;
-  fj["mapping"] = mapping_name(bake.pano.mapping);
-  fj["size"] = {TL.width, TL.height};
-  fj["eye"] = {bake.eye.x, bake.eye.y, bake.eye.z};
-  fj["params"] = params;
-  fj["files"] = {{"pixels", "cpca.exr"},
-                 {"bases", "bases.exr"},
-                 {"emissive", "emissive.exr"},
-                 {"points", "points.exr"}};
-  fj["conventions"] = conventions_json();
-  fj["conventions"]["cpca"] =
-      "T_p(L) = a(p) (sum_j w_j(p) B_{c(p),j}(L) + B_{c(p),t}(L)); B bilinear in (phi, theta) "
-      "between grid lights (grid_interp.hpp); bases.exr rows [(c*(t+1)+j)*n_theta, +n_theta)";
-
-  make_dirs(out_dir);
-  const std::string bake_dir = reader.bake_dir();
-  if (bake_dir.empty()) throw_input(tiles_json, "no bake_dir recorded (needed for emissive.exr)");
-  for (const char* name : {"emissive.exr", "points.exr"})
-    copy_file_atomic(path_join(bake_dir, name), path_join(out_dir, name),
-                     "needed to make the fit self-contained");
-  carry_pointlight(bake_dir, out_dir);
-  for (Image* img : {&px, &bases}) {
-    img->meta["bake_hash"] = bake.bake_hash;
-    img->meta["tiles_hash"] = tiles_hash;
-    img->meta["basis"] = "cpca";
-    img->meta["clusters"] = C;
-    img->meta["terms"] = t;
-    img->meta["provenance"] = provenance_json(tool);
-    img->meta["params"] = params;
-    img->meta["conventions"] = fj["conventions"];
-  }
-  const WriteOptions wo{PixelType::Float, "piz", {{"DateTime", ""}}};
-  write_image((fs::path(out_dir) / "cpca.exr").string(), px, wo);
-  write_image((fs::path(out_dir) / "bases.exr").string(), bases, wo);
+  json fj = write_fit(f, out_dir, params, {{"tiles_hash", hash_file(tiles_json)}}, tool);
   fj["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  json written = fj;
-  written.erase("seconds");
-  write_json_file((fs::path(out_dir) / "fit.json").string(), written);  // last: fit complete
   return fj;
 }
 

@@ -1,5 +1,7 @@
 // pano-fit: fits a basis to a tile store (OUT/tiles -> OUT/fit): SH (shfit.hpp) or clustered
 // PCA (cpca.hpp). pano-shfit is the SH-only name of the same fit.
+#include <filesystem>
+
 #include "cli.hpp"
 #include "panorelight/cpca.hpp"
 #include "panorelight/error.hpp"
@@ -27,7 +29,17 @@ std::string num(const nlohmann::ordered_json& v) {
   return v.is_number() ? fmt::format("{:.4g}", v.get<double>()) : std::string("undefined");
 }
 
+// A bake folder (manifest.json, no tiles.json) is fitted by replaying the bake (cpca only).
+bool is_bake(const std::string& dir) {
+  return !std::filesystem::exists(std::filesystem::path(dir) / "tiles.json") &&
+         std::filesystem::exists(std::filesystem::path(dir) / "manifest.json");
+}
+
 void fit_sh(const pano::Cli& cli, const Options& o) {
+  if (is_bake(o.tiles))
+    pano::throw_input(o.tiles,
+                      "a bake folder, not a tile store: --basis sh fits a tile store (pano-rebin, "
+                      "or pano-bake --tiles); only --basis cpca streams a bake");
   pano::FitOptions fo;
   fo.k = o.k;
   fo.max_memory = pano::parse_max_memory(o.max_memory);
@@ -49,7 +61,8 @@ void fit_cpca(const pano::Cli& cli, const Options& o) {
   pano::CpcaOptions co = o.cpca;
   co.max_memory = pano::parse_max_memory(o.max_memory);
   pano::Progress bar("fit", 0, cli.progress() && pano::Progress::stderr_is_tty());
-  auto fj = pano::fit_cpca(o.tiles, o.out, co, cli.tool(), &bar);
+  auto fj = is_bake(o.tiles) ? pano::fit_cpca_stream(o.tiles, o.out, co, cli.tool(), &bar)
+                             : pano::fit_cpca(o.tiles, o.out, co, cli.tool(), &bar);
   cli.info(
       fmt::format("cpca {} clusters x {} terms, residual relative {} (colour {}, basis {}), "
                   "{:.2f} s",
@@ -64,7 +77,11 @@ int main(int argc, char** argv) {
                 "Fit a basis (SH or clustered PCA) to a tile store "
                 "(OUT/tiles -> OUT/fit)");
   Options o;
-  cli.app.add_option("tiles", o.tiles, "Tile store folder (pano-rebin's output)")->required();
+  cli.app
+      .add_option("tiles", o.tiles,
+                  "Tile store folder (pano-rebin's output), or, for --basis cpca, a bake folder "
+                  "without tiles (dense grids): the bake is replayed and streamed through the fit")
+      ->required();
   cli.app
       .add_option("-o,--output", o.out,
                   "Output folder (fit.json, the basis's files, "
@@ -89,6 +106,11 @@ int main(int argc, char** argv) {
   cli.app.add_option("--kmeans-iterations", o.cpca.kmeans_iterations,
                      "cpca: spherical k-means iterations");
   cli.app.add_option("--seed", o.cpca.seed, "cpca: k-means++ seed");
+  cli.app.add_option("--cluster-grid", o.cpca.cluster_grid,
+                     "cpca from a bake folder: the grid the pixels are clustered on (default "
+                     "latlong:16x32, hemi-latlong:8x32, or the bake's grid if smaller)");
+  cli.app.add_option("--oversample", o.cpca.oversample,
+                     "cpca from a bake folder: extra pixel-space directions per cluster (0..64)");
   cli.app.add_option(
       "--max-memory", o.max_memory,
       "Refuse up front (exit 1, before any output) when the estimated peak memory exceeds this: "

@@ -79,6 +79,12 @@ struct CpcaOptions {
   int power_iterations = 3;
   uint64_t seed = 1;
   uint64_t max_memory = 0;  // refuse up front above it (0 = no cap)
+  // The streamed fit of a bake (fit_cpca_stream) only: the grid the pixels are clustered on
+  // ("" = latlong:16x32, hemi-latlong:8x32 on hemisphere grids, or the bake's grid when it
+  // has no more lights) and the extra pixel-space directions per cluster kept for the dense
+  // pass (its range, t + oversample).
+  std::string cluster_grid;
+  int oversample = 4;
 };
 
 // The model in memory (float fit or dequantised pack): what every relighter reads.
@@ -112,6 +118,27 @@ std::vector<std::string> cpca_channels(int terms);
 nlohmann::ordered_json fit_cpca(const std::string& tiles_dir, const std::string& out_dir,
                                 const CpcaOptions& opt, const std::string& tool,
                                 Progress* progress = nullptr);
+
+// The streamed fit of a bake folder with no tile store (pano-fit BAKE --basis cpca; dense
+// grids, whose tile store would be gigabytes): the bake is replayed (bake_replay.hpp) and
+//   1. the grid lights of opt.cluster_grid are rendered and held in memory (half, as a tile
+//      store holds them), and steps 1–3 of the fit run on them: the colour a(p), the
+//      clusters, and per cluster the top t + oversample principal directions in pixel space
+//      (its range U_c, orthonormal, n_c × r);
+//   2. every light of the bake's grid is rendered once, in batches, and each cluster keeps
+//      only Y_c = U_cᵀ X̂_c (X̂: the normalised responses, rows scaled by the cluster-grid
+//      norms): r × N floats per cluster instead of n_c × N;
+//   3. per cluster the SVD Y_c = P Σ Qᵀ gives the functions B_j = Q_j (N-dimensional, at every
+//      grid light) and the coefficients w(p) = |x_p| (U_c P Σ)_p (randomised range-finder
+//      SVD with the range from step 1: X̂_c ≈ U_c Y_c).
+// When the cluster grid is the bake's own grid, step 2 is skipped and the fit is the
+// tile-store fit's (fit_cpca) on the same data, bit for bit. Peak memory ≈ the cluster grid's
+// half and float responses (P·N_c·14 bytes) + C·r·N·4 + the bake's GI operators. fit.json
+// records "source": "stream", the bake folder and the cluster grid. Throws like fit_cpca, and
+// BadInput naming the manifest when the bake cannot be replayed (bake_replay.hpp).
+nlohmann::ordered_json fit_cpca_stream(const std::string& bake_dir, const std::string& out_dir,
+                                       const CpcaOptions& opt, const std::string& tool,
+                                       Progress* progress = nullptr);
 
 // Reads OUT/fit of a cpca fit (checks channels, sizes, hashes, cluster ids). Throws BadInput.
 CpcaModel load_cpca_fit(const std::string& fit_dir);
