@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "panorelight/image.hpp"
 #include "panorelight/lights.hpp"
@@ -93,6 +94,23 @@ inline pano::Image cpu_relight(const Synthetic& s, const pano::Light& L) {
     }
   }
   return img;
+}
+
+// A small equirect environment (32x16: a warm sky over a blue ground, a little structure in
+// x) written to dir/env.exr, for the GL environment frames.
+inline std::string write_test_env(const std::string& dir) {
+  pano::Image e(32, 16, {"R", "G", "B"});
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 32; ++x) {
+      float* p = e.px(x, y);
+      const float t = float(y) / 15.0f;
+      p[0] = 2.0f * (1 - t) + 0.1f * t + 0.05f * float(x % 4);
+      p[1] = 1.0f * (1 - t) + 0.2f * t;
+      p[2] = 0.4f * (1 - t) + 0.8f * t;
+    }
+  const std::string f = dir + "/env.exr";
+  pano::write_image(f, e, pano::WriteOptions{pano::PixelType::Float});
+  return f;
 }
 
 }  // namespace gltest

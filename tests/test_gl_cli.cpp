@@ -255,6 +255,39 @@ TEST(GlCli, VerifyAgainstPanoRelight) {
   }
 }
 
+// --env: the environment frame (modern path) agrees with pano-relight --env's env.exr; a
+// perturbed env.exr exits 4 naming it; the seed path refuses an environment (exit 1).
+TEST(GlCli, EnvironmentAgreesWithPanoRelight) {
+  Data d = make_data("gl-env");
+  const std::string env = gltest::write_test_env(d.root), out = d.root + "/cpu";
+  auto c = test::run_tool("pano-relight", {d.fit, "--lights", d.lights, "-o", out, "--points",
+                                           d.fit + "/points.exr", "--env", env, "-q"});
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  auto r =
+      test::run_tool("pano-glview", {d.fit, "--lights", d.lights, "--env", env, "--verify", out});
+  EXPECT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("\"light\":\"environment\""), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("\"ok\":false"), std::string::npos) << r.out;
+  r = test::run_tool("pano-glview",
+                     {d.fit, "--lights", d.lights, "--env", env, "--bench", "--bench-frames", "2"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(
+      r.out.find(
+          "\"bench\":\"glview\",\"basis\":\"sh\",\"path\":\"modern\",\"light\":\"environment\""),
+      std::string::npos)
+      << r.out;
+  r = test::run_tool("pano-glview", {d.fit, "--lights", d.lights, "--env", env, "--path", "seed"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("--env"), std::string::npos) << r.err;
+  Image img = read_image(out + "/env.exr");
+  img.px(5, 3)[0] += 0.5f;
+  write_image(out + "/env.exr", img);
+  r = test::run_tool("pano-glview", {d.fit, "--lights", d.lights, "--env", env, "--verify", out});
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("env.exr"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("worst pixel (5, 3) channel R"), std::string::npos) << r.err;
+}
+
 // No GL: libglvnd given no EGL vendor library finds no driver; a clear error, exit 3.
 TEST(GlCli, NoGlExits3) {
   Data d = make_data("gl-nogl");

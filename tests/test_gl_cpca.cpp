@@ -252,6 +252,19 @@ TEST(GlCpcaCli, VerifyFitAndPacks) {
                             {dir, "--lights", lights, "--verify", ref, "--cpca-layout", "packed"});
     EXPECT_EQ(r.exit_code, 0) << dir << " packed\n" << r.err;
   }
+  // --env: the environment frame of the fit and of every pack agrees with pano-relight --env.
+  const std::string env = gltest::write_test_env(root);
+  for (const std::string& dir : dirs) {
+    const std::string ref = dir + "-env";
+    auto c =
+        test::run_tool("pano-relight", {dir, "--lights", lights, "--env", env, "-o", ref, "-q"});
+    ASSERT_EQ(c.exit_code, 0) << c.err;
+    auto r =
+        test::run_tool("pano-glview", {dir, "--lights", lights, "--env", env, "--verify", ref});
+    EXPECT_EQ(r.exit_code, 0) << dir << " env\n" << r.err << r.out;
+    EXPECT_NE(r.out.find("\"light\":\"environment\""), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("\"ok\":false"), std::string::npos) << r.out;
+  }
   // A perturbed reference: exit 4 naming the frame and pixel.
   const std::string ref = dirs[1] + "-relight", f = ref + "/0002.exr";
   Image img = read_image(f);

@@ -119,43 +119,9 @@ class CpcaRelightModel : public RelightModel {
 
   nlohmann::ordered_json add_environment(const EnvImage& env, double intensity,
                                          RelightAccum& acc) const override {
-    const size_t N = m_.grid.size(), F = size_t(m_.functions()), C = size_t(m_.clusters);
-    const Image& img = env.image;
-    const int nc = img.nch();
-    const bool grey = nc < 3;
-    // Splat: e[l·3 + ch] = Σ_pixels E_ch ΔΩ weight(l), rows in parallel, summed in row order.
-    std::vector<double> rows(size_t(img.height) * N * 3, 0.0);
-    parallel_blocks(size_t(img.height), 1, [&](size_t y0, size_t y1) {
-      for (size_t y = y0; y < y1; ++y) {
-        double* e = &rows[y * N * 3];
-        for (int x = 0; x < img.width; ++x) {
-          const EnvPixel ep = env_pixel(env.layout, x, int(y), img.width, img.height);
-          const GridTaps tp = interp_.taps(ep.dir);
-          const float* px = img.px(x, int(y));
-          for (int k = 0; k < 4; ++k) {
-            if (tp.weight[k] == 0.0f) continue;
-            const double w = double(tp.weight[k]) * ep.solid_angle;
-            for (int c = 0; c < 3; ++c) e[tp.index[k] * 3 + size_t(c)] += w * px[grey ? 0 : c];
-          }
-        }
-      }
-    });
-    std::vector<double> e(N * 3, 0.0);
-    for (size_t y = 0; y < size_t(img.height); ++y)
-      for (size_t i = 0; i < N * 3; ++i) e[i] += rows[y * N * 3 + i];
-    // Per cluster, function and channel: (intensity/π) Σ_l e_l B(L_l).
-    std::vector<float> E(C * F * 3, 0.0f);
-    const double s = intensity / std::numbers::pi;
-    parallel_blocks(C, 16, [&](size_t c0, size_t c1) {
-      for (size_t c = c0; c < c1; ++c)
-        for (size_t j = 0; j < F; ++j)
-          for (int ch = 0; ch < 3; ++ch) {
-            double v = 0;
-            for (size_t l = 0; l < N; ++l)
-              v += e[l * 3 + size_t(ch)] * m_.function_row(uint32_t(c), l)[j];
-            E[(c * F + j) * 3 + size_t(ch)] = float(v * s);
-          }
-    });
+    const size_t F = size_t(m_.functions());
+    double total[3] = {0, 0, 0};
+    const std::vector<float> E = cpca_env_weights(m_, env, intensity, total);
     for_pixels(acc, [&](size_t p, float out[3]) {
       const float* Ec = &E[size_t(m_.cluster[p]) * F * 3];
       const float* w = &m_.coeffs[p * size_t(m_.terms)];
@@ -165,9 +131,6 @@ class CpcaRelightModel : public RelightModel {
         out[ch] = m_.colour[p * 3 + size_t(ch)] * v;
       }
     });
-    double total[3] = {0, 0, 0};
-    for (size_t l = 0; l < N; ++l)
-      for (int c = 0; c < 3; ++c) total[c] += e[l * 3 + size_t(c)];
     return {{"projection", "radiance splatted onto the grid lights by the interpolation taps"},
             {"irradiance_integral", {total[0], total[1], total[2]}}};
   }
@@ -203,6 +166,54 @@ class CpcaRelightModel : public RelightModel {
 };
 
 }  // namespace
+
+std::vector<float> cpca_env_weights(const CpcaModel& m, const EnvImage& env, double intensity,
+                                    double irradiance[3]) {
+  const GridInterpolator interp(m.grid);
+  const size_t N = m.grid.size(), F = size_t(m.functions()), C = size_t(m.clusters);
+  const Image& img = env.image;
+  const int nc = img.nch();
+  const bool grey = nc < 3;
+  // Splat: e[l·3 + ch] = Σ_pixels E_ch ΔΩ weight(l), rows in parallel, summed in row order.
+  std::vector<double> rows(size_t(img.height) * N * 3, 0.0);
+  parallel_blocks(size_t(img.height), 1, [&](size_t y0, size_t y1) {
+    for (size_t y = y0; y < y1; ++y) {
+      double* e = &rows[y * N * 3];
+      for (int x = 0; x < img.width; ++x) {
+        const EnvPixel ep = env_pixel(env.layout, x, int(y), img.width, img.height);
+        const GridTaps tp = interp.taps(ep.dir);
+        const float* px = img.px(x, int(y));
+        for (int k = 0; k < 4; ++k) {
+          if (tp.weight[k] == 0.0f) continue;
+          const double w = double(tp.weight[k]) * ep.solid_angle;
+          for (int c = 0; c < 3; ++c) e[tp.index[k] * 3 + size_t(c)] += w * px[grey ? 0 : c];
+        }
+      }
+    }
+  });
+  std::vector<double> e(N * 3, 0.0);
+  for (size_t y = 0; y < size_t(img.height); ++y)
+    for (size_t i = 0; i < N * 3; ++i) e[i] += rows[y * N * 3 + i];
+  // Per cluster, function and channel: (intensity/π) Σ_l e_l B(L_l).
+  std::vector<float> E(C * F * 3, 0.0f);
+  const double s = intensity / std::numbers::pi;
+  parallel_blocks(C, 16, [&](size_t c0, size_t c1) {
+    for (size_t c = c0; c < c1; ++c)
+      for (size_t j = 0; j < F; ++j)
+        for (int ch = 0; ch < 3; ++ch) {
+          double v = 0;
+          for (size_t l = 0; l < N; ++l)
+            v += e[l * 3 + size_t(ch)] * m.function_row(uint32_t(c), l)[j];
+          E[(c * F + j) * 3 + size_t(ch)] = float(v * s);
+        }
+  });
+  if (irradiance) {
+    irradiance[0] = irradiance[1] = irradiance[2] = 0;
+    for (size_t l = 0; l < N; ++l)
+      for (int c = 0; c < 3; ++c) irradiance[c] += e[l * 3 + size_t(c)];
+  }
+  return E;
+}
 
 std::unique_ptr<RelightModel> make_model(CpcaModel model) {
   return std::make_unique<CpcaRelightModel>(std::move(model));

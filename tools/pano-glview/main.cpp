@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
   cli.app.add_option("maps", o.maps_dir, "Model folder (SH or CPCA): OUT/pack or OUT/fit")
       ->required();
   cli.app.add_option("--lights", o.lights_file, "Light list JSON (DESIGN.md)")->required();
+  cli.app.add_option("--env", o.env_file,
+                     "Environment (OpenEXR envmap or equirect image, as pano-relight --env): one "
+                     "frame after the lights (modern path); --verify compares it with DIR/env.exr");
   cli.app.add_option("--ycube", o.ycube_dir,
                      "Y_i cube-maps folder from pano-ycube (seed path; empty = generate them)");
   cli.app.add_option("--verify", o.verify_dir,
@@ -49,8 +52,8 @@ int main(int argc, char** argv) {
     o.path = pano::gl::parse_render_path(path);
     o.cpca.directional = pano::gl::parse_cpca_directional(cpca_dir);
     o.cpca.layout = pano::gl::parse_cpca_layout(cpca_layout);
-    const bool headless =
-        o.bench || !o.verify_dir.empty() || !o.screenshot.empty() || !pano::gl::display_available();
+    const bool headless = o.bench || !o.verify_dir.empty() || !o.screenshot.empty() ||
+                          !o.env_file.empty() || !pano::gl::display_available();
     if (headless)
       pano::gl::run_headless(o, cli.tool(), [](const std::string& line) {
         std::printf("%s\n", line.c_str());

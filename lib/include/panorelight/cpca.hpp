@@ -61,6 +61,7 @@
 #include <string>
 #include <vector>
 
+#include "panorelight/envmap.hpp"
 #include "panorelight/lightgrid.hpp"
 #include "panorelight/panorama.hpp"
 
@@ -139,6 +140,14 @@ nlohmann::ordered_json fit_cpca(const std::string& tiles_dir, const std::string&
 nlohmann::ordered_json fit_cpca_stream(const std::string& bake_dir, const std::string& out_dir,
                                        const CpcaOptions& opt, const std::string& tool,
                                        Progress* progress = nullptr);
+
+// An environment's weights for a CPCA model: E[(c·(t+1) + j)·3 + ch] = (intensity/π)
+// Σ_l e_l,ch B_{c,j}(L_l), e the environment splatted onto the grid lights by the
+// interpolation taps (cpca_relight.cpp); a pixel's value is a'(p)·(Σ_j w_j E_{c,j} + E_{c,t}).
+// The CPU relighter and the GL one (gl/cpca_gl.hpp) both use it. irradiance (3 values, when
+// given): Σ_l e_l per channel.
+std::vector<float> cpca_env_weights(const CpcaModel& m, const EnvImage& env, double intensity,
+                                    double irradiance[3] = nullptr);
 
 // Reads OUT/fit of a cpca fit (checks channels, sizes, hashes, cluster ids). Throws BadInput.
 CpcaModel load_cpca_fit(const std::string& fit_dir);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "panorelight/error.hpp"
 #include "panorelight/gl/context.hpp"
@@ -92,7 +93,9 @@ layout(binding = 3) uniform sampler2DArray uFunc;
 layout(binding = 4) uniform sampler2D uPoints;
 layout(binding = 5) uniform sampler2D uEmissive;
 layout(std430, binding = 0) readonly buffer DirValues { float uDirB[]; };
-uniform int uMode;  // 0 directional from the buffer, 1 directional lookups at uST, 2 point
+layout(std430, binding = 1) readonly buffer EnvValues { float uEnvE[]; };  // cpca_env_weights
+uniform int uMode;  // 0 directional from the buffer, 1 directional lookups at uST, 2 point,
+                    // 3 environment (per cluster, function and channel, no lookups)
 uniform vec2 uST;
 uniform int uT;     // terms used
 uniform float uColourScale;
@@ -131,6 +134,14 @@ void main() {
       int j = 4 * i + k;
       if (j < T) w[j] = j < uT ? q[k] : 0.0;
     }
+  }
+  if (uMode == 3) {  // as cpca_relight.cpp: offset first, then the terms in order
+    int b = c * (T + 1);
+    vec3 v3 = vec3(uEnvE[(b + T) * 3], uEnvE[(b + T) * 3 + 1], uEnvE[(b + T) * 3 + 2]);
+    for (int j = 0; j < T; ++j)
+      v3 += w[j] * vec3(uEnvE[(b + j) * 3], uEnvE[(b + j) * 3 + 1], uEnvE[(b + j) * 3 + 2]);
+    oColor = vec4(uColourScale * texelFetch(uColour, p, 0).rgb * v3 + em, 1.0);
+    return;
   }
   float s = 1.0;
   vec2 st = uST;
@@ -196,7 +207,7 @@ struct CpcaPass::Impl {
   std::vector<float> basis;  // CpcaModel::basis
   std::unique_ptr<GridInterpolator> interp;
   float colour_scale = 1.0f;
-  Name cluster, coeffs, colour, funcs, dir_buffer, prog;
+  Name cluster, coeffs, colour, funcs, dir_buffer, env_buffer, prog;
   std::vector<float> dir_values;  // C·F, per frame
 
   GLint loc(const char* name) const { return glGetUniformLocation(prog.id(), name); }
@@ -378,6 +389,10 @@ CpcaPass::CpcaPass(const CpcaModel& m, const CpcaGlOptions& o) : impl_(std::make
     s.dir_buffer = Name(id, [](GLuint n) { glDeleteBuffers(1, &n); });
     glNamedBufferStorage(id, GLsizeiptr(s.dir_values.size() * sizeof(float)), nullptr,
                          GL_DYNAMIC_STORAGE_BIT);
+    glCreateBuffers(1, &id);
+    s.env_buffer = Name(id, [](GLuint n) { glDeleteBuffers(1, &n); });
+    glNamedBufferStorage(id, GLsizeiptr(s.dir_values.size() * 3 * sizeof(float)), nullptr,
+                         GL_DYNAMIC_STORAGE_BIT);
   }
   check_gl("CPCA upload");
   std::string body = kCpcaFs;
@@ -457,6 +472,26 @@ void CpcaPass::draw(const Light& light, GLuint points, GLuint emissive, int term
   glBindTextureUnit(4, points);
   glBindTextureUnit(5, emissive);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, s.dir_buffer.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+}
+
+void CpcaPass::draw_environment(const std::vector<float>& E, GLuint emissive, int terms_used) {
+  Impl& s = *impl_;
+  if (E.size() != s.dir_values.size() * 3)
+    throw std::invalid_argument("CpcaPass::draw_environment: weights of another model");
+  const GLuint prog = s.prog.id();
+  const int tu = (terms_used <= 0 || terms_used > s.t) ? s.t : terms_used;
+  glProgramUniform1i(prog, s.loc("uT"), tu);
+  glProgramUniform1f(prog, s.loc("uColourScale"), s.colour_scale);
+  glProgramUniform1i(prog, s.loc("uMode"), 3);
+  glNamedBufferSubData(s.env_buffer.id(), 0, GLsizeiptr(E.size() * sizeof(float)), E.data());
+  glDisable(GL_BLEND);
+  glUseProgram(prog);
+  glBindTextureUnit(0, s.cluster.id());
+  glBindTextureUnit(1, s.coeffs.id());
+  glBindTextureUnit(2, s.colour.id());
+  glBindTextureUnit(5, emissive);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, s.env_buffer.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);
 }
 

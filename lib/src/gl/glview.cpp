@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "panorelight/envmap.hpp"
 #include "panorelight/error.hpp"
 #include "panorelight/fsutil.hpp"
 #include "panorelight/gl/context.hpp"
@@ -37,7 +38,8 @@ RelightInputs GlviewData::inputs() const {
 GlviewData load_glview_data(const GlviewOptions& o, bool need_seed) {
   GlviewData d;
   d.lights = read_lights(o.lights_file);
-  if (d.lights.empty() && !o.bench) throw_input(o.lights_file, "the light list is empty");
+  if (d.lights.empty() && !o.bench && o.env_file.empty())
+    throw_input(o.lights_file, "the light list is empty (and no --env)");
   d.lights_hash = hash_file(o.lights_file);
   std::error_code ec;
   if (!fs::is_directory(o.maps_dir, ec))
@@ -112,18 +114,20 @@ void write_screenshot(const std::string& path, Image frame, const GlviewOptions&
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
-  frame.meta = json{{"provenance", provenance_json(tool)},
-                    {"conventions", conventions_json()},
-                    {"params",
-                     {{"path", render_path_name(o.path)},
-                      {"light", lights_to_json({d.lights.front()})["lights"][0]},
-                      {"basis", d.basis},
-                      {"k", d.k()}}},
-                    {"inputs",
-                     {{"maps", o.maps_dir},
-                      {"maps_source", d.source()},
-                      {"bake_hash", d.bake_hash()},
-                      {"lights_hash", d.lights_hash}}}};
+  frame.meta =
+      json{{"provenance", provenance_json(tool)},
+           {"conventions", conventions_json()},
+           {"params",
+            {{"path", render_path_name(o.path)},
+             {"light", d.lights.empty() ? json{{"type", "environment"}, {"file", o.env_file}}
+                                        : lights_to_json({d.lights.front()})["lights"][0]},
+             {"basis", d.basis},
+             {"k", d.k()}}},
+           {"inputs",
+            {{"maps", o.maps_dir},
+             {"maps_source", d.source()},
+             {"bake_hash", d.bake_hash()},
+             {"lights_hash", d.lights_hash}}}};
   if (ext == ".exr")
     write_image(path, frame, WriteOptions{PixelType::Float});
   else if (ext == ".png")
@@ -145,6 +149,8 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
     std::error_code ec;
     if (!fs::is_directory(o.verify_dir, ec)) throw_io(o.verify_dir, "no such folder");
   }
+  if (!o.env_file.empty() && o.path == RenderPath::Seed)
+    throw_usage("--env relights on the modern path only (the seed's passes are per light)");
   const bool need_seed = o.path == RenderPath::Seed || o.bench;
   GlviewData d = load_glview_data(o, need_seed);
   // GL relights point lights with the seed's model (the tile at L = S − P): a reference made
@@ -179,6 +185,32 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
   size_t worst_frame = 0;
   double worst_ratio = -1;
   const bool frames = !o.verify_dir.empty() || !o.screenshot.empty() || !o.bench;
+  // Compares frame `i` with `ref_file` at tolerance tol(peak of the reference).
+  auto verify = [&](json& line, const Image& frame, size_t i, const std::string& ref_file,
+                    const std::function<double(double)>& tol_of) {
+    Image ref = read_image(ref_file);
+    const double peak = image_peak(ref);
+    const double tol = o.tolerance > 0 ? o.tolerance * peak : tol_of(peak);
+    FrameCheck c = compare_frame(frame, ref, tol, ref_file);
+    line["verify"] = {{"reference", ref_file},
+                      {"ok", c.ok},
+                      {"tolerance", c.tolerance},
+                      {"max_error", c.max_error},
+                      {"rmse", c.rmse},
+                      {"ref_peak", c.peak},
+                      {"worst_pixel", {c.x, c.y}},
+                      {"worst_channel", std::string(1, "RGB"[c.channel])},
+                      {"gl_value", c.gl_value},
+                      {"ref_value", c.ref_value}};
+    const double ratio = c.max_error / std::max(c.tolerance, 1e-300);
+    if (!c.ok) all_ok = false;
+    if (ratio > worst_ratio) {  // a failing frame has ratio > 1
+      worst_ratio = ratio;
+      worst = c;
+      worst_file = ref_file;
+      worst_frame = i;
+    }
+  };
   for (size_t i = 0; frames && i < d.lights.size(); ++i) {
     const Light& L = d.lights[i];
     r.render(o.path, L);
@@ -188,37 +220,56 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
               {"light", type_name(L.type)},
               {"peak", image_peak(frame)}};
     if (!o.verify_dir.empty()) {
-      const std::string ref_file = verify_reference_path(o.verify_dir, i);
-      Image ref = read_image(ref_file);
-      const double peak = image_peak(ref);
       const Image* pts = d.has_points ? &d.points : nullptr;
-      const double tol = o.tolerance > 0 ? o.tolerance * peak
-                         : r.cpca()
-                             ? cpca_frame_tolerance(d.cpca, L, peak, r.cpca()->filters(L), pts)
-                             : frame_tolerance(o.path, L, peak, d.has_seed ? &d.seed : nullptr,
-                                               d.has_seed ? &d.cubes : nullptr, pts);
-      FrameCheck c = compare_frame(frame, ref, tol, ref_file);
-      line["verify"] = {{"reference", ref_file},
-                        {"ok", c.ok},
-                        {"tolerance", c.tolerance},
-                        {"max_error", c.max_error},
-                        {"rmse", c.rmse},
-                        {"ref_peak", c.peak},
-                        {"worst_pixel", {c.x, c.y}},
-                        {"worst_channel", std::string(1, "RGB"[c.channel])},
-                        {"gl_value", c.gl_value},
-                        {"ref_value", c.ref_value}};
-      const double ratio = c.max_error / std::max(c.tolerance, 1e-300);
-      if (!c.ok) all_ok = false;
-      if (ratio > worst_ratio) {  // a failing frame has ratio > 1
-        worst_ratio = ratio;
-        worst = c;
-        worst_file = ref_file;
-        worst_frame = i;
-      }
+      verify(line, frame, i, verify_reference_path(o.verify_dir, i), [&](double peak) {
+        return r.cpca() ? cpca_frame_tolerance(d.cpca, L, peak, r.cpca()->filters(L), pts)
+                        : frame_tolerance(o.path, L, peak, d.has_seed ? &d.seed : nullptr,
+                                          d.has_seed ? &d.cubes : nullptr, pts);
+      });
     }
     if (i == 0 && !o.screenshot.empty()) write_screenshot(o.screenshot, frame, o, d, tool);
     out(line.dump());
+  }
+  // The environment (--env): one frame after the lights, verified against DIR/env.exr
+  // (pano-relight --env's image) at the modern path's tolerance (no texture filtering).
+  std::vector<float> env_w;
+  if (!o.env_file.empty()) {
+    const EnvImage env = read_env_image(o.env_file);
+    env_w = r.environment_weights(env, 1.0);
+  }
+  if (frames && !env_w.empty()) {
+    const size_t i = d.lights.size();
+    r.render_environment(o.path, env_w);
+    Image frame = r.read_frame();
+    json line{{"frame", i},
+              {"path", render_path_name(o.path)},
+              {"light", "environment"},
+              {"env", o.env_file},
+              {"peak", image_peak(frame)}};
+    if (!o.verify_dir.empty())
+      verify(line, frame, i, path_join(o.verify_dir, "env.exr"), [&](double peak) {
+        return frame_tolerance(RenderPath::Modern, Light{}, peak, nullptr, nullptr, nullptr);
+      });
+    if (i == 0 && !o.screenshot.empty()) write_screenshot(o.screenshot, frame, o, d, tool);
+    out(line.dump());
+  }
+  if (o.bench && !env_w.empty()) {
+    int n = o.bench_frames;
+    if (n <= 0)
+      n = int(std::clamp(1.0 / std::max(r.time_environment(env_w, 3), 1e-6), 10.0, 2000.0));
+    const double spf = r.time_environment(env_w, n);
+    out(json{{"bench", "glview"},
+             {"basis", r.basis()},
+             {"path", "modern"},
+             {"light", "environment"},
+             {"width", r.width()},
+             {"height", r.height()},
+             {"k", r.k()},
+             {"frames", n},
+             {"ms_per_frame", spf * 1e3},
+             {"fps", 1.0 / spf},
+             {"renderer", renderer}}
+            .dump());
   }
   if (o.bench) {
     for (RenderPath p : {RenderPath::Modern, RenderPath::Seed}) {

@@ -5,7 +5,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
+#include "panorelight/cpca.hpp"
+#include "panorelight/envmap.hpp"
 #include "panorelight/error.hpp"
 #include "panorelight/gl/context.hpp"
 #include "panorelight/gl/light_glsl.hpp"
@@ -33,6 +36,8 @@ layout(binding = 2) uniform sampler2D uEmissive;
 uniform int uK;
 uniform int uPoint;          // 0 directional, 1 point
 uniform float uYdir[SH_K];   // Y_i(L0), directional
+uniform int uEnv;            // 1: an environment's weights uWenv (E_i/π · intensity per channel)
+uniform vec3 uWenv[SH_K];
 uniform vec3 uColor;         // colour
 uniform float uIntensity;
 uniform vec3 uLightPos;
@@ -55,6 +60,10 @@ void main() {
     }
   }
   vec3 sum = vec3(0.0);
+  if (uEnv != 0) {
+@ENVACCUM@    oColor = vec4(sum + texelFetch(uEmissive, p, 0).rgb, 1.0);
+    return;
+  }
 @ACCUM@  oColor = vec4(sum * uColor * s + texelFetch(uEmissive, p, 0).rgb, 1.0);
 }
 )";
@@ -121,6 +130,7 @@ struct Relighter::Impl {
   Name seed_prog, emissive_prog;
   // cpca
   std::unique_ptr<CpcaPass> cpca;
+  const CpcaModel* cpca_model = nullptr;  // RelightInputs::cpca, for environment weights
 };
 
 Relighter::Relighter(const RelightInputs& in) : impl_(std::make_unique<Impl>()) {
@@ -166,6 +176,7 @@ Relighter::Relighter(const RelightInputs& in) : impl_(std::make_unique<Impl>()) 
   }
   if (in.cpca) {
     m.cpca = std::make_unique<CpcaPass>(*in.cpca, in.cpca_options);
+    m.cpca_model = in.cpca;
     m.modern = true;
   }
   if (!in.cpca && maps.coeffs.size() == np * m.k * 3) {
@@ -187,7 +198,12 @@ Relighter::Relighter(const RelightInputs& in) : impl_(std::make_unique<Impl>()) 
     for (int i = 0; i < m.k; ++i)
       accum += fmt::format(
           "  if (uK > {0}) sum += texelFetch(uMaps, ivec3(p, {0}), 0).rgb * Y[{0}];\n", i);
+    std::string env_accum;
+    for (int i = 0; i < m.k; ++i)
+      env_accum += fmt::format(
+          "    if (uK > {0}) sum += texelFetch(uMaps, ivec3(p, {0}), 0).rgb * uWenv[{0}];\n", i);
     std::string body = kModernFs;
+    body.replace(body.find("@ENVACCUM@"), 10, env_accum);
     body.replace(body.find("@ACCUM@"), 7, accum);
     std::string fs = "#version 450 core\n" + sh_glsl(m.k) + falloff_glsl() + body;
     m.modern_prog = make_program(fullscreen_vs(), fs, "modern relight");
@@ -281,6 +297,7 @@ void Relighter::render(RenderPath path, const Light& light, int k_used) {
     const Name& prog = m.modern_prog;
     set_light_uniforms(prog.id(), light);
     glProgramUniform1i(prog.id(), loc(prog, "uK"), k);
+    glProgramUniform1i(prog.id(), loc(prog, "uEnv"), 0);
     if (light.type == LightType::Directional) {
       double y[kMaxCoeffs];
       float yf[kMaxCoeffs];
@@ -324,6 +341,54 @@ void Relighter::render(RenderPath path, const Light& light, int k_used) {
   }
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
   check_gl("relight render");
+}
+
+std::vector<float> Relighter::environment_weights(const EnvImage& env, double intensity) const {
+  const Impl& m = *impl_;
+  if (m.cpca_model) return cpca_env_weights(*m.cpca_model, env, intensity);
+  std::vector<float> w = env_weights(project_env(env, m.k));
+  if (intensity != 1.0)  // as model.cpp's SH add_environment
+    for (float& x : w) x = float(double(x) * intensity);
+  return w;
+}
+
+void Relighter::render_environment(RenderPath path, const std::vector<float>& weights, int k_used) {
+  Impl& m = *impl_;
+  if (path != RenderPath::Modern)
+    throw_usage("the seed path relights directional and point lights only, not environments");
+  if (!has_path(path)) throw_usage("the {} path has no inputs loaded", render_path_name(path));
+  const int k = (k_used <= 0 || k_used > m.k) ? m.k : k_used;
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.target.fbo.id());
+  glViewport(0, 0, m.w, m.h);
+  glBindVertexArray(m.vao.id());
+  if (m.cpca) {
+    m.cpca->draw_environment(weights, m.emissive.id(), k);
+  } else {
+    if (weights.size() != size_t(m.k) * 3)
+      throw std::invalid_argument("Relighter::render_environment: weights of another k");
+    glDisable(GL_BLEND);
+    const Name& prog = m.modern_prog;
+    glProgramUniform1i(prog.id(), loc(prog, "uK"), k);
+    glProgramUniform1i(prog.id(), loc(prog, "uEnv"), 1);
+    glProgramUniform3fv(prog.id(), loc(prog, "uWenv"), m.k, weights.data());
+    glUseProgram(prog.id());
+    glBindTextureUnit(0, m.maps_array.id());
+    glBindTextureUnit(2, m.emissive.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  check_gl("relight environment");
+}
+
+double Relighter::time_environment(const std::vector<float>& weights, int frames) {
+  if (frames < 1) frames = 1;
+  render_environment(RenderPath::Modern, weights);
+  glFinish();
+  auto t0 = std::chrono::steady_clock::now();
+  for (int f = 0; f < frames; ++f) render_environment(RenderPath::Modern, weights);
+  glFinish();
+  auto t1 = std::chrono::steady_clock::now();
+  return std::chrono::duration<double>(t1 - t0).count() / frames;
 }
 
 Image Relighter::read_frame() const {

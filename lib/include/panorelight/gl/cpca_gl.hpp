@@ -22,6 +22,8 @@
 //                  (s, t) = (φ/2π, θ/π) is grid_interp.hpp's bilinear rule (hemi-latlong:
 //                  t = θ'/π, θ' = acos(2cosθ − 1), evaluated as 2·atan(√(1−z), √z) with
 //                  1 − z = (x² + y²)/(1 + z), stable near the zenith; z < 0: t = 1).
+// Environment: the CPU computes cpca_env_weights once per environment (cpca.hpp); the pass
+//   reads C·(t+1)·3 floats from a second storage buffer, t + 1 multiply-adds per channel.
 // Light directions in the shader: φ = atan(y, x) (0 when x = y = 0, as atan2 gives on the
 // CPU), θ = atan(|(x, y)|, z); GL_REPEAT makes φ in (−π, π] the same as [0, 2π).
 //
@@ -85,6 +87,10 @@ class CpcaPass {
   // Draws one frame into the bound framebuffer (viewport set by the caller). `points` (RGBA32F
   // P.X P.Y P.Z A, 0 for directional only) and `emissive` (RGB) are texture names.
   void draw(const Light& light, GLuint points, GLuint emissive, int terms_used = 0);
+  // Draws an environment from its weights (cpca.hpp cpca_env_weights: C·(t+1)·3 floats, per
+  // cluster, function and channel): a'(p)·(E_{c,t} + Σ_j w_j E_{c,j}) + emissive, in the CPU
+  // relighter's order; no texture lookups.
+  void draw_environment(const std::vector<float>& E, GLuint emissive, int terms_used = 0);
   const CpcaGlLayout& layout() const;
   int terms() const;
   CpcaDirectional directional() const;

@@ -22,6 +22,9 @@
 // --verify DIR compares frame i to DIR/NNNN.exr (verify.hpp tolerances; --tolerance X
 // replaces them by X·peak); a disagreement throws Error Verify (exit 4) naming the worst
 // frame's reference, with its worst pixel, values and error.
+// --env FILE adds one environment frame after the lights (modern path, Relighter::
+// render_environment), {"light": "environment"}; --verify compares it with DIR/env.exr (what
+// pano-relight --env FILE writes) at the modern tolerance; --bench times it too.
 // --screenshot FILE writes frame 0: .exr (float R G B, linear, pano:* metadata) or .png
 // (8-bit sRGB preview).
 #pragma once
@@ -38,6 +41,7 @@ struct GlviewOptions {
   std::string maps_dir;
   std::string ycube_dir;  // "" = generate the Y_i cube-maps
   std::string lights_file;
+  std::string env_file;  // --env: an environment frame after the lights (envmap.hpp)
   std::string verify_dir;
   std::string screenshot;
   bool bench = false;

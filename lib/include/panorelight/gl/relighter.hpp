@@ -18,11 +18,15 @@
 //   The emissive pass comes first and overwrites (no clear needed).
 // `cpca`: a CPCA model (cpca.hpp) instead of SH maps, on the modern path only (gl/cpca_gl.hpp:
 //   one pass, the functions as filtered light-direction textures); the seed path is SH's.
+// Environment (render_environment, modern path): SH I_c = Σ_i C_ic w_ic + emissive_c with
+//   w = E_ic/π · intensity (the environment's SH projection, envmap.hpp env_weights) as
+//   uniforms; CPCA from cpca_env_weights (gl/cpca_gl.hpp).
 // `k_used` ≤ k renders with the first k_used coefficients (CPCA: terms) (the window's k key).
 #pragma once
 #include <memory>
 #include <string>
 
+#include "panorelight/envmap.hpp"
 #include "panorelight/gl/cpca_gl.hpp"
 #include "panorelight/gl/glutil.hpp"
 #include "panorelight/gl/seed_inputs.hpp"
@@ -64,6 +68,16 @@ class Relighter {
   // Renders one frame into the target (not waiting for it). Throws Error BadInput for a point
   // light without an intersection map, Usage for a path that was not uploaded.
   void render(RenderPath path, const Light& light, int k_used = 0);
+  // An environment's weights for this model, computed once on the CPU as the CPU relighter
+  // does (SH: env_weights(project_env(env, k)) · intensity, envmap.hpp; CPCA:
+  // cpca_env_weights). The model (RelightInputs' maps or cpca) must outlive the Relighter.
+  std::vector<float> environment_weights(const EnvImage& env, double intensity) const;
+  // Renders an environment frame from its weights: modern path only (the seed's passes are
+  // per light; Error Usage for seed). SH: Σ_i C_i(p) w_i + emissive; CPCA:
+  // CpcaPass::draw_environment.
+  void render_environment(RenderPath path, const std::vector<float>& weights, int k_used = 0);
+  // Seconds per environment frame (modern path), as time_frames.
+  double time_environment(const std::vector<float>& weights, int frames);
   // Reads the last frame back (R G B, image order).
   Image read_frame() const;
   // The target's colour texture (RGBA32F), e.g. for a window to display.
