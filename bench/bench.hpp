@@ -31,6 +31,10 @@ bool add(const std::string& group, Fn fn);
 // caches, on all threads (the best of several runs).
 double memory_read_bandwidth(int threads = 0);
 
+// Single-precision FMA peak in flop/s: independent AVX2 FMA chains in registers on all
+// threads (the best of several runs); the compute limit of a kernel that is not memory-bound.
+double fma_peak_flops();
+
 // Wall time of fn in seconds (best of `reps`).
 double time_best(int reps, const std::function<void()>& fn);
 

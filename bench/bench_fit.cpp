@@ -5,9 +5,10 @@
 //                     threads, to half: the same bytes, no transpose, no write), the rate any
 //                     rebin of these files is bound by; memory bandwidth and peak RSS in the
 //                     note.
-//   fit.project       tile bytes read per second by the SH projection (k = 16, all threads,
-//                     tiles from the page cache: read_tile_raw + project_pixels) against
-//                     memory_read_bandwidth() in the same run; goal ratio >= 0.5.
+//   fit.project       flop/s of the SH projection (k = 16, all threads, tiles from the page
+//                     cache: read_tile_raw + project_pixels; 2·k·3 flops per tile sample)
+//                     against fma_peak_flops() in the same run (16 flops per byte: the kernel
+//                     is compute-bound); goal ratio >= 0.5; bytes/s and bandwidth in the note.
 // Workload: the seed's 1024x256 panorama x 512 lights (latlong:16x32), synthetic values;
 // --quick: 256x64 x 128 lights (latlong:8x16).
 #include <fcntl.h>
@@ -192,14 +193,17 @@ const bool reg = add("fit", [](const Context& c) {
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
   double cpu = double(c1.tv_sec - c0.tv_sec) + 1e-9 * double(c1.tv_nsec - c0.tv_nsec);
   double tile_bytes = bytes - double(TileLayout::kHeaderBytes);
+  // The kernel does 2·k·3 flops per tile sample (one FMA per coefficient and channel) on 6
+  // bytes: 16 flops per byte, compute-bound, so its limit is the FMA peak, not the bandwidth.
+  const double flops = 2.0 * 16 * 3 * double(L.lights) * W * H;
+  const double peak = fma_peak_flops();
   figs.push_back(
-      {"fit.project", tile_bytes / t, bw, "bytes/s",
-       fmt::format("k=16 over {:.0f} MiB of half tiles ({}x{} x {} lights) in {:.3f} "
-                   "s, {:.1f} GFLOP/s; page cache; {:.2f} CPU s = {:.3g} bytes per "
-                   "CPU-second ({} threads: {:.3g} bytes/s if idle)",
-                   tile_bytes / 1048576.0, W, H, L.lights, t,
-                   2.0 * 16 * 3 * double(L.lights) * W * H / t * 1e-9, cpu, tile_bytes / cpu,
-                   thread_count(), tile_bytes / cpu * thread_count())});
+      {"fit.project", flops / t, peak, "flop/s",
+       fmt::format("k=16 over {:.0f} MiB of half tiles ({}x{} x {} lights) in {:.3f} s "
+                   "({:.3g} bytes/s; memory read {:.3g} bytes/s); limit = the FMA peak of the "
+                   "same run; page cache; {:.2f} CPU s ({} threads: {:.3g} flop/s if idle)",
+                   tile_bytes / 1048576.0, W, H, L.lights, t, tile_bytes / t, bw, cpu,
+                   thread_count(), flops / cpu * thread_count())});
   return figs;
 });
 

@@ -60,11 +60,41 @@ double memory_read_bandwidth(int threads) {
   return double(n * sizeof(float)) / t;
 }
 
+double fma_peak_flops() {
+  // Per thread 12 independent chains of 8-wide FMAs (more than latency × throughput of two
+  // FMA ports, 4 × 2), in registers: no memory traffic. 2 flops per lane per FMA.
+  const size_t blocks = size_t(thread_count()) * 4;
+  const int iters = 1 << 22;
+  std::vector<float> out(blocks, 0.0f);
+  double t = time_best(3, [&] {
+    parallel_blocks(blocks, 1, [&](size_t lo, size_t hi) {
+      for (size_t b = lo; b < hi; ++b) {
+        const __m256 m = _mm256_set1_ps(0.999999f), a = _mm256_set1_ps(1e-7f);
+        __m256 x[12];
+        for (int k = 0; k < 12; ++k) x[k] = _mm256_set1_ps(float(k + b));
+        for (int i = 0; i < iters; ++i)
+          for (int k = 0; k < 12; ++k) x[k] = _mm256_fmadd_ps(x[k], m, a);
+        __m256 s = x[0];
+        for (int k = 1; k < 12; ++k) s = _mm256_add_ps(s, x[k]);
+        float tmp[8];
+        _mm256_storeu_ps(tmp, s);
+        out[b] = tmp[0] + tmp[7];
+      }
+    });
+  });
+  volatile float sink = out[0];
+  (void)sink;
+  return double(blocks) * iters * 12 * 8 * 2 / t;
+}
+
 namespace {
-// The limit itself, reported so every run shows what the machine does.
+// The limits themselves, reported so every run shows what the machine does.
 const bool reg = add("memory", [](const Context& c) {
   double bw = memory_read_bandwidth(c.threads);
-  return std::vector<Figure>{{"memory.read", bw, bw, "bytes/s", "1 GiB AVX2 sum, all threads"}};
+  double fl = fma_peak_flops();
+  return std::vector<Figure>{{"memory.read", bw, bw, "bytes/s", "1 GiB AVX2 sum, all threads"},
+                             {"cpu.fma", fl, fl, "flop/s",
+                              "8-wide FMA chains in registers, all threads (fma_peak_flops)"}};
 });
 }  // namespace
 
