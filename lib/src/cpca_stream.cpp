@@ -44,14 +44,16 @@ std::string default_cluster_grid(const LightGrid& g) {
   return fmt::format("latlong:{}x{}", std::min(g.n_theta, 16), std::min(g.n_phi, 32));
 }
 
-// Renders grid lights [0, n) of `grid` in batches; fn(l, rgb) for each, in light order.
-void render_lights(
-    const BakeReplay& rp, const LightGrid& grid, Progress* bar,
-    const std::function<void(size_t, size_t, std::vector<std::vector<float>>&)>& fn) {
+// Renders grid lights [0, n) of `grid` in batches; fn(first, count, images) per batch, in
+// light order. Adds the seconds spent rendering to *render_seconds when given.
+void render_lights(const BakeReplay& rp, const LightGrid& grid, Progress* bar,
+                   const std::function<void(size_t, size_t, std::vector<std::vector<float>>&)>& fn,
+                   double* render_seconds = nullptr) {
   const size_t P = rp.baker->primary().count, n = grid.size();
   std::vector<std::vector<float>> img(kBatch, std::vector<float>(P * 3));
   for (size_t b0 = 0; b0 < n; b0 += kBatch) {
     const size_t nb = std::min(kBatch, n - b0);
+    const auto t0 = std::chrono::steady_clock::now();
     tbb::parallel_for(size_t(0), nb, [&](size_t i) {
       Light l;
       l.type = LightType::Directional;
@@ -59,6 +61,9 @@ void render_lights(
       rp.baker->render(l, img[i].data());
       round_to_half(img[i].data(), P * 3);
     });
+    if (render_seconds)
+      *render_seconds +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     fn(b0, nb, img);
     if (bar) bar->advance(nb);
   }
@@ -164,7 +169,9 @@ json fit_cpca_stream(const std::string& bake_dir, const std::string& out_dir,
   const int C = k.C;
 
   FitResult f;
-  double seconds_dense = 0;
+  double seconds_dense = 0, seconds_render = 0;
+  const double seconds_cluster =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (same) {
     f = fit_functions(r, k, opt);
   } else {
@@ -186,37 +193,40 @@ json fit_cpca_stream(const std::string& bake_dir, const std::string& out_dir,
     for (size_t p = 0; p < P; ++p)
       if (!k.active[p]) inactive.push_back(uint32_t(p));
     auto td = std::chrono::steady_clock::now();
-    render_lights(rp, grid, bar, [&](size_t b0, size_t nb, std::vector<std::vector<float>>& img) {
-      parallel_blocks(size_t(C) + 1, 1, [&](size_t lo, size_t hi) {
-        for (size_t c = lo; c < hi; ++c) {
-          const std::vector<uint32_t>& mem = c < size_t(C) ? m[c] : inactive;
-          for (size_t i = 0; i < nb; ++i) {
-            const size_t l = b0 + i;
-            const double w = grid.weights[l], sw = std::sqrt(w);
-            double er = 0, es = 0;
-            for (size_t q = 0; q < mem.size(); ++q) {
-              const size_t p = mem[q];
-              const float* T = &img[i][p * 3];
-              er += w * (double(T[0]) * T[0] + double(T[1]) * T[1] + double(T[2]) * T[2]);
-              if (c == size_t(C)) continue;
-              const float* a = &r.colour[p * 3];
-              const double s =
-                  sw * (double(a[0]) * T[0] + double(a[1]) * T[1] + double(a[2]) * T[2]);
-              es += s * s;
-              const float sn = float(s / double(r.norm[p])), sw2 = float(s * double(r.norm[p]));
-              MatF &Yc = Y[c], &Ywc = Yw[c];
-              for (Eigen::Index j = 0; j < Yc.rows(); ++j) {
-                const float u = U[c](Eigen::Index(q), j);
-                Yc(j, Eigen::Index(l)) += u * sn;
-                Ywc(j, Eigen::Index(l)) += u * sw2;
+    render_lights(
+        rp, grid, bar,
+        [&](size_t b0, size_t nb, std::vector<std::vector<float>>& img) {
+          parallel_blocks(size_t(C) + 1, 1, [&](size_t lo, size_t hi) {
+            for (size_t c = lo; c < hi; ++c) {
+              const std::vector<uint32_t>& mem = c < size_t(C) ? m[c] : inactive;
+              for (size_t i = 0; i < nb; ++i) {
+                const size_t l = b0 + i;
+                const double w = grid.weights[l], sw = std::sqrt(w);
+                double er = 0, es = 0;
+                for (size_t q = 0; q < mem.size(); ++q) {
+                  const size_t p = mem[q];
+                  const float* T = &img[i][p * 3];
+                  er += w * (double(T[0]) * T[0] + double(T[1]) * T[1] + double(T[2]) * T[2]);
+                  if (c == size_t(C)) continue;
+                  const float* a = &r.colour[p * 3];
+                  const double s =
+                      sw * (double(a[0]) * T[0] + double(a[1]) * T[1] + double(a[2]) * T[2]);
+                  es += s * s;
+                  const float sn = float(s / double(r.norm[p])), sw2 = float(s * double(r.norm[p]));
+                  MatF &Yc = Y[c], &Ywc = Yw[c];
+                  for (Eigen::Index j = 0; j < Yc.rows(); ++j) {
+                    const float u = U[c](Eigen::Index(q), j);
+                    Yc(j, Eigen::Index(l)) += u * sn;
+                    Ywc(j, Eigen::Index(l)) += u * sw2;
+                  }
+                }
+                e_rgb[c] += er;
+                e_s[c] += es;
               }
             }
-            e_rgb[c] += er;
-            e_s[c] += es;
-          }
-        }
-      });
-    });
+          });
+        },
+        &seconds_render);
     seconds_dense = std::chrono::duration<double>(std::chrono::steady_clock::now() - td).count();
     // Per cluster: Y = P Σ Qᵀ; functions Q_j, coefficients |x_p| (U P Σ)_p.
     f.F.assign(size_t(C), MatF());
@@ -296,7 +306,9 @@ json fit_cpca_stream(const std::string& bake_dir, const std::string& out_dir,
                                    "each cluster's pixel range (randomised SVD)"}}}};
   json fj = write_fit(f, out_dir, params, source, tool);
   fj["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  fj["seconds_dense"] = seconds_dense;
+  fj["seconds_cluster"] = seconds_cluster;  // replay, cluster grid, clustering
+  fj["seconds_dense"] = seconds_dense;      // the pass over the bake's grid lights
+  fj["seconds_dense_render"] = seconds_render;
   return fj;
 }
 

@@ -69,6 +69,10 @@ void fit_cpca(const pano::Cli& cli, const Options& o) {
                   fj["clusters"].get<int>(), fj["terms"].get<int>(),
                   num(fj["residual_rms_relative"]), num(fj["colour_residual_relative"]),
                   num(fj["basis_residual_relative"]), fj["seconds"].get<double>()));
+  if (fj.contains("seconds_dense"))
+    cli.info(fmt::format("stream: cluster grid {:.2f} s, dense pass {:.2f} s (rendering {:.2f} s)",
+                         fj["seconds_cluster"].get<double>(), fj["seconds_dense"].get<double>(),
+                         fj["seconds_dense_render"].get<double>()));
 }
 }  // namespace
 
