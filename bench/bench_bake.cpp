@@ -12,11 +12,11 @@
 #include <filesystem>
 
 #include "bench.hpp"
-#include "panorelight/bake.hpp"
-#include "panorelight/error.hpp"
-#include "panorelight/lightgrid.hpp"
-#include "panorelight/parallel.hpp"
-#include "panorelight/scene.hpp"
+#include "panorelight/bake/bake.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/parallel.hpp"
+#include "panorelight/math/lightgrid.hpp"
+#include "panorelight/scene/scene.hpp"
 
 namespace fs = std::filesystem;
 

@@ -25,13 +25,13 @@
 #include <OpenImageIO/imageio.h>
 
 #include "bench.hpp"
-#include "panorelight/error.hpp"
-#include "panorelight/fsutil.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/manifest.hpp"
-#include "panorelight/parallel.hpp"
-#include "panorelight/shfit.hpp"
-#include "panorelight/tiles.hpp"
+#include "panorelight/bake/manifest.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/parallel.hpp"
+#include "panorelight/fit/shfit.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/tiles/tiles.hpp"
 
 extern char** environ;
 namespace fs = std::filesystem;

@@ -15,9 +15,9 @@
 #include <filesystem>
 
 #include "bench.hpp"
-#include "panorelight/bake_replay.hpp"
-#include "panorelight/error.hpp"
-#include "panorelight/metadata.hpp"
+#include "panorelight/bake/bake_replay.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/metadata.hpp"
 
 namespace fs = std::filesystem;
 

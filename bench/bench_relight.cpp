@@ -12,7 +12,7 @@
 #include <random>
 
 #include "bench.hpp"
-#include "panorelight/relight.hpp"
+#include "panorelight/relight/relight.hpp"
 
 namespace pano::bench {
 namespace {

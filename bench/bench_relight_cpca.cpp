@@ -12,8 +12,8 @@
 #include <random>
 
 #include "bench.hpp"
-#include "panorelight/cpca.hpp"
-#include "panorelight/model.hpp"
+#include "panorelight/fit/cpca.hpp"
+#include "panorelight/relight/model.hpp"
 
 namespace pano::bench {
 namespace {

@@ -11,8 +11,8 @@
 #include <filesystem>
 
 #include "bench.hpp"
-#include "panorelight/error.hpp"
-#include "panorelight/pointlight.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/relight/pointlight.hpp"
 
 namespace fs = std::filesystem;
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "bench.hpp"
-#include "panorelight/parallel.hpp"
+#include "panorelight/core/parallel.hpp"
 
 namespace pano::bench {
 

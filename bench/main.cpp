@@ -6,7 +6,7 @@
 
 #include "bench.hpp"
 #include "cli.hpp"
-#include "panorelight/metadata.hpp"
+#include "panorelight/core/metadata.hpp"
 
 namespace pano::bench {
 std::map<std::string, Fn>& registry() {

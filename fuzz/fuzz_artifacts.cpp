@@ -6,10 +6,10 @@
 #include <filesystem>
 
 #include "fuzz_file.hpp"
-#include "panorelight/envmap.hpp"
-#include "panorelight/error.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/manifest.hpp"
+#include "panorelight/bake/manifest.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/envmap.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;

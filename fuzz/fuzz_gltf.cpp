@@ -4,8 +4,8 @@
 #include <cstdint>
 
 #include "fuzz_file.hpp"
-#include "panorelight/error.hpp"
-#include "panorelight/scene.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/scene/scene.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   bool glb = size >= 4 && data[0] == 'g' && data[1] == 'l' && data[2] == 'T' && data[3] == 'F';

@@ -4,9 +4,9 @@
 #include <cstdint>
 #include <string>
 
-#include "panorelight/error.hpp"
-#include "panorelight/lights.hpp"
-#include "panorelight/metadata.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/math/lights.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string text(reinterpret_cast<const char*>(data), size);

@@ -3,11 +3,11 @@
 #include <cstdint>
 #include <string>
 
-#include "panorelight/error.hpp"
-#include "panorelight/lightgrid.hpp"
-#include "panorelight/panorama.hpp"
-#include "panorelight/parse.hpp"
-#include "panorelight/scene.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/parse.hpp"
+#include "panorelight/math/lightgrid.hpp"
+#include "panorelight/math/panorama.hpp"
+#include "panorelight/scene/scene.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string s(reinterpret_cast<const char*>(data), size);

@@ -1,5 +1,12 @@
 # The library: all real work lives here (no argv, no exit()). One concern per file.
-file(GLOB PANO_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# Sources by pipeline stage, headers mirrored under include/panorelight/<stage>/; headers
+# internal to a stage beside its sources.
+set(PANO_STAGES core io math scene bake tiles fit pack relight report)
+set(PANO_LIB_SOURCES)
+foreach(stage ${PANO_STAGES})
+  file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp)
+  list(APPEND PANO_LIB_SOURCES ${stage_sources})
+endforeach()
 file(GLOB PANO_GL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/gl/*.cpp)
 
 add_library(panorelight STATIC ${PANO_LIB_SOURCES})

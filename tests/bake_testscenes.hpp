@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "panorelight/scene.hpp"
+#include "panorelight/scene/scene.hpp"
 
 namespace pano::test {
 

@@ -9,10 +9,10 @@
 #include <string>
 
 #include "gl_synthetic.hpp"
-#include "panorelight/cpca.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/lightgrid.hpp"
-#include "panorelight/metadata.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/fit/cpca.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/lightgrid.hpp"
 
 namespace gltest {
 

@@ -11,10 +11,10 @@
 #include <numbers>
 #include <string>
 
-#include "panorelight/image.hpp"
-#include "panorelight/lights.hpp"
-#include "panorelight/sh.hpp"
-#include "panorelight/shmap.hpp"
+#include "panorelight/fit/shmap.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/lights.hpp"
+#include "panorelight/math/sh.hpp"
 
 namespace gltest {
 

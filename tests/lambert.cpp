@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "panorelight/image.hpp"
-#include "panorelight/relight.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/relight/relight.hpp"
 
 namespace pano::test {
 

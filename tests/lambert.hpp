@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "panorelight/model.hpp"
+#include "panorelight/relight/model.hpp"
 
 namespace pano::test {
 

@@ -9,12 +9,12 @@
 #include <sstream>
 
 #include "bake_testscenes.hpp"
-#include "panorelight/bake.hpp"
-#include "panorelight/hash.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/lightgrid.hpp"
-#include "panorelight/metadata.hpp"
-#include "panorelight/parallel.hpp"
+#include "panorelight/bake/bake.hpp"
+#include "panorelight/core/hash.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/core/parallel.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/lightgrid.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

@@ -9,9 +9,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "panorelight/image.hpp"
-#include "panorelight/manifest.hpp"
-#include "panorelight/scene.hpp"
+#include "panorelight/bake/manifest.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/scene/scene.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

@@ -17,10 +17,10 @@
 #include <sstream>
 
 #include "bake_testscenes.hpp"
-#include "panorelight/bake.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/manifest.hpp"
-#include "panorelight/parallel.hpp"
+#include "panorelight/bake/bake.hpp"
+#include "panorelight/bake/manifest.hpp"
+#include "panorelight/core/parallel.hpp"
+#include "panorelight/io/image.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

@@ -25,8 +25,8 @@
 #include <string>
 #include <vector>
 
-#include "panorelight/image.hpp"
-#include "panorelight/manifest.hpp"
+#include "panorelight/bake/manifest.hpp"
+#include "panorelight/io/image.hpp"
 #include "testutil.hpp"
 
 extern char** environ;

@@ -8,10 +8,10 @@
 #include <fstream>
 
 #include "lambert.hpp"
-#include "panorelight/fsutil.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/metadata.hpp"
-#include "panorelight/model.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/relight/model.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

@@ -9,11 +9,11 @@
 #include <cmath>
 #include <filesystem>
 
-#include "panorelight/cubemap.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/metadata.hpp"
-#include "panorelight/pack.hpp"
-#include "panorelight/sh.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/cubemap.hpp"
+#include "panorelight/math/sh.hpp"
+#include "panorelight/pack/pack.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

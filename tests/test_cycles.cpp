@@ -58,8 +58,8 @@
 #include <thread>
 #include <vector>
 
-#include "panorelight/image.hpp"
-#include "panorelight/manifest.hpp"
+#include "panorelight/bake/manifest.hpp"
+#include "panorelight/io/image.hpp"
 #include "testutil.hpp"
 
 extern char** environ;

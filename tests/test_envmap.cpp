@@ -10,12 +10,12 @@
 #include <functional>
 #include <numbers>
 
-#include "panorelight/cubemap.hpp"
-#include "panorelight/envmap.hpp"
-#include "panorelight/error.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/panorama.hpp"
-#include "panorelight/sh.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/cubemap.hpp"
+#include "panorelight/math/envmap.hpp"
+#include "panorelight/math/panorama.hpp"
+#include "panorelight/math/sh.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

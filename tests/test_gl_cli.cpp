@@ -8,12 +8,12 @@
 #include <filesystem>
 
 #include "gl_synthetic.hpp"
-#include "panorelight/cubemap.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/lights.hpp"
-#include "panorelight/metadata.hpp"
-#include "panorelight/pack.hpp"
-#include "panorelight/shmap.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/fit/shmap.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/cubemap.hpp"
+#include "panorelight/math/lights.hpp"
+#include "panorelight/pack/pack.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

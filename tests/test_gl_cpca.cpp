@@ -15,14 +15,14 @@
 #include <numbers>
 
 #include "gl_cpca_synthetic.hpp"
-#include "panorelight/error.hpp"
+#include "panorelight/core/error.hpp"
 #include "panorelight/gl/context.hpp"
 #include "panorelight/gl/cpca_gl.hpp"
 #include "panorelight/gl/relighter.hpp"
 #include "panorelight/gl/verify.hpp"
-#include "panorelight/lights.hpp"
-#include "panorelight/model.hpp"
-#include "panorelight/relight.hpp"
+#include "panorelight/math/lights.hpp"
+#include "panorelight/relight/model.hpp"
+#include "panorelight/relight/relight.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

@@ -8,7 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "gl_synthetic.hpp"
-#include "panorelight/error.hpp"
+#include "panorelight/core/error.hpp"
 #include "panorelight/gl/context.hpp"
 #include "panorelight/gl/relighter.hpp"
 #include "panorelight/gl/seed_inputs.hpp"

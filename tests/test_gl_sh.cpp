@@ -7,7 +7,7 @@
 
 #include "panorelight/gl/context.hpp"
 #include "panorelight/gl/sh_glsl.hpp"
-#include "panorelight/sh.hpp"
+#include "panorelight/math/sh.hpp"
 
 using namespace pano;
 

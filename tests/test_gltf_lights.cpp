@@ -14,11 +14,11 @@
 #include <fstream>
 #include <numbers>
 
-#include "panorelight/error.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/manifest.hpp"
-#include "panorelight/metadata.hpp"
-#include "panorelight/scene.hpp"
+#include "panorelight/bake/manifest.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/scene/scene.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

@@ -25,8 +25,8 @@
 #include <string>
 #include <vector>
 
-#include "panorelight/error.hpp"
-#include "panorelight/scene.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/scene/scene.hpp"
 #include "testutil.hpp"
 
 namespace fs = std::filesystem;

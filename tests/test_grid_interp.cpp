@@ -7,7 +7,7 @@
 #include <numbers>
 #include <random>
 
-#include "panorelight/grid_interp.hpp"
+#include "panorelight/math/grid_interp.hpp"
 
 namespace pano {
 namespace {

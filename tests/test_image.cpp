@@ -8,9 +8,9 @@
 #include <fstream>
 #include <string>
 
-#include "panorelight/cubemap.hpp"
-#include "panorelight/error.hpp"
-#include "panorelight/image.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/cubemap.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

@@ -14,16 +14,16 @@
 #include <filesystem>
 #include <fstream>
 
-#include "panorelight/error.hpp"
-#include "panorelight/fsutil.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/lights.hpp"
-#include "panorelight/manifest.hpp"
-#include "panorelight/metadata.hpp"
-#include "panorelight/pack.hpp"
-#include "panorelight/scene.hpp"
-#include "panorelight/shmap.hpp"
-#include "panorelight/tiles.hpp"
+#include "panorelight/bake/manifest.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/fit/shmap.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/lights.hpp"
+#include "panorelight/pack/pack.hpp"
+#include "panorelight/scene/scene.hpp"
+#include "panorelight/tiles/tiles.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "panorelight/error.hpp"
-#include "panorelight/lightgrid.hpp"
-#include "panorelight/sh.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/math/lightgrid.hpp"
+#include "panorelight/math/sh.hpp"
 
 using namespace pano;
 constexpr double kPi = std::numbers::pi;

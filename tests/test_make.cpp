@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <map>
 
-#include "panorelight/fsutil.hpp"
-#include "panorelight/metadata.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/metadata.hpp"
 #include "test_make_util.hpp"
 #include "testutil.hpp"
 

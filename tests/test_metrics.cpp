@@ -4,8 +4,8 @@
 #include <cmath>
 #include <random>
 
-#include "panorelight/error.hpp"
-#include "panorelight/metrics.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/relight/metrics.hpp"
 
 using namespace pano;
 

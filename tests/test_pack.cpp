@@ -12,12 +12,12 @@
 
 #include <fmt/format.h>
 
-#include "panorelight/error.hpp"
-#include "panorelight/fsutil.hpp"
-#include "panorelight/hash.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/metadata.hpp"
-#include "panorelight/pack.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/hash.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/pack/pack.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

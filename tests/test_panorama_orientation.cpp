@@ -12,14 +12,14 @@
 #include <filesystem>
 #include <fstream>
 
-#include "panorelight/bake.hpp"
-#include "panorelight/error.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/lightgrid.hpp"
-#include "panorelight/manifest.hpp"
-#include "panorelight/metadata.hpp"
-#include "panorelight/panorama.hpp"
-#include "panorelight/scene.hpp"
+#include "panorelight/bake/bake.hpp"
+#include "panorelight/bake/manifest.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/lightgrid.hpp"
+#include "panorelight/math/panorama.hpp"
+#include "panorelight/scene/scene.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

@@ -17,13 +17,13 @@
 #include <fstream>
 
 #include "bake_testscenes.hpp"
-#include "panorelight/bake.hpp"
-#include "panorelight/error.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/lights.hpp"
-#include "panorelight/manifest.hpp"
-#include "panorelight/pointlight.hpp"
-#include "panorelight/relight.hpp"
+#include "panorelight/bake/bake.hpp"
+#include "panorelight/bake/manifest.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/lights.hpp"
+#include "panorelight/relight/pointlight.hpp"
+#include "panorelight/relight/relight.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "bake_testscenes.hpp"
-#include "panorelight/bake.hpp"
-#include "panorelight/raytrace.hpp"
+#include "panorelight/bake/bake.hpp"
+#include "panorelight/bake/raytrace.hpp"
 
 using namespace pano;
 using namespace pano::test;

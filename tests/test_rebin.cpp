@@ -7,13 +7,13 @@
 #include <filesystem>
 #include <random>
 
-#include "panorelight/error.hpp"
-#include "panorelight/fsutil.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/metadata.hpp"
-#include "panorelight/sh.hpp"
-#include "panorelight/shmap.hpp"
-#include "panorelight/tiles.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/fit/shmap.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/sh.hpp"
+#include "panorelight/tiles/tiles.hpp"
 #include "test_rebin_bake.hpp"
 #include "testutil.hpp"
 

@@ -5,8 +5,8 @@
 #include <functional>
 #include <string>
 
-#include "panorelight/image.hpp"
-#include "panorelight/manifest.hpp"
+#include "panorelight/bake/manifest.hpp"
+#include "panorelight/io/image.hpp"
 
 namespace pano::test {
 

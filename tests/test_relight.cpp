@@ -10,10 +10,10 @@
 #include <numbers>
 #include <random>
 
-#include "panorelight/envmap.hpp"
-#include "panorelight/error.hpp"
-#include "panorelight/parallel.hpp"
-#include "panorelight/relight.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/parallel.hpp"
+#include "panorelight/math/envmap.hpp"
+#include "panorelight/relight/relight.hpp"
 #include "test_relight_sphere.hpp"
 
 using namespace pano;

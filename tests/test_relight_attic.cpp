@@ -20,7 +20,7 @@
 #include <fstream>
 #include <map>
 
-#include "panorelight/metadata.hpp"
+#include "panorelight/core/metadata.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

@@ -7,13 +7,13 @@
 #include <filesystem>
 #include <fstream>
 
-#include "panorelight/fsutil.hpp"
-#include "panorelight/hash.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/metadata.hpp"
-#include "panorelight/pointlight.hpp"
-#include "panorelight/relight.hpp"
-#include "panorelight/sh.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/hash.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/sh.hpp"
+#include "panorelight/relight/pointlight.hpp"
+#include "panorelight/relight/relight.hpp"
 #include "test_relight_sphere.hpp"
 #include "testutil.hpp"
 

@@ -12,10 +12,10 @@
 #include <numbers>
 #include <vector>
 
-#include "panorelight/image.hpp"
-#include "panorelight/panorama.hpp"
-#include "panorelight/sh.hpp"
-#include "panorelight/shmap.hpp"
+#include "panorelight/fit/shmap.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/panorama.hpp"
+#include "panorelight/math/sh.hpp"
 
 namespace pano::test {
 

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "panorelight/error.hpp"
-#include "panorelight/view.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/math/view.hpp"
 
 using namespace pano;
 

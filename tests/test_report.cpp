@@ -10,17 +10,17 @@
 #include <fstream>
 #include <sstream>
 
-#include "panorelight/bake.hpp"
-#include "panorelight/cpca.hpp"
-#include "panorelight/error.hpp"
-#include "panorelight/floor.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/metadata.hpp"
-#include "panorelight/pack.hpp"
-#include "panorelight/report.hpp"
-#include "panorelight/report_analysis.hpp"
-#include "panorelight/report_data.hpp"
-#include "panorelight/shfit.hpp"
+#include "panorelight/bake/bake.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/fit/cpca.hpp"
+#include "panorelight/fit/shfit.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/pack/pack.hpp"
+#include "panorelight/report/floor.hpp"
+#include "panorelight/report/report.hpp"
+#include "panorelight/report/report_analysis.hpp"
+#include "panorelight/report/report_data.hpp"
 #include "test_make_util.hpp"
 #include "testutil.hpp"
 

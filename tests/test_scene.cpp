@@ -8,13 +8,13 @@
 #include <cmath>
 #include <fstream>
 
-#include "panorelight/error.hpp"
-#include "panorelight/fsutil.hpp"
-#include "panorelight/hash.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/parse.hpp"
-#include "panorelight/scene.hpp"
-#include "panorelight/shading.hpp"
+#include "panorelight/bake/shading.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/hash.hpp"
+#include "panorelight/core/parse.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/scene/scene.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

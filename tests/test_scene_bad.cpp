@@ -12,9 +12,9 @@
 #include <map>
 #include <set>
 
-#include "panorelight/error.hpp"
-#include "panorelight/fsutil.hpp"
-#include "panorelight/scene.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/scene/scene.hpp"
 #include "testutil.hpp"
 
 namespace fs = std::filesystem;

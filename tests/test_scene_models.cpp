@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <map>
 
-#include "panorelight/error.hpp"
-#include "panorelight/scene.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/scene/scene.hpp"
 
 namespace fs = std::filesystem;
 using namespace pano;

@@ -13,9 +13,9 @@
 #include <set>
 #include <sstream>
 
-#include "panorelight/image.hpp"
-#include "panorelight/raytrace.hpp"
-#include "panorelight/scene.hpp"
+#include "panorelight/bake/raytrace.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/scene/scene.hpp"
 #include "testutil.hpp"
 
 namespace fs = std::filesystem;

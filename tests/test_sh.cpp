@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "panorelight/lightgrid.hpp"
-#include "panorelight/sh.hpp"
+#include "panorelight/math/lightgrid.hpp"
+#include "panorelight/math/sh.hpp"
 
 using namespace pano;
 

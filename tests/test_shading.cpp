@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "panorelight/shading.hpp"
+#include "panorelight/bake/shading.hpp"
 
 using namespace pano;
 

@@ -9,10 +9,10 @@
 #include <numbers>
 #include <random>
 
-#include "panorelight/error.hpp"
-#include "panorelight/lightgrid.hpp"
-#include "panorelight/sh.hpp"
-#include "panorelight/shfit.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/fit/shfit.hpp"
+#include "panorelight/math/lightgrid.hpp"
+#include "panorelight/math/sh.hpp"
 
 using namespace pano;
 

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <filesystem>
 
-#include "panorelight/image.hpp"
-#include "panorelight/metadata.hpp"
-#include "panorelight/sh.hpp"
-#include "panorelight/shmap.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/fit/shmap.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/sh.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

@@ -21,16 +21,16 @@
 #include <numbers>
 
 #include "bake_testscenes.hpp"
-#include "panorelight/bake.hpp"
-#include "panorelight/bake_env.hpp"
-#include "panorelight/env_light.hpp"
-#include "panorelight/envmap.hpp"
-#include "panorelight/error.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/metadata.hpp"
-#include "panorelight/parallel.hpp"
-#include "panorelight/sh.hpp"
-#include "panorelight/sky.hpp"
+#include "panorelight/bake/bake.hpp"
+#include "panorelight/bake/bake_env.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/core/parallel.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/env_light.hpp"
+#include "panorelight/math/envmap.hpp"
+#include "panorelight/math/sh.hpp"
+#include "panorelight/math/sky.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

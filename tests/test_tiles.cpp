@@ -4,10 +4,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "panorelight/error.hpp"
-#include "panorelight/lightgrid.hpp"
-#include "panorelight/metadata.hpp"
-#include "panorelight/tiles.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/math/lightgrid.hpp"
+#include "panorelight/tiles/tiles.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

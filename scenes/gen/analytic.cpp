@@ -3,7 +3,7 @@
 
 #include "gltf_writer.hpp"
 #include "materials.hpp"
-#include "panorelight/error.hpp"
+#include "panorelight/core/error.hpp"
 #include "scenes.hpp"
 
 namespace scenegen {

@@ -26,7 +26,7 @@
 #include "courtyard_textures.hpp"
 #include "gltf_writer.hpp"
 #include "materials.hpp"
-#include "panorelight/error.hpp"
+#include "panorelight/core/error.hpp"
 #include "scenes.hpp"
 
 namespace scenegen {

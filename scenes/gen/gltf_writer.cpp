@@ -6,8 +6,8 @@
 #include <limits>
 #include <set>
 
-#include "panorelight/error.hpp"
-#include "panorelight/fsutil.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/fsutil.hpp"
 
 namespace scenegen {
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "cli.hpp"
-#include "panorelight/error.hpp"
+#include "panorelight/core/error.hpp"
 #include "scenes.hpp"
 
 namespace {

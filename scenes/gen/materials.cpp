@@ -1,8 +1,8 @@
 // pano-scenegen — materials and shared checks (materials.hpp).
 #include "materials.hpp"
 
-#include "panorelight/error.hpp"
-#include "panorelight/metadata.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/metadata.hpp"
 
 namespace scenegen {
 

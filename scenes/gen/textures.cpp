@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "mesh.hpp"
-#include "panorelight/error.hpp"
+#include "panorelight/core/error.hpp"
 
 namespace scenegen {
 

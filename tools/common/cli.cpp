@@ -4,11 +4,11 @@
 #include <cstdio>
 #include <new>
 
-#include "panorelight/error.hpp"
-#include "panorelight/fsutil.hpp"
-#include "panorelight/memlimit.hpp"
-#include "panorelight/parallel.hpp"
-#include "panorelight/progress.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/memlimit.hpp"
+#include "panorelight/core/parallel.hpp"
+#include "panorelight/core/progress.hpp"
 
 namespace pano {
 

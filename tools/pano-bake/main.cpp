@@ -7,14 +7,14 @@
 #include <vector>
 
 #include "cli.hpp"
-#include "panorelight/bake.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/lightgrid.hpp"
-#include "panorelight/memlimit.hpp"
-#include "panorelight/panorama.hpp"
-#include "panorelight/parse.hpp"
-#include "panorelight/progress.hpp"
-#include "panorelight/scene.hpp"
+#include "panorelight/bake/bake.hpp"
+#include "panorelight/core/memlimit.hpp"
+#include "panorelight/core/parse.hpp"
+#include "panorelight/core/progress.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/lightgrid.hpp"
+#include "panorelight/math/panorama.hpp"
+#include "panorelight/scene/scene.hpp"
 
 namespace {
 

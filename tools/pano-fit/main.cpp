@@ -3,12 +3,12 @@
 #include <filesystem>
 
 #include "cli.hpp"
-#include "panorelight/cpca.hpp"
-#include "panorelight/error.hpp"
-#include "panorelight/memlimit.hpp"
-#include "panorelight/progress.hpp"
-#include "panorelight/sh.hpp"
-#include "panorelight/shfit.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/memlimit.hpp"
+#include "panorelight/core/progress.hpp"
+#include "panorelight/fit/cpca.hpp"
+#include "panorelight/fit/shfit.hpp"
+#include "panorelight/math/sh.hpp"
 
 #ifndef PANO_FIT_TOOL
 #define PANO_FIT_TOOL "pano-fit"

@@ -4,10 +4,10 @@
 #include <fmt/format.h>
 
 #include "cli.hpp"
-#include "panorelight/cpca.hpp"
-#include "panorelight/error.hpp"
-#include "panorelight/model.hpp"
-#include "panorelight/pack.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/fit/cpca.hpp"
+#include "panorelight/pack/pack.hpp"
+#include "panorelight/relight/model.hpp"
 
 namespace {
 

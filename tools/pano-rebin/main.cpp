@@ -2,9 +2,9 @@
 #include <fmt/format.h>
 
 #include "cli.hpp"
-#include "panorelight/error.hpp"
-#include "panorelight/progress.hpp"
-#include "panorelight/rebin.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/progress.hpp"
+#include "panorelight/tiles/rebin.hpp"
 
 namespace {
 struct Options {

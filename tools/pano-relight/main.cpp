@@ -1,8 +1,8 @@
 // pano-relight — CPU relighting of SH maps under directional, point and environment lights,
 // with optional comparison against held-out ground truth (lib: relight_job.hpp).
 #include "cli.hpp"
-#include "panorelight/memlimit.hpp"
-#include "panorelight/relight_job.hpp"
+#include "panorelight/core/memlimit.hpp"
+#include "panorelight/relight/relight_job.hpp"
 
 int main(int argc, char** argv) {
   pano::Cli cli("pano-relight",

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "cli.hpp"
-#include "panorelight/report.hpp"
+#include "panorelight/report/report.hpp"
 
 int main(int argc, char** argv) {
   pano::Cli cli("pano-report",

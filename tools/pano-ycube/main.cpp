@@ -2,8 +2,8 @@
 #include <fmt/format.h>
 
 #include "cli.hpp"
-#include "panorelight/cubemap.hpp"
-#include "panorelight/error.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/math/cubemap.hpp"
 
 namespace {
 

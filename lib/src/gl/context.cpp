@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "panorelight/error.hpp"
+#include "panorelight/core/error.hpp"
 
 namespace pano::gl {
 

@@ -9,12 +9,12 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "panorelight/error.hpp"
+#include "panorelight/core/error.hpp"
 #include "panorelight/gl/context.hpp"
 #include "panorelight/gl/glutil.hpp"
 #include "panorelight/gl/light_glsl.hpp"
-#include "panorelight/grid_interp.hpp"
-#include "panorelight/image.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/grid_interp.hpp"
 
 namespace pano::gl {
 

@@ -1,7 +1,7 @@
 // OpenGL helpers (gl/glutil.hpp).
 #include "panorelight/gl/glutil.hpp"
 
-#include "panorelight/error.hpp"
+#include "panorelight/core/error.hpp"
 #include "panorelight/gl/context.hpp"
 
 namespace pano::gl {

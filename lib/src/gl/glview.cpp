@@ -7,15 +7,15 @@
 #include <cmath>
 #include <filesystem>
 
-#include "panorelight/envmap.hpp"
-#include "panorelight/error.hpp"
-#include "panorelight/fsutil.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/hash.hpp"
+#include "panorelight/core/metadata.hpp"
 #include "panorelight/gl/context.hpp"
 #include "panorelight/gl/verify.hpp"
-#include "panorelight/hash.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/metadata.hpp"
-#include "panorelight/model.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/envmap.hpp"
+#include "panorelight/relight/model.hpp"
 
 namespace pano::gl {
 

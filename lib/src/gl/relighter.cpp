@@ -7,13 +7,13 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "panorelight/cpca.hpp"
-#include "panorelight/envmap.hpp"
-#include "panorelight/error.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/fit/cpca.hpp"
 #include "panorelight/gl/context.hpp"
 #include "panorelight/gl/light_glsl.hpp"
 #include "panorelight/gl/sh_glsl.hpp"
-#include "panorelight/sh.hpp"
+#include "panorelight/math/envmap.hpp"
+#include "panorelight/math/sh.hpp"
 
 namespace pano::gl {
 

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <filesystem>
 
-#include "panorelight/cubemap.hpp"
-#include "panorelight/error.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/metadata.hpp"
-#include "panorelight/sh.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/cubemap.hpp"
+#include "panorelight/math/sh.hpp"
 
 namespace pano::gl {
 

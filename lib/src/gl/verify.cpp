@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <numbers>
 
-#include "panorelight/error.hpp"
-#include "panorelight/grid_interp.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/math/grid_interp.hpp"
 
 namespace pano::gl {
 

@@ -11,9 +11,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "panorelight/error.hpp"
+#include "panorelight/core/error.hpp"
 #include "panorelight/gl/context.hpp"
-#include "panorelight/sh.hpp"
+#include "panorelight/math/sh.hpp"
 
 namespace pano::gl {
 

@@ -45,8 +45,8 @@
 #include <string>
 #include <vector>
 
-#include "panorelight/cpca.hpp"
-#include "panorelight/lights.hpp"
+#include "panorelight/fit/cpca.hpp"
+#include "panorelight/math/lights.hpp"
 
 namespace pano::gl {
 

@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "panorelight/image.hpp"
+#include "panorelight/io/image.hpp"
 
 namespace pano::gl {
 

@@ -33,7 +33,7 @@
 #include <vector>
 
 #include "panorelight/gl/relighter.hpp"
-#include "panorelight/lights.hpp"
+#include "panorelight/math/lights.hpp"
 
 namespace pano::gl {
 

@@ -7,7 +7,7 @@
 #pragma once
 #include <epoxy/gl.h>
 
-#include "panorelight/lights.hpp"
+#include "panorelight/math/lights.hpp"
 
 namespace pano::gl {
 

@@ -26,13 +26,13 @@
 #include <memory>
 #include <string>
 
-#include "panorelight/envmap.hpp"
+#include "panorelight/fit/shmap.hpp"
 #include "panorelight/gl/cpca_gl.hpp"
 #include "panorelight/gl/glutil.hpp"
 #include "panorelight/gl/seed_inputs.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/lights.hpp"
-#include "panorelight/shmap.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/envmap.hpp"
+#include "panorelight/math/lights.hpp"
 
 namespace pano::gl {
 

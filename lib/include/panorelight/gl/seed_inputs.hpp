@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "panorelight/pack.hpp"
-#include "panorelight/shmap.hpp"
+#include "panorelight/fit/shmap.hpp"
+#include "panorelight/pack/pack.hpp"
 
 namespace pano::gl {
 

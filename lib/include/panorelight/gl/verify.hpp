@@ -42,11 +42,11 @@
 #include <string>
 #include <vector>
 
-#include "panorelight/cpca.hpp"
+#include "panorelight/fit/cpca.hpp"
 #include "panorelight/gl/relighter.hpp"
 #include "panorelight/gl/seed_inputs.hpp"
-#include "panorelight/image.hpp"
-#include "panorelight/lights.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/lights.hpp"
 
 namespace pano::gl {
 

@@ -1,0 +1,126 @@
+// panorelight — point lights inside rooms: the near-field point-light model (pano-relight's
+// default for point lights; the seed's tile lookup stays as --point-model seed).
+//
+// Why. A tile holds a pixel's response to light from infinity. Inside a closed room the roof
+// blocks every such light, so the seed's point relight (the tile at L = S − P, times the
+// falloff) comes out black. This model relights a point light at S from what the bake stores
+// about each pixel — its surface point P, shadow-ray origin o (P offset along N_g), shading and
+// geometric normals N, N_g, view direction V and glTF BRDF parameters (shading.hpp) — and, when
+// the bake has bounces, its global-illumination operators (indirect_operator.hpp):
+//
+//   direct(p)   = π f_r(L, V) (N·L) · colour · scale_toward(S − o, |S − o|) · vis(p)
+//                 L = (S − o)/|S − o|; 0 unless N·L > 0 and N_g·L > 0         (as pano-bake)
+//   indirect(p) = the operator applied to B₀(x) = ρ(x) · colour · mean over the cell's light
+//                 samples of scale_toward · (N·L) · vis                       (as pano-bake)
+//
+// Visibility (vis) comes from a shadow cube map around S rasterised at every relight from the
+// panorama's own surface, no scene geometry: each 2x2 block of neighbouring hit pixels is a
+// quad, a neighbour on another surface (ShadowOptions::continuity) replaced by its eye ray at
+// the pixel's own distance so that surfaces reach their silhouettes; on every cube face
+// one of its corners projects to, its conservative bounding box stores the smallest corner
+// distance to S and the quad's pixel (x, y). A pixel is lit when the nearest quad in its texel
+// is in its own ±2-pixel neighbourhood (an ID shadow map: no self-shadowing bias), or lies in
+// the pixel's tangent plane (within 2% of their distance plus 2 footprints f = |P − E|·2π/W: a
+// plane does not shadow itself), or is no nearer than the pixel's own distance d less
+// 1e-3·d + 2f (the other side of a concave corner); a cache sample is lit when it is within
+// 0.5·cell + 1e-3·d of the nearest quad. Cube faces: +X, −X, +Y, −Y, +Z, −Z by the major axis
+// of S → X (ties x, y, z), face coordinates the two other axes in x, y, z order over the major
+// one; texel (i, j) of a face of size R covers [2i/R − 1, 2(i + 1)/R − 1).
+// Occluders the eye does not see: with bounces, the bake's cache light samples hidden from the
+// eye (about 2 per cell side) are drawn too, as boxes of half-size 0.2 cells (so those shadows
+// are blurred to the cache's resolution, and their boxes are tested with that much slack);
+// without bounces only surfaces the eye sees cast shadows.
+// Same bytes at any thread count: quads are drawn in pixel order, each face by one thread.
+//
+// On disk: pointlight.bin (blob.hpp, magic "PANOPL01"): the per-pixel arrays and, with
+// bounces, the operator's arrays ("gi.*"); meta names the bake_hash, size, eye and counts.
+// pano-bake writes it beside points.exr; the fit and pano-pack carry it into their folders.
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include <glm/vec3.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "panorelight/bake/indirect_operator.hpp"
+#include "panorelight/bake/shading.hpp"
+#include "panorelight/math/lights.hpp"
+#include "panorelight/relight/relight.hpp"
+
+namespace pano {
+
+struct PrimaryData;
+class IndirectLight;
+class RayTracer;
+
+inline constexpr const char* kPointLightFile = "pointlight.bin";
+
+struct PointLightMaps {
+  int width = 0, height = 0;
+  std::string bake_hash;
+  glm::dvec3 eye{0};
+  std::vector<uint8_t> hit;            // 1 hit, 0 miss
+  std::vector<glm::vec3> pos, origin;  // P and the shadow-ray origin
+  std::vector<glm::vec3> n, ng, v;     // shading normal, geometric normal, toward the eye
+  std::vector<BrdfParams> brdf;
+  std::optional<IndirectOperator> indirect;  // with bounces
+  // Per cache light sample (indirect->ls_org): 1 where the eye does not see it (an occluder
+  // the panorama's own surface cannot show: drawn into the shadow map as a box of half-size
+  // 0.2 cells).
+  std::vector<uint8_t> ls_hidden;
+  size_t count() const { return size_t(width) * size_t(height); }
+};
+
+// `tracer` finds the cache samples hidden from the eye (occlusion rays from E).
+PointLightMaps make_pointlight_maps(const PrimaryData& d, const IndirectLight* gi,
+                                    const RayTracer& tracer, const std::string& bake_hash);
+// Writes pointlight.bin atomically; `meta` (provenance, conventions) is stored with the counts.
+// Returns the bytes written.
+// Carries from_dir/pointlight.bin into to_dir (a hard link where it can) when there is one;
+// returns whether there was.
+bool carry_pointlight(const std::string& from_dir, const std::string& to_dir);
+uint64_t write_pointlight(const std::string& path, const PointLightMaps& m,
+                          nlohmann::ordered_json meta);
+// Throws Error IO (missing) or BadInput naming the file (wrong magic, sizes, indices).
+PointLightMaps read_pointlight(const std::string& path);
+
+struct ShadowOptions {
+  int face = 512;  // cube face size R
+  // Two neighbouring pixels join into a quad when each lies within continuity·|P_q − P_p| plus
+  // 1.5 pixel footprints (|P − E|·2π/W) of the other's tangent plane (N_g): one surface, not
+  // an object in front of a wall (whose "skin" would cast a false wedge of shadow).
+  float continuity = 0.25f;
+};
+
+// Where a relight's time went (seconds), for pano-bench.
+struct PointLightTimes {
+  double cube = 0;      // the shadow cube map: occluder footprints, then texels
+  double indirect = 0;  // cache visibility, B₀ and the operator up to the samples
+  double pixels = 0;    // direct shading and the interpolation of the indirect light
+};
+
+class PointLightRelighter {
+ public:
+  PointLightRelighter(PointLightMaps maps, ShadowOptions opt = {});
+  // Adds the light's direct and indirect value at every pixel (emissive excluded).
+  void add(const Light& light, RelightAccum& acc, PointLightTimes* times = nullptr) const;
+  const PointLightMaps& maps() const { return m_; }
+  const ShadowOptions& options() const { return opt_; }
+  uint64_t memory_bytes() const;
+  nlohmann::ordered_json describe() const;
+
+  struct Cube;       // the shadow cube map of one light (pointlight.cpp)
+  struct Occluders;  // the light-independent occluder geometry (pointlight.cpp)
+
+ private:
+  PointLightMaps m_;
+  ShadowOptions opt_;
+  std::shared_ptr<const Occluders> occ_;
+  float hidden_r_ = 0;  // hidden samples' box half-size (0: none)
+};
+
+}  // namespace pano

@@ -1,0 +1,222 @@
+// CPU relighting of a CPCA model (cpca.hpp, model.hpp): per pixel
+//   T̃_p(L) = a'(p) · ( Σ_{j<t} w_j(p) B_{c,j}(L) + B_{c,t}(L) ),  c = c(p),
+// with B(L) = Σ_taps weight · B(L_index) (grid_interp.hpp: bilinear on lat-long grids).
+//   directional: the C·(t+1) interpolated function values once, then t + 1 multiply-adds per
+//                pixel;
+//   point:       the taps per pixel (L(p) = S − P(p)), each a run of t + 1 consecutive floats;
+//   environment: E splatted onto the grid lights with the same taps (the adjoint of the
+//                interpolation, so ∫ E B̃ dω is exact for the interpolated B̃ over the
+//                environment's pixels), then per cluster and channel Σ_l e_l B(L_l).
+// Pixels are processed in fixed blocks and each pixel's sums in a fixed order: the same bytes
+// at any thread count.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "panorelight/core/parallel.hpp"
+#include "panorelight/fit/cpca.hpp"
+#include "panorelight/math/grid_interp.hpp"
+#include "panorelight/relight/model.hpp"
+
+namespace pano {
+namespace {
+
+constexpr size_t kGrain = 1024;  // 8-pixel blocks per parallel work item
+constexpr size_t kL = size_t(kLanes);
+
+class CpcaRelightModel : public RelightModel {
+ public:
+  explicit CpcaRelightModel(CpcaModel m) : m_(std::move(m)), interp_(m_.grid) {
+    width = m_.width;
+    height = m_.height;
+    pano = m_.pano;
+    emissive = m_.emissive;
+    bake_hash = m_.bake_hash;
+    source = m_.source;
+    meta = m_.meta;
+  }
+  std::string basis() const override { return "cpca"; }
+  std::string describe() const override {
+    return fmt::format("cpca {} clusters x {} terms ({})", m_.clusters, m_.terms, m_.grid.spec());
+  }
+  uint64_t memory_bytes() const override {
+    return m_.npixels() * (4 + 12 + 4 * uint64_t(m_.terms)) + m_.basis.size() * 4;
+  }
+
+  void add_directional(const Light& light, RelightAccum& acc) const override {
+    const size_t F = size_t(m_.functions()), C = size_t(m_.clusters);
+    const GridTaps tp = interp_.taps(light.direction);
+    std::vector<float> b(C * F, 0.0f);
+    for (size_t c = 0; c < C; ++c)
+      for (int k = 0; k < 4; ++k) {
+        if (tp.weight[k] == 0.0f) continue;
+        const float* row = m_.function_row(uint32_t(c), tp.index[k]);
+        for (size_t j = 0; j < F; ++j) b[c * F + j] += tp.weight[k] * row[j];
+      }
+    const float lc[3] = {float(light.color.x * light.intensity),
+                         float(light.color.y * light.intensity),
+                         float(light.color.z * light.intensity)};
+    for_pixels(acc, [&](size_t p, float out[3]) {
+      const float* bc = &b[size_t(m_.cluster[p]) * F];
+      const float s = dot_with_offset(&m_.coeffs[p * size_t(m_.terms)], bc);
+      for (int c = 0; c < 3; ++c) out[c] = m_.colour[p * 3 + size_t(c)] * s * lc[c];
+    });
+  }
+
+  // Point lights on a ring grid: the bilinear rule of grid_interp.hpp evaluated in float per
+  // pixel (φ = atan2f(y, x), θ = atan2f(√(x²+y²), z); hemi-latlong: acosf(2 cosθ − 1)), the
+  // four taps' t+1 values blended, then the pixel's coefficients. Agrees with
+  // GridInterpolator's double evaluation to float rounding of the angles (~1e-6 rad).
+  void add_point(const PointMap& pts, const Light& light, RelightAccum& acc) const override {
+    const int nt = m_.grid.n_theta, np = m_.grid.n_phi, t = m_.terms;
+    const bool hemi = m_.grid.kind == GridKind::HemiLatLong;
+    const float su = float(np) / (2.0f * std::numbers::pi_v<float>),
+                sv = float(nt) / std::numbers::pi_v<float>;
+    const float lc[3] = {float(light.color.x), float(light.color.y), float(light.color.z)};
+    const glm::vec3 S(light.position);
+    const bool plain = !light.spot && light.range == 0.0;
+    for_pixels(acc, [&](size_t p, float out[3]) {
+      out[0] = out[1] = out[2] = 0.0f;
+      const size_t b = p / kL, lane = p % kL;
+      const float* d = &pts.data[b * 4 * kL];
+      if (!(d[3 * kL + lane] > 0.5f)) return;
+      const float x = S.x - d[lane], y = S.y - d[kL + lane], z = S.z - d[2 * kL + lane];
+      const float r2 = x * x + y * y + z * z;
+      if (!(r2 > 1e-12f)) return;
+      float scale;
+      if (plain && light.falloff == Falloff::InverseSquare) {
+        scale = float(light.intensity) / r2;
+      } else {
+        const double dist = std::sqrt(double(r2));
+        scale = float(light.scale_toward(glm::dvec3(x, y, z), dist));
+      }
+      if (scale == 0.0f) return;
+      float phi = std::atan2(y, x);
+      if (phi < 0.0f) phi += 2.0f * std::numbers::pi_v<float>;
+      const float rxy = std::sqrt(x * x + y * y);
+      const float th = hemi ? std::acos(std::clamp(2.0f * z / std::sqrt(r2) - 1.0f, -1.0f, 1.0f))
+                            : std::atan2(rxy, z);
+      const float u = phi * su - 0.5f;
+      const float v = std::clamp(th * sv - 0.5f, 0.0f, float(nt - 1));
+      const float u0 = std::floor(u), v0 = std::floor(v);
+      const float fu = u - u0, fv = v - v0;
+      int i0 = int(u0) % np;
+      if (i0 < 0) i0 += np;
+      const int i1 = (i0 + 1) % np;
+      const int j0 = std::min(int(v0), nt - 1), j1 = std::min(j0 + 1, nt - 1);
+      const uint32_t c = m_.cluster[p];
+      const float* w = &m_.coeffs[p * size_t(t)];
+      const float s =
+          (1 - fu) * (1 - fv) * dot_with_offset(w, m_.function_row(c, size_t(j0 * np + i0))) +
+          fu * (1 - fv) * dot_with_offset(w, m_.function_row(c, size_t(j0 * np + i1))) +
+          (1 - fu) * fv * dot_with_offset(w, m_.function_row(c, size_t(j1 * np + i0))) +
+          fu * fv * dot_with_offset(w, m_.function_row(c, size_t(j1 * np + i1)));
+      for (int q = 0; q < 3; ++q) out[q] = m_.colour[p * 3 + size_t(q)] * s * scale * lc[q];
+    });
+  }
+
+  nlohmann::ordered_json add_environment(const EnvImage& env, double intensity,
+                                         RelightAccum& acc) const override {
+    const size_t F = size_t(m_.functions());
+    double total[3] = {0, 0, 0};
+    const std::vector<float> E = cpca_env_weights(m_, env, intensity, total);
+    for_pixels(acc, [&](size_t p, float out[3]) {
+      const float* Ec = &E[size_t(m_.cluster[p]) * F * 3];
+      const float* w = &m_.coeffs[p * size_t(m_.terms)];
+      for (int ch = 0; ch < 3; ++ch) {
+        float v = Ec[size_t(m_.terms) * 3 + size_t(ch)];
+        for (int j = 0; j < m_.terms; ++j) v += w[j] * Ec[size_t(j) * 3 + size_t(ch)];
+        out[ch] = m_.colour[p * 3 + size_t(ch)] * v;
+      }
+    });
+    return {{"projection", "radiance splatted onto the grid lights by the interpolation taps"},
+            {"irradiance_integral", {total[0], total[1], total[2]}}};
+  }
+
+ private:
+  // Σ_{j<t} w_j f_j + f_t.
+  float dot_with_offset(const float* w, const float* f) const {
+    float s = f[m_.terms];
+    for (int j = 0; j < m_.terms; ++j) s += w[j] * f[j];
+    return s;
+  }
+
+  // acc += fn(p) for every pixel, over fixed blocks of 8-pixel blocks.
+  template <class Fn>
+  void for_pixels(RelightAccum& acc, const Fn& fn) const {
+    if (acc.width != width || acc.height != height)
+      throw std::invalid_argument("cpca relight: accumulator size differs from the model's");
+    const size_t P = m_.npixels();
+    parallel_blocks(acc.blocks, kGrain, [&](size_t b0, size_t b1) {
+      float out[3];
+      for (size_t b = b0; b < b1; ++b)
+        for (size_t lane = 0; lane < kL; ++lane) {
+          const size_t p = b * kL + lane;
+          if (p >= P) break;
+          fn(p, out);
+          for (int c = 0; c < 3; ++c) acc.v[(b * 3 + size_t(c)) * kL + lane] += out[c];
+        }
+    });
+  }
+
+  CpcaModel m_;
+  GridInterpolator interp_;
+};
+
+}  // namespace
+
+std::vector<float> cpca_env_weights(const CpcaModel& m, const EnvImage& env, double intensity,
+                                    double irradiance[3]) {
+  const GridInterpolator interp(m.grid);
+  const size_t N = m.grid.size(), F = size_t(m.functions()), C = size_t(m.clusters);
+  const Image& img = env.image;
+  const int nc = img.nch();
+  const bool grey = nc < 3;
+  // Splat: e[l·3 + ch] = Σ_pixels E_ch ΔΩ weight(l), rows in parallel, summed in row order.
+  std::vector<double> rows(size_t(img.height) * N * 3, 0.0);
+  parallel_blocks(size_t(img.height), 1, [&](size_t y0, size_t y1) {
+    for (size_t y = y0; y < y1; ++y) {
+      double* e = &rows[y * N * 3];
+      for (int x = 0; x < img.width; ++x) {
+        const EnvPixel ep = env_pixel(env.layout, x, int(y), img.width, img.height);
+        const GridTaps tp = interp.taps(ep.dir);
+        const float* px = img.px(x, int(y));
+        for (int k = 0; k < 4; ++k) {
+          if (tp.weight[k] == 0.0f) continue;
+          const double w = double(tp.weight[k]) * ep.solid_angle;
+          for (int c = 0; c < 3; ++c) e[tp.index[k] * 3 + size_t(c)] += w * px[grey ? 0 : c];
+        }
+      }
+    }
+  });
+  std::vector<double> e(N * 3, 0.0);
+  for (size_t y = 0; y < size_t(img.height); ++y)
+    for (size_t i = 0; i < N * 3; ++i) e[i] += rows[y * N * 3 + i];
+  // Per cluster, function and channel: (intensity/π) Σ_l e_l B(L_l).
+  std::vector<float> E(C * F * 3, 0.0f);
+  const double s = intensity / std::numbers::pi;
+  parallel_blocks(C, 16, [&](size_t c0, size_t c1) {
+    for (size_t c = c0; c < c1; ++c)
+      for (size_t j = 0; j < F; ++j)
+        for (int ch = 0; ch < 3; ++ch) {
+          double v = 0;
+          for (size_t l = 0; l < N; ++l)
+            v += e[l * 3 + size_t(ch)] * m.function_row(uint32_t(c), l)[j];
+          E[(c * F + j) * 3 + size_t(ch)] = float(v * s);
+        }
+  });
+  if (irradiance) {
+    irradiance[0] = irradiance[1] = irradiance[2] = 0;
+    for (size_t l = 0; l < N; ++l)
+      for (int c = 0; c < 3; ++c) irradiance[c] += e[l * 3 + size_t(c)];
+  }
+  return E;
+}
+
+std::unique_ptr<RelightModel> make_model(CpcaModel model) {
+  return std::make_unique<CpcaRelightModel>(std::move(model));
+}
+
+}  // namespace pano

@@ -1,0 +1,82 @@
+// Relightable models of any basis (model.hpp): the dispatch on fit.json / pack.json and the
+// SH adapter over relight.hpp's kernels.
+#include "panorelight/relight/model.hpp"
+
+#include <filesystem>
+
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/fit/cpca.hpp"
+#include "panorelight/fit/shmap.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pano {
+namespace {
+
+class ShRelightModel : public RelightModel {
+ public:
+  explicit ShRelightModel(ShMaps maps) : k_(maps.k), blocked_(block_shmaps(maps)) {
+    width = maps.width;
+    height = maps.height;
+    pano = maps.pano;
+    emissive = std::move(maps.emissive);
+    bake_hash = maps.bake_hash;
+    source = maps.source;
+    meta = std::move(maps.meta);
+  }
+  std::string basis() const override { return "sh"; }
+  std::string describe() const override { return fmt::format("sh k = {}", k_); }
+  uint64_t memory_bytes() const override { return blocked_.bytes(); }
+  void add_directional(const Light& light, RelightAccum& acc) const override {
+    std::vector<float> w = directional_weights(light, k_);
+    relight_weights(blocked_, w.data(), acc);
+  }
+  void add_point(const PointMap& points, const Light& light, RelightAccum& acc) const override {
+    relight_point(blocked_, points, light, acc);
+  }
+  nlohmann::ordered_json add_environment(const EnvImage& env, double intensity,
+                                         RelightAccum& acc) const override {
+    EnvCoeffs e = project_env(env, k_);
+    std::vector<float> w = env_weights(e);
+    if (intensity != 1.0)
+      for (float& x : w) x = float(double(x) * intensity);
+    relight_weights(blocked_, w.data(), acc);
+    return {{"projection", "SH"}, {"E", e.e}};
+  }
+
+ private:
+  int k_;
+  BlockedShMaps blocked_;
+};
+
+}  // namespace
+
+std::string model_basis(const std::string& dir) {
+  for (const char* name : {"pack.json", "fit.json"}) {
+    const std::string path = (fs::path(dir) / name).string();
+    if (!fs::exists(path)) continue;
+    const json j = read_json_file(path);
+    if (!j.is_object() || !j.contains("basis")) return "sh";
+    if (!j["basis"].is_string()) throw_input(path, "'basis' is not a string");
+    const std::string b = j["basis"].get<std::string>();
+    if (b != "sh" && b != "cpca")
+      throw_input(path, "unknown basis '{}' (this reader knows sh and cpca)", b);
+    return b;
+  }
+  return "sh";  // neither: the SH readers report what is missing, as they always have
+}
+
+std::unique_ptr<RelightModel> make_model(ShMaps maps) {
+  return std::make_unique<ShRelightModel>(std::move(maps));
+}
+
+std::unique_ptr<RelightModel> load_model(const std::string& dir) {
+  if (model_basis(dir) == "cpca") {
+    const bool pack = fs::exists(fs::path(dir) / "pack.json");
+    return make_model(pack ? load_cpca_pack(dir) : load_cpca_fit(dir));
+  }
+  return make_model(load_shmaps(dir));
+}
+
+}  // namespace pano

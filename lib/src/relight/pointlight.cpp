@@ -1,0 +1,636 @@
+// The near-field point-light model (pointlight.hpp): the file, the shadow cube map, the relight.
+#include "panorelight/relight/pointlight.hpp"
+
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "panorelight/bake/bake.hpp"
+#include "panorelight/bake/gi.hpp"
+#include "panorelight/bake/raytrace.hpp"
+#include "panorelight/core/blob.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/parallel.hpp"
+
+namespace pano {
+
+using json = nlohmann::ordered_json;
+
+namespace {
+
+constexpr const char* kMagic = "PANOPL01";
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr uint32_t kNoQuad = UINT32_MAX;
+constexpr uint32_t kSampleBit = 0x80000000u;  // a texel's id is a hidden cache sample's
+// A hidden sample's box half-size, in cells (samples lie about half a cell apart). Measured on
+// the attic's 7 held-out point lights (mean sRGB PSNR): 0 (points) 29.7 dB, 0.15 31.8, 0.2 31.6,
+// 0.25 31.1, 0.35 29.8, 0.5 28.2 dB — larger boxes close more gaps in hidden occluders but
+// fatten every shadow they cast; 0.2 has the lowest mean relative RMSE (0.107).
+constexpr double kHiddenRadius = 0.2;
+
+std::vector<float> flat(const std::vector<glm::vec3>& a) {
+  std::vector<float> f(a.size() * 3);
+  for (size_t i = 0; i < a.size(); ++i)
+    f[i * 3] = a[i].x, f[i * 3 + 1] = a[i].y, f[i * 3 + 2] = a[i].z;
+  return f;
+}
+std::vector<glm::vec3> vec3s(const Blob& b, const std::string& name, size_t count) {
+  std::vector<float> f = b.f32(name, count == SIZE_MAX ? SIZE_MAX : count * 3);
+  if (f.size() % 3) throw_input(b.path(), "array '{}' is not a list of 3-vectors", name);
+  std::vector<glm::vec3> v(f.size() / 3);
+  for (size_t i = 0; i < v.size(); ++i) v[i] = {f[i * 3], f[i * 3 + 1], f[i * 3 + 2]};
+  for (const glm::vec3& x : v)
+    if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
+      throw_input(b.path(), "array '{}' has a non-finite value", name);
+  return v;
+}
+void add_csr(BlobWriter& w, const std::string& name, const CsrOperator& o) {
+  w.add(name + ".start", o.start);
+  w.add(name + ".idx", o.idx);
+  w.add(name + ".w", o.w);
+}
+CsrOperator read_csr(const Blob& b, const std::string& name) {
+  CsrOperator o;
+  o.start = b.u32(name + ".start");
+  o.idx = b.u32(name + ".idx");
+  o.w = b.f32(name + ".w", o.idx.size());
+  return o;
+}
+
+// Cube face of direction d (major axis, ties x, y, z) and its coordinates over the major one.
+inline int face_of(const glm::vec3& d) {
+  const float ax = std::fabs(d.x), ay = std::fabs(d.y), az = std::fabs(d.z);
+  const int a = ax >= ay && ax >= az ? 0 : (ay >= az ? 1 : 2);
+  return 2 * a + (d[a] < 0.0f ? 1 : 0);
+}
+inline bool face_uv(const glm::vec3& d, int f, float& u, float& v) {
+  const int a = f / 2;
+  const float m = (f & 1) ? -d[a] : d[a];
+  if (!(m > 1e-6f * (std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z)))) return false;
+  const int a1 = a == 0 ? 1 : 0, a2 = a == 2 ? 1 : 2;
+  u = d[a1] / m;
+  v = d[a2] / m;
+  return true;
+}
+
+}  // namespace
+
+PointLightMaps make_pointlight_maps(const PrimaryData& d, const IndirectLight* gi,
+                                    const RayTracer& tracer, const std::string& bake_hash) {
+  PointLightMaps m;
+  m.width = d.pano.width;
+  m.height = d.pano.height;
+  m.bake_hash = bake_hash;
+  m.eye = d.eye;
+  const size_t P = d.count;
+  m.hit = d.hit;
+  m.pos.resize(P), m.origin.resize(P), m.n.resize(P), m.ng.resize(P), m.v.resize(P);
+  m.brdf = d.brdf;
+  for (size_t p = 0; p < P; ++p) {
+    if (!d.hit[p]) continue;  // miss pixels keep zeros (their P is not finite)
+    m.pos[p] = {d.px[p], d.py[p], d.pz[p]};
+    m.origin[p] = {d.ox[p], d.oy[p], d.oz[p]};
+    m.n[p] = {d.nx[p], d.ny[p], d.nz[p]};
+    m.ng[p] = {d.gx[p], d.gy[p], d.gz[p]};
+    m.v[p] = {d.vx[p], d.vy[p], d.vz[p]};
+  }
+  if (gi) {
+    m.indirect = gi->op();
+    const auto& ls = m.indirect->ls_org;
+    m.ls_hidden.assign(ls.size(), 0);
+    const glm::vec3 e(d.eye);
+    parallel_blocks(ls.size(), 4096, [&](size_t b, size_t en) {
+      for (size_t j = b; j < en; ++j) {
+        const glm::vec3 to = ls[j] - e;
+        const float dist = glm::length(to);
+        if (!(dist > 0.0f)) continue;
+        m.ls_hidden[j] = tracer.occluded(e, to / dist, 0.0f, dist * (1.0f - 1e-4f)) ? 1 : 0;
+      }
+    });
+  }
+  return m;
+}
+
+bool carry_pointlight(const std::string& from_dir, const std::string& to_dir) {
+  const std::string from = path_join(from_dir, kPointLightFile);
+  std::error_code ec;
+  if (!std::filesystem::exists(from, ec)) return false;
+  link_or_copy_atomic(from, path_join(to_dir, kPointLightFile), "the point-light model");
+  return true;
+}
+
+uint64_t write_pointlight(const std::string& path, const PointLightMaps& m, json meta) {
+  BlobWriter w;
+  w.add("hit", m.hit);
+  w.add("pos", flat(m.pos));
+  w.add("origin", flat(m.origin));
+  w.add("n", flat(m.n));
+  w.add("ng", flat(m.ng));
+  w.add("v", flat(m.v));
+  std::vector<glm::vec3> base(m.brdf.size()), f0(m.brdf.size());
+  std::vector<float> spec(m.brdf.size()), metal(m.brdf.size()), a2(m.brdf.size());
+  for (size_t i = 0; i < m.brdf.size(); ++i) {
+    base[i] = m.brdf[i].base_color, f0[i] = m.brdf[i].f0;
+    spec[i] = m.brdf[i].specular, metal[i] = m.brdf[i].metallic, a2[i] = m.brdf[i].alpha2;
+  }
+  w.add("brdf.base_color", flat(base));
+  w.add("brdf.f0", flat(f0));
+  w.add("brdf.specular", spec);
+  w.add("brdf.metallic", metal);
+  w.add("brdf.alpha2", a2);
+  meta["format"] = "panorelight-pointlight";
+  meta["bake_hash"] = m.bake_hash;
+  meta["width"] = m.width;
+  meta["height"] = m.height;
+  meta["eye"] = {m.eye.x, m.eye.y, m.eye.z};
+  meta["model"] =
+      "near-field point light: direct BRDF x ID shadow cube map from the panorama "
+      "surface + the bake's GI operators (pointlight.hpp)";
+  if (const auto& g = m.indirect) {
+    w.add("gi.org", flat(g->org));
+    w.add("gi.n", flat(g->n));
+    w.add("gi.ng", flat(g->ng));
+    w.add("gi.rho", flat(g->rho));
+    w.add("gi.ls_org", flat(g->ls_org));
+    w.add("gi.ls_n", flat(g->ls_n));
+    w.add("gi.ls_ng", flat(g->ls_ng));
+    w.add("gi.cell_first", g->cell_first);
+    w.add("gi.ls_hidden", m.ls_hidden);
+    add_csr(w, "gi.t", g->transport);
+    add_csr(w, "gi.g", g->gather);
+    for (size_t l = 0; l < g->levels.size(); ++l)
+      add_csr(w, fmt::format("gi.level{}", l), g->levels[l]);
+    add_csr(w, "gi.w", g->interp);
+    w.add("gi.sample_pixel", g->sample_pixel);
+    w.add("gi.pixel_rho", flat(g->pixel_rho));
+    meta["gi"] = {{"bounces", g->bounces},
+                  {"cell", g->cell},
+                  {"levels", g->levels.size()},
+                  {"cache_points", g->org.size()},
+                  {"samples", g->sample_pixel.size()}};
+  } else {
+    meta["gi"] = nullptr;
+  }
+  return w.write(path, kMagic, meta);
+}
+
+PointLightMaps read_pointlight(const std::string& path) {
+  const Blob b = Blob::read(path, kMagic);
+  const json& meta = b.meta();
+  PointLightMaps m;
+  try {
+    m.width = meta.at("width").get<int>();
+    m.height = meta.at("height").get<int>();
+    m.bake_hash = meta.at("bake_hash").get<std::string>();
+    const auto& e = meta.at("eye");
+    m.eye = {e.at(0).get<double>(), e.at(1).get<double>(), e.at(2).get<double>()};
+  } catch (const json::exception& ex) {
+    throw_input(path, "meta lacks width, height, bake_hash or eye ({})", ex.what());
+  }
+  if (m.width <= 0 || m.height <= 0 || int64_t(m.width) * m.height > (int64_t(1) << 30))
+    throw_input(path, "size {}x{} out of range", m.width, m.height);
+  const size_t P = m.count();
+  m.hit = b.u8("hit", P);
+  m.pos = vec3s(b, "pos", P);
+  m.origin = vec3s(b, "origin", P);
+  m.n = vec3s(b, "n", P);
+  m.ng = vec3s(b, "ng", P);
+  m.v = vec3s(b, "v", P);
+  const auto base = vec3s(b, "brdf.base_color", P), f0 = vec3s(b, "brdf.f0", P);
+  const auto spec = b.f32("brdf.specular", P), metal = b.f32("brdf.metallic", P),
+             a2 = b.f32("brdf.alpha2", P);
+  m.brdf.resize(P);
+  for (size_t i = 0; i < P; ++i) {
+    if (!std::isfinite(spec[i]) || !std::isfinite(metal[i]) || !(a2[i] > 0.0f) ||
+        !std::isfinite(a2[i]))
+      throw_input(path, "pixel {}: BRDF parameters out of range", i);
+    m.brdf[i] = {base[i], f0[i], spec[i], metal[i], a2[i]};
+  }
+  if (meta.contains("gi") && meta["gi"].is_object()) {
+    IndirectOperator g;
+    try {
+      g.bounces = meta["gi"].at("bounces").get<int>();
+      g.cell = meta["gi"].at("cell").get<double>();
+      const size_t levels = meta["gi"].at("levels").get<size_t>();
+      if (levels > 16) throw_input(path, "gi: {} denoise levels", levels);
+      for (size_t l = 0; l < levels; ++l)
+        g.levels.push_back(read_csr(b, fmt::format("gi.level{}", l)));
+    } catch (const json::exception& ex) {
+      throw_input(path, "gi meta lacks bounces, cell or levels ({})", ex.what());
+    }
+    g.width = m.width;
+    g.height = m.height;
+    g.org = vec3s(b, "gi.org", SIZE_MAX);
+    g.n = vec3s(b, "gi.n", g.org.size());
+    g.ng = vec3s(b, "gi.ng", g.org.size());
+    g.rho = vec3s(b, "gi.rho", g.org.size());
+    g.ls_org = vec3s(b, "gi.ls_org", SIZE_MAX);
+    g.ls_n = vec3s(b, "gi.ls_n", g.ls_org.size());
+    g.ls_ng = vec3s(b, "gi.ls_ng", g.ls_org.size());
+    g.cell_first = b.u32("gi.cell_first", g.org.size() + 1);
+    m.ls_hidden = b.u8("gi.ls_hidden", g.ls_org.size());
+    g.transport = read_csr(b, "gi.t");
+    g.gather = read_csr(b, "gi.g");
+    g.interp = read_csr(b, "gi.w");
+    g.sample_pixel = b.u32("gi.sample_pixel");
+    g.pixel_rho = vec3s(b, "gi.pixel_rho", P);
+    if (const std::string e = g.check(); !e.empty()) throw_input(path, "gi operator: {}", e);
+    if (!(g.cell > 0.0) || !std::isfinite(g.cell)) throw_input(path, "gi: cell size {}", g.cell);
+    m.indirect = std::move(g);
+  }
+  return m;
+}
+
+// --- the shadow cube map ----------------------------------------------------------------------
+
+struct PointLightRelighter::Cube {
+  int R = 0;
+  glm::vec3 s{0};
+  std::vector<float> depth;  // 6·R·R: smallest corner distance to S of the quads over the texel
+  std::vector<uint32_t>
+      id;       // the nearest quad's pixel, or kSampleBit | hidden sample (kNoQuad: none)
+  float r = 0;  // hidden samples' box half-size
+
+  size_t texel(const glm::vec3& d) const {
+    const int f = face_of(d);
+    float u = 0, v = 0;
+    face_uv(d, f, u, v);
+    const int i = std::clamp(int(std::floor((u + 1.0f) * 0.5f * float(R))), 0, R - 1);
+    const int j = std::clamp(int(std::floor((v + 1.0f) * 0.5f * float(R))), 0, R - 1);
+    return (size_t(f) * size_t(R) + size_t(j)) * size_t(R) + size_t(i);
+  }
+};
+
+namespace {
+
+// One occluder's footprint on one face: texels [i0, i1] x [j0, j1], its depth and id.
+struct Rec {
+  float dmin;
+  uint32_t id;
+  uint16_t face, i0, i1, j0, j1;
+};
+
+// Appends the conservative bounding box of corners cs[0..nc) (relative to S) on every face one
+// of them projects to.
+void footprint(int R, const glm::vec3* cs, int nc, float dmin, uint32_t id, std::vector<Rec>& out) {
+  int faces = 0;
+  for (int k = 0; k < nc; ++k) faces |= 1 << face_of(cs[k]);
+  for (int f = 0; f < 6; ++f) {
+    if (!(faces >> f & 1)) continue;
+    float u0 = kInf, u1 = -kInf, v0 = kInf, v1 = -kInf;
+    bool ok = true;
+    for (int k = 0; k < nc && ok; ++k) {
+      float u = 0, v = 0;
+      ok = face_uv(cs[k], f, u, v);
+      u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+    }
+    if (!ok || u1 < -1.0f || u0 > 1.0f || v1 < -1.0f || v0 > 1.0f) continue;
+    auto tx = [&](float w) {
+      return uint16_t(std::clamp(int(std::floor((w + 1.0f) * 0.5f * float(R))), 0, R - 1));
+    };
+    out.push_back({dmin, id, uint16_t(f), tx(u0), tx(u1), tx(v0), tx(v1)});
+  }
+}
+
+// The light's scale at a receiver, to_light = S − x (float; the plain inverse-square point
+// light, the case that matters for speed, without the double-precision general path).
+struct PointScale {
+  const Light& l;
+  bool plain;
+  float intensity;
+  explicit PointScale(const Light& light)
+      : l(light),
+        plain(light.falloff == Falloff::InverseSquare && !(light.range > 0) && !light.spot),
+        intensity(float(light.intensity)) {}
+  float operator()(const glm::vec3& to_light, float d) const {
+    if (plain) return intensity / (d * d);
+    return float(l.scale_toward(glm::dvec3(to_light), double(d)));
+  }
+};
+
+}  // namespace
+
+// The light-independent occluder geometry (world space), built once per relighter.
+struct PointLightRelighter::Occluders {
+  // Panorama quads: corners [4·q, 4·q + count[q]) of pixel pixel[q].
+  std::vector<glm::vec3> corner;
+  std::vector<uint8_t> count;
+  std::vector<uint32_t> pixel;
+  // Hidden cache samples (PointLightMaps::ls_hidden): centre and sample index.
+  std::vector<glm::vec3> hidden;
+  std::vector<uint32_t> hidden_id;
+};
+
+namespace {
+
+// The quad (x, y), (x+1, y), (x, y+1), (x+1, y+1) of every hit pixel (columns wrap; the last
+// row uses the row above). A neighbour on another surface contributes its eye ray at this
+// pixel's distance instead (a miss: nothing), so that every surface reaches its silhouette and
+// the shadow map has no gaps there.
+void build_quads(const PointLightMaps& m, float continuity, PointLightRelighter::Occluders& o) {
+  const int W = m.width, H = m.height;
+  const glm::vec3 e(m.eye);
+  const size_t P = m.count();
+  std::vector<uint32_t> idx;
+  for (size_t p = 0; p < P; ++p)
+    if (m.hit[p]) idx.push_back(uint32_t(p));
+  o.pixel = idx;
+  o.corner.assign(idx.size() * 4, glm::vec3(0));
+  o.count.assign(idx.size(), 1);
+  parallel_blocks(idx.size(), 4096, [&](size_t b, size_t en) {
+    for (size_t k0 = b; k0 < en; ++k0) {
+      const size_t p = idx[k0];
+      const int x = int(p % size_t(W)), y = int(p / size_t(W));
+      glm::vec3* cs = &o.corner[k0 * 4];
+      int nc = 1;
+      cs[0] = m.pos[p];
+      const int xr = (x + 1) % W;
+      const int yd = y + 1 < H ? y + 1 : y - 1;
+      const float de = glm::length(m.pos[p] - e);
+      const float fp = de * 6.2831853f / float(W);  // the pixel's footprint at its distance
+      if (yd >= 0) {
+        const size_t q[3] = {size_t(y) * size_t(W) + size_t(xr), size_t(yd) * size_t(W) + size_t(x),
+                             size_t(yd) * size_t(W) + size_t(xr)};
+        for (int k = 0; k < 3; ++k) {
+          if (!m.hit[q[k]]) continue;
+          const glm::vec3 r = m.pos[q[k]] - e;
+          const float dq = glm::length(r);
+          const glm::vec3 pq = m.pos[q[k]] - m.pos[p];
+          const float tol = continuity * glm::length(pq) + 1.5f * fp;
+          const bool joined =
+              std::fabs(glm::dot(m.ng[p], pq)) <= tol && std::fabs(glm::dot(m.ng[q[k]], pq)) <= tol;
+          cs[nc++] = joined ? m.pos[q[k]] : e + r * (de / std::max(dq, 1e-20f));
+        }
+      }
+      o.count[k0] = uint8_t(nc);
+    }
+  });
+  if (!m.indirect || m.ls_hidden.empty()) return;
+  // Hidden samples of the cells the panorama's surfaces see (the final gather's columns) and
+  // the cells those see (the transport's rows): the surfaces inside the viewed space. The
+  // outer side of an enclosing shell — seen by nothing inside — never stands between an
+  // inside light and an inside surface.
+  const IndirectOperator& g = *m.indirect;
+  std::vector<uint8_t> seen(g.org.size(), 0), seen2;
+  for (uint32_t c : g.gather.idx) seen[c] = 1;
+  seen2 = seen;
+  if (g.transport.rows() == g.org.size())
+    for (size_t c = 0; c < g.org.size(); ++c)
+      if (seen[c])
+        for (uint32_t k = g.transport.start[c]; k < g.transport.start[c + 1]; ++k)
+          seen2[g.transport.idx[k]] = 1;
+  for (size_t c = 0; c < g.org.size(); ++c) {
+    if (!seen2[c]) continue;
+    for (uint32_t j = g.cell_first[c]; j < g.cell_first[c + 1]; ++j)
+      if (m.ls_hidden[j]) {
+        o.hidden.push_back(g.ls_org[j]);
+        o.hidden_id.push_back(j);
+      }
+  }
+}
+
+// Appends the footprint of the sphere of radius r around d (relative to S, |d| > 2r): the
+// bound |u' − u| ≤ r(1 + |u|)/(m − r) of the face coordinates over a sphere, on the face of d;
+// near a face's border, the bounding box of the sphere's enclosing cube on every face it meets.
+void sphere_footprint(int R, const glm::vec3& d, float r, float dmin, uint32_t id,
+                      std::vector<Rec>& out) {
+  const int f = face_of(d);
+  float u = 0, v = 0;
+  const int a = f / 2;
+  const float m = (f & 1) ? -d[a] : d[a];
+  face_uv(d, f, u, v);
+  const float du = r * (1.0f + std::fabs(u)) / (m - r), dv = r * (1.0f + std::fabs(v)) / (m - r);
+  if (m > 2.0f * r && u - du >= -1.0f && u + du <= 1.0f && v - dv >= -1.0f && v + dv <= 1.0f) {
+    auto tx = [&](float w) {
+      return uint16_t(std::clamp(int(std::floor((w + 1.0f) * 0.5f * float(R))), 0, R - 1));
+    };
+    out.push_back({dmin, id, uint16_t(f), tx(u - du), tx(u + du), tx(v - dv), tx(v + dv)});
+    return;
+  }
+  glm::vec3 cs[8];
+  for (int i = 0; i < 8; ++i)
+    cs[i] =
+        d + r * glm::vec3((i & 1) ? 1.0f : -1.0f, (i & 2) ? 1.0f : -1.0f, (i & 4) ? 1.0f : -1.0f);
+  footprint(R, cs, 8, dmin, id, out);
+}
+
+PointLightRelighter::Cube build_cube(const PointLightRelighter::Occluders& o, int face, float r,
+                                     const glm::vec3& s) {
+  PointLightRelighter::Cube c;
+  c.R = std::max(8, face);
+  c.s = s;
+  c.r = r;
+  const int R = c.R;
+  // 1. Every occluder's footprint records, in parallel over fixed blocks, kept per block in
+  //    occluder order (quads in pixel order, then hidden samples).
+  const size_t nq = o.pixel.size(), nh = o.hidden.size(), n = nq + nh;
+  constexpr size_t kGrain = 8192;
+  std::vector<std::vector<Rec>> parts((n + kGrain - 1) / kGrain);
+  parallel_blocks(n, kGrain, [&](size_t b, size_t en) {
+    std::vector<Rec>& out = parts[b / kGrain];
+    out.reserve((en - b) + (en - b) / 8);
+    for (size_t k = b; k < en; ++k) {
+      if (k < nq) {
+        glm::vec3 cs[4];
+        const int nc = o.count[k];
+        float d2 = kInf;
+        for (int i = 0; i < nc; ++i) {
+          cs[i] = o.corner[k * 4 + size_t(i)] - s;
+          d2 = std::min(d2, glm::dot(cs[i], cs[i]));
+        }
+        footprint(R, cs, nc, std::sqrt(d2), o.pixel[k], out);
+      } else {
+        const glm::vec3 d = o.hidden[k - nq] - s;
+        const float dist = glm::length(d);
+        if (!(dist > 2.0f * r)) continue;  // the light is inside the sample's sphere
+        sphere_footprint(R, d, r, dist - r, kSampleBit | o.hidden_id[k - nq], out);
+      }
+    }
+  });
+  // 2. The texels, in parallel over (face, band of rows) tasks: each takes every record of its
+  //    face in order and keeps the nearest (strictly), so each texel's winner is the first
+  //    nearest record whatever the split.
+  c.depth.resize(size_t(6) * size_t(R) * size_t(R));
+  c.id.resize(c.depth.size());
+  constexpr int kBands = 4;
+  parallel_blocks(6 * kBands, 1, [&](size_t t0, size_t t1) {
+    for (size_t t = t0; t < t1; ++t) {
+      const int f = int(t / kBands), band = int(t % kBands);
+      const int j0b = band * R / kBands, j1b = (band + 1) * R / kBands;
+      const size_t base = size_t(f) * size_t(R) * size_t(R);
+      std::fill(c.depth.begin() + std::ptrdiff_t(base + size_t(j0b) * size_t(R)),
+                c.depth.begin() + std::ptrdiff_t(base + size_t(j1b) * size_t(R)), kInf);
+      std::fill(c.id.begin() + std::ptrdiff_t(base + size_t(j0b) * size_t(R)),
+                c.id.begin() + std::ptrdiff_t(base + size_t(j1b) * size_t(R)), kNoQuad);
+      for (const std::vector<Rec>& part : parts)
+        for (const Rec& e : part) {
+          if (e.face != f) continue;
+          const int j0 = std::max<int>(e.j0, j0b), j1 = std::min<int>(e.j1 + 1, j1b);
+          for (int j = j0; j < j1; ++j) {
+            float* dep = &c.depth[base + size_t(j) * size_t(R)];
+            uint32_t* ids = &c.id[base + size_t(j) * size_t(R)];
+            for (int i = e.i0; i <= e.i1; ++i)
+              if (e.dmin < dep[i]) dep[i] = e.dmin, ids[i] = e.id;
+          }
+        }
+    }
+  });
+  return c;
+}
+
+// Whether the entry `id` of texel t (the nearest occluder over it) leaves a receiver at x with
+// geometric normal ng, at distance dist from the light, lit: its point lies in the receiver's
+// tangent plane (2% of their distance plus `slack`: a plane does not shadow itself), or it is
+// no nearer than dist less 1e-3·dist + slack (+ the box's half-size for a hidden sample).
+inline bool entry_leaves_lit(const PointLightMaps& m, const PointLightRelighter::Cube& c, size_t t,
+                             const glm::vec3& x, const glm::vec3& ng, float dist, float slack) {
+  const uint32_t q = c.id[t];
+  if (q == kNoQuad) return true;
+  const bool sample = (q & kSampleBit) != 0;
+  const glm::vec3 y = sample ? m.indirect->ls_org[q & ~kSampleBit] : m.pos[q];
+  const float extra = sample ? c.r : 0.0f;
+  const glm::vec3 xy = y - x;
+  if (std::fabs(glm::dot(ng, xy)) <= 0.02f * glm::length(xy) + slack + extra) return true;
+  return c.depth[t] >= dist * (1.0f - 1e-3f) - slack - extra;
+}
+
+// Pixel p lit by the light at c.s (the shadow test only).
+inline bool pixel_lit(const PointLightMaps& m, const PointLightRelighter::Cube& c, size_t p) {
+  const glm::vec3 d = m.pos[p] - c.s;
+  const size_t t = c.texel(d);
+  const uint32_t q = c.id[t];
+  if (q == kNoQuad) return true;
+  if (!(q & kSampleBit)) {  // a quad of p's own ±2-pixel neighbourhood: p's own surface
+    const int W = m.width;
+    const int px = int(p % size_t(W)), py = int(p / size_t(W));
+    const int qx = int(q % uint32_t(W)), qy = int(q / uint32_t(W));
+    int dx = std::abs(px - qx);
+    dx = std::min(dx, W - dx);
+    if (dx <= 2 && std::abs(py - qy) <= 2) return true;
+  }
+  const float fp = glm::length(m.pos[p] - glm::vec3(m.eye)) * 6.2831853f / float(m.width);
+  return entry_leaves_lit(m, c, t, m.pos[p], m.ng[p], glm::length(d), 2.0f * fp);
+}
+
+// A cache sample at x (geometric normal ng) lit by the light at c.s.
+inline bool point_lit(const PointLightMaps& m, const PointLightRelighter::Cube& c,
+                      const glm::vec3& x, const glm::vec3& ng, float slack) {
+  const glm::vec3 d = x - c.s;
+  return entry_leaves_lit(m, c, c.texel(d), x, ng, glm::length(d), slack);
+}
+
+}  // namespace
+
+PointLightRelighter::PointLightRelighter(PointLightMaps maps, ShadowOptions opt)
+    : m_(std::move(maps)), opt_(opt) {
+  auto o = std::make_shared<Occluders>();
+  build_quads(m_, opt_.continuity, *o);
+  hidden_r_ = o->hidden.empty() ? 0.0f : float(kHiddenRadius * m_.indirect->cell);
+  occ_ = std::move(o);
+}
+
+void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightTimes* times) const {
+  using clock = std::chrono::steady_clock;
+  auto t0 = clock::now();
+  if (light.type == LightType::Directional)
+    throw std::invalid_argument("PointLightRelighter: a directional light");
+  if (acc.width != m_.width || acc.height != m_.height)
+    throw std::invalid_argument("PointLightRelighter: accumulator size");
+  const glm::dvec3 S = light.position;
+  const glm::vec3 s(S);
+  const PointScale scale(light);
+  const Cube c = build_cube(*occ_, opt_.face, hidden_r_, glm::vec3(S));
+  auto t1 = clock::now();
+  const glm::vec3 col(light.color);
+  const size_t P = m_.count();
+  // Indirect first (its gathered samples), then direct + indirect per pixel in one pass.
+  std::vector<float> gathered;
+  const IndirectOperator* g = m_.indirect ? &*m_.indirect : nullptr;
+  if (g) {
+    const size_t L = g->ls_org.size(), C = g->org.size();
+    std::vector<float> val(L, 0.0f);
+    const float bias = float(0.5 * g->cell);
+    parallel_blocks(L, 4096, [&](size_t b, size_t e) {
+      for (size_t i = b; i < e; ++i) {
+        const glm::vec3 to = s - g->ls_org[i];
+        const float dist = glm::length(to);
+        if (!(dist > 0.0f)) continue;
+        const glm::vec3 l = to / dist;
+        const float sc = scale(to, dist);
+        const float nl = glm::dot(g->ls_n[i], l), gl = glm::dot(g->ls_ng[i], l);
+        if (!(nl > 0.0f) || !(gl > 0.0f) || !(sc > 0.0f)) continue;
+        if (point_lit(m_, c, g->ls_org[i], g->ls_ng[i], bias)) val[i] = sc * nl;
+      }
+    });
+    std::vector<float> b0(C * 3, 0.0f);
+    for (size_t x = 0; x < C; ++x) {
+      float sum = 0;
+      for (uint32_t k = g->cell_first[x]; k < g->cell_first[x + 1]; ++k) sum += val[k];
+      const float mean =
+          sum / float(std::max<uint32_t>(1, g->cell_first[x + 1] - g->cell_first[x]));
+      const glm::vec3 v = g->rho[x] * col * mean;
+      b0[x * 3] = v.x, b0[x * 3 + 1] = v.y, b0[x * 3 + 2] = v.z;
+    }
+    gathered = g->gather_cache(std::move(b0));
+  }
+  auto t2 = clock::now();
+  parallel_blocks(acc.blocks, 64, [&](size_t b, size_t e) {
+    float rgb[3 * kLanes];
+    for (size_t blk = b; blk < e; ++blk) {
+      const size_t p0 = blk * kLanes;
+      const size_t p1 = std::min(P, p0 + kLanes);
+      if (p0 >= P) continue;
+      std::fill(rgb, rgb + 3 * kLanes, 0.0f);
+      for (size_t p = p0; p < p1; ++p) {
+        if (!m_.hit[p]) continue;
+        const glm::vec3 to = s - m_.origin[p];
+        const float dist = glm::length(to);
+        if (!(dist > 1e-6f)) continue;
+        const glm::vec3 l = to / dist;
+        const float sc = scale(to, dist);
+        if (!(sc > 0.0f) || !(glm::dot(m_.n[p], l) > 0.0f) || !(glm::dot(m_.ng[p], l) > 0.0f))
+          continue;
+        if (!pixel_lit(m_, c, p)) continue;
+        const glm::vec3 v = brdf_cos(m_.brdf[p], m_.n[p], m_.v[p], l) * col * sc;
+        float* o = rgb + 3 * (p - p0);
+        o[0] = v.x, o[1] = v.y, o[2] = v.z;
+      }
+      if (g) g->add_range(gathered, p0, p1, rgb);
+      for (size_t p = p0; p < p1; ++p)
+        for (int ch = 0; ch < 3; ++ch)
+          acc.v[(blk * 3 + size_t(ch)) * kLanes + (p - p0)] += rgb[3 * (p - p0) + size_t(ch)];
+    }
+  });
+  if (times) {
+    auto sec = [](clock::duration d) { return std::chrono::duration<double>(d).count(); };
+    times->cube = sec(t1 - t0);
+    times->indirect = sec(t2 - t1);
+    times->pixels = sec(clock::now() - t2);
+  }
+}
+
+uint64_t PointLightRelighter::memory_bytes() const {
+  const uint64_t P = m_.count();
+  uint64_t b = P * (1 + 5 * sizeof(glm::vec3) + sizeof(BrdfParams));
+  if (m_.indirect) b += m_.indirect->bytes();
+  return b + uint64_t(6) * uint64_t(opt_.face) * uint64_t(opt_.face) * 8;
+}
+
+json PointLightRelighter::describe() const {
+  return {
+      {"model", "nearfield"},
+      {"shadow", "ID shadow cube map from the panorama surface (pointlight.hpp)"},
+      {"shadow_face", opt_.face},
+      {"continuity", opt_.continuity},
+      {"indirect", m_.indirect ? json(fmt::format("bake GI operators, {} bounces, {} cache points",
+                                                  m_.indirect->bounces, m_.indirect->org.size()))
+                               : json("none (the bake has no bounces)")}};
+}
+
+}  // namespace pano

@@ -1,0 +1,354 @@
+// The pano-relight job (relight_job.hpp): maps + lights → relit images (+ comparison).
+#include "panorelight/relight/relight_job.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
+
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/hash.hpp"
+#include "panorelight/core/memlimit.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/core/progress.hpp"
+#include "panorelight/math/envmap.hpp"
+#include "panorelight/math/view.hpp"
+#include "panorelight/relight/metrics.hpp"
+#include "panorelight/relight/model.hpp"
+#include "panorelight/relight/model_util.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pano {
+namespace {
+
+std::string numbered(size_t i) {
+  return fmt::format("{:04d}", i);
+}
+
+// Refuses a lights file that differs from the held-out lights (count, type, geometry,
+// colour, intensity, falloff, range, cone; numbers to 1e-6 relative).
+void check_same_lights(const std::vector<Light>& a, const std::vector<Light>& b,
+                       const std::string& file, const std::string& heldout_json) {
+  if (a.size() != b.size())
+    throw_input(file, "{} lights, but {} lists {}", a.size(), heldout_json, b.size());
+  for (size_t i = 0; i < a.size(); ++i)
+    if (!same_light(a[i], b[i]))
+      throw_input(file, "light {} differs from light {} of {}", i, i, heldout_json);
+}
+
+// Refuses an artifact stamped with another bake than the model's (when both are stamped).
+void check_bake(const json& meta, const std::string& maps_hash, const std::string& file) {
+  if (maps_hash.empty() || !meta.is_object() || !meta.contains("bake_hash")) return;
+  const json& h = meta["bake_hash"];
+  if (h.is_string() && h.get<std::string>() != maps_hash)
+    throw_input(file, "from bake {}, but the model is from bake {}", h.get<std::string>(),
+                maps_hash);
+}
+
+// An environment truth of the compared bake (heldout.json "environments", bake_env.hpp):
+// the radiance the relight takes, scaled, and the truth image.
+struct HeldoutEnv {
+  size_t index = 0;
+  EnvImage env;
+  double intensity = 1;
+  std::string env_file, truth;
+  json entry;
+};
+
+std::vector<HeldoutEnv> heldout_environments(const json& hj, const std::string& file,
+                                             const std::string& heldout_dir) {
+  std::vector<HeldoutEnv> out;
+  if (!hj.is_object() || !hj.contains("environments")) return out;
+  const json& envs = hj["environments"];
+  if (!envs.is_array()) throw_input(file, "'environments' is not an array");
+  // Paths in the entries are relative to the bake folder (heldout/..'s parent).
+  const fs::path bake = fs::path(heldout_dir).parent_path();
+  for (size_t i = 0; i < envs.size(); ++i) {
+    const json& e = envs[i];
+    HeldoutEnv h;
+    h.index = i;
+    h.entry = e;
+    const std::string env = require_string(e, "env", file), truth = require_string(e, "file", file);
+    h.env_file = fs::path(env).is_absolute() ? env : (bake / env).string();
+    h.truth = fs::path(truth).is_absolute() ? truth : (bake / truth).string();
+    h.intensity = e.contains("env_intensity") ? require_number(e, "env_intensity", file) : 1.0;
+    if (!std::isfinite(h.intensity) || h.intensity < 0)
+      throw_input(file, "environments[{}]: env_intensity must be finite and ≥ 0", i);
+    h.env = read_env_image(h.env_file);
+    out.push_back(std::move(h));
+  }
+  return out;
+}
+
+struct Inputs {
+  std::unique_ptr<RelightModel> model;
+  std::vector<Light> lights;
+  std::optional<EnvImage> env;
+  std::optional<Image> points;
+  std::string points_path;
+  json hashes = json::object();
+  std::vector<HeldoutEnv> heldout_envs;  // --compare: the bake's environment truths
+  std::optional<PointLightRelighter> nearfield;
+};
+
+Inputs load_inputs(const RelightJob& job) {
+  Inputs in;
+  in.model = load_model(job.maps_dir);
+  const RelightModel& model = *in.model;
+  for (const char* f : {"fit.json", "pack.json", "shmaps.exr", "cpca.exr", "bases.exr"})
+    if (fs::exists(path_join(job.maps_dir, f)))
+      in.hashes[f] = hash_file(path_join(job.maps_dir, f));
+  in.hashes["bake_hash"] = model.bake_hash;
+  if (!job.lights_file.empty()) {
+    in.lights = read_lights(job.lights_file);
+    in.hashes["lights"] = hash_file(job.lights_file);
+  }
+  if (!job.compare_dir.empty()) {
+    std::string hj = path_join(job.compare_dir, "heldout.json");
+    json hjson = read_json_file(hj);
+    check_bake(hjson, model.bake_hash, hj);
+    // A bake may hold only environments ("lights": [] and "environments": [...]).
+    const bool no_lights = hjson.is_object() && hjson.contains("lights") &&
+                           hjson["lights"].is_array() && hjson["lights"].empty();
+    std::vector<Light> held = no_lights ? std::vector<Light>{} : parse_lights(hjson, hj);
+    in.hashes["heldout.json"] = hash_file(hj);
+    in.heldout_envs = heldout_environments(hjson, hj, job.compare_dir);
+    if (in.lights.empty())
+      in.lights = held;
+    else
+      check_same_lights(in.lights, held, job.lights_file, hj);
+  }
+  if (!job.env_file.empty()) {
+    in.env = read_env_image(job.env_file);
+    in.hashes["env"] = in.env->hash;
+  }
+  if (in.lights.empty() && !in.env && in.heldout_envs.empty())
+    throw_usage("nothing to relight: give --lights, --env or --compare");
+  bool need_points = false;
+  for (const Light& l : in.lights) need_points |= l.type == LightType::Point;
+  in.points_path =
+      job.points_file.empty() ? path_join(job.maps_dir, "points.exr") : job.points_file;
+  // Points are needed for point lights; for --compare they give the hit mask when present.
+  if (need_points || !job.points_file.empty() ||
+      (!job.compare_dir.empty() && fs::exists(in.points_path))) {
+    in.points = read_image(in.points_path);
+    check_bake(in.points->meta, model.bake_hash, in.points_path);
+    if (in.points->width != model.width || in.points->height != model.height)
+      throw_input(in.points_path, "size {}x{}, the model is {}x{}", in.points->width,
+                  in.points->height, model.width, model.height);
+    in.hashes["points"] = hash_file(in.points_path);
+  }
+  // The point-light model.
+  if (job.point_model != "auto" && job.point_model != "nearfield" && job.point_model != "seed")
+    throw_usage("--point-model {}: expected auto, nearfield or seed", job.point_model);
+  const std::string pl = path_join(job.maps_dir, kPointLightFile);
+  const bool want = job.point_model == "nearfield" ||
+                    (job.point_model == "auto" && need_points && fs::exists(pl));
+  if (want) {
+    PointLightMaps m = read_pointlight(pl);
+    if (m.bake_hash != model.bake_hash)
+      throw_input(pl, "from bake {}, the model is from bake {}", m.bake_hash, model.bake_hash);
+    if (m.width != model.width || m.height != model.height)
+      throw_input(pl, "size {}x{}, the model is {}x{}", m.width, m.height, model.width,
+                  model.height);
+    in.hashes["pointlight"] = hash_file(pl);
+    in.nearfield.emplace(std::move(m));
+  }
+  return in;
+}
+
+}  // namespace
+
+RelightResult run_relight(const RelightJob& job) {
+  if (job.sum && !job.compare_dir.empty())
+    throw_usage("--compare needs one image per light (--each), not --sum");
+  std::optional<ViewSpec> view;
+  if (!job.view.empty()) view = parse_view(job.view);
+  Inputs in = load_inputs(job);
+  const RelightModel& maps = *in.model;
+  const bool sh = maps.basis() == "sh";
+  const int k = sh ? maps.meta.value("k", 0) : 0;
+  check_max_memory(
+      job.maps_dir,
+      (in.nearfield ? in.nearfield->memory_bytes() : 0) +
+          (sh ? relight_memory_estimate(maps.width, maps.height, k, bool(in.points))
+              : 2 * maps.memory_bytes() +
+                    relight_memory_estimate(maps.width, maps.height, 0, bool(in.points))),
+      job.max_memory, fmt::format("{}x{} pixels, {}", maps.width, maps.height, maps.describe()));
+  make_dirs(job.out_dir);
+  check_writable_dir(job.out_dir);
+
+  std::optional<PointMap> pmap;
+  if (in.points) pmap = block_points(*in.points, in.points_path);
+  PixelMask mask;
+  if (in.points) mask = hit_mask(*in.points, in.points_path);
+
+  json params = {{"maps", job.maps_dir},
+                 {"lights", job.lights_file},
+                 {"points", in.points ? in.points_path : ""},
+                 {"env", job.env_file},
+                 {"compare", job.compare_dir},
+                 {"clamp", job.clamp},
+                 {"mode", job.sum ? "sum" : "each"},
+                 {"view", job.view},
+                 {"basis", maps.basis()},
+                 {"model", maps.describe()},
+                 {"maps_source", maps.source}};
+  if (sh) params["k"] = k;
+  const PointLightRelighter* nf = in.nearfield ? &*in.nearfield : nullptr;
+  params["point_model"] = nf ? nf->describe() : json("seed (the tile at L = S - P x falloff)");
+  json base_meta = {{"provenance", provenance_json(job.tool)},
+                    {"conventions", conventions_json()},
+                    {"params", params},
+                    {"inputs", in.hashes},
+                    {"bake_hash", maps.bake_hash}};
+
+  RelightResult res;
+  json outputs = json::array();
+  auto emit = [&](const std::string& stem, RelightAccum& acc, const json& what) {
+    Image img = acc.to_image(maps.emissive, job.clamp);
+    img.meta = base_meta;
+    img.meta["relight"] = what;
+    std::string path = path_join(job.out_dir, stem + ".exr");
+    write_image(path, img, WriteOptions{PixelType::Float});
+    json o = {{"file", stem + ".exr"},
+              {"relight", what},
+              {"min_value", min_value(img, mask)},
+              {"negative_pixels", negative_pixels(img, mask)}};
+    if (job.preview) write_preview_png(path_join(job.out_dir, stem + ".png"), img);
+    if (view) {
+      make_dirs(path_join(job.out_dir, "view"));
+      Image v = render_view(img, maps.pano, *view);
+      v.meta = img.meta;
+      v.meta["view"] = view_to_string(*view);
+      write_image(path_join(job.out_dir, "view/" + stem + ".exr"), v,
+                  WriteOptions{PixelType::Float});
+      if (job.preview) write_preview_png(path_join(job.out_dir, "view/" + stem + ".png"), v);
+    }
+    outputs.push_back(o);
+    ++res.images;
+    return img;
+  };
+
+  json env_json;
+  if (in.env) {
+    env_json = {{"type", "environment"},
+                {"file", job.env_file},
+                {"layout", env_layout_name(in.env->layout)},
+                {"hash", in.env->hash},
+                {"size", {in.env->image.width, in.env->image.height}}};
+  }
+  auto add_env = [&](RelightAccum& acc) {
+    env_json.update(maps.add_environment(*in.env, 1.0, acc));
+  };
+
+  Progress bar("relight", in.lights.size() + (in.env ? 1 : 0), job.progress);
+  RelightAccum acc(maps.width, maps.height);
+  std::vector<Image> relit, relit_env;  // kept for --compare only
+  if (job.sum) {
+    for (const Light& l : in.lights) {
+      add_light(maps, pmap ? &*pmap : nullptr, l, acc, nf);
+      bar.advance();
+    }
+    if (in.env) {
+      add_env(acc);
+      bar.advance();
+    }
+    json what = {{"mode", "sum"}, {"lights", lights_to_json(in.lights)["lights"]}};
+    if (in.env) what["environment"] = env_json;
+    emit("sum", acc, what);
+  } else {
+    for (size_t i = 0; i < in.lights.size(); ++i) {
+      acc.clear();
+      add_light(maps, pmap ? &*pmap : nullptr, in.lights[i], acc, nf);
+      json what = {{"index", i}, {"light", lights_to_json({in.lights[i]})["lights"][0]}};
+      Image img = emit(numbered(i), acc, what);
+      if (!job.compare_dir.empty()) relit.push_back(std::move(img));
+      bar.advance();
+    }
+    if (in.env) {
+      acc.clear();
+      add_env(acc);
+      emit("env", acc, env_json);
+      bar.advance();
+    }
+    for (const HeldoutEnv& h : in.heldout_envs) {  // --compare: the bake's environment truths
+      acc.clear();
+      maps.add_environment(h.env, h.intensity, acc);
+      json what = {{"index", h.index},
+                   {"type", "environment"},
+                   {"env", h.env_file},
+                   {"env_intensity", h.intensity},
+                   {"layout", env_layout_name(h.env.layout)},
+                   {"hash", h.env.hash}};
+      relit_env.push_back(emit(fmt::format("env-{:04d}", h.index), acc, what));
+    }
+  }
+  bar.finish();
+
+  json summary = {{"provenance", provenance_json(job.tool)},
+                  {"conventions", conventions_json()},
+                  {"params", params},
+                  {"inputs", in.hashes},
+                  {"bake_hash", maps.bake_hash},
+                  {"outputs", outputs}};
+
+  std::string verify_fail;
+  if (!job.compare_dir.empty()) {
+    make_dirs(path_join(job.out_dir, "error"));
+    json per = json::array(), per_env = json::array();
+    auto compare_one = [&](const Image& img, const std::string& stem, const std::string& tpath,
+                           size_t i, json& list, const char* what) {
+      Image truth = read_image(tpath);
+      check_bake(truth.meta, maps.bake_hash, tpath);
+      if (truth.width != maps.width || truth.height != maps.height)
+        throw_input(tpath, "size {}x{}, the model is {}x{}", truth.width, truth.height, maps.width,
+                    maps.height);
+      CompareStats s = compare_images(img, truth, mask, tpath);
+      Image err = error_map(img, truth, mask, tpath);
+      err.meta = base_meta;
+      err.meta["error_map"] = {{"relit", stem + ".exr"},
+                               {"truth", tpath},
+                               {"value", "|relit - truth| per channel, 0 on miss pixels"}};
+      write_image(path_join(job.out_dir, "error/" + stem + ".exr"), err,
+                  WriteOptions{PixelType::Float});
+      json j = {{"index", i},
+                {"truth", tpath},
+                {"truth_hash", hash_file(tpath)},
+                {"error_map", "error/" + stem + ".exr"}};
+      j.update(stats_to_json(s));
+      list.push_back(j);
+      if (job.max_rmse >= 0 && s.rmse > job.max_rmse && verify_fail.empty())
+        verify_fail = fmt::format("{} {}: RMSE {:.6g} exceeds --max-rmse {:.6g}", what, i, s.rmse,
+                                  job.max_rmse);
+    };
+    for (size_t e = 0; e < relit_env.size(); ++e) {
+      const HeldoutEnv& h = in.heldout_envs[e];
+      compare_one(relit_env[e], fmt::format("env-{:04d}", h.index), h.truth, h.index, per_env,
+                  "environment");
+    }
+    for (size_t i = 0; i < relit.size(); ++i)
+      compare_one(relit[i], numbered(i), path_join(job.compare_dir, numbered(i) + ".exr"), i, per,
+                  "light");
+    json cmp = {{"provenance", provenance_json(job.tool)},
+                {"conventions", conventions_json()},
+                {"metrics", metrics_conventions_json()},
+                {"params", params},
+                {"inputs", in.hashes},
+                {"mask", in.points ? "hit pixels (A = 1) of " + in.points_path
+                                   : std::string("all pixels (no points.exr)")},
+                {"max_rmse", job.max_rmse >= 0 ? json(job.max_rmse) : json(nullptr)},
+                {"lights", per}};
+    if (!per_env.empty()) cmp["environments"] = per_env;
+    write_json_file(path_join(job.out_dir, "compare.json"), cmp);
+    summary["compare"] = "compare.json";
+  }
+  write_json_file(path_join(job.out_dir, "relight.json"), summary);
+  res.summary = summary;
+  if (!verify_fail.empty())
+    throw Error(Exit::Verify, path_join(job.out_dir, "compare.json"), verify_fail);
+  return res;
+}
+
+}  // namespace pano

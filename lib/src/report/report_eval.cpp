@@ -1,0 +1,289 @@
+// The report's evaluation of model folders (any basis) against held-out truth (report_data.hpp).
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "panorelight/bake/manifest.hpp"
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/fit/shmap.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/math/env_light.hpp"
+#include "panorelight/math/envmap.hpp"
+#include "panorelight/math/sh.hpp"
+#include "panorelight/relight/model.hpp"
+#include "panorelight/relight/model_util.hpp"
+#include "panorelight/relight/relight.hpp"
+#include "panorelight/report/report_data.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pano {
+
+namespace {
+
+bool same_kind(const Light& a, const Light& b) {
+  if (a.type != b.type) return false;
+  const glm::dvec3 d =
+      a.type == LightType::Directional ? a.direction - b.direction : a.position - b.position;
+  return std::abs(d.x) + std::abs(d.y) + std::abs(d.z) < 1e-6;
+}
+
+}  // namespace
+
+HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_file) {
+  HeldoutSet h;
+  h.bake_dir = bake_dir;
+  const std::string hj_path = path_join(bake_dir, "heldout/heldout.json");
+  if (!fs::exists(hj_path)) return h;  // no held-out lights: sections say so
+  const json hj = read_json_file(hj_path);
+  // A bake may hold only environments ("lights": []).
+  const bool no_lights =
+      hj.is_object() && hj.contains("lights") && hj["lights"].is_array() && hj["lights"].empty();
+  std::vector<Light> lights = no_lights ? std::vector<Light>{} : parse_lights(hj, hj_path);
+  json tags = json::array();
+  if (!tags_file.empty()) {
+    const json t = read_json_file(tags_file);
+    // A light list may mix environments and skies in (env_light.hpp): tag the lights only.
+    std::vector<Light> tl = parse_light_list(t, tags_file).lights;
+    json light_entries = json::array();
+    for (const json& l : t["lights"]) {
+      const std::string type = l.value("type", "");
+      if (type != "environment" && type != "sky") light_entries.push_back(l);
+    }
+    bool match = tl.size() == lights.size();
+    for (size_t i = 0; match && i < tl.size(); ++i) match = same_kind(tl[i], lights[i]);
+    if (match) tags = light_entries;
+  }
+  if (tags.empty()) tags = hj["lights"];  // names the bake gave (e.g. "scene:<name>")
+  h.points = read_image(path_join(bake_dir, "points.exr"));
+  h.mask = hit_mask(h.points, path_join(bake_dir, "points.exr"));
+  h.width = h.points.width;
+  h.height = h.points.height;
+  const std::string pl = path_join(bake_dir, kPointLightFile);
+  if (fs::exists(pl)) {
+    h.nearfield = std::make_shared<const PointLightRelighter>(read_pointlight(pl));
+    h.nearfield_bytes = fs::file_size(pl);
+    if (h.nearfield->maps().width != h.width || h.nearfield->maps().height != h.height)
+      throw_input(pl, "size {}x{}, points.exr is {}x{}", h.nearfield->maps().width,
+                  h.nearfield->maps().height, h.width, h.height);
+  }
+  for (size_t i = 0; i < lights.size(); ++i) {
+    HeldoutLight l;
+    l.light = lights[i];
+    if (i < tags.size()) {
+      if (tags[i].contains("name") && tags[i]["name"].is_string()) l.name = tags[i]["name"];
+      if (tags[i].contains("case") && tags[i]["case"].is_string()) l.kase = tags[i]["case"];
+    }
+    if (l.name.empty()) l.name = fmt::format("light-{}", i);
+    if (l.kase.empty()) l.kase = l.directional() ? "directional" : "point";
+    const std::string tp = path_join(bake_dir, heldout_name(i));
+    Image t = read_image(tp);
+    if (t.width != h.width || t.height != h.height || t.nch() < 3)
+      throw_input(tp, "size {}x{} ({} channels), points.exr is {}x{}", t.width, t.height, t.nch(),
+                  h.width, h.height);
+    h.lights.push_back(l);
+    h.truth.push_back(std::move(t));
+  }
+  if (hj.contains("environments") && hj["environments"].is_array()) {
+    const json& envs = hj["environments"];
+    for (size_t i = 0; i < envs.size(); ++i) {
+      const json& en = envs[i];
+      HeldoutEnvTruth et;
+      const std::string env = require_string(en, "env", hj_path),
+                        file = require_string(en, "file", hj_path);
+      et.env_file = fs::path(env).is_absolute() ? env : path_join(bake_dir, env);
+      et.intensity =
+          en.contains("env_intensity") ? require_number(en, "env_intensity", hj_path) : 1.0;
+      et.name = en.contains("light") && en["light"].is_object() && en["light"].contains("name") &&
+                        en["light"]["name"].is_string()
+                    ? en["light"]["name"].get<std::string>()
+                    : fmt::format("env-{}", i);
+      const std::string tp = fs::path(file).is_absolute() ? file : path_join(bake_dir, file);
+      et.truth = read_image(tp);
+      et.env = read_env_image(et.env_file);
+      if (et.truth.width != h.width || et.truth.height != h.height || et.truth.nch() < 3)
+        throw_input(tp, "size {}x{} ({} channels), points.exr is {}x{}", et.truth.width,
+                    et.truth.height, et.truth.nch(), h.width, h.height);
+      h.envs.push_back(std::move(et));
+    }
+  }
+  return h;
+}
+
+namespace {
+
+// RMS of the SH coefficients per band l (over pixels and RGB).
+std::vector<double> band_rms(const ShMaps& maps) {
+  const int band = sh_band_for_count(maps.k);
+  std::vector<double> sum(size_t(band) + 1, 0.0), r(size_t(band) + 1, 0.0);
+  std::vector<size_t> cnt(size_t(band) + 1, 0);
+  const size_t np = size_t(maps.width) * maps.height;
+  for (size_t p = 0; p < np; ++p) {
+    const float* c = maps.pixel(p);
+    for (int l = 0, i = 0; l <= band; ++l)
+      for (int m = -l; m <= l; ++m, ++i)
+        for (int ch = 0; ch < 3; ++ch) sum[l] += double(c[i * 3 + ch]) * c[i * 3 + ch];
+    for (int l = 0; l <= band; ++l) cnt[l] += size_t(2 * l + 1) * 3;
+  }
+  for (int l = 0; l <= band; ++l) r[l] = cnt[l] ? std::sqrt(sum[l] / cnt[l]) : 0.0;
+  return r;
+}
+
+}  // namespace
+
+std::unique_ptr<RelightModel> load_eval_model(const std::string& dir, MapsEval& e) {
+  e.dir = dir;
+  e.basis = model_basis(dir);
+  std::unique_ptr<RelightModel> model;
+  if (e.basis == "sh") {
+    ShMaps maps = load_shmaps(dir);
+    e.band_rms = band_rms(maps);
+    model = make_model(std::move(maps));
+  } else {
+    model = load_model(dir);
+  }
+  e.meta = model->meta;
+  e.kind = fs::exists(path_join(dir, "pack.json")) ? "pack" : "fit";
+  if (e.kind == "pack") e.format = e.meta.value("format", std::string("?"));
+  e.bytes = model_bytes(dir, e.meta);
+  e.name = model_label(e.meta);
+  if (e.basis == "sh") {
+    e.k = e.meta.value("k", 0);
+  } else {
+    e.method = e.basis;
+    e.clusters = e.meta.value("clusters", 0);
+    e.terms = e.meta.value("terms", 0);
+  }
+  return model;
+}
+
+std::vector<Image> relight_heldout(const RelightModel& model, const HeldoutSet& h, bool seed) {
+  const PointMap pm = block_points(h.points, path_join(h.bake_dir, "points.exr"));
+  RelightAccum acc(model.width, model.height);
+  std::vector<Image> out;
+  for (const HeldoutLight& l : h.lights) {
+    acc.clear();
+    add_light(model, &pm, l.light, acc, seed ? nullptr : h.nearfield.get());
+    out.push_back(acc.to_image(model.emissive, false));
+  }
+  return out;
+}
+
+MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_seconds,
+                       std::vector<Image>* keep_relit) {
+  MapsEval e;
+  const std::unique_ptr<RelightModel> model = load_eval_model(dir, e);
+  const RelightModel& m = *model;
+  if (h.lights.empty() && h.envs.empty()) return e;
+  if (m.width != h.width || m.height != h.height)
+    throw_input(dir, "model {}x{}, held-out truth {}x{}", m.width, m.height, h.width, h.height);
+
+  RelightAccum acc(m.width, m.height);
+  const size_t ntiles = size_t(h.tiles_x()) * h.tiles_y();
+  std::vector<double> tile_nmse(ntiles, 0.0), tile_srgb(ntiles, 0.0), tile_se(ntiles, 0.0),
+      tile_t2(ntiles, 0.0), tile_ss(ntiles, 0.0);
+  std::vector<size_t> tile_cnt(ntiles, 0);
+  double s_psnr = 0, s_ssim = 0, s_rmse = 0, s_ppsnr = 0, s_srgb = 0, s_rel = 0;
+  int n_dir = 0, n_pt = 0;
+  e.min_value = std::numeric_limits<double>::infinity();
+  std::vector<Image> images = relight_heldout(m, h);
+  for (size_t i = 0; i < h.lights.size(); ++i) {
+    Image& relit = images[i];
+    CompareStats s = compare_images(relit, h.truth[i], h.mask, dir);
+    e.lights.push_back(s);
+    if (h.lights[i].directional() && !(s.peak > 0)) {
+      ++e.black_lights;  // black truth: PSNR undefined, left out of the means
+    } else if (h.lights[i].directional()) {
+      ++n_dir;
+      s_psnr += s.psnr;
+      s_ssim += s.ssim;
+      s_rmse += s.rmse;
+      // sRGB PSNR is +inf for a relit image identical (after encoding) to the truth; the mean
+      // is then +inf too, which meets any budget, as it should.
+      s_srgb += s.srgb_psnr;
+      s_rel += s.rel_rmse;
+      e.min_value = std::min(e.min_value, s.min_value);
+      const TileErrors te = tile_errors(relit, h.truth[i], h.mask, h.tile_w, h.tile_h, dir);
+      const double inv_peak2 = 1.0 / (s.peak * s.peak);
+      for (size_t t = 0; t < ntiles; ++t) {
+        tile_nmse[t] += te.se[t] * inv_peak2 / 3.0;
+        tile_srgb[t] += te.srgb_se[t] / 3.0;
+        tile_se[t] += te.se[t];
+        tile_t2[t] += te.truth2[t];
+        tile_ss[t] += te.ssim[t];
+        tile_cnt[t] += te.pixels[t];
+      }
+    } else if (s.peak > 0) {
+      ++n_pt;
+      s_ppsnr += s.psnr;
+    } else {
+      ++e.black_lights;
+    }
+    if (keep_relit) keep_relit->push_back(std::move(relit));
+  }
+  if (n_dir) {
+    e.psnr_dir = s_psnr / n_dir;
+    e.ssim_dir = s_ssim / n_dir;
+    e.rmse_dir = s_rmse / n_dir;
+    e.srgb_psnr_dir = s_srgb / n_dir;
+    e.rel_rmse_dir = s_rel / n_dir;
+    e.tile_nmse.resize(ntiles);
+    e.tile_srgb_mse.resize(ntiles);
+    e.tile_rel_rmse.resize(ntiles);
+    e.tile_ssim.resize(ntiles);
+    for (size_t t = 0; t < ntiles; ++t) {
+      // tile_cnt counts pixels × lights: the mean over both.
+      const double n = double(tile_cnt[t]);
+      e.tile_nmse[t] = tile_cnt[t] ? tile_nmse[t] / n : kNaN;
+      e.tile_srgb_mse[t] = tile_cnt[t] ? tile_srgb[t] / n : kNaN;
+      e.tile_rel_rmse[t] = !tile_cnt[t]     ? kNaN
+                           : tile_t2[t] > 0 ? std::sqrt(tile_se[t] / tile_t2[t])
+                           : tile_se[t] > 0 ? INFINITY
+                                            : 0.0;  // metrics.hpp: 0/0 → 0, x/0 → inf
+      e.tile_ssim[t] = tile_cnt[t] ? tile_ss[t] / n : kNaN;
+    }
+  } else {
+    e.min_value = kNaN;
+  }
+  if (n_pt) e.psnr_point = s_ppsnr / n_pt;
+  // Environment and sky truths: relit from their radiance images (as pano-relight --compare).
+  double s_esrgb = 0, s_erel = 0;
+  for (const HeldoutEnvTruth& et : h.envs) {
+    acc.clear();
+    m.add_environment(et.env, et.intensity, acc);
+    Image relit = acc.to_image(m.emissive, false);
+    CompareStats s = compare_images(relit, et.truth, h.mask, dir);
+    e.envs.push_back(s);
+    s_esrgb += s.srgb_psnr;
+    s_erel += s.rel_rmse;
+  }
+  if (!h.envs.empty()) {
+    e.srgb_psnr_env = s_esrgb / double(h.envs.size());
+    e.rel_rmse_env = s_erel / double(h.envs.size());
+  }
+
+  // Relight speed: one directional light over the whole panorama, through the model's own
+  // add_directional (every basis timed the same way, from the model as loaded).
+  Light probe;
+  probe.direction = glm::normalize(glm::dvec3(0.3, 0.8, 0.5));
+  using clk = std::chrono::steady_clock;
+  int frames = 0;
+  const auto t0 = clk::now();
+  double secs = 0;
+  while (frames < 3 || secs < fps_seconds) {
+    acc.clear();
+    m.add_directional(probe, acc);
+    ++frames;
+    secs = std::chrono::duration<double>(clk::now() - t0).count();
+  }
+  e.fps = frames / secs;
+  return e;
+}
+
+}  // namespace pano
