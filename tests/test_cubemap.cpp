@@ -14,6 +14,7 @@
 #include "panorelight/math/cubemap.hpp"
 #include "panorelight/math/sh.hpp"
 #include "panorelight/pack/pack.hpp"
+#include "panorelight/pack/ycube.hpp"
 #include "testutil.hpp"
 
 using namespace pano;

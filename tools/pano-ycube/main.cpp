@@ -4,6 +4,7 @@
 #include "cli.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/math/cubemap.hpp"
+#include "panorelight/pack/ycube.hpp"
 
 namespace {
 

@@ -1,5 +1,5 @@
-// panorelight — cube-maps: OpenEXR's cube environment-map layout, the Y_i basis cube-maps
-// (pano-ycube) and the explicit conversion to OpenGL's cube-map faces.
+// panorelight — cube-maps: OpenEXR's cube environment-map layout and the explicit conversion
+// to OpenGL's cube-map faces (the Y_i basis cube-maps of pano-ycube: pack/ycube.hpp).
 //
 // OpenEXR layout (ImfEnvmap.h / ImfEnvmap.cpp, namespace CubeMap), used for every cube-map
 // file we write: one image of s x 6s pixels, the six faces stacked vertically in the order
@@ -75,25 +75,6 @@ CubeFace gl_cube_face_and_st(const glm::dvec3& d, glm::dvec2& st);
 // Resamples an OpenEXR cube-map (s x 6s) into six GL faces of n x n (row j = t index, the
 // order to upload), in GL face order, each with the cube's channels. n = 0: n = s.
 std::array<Image, 6> cubemap_to_gl_faces(const Image& exr_cube, int n = 0);
-
-// ---- Y_i basis cube-maps (pano-ycube) -----------------------------------------------------
-// Y_i at every texel of an s x 6s OpenEXR cube-map (one channel "Y"), evaluated in double
-// at exr_cube_pixel_direction and stored as float.
-Image make_ycube(int i, int s);
-
-enum class YcubeFormat { Float, U8 };
-struct YcubeOptions {
-  int k = 16;
-  int size = 64;
-  YcubeFormat format = YcubeFormat::Float;
-};
-// Writes OUT/ycube: Y00.exr ... Y{k-1}.exr (float32, zip, envmap = cube), or for U8
-// Y00.png ... (8-bit, one channel, same layout; q = round((Y − bias)/scale·255), bias =
-// min of the map, scale = max − min (scale 0 ⇒ q = 0); decode Y = bias + scale·q/255),
-// and ycube.json (k, size, format, layout, per-map scale/bias, files with bytes and
-// hashes, conventions, provenance). Throws Error Usage (k, size) / IO.
-nlohmann::ordered_json write_ycube(const std::string& out_dir, const YcubeOptions& opt,
-                                   const std::string& tool);
 
 // The OpenEXR `envmap` header attribute of an EXR file (its first header, walked without
 // OpenEXR, which allocates line buffers for the declared size when it opens a file):

@@ -1,0 +1,115 @@
+// The Y_i basis cube-maps of pano-ycube (ycube.hpp).
+#include "panorelight/pack/ycube.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/hash.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/math/cubemap.hpp"
+#include "panorelight/math/sh.hpp"
+#include "panorelight/pack/pack.hpp"
+
+namespace pano {
+
+namespace {
+
+// All k basis values at every texel: out[(y·s + x)·k + i].
+std::vector<double> ycube_values(int k, int s) {
+  std::vector<double> v(size_t(s) * 6 * s * k);
+  for (int y = 0; y < 6 * s; ++y)
+    for (int x = 0; x < s; ++x)
+      sh_eval(exr_cube_pixel_direction(s, x, y), k, &v[(size_t(y) * s + x) * k]);
+  return v;
+}
+
+json ycube_meta(const YcubeOptions& o, const std::string& tool) {
+  return json{
+      {"provenance", provenance_json(tool)},
+      {"conventions", conventions_json()},
+      {"params",
+       {{"k", o.k}, {"size", o.size}, {"format", o.format == YcubeFormat::Float ? "float" : "u8"}}},
+      {"layout",
+       "OpenEXR envmap cube: s x 6s, faces +X,-X,+Y,-Y,+Z,-Z top to bottom; "
+       "texel i at 2i/(s-1)-1 (ImfEnvmap CubeMap::direction)"}};
+}
+
+}  // namespace
+
+Image make_ycube(int i, int s) {
+  if (i < 0 || i >= kMaxCoeffs) throw_usage("SH index {} out of range 0..{}", i, kMaxCoeffs - 1);
+  if (s < 1) throw_usage("cube face size must be >= 1");
+  std::vector<double> v = ycube_values(i + 1, s);
+  Image img(s, 6 * s, {"Y"});
+  for (size_t p = 0; p < img.npixels(); ++p) img.data[p] = float(v[p * (i + 1) + i]);
+  return img;
+}
+
+json write_ycube(const std::string& out_dir, const YcubeOptions& o, const std::string& tool) {
+  if (sh_band_for_count(o.k) < 0) throw_usage("-k {}: k must be a square 1..64", o.k);
+  if (o.size < 2 || o.size > 4096) throw_usage("--size {}: must be 2..4096", o.size);
+  make_dirs(out_dir);
+  check_writable_dir(out_dir);
+  const int s = o.size, k = o.k;
+  std::vector<double> v = ycube_values(k, s);
+  const size_t npx = size_t(s) * 6 * s;
+  json maps = json::array(), files = json::array();
+  uint64_t total = 0;
+  for (int i = 0; i < k; ++i) {
+    std::string name = fmt::format("Y{:02d}.{}", i, o.format == YcubeFormat::Float ? "exr" : "png");
+    std::string path = path_join(out_dir, name);
+    json m{{"i", i}, {"file", name}};
+    if (o.format == YcubeFormat::Float) {
+      Image img(s, 6 * s, {"Y"});
+      for (size_t p = 0; p < npx; ++p) img.data[p] = float(v[p * k + i]);
+      img.meta = ycube_meta(o, tool);
+      img.meta["sh_index"] = i;
+      // An empty DateTime keeps OIIO from stamping the wall-clock time (same inputs, same bytes).
+      WriteOptions wo{
+          PixelType::Float, "zip", {{"textureformat", "CubeFace Environment"}, {"DateTime", ""}}};
+      write_image(path, img, wo);
+    } else {
+      double lo = 1e300, hi = -1e300;
+      for (size_t p = 0; p < npx; ++p) {
+        lo = std::min(lo, v[p * k + i]);
+        hi = std::max(hi, v[p * k + i]);
+      }
+      MapCode code{float(hi - lo), float(lo)};
+      std::vector<uint16_t> q(npx);
+      double maxerr = 0;
+      for (size_t p = 0; p < npx; ++p) {
+        q[p] = uint16_t(pack_quantise(float(v[p * k + i]), code, 255));
+        maxerr =
+            std::max(maxerr, std::abs(double(pack_dequantise(q[p], code, 255)) - v[p * k + i]));
+      }
+      write_png_raw(path, s, 6 * s, 1, 8, q, 9);
+      m["scale"] = code.scale;
+      m["bias"] = code.bias;
+      m["max_error"] = maxerr;
+    }
+    uint64_t bytes = std::filesystem::file_size(path);
+    total += bytes;
+    files.push_back({{"name", name}, {"bytes", bytes}, {"hash", hash_file(path)}});
+    maps.push_back(m);
+  }
+  json j = ycube_meta(o, tool);
+  j["k"] = k;
+  j["size"] = s;
+  j["image_size"] = {s, 6 * s};
+  j["format"] = o.format == YcubeFormat::Float ? "float" : "u8";
+  j["envmap"] = o.format == YcubeFormat::Float ? "cube (EXR header attribute envmap)"
+                                               : "cube layout (PNG carries no envmap attribute)";
+  j["texel"] = "Y_i(normalize(CubeMap::direction(face, (a, b)))), sh.hpp conventions";
+  if (o.format == YcubeFormat::U8)
+    j["decode"] = "Y = bias + scale * q / 255 (per map; q = round((Y - bias)/scale * 255))";
+  j["maps"] = maps;
+  j["files"] = files;
+  j["size_on_disk"] = total;
+  write_json_file(path_join(out_dir, "ycube.json"), j);
+  return j;
+}
+
+}  // namespace pano
