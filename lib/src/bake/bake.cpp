@@ -145,14 +145,11 @@ HeldoutLights gather_heldout(const Scene& scene, const std::string& scene_file,
   return h;
 }
 
-}  // namespace
-
-BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const std::string& out_dir,
-                      const BakeOptions& o, const std::string& tool, Progress& progress,
-                      const WarnFn& warn) {
-  check_lossless_exr_compression(o.compression);
-  BakeResult res;
-  BakeManifest& m = res.manifest;
+// The manifest of the bake before anything is written: scene, eye, orientation, grid, the
+// held-out lights (gathered into `held`) and every option that changes a value; its hash.
+BakeManifest plan_manifest(const Scene& scene, const std::string& scene_file, const BakeOptions& o,
+                           const WarnFn& warn, HeldoutLights& held) {
+  BakeManifest m;
   m.scene_file = scene_file;
   m.scene_hash = scene.source_hash;
   m.pano = o.pano;
@@ -166,10 +163,9 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
   if (!o.tiles_dir.empty() && (o.tile_w < 1 || o.tile_h < 1 || o.tile_w > 4096 || o.tile_h > 4096))
     throw_usage("tile size {}x{} out of range (1..4096)", o.tile_w, o.tile_h);
 
-  HeldoutLights held = gather_heldout(scene, scene_file, o.lights);
-  const std::vector<Light>& heldout = held.lights;
+  held = gather_heldout(scene, scene_file, o.lights);
   const std::string& lights_hash = held.hash;
-  m.heldout_count = int(heldout.size());
+  m.heldout_count = int(held.lights.size());
 
   // Every option that changes a value (not --threads, -q or which files are written).
   m.params = {{"mapping", mapping_name(o.pano.mapping)},
@@ -199,6 +195,122 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
     m.params["khr_light_units"] =
         o.light_units == LightUnits::Photometric ? "photometric (683 lm/W)" : "unitless";
   m.bake_hash = compute_bake_hash(m);
+  return m;
+}
+
+// points.exr, depth.exr, normals.exr, albedo.exr and emissive.exr from the primary pass.
+void write_primary_maps(const std::string& out_dir, const PrimaryData& d, const json& base_meta,
+                        const BakeOptions& o) {
+  const int W = o.pano.width, H = o.pano.height;
+  auto path = [&](const std::string& rel) { return path_join(out_dir, rel); };
+  auto write_map = [&](const std::string& name, std::vector<std::string> ch, const char* what,
+                       const std::function<void(size_t, float*)>& fill) {
+    Image img(W, H, std::move(ch));
+    img.meta = base_meta;
+    img.meta["content"] = what;
+    const size_t nc = img.channels.size();
+    for (size_t i = 0; i < d.count; ++i) fill(i, &img.data[i * nc]);
+    write_image(path(name), img, write_opts(PixelType::Float, o.compression));
+  };
+  write_map("points.exr", {"P.X", "P.Y", "P.Z", "A"}, "world hit point P = E + dV; A = 1 hit",
+            [&](size_t i, float* p) {
+              p[0] = d.px[i], p[1] = d.py[i], p[2] = d.pz[i], p[3] = d.hit[i] ? 1.0f : 0.0f;
+            });
+  write_map("depth.exr", {"Z"}, "distance |P - E| (inf on miss)",
+            [&](size_t i, float* p) { p[0] = d.depth[i]; });
+  write_map("normals.exr", {"N.X", "N.Y", "N.Z"}, "unit shading normal, world, viewer side",
+            [&](size_t i, float* p) { p[0] = d.nx[i], p[1] = d.ny[i], p[2] = d.nz[i]; });
+  write_map("albedo.exr", {"R", "G", "B"}, "base colour incl. texture and COLOR_0, linear",
+            [&](size_t i, float* p) {
+              p[0] = d.albedo[i].x, p[1] = d.albedo[i].y, p[2] = d.albedo[i].z;
+            });
+  write_map("emissive.exr", {"R", "G", "B"},
+            "emissive radiance (factor * texture * strength), linear", [&](size_t i, float* p) {
+              p[0] = d.emissive[i].x, p[1] = d.emissive[i].y, p[2] = d.emissive[i].z;
+            });
+}
+
+// heldout/heldout.json: the held-out lights and environments the bake rendered.
+void write_heldout_json(const std::string& out_dir, const HeldoutLights& held,
+                        const std::string& bake_hash, const json& env_entries,
+                        const std::string& tool) {
+  json hj;
+  hj["provenance"] = provenance_json(tool);
+  hj["bake_hash"] = bake_hash;
+  hj["lights_file"] = held.sources;
+  hj["lights_hash"] = held.hash;
+  hj["lights"] = lights_to_json(held.lights)["lights"];
+  for (size_t i = 0; i < held.lights.size(); ++i)
+    if (!held.names[i].empty()) hj["lights"][i]["name"] = held.names[i];
+  json files = json::array();
+  for (size_t i = 0; i < held.lights.size(); ++i) files.push_back(heldout_name(i));
+  hj["files"] = files;
+  hj["pixel_type"] = "float";
+  if (!held.envs.empty()) hj["environments"] = env_entries;
+  write_json_file(path_join(out_dir, "heldout/heldout.json"), hj);
+}
+
+// The fused tile store (pano-bake --tiles): tile-major, each tile rendering every grid light
+// over its rows (16-pixel row segments are coherent packets), written as soon as it is
+// complete. Returns the shadow rays traced.
+uint64_t bake_fused_tiles(const Baker& baker, const BakeManifest& m, const BakeOptions& o,
+                          const TileLayout& layout, const std::string& out_dir,
+                          const std::string& tool, Progress& progress) {
+  const int W = o.pano.width;
+  const size_t ntiles = layout.tile_count();
+  std::atomic<uint64_t> rays{0};
+  // Tile-major: each tile renders every grid light over its rows (16-pixel row segments
+  // are coherent packets) and is written as soon as it is complete.
+  TileStoreWriter writer(o.tiles_dir, layout, m, tool);
+  writer.set_bake_dir(out_dir);
+  writer.set_params({{"tile", fmt::format("{}x{}", o.tile_w, o.tile_h)}, {"fused", true}});
+  const size_t nl = m.grid.size();
+  // With bounces, each grid light's final gather once (sample count x 3 floats per light).
+  std::vector<std::vector<float>> gathered(baker.indirect() ? nl : 0);
+  tbb::parallel_for(size_t(0), gathered.size(), [&](size_t j) {
+    Light l;
+    l.direction = m.grid.dirs[j];
+    uint64_t r = 0;
+    gathered[j] = baker.indirect()->gather(l, &r);
+    rays += r;
+  });
+  tbb::parallel_for(size_t(0), ntiles, [&](size_t t) {
+    int x0, y0, tw, th;
+    layout.tile_rect(t, x0, y0, tw, th);
+    std::vector<float> tile(size_t(tw) * th * nl * 3), row(size_t(tw) * 3);
+    uint64_t r = 0;
+    for (size_t j = 0; j < nl; ++j) {
+      Light l;
+      l.direction = m.grid.dirs[j];
+      for (int y = 0; y < th; ++y) {
+        size_t begin = size_t(y0 + y) * W + x0;
+        r += baker.render_range(l, begin, begin + tw, row.data(),
+                                gathered.empty() ? nullptr : &gathered[j]);
+        for (int x = 0; x < tw; ++x) {
+          float* dst = &tile[((size_t(y) * tw + x) * nl + j) * 3];
+          dst[0] = row[3 * x], dst[1] = row[3 * x + 1], dst[2] = row[3 * x + 2];
+        }
+      }
+    }
+    writer.write_tile(t, tile.data());
+    rays += r;
+    progress.advance();
+  });
+  writer.commit();
+  return rays;
+}
+
+}  // namespace
+
+BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const std::string& out_dir,
+                      const BakeOptions& o, const std::string& tool, Progress& progress,
+                      const WarnFn& warn) {
+  check_lossless_exr_compression(o.compression);
+  BakeResult res;
+  HeldoutLights held;
+  res.manifest = plan_manifest(scene, scene_file, o, warn, held);
+  BakeManifest& m = res.manifest;
+  const std::vector<Light>& heldout = held.lights;
 
   check_max_memory(
       scene_file,
@@ -237,32 +349,8 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
   base_meta["orientation"] = orientation_to_json(m.pano.orientation);
   base_meta["params"] = m.params;
 
+  write_primary_maps(out_dir, d, base_meta, o);
   auto path = [&](const std::string& rel) { return path_join(out_dir, rel); };
-  auto write_map = [&](const std::string& name, std::vector<std::string> ch, const char* what,
-                       const std::function<void(size_t, float*)>& fill) {
-    Image img(W, H, std::move(ch));
-    img.meta = base_meta;
-    img.meta["content"] = what;
-    const size_t nc = img.channels.size();
-    for (size_t i = 0; i < d.count; ++i) fill(i, &img.data[i * nc]);
-    write_image(path(name), img, write_opts(PixelType::Float, o.compression));
-  };
-  write_map("points.exr", {"P.X", "P.Y", "P.Z", "A"}, "world hit point P = E + dV; A = 1 hit",
-            [&](size_t i, float* p) {
-              p[0] = d.px[i], p[1] = d.py[i], p[2] = d.pz[i], p[3] = d.hit[i] ? 1.0f : 0.0f;
-            });
-  write_map("depth.exr", {"Z"}, "distance |P - E| (inf on miss)",
-            [&](size_t i, float* p) { p[0] = d.depth[i]; });
-  write_map("normals.exr", {"N.X", "N.Y", "N.Z"}, "unit shading normal, world, viewer side",
-            [&](size_t i, float* p) { p[0] = d.nx[i], p[1] = d.ny[i], p[2] = d.nz[i]; });
-  write_map("albedo.exr", {"R", "G", "B"}, "base colour incl. texture and COLOR_0, linear",
-            [&](size_t i, float* p) {
-              p[0] = d.albedo[i].x, p[1] = d.albedo[i].y, p[2] = d.albedo[i].z;
-            });
-  write_map("emissive.exr", {"R", "G", "B"},
-            "emissive radiance (factor * texture * strength), linear", [&](size_t i, float* p) {
-              p[0] = d.emissive[i].x, p[1] = d.emissive[i].y, p[2] = d.emissive[i].z;
-            });
 
   // The near-field point-light model: per-pixel surface and BRDF, and the GI operators.
   {
@@ -319,46 +407,7 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
   };
   tbb::parallel_for(size_t(0), total, [&](size_t j) { render_one(j); });
 
-  if (ntiles > 0) {
-    // Tile-major: each tile renders every grid light over its rows (16-pixel row segments
-    // are coherent packets) and is written as soon as it is complete.
-    TileStoreWriter writer(o.tiles_dir, layout, m, tool);
-    writer.set_bake_dir(out_dir);
-    writer.set_params({{"tile", fmt::format("{}x{}", o.tile_w, o.tile_h)}, {"fused", true}});
-    const size_t nl = m.grid.size();
-    // With bounces, each grid light's final gather once (sample count x 3 floats per light).
-    std::vector<std::vector<float>> gathered(baker.indirect() ? nl : 0);
-    tbb::parallel_for(size_t(0), gathered.size(), [&](size_t j) {
-      Light l;
-      l.direction = m.grid.dirs[j];
-      uint64_t r = 0;
-      gathered[j] = baker.indirect()->gather(l, &r);
-      rays += r;
-    });
-    tbb::parallel_for(size_t(0), ntiles, [&](size_t t) {
-      int x0, y0, tw, th;
-      layout.tile_rect(t, x0, y0, tw, th);
-      std::vector<float> tile(size_t(tw) * th * nl * 3), row(size_t(tw) * 3);
-      uint64_t r = 0;
-      for (size_t j = 0; j < nl; ++j) {
-        Light l;
-        l.direction = m.grid.dirs[j];
-        for (int y = 0; y < th; ++y) {
-          size_t begin = size_t(y0 + y) * W + x0;
-          r += baker.render_range(l, begin, begin + tw, row.data(),
-                                  gathered.empty() ? nullptr : &gathered[j]);
-          for (int x = 0; x < tw; ++x) {
-            float* dst = &tile[((size_t(y) * tw + x) * nl + j) * 3];
-            dst[0] = row[3 * x], dst[1] = row[3 * x + 1], dst[2] = row[3 * x + 2];
-          }
-        }
-      }
-      writer.write_tile(t, tile.data());
-      rays += r;
-      progress.advance();
-    });
-    writer.commit();
-  }
+  if (ntiles > 0) rays += bake_fused_tiles(baker, m, o, layout, out_dir, tool, progress);
   // Held-out environments (bake_env.hpp): after the lights, each in parallel over its pixels.
   uint64_t env_rays = 0;
   const json env_entries =
@@ -370,22 +419,8 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
   res.shadow_rays = rays;
   res.seconds_lights = seconds_since(t1);
 
-  if (!heldout.empty() || !held.envs.empty()) {
-    json hj;
-    hj["provenance"] = provenance_json(tool);
-    hj["bake_hash"] = m.bake_hash;
-    hj["lights_file"] = held.sources;
-    hj["lights_hash"] = lights_hash;
-    hj["lights"] = lights_to_json(heldout)["lights"];
-    for (size_t i = 0; i < heldout.size(); ++i)
-      if (!held.names[i].empty()) hj["lights"][i]["name"] = held.names[i];
-    json files = json::array();
-    for (size_t i = 0; i < heldout.size(); ++i) files.push_back(heldout_name(i));
-    hj["files"] = files;
-    hj["pixel_type"] = "float";
-    if (!held.envs.empty()) hj["environments"] = env_entries;
-    write_json_file(path("heldout/heldout.json"), hj);
-  }
+  if (!heldout.empty() || !held.envs.empty())
+    write_heldout_json(out_dir, held, m.bake_hash, env_entries, tool);
   write_manifest(out_dir, m, tool);  // last: its existence means the bake is complete
   return res;
 }
