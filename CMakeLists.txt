@@ -68,6 +68,10 @@ endif()
 add_subdirectory(lib)
 add_subdirectory(tools)
 add_subdirectory(scenes)
+# `tools`: what the make-driven asset build runs (every CLI tool and the scene generator),
+# without the tests and benchmarks (README's first command builds this; run-tests.sh the rest).
+add_custom_target(tools)
+add_dependencies(tools ${PANO_TOOL_TARGETS} pano-scenegen)
 if(PANO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
