@@ -35,6 +35,9 @@ double memory_read_bandwidth(int threads = 0);
 // threads (the best of several runs); the compute limit of a kernel that is not memory-bound.
 double fma_peak_flops();
 
+// Wall seconds of a shell command (std::system); a non-zero exit throws Error IO.
+double wall_of(const std::string& cmd);
+
 // Wall time of fn in seconds (best of `reps`).
 double time_best(int reps, const std::function<void()>& fn);
 

@@ -35,14 +35,6 @@ std::string large_scene(const Context& c) {
   return out;
 }
 
-double wall_of(const std::string& cmd) {
-  auto t0 = std::chrono::steady_clock::now();
-  int rc = std::system(cmd.c_str());
-  double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (rc != 0) throw_io("", "benchmark command failed: {}", cmd);
-  return s;
-}
-
 std::vector<Figure> run(const Context& c) {
   std::vector<Figure> figs;
   const std::string large = large_scene(c);

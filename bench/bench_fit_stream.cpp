@@ -24,14 +24,6 @@ namespace fs = std::filesystem;
 namespace pano::bench {
 namespace {
 
-double wall_of(const std::string& cmd) {
-  auto t0 = std::chrono::steady_clock::now();
-  int rc = std::system(cmd.c_str());
-  double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (rc != 0) throw_io("", "benchmark command failed: {}", cmd);
-  return s;
-}
-
 std::vector<Figure> run(const Context& c) {
   const fs::path dir = fs::path(c.work_dir) / "fit-stream";
   fs::create_directories(dir);

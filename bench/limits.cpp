@@ -2,14 +2,24 @@
 #include <immintrin.h>
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <thread>
 #include <vector>
 
 #include "bench.hpp"
+#include "panorelight/core/error.hpp"
 #include "panorelight/core/parallel.hpp"
 
 namespace pano::bench {
+
+double wall_of(const std::string& cmd) {
+  auto t0 = std::chrono::steady_clock::now();
+  int rc = std::system(cmd.c_str());
+  double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (rc != 0) throw_io("", "benchmark command failed: {}", cmd);
+  return s;
+}
 
 double time_best(int reps, const std::function<void()>& fn) {
   double best = 1e300;

@@ -415,6 +415,17 @@ FitResult fit_functions(const Responses& r, const Clustering& k, const CpcaOptio
   return f;
 }
 
+json fit_params(const CpcaOptions& opt) {
+  return {{"basis", "cpca"},
+          {"clusters", opt.clusters},
+          {"terms", opt.terms},
+          {"reduce", opt.reduce},
+          {"kmeans_iterations", opt.kmeans_iterations},
+          {"iterations", opt.iterations},
+          {"power_iterations", opt.power_iterations},
+          {"seed", opt.seed}};
+}
+
 json write_fit(const FitResult& f, const std::string& out_dir, const json& params,
                const json& source, const std::string& tool) {
   const LightGrid& grid = *f.grid;
@@ -522,7 +533,6 @@ json fit_cpca(const std::string& tiles_dir, const std::string& out_dir, const Cp
   check_options(opt, TL.lights, tiles_json);
   check_grid(grid, tiles_json);
   const size_t P = size_t(TL.width) * size_t(TL.height), N = TL.lights;
-  const int t = opt.terms;
   const int R = std::min<int>(opt.reduce, int(N));
   // X (float P×N) twice (raw and normalised) + Z + per-thread tiles and cluster copies.
   uint64_t estimate = uint64_t(P) * N * 4 * 2 + uint64_t(P) * uint64_t(R) * 4 * 2 +
@@ -542,15 +552,8 @@ json fit_cpca(const std::string& tiles_dir, const std::string& out_dir, const Cp
   f.bake = &bake;
   f.bake_dir = bake_dir;
 
-  json params = {{"basis", "cpca"},
-                 {"clusters", opt.clusters},
-                 {"terms", t},
-                 {"reduce", opt.reduce},
-                 {"kmeans_iterations", opt.kmeans_iterations},
-                 {"iterations", opt.iterations},
-                 {"power_iterations", opt.power_iterations},
-                 {"seed", opt.seed},
-                 {"tiles", tiles_dir}};
+  json params = fit_params(opt);
+  params["tiles"] = tiles_dir;
   json fj = write_fit(f, out_dir, params, {{"tiles_hash", hash_file(tiles_json)}}, tool);
   fj["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return fj;

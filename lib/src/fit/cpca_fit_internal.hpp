@@ -85,6 +85,8 @@ struct FitResult {
 // Step 4 for every cluster from the responses in memory: functions and coefficients (width,
 // height, grid, bake and bake_dir left for the caller).
 FitResult fit_functions(const Responses& r, const Clustering& k, const CpcaOptions& opt);
+// fit.json's params common to both fits (basis, clusters, terms, reduce, iterations, seed).
+nlohmann::ordered_json fit_params(const CpcaOptions& opt);
 nlohmann::ordered_json write_fit(const FitResult& f, const std::string& out_dir,
                                  const nlohmann::ordered_json& params,
                                  const nlohmann::ordered_json& source, const std::string& tool);

@@ -287,17 +287,10 @@ json fit_cpca_stream(const std::string& bake_dir, const std::string& out_dir,
   f.bake = &bake;
   f.bake_dir = bake_dir;
 
-  json params = {{"basis", "cpca"},
-                 {"clusters", opt.clusters},
-                 {"terms", t},
-                 {"reduce", opt.reduce},
-                 {"kmeans_iterations", opt.kmeans_iterations},
-                 {"iterations", opt.iterations},
-                 {"power_iterations", opt.power_iterations},
-                 {"seed", opt.seed},
-                 {"cluster_grid", cg.spec()},
-                 {"oversample", opt.oversample},
-                 {"bake", bake_dir}};
+  json params = fit_params(opt);
+  params["cluster_grid"] = cg.spec();
+  params["oversample"] = opt.oversample;
+  params["bake"] = bake_dir;
   json source = {{"source", "stream"},
                  {"stream",
                   {{"cluster_grid", cg.spec()},

@@ -185,6 +185,13 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
   size_t worst_frame = 0;
   double worst_ratio = -1;
   const bool frames = !o.verify_dir.empty() || !o.screenshot.empty() || !o.bench;
+  // One --bench line: {"bench": "glview", basis, path, light, size, k, frames, timings, renderer}.
+  auto bench_line = [&](const std::string& path, const std::string& light, int n, double spf) {
+    return json{{"bench", "glview"}, {"basis", r.basis()},  {"path", path},
+                {"light", light},    {"width", r.width()},  {"height", r.height()},
+                {"k", r.k()},        {"frames", n},         {"ms_per_frame", spf * 1e3},
+                {"fps", 1.0 / spf},  {"renderer", renderer}};
+  };
   // Compares frame `i` with `ref_file` at tolerance tol(peak of the reference).
   auto verify = [&](json& line, const Image& frame, size_t i, const std::string& ref_file,
                     const std::function<double(double)>& tol_of) {
@@ -258,18 +265,7 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
     if (n <= 0)
       n = int(std::clamp(1.0 / std::max(r.time_environment(env_w, 3), 1e-6), 10.0, 2000.0));
     const double spf = r.time_environment(env_w, n);
-    out(json{{"bench", "glview"},
-             {"basis", r.basis()},
-             {"path", "modern"},
-             {"light", "environment"},
-             {"width", r.width()},
-             {"height", r.height()},
-             {"k", r.k()},
-             {"frames", n},
-             {"ms_per_frame", spf * 1e3},
-             {"fps", 1.0 / spf},
-             {"renderer", renderer}}
-            .dump());
+    out(bench_line("modern", "environment", n, spf).dump());
   }
   if (o.bench) {
     for (RenderPath p : {RenderPath::Modern, RenderPath::Seed}) {
@@ -290,17 +286,7 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
             n = int(std::clamp(1.0 / std::max(probe, 1e-6), 10.0, 2000.0));
           }
           double spf = r.time_frames(p, L, n);
-          json b{{"bench", "glview"},
-                 {"basis", r.basis()},
-                 {"path", render_path_name(p)},
-                 {"light", type_name(t)},
-                 {"width", r.width()},
-                 {"height", r.height()},
-                 {"k", r.k()},
-                 {"frames", n},
-                 {"ms_per_frame", spf * 1e3},
-                 {"fps", 1.0 / spf},
-                 {"renderer", renderer}};
+          json b = bench_line(render_path_name(p), type_name(t), n, spf);
           if (r.cpca()) {
             const CpcaGlLayout& lay = r.cpca()->layout();
             b["clusters"] = d.cpca.clusters;
