@@ -18,6 +18,7 @@
 #include "panorelight/core/parallel.hpp"
 #include "panorelight/core/progress.hpp"
 #include "panorelight/fit/cpca.hpp"
+#include "panorelight/tiles/tiles.hpp"
 
 namespace fs = std::filesystem;
 
@@ -31,11 +32,10 @@ constexpr size_t kBatch = 16;
 
 // In place: every value rounded to half and back, as ref/NNNN.exr and tile stores hold it.
 void round_to_half(float* v, size_t n) {
-  size_t i = 0;
-  for (; i + 8 <= n; i += 8)
-    _mm256_storeu_ps(
-        v + i, _mm256_cvtph_ps(_mm256_cvtps_ph(_mm256_loadu_ps(v + i), _MM_FROUND_TO_NEAREST_INT)));
-  for (; i < n; ++i) v[i] = _cvtsh_ss(_cvtss_sh(v[i], _MM_FROUND_TO_NEAREST_INT));
+  thread_local std::vector<uint16_t> h;
+  h.resize(n);
+  floats_to_half(v, h.data(), n);
+  half_to_floats(h.data(), v, n);
 }
 
 std::string default_cluster_grid(const LightGrid& g) {

@@ -128,9 +128,7 @@ GridLightImages replay_images(const BakeReplay& replay) {
                     replay.manifest.grid.size());
       replay.render_grid_light(indices[s], rgb.data());
       img[s].resize(n);
-      parallel_blocks(n, 1 << 16, [&](size_t b, size_t e) {
-        for (size_t q = b; q < e; ++q) img[s][q] = _cvtss_sh(rgb[q], _MM_FROUND_TO_NEAREST_INT);
-      });
+      floats_to_half(rgb.data(), img[s].data(), n);
     }
     return img;
   };

@@ -82,4 +82,8 @@ class TileStoreReader {
   Impl* impl_;
 };
 
+// IEEE half conversions as the tile store does them (F16C, round to nearest even): n values.
+void floats_to_half(const float* in, uint16_t* out, size_t n);
+void half_to_floats(const uint16_t* in, float* out, size_t n);
+
 }  // namespace pano
