@@ -204,23 +204,34 @@ struct Builder {
   bool default_used = false;
   std::set<std::string> warnings;  // appended to Scene::warnings
 
+  // A primitive's attribute accessors (-1: absent) and its vertex count (POSITION's).
+  struct Attributes {
+    int pos, nrm, tan, uv0, uv1, col;
+    uint64_t count;
+  };
+
+  // A primitive's triangles (local vertex numbers) and its world-space vertex attributes.
+  struct Geometry {
+    std::vector<glm::uvec3> tris;
+    std::vector<glm::vec3> pos, nrm;
+    std::vector<glm::vec4> tan;
+    std::vector<glm::vec2> uv0, uv1;
+    std::vector<glm::vec4> col;
+  };
+
   int attribute(const tinygltf::Primitive& p, const char* name) {
     auto it = p.attributes.find(name);
     return it == p.attributes.end() ? -1 : it->second;
   }
 
-  void primitive(const tinygltf::Primitive& p, const glm::dmat4& world, const std::string& what,
-                 const std::string& path) {
-    int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
-    if (mode >= TINYGLTF_MODE_POINTS && mode <= TINYGLTF_MODE_LINE_STRIP) return;  // 0..3
-    if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
-        mode != TINYGLTF_MODE_TRIANGLE_FAN)
-      throw_input(file, "{}: mode {} invalid", what, mode);
-    int ipos = attribute(p, "POSITION");
-    if (ipos < 0) throw_input(file, "{}: no POSITION attribute", what);
-    // Validate everything before reading anything.
+  // The accessors' types, counts and bounds, and the index count, before anything is read.
+  Attributes check_attributes(const tinygltf::Primitive& p, int mode, const std::string& what) {
+    Attributes a;
+    a.pos = attribute(p, "POSITION");
+    if (a.pos < 0) throw_input(file, "{}: no POSITION attribute", what);
     const uint64_t nv =
-        check_accessor(m, ipos, quantized ? kPositionQ : kPosition, file, opt.max_elements);
+        check_accessor(m, a.pos, quantized ? kPositionQ : kPosition, file, opt.max_elements);
+    a.count = nv;
     auto same_count = [&](int acc, const AccessorRule& rule, const char* name) {
       if (acc < 0) return;
       AccessorRule r = rule;
@@ -229,32 +240,38 @@ struct Builder {
       if (c != nv)
         throw_input(file, "{}: {} count {} differs from POSITION count {}", what, name, c, nv);
     };
-    int inrm = attribute(p, "NORMAL"), itan = attribute(p, "TANGENT");
-    int iuv0 = attribute(p, "TEXCOORD_0"), iuv1 = attribute(p, "TEXCOORD_1");
-    int icol = attribute(p, "COLOR_0");
-    same_count(inrm, quantized ? kNormalQ : kNormal, "NORMAL");
-    same_count(itan, quantized ? kTangentQ : kTangent, "TANGENT");
-    same_count(iuv0, quantized ? kTexcoordQ : kTexcoord, "TEXCOORD_0");
-    same_count(iuv1, quantized ? kTexcoordQ : kTexcoord, "TEXCOORD_1");
-    same_count(icol, kColor, "COLOR_0");
+    a.nrm = attribute(p, "NORMAL"), a.tan = attribute(p, "TANGENT");
+    a.uv0 = attribute(p, "TEXCOORD_0"), a.uv1 = attribute(p, "TEXCOORD_1");
+    a.col = attribute(p, "COLOR_0");
+    same_count(a.nrm, quantized ? kNormalQ : kNormal, "NORMAL");
+    same_count(a.tan, quantized ? kTangentQ : kTangent, "TANGENT");
+    same_count(a.uv0, quantized ? kTexcoordQ : kTexcoord, "TEXCOORD_0");
+    same_count(a.uv1, quantized ? kTexcoordQ : kTexcoord, "TEXCOORD_1");
+    same_count(a.col, kColor, "COLOR_0");
     uint64_t ni = nv;
     if (p.indices >= 0) ni = check_accessor(m, p.indices, kIndices, file, opt.max_elements);
     if (mode == TINYGLTF_MODE_TRIANGLES && ni % 3 != 0)
       throw_input(file, "{}: index count {} is not a multiple of 3", what, ni);
-    uint32_t mat = default_material;
-    if (p.material >= 0) {
-      if (size_t(p.material) >= m.materials.size())
-        throw_input(file, "{}: material {} out of range ({} materials)", what, p.material,
-                    m.materials.size());
-      mat = uint32_t(p.material);
-    } else {
+    return a;
+  }
+
+  // The primitive's index in scene.materials (the default material when it names none).
+  uint32_t primitive_material(const tinygltf::Primitive& p, const std::string& what) {
+    if (p.material < 0) {
       default_used = true;
+      return default_material;
     }
-    if (scene.positions.size() + nv > (uint64_t(1) << 32) - 1)
-      throw_input(file, "{}: the scene exceeds 2^32 vertices", what);
-    // What the glTF-Validator calls errors but the bake can still render: warned by path
-    // (each mesh once, however many nodes draw it).
-    if (iuv1 >= 0 && iuv0 < 0)
+    if (size_t(p.material) >= m.materials.size())
+      throw_input(file, "{}: material {} out of range ({} materials)", what, p.material,
+                  m.materials.size());
+    return uint32_t(p.material);
+  }
+
+  // What the glTF-Validator calls errors but the bake can still render: warned by path
+  // (each mesh once, however many nodes draw it).
+  void warn_validator_errors(const tinygltf::Primitive& p, const Attributes& a, uint32_t mat,
+                             const std::string& path) {
+    if (a.uv1 >= 0 && a.uv0 < 0)
       warnings.insert(path +
                       ".attributes: TEXCOORD_1 without TEXCOORD_0 (glTF-Validator: "
                       "MESH_PRIMITIVE_INDEXED_SEMANTIC_CONTINUITY)");
@@ -263,7 +280,7 @@ struct Builder {
       for (const TextureRef* t :
            {&mm.base_color_texture, &mm.metallic_roughness_texture, &mm.normal_texture,
             &mm.emissive_texture, &mm.specular_texture, &mm.specular_color_texture}) {
-        if (t->texture < 0 || (t->texcoord == 0 ? iuv0 : iuv1) >= 0) continue;
+        if (t->texture < 0 || (t->texcoord == 0 ? a.uv0 : a.uv1) >= 0) continue;
         warnings.insert(fmt::format(
             "{}.material: material {} samples TEXCOORD_{}, which the primitive does not have "
             "(read as (0, 0); glTF-Validator: MESH_PRIMITIVE_TOO_FEW_TEXCOORDS)",
@@ -271,8 +288,12 @@ struct Builder {
         break;
       }
     }
+  }
 
-    // Indices and triangles (local vertex numbers).
+  // The triangles of a TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN primitive in local vertex
+  // numbers (the indices, or 0..nv-1 when it has none; each checked against nv).
+  std::vector<glm::uvec3> read_triangles(const tinygltf::Primitive& p, int mode, uint64_t nv,
+                                         const std::string& what) {
     std::vector<uint32_t> idx;
     if (p.indices >= 0) {
       idx = read_indices(m, p.indices, file);
@@ -295,13 +316,12 @@ struct Builder {
     } else {
       for (size_t i = 0; i + 2 < idx.size(); ++i) tris.emplace_back(idx[i + 1], idx[i + 2], idx[0]);
     }
-    const glm::dmat3 m3(world);
-    const double det = glm::determinant(m3);
-    if (det < 0)
-      for (auto& t : tris) std::swap(t.y, t.z);
+    return tris;
+  }
 
-    // Positions.
-    std::vector<float> raw = read_floats(m, ipos, file);
+  std::vector<glm::vec3> world_positions(int acc, uint64_t nv, const glm::dmat4& world,
+                                         const std::string& what) {
+    std::vector<float> raw = read_floats(m, acc, file);
     std::vector<glm::vec3> pos(nv);
     for (size_t i = 0; i < nv; ++i) {
       glm::dvec4 w = world * glm::dvec4(raw[3 * i], raw[3 * i + 1], raw[3 * i + 2], 1.0);
@@ -309,14 +329,20 @@ struct Builder {
       if (!std::isfinite(pos[i].x) || !std::isfinite(pos[i].y) || !std::isfinite(pos[i].z))
         throw_input(file, "{}: vertex {} is not finite in world space", what, i);
     }
-    // Normals.
+    return pos;
+  }
+
+  // The file's normals through the cofactor matrix, normalised; missing or zero-length ones
+  // generated from g's positions and triangles.
+  std::vector<glm::vec3> world_normals(int acc, uint64_t nv, const glm::dmat3& m3, double det,
+                                       const Geometry& g) {
     std::vector<glm::vec3> nrm;
-    bool need_generated = inrm < 0;
-    if (inrm >= 0) {
+    bool need_generated = acc < 0;
+    if (acc >= 0) {
       // Cofactor matrix det * M^-T: columns b x c, c x a, a x b of M = [a b c].
       glm::dmat3 cof(glm::cross(m3[1], m3[2]), glm::cross(m3[2], m3[0]), glm::cross(m3[0], m3[1]));
       if (det < 0) cof = -cof;
-      raw = read_floats(m, inrm, file);
+      std::vector<float> raw = read_floats(m, acc, file);
       nrm.resize(nv);
       for (size_t i = 0; i < nv; ++i) {
         glm::dvec3 n = cof * glm::dvec3(raw[3 * i], raw[3 * i + 1], raw[3 * i + 2]);
@@ -328,33 +354,44 @@ struct Builder {
       }
     }
     if (need_generated) {
-      std::vector<glm::vec3> gen = vertex_normals(pos, tris);
+      std::vector<glm::vec3> gen = vertex_normals(g.pos, g.tris);
       if (nrm.empty())
         nrm = std::move(gen);
       else
         for (size_t i = 0; i < nv; ++i)
           if (nrm[i] == glm::vec3(0)) nrm[i] = gen[i];
     }
-    // UVs and colours.
-    auto read_uv = [&](int acc) {
-      std::vector<glm::vec2> uv(nv, glm::vec2(0));
-      if (acc < 0) return uv;
-      auto r = read_floats(m, acc, file);
-      for (size_t i = 0; i < nv; ++i) uv[i] = glm::vec2(r[2 * i], r[2 * i + 1]);
-      return uv;
-    };
-    std::vector<glm::vec2> uv0 = read_uv(iuv0), uv1 = read_uv(iuv1);
+    return nrm;
+  }
+
+  std::vector<glm::vec2> read_uv(int acc, uint64_t nv) {
+    std::vector<glm::vec2> uv(nv, glm::vec2(0));
+    if (acc < 0) return uv;
+    auto r = read_floats(m, acc, file);
+    for (size_t i = 0; i < nv; ++i) uv[i] = glm::vec2(r[2 * i], r[2 * i + 1]);
+    return uv;
+  }
+
+  // COLOR_0 as RGBA (RGB files keep alpha 1; white when absent).
+  std::vector<glm::vec4> read_colors(int acc, uint64_t nv) {
     std::vector<glm::vec4> col(nv, glm::vec4(1));
-    if (icol >= 0) {
-      auto r = read_floats(m, icol, file);
+    if (acc >= 0) {
+      auto r = read_floats(m, acc, file);
       size_t nc = r.size() / nv;
       for (size_t i = 0; i < nv; ++i)
         for (size_t c = 0; c < nc; ++c) col[i][int(c)] = r[i * nc + c];
     }
-    // Tangents.
+    return col;
+  }
+
+  // The file's tangents through the upper 3x3 (w negated under mirroring) when it has normals
+  // and every tangent is usable; else generated from g's positions, normals and TEXCOORD_0.
+  std::vector<glm::vec4> world_tangents(const Attributes& a, const glm::dmat3& m3, double det,
+                                        const Geometry& g) {
+    const uint64_t nv = a.count;
     std::vector<glm::vec4> tan;
-    if (itan >= 0 && inrm >= 0) {
-      raw = read_floats(m, itan, file);
+    if (a.tan >= 0 && a.nrm >= 0) {
+      std::vector<float> raw = read_floats(m, a.tan, file);
       tan.resize(nv);
       for (size_t i = 0; i < nv; ++i) {
         glm::dvec3 t = m3 * glm::dvec3(raw[4 * i], raw[4 * i + 1], raw[4 * i + 2]);
@@ -365,19 +402,53 @@ struct Builder {
       bool bad = std::any_of(tan.begin(), tan.end(), [](const glm::vec4& t) { return t.w == 0; });
       if (bad) tan.clear();
     }
-    if (tan.empty()) tan = vertex_tangents(pos, nrm, uv0, tris);
+    if (tan.empty()) tan = vertex_tangents(g.pos, g.nrm, g.uv0, g.tris);
+    return tan;
+  }
 
+  // g's vertices after the scene's, its triangles renumbered to them, each with material mat.
+  void append(const Geometry& g, uint32_t mat) {
     const uint32_t base = uint32_t(scene.positions.size());
-    scene.positions.insert(scene.positions.end(), pos.begin(), pos.end());
-    scene.normals.insert(scene.normals.end(), nrm.begin(), nrm.end());
-    scene.tangents.insert(scene.tangents.end(), tan.begin(), tan.end());
-    scene.uv0.insert(scene.uv0.end(), uv0.begin(), uv0.end());
-    scene.uv1.insert(scene.uv1.end(), uv1.begin(), uv1.end());
-    scene.colors.insert(scene.colors.end(), col.begin(), col.end());
-    for (const auto& t : tris) {
+    scene.positions.insert(scene.positions.end(), g.pos.begin(), g.pos.end());
+    scene.normals.insert(scene.normals.end(), g.nrm.begin(), g.nrm.end());
+    scene.tangents.insert(scene.tangents.end(), g.tan.begin(), g.tan.end());
+    scene.uv0.insert(scene.uv0.end(), g.uv0.begin(), g.uv0.end());
+    scene.uv1.insert(scene.uv1.end(), g.uv1.begin(), g.uv1.end());
+    scene.colors.insert(scene.colors.end(), g.col.begin(), g.col.end());
+    for (const auto& t : g.tris) {
       scene.triangles.emplace_back(t.x + base, t.y + base, t.z + base);
       scene.triangle_material.push_back(mat);
     }
+  }
+
+  void primitive(const tinygltf::Primitive& p, const glm::dmat4& world, const std::string& what,
+                 const std::string& path) {
+    int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
+    if (mode >= TINYGLTF_MODE_POINTS && mode <= TINYGLTF_MODE_LINE_STRIP) return;  // 0..3
+    if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+        mode != TINYGLTF_MODE_TRIANGLE_FAN)
+      throw_input(file, "{}: mode {} invalid", what, mode);
+    // Validate everything before reading anything.
+    const Attributes a = check_attributes(p, mode, what);
+    const uint64_t nv = a.count;
+    const uint32_t mat = primitive_material(p, what);
+    if (scene.positions.size() + nv > (uint64_t(1) << 32) - 1)
+      throw_input(file, "{}: the scene exceeds 2^32 vertices", what);
+    warn_validator_errors(p, a, mat, path);
+
+    Geometry g;
+    g.tris = read_triangles(p, mode, nv, what);
+    const glm::dmat3 m3(world);
+    const double det = glm::determinant(m3);
+    if (det < 0)  // mirrored: the last two vertices swapped so front faces stay front
+      for (auto& t : g.tris) std::swap(t.y, t.z);
+    g.pos = world_positions(a.pos, nv, world, what);
+    g.nrm = world_normals(a.nrm, nv, m3, det, g);
+    g.uv0 = read_uv(a.uv0, nv);
+    g.uv1 = read_uv(a.uv1, nv);
+    g.col = read_colors(a.col, nv);
+    g.tan = world_tangents(a, m3, det, g);
+    append(g, mat);
   }
 };
 
