@@ -158,17 +158,16 @@ Inputs load_inputs(const RelightJob& job) {
   return in;
 }
 
-}  // namespace
+// The SH model's k (coefficients per channel); 0 for other bases.
+int sh_terms(const RelightModel& maps) {
+  return maps.basis() == "sh" ? maps.meta.value("k", 0) : 0;
+}
 
-RelightResult run_relight(const RelightJob& job) {
-  if (job.sum && !job.compare_dir.empty())
-    throw_usage("--compare needs one image per light (--each), not --sum");
-  std::optional<ViewSpec> view;
-  if (!job.view.empty()) view = parse_view(job.view);
-  Inputs in = load_inputs(job);
+// --max-memory: refuses the run before any output when its estimate is above the cap.
+void check_relight_memory(const RelightJob& job, const Inputs& in) {
   const RelightModel& maps = *in.model;
   const bool sh = maps.basis() == "sh";
-  const int k = sh ? maps.meta.value("k", 0) : 0;
+  const int k = sh_terms(maps);
   check_max_memory(
       job.maps_dir,
       (in.nearfield ? in.nearfield->memory_bytes() : 0) +
@@ -176,14 +175,11 @@ RelightResult run_relight(const RelightJob& job) {
               : 2 * maps.memory_bytes() +
                     relight_memory_estimate(maps.width, maps.height, 0, bool(in.points))),
       job.max_memory, fmt::format("{}x{} pixels, {}", maps.width, maps.height, maps.describe()));
-  make_dirs(job.out_dir);
-  check_writable_dir(job.out_dir);
+}
 
-  std::optional<PointMap> pmap;
-  if (in.points) pmap = block_points(*in.points, in.points_path);
-  PixelMask mask;
-  if (in.points) mask = hit_mask(*in.points, in.points_path);
-
+// relight.json's and every output's "params".
+json relight_params(const RelightJob& job, const Inputs& in) {
+  const RelightModel& maps = *in.model;
   json params = {{"maps", job.maps_dir},
                  {"lights", job.lights_file},
                  {"points", in.points ? in.points_path : ""},
@@ -195,18 +191,39 @@ RelightResult run_relight(const RelightJob& job) {
                  {"basis", maps.basis()},
                  {"model", maps.describe()},
                  {"maps_source", maps.source}};
-  if (sh) params["k"] = k;
-  const PointLightRelighter* nf = in.nearfield ? &*in.nearfield : nullptr;
-  params["point_model"] = nf ? nf->describe() : json("seed (the tile at L = S - P x falloff)");
-  json base_meta = {{"provenance", provenance_json(job.tool)},
-                    {"conventions", conventions_json()},
-                    {"params", params},
-                    {"inputs", in.hashes},
-                    {"bake_hash", maps.bake_hash}};
+  if (maps.basis() == "sh") params["k"] = sh_terms(maps);
+  params["point_model"] =
+      in.nearfield ? in.nearfield->describe() : json("seed (the tile at L = S - P x falloff)");
+  return params;
+}
 
-  RelightResult res;
+// The --env environment's "relight" entry (add_environment adds its own fields).
+json environment_json(const RelightJob& job, const EnvImage& env) {
+  return {{"type", "environment"},
+          {"file", job.env_file},
+          {"layout", env_layout_name(env.layout)},
+          {"hash", env.hash},
+          {"size", {env.image.width, env.image.height}}};
+}
+
+// What the steps of one run share: the job, its inputs, the hit mask, the metadata every
+// output carries, and the outputs written so far.
+struct RelightRun {
+  const RelightJob& job;
+  const Inputs& in;
+  const RelightModel& maps;
+  const std::optional<ViewSpec>& view;
+  std::optional<PointMap> pmap;
+  PixelMask mask;
+  const PointLightRelighter* nf = nullptr;
+  json params, base_meta;
+  json env_json;  // --env: the environment's entry
   json outputs = json::array();
-  auto emit = [&](const std::string& stem, RelightAccum& acc, const json& what) {
+  int images = 0;
+  std::vector<Image> relit, relit_env;  // kept for --compare only
+
+  // <stem>.exr (and its --preview PNG and --view rendering) from acc, listed in outputs.
+  Image emit(const std::string& stem, RelightAccum& acc, const json& what) {
     Image img = acc.to_image(maps.emissive, job.clamp);
     img.meta = base_meta;
     img.meta["relight"] = what;
@@ -227,41 +244,40 @@ RelightResult run_relight(const RelightJob& job) {
       if (job.preview) write_preview_png(path_join(job.out_dir, "view/" + stem + ".png"), v);
     }
     outputs.push_back(o);
-    ++res.images;
+    ++images;
     return img;
-  };
-
-  json env_json;
-  if (in.env) {
-    env_json = {{"type", "environment"},
-                {"file", job.env_file},
-                {"layout", env_layout_name(in.env->layout)},
-                {"hash", in.env->hash},
-                {"size", {in.env->image.width, in.env->image.height}}};
   }
-  auto add_env = [&](RelightAccum& acc) {
-    env_json.update(maps.add_environment(*in.env, 1.0, acc));
-  };
 
-  Progress bar("relight", in.lights.size() + (in.env ? 1 : 0), job.progress);
-  RelightAccum acc(maps.width, maps.height);
-  std::vector<Image> relit, relit_env;  // kept for --compare only
-  if (job.sum) {
+  void accumulate_light(const Light& l, RelightAccum& acc) {
+    add_light(maps, pmap ? &*pmap : nullptr, l, acc, nf);
+  }
+  // The --env environment at intensity 1; env_json takes the fields add_environment returns.
+  void accumulate_env(RelightAccum& acc) {
+    env_json.update(maps.add_environment(*in.env, 1.0, acc));
+  }
+
+  // --sum: sum.exr, every light and the environment.
+  void relight_sum(Progress& bar) {
+    RelightAccum acc(maps.width, maps.height);
     for (const Light& l : in.lights) {
-      add_light(maps, pmap ? &*pmap : nullptr, l, acc, nf);
+      accumulate_light(l, acc);
       bar.advance();
     }
     if (in.env) {
-      add_env(acc);
+      accumulate_env(acc);
       bar.advance();
     }
     json what = {{"mode", "sum"}, {"lights", lights_to_json(in.lights)["lights"]}};
     if (in.env) what["environment"] = env_json;
     emit("sum", acc, what);
-  } else {
+  }
+
+  // --each: NNNN.exr per light, env.exr, and for --compare env-NNNN.exr per environment truth.
+  void relight_each(Progress& bar) {
+    RelightAccum acc(maps.width, maps.height);
     for (size_t i = 0; i < in.lights.size(); ++i) {
       acc.clear();
-      add_light(maps, pmap ? &*pmap : nullptr, in.lights[i], acc, nf);
+      accumulate_light(in.lights[i], acc);
       json what = {{"index", i}, {"light", lights_to_json({in.lights[i]})["lights"][0]}};
       Image img = emit(numbered(i), acc, what);
       if (!job.compare_dir.empty()) relit.push_back(std::move(img));
@@ -269,7 +285,7 @@ RelightResult run_relight(const RelightJob& job) {
     }
     if (in.env) {
       acc.clear();
-      add_env(acc);
+      accumulate_env(acc);
       emit("env", acc, env_json);
       bar.advance();
     }
@@ -285,52 +301,49 @@ RelightResult run_relight(const RelightJob& job) {
       relit_env.push_back(emit(fmt::format("env-{:04d}", h.index), acc, what));
     }
   }
-  bar.finish();
 
-  json summary = {{"provenance", provenance_json(job.tool)},
-                  {"conventions", conventions_json()},
-                  {"params", params},
-                  {"inputs", in.hashes},
-                  {"bake_hash", maps.bake_hash},
-                  {"outputs", outputs}};
+  // error/<stem>.exr and compare.json's entry for one relit image against its truth; the
+  // first --max-rmse failure goes to verify_fail.
+  json compare_one(const Image& img, const std::string& stem, const std::string& tpath, size_t i,
+                   const char* what, std::string& verify_fail) {
+    Image truth = read_image(tpath);
+    check_bake(truth.meta, maps.bake_hash, tpath);
+    if (truth.width != maps.width || truth.height != maps.height)
+      throw_input(tpath, "size {}x{}, the model is {}x{}", truth.width, truth.height, maps.width,
+                  maps.height);
+    CompareStats s = compare_images(img, truth, mask, tpath);
+    Image err = error_map(img, truth, mask, tpath);
+    err.meta = base_meta;
+    err.meta["error_map"] = {{"relit", stem + ".exr"},
+                             {"truth", tpath},
+                             {"value", "|relit - truth| per channel, 0 on miss pixels"}};
+    write_image(path_join(job.out_dir, "error/" + stem + ".exr"), err,
+                WriteOptions{PixelType::Float});
+    json j = {{"index", i},
+              {"truth", tpath},
+              {"truth_hash", hash_file(tpath)},
+              {"error_map", "error/" + stem + ".exr"}};
+    j.update(stats_to_json(s));
+    if (job.max_rmse >= 0 && s.rmse > job.max_rmse && verify_fail.empty())
+      verify_fail = fmt::format("{} {}: RMSE {:.6g} exceeds --max-rmse {:.6g}", what, i, s.rmse,
+                                job.max_rmse);
+    return j;
+  }
 
-  std::string verify_fail;
-  if (!job.compare_dir.empty()) {
+  // --compare: error/*.exr and compare.json; returns the --max-rmse failure ("" if none).
+  std::string compare_with_truth() {
+    std::string verify_fail;
     make_dirs(path_join(job.out_dir, "error"));
     json per = json::array(), per_env = json::array();
-    auto compare_one = [&](const Image& img, const std::string& stem, const std::string& tpath,
-                           size_t i, json& list, const char* what) {
-      Image truth = read_image(tpath);
-      check_bake(truth.meta, maps.bake_hash, tpath);
-      if (truth.width != maps.width || truth.height != maps.height)
-        throw_input(tpath, "size {}x{}, the model is {}x{}", truth.width, truth.height, maps.width,
-                    maps.height);
-      CompareStats s = compare_images(img, truth, mask, tpath);
-      Image err = error_map(img, truth, mask, tpath);
-      err.meta = base_meta;
-      err.meta["error_map"] = {{"relit", stem + ".exr"},
-                               {"truth", tpath},
-                               {"value", "|relit - truth| per channel, 0 on miss pixels"}};
-      write_image(path_join(job.out_dir, "error/" + stem + ".exr"), err,
-                  WriteOptions{PixelType::Float});
-      json j = {{"index", i},
-                {"truth", tpath},
-                {"truth_hash", hash_file(tpath)},
-                {"error_map", "error/" + stem + ".exr"}};
-      j.update(stats_to_json(s));
-      list.push_back(j);
-      if (job.max_rmse >= 0 && s.rmse > job.max_rmse && verify_fail.empty())
-        verify_fail = fmt::format("{} {}: RMSE {:.6g} exceeds --max-rmse {:.6g}", what, i, s.rmse,
-                                  job.max_rmse);
-    };
     for (size_t e = 0; e < relit_env.size(); ++e) {
       const HeldoutEnv& h = in.heldout_envs[e];
-      compare_one(relit_env[e], fmt::format("env-{:04d}", h.index), h.truth, h.index, per_env,
-                  "environment");
+      per_env.push_back(compare_one(relit_env[e], fmt::format("env-{:04d}", h.index), h.truth,
+                                    h.index, "environment", verify_fail));
     }
     for (size_t i = 0; i < relit.size(); ++i)
-      compare_one(relit[i], numbered(i), path_join(job.compare_dir, numbered(i) + ".exr"), i, per,
-                  "light");
+      per.push_back(compare_one(relit[i], numbered(i),
+                                path_join(job.compare_dir, numbered(i) + ".exr"), i, "light",
+                                verify_fail));
     json cmp = {{"provenance", provenance_json(job.tool)},
                 {"conventions", conventions_json()},
                 {"metrics", metrics_conventions_json()},
@@ -342,9 +355,55 @@ RelightResult run_relight(const RelightJob& job) {
                 {"lights", per}};
     if (!per_env.empty()) cmp["environments"] = per_env;
     write_json_file(path_join(job.out_dir, "compare.json"), cmp);
+    return verify_fail;
+  }
+};
+
+}  // namespace
+
+RelightResult run_relight(const RelightJob& job) {
+  if (job.sum && !job.compare_dir.empty())
+    throw_usage("--compare needs one image per light (--each), not --sum");
+  std::optional<ViewSpec> view;
+  if (!job.view.empty()) view = parse_view(job.view);
+  Inputs in = load_inputs(job);
+  check_relight_memory(job, in);
+  make_dirs(job.out_dir);
+  check_writable_dir(job.out_dir);
+
+  RelightRun run{job, in, *in.model, view};
+  if (in.points) run.pmap = block_points(*in.points, in.points_path);
+  if (in.points) run.mask = hit_mask(*in.points, in.points_path);
+  run.nf = in.nearfield ? &*in.nearfield : nullptr;
+  run.params = relight_params(job, in);
+  run.base_meta = {{"provenance", provenance_json(job.tool)},
+                   {"conventions", conventions_json()},
+                   {"params", run.params},
+                   {"inputs", in.hashes},
+                   {"bake_hash", run.maps.bake_hash}};
+  if (in.env) run.env_json = environment_json(job, *in.env);
+
+  Progress bar("relight", in.lights.size() + (in.env ? 1 : 0), job.progress);
+  if (job.sum)
+    run.relight_sum(bar);
+  else
+    run.relight_each(bar);
+  bar.finish();
+
+  json summary = {{"provenance", provenance_json(job.tool)},
+                  {"conventions", conventions_json()},
+                  {"params", run.params},
+                  {"inputs", in.hashes},
+                  {"bake_hash", run.maps.bake_hash},
+                  {"outputs", run.outputs}};
+  std::string verify_fail;
+  if (!job.compare_dir.empty()) {
+    verify_fail = run.compare_with_truth();
     summary["compare"] = "compare.json";
   }
   write_json_file(path_join(job.out_dir, "relight.json"), summary);
+  RelightResult res;
+  res.images = run.images;
   res.summary = summary;
   if (!verify_fail.empty())
     throw Error(Exit::Verify, path_join(job.out_dir, "compare.json"), verify_fail);
