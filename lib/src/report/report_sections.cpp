@@ -175,19 +175,10 @@ void section_grid(ReportCtx& c, const OutData& d, json& sj) {
 }
 
 // ---- section 5: stability where methods fail ------------------------------------------------
-void section_stability(ReportCtx& c, const OutData& d, json& sj) {
-  c.h += "<h3>5. Stability: where the methods fail</h3>\n";
-  const MapsEval* held = d.main_pack >= 0  ? &d.evals[d.main_pack]
-                         : d.main_fit >= 0 ? &d.evals[d.main_fit]
-                                           : nullptr;
-  if (!held || d.heldout.lights.empty() || d.main_relit.size() != d.heldout.lights.size()) {
-    c.h += "<p class=\"nodata\">No data: no held-out lights relit.</p>\n";
-    sj["cases"] = nullptr;
-    return;
-  }
-  // Per case: the lights, their metrics, truth | relit | error.
-  std::map<std::string, std::vector<size_t>> cases;
-  for (size_t i = 0; i < d.heldout.lights.size(); ++i) cases[d.heldout.lights[i].kase].push_back(i);
+namespace {
+
+// The paragraph for a held-out light case ("kase" of the tagged light list).
+std::string case_description(const std::string& kase) {
   static const std::map<std::string, std::string> what = {
       {"hard-shadow",
        "Hard shadows: a low band limit rings (negative lobes: min value, negative "
@@ -210,59 +201,75 @@ void section_stability(ReportCtx& c, const OutData& d, json& sj) {
        "Point lights behind occluders: the truth is dark where the occluder shadows; the "
        "near-field model's shadows come from the panorama's own surface and the hidden cache "
        "samples (pointlight.hpp)."}};
-  json jc = json::object();
-  const std::string model = held->kind == "pack" ? "pack (" + held->format + ")" : "fit";
-  const MapsEval* other =
-      d.best_eval >= 0 && !d.best_relit.empty() ? &d.evals[d.best_eval] : nullptr;
+  auto it = what.find(kase);
+  return it != what.end() ? it->second : "Held-out lights of this kind.";
+}
+
+// Which models the images show: the main build and, beside it, the best other model.
+void stability_intro(ReportCtx& c, const MapsEval& held, const MapsEval* other) {
+  const std::string model = held.kind == "pack" ? "pack (" + held.format + ")" : "fit";
   c.h += fmt::format(
       "<p>Main build: {} ({}, {}){}. Images, top row: truth | {}{}; below each relit image its "
       "|error|×4; same exposure (0.9 / 99th percentile of the truth), sRGB.</p>\n",
-      html_escape(held->name), html_escape(model), html_escape(held->method),
+      html_escape(held.name), html_escape(model), html_escape(held.method),
       other ? fmt::format("; beside it the best other model, <b>{}</b> ({}, {:.2f} MB)",
                           html_escape(other->name), html_escape(other->label),
                           double(other->bytes) / 1e6)
             : std::string(),
-      html_escape(held->name), other ? " | " + html_escape(other->name) : std::string());
-  sj["images_models"] = {{"main", held->label},
-                         {"best", other ? json(other->label) : json(nullptr)}};
+      html_escape(held.name), other ? " | " + html_escape(other->name) : std::string());
+}
+
+// One case's table: each light's metrics under the main model (and the best other model).
+json case_table(ReportCtx& c, const OutData& d, const MapsEval& held, const MapsEval* other,
+                const std::vector<size_t>& idx) {
+  c.h +=
+      "<table><tr><th>light</th><th>PSNR (dB)</th><th>sRGB PSNR</th><th>SSIM</th>"
+      "<th>rel RMSE</th><th>min value</th><th>negative px</th>" +
+      (other ? "<th>" + html_escape(other->name) + ": sRGB PSNR</th><th>rel RMSE</th>"
+             : std::string()) +
+      "</tr>\n";
+  json jl = json::array();
+  for (size_t i : idx) {
+    const CompareStats& s = held.lights[i];
+    const bool ob = other && i < other->lights.size();
+    c.h += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+        "<td>{}</td>{}</tr>\n",
+        html_escape(d.heldout.lights[i].name), fmt_num(s.psnr), fmt_num(s.srgb_psnr),
+        fmt_num(s.ssim, 4), fmt_num(s.rel_rmse, 4), fmt_num(s.min_value, 4), s.negative_pixels,
+        ob ? fmt::format("<td>{}</td><td>{}</td>", fmt_num(other->lights[i].srgb_psnr),
+                         fmt_num(other->lights[i].rel_rmse, 4))
+           : std::string());
+    json l = stats_to_json(s);
+    if (ob) l["best_model"] = stats_to_json(other->lights[i]);
+    l["index"] = i;
+    l["name"] = d.heldout.lights[i].name;
+    jl.push_back(l);
+  }
+  c.h += "</table>\n";
+  return jl;
+}
+
+// Per case: the lights, their metrics, truth | relit | error.
+json stability_cases(ReportCtx& c, const OutData& d, const MapsEval& held, const MapsEval* other) {
+  std::map<std::string, std::vector<size_t>> cases;
+  for (size_t i = 0; i < d.heldout.lights.size(); ++i) cases[d.heldout.lights[i].kase].push_back(i);
+  json jc = json::object();
   for (auto& [kase, idx] : cases) {
-    auto it = what.find(kase);
-    c.h += "<h4>" + html_escape(kase) + "</h4>\n<p>" +
-           html_escape(it != what.end() ? it->second : "Held-out lights of this kind.") + "</p>\n";
     c.h +=
-        "<table><tr><th>light</th><th>PSNR (dB)</th><th>sRGB PSNR</th><th>SSIM</th>"
-        "<th>rel RMSE</th><th>min value</th><th>negative px</th>" +
-        (other ? "<th>" + html_escape(other->name) + ": sRGB PSNR</th><th>rel RMSE</th>"
-               : std::string()) +
-        "</tr>\n";
-    json jl = json::array();
-    for (size_t i : idx) {
-      const CompareStats& s = held->lights[i];
-      const bool ob = other && i < other->lights.size();
-      c.h += fmt::format(
-          "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-          "<td>{}</td>{}</tr>\n",
-          html_escape(d.heldout.lights[i].name), fmt_num(s.psnr), fmt_num(s.srgb_psnr),
-          fmt_num(s.ssim, 4), fmt_num(s.rel_rmse, 4), fmt_num(s.min_value, 4), s.negative_pixels,
-          ob ? fmt::format("<td>{}</td><td>{}</td>", fmt_num(other->lights[i].srgb_psnr),
-                           fmt_num(other->lights[i].rel_rmse, 4))
-             : std::string());
-      json l = stats_to_json(s);
-      if (ob) l["best_model"] = stats_to_json(other->lights[i]);
-      l["index"] = i;
-      l["name"] = d.heldout.lights[i].name;
-      jl.push_back(l);
-    }
-    c.h += "</table>\n";
+        "<h4>" + html_escape(kase) + "</h4>\n<p>" + html_escape(case_description(kase)) + "</p>\n";
+    json jl = case_table(c, d, held, other, idx);
     for (size_t i : idx) {
       c.h += "<p class=\"cap\">" + html_escape(d.heldout.lights[i].name) + "</p>";
       write_triplet(c, d, i, c.h);
     }
     jc[kase] = jl;
   }
-  sj["cases"] = jc;
+  return jc;
+}
 
-  // Ringing against k: min value and negative pixels of the directional lights.
+// Ringing against k: min value and negative pixels of the directional lights.
+void ringing_chart(ReportCtx& c, const OutData& d) {
   Series mn;
   mn.title = "min relit value (directional)";
   for (const MapsEval& e : d.evals)
@@ -281,12 +288,10 @@ void section_stability(ReportCtx& c, const OutData& d, json& sj) {
   } else {
     c.h += "<p class=\"nodata\">No k sweep: no ringing chart.</p>";
   }
-  c.h +=
-      "<h4>glossy highlights</h4><p class=\"nodata\">Not measured separately: the bake "
-      "writes no per-material mask, so glossy pixels (the attic's chrome and brass spheres "
-      "on the table) are only in the whole-image figures and images above.</p>\n";
+}
 
-  // Hemisphere-only grids: conditioning, coefficient norms, with and without ridge.
+// Hemisphere-only grids: conditioning, coefficient norms, with and without ridge.
+json hemisphere_grids(ReportCtx& c, const OutData& d) {
   c.h += "<h4>hemisphere-only grids</h4>\n";
   std::string hrows;
   json jh = json::array();
@@ -313,7 +318,6 @@ void section_stability(ReportCtx& c, const OutData& d, json& sj) {
                     {"psnr_directional_db", num_or_null(f.psnr_dir)}});
     }
   }
-  sj["hemisphere"] = jh;
   if (hrows.empty())
     c.h +=
         "<p class=\"nodata\">No hemisphere grid was baked (sweep: "
@@ -324,25 +328,34 @@ void section_stability(ReportCtx& c, const OutData& d, json& sj) {
         "<th>cond(fit)</th><th>coefficient RMS per band l = 0..</th><th>PSNR dir (dB)</th>"
         "</tr>\n" +
         hrows + "</table>\n";
+  return jh;
+}
 
-  // 8-bit quantisation: packs against the float fit of the same model (basis, k or C x t).
+// The held-out directional PSNR of the float fit of pack e's model (basis, k or C x t, method)
+// on the same grid (a swept grid's pack: that grid's fits); NaN when there is none.
+double float_fit_psnr(const OutData& d, const MapsEval& e) {
+  double fpsnr = kNaN;
+  auto grid_of = [&](const MapsEval& x) { return x.grid.empty() ? d.grid : x.grid; };
+  auto same = [&](const MapsEval& f) {
+    if (f.kind == "fit" && f.basis == e.basis && f.k == e.k && f.clusters == e.clusters &&
+        f.terms == e.terms && f.method == e.method && grid_of(f) == grid_of(e))
+      fpsnr = f.psnr_dir;
+  };
+  for (const MapsEval& f : d.evals) same(f);
+  if (e.scope == "grid")
+    for (const GridEval& g : d.grids)
+      for (const MapsEval& f : g.fits) same(f);
+  return fpsnr;
+}
+
+// 8-bit quantisation: packs against the float fit of the same model (basis, k or C x t).
+json quantisation_table(ReportCtx& c, const OutData& d) {
   c.h += "<h4>8-bit quantisation</h4>\n";
   std::string qrows;
   json jq = json::array();
   for (const MapsEval& e : d.evals) {
     if (e.kind != "pack") continue;
-    double fpsnr = kNaN;
-    // The fit of the same model on the same grid (a swept grid's pack: that grid's fits).
-    auto grid_of = [&](const MapsEval& x) { return x.grid.empty() ? d.grid : x.grid; };
-    auto same = [&](const MapsEval& f) {
-      if (f.kind == "fit" && f.basis == e.basis && f.k == e.k && f.clusters == e.clusters &&
-          f.terms == e.terms && f.method == e.method && grid_of(f) == grid_of(e))
-        fpsnr = f.psnr_dir;
-    };
-    for (const MapsEval& f : d.evals) same(f);
-    if (e.scope == "grid")
-      for (const GridEval& g : d.grids)
-        for (const MapsEval& f : g.fits) same(f);
+    const double fpsnr = float_fit_psnr(d, e);
     const json qe = e.meta.contains("quantisation")
                         ? e.meta["quantisation"].value("rms_error", json(nullptr))
                         : json(nullptr);
@@ -358,7 +371,6 @@ void section_stability(ReportCtx& c, const OutData& d, json& sj) {
                   {"psnr_db", num_or_null(e.psnr_dir)},
                   {"float_psnr_db", num_or_null(fpsnr)}});
   }
-  sj["quantisation"] = jq;
   if (qrows.empty())
     c.h += "<p class=\"nodata\">No packs.</p>\n";
   else
@@ -366,6 +378,35 @@ void section_stability(ReportCtx& c, const OutData& d, json& sj) {
         "<table><tr><th>format</th><th>model</th><th>coefficient RMS error (pack.json)</th>"
         "<th>PSNR packed (dB)</th><th>PSNR float fit (dB)</th></tr>\n" +
         qrows + "</table>\n";
+  return jq;
+}
+
+}  // namespace
+
+void section_stability(ReportCtx& c, const OutData& d, json& sj) {
+  c.h += "<h3>5. Stability: where the methods fail</h3>\n";
+  const MapsEval* held = d.main_pack >= 0  ? &d.evals[d.main_pack]
+                         : d.main_fit >= 0 ? &d.evals[d.main_fit]
+                                           : nullptr;
+  if (!held || d.heldout.lights.empty() || d.main_relit.size() != d.heldout.lights.size()) {
+    c.h += "<p class=\"nodata\">No data: no held-out lights relit.</p>\n";
+    sj["cases"] = nullptr;
+    return;
+  }
+  const MapsEval* other =
+      d.best_eval >= 0 && !d.best_relit.empty() ? &d.evals[d.best_eval] : nullptr;
+  stability_intro(c, *held, other);
+  sj["images_models"] = {{"main", held->label},
+                         {"best", other ? json(other->label) : json(nullptr)}};
+  sj["cases"] = stability_cases(c, d, *held, other);
+
+  ringing_chart(c, d);
+  c.h +=
+      "<h4>glossy highlights</h4><p class=\"nodata\">Not measured separately: the bake "
+      "writes no per-material mask, so glossy pixels (the attic's chrome and brass spheres "
+      "on the table) are only in the whole-image figures and images above.</p>\n";
+  sj["hemisphere"] = hemisphere_grids(c, d);
+  sj["quantisation"] = quantisation_table(c, d);
 }
 
 // ---- section 6: the recommendation ----------------------------------------------------------
