@@ -65,13 +65,6 @@ inline SyntheticCpca make_synthetic_cpca(int w, int h, const std::string& grid, 
       for (size_t j = 0; j < F; ++j)
         m.basis[(c * N + l) * F + j] =
             0.05f + 0.95f * unit_hash(uint32_t((c * 1000 + l) * 17 + j * 3 + 1));
-  m.meta = {{"basis", "cpca"},
-            {"clusters", clusters},
-            {"terms", terms},
-            {"bake_hash", m.bake_hash},
-            {"mapping", pano::mapping_name(m.pano.mapping)},
-            {"grid", {{"spec", m.grid.spec()}}},
-            {"size", {w, h}}};
   return s;
 }
 
@@ -101,7 +94,22 @@ inline void write_cpca_fit(const SyntheticCpca& s, const std::string& dir) {
   e.data = m.emissive;
   pano::write_image(dir + "/emissive.exr", e, pano::WriteOptions{pano::PixelType::Float});
   pano::write_image(dir + "/points.exr", s.points, pano::WriteOptions{pano::PixelType::Float});
-  pano::write_json_file(dir + "/fit.json", m.meta);
+  pano::FitInfo fi;  // the identity a reader needs (fit_info.hpp)
+  fi.basis = "cpca";
+  fi.clusters = m.clusters;
+  fi.terms = m.terms;
+  fi.bake_hash = m.bake_hash;
+  fi.mapping = m.pano.mapping;
+  fi.width = m.width;
+  fi.height = m.height;
+  fi.grid = pano::FitGridInfo{m.grid.spec(), m.grid.size()};
+  fi.grid->n_theta = m.grid.n_theta;
+  fi.grid->n_phi = m.grid.n_phi;
+  fi.files = {{"pixels", "cpca.exr"},
+              {"bases", "bases.exr"},
+              {"emissive", "emissive.exr"},
+              {"points", "points.exr"}};
+  pano::write_fit_info(dir, fi);
 }
 
 }  // namespace gltest

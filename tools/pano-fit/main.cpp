@@ -1,6 +1,8 @@
 // pano-fit: fits a basis to a tile store (OUT/tiles -> OUT/fit): SH (shfit.hpp) or clustered
 // PCA (cpca.hpp). pano-shfit is the SH-only name of the same fit.
+#include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "cli.hpp"
 #include "panorelight/core/error.hpp"
@@ -25,8 +27,8 @@ struct Options {
   pano::CpcaOptions cpca;
 };
 
-std::string num(const nlohmann::ordered_json& v) {
-  return v.is_number() ? fmt::format("{:.4g}", v.get<double>()) : std::string("undefined");
+std::string num(const std::optional<double>& v) {
+  return v && std::isfinite(*v) ? fmt::format("{:.4g}", *v) : std::string("undefined");
 }
 
 // A bake folder (manifest.json, no tiles.json) is fitted by replaying the bake (cpca only).
@@ -47,32 +49,29 @@ void fit_sh(const pano::Cli& cli, const Options& o) {
   if (o.method != "auto") pano::parse_fit_method(o.method, fo);
   pano::parse_window(o.window, fo);
   pano::Progress bar("fit", 0, cli.progress() && pano::Progress::stderr_is_tty());
-  auto fj = pano::fit_tile_store(
+  const pano::FitInfo f = pano::fit_tile_store(
       o.tiles, o.out, fo, cli.tool(), [&](const std::string& m) { cli.warn(m); }, &bar);
   cli.info(fmt::format(
       "sh k = {} ({}), condition {}, residual RMS {} (relative {}), LOO RMS {} (relative {}), "
       "{:.2f} s",
-      fj["k"].get<int>(), fj["params"]["method"].get<std::string>(), num(fj["condition_number"]),
-      num(fj["residual_rms"]), num(fj["residual_rms_relative"]), num(fj["loo_rms"]),
-      num(fj["loo_rms_relative"]), fj["seconds"].get<double>()));
+      f.k, f.method_spec(), num(f.sh.condition_number), num(f.sh.residual_rms),
+      num(f.sh.residual_rms_relative), num(f.sh.loo_rms), num(f.sh.loo_rms_relative), f.seconds));
 }
 
 void fit_cpca(const pano::Cli& cli, const Options& o) {
   pano::CpcaOptions co = o.cpca;
   co.max_memory = pano::parse_max_memory(o.max_memory);
   pano::Progress bar("fit", 0, cli.progress() && pano::Progress::stderr_is_tty());
-  auto fj = is_bake(o.tiles) ? pano::fit_cpca_stream(o.tiles, o.out, co, cli.tool(), &bar)
-                             : pano::fit_cpca(o.tiles, o.out, co, cli.tool(), &bar);
-  cli.info(
-      fmt::format("cpca {} clusters x {} terms, residual relative {} (colour {}, basis {}), "
-                  "{:.2f} s",
-                  fj["clusters"].get<int>(), fj["terms"].get<int>(),
-                  num(fj["residual_rms_relative"]), num(fj["colour_residual_relative"]),
-                  num(fj["basis_residual_relative"]), fj["seconds"].get<double>()));
-  if (fj.contains("seconds_dense"))
+  const bool stream = is_bake(o.tiles);
+  const pano::FitInfo f = stream ? pano::fit_cpca_stream(o.tiles, o.out, co, cli.tool(), &bar)
+                                 : pano::fit_cpca(o.tiles, o.out, co, cli.tool(), &bar);
+  cli.info(fmt::format(
+      "cpca {} clusters x {} terms, residual relative {} (colour {}, basis {}), {:.2f} s",
+      f.clusters, f.terms, num(f.cpca.residual_rms_relative), num(f.cpca.colour_residual_relative),
+      num(f.cpca.basis_residual_relative), f.seconds));
+  if (stream)
     cli.info(fmt::format("stream: cluster grid {:.2f} s, dense pass {:.2f} s (rendering {:.2f} s)",
-                         fj["seconds_cluster"].get<double>(), fj["seconds_dense"].get<double>(),
-                         fj["seconds_dense_render"].get<double>()));
+                         f.seconds_cluster, f.seconds_dense, f.seconds_dense_render));
 }
 }  // namespace
 

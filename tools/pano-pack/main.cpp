@@ -42,10 +42,10 @@ int main(int argc, char** argv) {
     if (pano::model_basis(o.fit_dir) == "cpca") {
       if (sb_opt->count() > 0)
         throw pano::Error(pano::Exit::Usage, "", "--scale-bias applies to SH maps only");
-      auto j = pano::pack_cpca(o.fit_dir, o.out_dir, o.format, o.png_level, cli.tool());
-      cli.info(fmt::format("cpca {} clusters x {} terms, {}: {} bytes on disk",
-                           j["clusters"].get<int>(), j["terms"].get<int>(),
-                           j["format"].get<std::string>(), j["size_on_disk"].get<uint64_t>()));
+      const pano::PackInfo p =
+          pano::pack_cpca(o.fit_dir, o.out_dir, o.format, o.png_level, cli.tool());
+      cli.info(fmt::format("cpca {} clusters x {} terms, {}: {} bytes on disk", p.clusters, p.terms,
+                           p.format, p.size_on_disk));
       return;
     }
     pano::PackOptions po;
@@ -57,27 +57,22 @@ int main(int argc, char** argv) {
     if (po.format == pano::PackFormat::Half && sb_opt->count() > 0 &&
         po.scale_bias != pano::PackScaleBias::PerMap)
       throw pano::Error(pano::Exit::Usage, "", "--scale-bias applies to u8/u16 only");
-    auto j = pano::pack_shmaps(o.fit_dir, o.out_dir, po, cli.tool());
-    const auto& q = j["quantisation"];
-    const auto& r = j["relight"];
-    cli.info(fmt::format("{} k={} {}x{} {} {}: {} map bytes on disk",
-                         j["format"].get<std::string>(), j["k"].get<int>(), j["width"].get<int>(),
-                         j["height"].get<int>(), j["layout"].get<std::string>(),
-                         j["scale_bias"].get<std::string>(), j["size_on_disk"].get<uint64_t>()));
-    cli.info(fmt::format("coefficient error: rms {:.3g}, max {:.3g}, clamped {}",
-                         q["rms_error"].get<double>(), q["max_error"].get<double>(),
-                         q["clamped"].get<uint64_t>()));
-    for (const auto& m : j["maps"])
-      cli.info(fmt::format("  c{:02d}.{}: scale {:.6g} bias {:.6g} rms {:.3g} max {:.3g}",
-                           m["i"].get<int>(), m["c"].get<std::string>(), m["scale"].get<double>(),
-                           m["bias"].get<double>(), m["rms_error"].get<double>(),
-                           m["max_error"].get<double>()));
-    cli.info(fmt::format(
-        "relit over {} off-grid directions: RMSE {:.3g}, max {:.3g}, PSNR {} dB "
-        "(peak {:.4g})",
-        r["directions"].get<int>(), r["rmse"].get<double>(), r["max_abs_error"].get<double>(),
-        r["psnr_db"].is_null() ? std::string("inf")
-                               : fmt::format("{:.2f}", r["psnr_db"].get<double>()),
-        r["peak"].get<double>()));
+    const pano::PackInfo p = pano::pack_shmaps(o.fit_dir, o.out_dir, po, cli.tool());
+    cli.info(fmt::format("{} k={} {}x{} {} {}: {} map bytes on disk", p.format, p.k, p.width,
+                         p.height, p.layout, p.scale_bias, p.size_on_disk));
+    if (p.quantisation)
+      cli.info(fmt::format("coefficient error: rms {:.3g}, max {:.3g}, clamped {}",
+                           p.quantisation->rms_error, p.quantisation->max_error,
+                           p.quantisation->clamped));
+    for (const pano::PackMap& m : p.maps)
+      cli.info(fmt::format("  c{:02d}.{}: scale {:.6g} bias {:.6g} rms {:.3g} max {:.3g}", m.i, m.c,
+                           m.scale, m.bias, m.rms_error, m.max_error));
+    if (p.relight)
+      cli.info(fmt::format(
+          "relit over {} off-grid directions: RMSE {:.3g}, max {:.3g}, PSNR {} dB "
+          "(peak {:.4g})",
+          p.relight->directions, p.relight->rmse, p.relight->max_abs_error,
+          p.relight->psnr_db ? fmt::format("{:.2f}", *p.relight->psnr_db) : std::string("inf"),
+          p.relight->peak));
   });
 }

@@ -34,8 +34,8 @@ int main(int argc, char** argv) {
       yo.format = pano::YcubeFormat::U8;
     else
       throw pano::Error(pano::Exit::Usage, "", "--format '" + o.format + "': must be float or u8");
-    auto j = pano::write_ycube(o.out_dir, yo, cli.tool());
+    const pano::YcubeInfo y = pano::write_ycube(o.out_dir, yo, cli.tool());
     cli.info(fmt::format("{} cube-maps {}x{} ({}) in {}: {} bytes", o.k, o.size, 6 * o.size,
-                         o.format, o.out_dir, j["size_on_disk"].get<uint64_t>()));
+                         o.format, o.out_dir, y.size_on_disk));
   });
 }

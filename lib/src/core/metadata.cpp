@@ -100,4 +100,60 @@ std::string require_string(const json& j, const char* key, const std::string& fi
   return v.get<std::string>();
 }
 
+// Optional fields: absent or null → nullopt; present with another type → Error BadInput.
+const json* optional_field(const json& j, const char* key) {
+  auto it = j.find(key);
+  return it == j.end() || it->is_null() ? nullptr : &*it;
+}
+
+std::optional<double> optional_number(const json& j, const char* key, const std::string& file) {
+  const json* v = optional_field(j, key);
+  if (!v) return std::nullopt;
+  if (!v->is_number()) throw_input(file, "'{}' is not a number", key);
+  return v->get<double>();
+}
+
+std::optional<std::string> optional_string(const json& j, const char* key,
+                                           const std::string& file) {
+  const json* v = optional_field(j, key);
+  if (!v) return std::nullopt;
+  if (!v->is_string()) throw_input(file, "'{}' is not a string", key);
+  return v->get<std::string>();
+}
+
+std::optional<uint64_t> optional_count(const json& j, const char* key, const std::string& file) {
+  const json* v = optional_field(j, key);
+  if (!v) return std::nullopt;
+  if (!v->is_number_integer() || v->get<int64_t>() < 0)
+    throw_input(file, "'{}' is not a count", key);
+  return v->get<uint64_t>();
+}
+
+bool optional_bool(const json& j, const char* key, const std::string& file) {
+  const json* v = optional_field(j, key);
+  if (!v) return false;
+  if (!v->is_boolean()) throw_input(file, "'{}' is not true or false", key);
+  return v->get<bool>();
+}
+
+std::vector<double> optional_numbers(const json& j, const char* key, const std::string& file) {
+  std::vector<double> r;
+  const json* v = optional_field(j, key);
+  if (!v) return r;
+  if (!v->is_array()) throw_input(file, "'{}' is not an array of numbers", key);
+  for (const json& x : *v) {
+    if (!x.is_number()) throw_input(file, "'{}' is not an array of numbers", key);
+    r.push_back(x.get<double>());
+  }
+  return r;
+}
+
+const json& optional_object(const json& j, const char* key, const std::string& file) {
+  static const json empty = json::object();
+  const json* v = optional_field(j, key);
+  if (!v) return empty;
+  if (!v->is_object()) throw_input(file, "'{}' is not an object", key);
+  return *v;
+}
+
 }  // namespace pano

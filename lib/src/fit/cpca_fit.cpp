@@ -335,10 +335,6 @@ MatF full_functions(const MatF& Xc, const MatF& Q0, int iterations) {
   return F;
 }
 
-json finite_or_null(double v) {
-  return std::isfinite(v) ? json(v) : json(nullptr);
-}
-
 void check_options(const CpcaOptions& o, size_t lights, const std::string& file) {
   if (o.clusters < 1 || o.clusters > 65535)
     throw_usage("--clusters must be 1..65535 (got {})", o.clusters);
@@ -426,8 +422,8 @@ json fit_params(const CpcaOptions& opt) {
           {"seed", opt.seed}};
 }
 
-json write_fit(const FitResult& f, const std::string& out_dir, const json& params,
-               const json& source, const std::string& tool) {
+FitInfo write_fit(const FitResult& f, const std::string& out_dir, FitInfo fi,
+                  const std::string& tool) {
   const LightGrid& grid = *f.grid;
   const BakeManifest& bake = *f.bake;
   const size_t P = size_t(f.width) * size_t(f.height), N = grid.size();
@@ -449,45 +445,35 @@ json write_fit(const FitResult& f, const std::string& out_dir, const json& param
             float(double(f.F[size_t(c)](Eigen::Index(l), j)) / std::sqrt(grid.weights[l]));
       }
 
-  json fj;
-  fj["format"] = "panorelight-fit";
-  fj["provenance"] = provenance_json(tool);
-  fj["basis"] = "cpca";
-  fj["clusters"] = C;
-  fj["terms"] = t;
-  fj["functions_per_cluster"] = t + 1;
-  fj["grid"] = {{"spec", grid.spec()},
-                {"count", N},
-                {"n_theta", nt},
-                {"n_phi", np},
-                {"hemisphere", grid.hemisphere()}};
-  fj["active_pixels"] = f.nactive;
-  fj["cluster_sizes"] = {{"min", *std::min_element(f.sizes.begin(), f.sizes.end())},
-                         {"max", *std::max_element(f.sizes.begin(), f.sizes.end())}};
+  fi.basis = "cpca";
+  fi.tool = tool;
+  fi.clusters = C;
+  fi.terms = t;
+  fi.grid = FitGridInfo{grid.spec(), N, grid.hemisphere(), 0, 0.0, nt, np};
+  CpcaFitStats& st = fi.cpca;
+  st.active_pixels = f.nactive;
+  st.cluster_min = *std::min_element(f.sizes.begin(), f.sizes.end());
+  st.cluster_max = *std::max_element(f.sizes.begin(), f.sizes.end());
   const double e = f.energy;
-  fj["tile_rms"] = std::sqrt(e / (double(P) * 3.0 * 4.0 * M_PI));
-  fj["colour_residual_relative"] = finite_or_null(std::sqrt(f.colour_residual / e));
-  fj["basis_residual_relative"] = finite_or_null(std::sqrt(f.basis_residual / e));
-  fj["residual_rms_relative"] =
-      finite_or_null(std::sqrt((f.colour_residual + f.basis_residual) / e));
-  fj["residual_definition"] =
-      "sqrt of the quadrature-weighted squared error over pixels, channels and grid lights "
-      "relative to the same sum of T: colour factor, then the cluster functions";
-  fj["bake_hash"] = bake.bake_hash;
-  fj["scene_hash"] = bake.scene_hash;
-  for (const auto& [key, value] : source.items()) fj[key] = value;
-  fj["mapping"] = mapping_name(bake.pano.mapping);
-  fj["size"] = {f.width, f.height};
-  fj["eye"] = {bake.eye.x, bake.eye.y, bake.eye.z};
-  fj["params"] = params;
-  fj["files"] = {{"pixels", "cpca.exr"},
-                 {"bases", "bases.exr"},
-                 {"emissive", "emissive.exr"},
-                 {"points", "points.exr"}};
-  fj["conventions"] = conventions_json();
-  fj["conventions"]["cpca"] =
-      "T_p(L) = a(p) (sum_j w_j(p) B_{c(p),j}(L) + B_{c(p),t}(L)); B bilinear in (phi, theta) "
-      "between grid lights (grid_interp.hpp); bases.exr rows [(c*(t+1)+j)*n_theta, +n_theta)";
+  st.tile_rms = std::sqrt(e / (double(P) * 3.0 * 4.0 * M_PI));
+  st.colour_residual_relative = std::sqrt(f.colour_residual / e);
+  st.basis_residual_relative = std::sqrt(f.basis_residual / e);
+  st.residual_rms_relative = std::sqrt((f.colour_residual + f.basis_residual) / e);
+  fi.bake_hash = bake.bake_hash;
+  fi.scene_hash = bake.scene_hash;
+  fi.mapping = bake.pano.mapping;
+  fi.width = f.width;
+  fi.height = f.height;
+  fi.eye = bake.eye;
+  fi.files = {{"pixels", "cpca.exr"},
+              {"bases", "bases.exr"},
+              {"emissive", "emissive.exr"},
+              {"points", "points.exr"}};
+  // The images carry fit.json's identity (its source: tiles_hash, or the stream's).
+  const json fj = fit_info_to_json(fi);
+  json source = json::object();
+  for (const char* key : {"tiles_hash", "source", "stream"})
+    if (fj.contains(key)) source[key] = fj[key];
 
   make_dirs(out_dir);
   fs::remove(fs::path(out_dir) / "fit.json");  // an old fit.json must not outlive a failed run
@@ -502,14 +488,14 @@ json write_fit(const FitResult& f, const std::string& out_dir, const json& param
     img->meta["clusters"] = C;
     img->meta["terms"] = t;
     img->meta["provenance"] = provenance_json(tool);
-    img->meta["params"] = params;
+    img->meta["params"] = fi.params;
     img->meta["conventions"] = fj["conventions"];
   }
   const WriteOptions wo{PixelType::Float, "piz", {{"DateTime", ""}}};
   write_image((fs::path(out_dir) / "cpca.exr").string(), px, wo);
   write_image((fs::path(out_dir) / "bases.exr").string(), bases, wo);
-  write_json_file((fs::path(out_dir) / "fit.json").string(), fj);  // last: fit complete
-  return fj;
+  write_fit_info(out_dir, fi);  // last: fit complete
+  return fi;
 }
 
 }  // namespace cpca_detail
@@ -522,8 +508,8 @@ std::vector<std::string> cpca_channels(int terms) {
   return ch;
 }
 
-json fit_cpca(const std::string& tiles_dir, const std::string& out_dir, const CpcaOptions& opt,
-              const std::string& tool, Progress* bar) {
+FitInfo fit_cpca(const std::string& tiles_dir, const std::string& out_dir, const CpcaOptions& opt,
+                 const std::string& tool, Progress* bar) {
   auto t0 = std::chrono::steady_clock::now();
   TileStoreReader reader(tiles_dir);
   const TileLayout& TL = reader.layout();
@@ -552,11 +538,13 @@ json fit_cpca(const std::string& tiles_dir, const std::string& out_dir, const Cp
   f.bake = &bake;
   f.bake_dir = bake_dir;
 
-  json params = fit_params(opt);
-  params["tiles"] = tiles_dir;
-  json fj = write_fit(f, out_dir, params, {{"tiles_hash", hash_file(tiles_json)}}, tool);
-  fj["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return fj;
+  FitInfo fi;
+  fi.params = fit_params(opt);
+  fi.params["tiles"] = tiles_dir;
+  fi.tiles_hash = hash_file(tiles_json);
+  fi = write_fit(f, out_dir, std::move(fi), tool);
+  fi.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return fi;
 }
 
 }  // namespace pano

@@ -87,9 +87,10 @@ struct FitResult {
 FitResult fit_functions(const Responses& r, const Clustering& k, const CpcaOptions& opt);
 // fit.json's params common to both fits (basis, clusters, terms, reduce, iterations, seed).
 nlohmann::ordered_json fit_params(const CpcaOptions& opt);
-nlohmann::ordered_json write_fit(const FitResult& f, const std::string& out_dir,
-                                 const nlohmann::ordered_json& params,
-                                 const nlohmann::ordered_json& source, const std::string& tool);
+// Writes cpca.exr, bases.exr and fit.json (last) from `f` and what the caller set in `fi`
+// (params; tiles_hash, or the stream's cluster grid and rule); returns the whole FitInfo.
+FitInfo write_fit(const FitResult& f, const std::string& out_dir, FitInfo fi,
+                  const std::string& tool);
 
 }  // namespace cpca_detail
 }  // namespace pano

@@ -126,8 +126,8 @@ std::vector<MatF> cluster_ranges(const Clustering& k, const std::vector<std::vec
 
 }  // namespace
 
-json fit_cpca_stream(const std::string& bake_dir, const std::string& out_dir,
-                     const CpcaOptions& opt, const std::string& tool, Progress* bar) {
+FitInfo fit_cpca_stream(const std::string& bake_dir, const std::string& out_dir,
+                        const CpcaOptions& opt, const std::string& tool, Progress* bar) {
   auto t0 = std::chrono::steady_clock::now();
   const std::string mf = path_join(bake_dir, "manifest.json");
   const BakeManifest bake = read_manifest(bake_dir);
@@ -287,22 +287,21 @@ json fit_cpca_stream(const std::string& bake_dir, const std::string& out_dir,
   f.bake = &bake;
   f.bake_dir = bake_dir;
 
-  json params = fit_params(opt);
-  params["cluster_grid"] = cg.spec();
-  params["oversample"] = opt.oversample;
-  params["bake"] = bake_dir;
-  json source = {{"source", "stream"},
-                 {"stream",
-                  {{"cluster_grid", cg.spec()},
-                   {"rule", same ? "the cluster grid is the bake's grid: the in-memory fit"
-                                 : "cluster grid in memory, then every grid light once through "
-                                   "each cluster's pixel range (randomised SVD)"}}}};
-  json fj = write_fit(f, out_dir, params, source, tool);
-  fj["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  fj["seconds_cluster"] = seconds_cluster;  // replay, cluster grid, clustering
-  fj["seconds_dense"] = seconds_dense;      // the pass over the bake's grid lights
-  fj["seconds_dense_render"] = seconds_render;
-  return fj;
+  FitInfo fi;
+  fi.params = fit_params(opt);
+  fi.params["cluster_grid"] = cg.spec();
+  fi.params["oversample"] = opt.oversample;
+  fi.params["bake"] = bake_dir;
+  fi.cpca.stream_cluster_grid = cg.spec();
+  fi.cpca.stream_rule = same ? "the cluster grid is the bake's grid: the in-memory fit"
+                             : "cluster grid in memory, then every grid light once through "
+                               "each cluster's pixel range (randomised SVD)";
+  fi = write_fit(f, out_dir, std::move(fi), tool);
+  fi.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  fi.seconds_cluster = seconds_cluster;  // replay, cluster grid, clustering
+  fi.seconds_dense = seconds_dense;      // the pass over the bake's grid lights
+  fi.seconds_dense_render = seconds_render;
+  return fi;
 }
 
 }  // namespace pano

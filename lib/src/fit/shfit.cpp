@@ -107,6 +107,29 @@ std::string window_name(const FitOptions& o) {
   return "?";
 }
 
+FitOptions sh_fit_options(const FitInfo& fit) {
+  FitOptions o;
+  o.k = fit.k;
+  o.method_given = true;
+  if (fit.sh.method == "quadrature") {
+    o.method = FitMethod::Quadrature;
+  } else if (fit.sh.method == "lsq") {
+    o.method = FitMethod::LeastSquares;
+  } else if (fit.sh.method == "ridge") {
+    o.method = FitMethod::Ridge;
+    o.lambda = fit.sh.lambda;
+  } else {
+    throw_input("fit.json", "method '{}' is not an SH projection (quadrature, lsq, ridge)",
+                fit.sh.method);
+  }
+  try {
+    parse_window(fit.sh.window, o);
+  } catch (const Error& e) {
+    throw_input("fit.json", "{}", e.what());
+  }
+  return o;
+}
+
 double window_weight(ShWindow w, double lambda, int l, int band) {
   const double pi = std::numbers::pi;
   double x = double(l) / double(band + 1);
@@ -225,24 +248,10 @@ ShProjection make_projection(const LightGrid& grid, const FitOptions& opt) {
 
 namespace {
 
-json finite_or_null(double v) {
-  return std::isfinite(v) ? json(v) : json(nullptr);
-}
-
-}  // namespace
-
-json fit_tile_store(const std::string& tiles_dir, const std::string& out_dir, FitOptions opt,
-                    const std::string& tool, const std::function<void(const std::string&)>& warn,
-                    Progress* progress) {
-  auto t0 = std::chrono::steady_clock::now();
-  if (sh_band_for_count(opt.k) < 0) throw_usage("k must be a square 1..64 (got {})", opt.k);
-  TileStoreReader reader(tiles_dir);
-  const TileLayout& L = reader.layout();
-  const BakeManifest& bake = reader.bake();
-  const LightGrid& grid = bake.grid;
-  const std::string tiles_json = (fs::path(tiles_dir) / "tiles.json").string();
-
-  // Conditioning of the plain weighted Gram matrix decides the default method.
+// The fit's method: as given, else lsq, or ridge on an ill-conditioned grid (the conditioning
+// of the plain weighted Gram matrix decides). Returns whether the grid is ill-conditioned.
+bool choose_method(const LightGrid& grid, FitOptions& opt,
+                   const std::function<void(const std::string&)>& warn) {
   FitOptions probe = opt;
   probe.method = FitMethod::Quadrature;
   probe.window = ShWindow::None;
@@ -267,28 +276,29 @@ json fit_tile_store(const std::string& tiles_dir, const std::string& out_dir, Fi
     warn(
         "quadrature on an upper-hemisphere grid projects the tile times the hemisphere's "
         "indicator: expect large errors; ridge is advised");
-  ShProjection P;
-  try {
-    P = make_projection(grid, opt);
-  } catch (const Error& e) {
-    throw Error(e.code(), tiles_json, e.what());
-  }
-  const int k = P.k;
-  const int W = L.width, H = L.height;
-  const size_t ntiles = L.tile_count();
-  check_max_memory(tiles_json,
-                   fit_memory_estimate(W, H, k, L.tile_w, L.tile_h, L.lights, thread_count()),
-                   opt.max_memory,
-                   fmt::format("{}x{} pixels, k = {}, {} lights, {} threads", W, H, k, L.lights,
-                               thread_count()));
+  return ill;
+}
 
-  Image maps(W, H, {});
+// The projection of every tile: the maps, and the diagnostics reduced in tile order (the same
+// at any thread count): per coefficient its RMS; [0] Σ w T², [1] Σ w r², [2] Σ w r_LOO².
+struct Projected {
+  Image maps;
+  std::vector<double> coef_rms;
+  double sums[3] = {0, 0, 0};
+};
+
+Projected project_store(const TileStoreReader& reader, const ShProjection& P, Progress* progress) {
+  const TileLayout& L = reader.layout();
+  const int k = P.k;
+  const size_t ntiles = L.tile_count();
+  Projected r;
+  Image& maps = r.maps;
+  maps = Image(L.width, L.height, {});
   maps.channels.clear();
   for (int i = 0; i < k; ++i)
     for (int c = 0; c < 3; ++c) maps.channels.push_back(shmap_channel(i, c));
   maps.data.assign(maps.npixels() * size_t(3 * k), 0.0f);
 
-  // Per-tile partial sums, reduced in tile order afterwards (thread-count independent).
   std::vector<double> coef_sq(ntiles * size_t(k), 0.0), res(ntiles * 3, 0.0);
   if (progress) progress->set_total(ntiles, "fit");
   parallel_blocks(ntiles, 1, [&](size_t lo, size_t hi) {
@@ -319,68 +329,51 @@ json fit_tile_store(const std::string& tiles_dir, const std::string& out_dir, Fi
   });
   if (progress) progress->finish();
 
-  std::vector<double> coef_rms(size_t(k), 0.0);
-  double sums[3] = {0, 0, 0};
+  r.coef_rms.assign(size_t(k), 0.0);
   for (size_t t = 0; t < ntiles; ++t) {
-    for (int i = 0; i < k; ++i) coef_rms[size_t(i)] += coef_sq[t * size_t(k) + size_t(i)];
-    for (int s = 0; s < 3; ++s) sums[s] += res[t * 3 + size_t(s)];
+    for (int i = 0; i < k; ++i) r.coef_rms[size_t(i)] += coef_sq[t * size_t(k) + size_t(i)];
+    for (int s = 0; s < 3; ++s) r.sums[s] += res[t * 3 + size_t(s)];
   }
   const double npx3 = double(maps.npixels()) * 3.0;
-  for (double& v : coef_rms) v = std::sqrt(v / npx3);
-  double wsum = 0;
-  for (double v : grid.weights) wsum += v;
-  double denom = npx3 * wsum;
-  double t_rms = std::sqrt(sums[0] / denom), r_rms = std::sqrt(sums[1] / denom),
-         loo_rms = std::sqrt(sums[2] / denom);
+  for (double& v : r.coef_rms) v = std::sqrt(v / npx3);
+  return r;
+}
 
-  std::string tiles_hash = hash_file(tiles_json);
-  json params = {{"k", k},
-                 {"method", fit_method_name(opt)},
-                 {"method_given", opt.method_given},
-                 {"window", window_name(opt)},
-                 {"tiles", tiles_dir}};
-  json window = {{"kind", window_name(opt)}, {"band_weights", json::array()}};
+// fit.json's figures for the projection P with `opt` (weighted RMS over pixels, channels and
+// grid lights: sqrt(Σ w r² / (pixels·3·Σ w))).
+ShFitStats sh_stats(const ShProjection& P, const FitOptions& opt, const Projected& r, bool ill,
+                    double wsum) {
+  ShFitStats st;
+  st.band = P.band;
+  st.method = opt.method == FitMethod::Quadrature     ? "quadrature"
+              : opt.method == FitMethod::LeastSquares ? "lsq"
+                                                      : "ridge";
+  st.lambda = opt.method == FitMethod::Ridge ? opt.lambda : 0.0;
+  st.window = window_name(opt);
   for (int l = 0; l <= P.band; ++l)
-    window["band_weights"].push_back(window_weight(opt.window, opt.window_lambda, l, P.band));
+    st.band_weights.push_back(window_weight(opt.window, opt.window_lambda, l, P.band));
+  st.condition_number = P.condition;
+  st.gram_min = P.gram_min_eig;
+  st.gram_max = P.gram_max_eig;
+  st.fit_condition_number = P.fit_condition;
+  st.ill_conditioned = ill;
+  st.coefficient_rms = r.coef_rms;
+  const double denom = double(r.maps.npixels()) * 3.0 * wsum;
+  const double t_rms = std::sqrt(r.sums[0] / denom), r_rms = std::sqrt(r.sums[1] / denom),
+               loo_rms = std::sqrt(r.sums[2] / denom);
+  st.tile_rms = t_rms;
+  st.residual_rms = r_rms;
+  st.residual_rms_relative = t_rms > 0 ? r_rms / t_rms : 0.0;
+  if (P.loo_defined) st.loo_rms = loo_rms;
+  if (P.loo_defined && t_rms > 0) st.loo_rms_relative = loo_rms / t_rms;
+  return st;
+}
 
-  json fj;
-  fj["format"] = "panorelight-fit";
-  fj["provenance"] = provenance_json(tool);
-  fj["k"] = k;
-  fj["band"] = P.band;
-  fj["method"] = opt.method == FitMethod::Quadrature     ? "quadrature"
-                 : opt.method == FitMethod::LeastSquares ? "lsq"
-                                                         : "ridge";
-  fj["lambda"] = opt.method == FitMethod::Ridge ? opt.lambda : 0.0;
-  fj["window"] = window;
-  fj["grid"] = {{"spec", grid.spec()},
-                {"count", grid.size()},
-                {"hemisphere", grid.hemisphere()},
-                {"exact_band", grid.exact_band()},
-                {"weights_sum", wsum}};
-  fj["condition_number"] = finite_or_null(P.condition);
-  fj["gram_eigenvalues"] = {{"min", P.gram_min_eig}, {"max", P.gram_max_eig}};
-  fj["fit_condition_number"] = finite_or_null(P.fit_condition);
-  fj["ill_conditioned"] = ill;
-  fj["coefficient_rms"] = coef_rms;
-  fj["tile_rms"] = t_rms;
-  fj["residual_rms"] = r_rms;
-  fj["residual_rms_relative"] = t_rms > 0 ? r_rms / t_rms : 0.0;
-  fj["loo_rms"] = P.loo_defined ? json(loo_rms) : json(nullptr);
-  fj["loo_rms_relative"] = P.loo_defined && t_rms > 0 ? json(loo_rms / t_rms) : json(nullptr);
-  fj["residual_definition"] =
-      "weighted RMS sqrt(sum w_j r_j^2 / (pixels*3*sum w_j)) over grid lights; LOO r_j/(1-H_jj), "
-      "H = Y P";
-  fj["bake_hash"] = bake.bake_hash;
-  fj["scene_hash"] = bake.scene_hash;
-  fj["tiles_hash"] = tiles_hash;
-  fj["mapping"] = mapping_name(bake.pano.mapping);
-  fj["size"] = {W, H};
-  fj["eye"] = {bake.eye.x, bake.eye.y, bake.eye.z};
-  fj["params"] = params;
-  fj["files"] = {{"shmaps", "shmaps.exr"}, {"emissive", "emissive.exr"}, {"points", "points.exr"}};
-  fj["conventions"] = conventions_json();
-
+// OUT/fit: emissive.exr, points.exr (and the point-light maps) from the bake, shmaps.exr,
+// then fit.json last (it marks the fit as complete).
+void write_sh_fit(const std::string& out_dir, const TileStoreReader& reader,
+                  const std::string& tiles_json, Image& maps, const FitInfo& fi,
+                  const FitOptions& opt) {
   make_dirs(out_dir);
   std::string bake_dir = reader.bake_dir();
   if (bake_dir.empty()) throw_input(tiles_json, "no bake_dir recorded (needed for emissive.exr)");
@@ -388,25 +381,75 @@ json fit_tile_store(const std::string& tiles_dir, const std::string& out_dir, Fi
     copy_file_atomic(path_join(bake_dir, name), path_join(out_dir, name),
                      "needed to make the fit self-contained");
   carry_pointlight(bake_dir, out_dir);
-  maps.meta["bake_hash"] = bake.bake_hash;
-  maps.meta["tiles_hash"] = tiles_hash;
-  maps.meta["k"] = k;
+  maps.meta["bake_hash"] = fi.bake_hash;
+  maps.meta["tiles_hash"] = fi.tiles_hash;
+  maps.meta["k"] = fi.k;
   maps.meta["method"] = fit_method_name(opt);
   maps.meta["window"] = window_name(opt);
-  maps.meta["provenance"] = provenance_json(tool);
-  maps.meta["params"] = params;
+  maps.meta["provenance"] = provenance_json(fi.tool);
+  maps.meta["params"] = fi.params;
   maps.meta["conventions"] = conventions_json();
   // An empty DateTime keeps OIIO from stamping the wall-clock time (same inputs, same bytes).
   // PIZ (lossless): on the attic's k = 16 maps 39.6 MB in 0.3 s against zip's 42.3 MB in 1.0 s
   // (deflate of float32 was half of pano-shfit's time).
   write_image((fs::path(out_dir) / "shmaps.exr").string(), maps,
               WriteOptions{PixelType::Float, "piz", {{"DateTime", ""}}});
-  fj["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  // fit.json last: it marks the fit as complete.
-  json written = fj;
-  written.erase("seconds");  // keep fit.json byte-identical across runs
-  write_json_file((fs::path(out_dir) / "fit.json").string(), written);
-  return fj;
+  write_fit_info(out_dir, fi);
+}
+
+}  // namespace
+
+FitInfo fit_tile_store(const std::string& tiles_dir, const std::string& out_dir, FitOptions opt,
+                       const std::string& tool, const std::function<void(const std::string&)>& warn,
+                       Progress* progress) {
+  auto t0 = std::chrono::steady_clock::now();
+  if (sh_band_for_count(opt.k) < 0) throw_usage("k must be a square 1..64 (got {})", opt.k);
+  TileStoreReader reader(tiles_dir);
+  const TileLayout& L = reader.layout();
+  const BakeManifest& bake = reader.bake();
+  const LightGrid& grid = bake.grid;
+  const std::string tiles_json = (fs::path(tiles_dir) / "tiles.json").string();
+
+  const bool ill = choose_method(grid, opt, warn);
+  ShProjection P;
+  try {
+    P = make_projection(grid, opt);
+  } catch (const Error& e) {
+    throw Error(e.code(), tiles_json, e.what());
+  }
+  const int k = P.k;
+  check_max_memory(
+      tiles_json,
+      fit_memory_estimate(L.width, L.height, k, L.tile_w, L.tile_h, L.lights, thread_count()),
+      opt.max_memory,
+      fmt::format("{}x{} pixels, k = {}, {} lights, {} threads", L.width, L.height, k, L.lights,
+                  thread_count()));
+  Projected r = project_store(reader, P, progress);
+
+  double wsum = 0;
+  for (double v : grid.weights) wsum += v;
+  FitInfo fi;
+  fi.basis = "sh";
+  fi.tool = tool;
+  fi.k = k;
+  fi.sh = sh_stats(P, opt, r, ill, wsum);
+  fi.grid = FitGridInfo{grid.spec(), grid.size(), grid.hemisphere(), grid.exact_band(), wsum};
+  fi.bake_hash = bake.bake_hash;
+  fi.scene_hash = bake.scene_hash;
+  fi.tiles_hash = hash_file(tiles_json);
+  fi.mapping = bake.pano.mapping;
+  fi.width = L.width;
+  fi.height = L.height;
+  fi.eye = bake.eye;
+  fi.params = {{"k", k},
+               {"method", fit_method_name(opt)},
+               {"method_given", opt.method_given},
+               {"window", window_name(opt)},
+               {"tiles", tiles_dir}};
+  fi.files = {{"shmaps", "shmaps.exr"}, {"emissive", "emissive.exr"}, {"points", "points.exr"}};
+  write_sh_fit(out_dir, reader, tiles_json, r.maps, fi, opt);
+  fi.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return fi;
 }
 
 }  // namespace pano

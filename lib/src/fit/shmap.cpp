@@ -7,6 +7,7 @@
 
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/metadata.hpp"
+#include "panorelight/fit/fit_info.hpp"
 #include "panorelight/io/image.hpp"
 #include "panorelight/math/sh.hpp"
 
@@ -33,23 +34,15 @@ ShMaps load_fit_shmaps(const std::string& dir) {
   const std::string fit_json = (fs::path(dir) / "fit.json").string();
   const std::string maps_path = (fs::path(dir) / "shmaps.exr").string();
   const std::string emissive_path = (fs::path(dir) / "emissive.exr").string();
+  const FitInfo fi = read_fit_info(dir);
+  if (fi.basis != "sh") throw_input(fit_json, "a {} fit, not SH maps", fi.basis);
   ShMaps m;
-  m.meta = read_json_file(fit_json);
   m.source = "fit";
-  m.k = require_int(m.meta, "k", fit_json);
-  if (sh_band_for_count(m.k) < 0) throw_input(fit_json, "k = {} is not a square 1..64", m.k);
-  m.bake_hash = require_string(m.meta, "bake_hash", fit_json);
-  try {
-    m.pano.mapping = parse_mapping(require_string(m.meta, "mapping", fit_json));
-  } catch (const Error& e) {
-    throw_input(fit_json, "{}", e.what());
-  }
-  const json& sz = require(m.meta, "size", fit_json);
-  if (!sz.is_array() || sz.size() != 2 || !sz[0].is_number_integer() ||
-      !sz[1].is_number_integer() || sz[0].get<int>() <= 0 || sz[1].get<int>() <= 0)
-    throw_input(fit_json, "'size' is not [W, H]");
-  m.pano.width = m.width = sz[0].get<int>();
-  m.pano.height = m.height = sz[1].get<int>();
+  m.k = fi.k;
+  m.bake_hash = fi.bake_hash;
+  m.pano.mapping = fi.mapping;
+  m.pano.width = m.width = fi.width;
+  m.pano.height = m.height = fi.height;
 
   Image img = read_image(maps_path);
   if (img.width != m.width || img.height != m.height)

@@ -291,9 +291,7 @@ CpcaPass::CpcaPass(const CpcaModel& m, const CpcaGlOptions& o) : impl_(std::make
   // Colour a'.
   {
     std::vector<uint16_t> q;
-    float cscale = 1.0f;
-    if ((u8 || u16) && m.meta.contains("colour_scale") && m.meta["colour_scale"].is_number())
-      cscale = m.meta["colour_scale"].get<float>();
+    const float cscale = u8 || u16 ? m.colour_scale : 1.0f;
     if (u8 && o.srgb_colour) {
       // Re-encode: the byte whose CPU decode (cpca_model.cpp) is exactly the value held.
       q.resize(P * 3);

@@ -16,6 +16,7 @@
 #include "panorelight/io/image.hpp"
 #include "panorelight/math/envmap.hpp"
 #include "panorelight/relight/model.hpp"
+#include "panorelight/relight/relight_job.hpp"
 
 namespace pano::gl {
 
@@ -160,16 +161,12 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
     bool points = false;
     for (const Light& L : d.lights) points |= L.type != LightType::Directional;
     std::error_code ec;
-    if (points && fs::exists(rj, ec)) {
-      const json j = read_json_file(rj);
-      const json pm = j.contains("params") && j["params"].is_object()
-                          ? j["params"].value("point_model", json(nullptr))
-                          : json(nullptr);
-      if (pm.is_object() && pm.value("model", std::string()) == "nearfield")
-        throw_input(rj,
-                    "relights point lights with the near-field model (pointlight.hpp), which "
-                    "pano-glview does not implement: verify against pano-relight --point-model "
-                    "seed");
+    if (points && fs::exists(rj, ec) &&
+        read_relight_info(o.verify_dir).point_model == "nearfield") {
+      throw_input(rj,
+                  "relights point lights with the near-field model (pointlight.hpp), which "
+                  "pano-glview does not implement: verify against pano-relight --point-model "
+                  "seed");
     }
   }
   if (d.basis != "sh" && o.path == RenderPath::Seed)

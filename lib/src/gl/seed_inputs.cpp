@@ -12,6 +12,7 @@
 #include "panorelight/io/image.hpp"
 #include "panorelight/math/cubemap.hpp"
 #include "panorelight/math/sh.hpp"
+#include "panorelight/pack/ycube.hpp"
 
 namespace pano::gl {
 
@@ -154,15 +155,11 @@ SeedCubes make_seed_cubes(int k, int n, bool u8) {
 
 SeedCubes load_seed_cubes(const std::string& dir, int k) {
   const std::string jf = (fs::path(dir) / "ycube.json").string();
-  json j = read_json_file(jf);
-  const int jk = require_int(j, "k", jf);
-  const int n = require_int(j, "size", jf);
-  const std::string format = require_string(j, "format", jf);
-  if (format != "u8" && format != "float") throw_input(jf, "unknown format '{}'", format);
+  const YcubeInfo cubes = read_ycube_info(dir);
+  const int jk = cubes.options.k, n = cubes.options.size;
+  const std::string format = cubes.options.format == YcubeFormat::U8 ? "u8" : "float";
   if (jk < k) throw_input(jf, "holds k = {} basis cube-maps, the SH maps need {}", jk, k);
-  if (n < 2 || n > 4096) throw_input(jf, "bad size {}", n);
-  const json& maps = require(j, "maps", jf);
-  if (!maps.is_array() || maps.size() < size_t(k)) throw_input(jf, "'maps' lists fewer than {}", k);
+  if (cubes.maps.size() < size_t(k)) throw_input(jf, "'maps' lists fewer than {}", k);
   SeedCubes s;
   s.size = n;
   s.k = k;
@@ -176,15 +173,15 @@ SeedCubes load_seed_cubes(const std::string& dir, int k) {
   }
   s.y_step.assign(size_t(k), 0.0);
   for (int i = 0; i < k; ++i) {
-    const json& m = maps[size_t(i)];
-    const std::string path = (fs::path(dir) / require_string(m, "file", jf)).string();
+    const YcubeMap& m = cubes.maps[size_t(i)];
+    const std::string path = (fs::path(dir) / m.file).string();
     Image img = read_image(path);
     if (img.width != n || img.height != 6 * n || img.nch() != 1)
       throw_input(path, "is {}x{} with {} channels, want {}x{} one channel (cube layout)",
                   img.width, img.height, img.nch(), n, 6 * n);
     MapCode code;
     if (s.u8) {
-      code = MapCode{float(require_number(m, "scale", jf)), float(require_number(m, "bias", jf))};
+      code = MapCode{float(m.scale), float(m.bias)};
       for (float& v : img.data) {
         uint32_t q = uint32_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
         v = pack_dequantise(q, code, 255);

@@ -13,6 +13,7 @@
 #include "panorelight/fit/cpca.hpp"
 #include "panorelight/io/image.hpp"
 #include "panorelight/pack/pack.hpp"
+#include "panorelight/pack/pack_info.hpp"
 #include "panorelight/relight/pointlight.hpp"
 
 namespace fs = std::filesystem;
@@ -20,31 +21,31 @@ namespace fs = std::filesystem;
 namespace pano {
 namespace {
 
-// Shared by the fit and pack readers: size, mapping, grid, counts from fit.json/pack.json.
-void read_header(const json& j, const std::string& file, CpcaModel& m) {
-  if (!j.contains("basis") || !j["basis"].is_string() || j["basis"].get<std::string>() != "cpca")
-    throw_input(file, "not a cpca model ('basis' is not \"cpca\")");
-  m.clusters = require_int(j, "clusters", file);
-  m.terms = require_int(j, "terms", file);
-  if (m.clusters < 1 || m.clusters > 65535)
-    throw_input(file, "clusters = {} out of range 1..65535", m.clusters);
-  if (m.terms < 1 || m.terms > 64) throw_input(file, "terms = {} out of range 1..64", m.terms);
-  m.bake_hash = require_string(j, "bake_hash", file);
+// Shared by the fit and pack readers: the model's identity from fit.json / pack.json (whose
+// structs have checked the counts, mapping and size).
+struct Header {
+  std::string basis;
+  int clusters = 0, terms = 0, width = 0, height = 0;
+  Mapping mapping = Mapping::Equirect;
+  std::string bake_hash, grid;
+};
+
+void read_header(const Header& h, const std::string& file, CpcaModel& m) {
+  if (h.basis != "cpca") throw_input(file, "not a cpca model ('basis' is not \"cpca\")");
+  m.clusters = h.clusters;
+  m.terms = h.terms;
+  m.bake_hash = h.bake_hash;
+  m.pano.mapping = h.mapping;
+  if (h.grid.empty()) throw_input(file, "'grid.spec' missing (the cpca grid)");
   try {
-    m.pano.mapping = parse_mapping(require_string(j, "mapping", file));
-    m.grid = make_grid(require_string(require(j, "grid", file), "spec", file));
+    m.grid = make_grid(h.grid);
   } catch (const Error& e) {
     throw_input(file, "{}", e.what());
   }
   if (m.grid.kind != GridKind::LatLong && m.grid.kind != GridKind::HemiLatLong)
     throw_input(file, "cpca grid '{}' is not a lat-long grid", m.grid.spec());
-  const json& sz = require(j, "size", file);
-  if (!sz.is_array() || sz.size() != 2 || !sz[0].is_number_integer() ||
-      !sz[1].is_number_integer() || sz[0].get<int>() <= 0 || sz[1].get<int>() <= 0)
-    throw_input(file, "'size' is not [W, H]");
-  m.pano.width = m.width = sz[0].get<int>();
-  m.pano.height = m.height = sz[1].get<int>();
-  m.meta = j;
+  m.pano.width = m.width = h.width;
+  m.pano.height = m.height = h.height;
 }
 
 void check_bake_stamp(const Image& img, const CpcaModel& m, const std::string& file) {
@@ -140,8 +141,11 @@ uint32_t levels_of(const std::string& format) {
 
 CpcaModel load_cpca_fit(const std::string& dir) {
   const std::string fj = path_join(dir, "fit.json");
+  const FitInfo fi = read_fit_info(dir);
   CpcaModel m;
-  read_header(read_json_file(fj), fj, m);
+  read_header({fi.basis, fi.clusters, fi.terms, fi.width, fi.height, fi.mapping, fi.bake_hash,
+               fi.grid ? fi.grid->spec : ""},
+              fj, m);
   m.source = "fit";
   read_pixels(path_join(dir, "cpca.exr"), m);
   const std::string bp = path_join(dir, "bases.exr");
@@ -154,211 +158,266 @@ CpcaModel load_cpca_fit(const std::string& dir) {
 
 // ---- pack ------------------------------------------------------------------------------------
 
-json pack_cpca(const std::string& fit_dir, const std::string& out_dir, const std::string& format,
-               int png_level, const std::string& tool) {
+namespace {
+
+// The pack's model files in write order: pack.json's "files" and their total bytes.
+struct PackFiles {
+  std::string dir;
+  json list = json::array();
+  uint64_t total = 0;
+  void record(const std::string& name) {
+    const std::string path = path_join(dir, name);
+    uint64_t bytes = fs::file_size(path);
+    total += bytes;
+    list.push_back({{"name", name}, {"bytes", bytes}, {"hash", hash_file(path)}});
+  }
+};
+
+// half: the fit's values as IEEE half (no scale/bias), cpca.exr and bases.exr.
+void write_half_pack(const CpcaModel& m, const std::string& fit_dir, const json& meta,
+                     PackFiles& out, json& j) {
+  const size_t P = m.npixels(), t = size_t(m.terms), F = size_t(m.functions()),
+               C = size_t(m.clusters), N = m.grid.size();
+  const int np = m.grid.n_phi, nt = m.grid.n_theta;
+  Image px(m.width, m.height, cpca_channels(m.terms));
+  for (size_t p = 0; p < P; ++p) {
+    float* d = &px.data[p * (4 + t)];
+    d[0] = float(m.cluster[p]);
+    for (int c = 0; c < 3; ++c) d[1 + c] = m.colour[p * 3 + size_t(c)];
+    for (size_t k = 0; k < t; ++k) d[4 + k] = m.coeffs[p * t + k];
+  }
+  Image b(np, nt * m.clusters * int(F), {"Y"});
+  for (size_t c = 0; c < C; ++c)
+    for (size_t k = 0; k < F; ++k)
+      for (size_t l = 0; l < N; ++l)
+        b.data[((c * F + k) * size_t(nt) + l / size_t(np)) * size_t(np) + l % size_t(np)] =
+            m.basis[(c * N + l) * F + k];
+  for (Image* img : {&px, &b}) {
+    for (float v : img->data)
+      if (std::abs(v) > 65504.0f)
+        throw_input(path_join(fit_dir, "cpca.exr"), "value {} beyond half's range", v);
+    img->meta = meta;
+  }
+  const WriteOptions wo{PixelType::Half, "zip", {{"DateTime", ""}}};
+  write_image(path_join(out.dir, "cpca.exr"), px, wo);
+  out.record("cpca.exr");
+  write_image(path_join(out.dir, "bases.exr"), b, wo);
+  out.record("bases.exr");
+  j["decode"] = "values as stored (half); a' = a, coefficients w, functions B";
+}
+
+// Each pixel's coefficients as a unit vector u (times its norm, folded into the colour) and
+// per cluster and term the range of u: the codes of the coefficient images.
+struct UnitCoefficients {
+  std::vector<float> norm, u;
+  std::vector<MapCode> code;  // [c·t + j]
+};
+
+UnitCoefficients unit_coefficients(const CpcaModel& m) {
+  const size_t P = m.npixels(), t = size_t(m.terms), C = size_t(m.clusters);
+  UnitCoefficients r;
+  r.norm.assign(P, 0.0f);
+  r.u.assign(P * t, 0.0f);
+  std::vector<float> lo(C * t, 1e30f), hi(C * t, -1e30f);
+  for (size_t p = 0; p < P; ++p) {
+    double n2 = 0;
+    for (size_t k = 0; k < t; ++k) n2 += double(m.coeffs[p * t + k]) * m.coeffs[p * t + k];
+    r.norm[p] = float(std::sqrt(n2));
+    for (size_t k = 0; k < t; ++k) {
+      float v = r.norm[p] > 0 ? m.coeffs[p * t + k] / r.norm[p] : 0.0f;
+      r.u[p * t + k] = v;
+      const size_t ck = size_t(m.cluster[p]) * t + k;
+      lo[ck] = std::min(lo[ck], v);
+      hi[ck] = std::max(hi[ck], v);
+    }
+  }
+  r.code.resize(C * t);
+  for (size_t ck = 0; ck < C * t; ++ck)
+    if (lo[ck] <= hi[ck])
+      r.code[ck] = {hi[ck] - lo[ck], lo[ck]};
+    else
+      r.code[ck] = {0.0f, 0.0f};  // an empty cluster
+  return r;
+}
+
+// Coefficient images wNN.png, RGBA, terms 4·NN .. 4·NN+3; returns their count.
+size_t write_coefficients(const CpcaModel& m, const UnitCoefficients& uc, uint32_t Q, int bits,
+                          int png_level, PackFiles& out) {
+  const size_t P = m.npixels(), t = size_t(m.terms);
+  const size_t nimg = (t + 3) / 4;
+  for (size_t i = 0; i < nimg; ++i) {
+    std::vector<uint16_t> buf(P * 4, 0);
+    for (size_t p = 0; p < P; ++p)
+      for (size_t ch = 0; ch < 4 && 4 * i + ch < t; ++ch) {
+        const size_t k = 4 * i + ch;
+        const MapCode& code = uc.code[size_t(m.cluster[p]) * t + k];
+        buf[p * 4 + ch] = uint16_t(pack_quantise(uc.u[p * t + k], code, Q));
+      }
+    const std::string name = fmt::format("w{:02d}.png", i);
+    write_png_raw(path_join(out.dir, name), m.width, m.height, 4, bits, buf, png_level);
+    out.record(name);
+  }
+  return nimg;
+}
+
+// Cluster ids, cluster.png (8 or 16 bits); returns the bits.
+int write_cluster_ids(const CpcaModel& m, int png_level, PackFiles& out) {
+  const int cbits = m.clusters <= 256 ? 8 : 16;
+  std::vector<uint16_t> buf(m.npixels());
+  for (size_t p = 0; p < buf.size(); ++p) buf[p] = uint16_t(m.cluster[p]);
+  write_png_raw(path_join(out.dir, "cluster.png"), m.width, m.height, 1, cbits, buf, png_level);
+  out.record("cluster.png");
+  return cbits;
+}
+
+// Colour a' = a·n, colour.png: u8 sRGB-encoded, u16 linear, over one global scale (written to
+// j with the count of negative values clamped to 0).
+void write_colour(const CpcaModel& m, const UnitCoefficients& uc, uint32_t Q, int bits, bool srgb,
+                  int png_level, PackFiles& out, json& j) {
+  const size_t P = m.npixels();
+  float cmax = 0;
+  for (size_t p = 0; p < P; ++p)
+    for (int c = 0; c < 3; ++c) cmax = std::max(cmax, m.colour[p * 3 + size_t(c)] * uc.norm[p]);
+  const float cscale = cmax > 0 ? cmax : 1.0f;
+  size_t clamped = 0;
+  std::vector<uint16_t> buf(P * 3);
+  for (size_t p = 0; p < P; ++p)
+    for (int c = 0; c < 3; ++c) {
+      float v = m.colour[p * 3 + size_t(c)] * uc.norm[p] / cscale;
+      if (v < 0) ++clamped, v = 0;
+      v = std::min(v, 1.0f);
+      if (srgb) v = linear_to_srgb(v);
+      buf[p * 3 + size_t(c)] = uint16_t(std::lround(double(v) * Q));
+    }
+  write_png_raw(path_join(out.dir, "colour.png"), m.width, m.height, 3, bits, buf, png_level);
+  out.record("colour.png");
+  j["colour_scale"] = cscale;
+  j["colour_transfer"] = srgb ? "srgb" : "linear";
+  j["colour_clamped"] = clamped;
+}
+
+// The functions with the coefficient codes folded in, quantised per function (bases.png);
+// returns each function's peak M ("function_codes").
+json write_functions(const CpcaModel& m, const UnitCoefficients& uc, int bits, int png_level,
+                     PackFiles& out) {
+  const size_t t = size_t(m.terms), F = size_t(m.functions()), C = size_t(m.clusters),
+               N = m.grid.size();
+  const int np = m.grid.n_phi, nt = m.grid.n_theta;
+  std::vector<float> folded(C * F * N, 0.0f);  // [c][j][l]
+  for (size_t c = 0; c < C; ++c)
+    for (size_t l = 0; l < N; ++l) {
+      const float* b = &m.basis[(c * N + l) * F];
+      float off = b[t];
+      for (size_t k = 0; k < t; ++k) {
+        const MapCode& code = uc.code[c * t + k];
+        folded[(c * F + k) * N + l] = code.scale * b[k];
+        off += code.bias * b[k];
+      }
+      folded[(c * F + t) * N + l] = off;
+    }
+  json fcodes = json::array();
+  std::vector<uint16_t> buf(C * F * N);
+  for (size_t f = 0; f < C * F; ++f) {
+    float M = 0;
+    for (size_t l = 0; l < N; ++l) M = std::max(M, std::abs(folded[f * N + l]));
+    fcodes.push_back(M);
+    for (size_t l = 0; l < N; ++l) {
+      const size_t c = f / F, k = f % F;
+      const size_t row = (c * F + k) * size_t(nt) + l / size_t(np);
+      buf[row * size_t(np) + l % size_t(np)] = function_encode(folded[f * N + l], M, bits);
+    }
+  }
+  write_png_raw(path_join(out.dir, "bases.png"), np, nt * m.clusters * int(F), 1, bits, buf,
+                png_level);
+  out.record("bases.png");
+  return fcodes;
+}
+
+// u8 / u16: coefficients, cluster ids, colour and functions as PNGs, with their decode table.
+void write_integer_pack(const CpcaModel& m, const std::string& format, int png_level,
+                        PackFiles& out, json& j) {
+  const uint32_t Q = levels_of(format);
+  const int bits = format == "u16" ? 16 : 8;
+  const bool srgb = format == "u8";
+  const UnitCoefficients uc = unit_coefficients(m);
+  const size_t nimg = write_coefficients(m, uc, Q, bits, png_level, out);
+  j["cluster_bits"] = write_cluster_ids(m, png_level, out);
+  write_colour(m, uc, Q, bits, srgb, png_level, out, j);
+  const json fcodes = write_functions(m, uc, bits, png_level, out);
+  j["coefficient_images"] = nimg;
+  j["function_encoding"] = "signed-sqrt";
+  j["function_codes"] = fcodes;
+  j["decode"] = fmt::format(
+      "a' = colour_scale * {}(q/Q); coefficient j = q/Q from wNN.png channel j%4 (NN = j/4); "
+      "function f = c*(t+1)+j: y = (q - h)/h, h = 2^(bits-1) - 1, B'_f = sign(y) y^2 M_f "
+      "(function_codes[f] = M_f); relit = a' (sum_{{j<t}} coeff_j B'_j(L) + B'_t(L)); Q = {}",
+      srgb ? "srgb_to_linear" : "", Q);
+}
+
+}  // namespace
+
+PackInfo pack_cpca(const std::string& fit_dir, const std::string& out_dir,
+                   const std::string& format, int png_level, const std::string& tool) {
   if (format != "u8" && format != "u16" && format != "half")
     throw_usage("--format must be u8, u16 or half (got '{}')", format);
   CpcaModel m = load_cpca_fit(fit_dir);
-  const size_t P = m.npixels(), t = size_t(m.terms), F = size_t(m.functions()),
-               C = size_t(m.clusters), N = m.grid.size();
-  const int W = m.width, H = m.height, np = m.grid.n_phi, nt = m.grid.n_theta;
+  const FitInfo fit = read_fit_info(fit_dir);
   if (format == "half" && m.clusters > 2048)
     throw_usage("--format half holds cluster ids up to 2048 exactly ({} clusters)", m.clusters);
   make_dirs(out_dir);
   check_writable_dir(out_dir);
-  json files = json::array();
-  uint64_t total = 0;
-  auto record = [&](const std::string& name) {
-    const std::string path = path_join(out_dir, name);
-    uint64_t bytes = fs::file_size(path);
-    total += bytes;
-    files.push_back({{"name", name}, {"bytes", bytes}, {"hash", hash_file(path)}});
-  };
   json meta = {{"bake_hash", m.bake_hash},
                {"basis", "cpca"},
                {"format", format},
                {"clusters", m.clusters},
                {"terms", m.terms},
                {"provenance", provenance_json(tool)},
-               {"conventions", m.meta.contains("conventions") ? m.meta["conventions"] : json()}};
+               {"conventions", fit_conventions_json("cpca")}};
   json j;
   j["format"] = format;
   j["basis"] = "cpca";
   j["provenance"] = provenance_json(tool);
   j["clusters"] = m.clusters;
   j["terms"] = m.terms;
-  j["functions_per_cluster"] = F;
-  j["grid"] = m.meta["grid"];
-  j["size"] = {W, H};
+  j["functions_per_cluster"] = m.functions();
+  j["grid"] = fit_info_to_json(fit)["grid"];
+  j["size"] = {m.width, m.height};
   j["mapping"] = mapping_name(m.pano.mapping);
   j["bake_hash"] = m.bake_hash;
   j["fit"] = {{"dir", fit_dir},
               {"fit_json_hash", hash_file(path_join(fit_dir, "fit.json"))},
               {"cpca_hash", hash_file(path_join(fit_dir, "cpca.exr"))},
               {"bases_hash", hash_file(path_join(fit_dir, "bases.exr"))}};
-
-  if (format == "half") {
-    // The fit's values as IEEE half (no scale/bias).
-    Image px(W, H, cpca_channels(m.terms));
-    for (size_t p = 0; p < P; ++p) {
-      float* d = &px.data[p * (4 + t)];
-      d[0] = float(m.cluster[p]);
-      for (int c = 0; c < 3; ++c) d[1 + c] = m.colour[p * 3 + size_t(c)];
-      for (size_t k = 0; k < t; ++k) d[4 + k] = m.coeffs[p * t + k];
-    }
-    Image b(np, nt * m.clusters * int(F), {"Y"});
-    for (size_t c = 0; c < C; ++c)
-      for (size_t k = 0; k < F; ++k)
-        for (size_t l = 0; l < N; ++l)
-          b.data[((c * F + k) * size_t(nt) + l / size_t(np)) * size_t(np) + l % size_t(np)] =
-              m.basis[(c * N + l) * F + k];
-    for (Image* img : {&px, &b}) {
-      for (float v : img->data)
-        if (std::abs(v) > 65504.0f)
-          throw_input(path_join(fit_dir, "cpca.exr"), "value {} beyond half's range", v);
-      img->meta = meta;
-    }
-    const WriteOptions wo{PixelType::Half, "zip", {{"DateTime", ""}}};
-    write_image(path_join(out_dir, "cpca.exr"), px, wo);
-    record("cpca.exr");
-    write_image(path_join(out_dir, "bases.exr"), b, wo);
-    record("bases.exr");
-    j["decode"] = "values as stored (half); a' = a, coefficients w, functions B";
-  } else {
-    const uint32_t Q = levels_of(format);
-    const int bits = format == "u16" ? 16 : 8;
-    // Unit coefficients and their per cluster, per term range.
-    std::vector<float> norm(P, 0.0f), u(P * t, 0.0f);
-    std::vector<float> lo(C * t, 1e30f), hi(C * t, -1e30f);
-    for (size_t p = 0; p < P; ++p) {
-      double n2 = 0;
-      for (size_t k = 0; k < t; ++k) n2 += double(m.coeffs[p * t + k]) * m.coeffs[p * t + k];
-      norm[p] = float(std::sqrt(n2));
-      for (size_t k = 0; k < t; ++k) {
-        float v = norm[p] > 0 ? m.coeffs[p * t + k] / norm[p] : 0.0f;
-        u[p * t + k] = v;
-        const size_t ck = size_t(m.cluster[p]) * t + k;
-        lo[ck] = std::min(lo[ck], v);
-        hi[ck] = std::max(hi[ck], v);
-      }
-    }
-    std::vector<MapCode> coef_code(C * t);
-    for (size_t ck = 0; ck < C * t; ++ck)
-      if (lo[ck] <= hi[ck])
-        coef_code[ck] = {hi[ck] - lo[ck], lo[ck]};
-      else
-        coef_code[ck] = {0.0f, 0.0f};  // an empty cluster
-    // Coefficient images wNN.png, RGBA, terms 4·NN .. 4·NN+3.
-    const size_t nimg = (t + 3) / 4;
-    std::vector<float> qval(P * t);  // q/Q as a relighter reads it
-    for (size_t i = 0; i < nimg; ++i) {
-      std::vector<uint16_t> buf(P * 4, 0);
-      for (size_t p = 0; p < P; ++p)
-        for (size_t ch = 0; ch < 4 && 4 * i + ch < t; ++ch) {
-          const size_t k = 4 * i + ch;
-          const MapCode& code = coef_code[size_t(m.cluster[p]) * t + k];
-          uint32_t q = pack_quantise(u[p * t + k], code, Q);
-          buf[p * 4 + ch] = uint16_t(q);
-          qval[p * t + k] = float(q) / float(Q);
-        }
-      const std::string name = fmt::format("w{:02d}.png", i);
-      write_png_raw(path_join(out_dir, name), W, H, 4, bits, buf, png_level);
-      record(name);
-    }
-    // Cluster ids.
-    {
-      const int cbits = m.clusters <= 256 ? 8 : 16;
-      std::vector<uint16_t> buf(P);
-      for (size_t p = 0; p < P; ++p) buf[p] = uint16_t(m.cluster[p]);
-      write_png_raw(path_join(out_dir, "cluster.png"), W, H, 1, cbits, buf, png_level);
-      record("cluster.png");
-      j["cluster_bits"] = cbits;
-    }
-    // Colour a' = a·n: u8 sRGB-encoded, u16 linear, over one global scale.
-    float cmax = 0;
-    for (size_t p = 0; p < P; ++p)
-      for (int c = 0; c < 3; ++c) cmax = std::max(cmax, m.colour[p * 3 + size_t(c)] * norm[p]);
-    const float cscale = cmax > 0 ? cmax : 1.0f;
-    const bool srgb = format == "u8";
-    size_t clamped = 0;
-    {
-      std::vector<uint16_t> buf(P * 3);
-      for (size_t p = 0; p < P; ++p)
-        for (int c = 0; c < 3; ++c) {
-          float v = m.colour[p * 3 + size_t(c)] * norm[p] / cscale;
-          if (v < 0) ++clamped, v = 0;
-          v = std::min(v, 1.0f);
-          if (srgb) v = linear_to_srgb(v);
-          buf[p * 3 + size_t(c)] = uint16_t(std::lround(double(v) * Q));
-        }
-      write_png_raw(path_join(out_dir, "colour.png"), W, H, 3, bits, buf, png_level);
-      record("colour.png");
-    }
-    // Functions with the coefficient codes folded in, then quantised per function.
-    std::vector<float> folded(C * F * N, 0.0f);  // [c][j][l]
-    for (size_t c = 0; c < C; ++c)
-      for (size_t l = 0; l < N; ++l) {
-        const float* b = &m.basis[(c * N + l) * F];
-        float off = b[t];
-        for (size_t k = 0; k < t; ++k) {
-          const MapCode& code = coef_code[c * t + k];
-          folded[(c * F + k) * N + l] = code.scale * b[k];
-          off += code.bias * b[k];
-        }
-        folded[(c * F + t) * N + l] = off;
-      }
-    json fcodes = json::array();
-    std::vector<uint16_t> buf(C * F * N);
-    for (size_t f = 0; f < C * F; ++f) {
-      float M = 0;
-      for (size_t l = 0; l < N; ++l) M = std::max(M, std::abs(folded[f * N + l]));
-      fcodes.push_back(M);
-      for (size_t l = 0; l < N; ++l) {
-        const size_t c = f / F, k = f % F;
-        const size_t row = (c * F + k) * size_t(nt) + l / size_t(np);
-        buf[row * size_t(np) + l % size_t(np)] = function_encode(folded[f * N + l], M, bits);
-      }
-    }
-    write_png_raw(path_join(out_dir, "bases.png"), np, nt * m.clusters * int(F), 1, bits, buf,
-                  png_level);
-    record("bases.png");
-    j["colour_scale"] = cscale;
-    j["colour_transfer"] = srgb ? "srgb" : "linear";
-    j["colour_clamped"] = clamped;
-    j["coefficient_images"] = nimg;
-    j["function_encoding"] = "signed-sqrt";
-    j["function_codes"] = fcodes;
-    j["decode"] = fmt::format(
-        "a' = colour_scale * {}(q/Q); coefficient j = q/Q from wNN.png channel j%4 (NN = j/4); "
-        "function f = c*(t+1)+j: y = (q - h)/h, h = 2^(bits-1) - 1, B'_f = sign(y) y^2 M_f "
-        "(function_codes[f] = M_f); relit = a' (sum_{{j<t}} coeff_j B'_j(L) + B'_t(L)); Q = {}",
-        srgb ? "srgb_to_linear" : "", Q);
-  }
+  PackFiles out{out_dir};
+  if (format == "half")
+    write_half_pack(m, fit_dir, meta, out, j);
+  else
+    write_integer_pack(m, format, png_level, out, j);
   for (const char* name : {"emissive.exr", "points.exr"})
     copy_file_atomic(path_join(fit_dir, name), path_join(out_dir, name), "a pack carries it");
-  j["files"] = files;
-  j["size_on_disk"] = total;
+  j["files"] = out.list;
+  j["size_on_disk"] = out.total;
   j["extra_files"] = {"emissive.exr", "points.exr"};
   if (carry_pointlight(fit_dir, out_dir)) j["extra_files"].push_back(kPointLightFile);
   j["conventions"] = meta["conventions"];
   write_json_file(path_join(out_dir, "pack.json"), j);  // last: the pack is complete
-  return j;
+  return pack_info_from_json(j, path_join(out_dir, "pack.json"));
 }
 
 CpcaModel load_cpca_pack(const std::string& dir) {
   const std::string pj = path_join(dir, "pack.json");
   const json j = read_json_file(pj);
+  const PackInfo info = pack_info_from_json(j, pj);
   CpcaModel m;
-  read_header(j, pj, m);
-  const std::string format = require_string(j, "format", pj);
+  read_header({info.basis, info.clusters, info.terms, info.width, info.height, info.mapping,
+               info.bake_hash, info.grid},
+              pj, m);
+  const std::string format = info.format;
   m.source = "pack:" + format;
-  const json& files = require(j, "files", pj);
-  if (!files.is_array()) throw_input(pj, "'files' must be an array");
-  for (const auto& f : files) {
-    const std::string path = path_join(dir, require_string(f, "name", pj));
+  for (const PackFile& f : info.files) {
+    const std::string path = path_join(dir, f.name);
     if (!fs::exists(path)) throw_input(pj, "lists {}, which is missing", path);
-    if (hash_file(path) != require_string(f, "hash", pj))
-      throw_input(path, "content differs from the hash in {}", pj);
+    if (hash_file(path) != f.hash) throw_input(path, "content differs from the hash in {}", pj);
   }
   const size_t P = m.npixels(), t = size_t(m.terms), F = size_t(m.functions()),
                C = size_t(m.clusters), N = m.grid.size();
@@ -384,6 +443,7 @@ CpcaModel load_cpca_pack(const std::string& dir) {
       m.cluster[p] = cid[p];
     }
     const double cscale = require_number(j, "colour_scale", pj);
+    m.colour_scale = float(cscale);
     const bool srgb = require_string(j, "colour_transfer", pj) == "srgb";
     std::vector<uint16_t> col = read_png_raw(path_join(dir, "colour.png"), W, H, 3, bits);
     m.colour.resize(P * 3);

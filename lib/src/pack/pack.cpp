@@ -251,123 +251,167 @@ ShMaps read_fit_for_pack(const std::string& fit_dir) {
 
 // ---- packing -------------------------------------------------------------------------------
 
-json pack_shmaps(const std::string& fit_dir, const std::string& out_dir, const PackOptions& o,
-                 const std::string& tool) {
-  if (o.format == PackFormat::Half && o.layout != PackLayout::RGB)
-    throw_usage("--layout rgba applies to u8/u16 PNGs only (half is one multi-channel EXR)");
-  if (o.png_level < 0 || o.png_level > 9) throw_usage("PNG level must be 0..9");
-  if (o.relight_dirs < 1) throw_usage("relight check needs at least one direction");
-  ShMaps m = read_fit_for_pack(fit_dir);
-  make_dirs(out_dir);
-  check_writable_dir(out_dir);
+namespace {
 
-  const int k = m.k, ns = 3 * k, W = m.width, H = m.height;
-  const size_t np = size_t(W) * H;
+// The maps quantised as the format stores them: per map s its code, the integer values
+// q[p·ns + s] (u8/u16), what a reader decodes (deq, same layout as the coefficients) and how
+// many values were clamped.
+struct Quantised {
+  std::vector<MapCode> codes;
+  std::vector<float> deq;
+  std::vector<uint16_t> q;
+  std::vector<size_t> clamped;
+};
+
+Quantised quantise_maps(const ShMaps& m, const PackOptions& o, const std::string& fit_dir) {
+  const int ns = 3 * m.k;
+  const size_t np = size_t(m.width) * m.height;
   const uint32_t Q = levels(o.format);
-  std::vector<MapCode> codes = pack_codes(m, o.format, o.scale_bias);
-  std::vector<float> deq(m.coeffs.size());
-  std::vector<uint16_t> q;  // integer formats: q[p·ns + s]
-  std::vector<size_t> clamped(ns, 0);
+  Quantised r;
+  r.codes = pack_codes(m, o.format, o.scale_bias);
+  r.deq.resize(m.coeffs.size());
+  r.clamped.assign(size_t(ns), 0);
   if (o.format == PackFormat::Half) {
     for (size_t j = 0; j < m.coeffs.size(); ++j) {
       if (std::abs(m.coeffs[j]) > 65504.0f)
         throw_input(path_join(fit_dir, "shmaps.exr"), "coefficient {} exceeds half's range",
                     m.coeffs[j]);
-      deq[j] = float(Imath::half(m.coeffs[j]));
+      r.deq[j] = float(Imath::half(m.coeffs[j]));
     }
-  } else {
-    q.resize(m.coeffs.size());
-    for (size_t p = 0; p < np; ++p)
-      for (int s = 0; s < ns; ++s) {
-        size_t j = p * ns + s;
-        q[j] = uint16_t(pack_quantise(m.coeffs[j], codes[s], Q, &clamped[s]));
-        deq[j] = pack_dequantise(q[j], codes[s], Q);
-      }
+    return r;
   }
+  r.q.resize(m.coeffs.size());
+  for (size_t p = 0; p < np; ++p)
+    for (int s = 0; s < ns; ++s) {
+      size_t j = p * ns + s;
+      r.q[j] = uint16_t(pack_quantise(m.coeffs[j], r.codes[s], Q, &r.clamped[s]));
+      r.deq[j] = pack_dequantise(r.q[j], r.codes[s], Q);
+    }
+  return r;
+}
 
-  // Map files.
+// pack.json's entry of a file written to out_dir: {name, bytes, hash}; adds its bytes to *total.
+json file_entry(const std::string& out_dir, const std::string& name, uint64_t* total = nullptr) {
+  const std::string path = path_join(out_dir, name);
+  const uint64_t bytes = fs::file_size(path);
+  if (total) *total += bytes;
+  return {{"name", name}, {"bytes", bytes}, {"hash", hash_file(path)}};
+}
+
+// The model's files (shmaps.exr for half; cNN.png or pNN.png): pack.json's "files"; *total
+// receives their bytes.
+json write_map_files(const std::string& out_dir, const ShMaps& m, const PackOptions& o,
+                     const Quantised& qz, const std::string& tool, uint64_t* total) {
+  const int k = m.k, ns = 3 * k, W = m.width, H = m.height;
+  const size_t np = size_t(W) * H;
   json files = json::array();
-  uint64_t total = 0;
-  auto record = [&](const std::string& name, json& list) {
-    std::string path = path_join(out_dir, name);
-    uint64_t bytes = fs::file_size(path);
-    list.push_back({{"name", name}, {"bytes", bytes}, {"hash", hash_file(path)}});
-    return bytes;
-  };
-  json meta{{"provenance", provenance_json(tool)},
-            {"conventions", conventions_json()},
-            {"bake_hash", m.bake_hash}};
   if (o.format == PackFormat::Half) {
     Image img(W, H, expected_channels(k));
-    img.data = deq;
-    img.meta = meta;
+    img.data = qz.deq;
+    img.meta = {{"provenance", provenance_json(tool)},
+                {"conventions", conventions_json()},
+                {"bake_hash", m.bake_hash}};
     img.meta["k"] = k;
     img.meta["format"] = "half";
     img.meta["mapping"] = mapping_name(m.pano.mapping);
     // An empty DateTime keeps OIIO from stamping the wall-clock time (same inputs, same bytes).
     write_image(path_join(out_dir, "shmaps.exr"), img,
                 WriteOptions{PixelType::Half, "zip", {{"DateTime", ""}}});
-    total += record("shmaps.exr", files);
-  } else {
-    const int bits = o.format == PackFormat::U16 ? 16 : 8;
-    const int per = o.layout == PackLayout::RGB ? 3 : 4;
-    const int nimg = (ns + per - 1) / per;
-    std::vector<uint16_t> buf(np * per);
-    for (int n = 0; n < nimg; ++n) {
-      std::fill(buf.begin(), buf.end(), 0);
-      for (int ch = 0; ch < per; ++ch) {
-        int s = n * per + ch;
-        if (s >= ns) break;
-        for (size_t p = 0; p < np; ++p) buf[p * per + ch] = q[p * ns + s];
-      }
-      std::string name = map_file(o.format, o.layout, n * per).first;
-      write_png_raw(path_join(out_dir, name), W, H, per, bits, buf, o.png_level);
-      total += record(name, files);
-    }
+    files.push_back(file_entry(out_dir, "shmaps.exr", total));
+    return files;
   }
+  const int bits = o.format == PackFormat::U16 ? 16 : 8;
+  const int per = o.layout == PackLayout::RGB ? 3 : 4;
+  const int nimg = (ns + per - 1) / per;
+  std::vector<uint16_t> buf(np * per);
+  for (int n = 0; n < nimg; ++n) {
+    std::fill(buf.begin(), buf.end(), 0);
+    for (int ch = 0; ch < per; ++ch) {
+      int s = n * per + ch;
+      if (s >= ns) break;
+      for (size_t p = 0; p < np; ++p) buf[p * per + ch] = qz.q[p * ns + s];
+    }
+    std::string name = map_file(o.format, o.layout, n * per).first;
+    write_png_raw(path_join(out_dir, name), W, H, per, bits, buf, o.png_level);
+    files.push_back(file_entry(out_dir, name, total));
+  }
+  return files;
+}
+
+// What travels beside the model (emissive, intersection and point-light maps): "extra_files".
+json carry_extra_files(const std::string& fit_dir, const std::string& out_dir) {
   json extra = json::array();
   for (const char* name : {"emissive.exr", "points.exr"}) {
     std::string src = path_join(fit_dir, name);
     if (!fs::exists(src)) continue;
     copy_file_atomic(src, path_join(out_dir, name), "a pack carries it");
-    record(name, extra);
+    extra.push_back(file_entry(out_dir, name));
   }
-  if (carry_pointlight(fit_dir, out_dir)) record(kPointLightFile, extra);
+  if (carry_pointlight(fit_dir, out_dir)) extra.push_back(file_entry(out_dir, kPointLightFile));
+  return extra;
+}
 
-  // Errors in coefficient space and after relighting.
-  json maps = json::array();
+// Per map its code and error in coefficient space ("maps"), and over all maps
+// ("quantisation").
+void map_errors(const ShMaps& m, const PackOptions& o, const Quantised& qz, json& maps,
+                json& quantisation) {
+  const int ns = 3 * m.k;
+  const size_t np = size_t(m.width) * m.height;
+  const uint32_t Q = levels(o.format);
+  maps = json::array();
   double sse_all = 0, max_all = 0;
   size_t clamped_all = 0;
   for (int s = 0; s < ns; ++s) {
     double sse = 0, mx = 0;
     for (size_t p = 0; p < np; ++p) {
-      double e = double(deq[p * ns + s]) - double(m.coeffs[p * ns + s]);
+      double e = double(qz.deq[p * ns + s]) - double(m.coeffs[p * ns + s]);
       sse += e * e;
       mx = std::max(mx, std::abs(e));
     }
     sse_all += sse;
     max_all = std::max(max_all, mx);
-    clamped_all += clamped[s];
+    clamped_all += qz.clamped[s];
     auto [file, channel] = map_file(o.format, o.layout, s);
     json e{{"i", s / 3},
            {"c", std::string(1, kRGBA[s % 3])},
            {"file", file},
            {"channel", channel},
-           {"scale", codes[s].scale},
-           {"bias", codes[s].bias},
+           {"scale", qz.codes[s].scale},
+           {"bias", qz.codes[s].bias},
            {"rms_error", std::sqrt(sse / double(np))},
            {"max_error", mx}};
     if (o.format != PackFormat::Half) {
-      e["error_bound"] = codes[s].scale / (2.0 * Q);
-      e["clamped"] = clamped[s];
+      e["error_bound"] = qz.codes[s].scale / (2.0 * Q);
+      e["clamped"] = qz.clamped[s];
     }
     maps.push_back(e);
   }
-  RelightErr re = relight_error(m, deq, relight_dirs(o.relight_dirs));
-  double rmse = std::sqrt(re.sse / double(std::max<size_t>(re.n, 1)));
+  quantisation = {{"rms_error", std::sqrt(sse_all / (double(np) * ns))},
+                  {"max_error", max_all},
+                  {"clamped", clamped_all},
+                  {"space", "SH coefficients, all maps"}};
+}
 
+// The packed maps relit against the float ones at off-grid directions ("relight").
+json relight_check(const ShMaps& m, const PackOptions& o, const Quantised& qz) {
+  RelightErr re = relight_error(m, qz.deq, relight_dirs(o.relight_dirs));
+  double rmse = std::sqrt(re.sse / double(std::max<size_t>(re.n, 1)));
+  return {
+      {"directions", o.relight_dirs},
+      {"direction_set", fmt::format("fibonacci:{} rotated 0.5 rad about "
+                                    "normalize(1,2,3)",
+                                    o.relight_dirs)},
+      {"relit", "I = sum_i C_i Y_i(L) per RGB channel, emissive excluded"},
+      {"rmse", rmse},
+      {"max_abs_error", re.maxabs},
+      {"peak", re.peak},
+      {"psnr_db", rmse > 0 && re.peak > 0 ? json(20 * std::log10(re.peak / rmse)) : json(nullptr)},
+      {"psnr_peak", "max float relit value over all pixels, channels, directions"}};
+}
+
+// The format's encoding, decoding and file packing, in words.
+void describe_format(const PackOptions& o, json& j) {
   std::string qname = o.format == PackFormat::U16 ? "65535" : "255";
-  json j;
   j["format"] = pack_format_name(o.format);
   j["layout"] = o.format == PackFormat::Half ? "exr" : pack_layout_name(o.layout);
   j["scale_bias"] = o.format == PackFormat::Half ? "none" : pack_scale_bias_name(o.scale_bias);
@@ -385,10 +429,33 @@ json pack_shmaps(const std::string& fit_dir, const std::string& out_dir, const P
                      ? "cNN.png per coefficient i = NN, R G B = colour channels"
                      : "scalar map s = 3i + c in pNN.png, NN = s / 4, channel s % 4 (RGBA; "
                        "unassociated, A is data)";
-  j["k"] = k;
-  j["band"] = sh_band_for_count(k);
-  j["width"] = W;
-  j["height"] = H;
+}
+
+}  // namespace
+
+PackInfo pack_shmaps(const std::string& fit_dir, const std::string& out_dir, const PackOptions& o,
+                     const std::string& tool) {
+  if (o.format == PackFormat::Half && o.layout != PackLayout::RGB)
+    throw_usage("--layout rgba applies to u8/u16 PNGs only (half is one multi-channel EXR)");
+  if (o.png_level < 0 || o.png_level > 9) throw_usage("PNG level must be 0..9");
+  if (o.relight_dirs < 1) throw_usage("relight check needs at least one direction");
+  ShMaps m = read_fit_for_pack(fit_dir);
+  make_dirs(out_dir);
+  check_writable_dir(out_dir);
+
+  const Quantised qz = quantise_maps(m, o, fit_dir);
+  uint64_t total = 0;
+  const json files = write_map_files(out_dir, m, o, qz, tool, &total);
+  const json extra = carry_extra_files(fit_dir, out_dir);
+  json maps, quantisation;
+  map_errors(m, o, qz, maps, quantisation);
+
+  json j;
+  describe_format(o, j);
+  j["k"] = m.k;
+  j["band"] = sh_band_for_count(m.k);
+  j["width"] = m.width;
+  j["height"] = m.height;
   j["mapping"] = mapping_name(m.pano.mapping);
   j["bake_hash"] = m.bake_hash;
   j["fit"] = {{"dir", fit_dir},
@@ -398,21 +465,8 @@ json pack_shmaps(const std::string& fit_dir, const std::string& out_dir, const P
   j["files"] = files;
   j["size_on_disk"] = total;
   j["extra_files"] = extra;
-  j["quantisation"] = {{"rms_error", std::sqrt(sse_all / (double(np) * ns))},
-                       {"max_error", max_all},
-                       {"clamped", clamped_all},
-                       {"space", "SH coefficients, all maps"}};
-  j["relight"] = {
-      {"directions", o.relight_dirs},
-      {"direction_set", fmt::format("fibonacci:{} rotated 0.5 rad about "
-                                    "normalize(1,2,3)",
-                                    o.relight_dirs)},
-      {"relit", "I = sum_i C_i Y_i(L) per RGB channel, emissive excluded"},
-      {"rmse", rmse},
-      {"max_abs_error", re.maxabs},
-      {"peak", re.peak},
-      {"psnr_db", rmse > 0 && re.peak > 0 ? json(20 * std::log10(re.peak / rmse)) : json(nullptr)},
-      {"psnr_peak", "max float relit value over all pixels, channels, directions"}};
+  j["quantisation"] = quantisation;
+  j["relight"] = relight_check(m, o, qz);
   j["params"] = {{"format", pack_format_name(o.format)},
                  {"scale_bias", pack_scale_bias_name(o.scale_bias)},
                  {"layout", pack_layout_name(o.layout)},
@@ -420,51 +474,34 @@ json pack_shmaps(const std::string& fit_dir, const std::string& out_dir, const P
                  {"relight_dirs", o.relight_dirs}};
   j["provenance"] = provenance_json(tool);
   j["conventions"] = conventions_json();
-  write_json_file(path_join(out_dir, "pack.json"), j);
-  return j;
+  write_json_file(path_join(out_dir, "pack.json"), j);  // last: the pack is complete
+  return pack_info_from_json(j, path_join(out_dir, "pack.json"));
 }
 
 // ---- loading -------------------------------------------------------------------------------
 
 ShMaps load_packed_shmaps(const std::string& dir) {
   const std::string jpath = path_join(dir, "pack.json");
-  json j = read_json_file(jpath);
-  PackFormat f;
-  try {
-    f = parse_pack_format(require_string(j, "format", jpath));
-  } catch (const Error& e) {
-    if (e.code() != Exit::Usage) throw;
-    throw_input(jpath, "unknown format '{}'", j["format"].get<std::string>());
-  }
-  const int k = require_int(j, "k", jpath), W = require_int(j, "width", jpath),
-            H = require_int(j, "height", jpath);
+  const PackInfo info = read_pack_info(dir);
+  if (info.basis != "sh") throw_input(jpath, "a {} pack, not SH maps", info.basis);
+  const PackFormat f = parse_pack_format(info.format);
+  const int k = info.k, W = info.width, H = info.height;
   if (sh_band_for_count(k) < 0) throw_input(jpath, "k = {} is not a square 1..64", k);
-  if (W < 1 || H < 1 || W > 16384 || H > 16384) throw_input(jpath, "bad size {}x{}", W, H);
-  const json& maps = require(j, "maps", jpath);
-  const json& files = require(j, "files", jpath);
   const int ns = 3 * k;
-  if (!maps.is_array() || int(maps.size()) != ns)
-    throw_input(jpath, "'maps' must list {} maps (3k)", ns);
-  if (!files.is_array()) throw_input(jpath, "'files' must be an array");
-  for (const auto& fl : files) {
-    std::string name = require_string(fl, "name", jpath), path = path_join(dir, name);
+  for (const PackFile& fl : info.files) {
+    const std::string path = path_join(dir, fl.name);
     if (!fs::exists(path)) throw_io(path, "no such file (listed in pack.json)");
-    if (hash_file(path) != require_string(fl, "hash", jpath))
+    if (hash_file(path) != fl.hash)
       throw_input(path, "content hash differs from pack.json's (stale or replaced file)");
   }
   ShMaps m;
   m.width = W;
   m.height = H;
   m.k = k;
-  try {
-    m.pano.mapping = parse_mapping(require_string(j, "mapping", jpath));
-  } catch (const Error& e) {
-    if (e.code() != Exit::Usage) throw;
-    throw_input(jpath, "unknown mapping");
-  }
+  m.pano.mapping = info.mapping;
   m.pano.width = W;
   m.pano.height = H;
-  m.bake_hash = require_string(j, "bake_hash", jpath);
+  m.bake_hash = info.bake_hash;
   m.source = "pack:" + pack_format_name(f);
   m.coeffs.assign(size_t(W) * H * ns, 0.0f);
   const size_t np = size_t(W) * H;
@@ -477,15 +514,14 @@ ShMaps load_packed_shmaps(const std::string& dir) {
   } else {
     const uint32_t Q = levels(f);
     const int bits = f == PackFormat::U16 ? 16 : 8;
-    const int nch = require_string(j, "layout", jpath) == "rgba" ? 4 : 3;
+    const int nch = info.layout == "rgba" ? 4 : 3;
     std::string cur;
     std::vector<uint16_t> q;
     for (int s = 0; s < ns; ++s) {
-      const json& e = maps[s];
-      std::string file = require_string(e, "file", jpath);
-      int ch = require_int(e, "channel", jpath);
-      MapCode code{float(require_number(e, "scale", jpath)),
-                   float(require_number(e, "bias", jpath))};
+      const PackMap& e = info.maps[size_t(s)];
+      const std::string& file = e.file;
+      const int ch = e.channel;
+      MapCode code{float(e.scale), float(e.bias)};
       if (file != cur) {
         q = read_png_raw(path_join(dir, file), W, H, nch, bits);
         cur = file;
@@ -495,7 +531,6 @@ ShMaps load_packed_shmaps(const std::string& dir) {
         m.coeffs[p * ns + s] = pack_dequantise(q[p * nch + ch], code, Q);
     }
   }
-  m.meta = j;
   m.emissive = read_emissive(path_join(dir, "emissive.exr"), m.width, m.height);
   return m;
 }

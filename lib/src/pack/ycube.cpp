@@ -48,7 +48,7 @@ Image make_ycube(int i, int s) {
   return img;
 }
 
-json write_ycube(const std::string& out_dir, const YcubeOptions& o, const std::string& tool) {
+YcubeInfo write_ycube(const std::string& out_dir, const YcubeOptions& o, const std::string& tool) {
   if (sh_band_for_count(o.k) < 0) throw_usage("-k {}: k must be a square 1..64", o.k);
   if (o.size < 2 || o.size > 4096) throw_usage("--size {}: must be 2..4096", o.size);
   make_dirs(out_dir);
@@ -56,12 +56,13 @@ json write_ycube(const std::string& out_dir, const YcubeOptions& o, const std::s
   const int s = o.size, k = o.k;
   std::vector<double> v = ycube_values(k, s);
   const size_t npx = size_t(s) * 6 * s;
-  json maps = json::array(), files = json::array();
-  uint64_t total = 0;
+  YcubeInfo info;
+  info.options = o;
+  info.tool = tool;
   for (int i = 0; i < k; ++i) {
     std::string name = fmt::format("Y{:02d}.{}", i, o.format == YcubeFormat::Float ? "exr" : "png");
     std::string path = path_join(out_dir, name);
-    json m{{"i", i}, {"file", name}};
+    YcubeMap m{i, name};
     if (o.format == YcubeFormat::Float) {
       Image img(s, 6 * s, {"Y"});
       for (size_t p = 0; p < npx; ++p) img.data[p] = float(v[p * k + i]);
@@ -86,30 +87,86 @@ json write_ycube(const std::string& out_dir, const YcubeOptions& o, const std::s
             std::max(maxerr, std::abs(double(pack_dequantise(q[p], code, 255)) - v[p * k + i]));
       }
       write_png_raw(path, s, 6 * s, 1, 8, q, 9);
-      m["scale"] = code.scale;
-      m["bias"] = code.bias;
-      m["max_error"] = maxerr;
+      m.scale = code.scale;
+      m.bias = code.bias;
+      m.max_error = maxerr;
     }
     uint64_t bytes = std::filesystem::file_size(path);
-    total += bytes;
-    files.push_back({{"name", name}, {"bytes", bytes}, {"hash", hash_file(path)}});
-    maps.push_back(m);
+    info.size_on_disk += bytes;
+    info.files.push_back({name, bytes, hash_file(path)});
+    info.maps.push_back(m);
   }
-  json j = ycube_meta(o, tool);
-  j["k"] = k;
-  j["size"] = s;
-  j["image_size"] = {s, 6 * s};
-  j["format"] = o.format == YcubeFormat::Float ? "float" : "u8";
-  j["envmap"] = o.format == YcubeFormat::Float ? "cube (EXR header attribute envmap)"
-                                               : "cube layout (PNG carries no envmap attribute)";
+  write_json_file(path_join(out_dir, "ycube.json"), ycube_info_to_json(info));
+  return info;
+}
+
+json ycube_info_to_json(const YcubeInfo& y) {
+  const YcubeOptions& o = y.options;
+  const bool u8 = o.format == YcubeFormat::U8;
+  json maps = json::array(), files = json::array();
+  for (const YcubeMap& m : y.maps) {
+    json e{{"i", m.i}, {"file", m.file}};
+    if (u8) {
+      // float, as written since the first ycube.json (MapCode holds floats)
+      e["scale"] = float(m.scale);
+      e["bias"] = float(m.bias);
+      e["max_error"] = m.max_error;
+    }
+    maps.push_back(e);
+  }
+  for (const YcubeFile& f : y.files)
+    files.push_back({{"name", f.name}, {"bytes", f.bytes}, {"hash", f.hash}});
+  json j = ycube_meta(o, y.tool);
+  j["k"] = o.k;
+  j["size"] = o.size;
+  j["image_size"] = {o.size, 6 * o.size};
+  j["format"] = u8 ? "u8" : "float";
+  j["envmap"] =
+      u8 ? "cube layout (PNG carries no envmap attribute)" : "cube (EXR header attribute envmap)";
   j["texel"] = "Y_i(normalize(CubeMap::direction(face, (a, b)))), sh.hpp conventions";
-  if (o.format == YcubeFormat::U8)
-    j["decode"] = "Y = bias + scale * q / 255 (per map; q = round((Y - bias)/scale * 255))";
+  if (u8) j["decode"] = "Y = bias + scale * q / 255 (per map; q = round((Y - bias)/scale * 255))";
   j["maps"] = maps;
   j["files"] = files;
-  j["size_on_disk"] = total;
-  write_json_file(path_join(out_dir, "ycube.json"), j);
+  j["size_on_disk"] = y.size_on_disk;
   return j;
+}
+
+YcubeInfo read_ycube_info(const std::string& dir) {
+  const std::string jf = path_join(dir, "ycube.json");
+  const json j = read_json_file(jf);
+  if (!j.is_object()) throw_input(jf, "not a JSON object");
+  YcubeInfo y;
+  y.options.k = require_int(j, "k", jf);
+  y.options.size = require_int(j, "size", jf);
+  const std::string format = require_string(j, "format", jf);
+  if (format != "u8" && format != "float") throw_input(jf, "unknown format '{}'", format);
+  y.options.format = format == "u8" ? YcubeFormat::U8 : YcubeFormat::Float;
+  if (y.options.size < 2 || y.options.size > 4096) throw_input(jf, "bad size {}", y.options.size);
+  const json& maps = require(j, "maps", jf);
+  if (!maps.is_array()) throw_input(jf, "'maps' is not an array");
+  for (const json& m : maps) {
+    if (!m.is_object()) throw_input(jf, "'maps' must list objects");
+    YcubeMap e;
+    e.i = int(optional_count(m, "i", jf).value_or(y.maps.size()));
+    e.file = require_string(m, "file", jf);
+    if (y.options.format == YcubeFormat::U8) {
+      e.scale = require_number(m, "scale", jf);
+      e.bias = require_number(m, "bias", jf);
+    }
+    e.max_error = optional_number(m, "max_error", jf).value_or(0);
+    y.maps.push_back(e);
+  }
+  if (const json* files = optional_field(j, "files")) {
+    if (!files->is_array()) throw_input(jf, "'files' is not an array");
+    for (const json& f : *files) {
+      if (!f.is_object()) throw_input(jf, "'files' must list objects");
+      y.files.push_back({require_string(f, "name", jf), optional_count(f, "bytes", jf).value_or(0),
+                         optional_string(f, "hash", jf).value_or("")});
+    }
+  }
+  y.size_on_disk = optional_count(j, "size_on_disk", jf).value_or(0);
+  y.tool = optional_string(optional_object(j, "provenance", jf), "tool", jf).value_or("");
+  return y;
 }
 
 }  // namespace pano

@@ -35,7 +35,6 @@ class CpcaRelightModel : public RelightModel {
     emissive = m_.emissive;
     bake_hash = m_.bake_hash;
     source = m_.source;
-    meta = m_.meta;
   }
   std::string basis() const override { return "cpca"; }
   std::string describe() const override {

@@ -23,7 +23,6 @@ class ShRelightModel : public RelightModel {
     emissive = std::move(maps.emissive);
     bake_hash = maps.bake_hash;
     source = maps.source;
-    meta = std::move(maps.meta);
   }
   std::string basis() const override { return "sh"; }
   std::string describe() const override { return fmt::format("sh k = {}", k_); }
@@ -72,11 +71,15 @@ std::unique_ptr<RelightModel> make_model(ShMaps maps) {
 }
 
 std::unique_ptr<RelightModel> load_model(const std::string& dir) {
+  std::unique_ptr<RelightModel> m;
   if (model_basis(dir) == "cpca") {
     const bool pack = fs::exists(fs::path(dir) / "pack.json");
-    return make_model(pack ? load_cpca_pack(dir) : load_cpca_fit(dir));
+    m = make_model(pack ? load_cpca_pack(dir) : load_cpca_fit(dir));
+  } else {
+    m = make_model(load_shmaps(dir));
   }
-  return make_model(load_shmaps(dir));
+  m->info = read_model_info(dir);  // after the loaders, which name what is missing
+  return m;
 }
 
 }  // namespace pano

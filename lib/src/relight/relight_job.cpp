@@ -1,5 +1,6 @@
 // The pano-relight job (relight_job.hpp): maps + lights → relit images (+ comparison).
 #include "panorelight/relight/relight_job.hpp"
+#include "panorelight/relight/compare_info.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -160,7 +161,7 @@ Inputs load_inputs(const RelightJob& job) {
 
 // The SH model's k (coefficients per channel); 0 for other bases.
 int sh_terms(const RelightModel& maps) {
-  return maps.basis() == "sh" ? maps.meta.value("k", 0) : 0;
+  return maps.basis() == "sh" ? maps.info.k() : 0;
 }
 
 // --max-memory: refuses the run before any output when its estimate is above the cap.
@@ -304,8 +305,8 @@ struct RelightRun {
 
   // error/<stem>.exr and compare.json's entry for one relit image against its truth; the
   // first --max-rmse failure goes to verify_fail.
-  json compare_one(const Image& img, const std::string& stem, const std::string& tpath, size_t i,
-                   const char* what, std::string& verify_fail) {
+  CompareEntry compare_one(const Image& img, const std::string& stem, const std::string& tpath,
+                           size_t i, const char* what, std::string& verify_fail) {
     Image truth = read_image(tpath);
     check_bake(truth.meta, maps.bake_hash, tpath);
     if (truth.width != maps.width || truth.height != maps.height)
@@ -319,42 +320,33 @@ struct RelightRun {
                              {"value", "|relit - truth| per channel, 0 on miss pixels"}};
     write_image(path_join(job.out_dir, "error/" + stem + ".exr"), err,
                 WriteOptions{PixelType::Float});
-    json j = {{"index", i},
-              {"truth", tpath},
-              {"truth_hash", hash_file(tpath)},
-              {"error_map", "error/" + stem + ".exr"}};
-    j.update(stats_to_json(s));
     if (job.max_rmse >= 0 && s.rmse > job.max_rmse && verify_fail.empty())
       verify_fail = fmt::format("{} {}: RMSE {:.6g} exceeds --max-rmse {:.6g}", what, i, s.rmse,
                                 job.max_rmse);
-    return j;
+    return {i, tpath, hash_file(tpath), "error/" + stem + ".exr", s};
   }
 
   // --compare: error/*.exr and compare.json; returns the --max-rmse failure ("" if none).
   std::string compare_with_truth() {
     std::string verify_fail;
     make_dirs(path_join(job.out_dir, "error"));
-    json per = json::array(), per_env = json::array();
+    CompareInfo cmp;
+    cmp.tool = job.tool;
+    cmp.params = params;
+    cmp.inputs = in.hashes;
+    cmp.mask = in.points ? "hit pixels (A = 1) of " + in.points_path
+                         : std::string("all pixels (no points.exr)");
+    if (job.max_rmse >= 0) cmp.max_rmse = job.max_rmse;
     for (size_t e = 0; e < relit_env.size(); ++e) {
       const HeldoutEnv& h = in.heldout_envs[e];
-      per_env.push_back(compare_one(relit_env[e], fmt::format("env-{:04d}", h.index), h.truth,
-                                    h.index, "environment", verify_fail));
+      cmp.environments.push_back(compare_one(relit_env[e], fmt::format("env-{:04d}", h.index),
+                                             h.truth, h.index, "environment", verify_fail));
     }
     for (size_t i = 0; i < relit.size(); ++i)
-      per.push_back(compare_one(relit[i], numbered(i),
-                                path_join(job.compare_dir, numbered(i) + ".exr"), i, "light",
-                                verify_fail));
-    json cmp = {{"provenance", provenance_json(job.tool)},
-                {"conventions", conventions_json()},
-                {"metrics", metrics_conventions_json()},
-                {"params", params},
-                {"inputs", in.hashes},
-                {"mask", in.points ? "hit pixels (A = 1) of " + in.points_path
-                                   : std::string("all pixels (no points.exr)")},
-                {"max_rmse", job.max_rmse >= 0 ? json(job.max_rmse) : json(nullptr)},
-                {"lights", per}};
-    if (!per_env.empty()) cmp["environments"] = per_env;
-    write_json_file(path_join(job.out_dir, "compare.json"), cmp);
+      cmp.lights.push_back(compare_one(relit[i], numbered(i),
+                                       path_join(job.compare_dir, numbered(i) + ".exr"), i, "light",
+                                       verify_fail));
+    write_json_file(path_join(job.out_dir, "compare.json"), compare_info_to_json(cmp));
     return verify_fail;
   }
 };
@@ -408,6 +400,22 @@ RelightResult run_relight(const RelightJob& job) {
   if (!verify_fail.empty())
     throw Error(Exit::Verify, path_join(job.out_dir, "compare.json"), verify_fail);
   return res;
+}
+
+RelightInfo read_relight_info(const std::string& dir) {
+  const std::string file = path_join(dir, "relight.json");
+  const json j = read_json_file(file);
+  if (!j.is_object()) throw_input(file, "not a JSON object");
+  RelightInfo r;
+  r.params = optional_object(j, "params", file);
+  r.bake_hash = optional_string(j, "bake_hash", file).value_or("");
+  r.basis = optional_string(r.params, "basis", file).value_or("sh");
+  // params.point_model: the near-field model's describe() object, or the seed's sentence.
+  const json* pm = optional_field(r.params, "point_model");
+  r.point_model = pm && pm->is_object() && pm->value("model", std::string()) == "nearfield"
+                      ? "nearfield"
+                      : "seed";
+  return r;
 }
 
 }  // namespace pano

@@ -28,28 +28,22 @@ nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
 
 namespace {
 
-std::string fit_method(const json& fit) {
-  std::string m = fit.value("method", std::string("?"));
-  if (m == "ridge") m = fmt::format("ridge:{}", fit.value("lambda", 0.0));
-  return m;
-}
-
-void label_fit(MapsEval& e, const json& fit) {
-  e.method = e.basis == "sh" ? fit_method(fit) : e.basis;
-  if (fit.contains("grid") && fit["grid"].is_object()) {
-    e.grid = fit["grid"].value("spec", std::string());
-    e.grid_lights = fit["grid"].value("count", size_t(0));
+void label_fit(MapsEval& e, const FitInfo& fit) {
+  e.method = fit.method_spec();
+  if (fit.grid) {
+    e.grid = fit.grid->spec;
+    e.grid_lights = fit.grid->count;
   }
 }
 
 // A pack's method and grid: those of the fit it was packed from (pack.json "fit.dir").
 void label_pack(MapsEval& e, const std::string& pack_dir) {
-  if (!e.meta.contains("fit") || !e.meta["fit"].contains("dir")) return;
-  fs::path fd = e.meta["fit"]["dir"].get<std::string>();
+  if (!e.info.pack || e.info.pack->fit_dir.empty()) return;
+  fs::path fd = e.info.pack->fit_dir;
   std::vector<fs::path> cands = {fd, fs::path(pack_dir) / fd};
   for (const fs::path& c : cands)
     if (fs::exists(c / "fit.json")) {
-      label_fit(e, read_json_file((c / "fit.json").string()));
+      label_fit(e, read_fit_info(c.string()));
       return;
     }
 }
@@ -62,8 +56,8 @@ void try_eval(OutData& d, const std::string& dir, const std::string& label,
     MapsEval e = evaluate_maps(dir, d.heldout, o.fps_seconds, keep ? &relit : nullptr);
     e.label = label;
     e.scope = scope;
-    if (e.kind == "fit")
-      label_fit(e, e.meta);
+    if (e.info.fit)
+      label_fit(e, *e.info.fit);
     else
       label_pack(e, dir);
     if (keep && !relit.empty()) d.main_relit = std::move(relit);
@@ -74,11 +68,13 @@ void try_eval(OutData& d, const std::string& dir, const std::string& label,
   }
 }
 
-std::vector<std::string> sorted_subdirs(const std::string& dir, const std::string& prefix) {
+// The subfolders of `dir` holding `sidecar` (fit.json, pack.json, bake/manifest.json), in
+// name order: what a folder is comes from its sidecar, never from its name.
+std::vector<std::string> sorted_subdirs(const std::string& dir, const std::string& sidecar) {
   std::vector<std::string> r;
   if (!fs::is_directory(dir)) return r;
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_directory() && e.path().filename().string().rfind(prefix, 0) == 0)
+    if (e.is_directory() && fs::exists(e.path() / sidecar))
       r.push_back(e.path().filename().string());
   std::sort(r.begin(), r.end());
   return r;
@@ -125,12 +121,10 @@ OutData collect(const std::string& out, const ReportOptions& o) {
     if (d.evals.size() > before) d.main_pack = int(d.evals.size()) - 1;
   }
   const std::string sw = path_join(out, "sweep");
-  for (const std::string& s : sorted_subdirs(sw, "fit-"))
-    if (fs::exists(path_join(sw, s + "/fit.json")))
-      try_eval(d, path_join(sw, s), "sweep/" + s, "sweep", o, false, false);
-  for (const std::string& s : sorted_subdirs(sw, "pack-"))
-    if (fs::exists(path_join(sw, s + "/pack.json")))
-      try_eval(d, path_join(sw, s), "sweep/" + s, "sweep", o, false, false);
+  for (const std::string& s : sorted_subdirs(sw, "fit.json"))
+    try_eval(d, path_join(sw, s), "sweep/" + s, "sweep", o, false, false);
+  for (const std::string& s : sorted_subdirs(sw, "pack.json"))
+    try_eval(d, path_join(sw, s), "sweep/" + s, "sweep", o, false, false);
 
   // The floor of the main grid: the held-out lights relit from the tile store.
   if (fs::exists(path_join(out, "tiles/tiles.json")) && !d.heldout.lights.empty()) {
@@ -143,14 +137,13 @@ OutData collect(const std::string& out, const ReportOptions& o) {
   }
   if (d.main_fit >= 0 && fs::exists(path_join(out, "tiles/tiles.json"))) {
     try {
-      d.dirs.push_back(direction_errors(path_join(out, "tiles"), d.evals[d.main_fit].meta));
+      d.dirs.push_back(direction_errors(path_join(out, "tiles"), *d.evals[d.main_fit].info.fit));
     } catch (const Error& err) {
       d.notes.push_back(fmt::format("tiles: no per-direction errors: {}", err.what()));
     }
   }
-  for (const std::string& g : sorted_subdirs(sw, "grid-")) {
+  for (const std::string& g : sorted_subdirs(sw, "bake/manifest.json")) {
     const std::string gd = path_join(sw, g);
-    if (!fs::exists(path_join(gd, "bake/manifest.json"))) continue;
     try {
       GridEval ge;
       ge.manifest = read_json_file(path_join(gd, "bake/manifest.json"));
@@ -160,20 +153,18 @@ OutData collect(const std::string& out, const ReportOptions& o) {
       tmp.heldout = read_heldout(path_join(gd, "bake"), tags);
       tmp.heldout.tile_w = d.heldout.tile_w;
       tmp.heldout.tile_h = d.heldout.tile_h;
-      for (const std::string& f : sorted_subdirs(gd, "fit-")) {
-        if (!fs::exists(path_join(gd, f + "/fit.json"))) continue;
+      for (const std::string& f : sorted_subdirs(gd, "fit.json")) {
         try_eval(tmp, path_join(gd, f), "sweep/" + g + "/" + f, "grid", o, false, false);
         if (!tmp.evals.empty() && tmp.evals.back().label == "sweep/" + g + "/" + f &&
             fs::exists(path_join(gd, "tiles/tiles.json")))
-          ge.dirs.push_back(direction_errors(path_join(gd, "tiles"), tmp.evals.back().meta));
+          ge.dirs.push_back(direction_errors(path_join(gd, "tiles"), *tmp.evals.back().info.fit));
       }
       // The grid's packs (e.g. a dense grid's, OUT/sweep/grid-*/pack-*) join the main
       // evaluations, scope "grid", as candidates of the comparison and the recommendation
       // (report_analysis.hpp); against this grid's held-out truth, on this grid.
       const size_t fits = tmp.evals.size();
-      for (const std::string& p : sorted_subdirs(gd, "pack-"))
-        if (fs::exists(path_join(gd, p + "/pack.json")))
-          try_eval(tmp, path_join(gd, p), "sweep/" + g + "/" + p, "grid", o, false, false);
+      for (const std::string& p : sorted_subdirs(gd, "pack.json"))
+        try_eval(tmp, path_join(gd, p), "sweep/" + g + "/" + p, "grid", o, false, false);
       for (size_t i = fits; i < tmp.evals.size(); ++i) {
         MapsEval& e = tmp.evals[i];
         if (e.grid.empty()) {  // its fit not found: the grid folder's
@@ -215,7 +206,7 @@ OutData collect(const std::string& out, const ReportOptions& o) {
     }
   }
   if (fs::exists(path_join(out, "relight/compare.json")))
-    d.compare = read_json_file(path_join(out, "relight/compare.json"));
+    d.compare = read_compare_info(path_join(out, "relight"));
   // pano-glview --verify --bench output: one JSON object per line.
   const std::string vj = path_join(out, "verify/verify.jsonl");
   if (fs::exists(vj)) {

@@ -51,11 +51,19 @@ json eval_to_json(const MapsEval& e) {
     j["srgb_psnr_environment_mean_db"] = num_or_null(e.srgb_psnr_env);
     j["rel_rmse_environment_mean"] = num_or_null(e.rel_rmse_env);
   }
-  if (e.meta.contains("condition_number")) j["condition_number"] = e.meta["condition_number"];
-  if (e.meta.contains("fit_condition_number"))
-    j["fit_condition_number"] = e.meta["fit_condition_number"];
-  if (e.meta.contains("loo_rms_relative")) j["loo_rms_relative"] = e.meta["loo_rms_relative"];
-  if (e.meta.contains("quantisation")) j["quantisation"] = e.meta["quantisation"];
+  if (e.info.fit && e.info.fit->basis == "sh") {  // the SH fit's conditioning (fit.json)
+    const ShFitStats& f = e.info.fit->sh;
+    j["condition_number"] = num_or_null(f.condition_number.value_or(kNaN));
+    j["fit_condition_number"] = num_or_null(f.fit_condition_number.value_or(kNaN));
+    j["loo_rms_relative"] = num_or_null(f.loo_rms_relative.value_or(kNaN));
+  }
+  if (e.info.pack && e.info.pack->quantisation) {
+    const PackQuantisation& q = *e.info.pack->quantisation;
+    j["quantisation"] = {{"rms_error", q.rms_error},
+                         {"max_error", q.max_error},
+                         {"clamped", q.clamped},
+                         {"space", q.space}};
+  }
   return j;
 }
 

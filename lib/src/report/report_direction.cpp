@@ -15,17 +15,10 @@ namespace fs = std::filesystem;
 
 namespace pano {
 
-DirectionErrors direction_errors(const std::string& tiles_dir, const nlohmann::ordered_json& fit) {
+DirectionErrors direction_errors(const std::string& tiles_dir, const FitInfo& fit) {
   TileStoreReader reader(tiles_dir);
   const LightGrid& grid = reader.bake().grid;
-  FitOptions opt;
-  opt.k = fit.value("k", 0);
-  std::string method = fit.value("method", std::string("lsq"));
-  if (method == "ridge") method = fmt::format("ridge:{}", fit.value("lambda", 0.0));
-  parse_fit_method(method, opt);
-  opt.method_given = true;
-  if (fit.contains("window") && fit["window"].is_object() && fit["window"].contains("kind"))
-    parse_window(fit["window"]["kind"].get<std::string>(), opt);
+  const FitOptions opt = sh_fit_options(fit);
   const ShProjection P = make_projection(grid, opt);
 
   DirectionErrors d;

@@ -137,6 +137,12 @@ std::vector<double> band_rms(const ShMaps& maps) {
 
 }  // namespace
 
+double sh_condition(const MapsEval& e, bool with_lambda) {
+  if (!e.info.fit || e.info.fit->basis != "sh") return kNaN;
+  const ShFitStats& s = e.info.fit->sh;
+  return (with_lambda ? s.fit_condition_number : s.condition_number).value_or(kNaN);
+}
+
 std::unique_ptr<RelightModel> load_eval_model(const std::string& dir, MapsEval& e) {
   e.dir = dir;
   e.basis = model_basis(dir);
@@ -148,18 +154,16 @@ std::unique_ptr<RelightModel> load_eval_model(const std::string& dir, MapsEval& 
   } else {
     model = load_model(dir);
   }
-  e.meta = model->meta;
-  e.kind = fs::exists(path_join(dir, "pack.json")) ? "pack" : "fit";
-  if (e.kind == "pack") e.format = e.meta.value("format", std::string("?"));
-  e.bytes = model_bytes(dir, e.meta);
-  e.name = model_label(e.meta);
-  if (e.basis == "sh") {
-    e.k = e.meta.value("k", 0);
-  } else {
-    e.method = e.basis;
-    e.clusters = e.meta.value("clusters", 0);
-    e.terms = e.meta.value("terms", 0);
-  }
+  model->info = read_model_info(dir);
+  e.info = model->info;
+  e.kind = e.info.is_pack() ? "pack" : "fit";
+  e.format = e.info.format();
+  e.bytes = e.info.bytes(dir);
+  e.name = e.info.label();
+  e.k = e.info.k();
+  e.clusters = e.info.clusters();
+  e.terms = e.info.terms();
+  if (e.basis != "sh") e.method = e.basis;
   return model;
 }
 
@@ -175,84 +179,104 @@ std::vector<Image> relight_heldout(const RelightModel& model, const HeldoutSet& 
   return out;
 }
 
-MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_seconds,
-                       std::vector<Image>* keep_relit) {
-  MapsEval e;
-  const std::unique_ptr<RelightModel> model = load_eval_model(dir, e);
-  const RelightModel& m = *model;
-  if (h.lights.empty() && h.envs.empty()) return e;
-  if (m.width != h.width || m.height != h.height)
-    throw_input(dir, "model {}x{}, held-out truth {}x{}", m.width, m.height, h.width, h.height);
+namespace {
 
-  RelightAccum acc(m.width, m.height);
-  const size_t ntiles = size_t(h.tiles_x()) * h.tiles_y();
-  std::vector<double> tile_nmse(ntiles, 0.0), tile_srgb(ntiles, 0.0), tile_se(ntiles, 0.0),
-      tile_t2(ntiles, 0.0), tile_ss(ntiles, 0.0);
-  std::vector<size_t> tile_cnt(ntiles, 0);
-  double s_psnr = 0, s_ssim = 0, s_rmse = 0, s_ppsnr = 0, s_srgb = 0, s_rel = 0;
+// Sums over the directional held-out lights (per tile: pixels × lights), averaged by
+// finish_means.
+struct LightSums {
+  std::vector<double> nmse, srgb, se, t2, ss;
+  std::vector<size_t> cnt;
+  double psnr = 0, ssim = 0, rmse = 0, srgb_psnr = 0, rel = 0, point_psnr = 0;
   int n_dir = 0, n_pt = 0;
+  explicit LightSums(size_t ntiles)
+      : nmse(ntiles, 0.0),
+        srgb(ntiles, 0.0),
+        se(ntiles, 0.0),
+        t2(ntiles, 0.0),
+        ss(ntiles, 0.0),
+        cnt(ntiles, 0) {}
+};
+
+// Adds one directional light's comparison and its per-tile errors.
+void add_directional_score(const CompareStats& s, const TileErrors& te, LightSums& a, MapsEval& e) {
+  ++a.n_dir;
+  a.psnr += s.psnr;
+  a.ssim += s.ssim;
+  a.rmse += s.rmse;
+  // sRGB PSNR is +inf for a relit image identical (after encoding) to the truth; the mean
+  // is then +inf too, which meets any budget, as it should.
+  a.srgb_psnr += s.srgb_psnr;
+  a.rel += s.rel_rmse;
+  e.min_value = std::min(e.min_value, s.min_value);
+  const double inv_peak2 = 1.0 / (s.peak * s.peak);
+  for (size_t t = 0; t < a.cnt.size(); ++t) {
+    a.nmse[t] += te.se[t] * inv_peak2 / 3.0;
+    a.srgb[t] += te.srgb_se[t] / 3.0;
+    a.se[t] += te.se[t];
+    a.t2[t] += te.truth2[t];
+    a.ss[t] += te.ssim[t];
+    a.cnt[t] += te.pixels[t];
+  }
+}
+
+// The held-out lights' comparisons into e.lights and the sums; black truths are counted, not
+// scored (PSNR undefined).
+LightSums score_lights(std::vector<Image>& images, const HeldoutSet& h, const std::string& dir,
+                       MapsEval& e, std::vector<Image>* keep_relit) {
+  LightSums a(size_t(h.tiles_x()) * h.tiles_y());
   e.min_value = std::numeric_limits<double>::infinity();
-  std::vector<Image> images = relight_heldout(m, h);
   for (size_t i = 0; i < h.lights.size(); ++i) {
     Image& relit = images[i];
     CompareStats s = compare_images(relit, h.truth[i], h.mask, dir);
     e.lights.push_back(s);
-    if (h.lights[i].directional() && !(s.peak > 0)) {
-      ++e.black_lights;  // black truth: PSNR undefined, left out of the means
-    } else if (h.lights[i].directional()) {
-      ++n_dir;
-      s_psnr += s.psnr;
-      s_ssim += s.ssim;
-      s_rmse += s.rmse;
-      // sRGB PSNR is +inf for a relit image identical (after encoding) to the truth; the mean
-      // is then +inf too, which meets any budget, as it should.
-      s_srgb += s.srgb_psnr;
-      s_rel += s.rel_rmse;
-      e.min_value = std::min(e.min_value, s.min_value);
-      const TileErrors te = tile_errors(relit, h.truth[i], h.mask, h.tile_w, h.tile_h, dir);
-      const double inv_peak2 = 1.0 / (s.peak * s.peak);
-      for (size_t t = 0; t < ntiles; ++t) {
-        tile_nmse[t] += te.se[t] * inv_peak2 / 3.0;
-        tile_srgb[t] += te.srgb_se[t] / 3.0;
-        tile_se[t] += te.se[t];
-        tile_t2[t] += te.truth2[t];
-        tile_ss[t] += te.ssim[t];
-        tile_cnt[t] += te.pixels[t];
-      }
-    } else if (s.peak > 0) {
-      ++n_pt;
-      s_ppsnr += s.psnr;
-    } else {
+    if (!(s.peak > 0)) {
       ++e.black_lights;
+    } else if (h.lights[i].directional()) {
+      add_directional_score(s, tile_errors(relit, h.truth[i], h.mask, h.tile_w, h.tile_h, dir), a,
+                            e);
+    } else {
+      ++a.n_pt;
+      a.point_psnr += s.psnr;
     }
     if (keep_relit) keep_relit->push_back(std::move(relit));
   }
-  if (n_dir) {
-    e.psnr_dir = s_psnr / n_dir;
-    e.ssim_dir = s_ssim / n_dir;
-    e.rmse_dir = s_rmse / n_dir;
-    e.srgb_psnr_dir = s_srgb / n_dir;
-    e.rel_rmse_dir = s_rel / n_dir;
+  return a;
+}
+
+// The means over directional lights and per tile (tile counts are pixels × lights: the mean
+// over both), and over point lights.
+void finish_means(const LightSums& a, MapsEval& e) {
+  if (a.n_dir) {
+    e.psnr_dir = a.psnr / a.n_dir;
+    e.ssim_dir = a.ssim / a.n_dir;
+    e.rmse_dir = a.rmse / a.n_dir;
+    e.srgb_psnr_dir = a.srgb_psnr / a.n_dir;
+    e.rel_rmse_dir = a.rel / a.n_dir;
+    const size_t ntiles = a.cnt.size();
     e.tile_nmse.resize(ntiles);
     e.tile_srgb_mse.resize(ntiles);
     e.tile_rel_rmse.resize(ntiles);
     e.tile_ssim.resize(ntiles);
     for (size_t t = 0; t < ntiles; ++t) {
-      // tile_cnt counts pixels × lights: the mean over both.
-      const double n = double(tile_cnt[t]);
-      e.tile_nmse[t] = tile_cnt[t] ? tile_nmse[t] / n : kNaN;
-      e.tile_srgb_mse[t] = tile_cnt[t] ? tile_srgb[t] / n : kNaN;
-      e.tile_rel_rmse[t] = !tile_cnt[t]     ? kNaN
-                           : tile_t2[t] > 0 ? std::sqrt(tile_se[t] / tile_t2[t])
-                           : tile_se[t] > 0 ? INFINITY
-                                            : 0.0;  // metrics.hpp: 0/0 → 0, x/0 → inf
-      e.tile_ssim[t] = tile_cnt[t] ? tile_ss[t] / n : kNaN;
+      const double n = double(a.cnt[t]);
+      e.tile_nmse[t] = a.cnt[t] ? a.nmse[t] / n : kNaN;
+      e.tile_srgb_mse[t] = a.cnt[t] ? a.srgb[t] / n : kNaN;
+      e.tile_rel_rmse[t] = !a.cnt[t]     ? kNaN
+                           : a.t2[t] > 0 ? std::sqrt(a.se[t] / a.t2[t])
+                           : a.se[t] > 0 ? INFINITY
+                                         : 0.0;  // metrics.hpp: 0/0 → 0, x/0 → inf
+      e.tile_ssim[t] = a.cnt[t] ? a.ss[t] / n : kNaN;
     }
   } else {
     e.min_value = kNaN;
   }
-  if (n_pt) e.psnr_point = s_ppsnr / n_pt;
-  // Environment and sky truths: relit from their radiance images (as pano-relight --compare).
+  if (a.n_pt) e.psnr_point = a.point_psnr / a.n_pt;
+}
+
+// Environment and sky truths: relit from their radiance images (as pano-relight --compare).
+void score_environments(const RelightModel& m, const HeldoutSet& h, const std::string& dir,
+                        MapsEval& e) {
+  RelightAccum acc(m.width, m.height);
   double s_esrgb = 0, s_erel = 0;
   for (const HeldoutEnvTruth& et : h.envs) {
     acc.clear();
@@ -267,22 +291,42 @@ MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_s
     e.srgb_psnr_env = s_esrgb / double(h.envs.size());
     e.rel_rmse_env = s_erel / double(h.envs.size());
   }
+}
 
-  // Relight speed: one directional light over the whole panorama, through the model's own
-  // add_directional (every basis timed the same way, from the model as loaded).
+// Relight speed: one directional light over the whole panorama, through the model's own
+// add_directional (every basis timed the same way, from the model as loaded); at least 3
+// frames and `seconds`.
+double directional_fps(const RelightModel& m, double seconds) {
+  RelightAccum acc(m.width, m.height);
   Light probe;
   probe.direction = glm::normalize(glm::dvec3(0.3, 0.8, 0.5));
   using clk = std::chrono::steady_clock;
   int frames = 0;
   const auto t0 = clk::now();
   double secs = 0;
-  while (frames < 3 || secs < fps_seconds) {
+  while (frames < 3 || secs < seconds) {
     acc.clear();
     m.add_directional(probe, acc);
     ++frames;
     secs = std::chrono::duration<double>(clk::now() - t0).count();
   }
-  e.fps = frames / secs;
+  return frames / secs;
+}
+
+}  // namespace
+
+MapsEval evaluate_maps(const std::string& dir, const HeldoutSet& h, double fps_seconds,
+                       std::vector<Image>* keep_relit) {
+  MapsEval e;
+  const std::unique_ptr<RelightModel> model = load_eval_model(dir, e);
+  const RelightModel& m = *model;
+  if (h.lights.empty() && h.envs.empty()) return e;
+  if (m.width != h.width || m.height != h.height)
+    throw_input(dir, "model {}x{}, held-out truth {}x{}", m.width, m.height, h.width, h.height);
+  std::vector<Image> images = relight_heldout(m, h);
+  finish_means(score_lights(images, h, dir, e, keep_relit), e);
+  score_environments(m, h, dir, e);
+  e.fps = directional_fps(m, fps_seconds);
   return e;
 }
 

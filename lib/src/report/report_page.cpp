@@ -103,14 +103,14 @@ std::string summary_box(const OutData& d, const ReportOptions& opt) {
 // the same maps (they must agree: same formulas).
 double cross_check(const OutData& d) {
   const int m = d.main_pack >= 0 ? d.main_pack : d.main_fit;
-  if (m < 0 || d.compare.is_null() || !d.compare.contains("lights")) return kNaN;
+  if (m < 0 || !d.compare) return kNaN;
   const MapsEval& e = d.evals[m];
   double mx = 0;
-  const json& L = d.compare["lights"];
+  const std::vector<CompareEntry>& L = d.compare->lights;
   if (L.size() != e.lights.size()) return INFINITY;
   for (size_t i = 0; i < L.size(); ++i) {
-    if (!L[i].contains("psnr_linear") || !L[i]["psnr_linear"].is_number()) continue;
-    mx = std::max(mx, std::abs(L[i]["psnr_linear"].get<double>() - e.lights[i].psnr));
+    if (!std::isfinite(L[i].stats.psnr)) continue;  // identical images: no PSNR
+    mx = std::max(mx, std::abs(L[i].stats.psnr - e.lights[i].psnr));
   }
   return mx;
 }
@@ -191,7 +191,7 @@ nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
           "<p class=\"small\">Cross-check: this report's held-out PSNRs differ "
           "from pano-relight's relight/compare.json by at most {:.2g} dB.</p>\n",
           xc);
-    else if (!d.compare.is_null())
+    else if (d.compare)
       c.h += "<p class=\"nodata\">relight/compare.json does not match this report's lights.</p>";
     for (const std::string& n : d.notes) c.h += "<p class=\"nodata\">" + html_escape(n) + "</p>\n";
     sj["notes"] = d.notes;

@@ -94,7 +94,7 @@ void section_grid(ReportCtx& c, const OutData& d, json& sj) {
   Series pts;
   pts.title = "grids";
   auto add = [&](const MapsEval& e, const std::string& spec, const std::string& where) {
-    const json cond = e.meta.value("condition_number", json(nullptr));
+    const json cond = num_or_null(sh_condition(e, false));
     rows += fmt::format(
         "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
         "<td>{}</td><td>{}</td></tr>\n",
@@ -300,8 +300,8 @@ json hemisphere_grids(ReportCtx& c, const OutData& d) {
     for (const MapsEval& f : g.fits) {
       std::string norms;
       for (double v : f.band_rms) norms += fmt::format("{:.3g} ", v);
-      const json cond = f.meta.value("condition_number", json(nullptr));
-      const json fcond = f.meta.value("fit_condition_number", json(nullptr));
+      const json cond = num_or_null(sh_condition(f, false));
+      const json fcond = num_or_null(sh_condition(f, true));
       hrows += fmt::format(
           "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
           "<td>{}</td><td>{}</td></tr>\n",
@@ -356,9 +356,8 @@ json quantisation_table(ReportCtx& c, const OutData& d) {
   for (const MapsEval& e : d.evals) {
     if (e.kind != "pack") continue;
     const double fpsnr = float_fit_psnr(d, e);
-    const json qe = e.meta.contains("quantisation")
-                        ? e.meta["quantisation"].value("rms_error", json(nullptr))
-                        : json(nullptr);
+    const json qe = num_or_null(
+        e.info.pack && e.info.pack->quantisation ? e.info.pack->quantisation->rms_error : kNaN);
     qrows += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
                          html_escape(e.format), html_escape(e.name),
                          qe.is_number() ? fmt::format("{:.3g}", qe.get<double>()) : "–",

@@ -5,8 +5,11 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace pano {
 
@@ -41,5 +44,16 @@ const json& require(const json& j, const char* key, const std::string& file);
 double require_number(const json& j, const char* key, const std::string& file);
 int require_int(const json& j, const char* key, const std::string& file);
 std::string require_string(const json& j, const char* key, const std::string& file);
+
+// Optional fields of a sidecar: absent or null → nullopt (or empty); present with another
+// type → Error BadInput "'<key>' is not a <type>" naming `file`.
+const json* optional_field(const json& j, const char* key);  // nullptr when absent or null
+std::optional<double> optional_number(const json& j, const char* key, const std::string& file);
+std::optional<std::string> optional_string(const json& j, const char* key, const std::string& file);
+std::optional<uint64_t> optional_count(const json& j, const char* key, const std::string& file);
+bool optional_bool(const json& j, const char* key, const std::string& file);  // absent: false
+std::vector<double> optional_numbers(const json& j, const char* key, const std::string& file);
+const json& optional_object(const json& j, const char* key,
+                            const std::string& file);  // {} if absent
 
 }  // namespace pano

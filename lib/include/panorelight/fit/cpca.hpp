@@ -61,9 +61,11 @@
 #include <string>
 #include <vector>
 
+#include "panorelight/fit/fit_info.hpp"
 #include "panorelight/math/envmap.hpp"
 #include "panorelight/math/lightgrid.hpp"
 #include "panorelight/math/panorama.hpp"
+#include "panorelight/pack/pack_info.hpp"
 
 namespace pano {
 
@@ -102,7 +104,7 @@ struct CpcaModel {
   std::vector<float> basis;
   std::vector<float> emissive;    // W·H·3, zero when absent
   std::string bake_hash, source;  // source: "fit" or "pack:<format>"
-  nlohmann::ordered_json meta;    // fit.json or pack.json
+  float colour_scale = 1.0f;      // a u8/u16 pack's colour scale (pack.json), 1 otherwise
   size_t npixels() const { return size_t(width) * size_t(height); }
   int functions() const { return terms + 1; }
   const float* function_row(uint32_t c, size_t light) const {
@@ -115,10 +117,10 @@ std::vector<std::string> cpca_channels(int terms);
 
 // The fit: reads OUT/tiles, writes OUT/fit (cpca.exr, bases.exr, fit.json last, emissive.exr
 // and points.exr copied from the bake). Throws Error Usage for bad options, BadInput for a
-// grid it cannot hold (gauss, fibonacci) or too few pixels. Returns fit.json.
-nlohmann::ordered_json fit_cpca(const std::string& tiles_dir, const std::string& out_dir,
-                                const CpcaOptions& opt, const std::string& tool,
-                                Progress* progress = nullptr);
+// grid it cannot hold (gauss, fibonacci) or too few pixels. Returns fit.json's contents,
+// with the run time.
+FitInfo fit_cpca(const std::string& tiles_dir, const std::string& out_dir, const CpcaOptions& opt,
+                 const std::string& tool, Progress* progress = nullptr);
 
 // The streamed fit of a bake folder with no tile store (pano-fit BAKE --basis cpca; dense
 // grids, whose tile store would be gigabytes): the bake is replayed (bake_replay.hpp) and
@@ -137,9 +139,9 @@ nlohmann::ordered_json fit_cpca(const std::string& tiles_dir, const std::string&
 // half and float responses (P·N_c·14 bytes) + C·r·N·4 + the bake's GI operators. fit.json
 // records "source": "stream", the bake folder and the cluster grid. Throws like fit_cpca, and
 // BadInput naming the manifest when the bake cannot be replayed (bake_replay.hpp).
-nlohmann::ordered_json fit_cpca_stream(const std::string& bake_dir, const std::string& out_dir,
-                                       const CpcaOptions& opt, const std::string& tool,
-                                       Progress* progress = nullptr);
+FitInfo fit_cpca_stream(const std::string& bake_dir, const std::string& out_dir,
+                        const CpcaOptions& opt, const std::string& tool,
+                        Progress* progress = nullptr);
 
 // An environment's weights for a CPCA model: E[(c·(t+1) + j)·3 + ch] = (intensity/π)
 // Σ_l e_l,ch B_{c,j}(L_l), e the environment splatted onto the grid lights by the
@@ -155,8 +157,8 @@ CpcaModel load_cpca_fit(const std::string& fit_dir);
 CpcaModel load_cpca_pack(const std::string& pack_dir);
 
 // Packs a cpca fit into OUT/pack (format "u8", "u16" or "half"; PNG zlib `png_level`).
-// Returns pack.json (also written last).
-nlohmann::ordered_json pack_cpca(const std::string& fit_dir, const std::string& out_dir,
-                                 const std::string& format, int png_level, const std::string& tool);
+// Returns what it wrote to pack.json (written last).
+PackInfo pack_cpca(const std::string& fit_dir, const std::string& out_dir,
+                   const std::string& format, int png_level, const std::string& tool);
 
 }  // namespace pano

@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "panorelight/fit/fit_info.hpp"
 #include "panorelight/math/lightgrid.hpp"
 
 namespace pano {
@@ -62,6 +63,9 @@ void parse_fit_method(const std::string& s, FitOptions& o);
 void parse_window(const std::string& s, FitOptions& o);
 std::string fit_method_name(const FitOptions& o);  // "lsq", "ridge:0.01"
 std::string window_name(const FitOptions& o);
+// The options that reproduce an SH fit's projection from its fit.json (k, method, λ, window).
+// Throws Error BadInput naming fit.json for a method or window this fit does not know.
+FitOptions sh_fit_options(const FitInfo& fit);
 double window_weight(ShWindow w, double lambda, int l, int band);
 
 // The projection for one grid and set of options.
@@ -110,11 +114,11 @@ void residual_sums(const ShProjection& P, const uint16_t* half, size_t npix, con
 
 // The whole fit: reads OUT/tiles, writes OUT/fit (shmaps.exr, emissive.exr and points.exr
 // copied from the bake recorded in tiles.json, fit.json). `warn` receives warnings
-// (ill-conditioned grid, quadrature on a hemisphere). Returns fit.json's contents.
-nlohmann::ordered_json fit_tile_store(const std::string& tiles_dir, const std::string& out_dir,
-                                      FitOptions opt, const std::string& tool,
-                                      const std::function<void(const std::string&)>& warn,
-                                      Progress* progress = nullptr);
+// (ill-conditioned grid, quadrature on a hemisphere). Returns fit.json's contents, with the
+// run time.
+FitInfo fit_tile_store(const std::string& tiles_dir, const std::string& out_dir, FitOptions opt,
+                       const std::string& tool, const std::function<void(const std::string&)>& warn,
+                       Progress* progress = nullptr);
 
 // Condition number above which a grid is reported as ill-conditioned (warning).
 constexpr double kIllConditioned = 1e3;

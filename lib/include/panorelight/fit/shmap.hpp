@@ -19,8 +19,7 @@ struct ShMaps {
   std::vector<float> coeffs;
   std::vector<float> emissive;  // W·H·3, zero when absent
   PanoramaSpec pano;
-  nlohmann::ordered_json meta;  // fit.json or pack.json
-  std::string source;           // "fit" or "pack:<format>"
+  std::string source;  // "fit" or "pack:<format>"
   std::string bake_hash;
   const float* pixel(size_t p) const { return &coeffs[p * size_t(k) * 3]; }
 };

@@ -47,6 +47,7 @@
 #include <vector>
 
 #include "panorelight/fit/shmap.hpp"
+#include "panorelight/pack/pack_info.hpp"
 
 namespace pano {
 
@@ -94,9 +95,9 @@ std::vector<uint16_t> read_png_raw(const std::string& path, int w, int h, int nc
 // against the EXR's pano:bake_hash, sizes). Throws Error BadInput / IO.
 ShMaps read_fit_for_pack(const std::string& fit_dir);
 
-// Packs OUT/fit into OUT/pack. Returns pack.json (also written). Throws Error.
-nlohmann::ordered_json pack_shmaps(const std::string& fit_dir, const std::string& out_dir,
-                                   const PackOptions& opt, const std::string& tool);
+// Packs OUT/fit into OUT/pack. Returns what it wrote to pack.json (written last). Throws Error.
+PackInfo pack_shmaps(const std::string& fit_dir, const std::string& out_dir, const PackOptions& opt,
+                     const std::string& tool);
 
 // The pack branch of load_shmaps(): reads OUT/pack with pack.json, dequantising exactly as
 // above (the values an engine reconstructs); checks files' sizes, channels and hashes.

@@ -19,6 +19,7 @@
 #include "panorelight/math/envmap.hpp"
 #include "panorelight/math/lights.hpp"
 #include "panorelight/math/panorama.hpp"
+#include "panorelight/relight/model_info.hpp"
 #include "panorelight/relight/relight.hpp"
 
 namespace pano {
@@ -45,8 +46,8 @@ class RelightModel {
   PanoramaSpec pano;
   std::vector<float> emissive;  // W·H·3
   std::string bake_hash;
-  std::string source;           // "fit" or "pack:<format>"
-  nlohmann::ordered_json meta;  // fit.json or pack.json
+  std::string source;  // "fit" or "pack:<format>"
+  ModelInfo info;      // its fit.json or pack.json (load_model; empty for in-memory models)
 };
 
 // The basis recorded in OUT/pack/pack.json or OUT/fit/fit.json ("sh" when it names none, or

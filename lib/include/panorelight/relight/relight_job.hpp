@@ -47,6 +47,17 @@ struct RelightResult {
   nlohmann::ordered_json summary;  // relight.json's content
 };
 
+// relight/relight.json as pano-glview --verify reads it: which models made the images.
+// Written by run_relight (RelightResult::summary: provenance, conventions, params, inputs,
+// bake_hash, outputs, compare).
+struct RelightInfo {
+  std::string bake_hash, basis;
+  std::string point_model;  // "nearfield" (pointlight.hpp) or "seed" (the tile at L = S − P)
+  nlohmann::ordered_json params = nlohmann::ordered_json::object();
+};
+// Reads DIR/relight.json. Throws Error IO when missing, BadInput when malformed.
+RelightInfo read_relight_info(const std::string& dir);
+
 // Runs the job. Throws Error: Usage (nothing to relight, --sum with --compare), BadInput
 // (mismatched sizes or lights, bad files), IO, Verify (--max-rmse exceeded, after every
 // output including compare.json is written).

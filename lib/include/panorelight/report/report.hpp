@@ -2,12 +2,13 @@
 //
 // Reads what exists under each OUT (DESIGN.md "Files between stages"): bake/manifest.json,
 // bake/heldout/ (ground truth), tiles/, fit/, pack/, relight/compare.json, verify/verify.json
-// and the sweep folders Makefile.assets writes:
-//   OUT/sweep/fit-<method>-k<K>/      fits of the main tiles ("ridge:0.01" written "ridge-0.01")
-//   OUT/sweep/pack-<fmt>-k<K>/        packs of those fits
-//   OUT/sweep/grid-<spec>/bake|tiles|fit-*|pack-*/   other light grids (same scene and eye;
-//                                     a dense grid: bake without ref/ or tiles/, fit-cpca-*,
-//                                     pack-*: make -f Makefile.assets dense)
+// and the subfolders of OUT/sweep, each known by its sidecar (in name order):
+//   a fit.json: a fit of the main tiles; a pack.json: a pack (of a sweep fit);
+//   a bake/manifest.json: another light grid of the same scene and eye, with its own bake,
+//   tiles/ (or, a dense grid, none: its floor replays the bake) and fit and pack subfolders
+//   (again known by fit.json / pack.json).
+// Makefile.assets names them fit-<method>-k<K>, pack-<fmt>-k<K>, grid-<spec>; the report reads
+// no name.
 // Every model folder found (OUT/fit, OUT/pack, each sweep fit and pack, of any basis: SH maps,
 // CPCA; model.hpp) is evaluated here through the library, against the bake's held-out truth,
 // exactly as pano-relight --compare does: the model's own add_directional / add_point /

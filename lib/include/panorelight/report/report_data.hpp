@@ -8,12 +8,14 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "panorelight/io/image.hpp"
 #include "panorelight/math/envmap.hpp"
 #include "panorelight/math/lights.hpp"
+#include "panorelight/relight/compare_info.hpp"
 #include "panorelight/relight/metrics.hpp"
 #include "panorelight/relight/model.hpp"
 #include "panorelight/relight/pointlight.hpp"
@@ -64,15 +66,15 @@ HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_fil
 // One model folder (any basis) evaluated against held-out truth.
 struct MapsEval {
   std::string dir, label;    // label: path relative to its OUT
-  std::string name;          // model_label (model_util.hpp): "sh k=16 u8", "cpca 1024x2 u8"
-  std::string basis = "sh";  // fit.json / pack.json "basis"
+  std::string name;          // ModelInfo::label (model_info.hpp): "sh k=16 u8", "cpca 1024x2 u8"
+  std::string basis = "sh";  // ModelInfo::basis
   std::string kind;          // "fit" | "pack"
   std::string scope;         // "main" | "sweep" | "grid" (OUT/sweep/grid-*/fit-* and pack-*)
   std::string method, format = "float", grid;  // method: the SH fit method ("cpca" for CPCA)
   int k = 0;                                   // SH coefficients (0 for other bases)
   int clusters = 0, terms = 0;                 // CPCA
   size_t grid_lights = 0;
-  uint64_t bytes = 0;  // the model's files on disk (model_bytes: pack size_on_disk; fit files)
+  uint64_t bytes = 0;  // the model's files on disk (ModelInfo::bytes: pack size_on_disk; fit files)
   double fps = kNaN;   // CPU directional relight frames/s (RelightModel::add_directional)
   std::vector<CompareStats> lights;
   double psnr_dir = kNaN, ssim_dir = kNaN, rmse_dir = kNaN, psnr_point = kNaN, min_value = kNaN;
@@ -85,8 +87,12 @@ struct MapsEval {
   std::vector<double> tile_rel_rmse;  // per tile: sqrt(Σ se / Σ truth²) over lights, pixels
   std::vector<double> tile_ssim;      // per tile: mean of the SSIM maps over lights, pixels
   std::vector<double> band_rms;       // SH: RMS of the coefficients of each band l (pixels, RGB)
-  nlohmann::ordered_json meta;        // fit.json or pack.json
+  ModelInfo info;                     // its fit.json or pack.json
 };
+
+// An SH fit's condition number of G (of G + λI when `with_lambda`), from its fit.json; NaN for
+// packs, other bases, and when not finite.
+double sh_condition(const MapsEval& e, bool with_lambda);
 
 // Loads `dir` (load_model, any basis), relights every held-out light and environment truth
 // through the model's methods, compares (metrics.hpp: compare_images, tile_errors), times the
@@ -111,7 +117,7 @@ struct DirectionErrors {
   std::vector<glm::dvec3> dirs;
   std::vector<double> rms_tile, rms_residual, rms_loo;  // per grid light, over pixels and RGB
 };
-DirectionErrors direction_errors(const std::string& tiles_dir, const nlohmann::ordered_json& fit);
+DirectionErrors direction_errors(const std::string& tiles_dir, const FitInfo& fit);
 
 // One gnuplot chart: `script` (plot commands; data as inline datablocks) is written to
 // charts/<name>.gp and run with terminal svg size w,h; output charts/<name>.svg, atomic.
@@ -128,7 +134,8 @@ struct GridEval {
 struct OutData {
   std::string out, scene, grid, mapping;
   int width = 0, height = 0;
-  nlohmann::ordered_json manifest, compare, verify;  // null when absent
+  nlohmann::ordered_json manifest, verify;  // null when absent
+  std::optional<CompareInfo> compare;       // relight/compare.json, when present
   HeldoutSet heldout;
   // Main fit, main pack, sweep fits and packs, then the swept grids' packs (scope "grid", on
   // their grid, against their bake's truth; the swept grids' fits are in `grids`).

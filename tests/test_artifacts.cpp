@@ -1,0 +1,368 @@
+// The sidecars as structs (fit_info.hpp, pack_info.hpp, model_info.hpp, ycube.hpp,
+// compare_info.hpp): each reads back what it writes, key for key and byte for byte; the
+// minimal hand-made files the seed's readers accepted still read; a missing or mistyped field
+// is Error BadInput naming the file.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/fit/fit_info.hpp"
+#include "panorelight/pack/pack_info.hpp"
+#include "panorelight/pack/ycube.hpp"
+#include "panorelight/relight/compare_info.hpp"
+#include "panorelight/relight/model_info.hpp"
+#include "testutil.hpp"
+
+namespace fs = std::filesystem;
+using namespace pano;
+
+namespace {
+
+FitInfo sh_fit() {
+  FitInfo f;
+  f.tool = "test";
+  f.k = 9;
+  f.sh.band = 2;
+  f.sh.method = "ridge";
+  f.sh.lambda = 0.01;
+  f.sh.window = "hanning";
+  f.sh.band_weights = {1.0, 0.75, 0.25};
+  f.sh.condition_number = 12.5;
+  f.sh.fit_condition_number = std::numeric_limits<double>::infinity();  // written as null
+  f.sh.gram_min = 0.1;
+  f.sh.gram_max = 1.2;
+  f.sh.ill_conditioned = true;
+  f.sh.coefficient_rms = {0.5, 0.25, 0.125, 0, 0, 0, 0, 0, 0};
+  f.sh.tile_rms = 0.3;
+  f.sh.residual_rms = 0.1;
+  f.sh.residual_rms_relative = 1.0 / 3.0;
+  f.sh.loo_rms = 0.2;  // loo_rms_relative left undefined: null
+  f.grid = FitGridInfo{"hemi-latlong:8x32", 256, true, 3, 6.28};
+  f.bake_hash = "b0b0b0b0b0b0b0b0";
+  f.scene_hash = "5c5c5c5c5c5c5c5c";
+  f.tiles_hash = "7171717171717171";
+  f.mapping = Mapping::Cylindrical;
+  f.width = 64;
+  f.height = 16;
+  f.eye = {0.5, 1.5, -2};
+  f.params = {{"k", 9}, {"method", "ridge:0.01"}};
+  f.files = {{"shmaps", "shmaps.exr"}, {"emissive", "emissive.exr"}, {"points", "points.exr"}};
+  return f;
+}
+
+FitInfo cpca_fit(bool stream) {
+  FitInfo f;
+  f.basis = "cpca";
+  f.tool = "test";
+  f.clusters = 16;
+  f.terms = 3;
+  f.grid = FitGridInfo{"latlong:8x16", 128, false, 0, 0.0, 8, 16};
+  f.cpca.active_pixels = 1000;
+  f.cpca.cluster_min = 10;
+  f.cpca.cluster_max = 200;
+  f.cpca.tile_rms = 0.4;
+  f.cpca.colour_residual_relative = 0.05;
+  f.cpca.basis_residual_relative = 0.2;
+  f.cpca.residual_rms_relative = 0.21;
+  if (stream) {
+    f.cpca.stream_cluster_grid = "latlong:4x8";
+    f.cpca.stream_rule = "test";
+  } else {
+    f.tiles_hash = "7171717171717171";
+  }
+  f.bake_hash = "b0b0b0b0b0b0b0b0";
+  f.mapping = Mapping::Equirect;
+  f.width = 32;
+  f.height = 16;
+  f.files = {{"pixels", "cpca.exr"},
+             {"bases", "bases.exr"},
+             {"emissive", "emissive.exr"},
+             {"points", "points.exr"}};
+  return f;
+}
+
+template <class F>
+void expect_bad_input(F&& f, const std::string& file, const std::string& what) {
+  try {
+    f();
+    ADD_FAILURE() << "no error, expected: " << what;
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), Exit::BadInput) << e.what();
+    EXPECT_NE(e.file().find(file), std::string::npos) << e.file() << ": " << e.what();
+    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+
+TEST(FitInfo, ShRoundTripsKeyForKey) {
+  const json j = fit_info_to_json(sh_fit());
+  // The fits' key order (fit.json is the same bytes as before the struct existed).
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : j.items()) keys.push_back(k);
+  const std::vector<std::string> want = {"format",
+                                         "provenance",
+                                         "k",
+                                         "band",
+                                         "method",
+                                         "lambda",
+                                         "window",
+                                         "grid",
+                                         "condition_number",
+                                         "gram_eigenvalues",
+                                         "fit_condition_number",
+                                         "ill_conditioned",
+                                         "coefficient_rms",
+                                         "tile_rms",
+                                         "residual_rms",
+                                         "residual_rms_relative",
+                                         "loo_rms",
+                                         "loo_rms_relative",
+                                         "residual_definition",
+                                         "bake_hash",
+                                         "scene_hash",
+                                         "tiles_hash",
+                                         "mapping",
+                                         "size",
+                                         "eye",
+                                         "params",
+                                         "files",
+                                         "conventions"};
+  EXPECT_EQ(keys, want);
+  EXPECT_TRUE(j["fit_condition_number"].is_null());
+  EXPECT_TRUE(j["loo_rms_relative"].is_null());
+  const FitInfo back = fit_info_from_json(j, "fit.json");
+  EXPECT_EQ(fit_info_to_json(back).dump(), j.dump());
+  EXPECT_EQ(back.method_spec(), "ridge:0.01");  // one name for the method, from its parts
+  EXPECT_FALSE(back.sh.fit_condition_number.has_value());
+  ASSERT_TRUE(back.sh.loo_rms.has_value());
+  EXPECT_EQ(*back.sh.loo_rms, 0.2);
+  EXPECT_EQ(back.grid->spec, "hemi-latlong:8x32");
+  EXPECT_EQ(back.eye, glm::dvec3(0.5, 1.5, -2));
+}
+
+TEST(FitInfo, CpcaRoundTripsForBothSources) {
+  for (bool stream : {false, true}) {
+    const json j = fit_info_to_json(cpca_fit(stream));
+    EXPECT_EQ(j.contains("tiles_hash"), !stream);
+    EXPECT_EQ(j.value("source", ""), stream ? "stream" : "");
+    EXPECT_TRUE(j["conventions"].contains("cpca"));
+    const FitInfo back = fit_info_from_json(j, "fit.json");
+    EXPECT_EQ(fit_info_to_json(back).dump(), j.dump()) << stream;
+    EXPECT_EQ(back.method_spec(), "cpca");
+    EXPECT_EQ(back.residual_rms_relative().value_or(-1), 0.21);
+  }
+}
+
+TEST(FitInfo, WrittenFileReadsBack) {
+  const std::string d = test::temp_dir("fitinfo_file");
+  write_fit_info(d, sh_fit());
+  const std::string text = read_file(d + "/fit.json");
+  write_fit_info(d, read_fit_info(d));
+  EXPECT_EQ(read_file(d + "/fit.json"), text);
+}
+
+TEST(FitInfo, TheSeedsMinimalFileReads) {
+  // What hand-made SH fits (and the seed's) hold: the identity alone.
+  const json j = {{"k", 16}, {"bake_hash", "b"}, {"mapping", "equirect"}, {"size", {8, 4}}};
+  const FitInfo f = fit_info_from_json(j, "fit.json");
+  EXPECT_EQ(f.basis, "sh");
+  EXPECT_EQ(f.k, 16);
+  EXPECT_EQ(f.width, 8);
+  EXPECT_EQ(f.height, 4);
+  EXPECT_FALSE(f.grid.has_value());
+  EXPECT_EQ(f.method_spec(), "lsq");
+}
+
+TEST(FitInfo, BadFieldsNameTheFile) {
+  const json ok = {{"k", 16}, {"bake_hash", "b"}, {"mapping", "equirect"}, {"size", {8, 4}}};
+  auto with = [&](const char* key, json v) {
+    json j = ok;
+    if (v.is_discarded())
+      j.erase(key);
+    else
+      j[key] = v;
+    return j;
+  };
+  const json gone = json(json::value_t::discarded);
+  expect_bad_input([&] { fit_info_from_json(with("bake_hash", gone), "x/fit.json"); }, "x/fit.json",
+                   "bake_hash");
+  expect_bad_input([&] { fit_info_from_json(with("k", 15), "x/fit.json"); }, "x/fit.json",
+                   "k = 15");
+  expect_bad_input([&] { fit_info_from_json(with("size", {8}), "x/fit.json"); }, "x/fit.json",
+                   "'size' is not [W, H]");
+  expect_bad_input([&] { fit_info_from_json(with("tile_rms", "x"), "x/fit.json"); }, "x/fit.json",
+                   "'tile_rms' is not a number");
+  expect_bad_input([&] { fit_info_from_json(with("basis", "wavelet"), "x/fit.json"); },
+                   "x/fit.json", "unknown basis 'wavelet'");
+  expect_bad_input(
+      [&] {
+        fit_info_from_json(with("files", {{"shmaps", 3}}), "x/fit.json");
+      },
+      "x/fit.json", "files.shmaps");
+  json cp = fit_info_to_json(cpca_fit(false));
+  cp.erase("grid");
+  expect_bad_input([&] { fit_info_from_json(cp, "x/fit.json"); }, "x/fit.json", "grid.spec");
+  cp = fit_info_to_json(cpca_fit(false));
+  cp["terms"] = 65;
+  expect_bad_input([&] { fit_info_from_json(cp, "x/fit.json"); }, "x/fit.json",
+                   "terms = 65 out of range");
+}
+
+TEST(PackInfo, ReadsShAndCpcaPacks) {
+  json sh = {{"format", "u8"},
+             {"layout", "rgb"},
+             {"scale_bias", "per-map"},
+             {"k", 1},
+             {"width", 4},
+             {"height", 2},
+             {"mapping", "cylindrical"},
+             {"bake_hash", "b"},
+             {"fit", {{"dir", "out/fit"}, {"fit_json_hash", "h"}}},
+             {"maps", json::array()},
+             {"files", {{{"name", "c00.png"}, {"bytes", 10}, {"hash", "h0"}}}},
+             {"size_on_disk", 10},
+             {"extra_files", {{{"name", "emissive.exr"}, {"bytes", 5}, {"hash", "h1"}}}},
+             {"quantisation", {{"rms_error", 0.1}, {"max_error", 0.2}, {"clamped", 3}}},
+             {"relight", {{"directions", 4}, {"rmse", 0.01}, {"psnr_db", nullptr}}}};
+  for (const char* c : {"R", "G", "B"})
+    sh["maps"].push_back(
+        {{"i", 0}, {"c", c}, {"file", "c00.png"}, {"channel", 0}, {"scale", 2}, {"bias", -1}});
+  const PackInfo p = pack_info_from_json(sh, "pack.json");
+  EXPECT_EQ(p.basis, "sh");
+  EXPECT_EQ(p.k, 1);
+  EXPECT_EQ(p.maps.size(), 3u);
+  EXPECT_EQ(p.maps[1].c, "G");
+  EXPECT_EQ(p.maps[2].bias, -1);
+  EXPECT_EQ(p.size_on_disk, 10u);
+  EXPECT_EQ(p.extra_files, std::vector<std::string>{"emissive.exr"});
+  EXPECT_EQ(p.fit_dir, "out/fit");
+  ASSERT_TRUE(p.quantisation && p.relight);
+  EXPECT_EQ(p.quantisation->clamped, 3u);
+  EXPECT_FALSE(p.relight->psnr_db.has_value());
+
+  const json cp = {{"format", "half"},
+                   {"basis", "cpca"},
+                   {"clusters", 4},
+                   {"terms", 2},
+                   {"grid", {{"spec", "latlong:4x8"}}},
+                   {"size", {4, 2}},
+                   {"mapping", "equirect"},
+                   {"bake_hash", "b"},
+                   {"files", json::array()},
+                   {"size_on_disk", 0},
+                   {"extra_files", {"emissive.exr", "points.exr"}},
+                   {"colour_scale", 2.5}};
+  const PackInfo q = pack_info_from_json(cp, "pack.json");
+  EXPECT_EQ(q.basis, "cpca");
+  EXPECT_EQ(q.grid, "latlong:4x8");
+  EXPECT_EQ(q.extra_files.size(), 2u);
+  EXPECT_EQ(q.colour_scale.value_or(0), 2.5);
+
+  json bad = sh;
+  bad.erase("size_on_disk");
+  expect_bad_input([&] { pack_info_from_json(bad, "y/pack.json"); }, "y/pack.json", "size_on_disk");
+  bad = sh;
+  bad["maps"].erase(0);
+  expect_bad_input([&] { pack_info_from_json(bad, "y/pack.json"); }, "y/pack.json",
+                   "'maps' must list 3 maps");
+  bad = sh;
+  bad["format"] = "u4";
+  expect_bad_input([&] { pack_info_from_json(bad, "y/pack.json"); }, "y/pack.json",
+                   "unknown format 'u4'");
+  bad = cp;
+  bad["clusters"] = 0;
+  expect_bad_input([&] { pack_info_from_json(bad, "y/pack.json"); }, "y/pack.json",
+                   "clusters = 0 out of range");
+}
+
+TEST(ModelInfo, LabelAndBytesFromTheSidecar) {
+  const std::string d = test::temp_dir("modelinfo");
+  FitInfo f = sh_fit();
+  write_fit_info(d, f);
+  std::string blob(1234, 'x');
+  write_file_atomic(d + "/shmaps.exr", blob);
+  ModelInfo m = read_model_info(d);
+  ASSERT_TRUE(m.fit.has_value());
+  EXPECT_FALSE(m.is_pack());
+  EXPECT_EQ(m.label(), "sh k=9 float");
+  EXPECT_EQ(m.bytes(d), 1234u);  // emissive and points are not the model's bytes
+  fs::remove(d + "/shmaps.exr");
+  expect_bad_input([&] { m.bytes(d); }, "shmaps.exr", "listed in fit.json but missing");
+
+  ModelInfo c;
+  c.pack = PackInfo{};
+  c.pack->basis = "cpca";
+  c.pack->format = "u8";
+  c.pack->clusters = 768;
+  c.pack->terms = 2;
+  c.pack->size_on_disk = 99;
+  EXPECT_EQ(c.label(), "cpca 768x2 u8");
+  EXPECT_EQ(c.bytes(d), 99u);
+
+  try {
+    read_model_info(test::temp_dir("modelinfo_empty"));
+    ADD_FAILURE() << "no error for a folder without a sidecar";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), Exit::IO) << e.what();
+  }
+}
+
+TEST(YcubeInfo, WriteReadsBackByteForByte) {
+  for (YcubeFormat fmt : {YcubeFormat::Float, YcubeFormat::U8}) {
+    const std::string d =
+        test::temp_dir(fmt == YcubeFormat::U8 ? "ycubeinfo_u8" : "ycubeinfo_float");
+    YcubeOptions o;
+    o.k = 4;
+    o.size = 4;
+    o.format = fmt;
+    const YcubeInfo w = write_ycube(d, o, "test");
+    const YcubeInfo r = read_ycube_info(d);
+    EXPECT_EQ(r.options.k, 4);
+    EXPECT_EQ(r.maps.size(), 4u);
+    EXPECT_EQ(r.size_on_disk, w.size_on_disk);
+    ASSERT_EQ(r.files.size(), w.files.size());
+    EXPECT_EQ(r.files[3].hash, w.files[3].hash);
+    EXPECT_EQ(r.maps[2].scale, w.maps[2].scale);
+    // Re-serialised, the read struct is the file, byte for byte.
+    const std::string again = test::temp_dir("ycubeinfo_again");
+    write_json_file(again + "/ycube.json", ycube_info_to_json(r));
+    EXPECT_EQ(read_file(again + "/ycube.json"), read_file(d + "/ycube.json"));
+  }
+}
+
+TEST(CompareInfo, RoundTrips) {
+  CompareInfo c;
+  c.tool = "test";
+  c.params = {{"maps", "x"}};
+  c.mask = "all pixels (no points.exr)";
+  c.max_rmse = 0.5;
+  CompareEntry e;
+  e.index = 3;
+  e.truth = "t.exr";
+  e.truth_hash = "h";
+  e.error_map = "error/0003.exr";
+  e.stats.pixels = 10;
+  e.stats.rmse = 0.1;
+  e.stats.rel_rmse = 0.5;
+  e.stats.psnr = 30;
+  e.stats.peak = 2;
+  e.stats.srgb_psnr = 25;
+  c.lights = {e};
+  e.stats.rmse = 0;  // identical: PSNRs written as null, read back as +inf
+  e.stats.psnr = e.stats.srgb_psnr = std::numeric_limits<double>::infinity();
+  c.environments = {e};
+  const json j = compare_info_to_json(c);
+  const CompareInfo back = compare_info_from_json(j, "compare.json");
+  EXPECT_EQ(compare_info_to_json(back).dump(), j.dump());
+  EXPECT_EQ(back.lights[0].stats.psnr, 30);
+  EXPECT_TRUE(std::isinf(back.environments[0].stats.psnr));
+  EXPECT_EQ(back.max_rmse.value_or(-1), 0.5);
+  json bad = j;
+  bad["lights"] = 3;
+  expect_bad_input([&] { compare_info_from_json(bad, "z/compare.json"); }, "z/compare.json",
+                   "'lights' is not an array");
+}
