@@ -6,6 +6,7 @@
 
 #include <filesystem>
 
+#include "panorelight/bake/heldout_info.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
 #include "panorelight/core/metadata.hpp"
@@ -365,4 +366,48 @@ TEST(CompareInfo, RoundTrips) {
   bad["lights"] = 3;
   expect_bad_input([&] { compare_info_from_json(bad, "z/compare.json"); }, "z/compare.json",
                    "'lights' is not an array");
+}
+
+TEST(HeldoutInfo, ReadsWhatTheBakeWritesAndChecksEnvironments) {
+  const std::string bake = test::temp_dir("heldoutinfo");
+  fs::create_directories(bake + "/heldout");
+  HeldoutInfo h;
+  h.tool = "test";
+  h.bake_hash = "b0b0b0b0b0b0b0b0";
+  h.lights_file = "lights.json";
+  h.lights_hash = "h";
+  Light l;
+  l.direction = glm::normalize(glm::dvec3(0.2, 0.9, 0.3));
+  h.lights = {l};
+  h.light_entries = lights_to_json(h.lights)["lights"];
+  h.light_entries[0]["name"] = "sun";
+  h.files = {"0000.exr"};
+  h.environments.push_back(
+      {"",
+       "",
+       1,
+       "",
+       {{"env", "sky.exr"}, {"file", "heldout/env-0000.exr"}, {"env_intensity", 2}}});
+  write_json_file(bake + "/heldout/heldout.json", heldout_info_to_json(h));
+  const HeldoutInfo r = read_heldout_info(bake + "/heldout");
+  ASSERT_EQ(r.lights.size(), 1u);
+  EXPECT_NEAR(r.lights[0].direction.y, l.direction.y, 1e-12);
+  EXPECT_EQ(r.light_entries[0]["name"], "sun");
+  ASSERT_EQ(r.environments.size(), 1u);
+  EXPECT_EQ(r.environments[0].intensity, 2);
+  EXPECT_EQ(r.environments[0].env_file, (fs::path(bake) / "sky.exr").string());
+  EXPECT_EQ(r.environments[0].name, "env-0");
+  EXPECT_EQ(heldout_info_to_json(r).dump(), heldout_info_to_json(h).dump());
+
+  // Environments only ("lights": []) is a bake too.
+  h.lights.clear();
+  h.light_entries = json::array();
+  h.files.clear();
+  write_json_file(bake + "/heldout/heldout.json", heldout_info_to_json(h));
+  EXPECT_TRUE(read_heldout_info(bake + "/heldout").lights.empty());
+
+  h.environments[0].entry["env_intensity"] = -1;
+  write_json_file(bake + "/heldout/heldout.json", heldout_info_to_json(h));
+  expect_bad_input([&] { read_heldout_info(bake + "/heldout"); }, "heldout.json",
+                   "env_intensity must be finite");
 }

@@ -129,8 +129,7 @@ int main(int argc, char** argv) {
                          r.seconds_primary, r.seconds_lights));
     if (o.gi.bounces > 0)
       cli.info(fmt::format("{}: {} bounces: {} cache points, {} samples, setup {:.2f} s ({})",
-                           o.out, o.gi.bounces, r.gi_stats["cache_points"].get<size_t>(),
-                           r.gi_stats["samples"].get<size_t>(), r.seconds_gi_setup,
-                           r.gi_stats.dump()));
+                           o.out, o.gi.bounces, r.gi_stats.cache_points, r.gi_stats.samples,
+                           r.seconds_gi_setup, r.gi_stats.to_json().dump()));
   });
 }

@@ -37,8 +37,7 @@ int main(int argc, char** argv) {
   app.add_option("--gnuplot", o.gnuplot, "gnuplot executable")->capture_default_str();
   return cli.run(argc, argv, [&] {
     o.progress = cli.progress();
-    nlohmann::ordered_json j = pano::build_report(o, cli.tool());
-    cli.info(
-        fmt::format("{}: index.html, report.json ({} scene(s))", o.out_dir, j["scenes"].size()));
+    pano::build_report(o, cli.tool());  // one scene per OUT, or an error
+    cli.info(fmt::format("{}: index.html, report.json ({} scene(s))", o.out_dir, o.outs.size()));
   });
 }

@@ -1,5 +1,6 @@
 // pano-bake's work: eye, outputs, per-light panoramas, held-out lights, manifest (bake.hpp).
 #include "panorelight/bake/bake.hpp"
+#include "panorelight/bake/heldout_info.hpp"
 
 #include <tbb/parallel_for.h>
 
@@ -234,20 +235,20 @@ void write_primary_maps(const std::string& out_dir, const PrimaryData& d, const 
 void write_heldout_json(const std::string& out_dir, const HeldoutLights& held,
                         const std::string& bake_hash, const json& env_entries,
                         const std::string& tool) {
-  json hj;
-  hj["provenance"] = provenance_json(tool);
-  hj["bake_hash"] = bake_hash;
-  hj["lights_file"] = held.sources;
-  hj["lights_hash"] = held.hash;
-  hj["lights"] = lights_to_json(held.lights)["lights"];
-  for (size_t i = 0; i < held.lights.size(); ++i)
-    if (!held.names[i].empty()) hj["lights"][i]["name"] = held.names[i];
-  json files = json::array();
-  for (size_t i = 0; i < held.lights.size(); ++i) files.push_back(heldout_name(i));
-  hj["files"] = files;
-  hj["pixel_type"] = "float";
-  if (!held.envs.empty()) hj["environments"] = env_entries;
-  write_json_file(path_join(out_dir, "heldout/heldout.json"), hj);
+  HeldoutInfo h;
+  h.tool = tool;
+  h.bake_hash = bake_hash;
+  h.lights_file = held.sources;
+  h.lights_hash = held.hash;
+  h.lights = held.lights;
+  h.light_entries = lights_to_json(held.lights)["lights"];
+  for (size_t i = 0; i < held.lights.size(); ++i) {
+    if (!held.names[i].empty()) h.light_entries[i]["name"] = held.names[i];
+    h.files.push_back(heldout_name(i));
+  }
+  if (!held.envs.empty())
+    for (const json& e : env_entries) h.environments.push_back({"", "", 1, "", e});
+  write_json_file(path_join(out_dir, "heldout/heldout.json"), heldout_info_to_json(h));
 }
 
 // The fused tile store (pano-bake --tiles): tile-major, each tile rendering every grid light

@@ -604,18 +604,31 @@ const IndirectOperator& IndirectLight::op() const {
   return *impl_;
 }
 
-nlohmann::ordered_json IndirectLight::stats() const {
+GiStats IndirectLight::stats() const {
   const Impl& m = *impl_;
-  return {{"cell_size", m.cell},
-          {"stride", m.opt.stride},
-          {"cache_points", m.org.size()},
-          {"cell_light_samples", m.ls_org.size()},
-          {"samples", m.sample_pixel.size()},
-          {"transport_entries", m.transport.idx.size()},
-          {"gather_entries", m.gather.idx.size()},
-          {"build_rays", m.build_rays},
-          {"missing_cell_share", m.lookups ? double(m.missing) / double(m.lookups) : 0.0},
-          {"seconds", m.seconds}};
+  return {m.cell,
+          m.opt.stride,
+          m.org.size(),
+          m.ls_org.size(),
+          m.sample_pixel.size(),
+          m.transport.idx.size(),
+          m.gather.idx.size(),
+          m.build_rays,
+          m.lookups ? double(m.missing) / double(m.lookups) : 0.0,
+          m.seconds};
+}
+
+nlohmann::ordered_json GiStats::to_json() const {
+  return {{"cell_size", cell_size},
+          {"stride", stride},
+          {"cache_points", cache_points},
+          {"cell_light_samples", cell_light_samples},
+          {"samples", samples},
+          {"transport_entries", transport_entries},
+          {"gather_entries", gather_entries},
+          {"build_rays", build_rays},
+          {"missing_cell_share", missing_cell_share},
+          {"seconds", seconds}};
 }
 
 }  // namespace pano

@@ -1,5 +1,6 @@
 // The pano-relight job (relight_job.hpp): maps + lights → relit images (+ comparison).
 #include "panorelight/relight/relight_job.hpp"
+#include "panorelight/bake/heldout_info.hpp"
 #include "panorelight/relight/compare_info.hpp"
 
 #include <cmath>
@@ -57,25 +58,16 @@ struct HeldoutEnv {
   json entry;
 };
 
-std::vector<HeldoutEnv> heldout_environments(const json& hj, const std::string& file,
-                                             const std::string& heldout_dir) {
+std::vector<HeldoutEnv> heldout_environments(const HeldoutInfo& hj) {
   std::vector<HeldoutEnv> out;
-  if (!hj.is_object() || !hj.contains("environments")) return out;
-  const json& envs = hj["environments"];
-  if (!envs.is_array()) throw_input(file, "'environments' is not an array");
-  // Paths in the entries are relative to the bake folder (heldout/..'s parent).
-  const fs::path bake = fs::path(heldout_dir).parent_path();
-  for (size_t i = 0; i < envs.size(); ++i) {
-    const json& e = envs[i];
+  for (size_t i = 0; i < hj.environments.size(); ++i) {
+    const HeldoutEnvEntry& e = hj.environments[i];
     HeldoutEnv h;
     h.index = i;
-    h.entry = e;
-    const std::string env = require_string(e, "env", file), truth = require_string(e, "file", file);
-    h.env_file = fs::path(env).is_absolute() ? env : (bake / env).string();
-    h.truth = fs::path(truth).is_absolute() ? truth : (bake / truth).string();
-    h.intensity = e.contains("env_intensity") ? require_number(e, "env_intensity", file) : 1.0;
-    if (!std::isfinite(h.intensity) || h.intensity < 0)
-      throw_input(file, "environments[{}]: env_intensity must be finite and ≥ 0", i);
+    h.entry = e.entry;
+    h.env_file = e.env_file;
+    h.truth = e.truth_file;
+    h.intensity = e.intensity;
     h.env = read_env_image(h.env_file);
     out.push_back(std::move(h));
   }
@@ -107,14 +99,11 @@ Inputs load_inputs(const RelightJob& job) {
   }
   if (!job.compare_dir.empty()) {
     std::string hj = path_join(job.compare_dir, "heldout.json");
-    json hjson = read_json_file(hj);
-    check_bake(hjson, model.bake_hash, hj);
-    // A bake may hold only environments ("lights": [] and "environments": [...]).
-    const bool no_lights = hjson.is_object() && hjson.contains("lights") &&
-                           hjson["lights"].is_array() && hjson["lights"].empty();
-    std::vector<Light> held = no_lights ? std::vector<Light>{} : parse_lights(hjson, hj);
+    const HeldoutInfo hinfo = read_heldout_info(job.compare_dir);
+    if (!hinfo.bake_hash.empty()) check_bake({{"bake_hash", hinfo.bake_hash}}, model.bake_hash, hj);
+    const std::vector<Light>& held = hinfo.lights;
     in.hashes["heldout.json"] = hash_file(hj);
-    in.heldout_envs = heldout_environments(hjson, hj, job.compare_dir);
+    in.heldout_envs = heldout_environments(hinfo);
     if (in.lights.empty())
       in.lights = held;
     else

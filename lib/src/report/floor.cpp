@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "panorelight/bake/bake_replay.hpp"
+#include "panorelight/bake/heldout_info.hpp"
 #include "panorelight/bake/manifest.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
@@ -159,10 +160,7 @@ namespace {
 std::vector<Light> heldout_directional(FloorEval& f) {
   const std::string hj_path = path_join(f.bake_dir, "heldout/heldout.json");
   if (!fs::exists(hj_path)) return {};
-  const nlohmann::ordered_json hj = read_json_file(hj_path);
-  std::vector<Light> all;
-  if (!(hj.contains("lights") && hj["lights"].is_array() && hj["lights"].empty()))
-    all = parse_lights(hj, hj_path);
+  const std::vector<Light> all = read_heldout_info(path_join(f.bake_dir, "heldout")).lights;
   std::vector<Light> dir;
   for (size_t i = 0; i < all.size(); ++i)
     if (all[i].type == LightType::Directional) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "panorelight/bake/heldout_info.hpp"
 #include "panorelight/bake/manifest.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
@@ -41,11 +42,8 @@ HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_fil
   h.bake_dir = bake_dir;
   const std::string hj_path = path_join(bake_dir, "heldout/heldout.json");
   if (!fs::exists(hj_path)) return h;  // no held-out lights: sections say so
-  const json hj = read_json_file(hj_path);
-  // A bake may hold only environments ("lights": []).
-  const bool no_lights =
-      hj.is_object() && hj.contains("lights") && hj["lights"].is_array() && hj["lights"].empty();
-  std::vector<Light> lights = no_lights ? std::vector<Light>{} : parse_lights(hj, hj_path);
+  const HeldoutInfo hj = read_heldout_info(path_join(bake_dir, "heldout"));
+  const std::vector<Light>& lights = hj.lights;
   json tags = json::array();
   if (!tags_file.empty()) {
     const json t = read_json_file(tags_file);
@@ -60,7 +58,7 @@ HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_fil
     for (size_t i = 0; match && i < tl.size(); ++i) match = same_kind(tl[i], lights[i]);
     if (match) tags = light_entries;
   }
-  if (tags.empty()) tags = hj["lights"];  // names the bake gave (e.g. "scene:<name>")
+  if (tags.empty()) tags = hj.light_entries;  // names the bake gave (e.g. "scene:<name>")
   h.points = read_image(path_join(bake_dir, "points.exr"));
   h.mask = hit_mask(h.points, path_join(bake_dir, "points.exr"));
   h.width = h.points.width;
@@ -90,28 +88,18 @@ HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_fil
     h.lights.push_back(l);
     h.truth.push_back(std::move(t));
   }
-  if (hj.contains("environments") && hj["environments"].is_array()) {
-    const json& envs = hj["environments"];
-    for (size_t i = 0; i < envs.size(); ++i) {
-      const json& en = envs[i];
-      HeldoutEnvTruth et;
-      const std::string env = require_string(en, "env", hj_path),
-                        file = require_string(en, "file", hj_path);
-      et.env_file = fs::path(env).is_absolute() ? env : path_join(bake_dir, env);
-      et.intensity =
-          en.contains("env_intensity") ? require_number(en, "env_intensity", hj_path) : 1.0;
-      et.name = en.contains("light") && en["light"].is_object() && en["light"].contains("name") &&
-                        en["light"]["name"].is_string()
-                    ? en["light"]["name"].get<std::string>()
-                    : fmt::format("env-{}", i);
-      const std::string tp = fs::path(file).is_absolute() ? file : path_join(bake_dir, file);
-      et.truth = read_image(tp);
-      et.env = read_env_image(et.env_file);
-      if (et.truth.width != h.width || et.truth.height != h.height || et.truth.nch() < 3)
-        throw_input(tp, "size {}x{} ({} channels), points.exr is {}x{}", et.truth.width,
-                    et.truth.height, et.truth.nch(), h.width, h.height);
-      h.envs.push_back(std::move(et));
-    }
+  for (const HeldoutEnvEntry& en : hj.environments) {
+    HeldoutEnvTruth et;
+    et.env_file = en.env_file;
+    et.intensity = en.intensity;
+    et.name = en.name;
+    const std::string& tp = en.truth_file;
+    et.truth = read_image(tp);
+    et.env = read_env_image(et.env_file);
+    if (et.truth.width != h.width || et.truth.height != h.height || et.truth.nch() < 3)
+      throw_input(tp, "size {}x{} ({} channels), points.exr is {}x{}", et.truth.width,
+                  et.truth.height, et.truth.nch(), h.width, h.height);
+    h.envs.push_back(std::move(et));
   }
   return h;
 }

@@ -111,7 +111,7 @@ struct BakeResult {
   BakeManifest manifest;
   uint64_t shadow_rays = 0;
   double seconds_primary = 0, seconds_lights = 0, seconds_gi_setup = 0;
-  nlohmann::ordered_json gi_stats;  // IndirectLight::stats() when bounces > 0
+  GiStats gi_stats;  // IndirectLight::stats() when bounces > 0
 };
 
 using WarnFn = std::function<void(const std::string&)>;

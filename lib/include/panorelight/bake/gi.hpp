@@ -82,6 +82,18 @@ struct GiOptions {
   nlohmann::ordered_json to_json() const;
 };
 
+// What IndirectLight built: cell size, counts, rays traced, the share of gather rays whose
+// cell was missing (they contribute nothing), seconds.
+struct GiStats {
+  double cell_size = 0;
+  int stride = 0;
+  size_t cache_points = 0, cell_light_samples = 0, samples = 0, transport_entries = 0,
+         gather_entries = 0;
+  uint64_t build_rays = 0;
+  double missing_cell_share = 0, seconds = 0;
+  nlohmann::ordered_json to_json() const;
+};
+
 class IndirectLight {
  public:
   // Builds the cache, the transport and the final gather (light-independent; parallel).
@@ -112,9 +124,8 @@ class IndirectLight {
 
   size_t cache_size() const;
   size_t sample_count() const;
-  // What was built: cell size, counts, rays traced, the share of gather rays whose cell was
-  // missing (they contribute nothing), seconds.
-  nlohmann::ordered_json stats() const;
+  // What was built (GiStats).
+  GiStats stats() const;
 
  private:
   struct Impl;
