@@ -205,6 +205,30 @@ TEST(Pack, HalfWithinHalfPrecision) {
   EXPECT_EQ(h.meta["bake_hash"], "b0b0b0b0b0b0b0b0");
 }
 
+// A half pack's shmaps.exr is read by channel name, as the fit's is (shmap_coefficients): a
+// renamed channel is named in the error, whatever the order OpenEXR stores the channels in.
+TEST(Pack, HalfChannelsReadByName) {
+  std::string fit = make_fit("pack_half_names_fit"), out = test::temp_dir("pack_half_names");
+  pack(fit, out, {"--format", "half"});
+  const std::string exr = out + "/shmaps.exr";
+  Image img = read_image(exr);
+  const int g5 = img.channel_index("c05.G");
+  ASSERT_GE(g5, 0);
+  img.channels[size_t(g5)] = "c05.X";
+  write_image(exr, img, WriteOptions{PixelType::Half});
+  json pj = read_json_file(out + "/pack.json");
+  pj["files"][0]["hash"] = hash_file(exr);  // not a stale file: a wrong channel set
+  write_json_file(out + "/pack.json", pj);
+  try {
+    load_packed_shmaps(out);
+    FAIL() << "a pack without channel c05.G was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), Exit::BadInput);
+    EXPECT_EQ(e.file(), exr);
+    EXPECT_NE(std::string(e.what()).find("channel c05.G missing"), std::string::npos) << e.what();
+  }
+}
+
 // The seed's fixed [−1, 1] → [0, 1] mapping clamps; the count reported equals the number of
 // synthetic values outside [−1, 1] (coefficient 0 and band 1 exceed it), and unclamped values
 // stay within 2/(2·255).

@@ -20,6 +20,29 @@ std::string shmap_channel(int i, int c) {
   return fmt::format("c{:02d}.{}", i, names[c]);
 }
 
+std::vector<float> shmap_coefficients(const Image& img, int k, const std::string& path) {
+  // Exactly the channel set c00.R .. c{k-1}.B, in any order (OpenEXR sorts channel names).
+  if (img.nch() != 3 * k)
+    throw_input(path, "{} channels, expected {} (c00.R .. {}) for k = {}", img.nch(), 3 * k,
+                shmap_channel(k - 1, 2), k);
+  std::vector<int> src(size_t(3 * k));
+  for (int i = 0; i < k; ++i)
+    for (int c = 0; c < 3; ++c) {
+      int idx = img.channel_index(shmap_channel(i, c));
+      if (idx < 0)
+        throw_input(path, "channel {} missing (expected c00.R .. {} for k = {})",
+                    shmap_channel(i, c), shmap_channel(k - 1, 2), k);
+      src[size_t(i * 3 + c)] = idx;
+    }
+  const size_t np = img.npixels(), nc = size_t(3 * k);
+  std::vector<float> out(np * nc);
+  for (size_t p = 0; p < np; ++p) {
+    const float* in = &img.data[p * nc];
+    for (size_t q = 0; q < nc; ++q) out[p * nc + q] = in[src[q]];
+  }
+  return out;
+}
+
 namespace {
 
 std::string meta_string(const Image& img, const char* key) {
@@ -48,19 +71,6 @@ ShMaps load_fit_shmaps(const std::string& dir) {
   if (img.width != m.width || img.height != m.height)
     throw_input(maps_path, "size {}x{}, fit.json says {}x{}", img.width, img.height, m.width,
                 m.height);
-  // Exactly the channel set c00.R .. c{k-1}.B, in any order (OpenEXR sorts channel names).
-  if (img.nch() != 3 * m.k)
-    throw_input(maps_path, "{} channels, expected {} (c00.R .. {}) for k = {}", img.nch(), 3 * m.k,
-                shmap_channel(m.k - 1, 2), m.k);
-  std::vector<int> src(size_t(3 * m.k));
-  for (int i = 0; i < m.k; ++i)
-    for (int c = 0; c < 3; ++c) {
-      int idx = img.channel_index(shmap_channel(i, c));
-      if (idx < 0)
-        throw_input(maps_path, "channel {} missing (expected c00.R .. {} for k = {})",
-                    shmap_channel(i, c), shmap_channel(m.k - 1, 2), m.k);
-      src[size_t(i * 3 + c)] = idx;
-    }
   std::string exr_hash = meta_string(img, "bake_hash");
   if (!exr_hash.empty() && exr_hash != m.bake_hash)
     throw_input(maps_path, "from bake {}, but fit.json is for bake {}", exr_hash, m.bake_hash);
@@ -68,13 +78,7 @@ ShMaps load_fit_shmaps(const std::string& dir) {
       img.meta["k"].get<int>() != m.k)
     throw_input(maps_path, "k = {} in the image, {} in fit.json", img.meta["k"].get<int>(), m.k);
 
-  const size_t np = size_t(m.width) * size_t(m.height), nc = size_t(3 * m.k);
-  m.coeffs.resize(np * nc);
-  for (size_t p = 0; p < np; ++p) {
-    const float* in = &img.data[p * nc];
-    float* out = &m.coeffs[p * nc];
-    for (size_t q = 0; q < nc; ++q) out[q] = in[src[q]];
-  }
+  m.coeffs = shmap_coefficients(img, m.k, maps_path);
   img = Image();
 
   m.emissive = read_emissive(emissive_path, m.width, m.height);

@@ -30,10 +30,6 @@ namespace {
 
 constexpr const char* kRGBA = "RGBA";
 
-std::string chan(int i, int c) {
-  return fmt::format("c{:02d}.{}", i, kRGBA[c]);
-}
-
 uint32_t levels(PackFormat f) {
   return f == PackFormat::U16 ? 65535u : 255u;
 }
@@ -41,7 +37,7 @@ uint32_t levels(PackFormat f) {
 std::vector<std::string> expected_channels(int k) {
   std::vector<std::string> ch;
   for (int i = 0; i < k; ++i)
-    for (int c = 0; c < 3; ++c) ch.push_back(chan(i, c));
+    for (int c = 0; c < 3; ++c) ch.push_back(shmap_channel(i, c));
   return ch;
 }
 
@@ -508,9 +504,9 @@ ShMaps load_packed_shmaps(const std::string& dir) {
   if (f == PackFormat::Half) {
     std::string path = path_join(dir, "shmaps.exr");
     Image img = read_image(path);
-    if (img.width != W || img.height != H || img.channels != expected_channels(k))
-      throw_input(path, "size or channels differ from pack.json (k = {}, {}x{})", k, W, H);
-    m.coeffs = std::move(img.data);
+    if (img.width != W || img.height != H)
+      throw_input(path, "size {}x{}, pack.json says {}x{}", img.width, img.height, W, H);
+    m.coeffs = shmap_coefficients(img, k, path);
   } else {
     const uint32_t Q = levels(f);
     const int bits = f == PackFormat::U16 ? 16 : 8;

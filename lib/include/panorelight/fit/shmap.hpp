@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "panorelight/io/image.hpp"
 #include "panorelight/math/panorama.hpp"
 
 namespace pano {
@@ -26,6 +27,10 @@ struct ShMaps {
 
 // Channel name of coefficient i, channel c (0..2): "c07.G".
 std::string shmap_channel(int i, int c);
+// The coefficients of an image of SH maps (fit/shmaps.exr, a half pack's shmaps.exr), in
+// ShMaps::coeffs order: exactly the channels c00.R .. c{k-1}.B, looked up by name, in any
+// order (OpenEXR stores channels sorted by name). Throws Error BadInput naming `path`.
+std::vector<float> shmap_coefficients(const Image& img, int k, const std::string& path);
 
 // Loads OUT/fit or OUT/pack (detected by fit.json / pack.json), dequantising packed maps
 // with their scale and bias. Throws Error BadInput on mismatches (wrong channel set, sizes).
