@@ -494,7 +494,8 @@ FitInfo write_fit(const FitResult& f, const std::string& out_dir, FitInfo fi,
   const WriteOptions wo{PixelType::Float, "piz", {{"DateTime", ""}}};
   write_image((fs::path(out_dir) / "cpca.exr").string(), px, wo);
   write_image((fs::path(out_dir) / "bases.exr").string(), bases, wo);
-  write_fit_info(out_dir, fi);  // last: fit complete
+  // fit.json last (fit complete): fj is fit_info_to_json(fi), serialised once.
+  write_json_file((fs::path(out_dir) / "fit.json").string(), fj);
   return fi;
 }
 

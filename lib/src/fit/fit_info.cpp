@@ -85,7 +85,9 @@ void read_cpca(const json& j, const std::string& file, FitInfo& f) {
   c.stream_rule = optional_string(st, "rule", file).value_or("");
 }
 
-json grid_json(const FitInfo& f) {
+}  // namespace
+
+json fit_grid_json(const FitInfo& f) {
   const FitGridInfo& g = *f.grid;
   if (f.basis == "cpca")
     return {{"spec", g.spec},
@@ -99,6 +101,8 @@ json grid_json(const FitInfo& f) {
           {"exact_band", g.exact_band},
           {"weights_sum", g.weights_sum}};
 }
+
+namespace {
 
 json files_json(const FitInfo& f) {
   json r = json::object();
@@ -126,7 +130,7 @@ json sh_to_json(const FitInfo& f) {
   j["method"] = s.method;
   j["lambda"] = s.method == "ridge" ? s.lambda : 0.0;
   j["window"] = {{"kind", s.window}, {"band_weights", s.band_weights}};
-  if (f.grid) j["grid"] = grid_json(f);
+  if (f.grid) j["grid"] = fit_grid_json(f);
   j["condition_number"] = finite_or_null(s.condition_number);
   j["gram_eigenvalues"] = {{"min", s.gram_min}, {"max", s.gram_max}};
   j["fit_condition_number"] = finite_or_null(s.fit_condition_number);
@@ -156,7 +160,7 @@ json cpca_to_json(const FitInfo& f) {
   j["clusters"] = f.clusters;
   j["terms"] = f.terms;
   j["functions_per_cluster"] = f.terms + 1;
-  if (f.grid) j["grid"] = grid_json(f);
+  if (f.grid) j["grid"] = fit_grid_json(f);
   j["active_pixels"] = c.active_pixels;
   j["cluster_sizes"] = {{"min", c.cluster_min}, {"max", c.cluster_max}};
   j["tile_rms"] = c.tile_rms;

@@ -380,7 +380,7 @@ PackInfo pack_cpca(const std::string& fit_dir, const std::string& out_dir,
   j["clusters"] = m.clusters;
   j["terms"] = m.terms;
   j["functions_per_cluster"] = m.functions();
-  j["grid"] = fit_info_to_json(fit)["grid"];
+  j["grid"] = fit_grid_json(fit);
   j["size"] = {m.width, m.height};
   j["mapping"] = mapping_name(m.pano.mapping);
   j["bake_hash"] = m.bake_hash;

@@ -40,12 +40,16 @@ void check_same_lights(const std::vector<Light>& a, const std::vector<Light>& b,
 }
 
 // Refuses an artifact stamped with another bake than the model's (when both are stamped).
+// `hash`: the bake a file says it is from ("" when it names none).
+void check_bake_hash(const std::string& hash, const std::string& maps_hash,
+                     const std::string& file) {
+  if (!maps_hash.empty() && !hash.empty() && hash != maps_hash)
+    throw_input(file, "from bake {}, but the model is from bake {}", hash, maps_hash);
+}
+
 void check_bake(const json& meta, const std::string& maps_hash, const std::string& file) {
-  if (maps_hash.empty() || !meta.is_object() || !meta.contains("bake_hash")) return;
-  const json& h = meta["bake_hash"];
-  if (h.is_string() && h.get<std::string>() != maps_hash)
-    throw_input(file, "from bake {}, but the model is from bake {}", h.get<std::string>(),
-                maps_hash);
+  if (!meta.is_object() || !meta.contains("bake_hash") || !meta["bake_hash"].is_string()) return;
+  check_bake_hash(meta["bake_hash"].get<std::string>(), maps_hash, file);
 }
 
 // An environment truth of the compared bake (heldout.json "environments", bake_env.hpp):
@@ -100,7 +104,7 @@ Inputs load_inputs(const RelightJob& job) {
   if (!job.compare_dir.empty()) {
     std::string hj = path_join(job.compare_dir, "heldout.json");
     const HeldoutInfo hinfo = read_heldout_info(job.compare_dir);
-    if (!hinfo.bake_hash.empty()) check_bake({{"bake_hash", hinfo.bake_hash}}, model.bake_hash, hj);
+    check_bake_hash(hinfo.bake_hash, model.bake_hash, hj);
     const std::vector<Light>& held = hinfo.lights;
     in.hashes["heldout.json"] = hash_file(hj);
     in.heldout_envs = heldout_environments(hinfo);

@@ -52,10 +52,9 @@ json eval_to_json(const MapsEval& e) {
     j["rel_rmse_environment_mean"] = num_or_null(e.rel_rmse_env);
   }
   if (e.info.fit && e.info.fit->basis == "sh") {  // the SH fit's conditioning (fit.json)
-    const ShFitStats& f = e.info.fit->sh;
-    j["condition_number"] = num_or_null(f.condition_number.value_or(kNaN));
-    j["fit_condition_number"] = num_or_null(f.fit_condition_number.value_or(kNaN));
-    j["loo_rms_relative"] = num_or_null(f.loo_rms_relative.value_or(kNaN));
+    j["condition_number"] = num_or_null(sh_condition(e, false));
+    j["fit_condition_number"] = num_or_null(sh_condition(e, true));
+    j["loo_rms_relative"] = num_or_null(e.info.fit->sh.loo_rms_relative.value_or(kNaN));
   }
   if (e.info.pack && e.info.pack->quantisation) {
     const PackQuantisation& q = *e.info.pack->quantisation;

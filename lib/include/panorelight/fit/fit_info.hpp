@@ -96,6 +96,8 @@ nlohmann::ordered_json fit_info_to_json(const FitInfo& f);
 // The conventions a fit of `basis` stamps into fit.json and its images: conventions_json(),
 // and for cpca the model's formula ("cpca").
 nlohmann::ordered_json fit_conventions_json(const std::string& basis);
+// fit.json's "grid" object of `f` (f.grid set), as the fits write it and packs copy it.
+nlohmann::ordered_json fit_grid_json(const FitInfo& f);
 // Writes DIR/fit.json atomically (write it last: it marks the fit complete).
 void write_fit_info(const std::string& dir, const FitInfo& f);
 
