@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "gl_nearfield_room.hpp"
 #include "gl_synthetic.hpp"
 #include "panorelight/core/metadata.hpp"
 #include "panorelight/fit/shmap.hpp"
@@ -15,6 +16,7 @@
 #include "panorelight/math/lights.hpp"
 #include "panorelight/pack/pack.hpp"
 #include "panorelight/pack/ycube.hpp"
+#include "panorelight/relight/pointlight.hpp"
 #include "testutil.hpp"
 
 using namespace pano;
@@ -298,4 +300,79 @@ TEST(GlCli, NoGlExits3) {
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("pano-glview: error: OpenGL: no OpenGL 4.5 core context"), std::string::npos)
       << r.err;
+}
+
+// Point lights with the near-field model (gl/nearfield_gl.hpp): a model folder holding the
+// room bake's pointlight.bin. pano-glview's default (auto) verifies against pano-relight's
+// default; a reference of the other model is refused naming relight.json (exit 2) either way;
+// a reference 2% brighter fails (exit 4) naming the pixel count; --point-model nearfield on the
+// seed path is a usage error.
+TEST(GlCli, NearFieldPointLightsAgreeWithPanoRelight) {
+  const std::string out = gltest::nearfield_room();
+  const std::string root = test::temp_dir("gl-nearfield-cli");
+  const std::string fit = root + "/fit";
+  fs::create_directories(fit);
+  const PointLightMaps pm = read_pointlight(out + "/bake/pointlight.bin");
+  const int W = pm.width, H = pm.height;
+  Image sh(W, H, {shmap_channel(0, 0), shmap_channel(0, 1), shmap_channel(0, 2)});
+  sh.meta["bake_hash"] = pm.bake_hash;
+  write_image(fit + "/shmaps.exr", sh, WriteOptions{PixelType::Float});
+  write_image(fit + "/emissive.exr", Image(W, H, {"R", "G", "B"}), WriteOptions{PixelType::Float});
+  write_json_file(
+      fit + "/fit.json",
+      json{{"k", 1}, {"bake_hash", pm.bake_hash}, {"mapping", "equirect"}, {"size", {W, H}}});
+  fs::copy_file(out + "/bake/points.exr", fit + "/points.exr");
+  fs::copy_file(out + "/bake/pointlight.bin", fit + "/pointlight.bin");
+  std::vector<Light> ls(2);
+  ls[0].type = ls[1].type = LightType::Point;
+  ls[0].position = {0.1, 1.6, -0.1};
+  ls[0].intensity = 6;
+  ls[1].position = {-1.2, 0.6, -0.9};
+  ls[1].color = {0.3, 1.0, 0.6};
+  const std::string lights = root + "/lights.json";
+  write_json_file(lights, lights_to_json(ls));
+  auto relight = [&](const std::string& dir, const std::string& model) {
+    auto r = test::run_tool("pano-relight",
+                            {fit, "--lights", lights, "-o", dir, "--point-model", model, "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  };
+  relight(root + "/nf", "auto");
+  relight(root + "/seed", "seed");
+  auto r = test::run_tool("pano-glview", {fit, "--lights", lights, "--verify", root + "/nf"});
+  EXPECT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 2) << r.out;
+  EXPECT_NE(r.out.find("\"pixels_over\":"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("\"ok\":false"), std::string::npos) << r.out;
+  // The other model's reference, either way round.
+  r = test::run_tool("pano-glview", {fit, "--lights", lights, "--verify", root + "/seed"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(root + "/seed/relight.json: relights point lights with the seed model"),
+            std::string::npos)
+      << r.err;
+  r = test::run_tool("pano-glview",
+                     {fit, "--lights", lights, "--verify", root + "/nf", "--point-model", "seed"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("with the nearfield model, these GL frames with the seed model"),
+            std::string::npos)
+      << r.err;
+  r = test::run_tool("pano-glview", {fit, "--lights", lights, "--verify", root + "/seed",
+                                     "--point-model", "seed"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  // Frame 1's reference 2% brighter: every lit pixel over 1e-3·peak.
+  const std::string bright = root + "/bright";
+  fs::copy(root + "/nf", bright, fs::copy_options::recursive);
+  Image f1 = read_image(bright + "/0001.exr");
+  for (float& v : f1.data) v *= 1.02f;
+  write_image(bright + "/0001.exr", f1, WriteOptions{PixelType::Float});
+  r = test::run_tool("pano-glview", {fit, "--lights", lights, "--verify", bright});
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("0001.exr: frame 1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("pixels over the tolerance"), std::string::npos) << r.err;
+  r = test::run_tool("pano-glview",
+                     {fit, "--lights", lights, "--path", "seed", "--point-model", "nearfield"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  // --bench names the point model.
+  r = test::run_tool("pano-glview", {fit, "--lights", lights, "--bench", "--bench-frames", "2"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"point_model\":\"nearfield\""), std::string::npos) << r.out;
 }

@@ -30,6 +30,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1000000));
   cli.app.add_option("--screenshot", o.screenshot,
                      "Write the first frame (.exr linear, .png sRGB)");
+  cli.app
+      .add_option("--point-model", o.point_model,
+                  "Point and spot lights (modern path), as pano-relight's: auto (nearfield when "
+                  "the folder has pointlight.bin), nearfield (compute shaders) or seed (the tile "
+                  "at L = S - P)")
+      ->check(CLI::IsMember({"auto", "nearfield", "seed"}))
+      ->capture_default_str();
   cli.app.add_option("--path", path, "Render path: seed or modern")
       ->check(CLI::IsMember({"seed", "modern"}));
   cli.app

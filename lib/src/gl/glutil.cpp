@@ -40,9 +40,27 @@ GLuint compile(GLenum type, const std::string& src, const std::string& what) {
     glGetShaderInfoLog(s, len, nullptr, log.data());
     glDeleteShader(s);
     throw_io("OpenGL", "{} {} shader does not compile: {}", what,
-             type == GL_VERTEX_SHADER ? "vertex" : "fragment", log.c_str());
+             type == GL_VERTEX_SHADER    ? "vertex"
+             : type == GL_COMPUTE_SHADER ? "compute"
+                                         : "fragment",
+             log.c_str());
   }
   return s;
+}
+
+// A linked program, or Error IO with its log.
+Name link_checked(GLuint p, const std::string& what) {
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    GLint len = 0;
+    glGetProgramiv(p, GL_INFO_LOG_LENGTH, &len);
+    std::string log(size_t(std::max(len, 1)), '\0');
+    glGetProgramInfoLog(p, len, nullptr, log.data());
+    glDeleteProgram(p);
+    throw_io("OpenGL", "{} program does not link: {}", what, log.c_str());
+  }
+  return Name(p, [](GLuint n) { glDeleteProgram(n); });
 }
 
 }  // namespace
@@ -62,17 +80,26 @@ Name make_program(const std::string& vs, const std::string& fs, const std::strin
   glLinkProgram(p);
   glDeleteShader(v);
   glDeleteShader(f);
-  GLint ok = 0;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    GLint len = 0;
-    glGetProgramiv(p, GL_INFO_LOG_LENGTH, &len);
-    std::string log(size_t(std::max(len, 1)), '\0');
-    glGetProgramInfoLog(p, len, nullptr, log.data());
-    glDeleteProgram(p);
-    throw_io("OpenGL", "{} program does not link: {}", what, log.c_str());
-  }
-  return Name(p, [](GLuint n) { glDeleteProgram(n); });
+  return link_checked(p, what);
+}
+
+Name make_compute_program(const std::string& cs, const std::string& what) {
+  GLuint c = compile(GL_COMPUTE_SHADER, cs, what);
+  GLuint p = glCreateProgram();
+  glAttachShader(p, c);
+  glLinkProgram(p);
+  glDeleteShader(c);
+  return link_checked(p, what);
+}
+
+Name make_buffer(size_t bytes, const void* data) {
+  GLuint id = 0;
+  glCreateBuffers(1, &id);
+  Name b(id, [](GLuint n) { glDeleteBuffers(1, &n); });
+  glNamedBufferStorage(id, GLsizeiptr(std::max<size_t>(bytes, 4)), bytes ? data : nullptr,
+                       GL_DYNAMIC_STORAGE_BIT);
+  check_gl("buffer");
+  return b;
 }
 
 const char* fullscreen_vs() {

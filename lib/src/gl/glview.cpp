@@ -31,6 +31,7 @@ RelightInputs GlviewData::inputs() const {
     in.maps = &maps;
   }
   in.points = has_points ? &points : nullptr;
+  in.nearfield = nearfield ? &*nearfield : nullptr;
   in.seed = has_seed ? &seed : nullptr;
   in.cubes = has_seed ? &cubes : nullptr;
   return in;
@@ -59,8 +60,16 @@ GlviewData load_glview_data(const GlviewOptions& o, bool need_seed) {
     d.points = read_image(pf);
     d.has_points = true;
   }
+  bool point_lights = o.bench;
+  for (const Light& l : d.lights) point_lights |= l.type == LightType::Point;
+  if (o.path == RenderPath::Seed && o.point_model == "nearfield")
+    throw_usage("--point-model nearfield relights on the modern path (--path seed is the seed's)");
+  if (o.path == RenderPath::Modern)
+    if (auto m = load_point_model(o.maps_dir, o.point_model, point_lights, d.bake_hash(), d.width(),
+                                  d.height()))
+      d.nearfield.emplace(std::move(*m));
   for (const Light& l : d.lights)
-    if (l.type == LightType::Point && !d.has_points)
+    if (l.type == LightType::Point && !d.has_points && !d.nearfield)
       throw_input(pf, "the light list has point lights but the maps folder has no points.exr");
   if (need_seed) {
     const std::string pj = (fs::path(o.maps_dir) / "pack.json").string();
@@ -154,19 +163,24 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
     throw_usage("--env relights on the modern path only (the seed's passes are per light)");
   const bool need_seed = o.path == RenderPath::Seed || o.bench;
   GlviewData d = load_glview_data(o, need_seed);
-  // GL relights point lights with the seed's model (the tile at L = S − P): a reference made
-  // with pano-relight's near-field model (pointlight.hpp) is another model, refused by name.
+  // A reference relit with another point-light model is refused by name.
   if (!o.verify_dir.empty()) {
     const std::string rj = path_join(o.verify_dir, "relight.json");
     bool points = false;
     for (const Light& L : d.lights) points |= L.type != LightType::Directional;
+    const std::string gl_model = o.path == RenderPath::Modern && d.nearfield ? "nearfield" : "seed";
     std::error_code ec;
-    if (points && fs::exists(rj, ec) &&
-        read_relight_info(o.verify_dir).point_model == "nearfield") {
-      throw_input(rj,
-                  "relights point lights with the near-field model (pointlight.hpp), which "
-                  "pano-glview does not implement: verify against pano-relight --point-model "
-                  "seed");
+    if (points && fs::exists(rj, ec)) {
+      const std::string ref_model = read_relight_info(o.verify_dir).point_model;
+      if (ref_model != gl_model)
+        throw_input(rj,
+                    "relights point lights with the {} model, these GL frames with the {} "
+                    "model ({} path{}): verify against pano-relight --point-model {}",
+                    ref_model, gl_model, render_path_name(o.path),
+                    gl_model == "seed" && o.path == RenderPath::Modern
+                        ? fmt::format(", no {} in {}", kPointLightFile, o.maps_dir)
+                        : std::string(),
+                    gl_model);
     }
   }
   if (d.basis != "sh" && o.path == RenderPath::Seed)
@@ -190,12 +204,27 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
                 {"fps", 1.0 / spf},  {"renderer", renderer}};
   };
   // Compares frame `i` with `ref_file` at tolerance tol(peak of the reference).
+  // `nearfield`: a near-field point light's frame, checked by nearfield_frame_check (verify.hpp)
+  // unless --tolerance gives one bound for every pixel.
+  std::string worst_note;
   auto verify = [&](json& line, const Image& frame, size_t i, const std::string& ref_file,
-                    const std::function<double(double)>& tol_of) {
+                    const std::function<double(double)>& tol_of, bool nearfield = false) {
     Image ref = read_image(ref_file);
     const double peak = image_peak(ref);
     const double tol = o.tolerance > 0 ? o.tolerance * peak : tol_of(peak);
-    FrameCheck c = compare_frame(frame, ref, tol, ref_file);
+    FrameCheck c;
+    std::string note;
+    json extra = json::object();
+    if (nearfield && !(o.tolerance > 0)) {
+      const NearFieldCheck n = nearfield_frame_check(frame, ref, ref_file);
+      c = n.frame;
+      c.ok = n.ok;
+      extra = {{"pixels_over", n.over}, {"pixels_allowed", n.allowed}};
+      note = fmt::format(" ({} of {} pixels over the tolerance, {} allowed; RMSE {:.6g})", n.over,
+                         n.pixels, n.allowed, n.frame.rmse);
+    } else {
+      c = compare_frame(frame, ref, tol, ref_file);
+    }
     line["verify"] = {{"reference", ref_file},
                       {"ok", c.ok},
                       {"tolerance", c.tolerance},
@@ -206,13 +235,16 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
                       {"worst_channel", std::string(1, "RGB"[c.channel])},
                       {"gl_value", c.gl_value},
                       {"ref_value", c.ref_value}};
-    const double ratio = c.max_error / std::max(c.tolerance, 1e-300);
+    line["verify"].update(extra);
+    double ratio = c.max_error / std::max(c.tolerance, 1e-300);
+    if (c.ok) ratio = std::min(ratio, 1.0);  // a passing frame never outranks a failing one
     if (!c.ok) all_ok = false;
     if (ratio > worst_ratio) {  // a failing frame has ratio > 1
       worst_ratio = ratio;
       worst = c;
       worst_file = ref_file;
       worst_frame = i;
+      worst_note = note;
     }
   };
   for (size_t i = 0; frames && i < d.lights.size(); ++i) {
@@ -225,11 +257,16 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
               {"peak", image_peak(frame)}};
     if (!o.verify_dir.empty()) {
       const Image* pts = d.has_points ? &d.points : nullptr;
-      verify(line, frame, i, verify_reference_path(o.verify_dir, i), [&](double peak) {
-        return r.cpca() ? cpca_frame_tolerance(d.cpca, L, peak, r.cpca()->filters(L), pts)
-                        : frame_tolerance(o.path, L, peak, d.has_seed ? &d.seed : nullptr,
-                                          d.has_seed ? &d.cubes : nullptr, pts);
-      });
+      const bool nf = L.type == LightType::Point && r.point_model(o.path) == "nearfield";
+      verify(
+          line, frame, i, verify_reference_path(o.verify_dir, i),
+          [&](double peak) {
+            if (nf) return frame_tolerance(RenderPath::Modern, L, peak, nullptr, nullptr, nullptr);
+            return r.cpca() ? cpca_frame_tolerance(d.cpca, L, peak, r.cpca()->filters(L), pts)
+                            : frame_tolerance(o.path, L, peak, d.has_seed ? &d.seed : nullptr,
+                                              d.has_seed ? &d.cubes : nullptr, pts);
+          },
+          nf);
     }
     if (i == 0 && !o.screenshot.empty()) write_screenshot(o.screenshot, frame, o, d, tool);
     out(line.dump());
@@ -284,6 +321,7 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
           }
           double spf = r.time_frames(p, L, n);
           json b = bench_line(render_path_name(p), type_name(t), n, spf);
+          if (t == LightType::Point) b["point_model"] = r.point_model(p);
           if (r.cpca()) {
             const CpcaGlLayout& lay = r.cpca()->layout();
             b["clusters"] = d.cpca.clusters;
@@ -306,9 +344,9 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
     throw Error(
         Exit::Verify, worst_file,
         fmt::format("frame {} ({} path) disagrees with the CPU image: worst pixel ({}, {}) "
-                    "channel {}: GL {} vs reference {}, error {:.6g} > tolerance {:.6g}",
+                    "channel {}: GL {} vs reference {}, error {:.6g} > tolerance {:.6g}{}",
                     worst_frame, render_path_name(o.path), worst.x, worst.y, "RGB"[worst.channel],
-                    worst.gl_value, worst.ref_value, worst.max_error, worst.tolerance));
+                    worst.gl_value, worst.ref_value, worst.max_error, worst.tolerance, worst_note));
 }
 
 }  // namespace pano::gl

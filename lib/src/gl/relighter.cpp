@@ -14,6 +14,7 @@
 #include "panorelight/gl/sh_glsl.hpp"
 #include "panorelight/math/envmap.hpp"
 #include "panorelight/math/sh.hpp"
+#include "panorelight/relight/pointlight.hpp"
 
 namespace pano::gl {
 
@@ -130,6 +131,7 @@ struct Relighter::Impl {
   Name seed_prog, emissive_prog;
   // cpca
   std::unique_ptr<CpcaPass> cpca;
+  std::unique_ptr<NearFieldPass> nearfield;
   const CpcaModel* cpca_model = nullptr;  // RelightInputs::cpca, for environment weights
 };
 
@@ -250,6 +252,12 @@ Relighter::Relighter(const RelightInputs& in) : impl_(std::make_unique<Impl>()) 
     m.seed_prog = make_program(fullscreen_vs(), fs, "seed relight pass");
     m.seed = true;
   }
+  if (in.nearfield) {
+    if (in.nearfield->maps().width != m.w || in.nearfield->maps().height != m.h)
+      throw_input(kPointLightFile, "the near-field model is {}x{}, the maps {}x{}",
+                  in.nearfield->maps().width, in.nearfield->maps().height, m.w, m.h);
+    m.nearfield = std::make_unique<NearFieldPass>(*in.nearfield);
+  }
   glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
   check_gl("relighter set-up");
 }
@@ -277,6 +285,12 @@ bool Relighter::has_path(RenderPath p) const {
 bool Relighter::has_points() const {
   return bool(impl_->points);
 }
+std::string Relighter::point_model(RenderPath path) const {
+  return path == RenderPath::Modern && impl_->nearfield ? "nearfield" : "seed";
+}
+NearFieldPass* Relighter::nearfield() const {
+  return impl_->nearfield.get();
+}
 GLuint Relighter::frame_texture() const {
   return impl_->target.tex.id();
 }
@@ -284,6 +298,10 @@ GLuint Relighter::frame_texture() const {
 void Relighter::render(RenderPath path, const Light& light, int k_used) {
   Impl& m = *impl_;
   if (!has_path(path)) throw_usage("the {} path has no inputs loaded", render_path_name(path));
+  if (light.type == LightType::Point && path == RenderPath::Modern && m.nearfield) {
+    m.nearfield->draw(light, m.target.tex.id(), m.emissive.id());
+    return;
+  }
   if (light.type == LightType::Point && !m.points)
     throw_input("points.exr", "a point light needs the intersection map (points.exr)");
   const int k = (k_used <= 0 || k_used > m.k) ? m.k : k_used;

@@ -57,6 +57,27 @@ FrameCheck compare_frame(const Image& frame, const Image& ref, double tol,
   return r;
 }
 
+NearFieldCheck nearfield_frame_check(const Image& frame, const Image& ref,
+                                     const std::string& ref_file) {
+  NearFieldCheck c;
+  const double peak = image_peak(ref);
+  const double tol = peak > 0 ? 1e-3 * peak : 1e-6;
+  c.frame = compare_frame(frame, ref, tol, ref_file);
+  c.pixels = ref.npixels();
+  const int nf = frame.nch(), nr = ref.nch();
+  for (size_t p = 0; p < c.pixels; ++p) {
+    bool bad = false;
+    for (int ch = 0; ch < 3; ++ch) {
+      const double e = std::abs(double(frame.data[p * nf + ch]) - double(ref.data[p * nr + ch]));
+      bad |= !(e <= tol);
+    }
+    c.over += bad;
+  }
+  c.allowed = c.pixels / 1000;
+  c.ok = c.over <= c.allowed && c.frame.rmse <= tol;
+  return c;
+}
+
 double frame_tolerance(RenderPath path, const Light& light, double peak, const SeedMaps* seed,
                        const SeedCubes* cubes, const Image* points) {
   const double base = peak > 0 ? 1e-3 * peak : 1e-6;

@@ -26,8 +26,8 @@ namespace {
 
 constexpr const char* kMagic = "PANOPL01";
 constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr uint32_t kNoQuad = UINT32_MAX;
-constexpr uint32_t kSampleBit = 0x80000000u;  // a texel's id is a hidden cache sample's
+constexpr uint32_t kNoQuad = PointLightRelighter::kNoOccluder;
+constexpr uint32_t kSampleBit = PointLightRelighter::kSampleBit;
 // A hidden sample's box half-size, in cells (samples lie about half a cell apart). Measured on
 // the attic's 7 held-out point lights (mean sRGB PSNR): 0 (points) 29.7 dB, 0.15 31.8, 0.2 31.6,
 // 0.25 31.1, 0.35 29.8, 0.5 28.2 dB — larger boxes close more gaps in hidden occluders but
@@ -247,6 +247,25 @@ PointLightMaps read_pointlight(const std::string& path) {
   return m;
 }
 
+std::optional<PointLightMaps> load_point_model(const std::string& dir,
+                                               const std::string& point_model, bool point_lights,
+                                               const std::string& bake_hash, int width,
+                                               int height) {
+  if (point_model != "auto" && point_model != "nearfield" && point_model != "seed")
+    throw_usage("--point-model {}: expected auto, nearfield or seed", point_model);
+  const std::string pl = path_join(dir, kPointLightFile);
+  std::error_code ec;
+  const bool want = point_model == "nearfield" ||
+                    (point_model == "auto" && point_lights && std::filesystem::exists(pl, ec));
+  if (!want) return std::nullopt;
+  PointLightMaps m = read_pointlight(pl);
+  if (m.bake_hash != bake_hash)
+    throw_input(pl, "from bake {}, the model is from bake {}", m.bake_hash, bake_hash);
+  if (m.width != width || m.height != height)
+    throw_input(pl, "size {}x{}, the model is {}x{}", m.width, m.height, width, height);
+  return m;
+}
+
 // --- the shadow cube map ----------------------------------------------------------------------
 
 struct PointLightRelighter::Cube {
@@ -315,17 +334,6 @@ struct PointScale {
 };
 
 }  // namespace
-
-// The light-independent occluder geometry (world space), built once per relighter.
-struct PointLightRelighter::Occluders {
-  // Panorama quads: corners [4·q, 4·q + count[q]) of pixel pixel[q].
-  std::vector<glm::vec3> corner;
-  std::vector<uint8_t> count;
-  std::vector<uint32_t> pixel;
-  // Hidden cache samples (PointLightMaps::ls_hidden): centre and sample index.
-  std::vector<glm::vec3> hidden;
-  std::vector<uint32_t> hidden_id;
-};
 
 namespace {
 

@@ -134,20 +134,10 @@ Inputs load_inputs(const RelightJob& job) {
     in.hashes["points"] = hash_file(in.points_path);
   }
   // The point-light model.
-  if (job.point_model != "auto" && job.point_model != "nearfield" && job.point_model != "seed")
-    throw_usage("--point-model {}: expected auto, nearfield or seed", job.point_model);
-  const std::string pl = path_join(job.maps_dir, kPointLightFile);
-  const bool want = job.point_model == "nearfield" ||
-                    (job.point_model == "auto" && need_points && fs::exists(pl));
-  if (want) {
-    PointLightMaps m = read_pointlight(pl);
-    if (m.bake_hash != model.bake_hash)
-      throw_input(pl, "from bake {}, the model is from bake {}", m.bake_hash, model.bake_hash);
-    if (m.width != model.width || m.height != model.height)
-      throw_input(pl, "size {}x{}, the model is {}x{}", m.width, m.height, model.width,
-                  model.height);
-    in.hashes["pointlight"] = hash_file(pl);
-    in.nearfield.emplace(std::move(m));
+  if (auto m = load_point_model(job.maps_dir, job.point_model, need_points, model.bake_hash,
+                                model.width, model.height)) {
+    in.hashes["pointlight"] = hash_file(path_join(job.maps_dir, kPointLightFile));
+    in.nearfield.emplace(std::move(*m));
   }
   return in;
 }

@@ -51,6 +51,11 @@ Name make_framebuffer();
 Name make_vertex_array();
 // Links a program from a vertex and a fragment shader; throws Error IO with the info log.
 Name make_program(const std::string& vs, const std::string& fs, const std::string& what);
+// A compute program (GL 4.3+), e.g. the near-field passes (gl/nearfield_gl.hpp).
+Name make_compute_program(const std::string& cs, const std::string& what);
+// A buffer of `bytes` bytes (immutable storage, GL_DYNAMIC_STORAGE_BIT), filled from `data` when
+// it is not null.
+Name make_buffer(size_t bytes, const void* data = nullptr);
 
 // The full-screen triangle vertex shader (no attributes; gl_VertexID 0..2).
 const char* fullscreen_vs();

@@ -19,6 +19,9 @@
 //    "ms_per_frame", "fps", "renderer"}  for each loaded path × {directional, point (when
 //    points.exr is there)}; CPCA: "k" = terms, plus "clusters", "variant" (directional: both
 //    "buffer" and "lookup" are timed; point: "lookup") and "textures" (CpcaGlLayout)
+// Point lights: the near-field model (gl/nearfield_gl.hpp) when the folder has pointlight.bin
+// (--point-model, as pano-relight's), else the basis's tile at L = S − P. --verify refuses a
+// reference relit with the other model (DIR/relight.json params.point_model), naming both.
 // --verify DIR compares frame i to DIR/NNNN.exr (verify.hpp tolerances; --tolerance X
 // replaces them by X·peak); a disagreement throws Error Verify (exit 4) naming the worst
 // frame's reference, with its worst pixel, values and error.
@@ -29,11 +32,13 @@
 // (8-bit sRGB preview).
 #pragma once
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "panorelight/gl/relighter.hpp"
 #include "panorelight/math/lights.hpp"
+#include "panorelight/relight/pointlight.hpp"
 
 namespace pano::gl {
 
@@ -51,6 +56,9 @@ struct GlviewOptions {
   int cube_size = 64;    // generated cube-map face size
   bool window = false;   // interactive window (needs a display)
   CpcaGlOptions cpca;    // CPCA models: directional variant, function layout
+  // Point and spot lights on the modern path, as pano-relight --point-model: "auto" (the
+  // near-field model when the folder has pointlight.bin), "nearfield" or "seed".
+  std::string point_model = "auto";
 };
 
 // Everything pano-glview loads from disk, CPU side.
@@ -66,6 +74,7 @@ struct GlviewData {
   bool has_seed = false;
   std::vector<Light> lights;
   std::string lights_hash;
+  std::optional<PointLightRelighter> nearfield;  // the folder's pointlight.bin (modern path)
   RelightInputs inputs() const;
   int width() const { return basis == "cpca" ? cpca.width : maps.width; }
   int height() const { return basis == "cpca" ? cpca.height : maps.height; }

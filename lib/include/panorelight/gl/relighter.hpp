@@ -21,6 +21,8 @@
 // Environment (render_environment, modern path): SH I_c = Σ_i C_ic w_ic + emissive_c with
 //   w = E_ic/π · intensity (the environment's SH projection, envmap.hpp env_weights) as
 //   uniforms; CPCA from cpca_env_weights (gl/cpca_gl.hpp).
+// Point lights with a near-field model (RelightInputs::nearfield, modern path): its compute
+//   passes (gl/nearfield_gl.hpp) write light + emissive, as pano-relight's default point model.
 // `k_used` ≤ k renders with the first k_used coefficients (CPCA: terms) (the window's k key).
 #pragma once
 #include <memory>
@@ -29,6 +31,7 @@
 #include "panorelight/fit/shmap.hpp"
 #include "panorelight/gl/cpca_gl.hpp"
 #include "panorelight/gl/glutil.hpp"
+#include "panorelight/gl/nearfield_gl.hpp"
 #include "panorelight/gl/seed_inputs.hpp"
 #include "panorelight/io/image.hpp"
 #include "panorelight/math/envmap.hpp"
@@ -47,6 +50,9 @@ struct RelightInputs {
   const SeedCubes* cubes = nullptr;  // seed path
   const CpcaModel* cpca = nullptr;   // a CPCA model instead of `maps` (modern path)
   CpcaGlOptions cpca_options;
+  // The near-field point-light model (pointlight.hpp): the modern path's point and spot lights
+  // (gl/nearfield_gl.hpp) instead of the basis's tile at L = S − P. Must outlive the Relighter.
+  const PointLightRelighter* nearfield = nullptr;
 };
 
 class Relighter {
@@ -65,6 +71,10 @@ class Relighter {
   CpcaPass* cpca() const;     // the CPCA pass, null for SH
   bool has_path(RenderPath p) const;
   bool has_points() const;
+  // The model the modern path relights point lights with: "nearfield" or "seed" (the basis's
+  // tile at L = S − P; the seed path always uses that).
+  std::string point_model(RenderPath path) const;
+  NearFieldPass* nearfield() const;  // null without a near-field model
   // Renders one frame into the target (not waiting for it). Throws Error BadInput for a point
   // light without an intersection map, Usage for a path that was not uploaded.
   void render(RenderPath path, const Light& light, int k_used = 0);

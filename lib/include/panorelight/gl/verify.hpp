@@ -38,6 +38,12 @@
 //           float φ of L = S − P (GL) and its double φ (CPU) may differ arbitrarily; the taps
 //           then lie on the first or last ring and the bound above does not hold (no pixel of
 //           the attic or the tests comes near it).
+//   nearfield: (point lights of the near-field model, gl/nearfield_gl.hpp) 1e−3·peak per pixel
+//           as for modern, except at most NEARFIELD_ALLOWED pixels: those whose shadow test
+//           (a texel index, a tangent-plane or depth comparison) falls the other way under the
+//           GPU's rounding of one operation; their error is up to the pixel's whole direct
+//           value, so they are counted, not bounded. Allowed: 1e−3 of the frame's pixels plus
+//           the frame's RMSE over every pixel ≤ 1e−3·peak.
 #pragma once
 #include <string>
 #include <vector>
@@ -61,6 +67,16 @@ struct FrameCheck {
 // `ref_file` when sizes or channels differ.
 FrameCheck compare_frame(const Image& frame, const Image& ref, double tolerance,
                          const std::string& ref_file);
+
+// The near-field check above: `frame` (the whole comparison, with tolerance 1e−3·peak),
+// the pixels over it, how many were allowed, and whether the frame passes.
+struct NearFieldCheck {
+  FrameCheck frame;
+  size_t over = 0, pixels = 0, allowed = 0;
+  bool ok = false;
+};
+NearFieldCheck nearfield_frame_check(const Image& frame, const Image& ref,
+                                     const std::string& ref_file);
 
 // The absolute tolerance of a frame of `light` on `path` against a reference whose peak is
 // `peak` (formulas above). `seed`/`cubes`/`points` are needed for the seed path (points for

@@ -87,6 +87,13 @@ uint64_t write_pointlight(const std::string& path, const PointLightMaps& m,
                           nlohmann::ordered_json meta);
 // Throws Error IO (missing) or BadInput naming the file (wrong magic, sizes, indices).
 PointLightMaps read_pointlight(const std::string& path);
+// The point-light model for a model folder: `point_model` "auto" (dir/pointlight.bin when it
+// exists and `point_lights`), "nearfield" (required: Error IO when missing) or "seed" (none).
+// A file from another bake or of another size is Error BadInput naming it. Error Usage for
+// another value.
+std::optional<PointLightMaps> load_point_model(const std::string& dir,
+                                               const std::string& point_model, bool point_lights,
+                                               const std::string& bake_hash, int width, int height);
 
 struct ShadowOptions {
   int face = 512;  // cube face size R
@@ -113,8 +120,25 @@ class PointLightRelighter {
   uint64_t memory_bytes() const;
   nlohmann::ordered_json describe() const;
 
-  struct Cube;       // the shadow cube map of one light (pointlight.cpp)
-  struct Occluders;  // the light-independent occluder geometry (pointlight.cpp)
+  // Shadow-cube texel ids: a quad's pixel index, or kSampleBit | a hidden cache sample's index;
+  // kNoOccluder where nothing covers the texel.
+  static constexpr uint32_t kNoOccluder = UINT32_MAX;
+  static constexpr uint32_t kSampleBit = 0x80000000u;
+  // The light-independent occluder geometry (world space), built once per relighter.
+  struct Occluders {
+    // Panorama quads in pixel order: corners [4·q, 4·q + count[q]) of pixel pixel[q].
+    std::vector<glm::vec3> corner;
+    std::vector<uint8_t> count;
+    std::vector<uint32_t> pixel;
+    // Hidden cache samples (PointLightMaps::ls_hidden) in sample order: centre and index.
+    std::vector<glm::vec3> hidden;
+    std::vector<uint32_t> hidden_id;
+  };
+  const Occluders& occluders() const { return *occ_; }
+  // Hidden samples' box half-size (metres; 0: none).
+  float hidden_radius() const { return hidden_r_; }
+
+  struct Cube;  // the shadow cube map of one light (pointlight.cpp)
 
  private:
   PointLightMaps m_;
