@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -271,10 +272,16 @@ std::optional<PointLightMaps> load_point_model(const std::string& dir,
 struct PointLightRelighter::Cube {
   int R = 0;
   glm::vec3 s{0};
-  std::vector<float> depth;  // 6·R·R: smallest corner distance to S of the quads over the texel
-  std::vector<uint32_t>
-      id;       // the nearest quad's pixel, or kSampleBit | hidden sample (kNoQuad: none)
+  // 6·R·R texels: the smallest corner distance to S of the occluders over the texel, and the
+  // nearest one's id: its quad's pixel, or kSampleBit | hidden sample (kNoQuad: none).
+  struct Texel {
+    float depth;
+    uint32_t id;
+  };
+  std::vector<Texel> texels;
   float r = 0;  // hidden samples' box half-size
+  // Per pixel: the texel its point P − S falls in (texel(), computed once for the quads).
+  std::vector<uint32_t> pixel_texel;
 
   size_t texel(const glm::vec3& d) const {
     const int f = face_of(d);
@@ -295,9 +302,44 @@ struct Rec {
   uint16_t face, i0, i1, j0, j1;
 };
 
+// A pixel's point P − S: its squared distance, face (6: none, the light at the point) and face
+// coordinates.
+struct Proj {
+  float u, v, d2;
+  uint8_t f;
+};
+
+// A face coordinate's texel index in a face of size R.
+inline uint16_t face_texel(float w, int R) {
+  return uint16_t(std::clamp(int(std::floor((w + 1.0f) * 0.5f * float(R))), 0, R - 1));
+}
+
+// The cube's texel rows are split into kBands bands per face, the tasks of build_cube's step 2;
+// band k holds rows [band_start(k), band_start(k + 1)).
+constexpr int kBands = 8;
+inline int band_start(int k, int R) {
+  return k * R / kBands;
+}
+
+// One block's footprint records, bucketed by the (face, band) tasks they reach (a record over
+// several bands is in each), in the order they were added.
+struct Buckets {
+  int R = 0;
+  std::array<std::vector<Rec>, 6 * kBands> b;
+  explicit Buckets(int r) : R(r) {}
+  void push_back(const Rec& e) {
+    int k = std::min(kBands - 1, int(e.j0) * kBands / R);
+    while (k > 0 && band_start(k, R) > e.j0) --k;
+    while (k + 1 < kBands && band_start(k + 1, R) <= e.j0) ++k;
+    for (; k < kBands && band_start(k, R) <= e.j1; ++k)
+      b[size_t(e.face) * kBands + size_t(k)].push_back(e);
+  }
+};
+
 // Appends the conservative bounding box of corners cs[0..nc) (relative to S) on every face one
 // of them projects to.
-void footprint(int R, const glm::vec3* cs, int nc, float dmin, uint32_t id, std::vector<Rec>& out) {
+template <class Out>
+void footprint(int R, const glm::vec3* cs, int nc, float dmin, uint32_t id, Out& out) {
   int faces = 0;
   for (int k = 0; k < nc; ++k) faces |= 1 << face_of(cs[k]);
   for (int f = 0; f < 6; ++f) {
@@ -310,9 +352,7 @@ void footprint(int R, const glm::vec3* cs, int nc, float dmin, uint32_t id, std:
       u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
     }
     if (!ok || u1 < -1.0f || u0 > 1.0f || v1 < -1.0f || v0 > 1.0f) continue;
-    auto tx = [&](float w) {
-      return uint16_t(std::clamp(int(std::floor((w + 1.0f) * 0.5f * float(R))), 0, R - 1));
-    };
+    auto tx = [R](float w) { return face_texel(w, R); };
     out.push_back({dmin, id, uint16_t(f), tx(u0), tx(u1), tx(v0), tx(v1)});
   }
 }
@@ -351,6 +391,7 @@ void build_quads(const PointLightMaps& m, float continuity, PointLightRelighter:
   o.pixel = idx;
   o.corner.assign(idx.size() * 4, glm::vec3(0));
   o.count.assign(idx.size(), 1);
+  o.corner_px.assign(idx.size() * 4, kNoQuad);
   parallel_blocks(idx.size(), 4096, [&](size_t b, size_t en) {
     for (size_t k0 = b; k0 < en; ++k0) {
       const size_t p = idx[k0];
@@ -358,6 +399,8 @@ void build_quads(const PointLightMaps& m, float continuity, PointLightRelighter:
       glm::vec3* cs = &o.corner[k0 * 4];
       int nc = 1;
       cs[0] = m.pos[p];
+      uint32_t* cp = &o.corner_px[k0 * 4];
+      cp[0] = uint32_t(p);
       const int xr = (x + 1) % W;
       const int yd = y + 1 < H ? y + 1 : y - 1;
       const float de = glm::length(m.pos[p] - e);
@@ -373,6 +416,7 @@ void build_quads(const PointLightMaps& m, float continuity, PointLightRelighter:
           const float tol = continuity * glm::length(pq) + 1.5f * fp;
           const bool joined =
               std::fabs(glm::dot(m.ng[p], pq)) <= tol && std::fabs(glm::dot(m.ng[q[k]], pq)) <= tol;
+          cp[nc] = joined ? uint32_t(q[k]) : kNoQuad;
           cs[nc++] = joined ? m.pos[q[k]] : e + r * (de / std::max(dq, 1e-20f));
         }
       }
@@ -406,8 +450,8 @@ void build_quads(const PointLightMaps& m, float continuity, PointLightRelighter:
 // Appends the footprint of the sphere of radius r around d (relative to S, |d| > 2r): the
 // bound |u' − u| ≤ r(1 + |u|)/(m − r) of the face coordinates over a sphere, on the face of d;
 // near a face's border, the bounding box of the sphere's enclosing cube on every face it meets.
-void sphere_footprint(int R, const glm::vec3& d, float r, float dmin, uint32_t id,
-                      std::vector<Rec>& out) {
+template <class Out>
+void sphere_footprint(int R, const glm::vec3& d, float r, float dmin, uint32_t id, Out& out) {
   const int f = face_of(d);
   float u = 0, v = 0;
   const int a = f / 2;
@@ -415,9 +459,7 @@ void sphere_footprint(int R, const glm::vec3& d, float r, float dmin, uint32_t i
   face_uv(d, f, u, v);
   const float du = r * (1.0f + std::fabs(u)) / (m - r), dv = r * (1.0f + std::fabs(v)) / (m - r);
   if (m > 2.0f * r && u - du >= -1.0f && u + du <= 1.0f && v - dv >= -1.0f && v + dv <= 1.0f) {
-    auto tx = [&](float w) {
-      return uint16_t(std::clamp(int(std::floor((w + 1.0f) * 0.5f * float(R))), 0, R - 1));
-    };
+    auto tx = [R](float w) { return face_texel(w, R); };
     out.push_back({dmin, id, uint16_t(f), tx(u - du), tx(u + du), tx(v - dv), tx(v + dv)});
     return;
   }
@@ -428,25 +470,74 @@ void sphere_footprint(int R, const glm::vec3& d, float r, float dmin, uint32_t i
   footprint(R, cs, 8, dmin, id, out);
 }
 
-PointLightRelighter::Cube build_cube(const PointLightRelighter::Occluders& o, int face, float r,
-                                     const glm::vec3& s) {
-  PointLightRelighter::Cube c;
+// Per-frame work arrays, kept between a thread's relights: a fresh 13 MB cube and its helpers
+// every frame cost more in page faults than the cube takes to draw.
+struct CubeScratch {
+  PointLightRelighter::Cube cube;
+  std::vector<Proj> proj;
+  std::vector<Buckets> parts;
+};
+
+// Draws the shadow cube of the light at s into w.cube.
+void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o, int face, float r,
+                const glm::vec3& s, CubeScratch& w) {
+  PointLightRelighter::Cube& c = w.cube;
   c.R = std::max(8, face);
   c.s = s;
   c.r = r;
   const int R = c.R;
+  // 0. Every hit pixel's point P − S: its squared distance, face and face coordinates (the
+  //    quads' corners and the pixels' own texels; face 6: the light is at the point).
+  const size_t P = m.count();
+  std::vector<Proj>& proj = w.proj;
+  proj.assign(P, Proj{0, 0, 0, 6});
+  c.pixel_texel.resize(P);
+  parallel_blocks(P, 8192, [&](size_t b, size_t en) {
+    for (size_t p = b; p < en; ++p) {
+      if (!m.hit[p]) continue;
+      const glm::vec3 d = m.pos[p] - s;
+      Proj& q = proj[p];
+      q.d2 = glm::dot(d, d);
+      const int f = face_of(d);
+      if (face_uv(d, f, q.u, q.v)) q.f = uint8_t(f);
+      c.pixel_texel[p] = uint32_t(c.texel(d));
+    }
+  });
   // 1. Every occluder's footprint records, in parallel over fixed blocks, kept per block in
-  //    occluder order (quads in pixel order, then hidden samples).
+  //    occluder order (quads in pixel order, then hidden samples) and bucketed by the (face,
+  //    band of rows) tasks of step 2 they reach.
   const size_t nq = o.pixel.size(), nh = o.hidden.size(), n = nq + nh;
   constexpr size_t kGrain = 8192;
-  std::vector<std::vector<Rec>> parts((n + kGrain - 1) / kGrain);
+  std::vector<Buckets>& parts = w.parts;
+  parts.resize((n + kGrain - 1) / kGrain, Buckets(R));
+  for (Buckets& b : parts) {
+    b.R = R;
+    for (std::vector<Rec>& v : b.b) v.clear();
+  }
   parallel_blocks(n, kGrain, [&](size_t b, size_t en) {
-    std::vector<Rec>& out = parts[b / kGrain];
-    out.reserve((en - b) + (en - b) / 8);
+    Buckets& out = parts[b / kGrain];
     for (size_t k = b; k < en; ++k) {
       if (k < nq) {
-        glm::vec3 cs[4];
         const int nc = o.count[k];
+        // Every corner a pixel's point on one face: the box from their projections (the same
+        // values footprint() computes).
+        const uint32_t* cp = &o.corner_px[k * 4];
+        bool one_face = cp[0] != kNoQuad && proj[cp[0]].f < 6;
+        for (int i = 1; i < nc && one_face; ++i)
+          one_face = cp[i] != kNoQuad && proj[cp[i]].f == proj[cp[0]].f;
+        if (one_face) {
+          const Proj& a = proj[cp[0]];
+          float u0 = a.u, u1 = a.u, v0 = a.v, v1 = a.v, d2 = a.d2;
+          for (int i = 1; i < nc; ++i) {
+            const Proj& q = proj[cp[i]];
+            u0 = std::min(u0, q.u), u1 = std::max(u1, q.u), v0 = std::min(v0, q.v);
+            v1 = std::max(v1, q.v), d2 = std::min(d2, q.d2);
+          }
+          out.push_back({std::sqrt(d2), o.pixel[k], uint16_t(a.f), face_texel(u0, R),
+                         face_texel(u1, R), face_texel(v0, R), face_texel(v1, R)});
+          continue;
+        }
+        glm::vec3 cs[4];
         float d2 = kInf;
         for (int i = 0; i < nc; ++i) {
           cs[i] = o.corner[k * 4 + size_t(i)] - s;
@@ -461,35 +552,29 @@ PointLightRelighter::Cube build_cube(const PointLightRelighter::Occluders& o, in
       }
     }
   });
-  // 2. The texels, in parallel over (face, band of rows) tasks: each takes every record of its
-  //    face in order and keeps the nearest (strictly), so each texel's winner is the first
-  //    nearest record whatever the split.
-  c.depth.resize(size_t(6) * size_t(R) * size_t(R));
-  c.id.resize(c.depth.size());
-  constexpr int kBands = 4;
+  // 2. The texels, in parallel over (face, band of rows) tasks: each takes its bucket of every
+  //    block in block order and keeps the nearest (strictly), so each texel's winner is the
+  //    first nearest record whatever the split.
+  c.texels.resize(size_t(6) * size_t(R) * size_t(R));
   parallel_blocks(6 * kBands, 1, [&](size_t t0, size_t t1) {
     for (size_t t = t0; t < t1; ++t) {
       const int f = int(t / kBands), band = int(t % kBands);
-      const int j0b = band * R / kBands, j1b = (band + 1) * R / kBands;
+      const int j0b = band_start(band, R), j1b = band_start(band + 1, R);
       const size_t base = size_t(f) * size_t(R) * size_t(R);
-      std::fill(c.depth.begin() + std::ptrdiff_t(base + size_t(j0b) * size_t(R)),
-                c.depth.begin() + std::ptrdiff_t(base + size_t(j1b) * size_t(R)), kInf);
-      std::fill(c.id.begin() + std::ptrdiff_t(base + size_t(j0b) * size_t(R)),
-                c.id.begin() + std::ptrdiff_t(base + size_t(j1b) * size_t(R)), kNoQuad);
-      for (const std::vector<Rec>& part : parts)
-        for (const Rec& e : part) {
-          if (e.face != f) continue;
+      std::fill(c.texels.begin() + std::ptrdiff_t(base + size_t(j0b) * size_t(R)),
+                c.texels.begin() + std::ptrdiff_t(base + size_t(j1b) * size_t(R)),
+                PointLightRelighter::Cube::Texel{kInf, kNoQuad});
+      for (const Buckets& part : parts)
+        for (const Rec& e : part.b[t]) {
           const int j0 = std::max<int>(e.j0, j0b), j1 = std::min<int>(e.j1 + 1, j1b);
           for (int j = j0; j < j1; ++j) {
-            float* dep = &c.depth[base + size_t(j) * size_t(R)];
-            uint32_t* ids = &c.id[base + size_t(j) * size_t(R)];
+            PointLightRelighter::Cube::Texel* row = &c.texels[base + size_t(j) * size_t(R)];
             for (int i = e.i0; i <= e.i1; ++i)
-              if (e.dmin < dep[i]) dep[i] = e.dmin, ids[i] = e.id;
+              if (e.dmin < row[i].depth) row[i] = {e.dmin, e.id};
           }
         }
     }
   });
-  return c;
 }
 
 // Whether the entry `id` of texel t (the nearest occluder over it) leaves a receiver at x with
@@ -498,21 +583,21 @@ PointLightRelighter::Cube build_cube(const PointLightRelighter::Occluders& o, in
 // no nearer than dist less 1e-3·dist + slack (+ the box's half-size for a hidden sample).
 inline bool entry_leaves_lit(const PointLightMaps& m, const PointLightRelighter::Cube& c, size_t t,
                              const glm::vec3& x, const glm::vec3& ng, float dist, float slack) {
-  const uint32_t q = c.id[t];
+  const uint32_t q = c.texels[t].id;
   if (q == kNoQuad) return true;
   const bool sample = (q & kSampleBit) != 0;
   const glm::vec3 y = sample ? m.indirect->ls_org[q & ~kSampleBit] : m.pos[q];
   const float extra = sample ? c.r : 0.0f;
   const glm::vec3 xy = y - x;
   if (std::fabs(glm::dot(ng, xy)) <= 0.02f * glm::length(xy) + slack + extra) return true;
-  return c.depth[t] >= dist * (1.0f - 1e-3f) - slack - extra;
+  return c.texels[t].depth >= dist * (1.0f - 1e-3f) - slack - extra;
 }
 
 // Pixel p lit by the light at c.s (the shadow test only).
 inline bool pixel_lit(const PointLightMaps& m, const PointLightRelighter::Cube& c, size_t p) {
   const glm::vec3 d = m.pos[p] - c.s;
-  const size_t t = c.texel(d);
-  const uint32_t q = c.id[t];
+  const size_t t = c.pixel_texel[p];
+  const uint32_t q = c.texels[t].id;
   if (q == kNoQuad) return true;
   if (!(q & kSampleBit)) {  // a quad of p's own ±2-pixel neighbourhood: p's own surface
     const int W = m.width;
@@ -524,13 +609,6 @@ inline bool pixel_lit(const PointLightMaps& m, const PointLightRelighter::Cube& 
   }
   const float fp = glm::length(m.pos[p] - glm::vec3(m.eye)) * 6.2831853f / float(m.width);
   return entry_leaves_lit(m, c, t, m.pos[p], m.ng[p], glm::length(d), 2.0f * fp);
-}
-
-// A cache sample at x (geometric normal ng) lit by the light at c.s.
-inline bool point_lit(const PointLightMaps& m, const PointLightRelighter::Cube& c,
-                      const glm::vec3& x, const glm::vec3& ng, float slack) {
-  const glm::vec3 d = x - c.s;
-  return entry_leaves_lit(m, c, c.texel(d), x, ng, glm::length(d), slack);
 }
 
 }  // namespace
@@ -553,7 +631,9 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
   const glm::dvec3 S = light.position;
   const glm::vec3 s(S);
   const PointScale scale(light);
-  const Cube c = build_cube(*occ_, opt_.face, hidden_r_, glm::vec3(S));
+  thread_local CubeScratch scratch;
+  build_cube(m_, *occ_, opt_.face, hidden_r_, glm::vec3(S), scratch);
+  const Cube& c = scratch.cube;
   auto t1 = clock::now();
   const glm::vec3 col(light.color);
   const size_t P = m_.count();
@@ -564,8 +644,14 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
     const size_t L = g->ls_org.size(), C = g->org.size();
     std::vector<float> val(L, 0.0f);
     const float bias = float(0.5 * g->cell);
-    parallel_blocks(L, 4096, [&](size_t b, size_t e) {
+    constexpr size_t kBlock = 1024;
+    parallel_blocks(L, kBlock, [&](size_t b, size_t e) {
+      // The samples facing the light, their value unshadowed and their texel (prefetched: the
+      // lookups are random reads into the cube), then the shadow tests (point_lit).
+      uint32_t tex[kBlock];
+      float unshadowed[kBlock];
       for (size_t i = b; i < e; ++i) {
+        tex[i - b] = kNoQuad;
         const glm::vec3 to = s - g->ls_org[i];
         const float dist = glm::length(to);
         if (!(dist > 0.0f)) continue;
@@ -573,7 +659,15 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
         const float sc = scale(to, dist);
         const float nl = glm::dot(g->ls_n[i], l), gl = glm::dot(g->ls_ng[i], l);
         if (!(nl > 0.0f) || !(gl > 0.0f) || !(sc > 0.0f)) continue;
-        if (point_lit(m_, c, g->ls_org[i], g->ls_ng[i], bias)) val[i] = sc * nl;
+        tex[i - b] = uint32_t(c.texel(g->ls_org[i] - c.s));
+        unshadowed[i - b] = sc * nl;
+        __builtin_prefetch(&c.texels[tex[i - b]]);
+      }
+      for (size_t i = b; i < e; ++i) {
+        if (tex[i - b] == kNoQuad) continue;
+        const glm::vec3 d = g->ls_org[i] - c.s;
+        if (entry_leaves_lit(m_, c, tex[i - b], g->ls_org[i], g->ls_ng[i], glm::length(d), bias))
+          val[i] = unshadowed[i - b];
       }
     });
     std::vector<float> b0(C * 3, 0.0f);
@@ -596,6 +690,8 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
       if (p0 >= P) continue;
       std::fill(rgb, rgb + 3 * kLanes, 0.0f);
       for (size_t p = p0; p < p1; ++p) {
+        // The shadow lookups are random reads into the cube: start one 64 pixels ahead.
+        if (p + 64 < P) __builtin_prefetch(&c.texels[c.pixel_texel[p + 64]]);
         if (!m_.hit[p]) continue;
         const glm::vec3 to = s - m_.origin[p];
         const float dist = glm::length(to);

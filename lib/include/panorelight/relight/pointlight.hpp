@@ -130,6 +130,8 @@ class PointLightRelighter {
     std::vector<glm::vec3> corner;
     std::vector<uint8_t> count;
     std::vector<uint32_t> pixel;
+    // 4 per quad: the pixel whose point a corner is (kNoOccluder: an eye ray, or unused).
+    std::vector<uint32_t> corner_px;
     // Hidden cache samples (PointLightMaps::ls_hidden) in sample order: centre and index.
     std::vector<glm::vec3> hidden;
     std::vector<uint32_t> hidden_id;
