@@ -158,10 +158,35 @@ std::unique_ptr<RelightModel> load_eval_model(const std::string& dir, MapsEval& 
 std::vector<Image> relight_heldout(const RelightModel& model, const HeldoutSet& h, bool seed) {
   const PointMap pm = block_points(h.points, path_join(h.bake_dir, "points.exr"));
   RelightAccum acc(model.width, model.height);
+  const std::vector<Image>* near = nullptr;
+  if (h.nearfield && !seed) {
+    std::call_once(h.nearfield_images->once, [&] {
+      RelightAccum a(h.width, h.height);
+      for (const HeldoutLight& l : h.lights) {
+        if (l.light.type == LightType::Directional) {
+          h.nearfield_images->images.emplace_back();
+          continue;
+        }
+        a.clear();
+        h.nearfield->add(l.light, a);
+        h.nearfield_images->images.push_back(a.to_image({}, false));
+      }
+    });
+    near = &h.nearfield_images->images;
+  }
   std::vector<Image> out;
-  for (const HeldoutLight& l : h.lights) {
+  for (size_t i = 0; i < h.lights.size(); ++i) {
+    const Light& light = h.lights[i].light;
+    if (near && light.type != LightType::Directional) {
+      // The cached relight plus this model's emissive, as RelightAccum::to_image adds it.
+      Image img = (*near)[i];
+      if (model.emissive.size() == img.data.size())
+        for (size_t k = 0; k < img.data.size(); ++k) img.data[k] += model.emissive[k];
+      out.push_back(std::move(img));
+      continue;
+    }
     acc.clear();
-    add_light(model, &pm, l.light, acc, seed ? nullptr : h.nearfield.get());
+    add_light(model, &pm, light, acc, seed ? nullptr : h.nearfield.get());
     out.push_back(acc.to_image(model.emissive, false));
   }
   return out;

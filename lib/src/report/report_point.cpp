@@ -1,8 +1,10 @@
 // The report's point-light section (report_html.hpp): the held-out point lights relit by the
 // near-field model (pointlight.hpp) against the seed's (the main model's tile at L = S − P),
-// truth | near-field | seed with error maps, the model's bytes and CPU speed.
-// report.json "point_lights": {model, bytes, fps, lights: [{index, name, case, nearfield,
-// seed}], mean_srgb_psnr_db, mean_rel_rmse, seed_mean_srgb_psnr_db, seed_mean_rel_rmse}.
+// truth | near-field | seed with error maps, the model's bytes, CPU speed and (from
+// verify.jsonl) GL speed.
+// report.json "point_lights": {model, bytes, fps, [gl_fps, gl_renderer], lights: [{index, name,
+// case, nearfield, seed}], mean_srgb_psnr_db, mean_rel_rmse, seed_mean_srgb_psnr_db,
+// seed_mean_rel_rmse}.
 #include <fmt/format.h>
 
 #include <chrono>
@@ -60,6 +62,22 @@ void section_point_lights(ReportCtx& c, const OutData& d, json& sj) {
     pj["fps"] = num_or_null(
         nearfield_fps(*nf, d.heldout.lights[idx[0]].light, std::max(0.2, c.opt.fps_seconds)));
   }
+  // OpenGL: pano-glview --bench's near-field point-light line (verify.jsonl), whose frames
+  // --verify checked against pano-relight's.
+  std::string gl_text;
+  if (nf && d.verify.is_array())
+    for (const json& l : d.verify)
+      if (l.value("bench", std::string()) == "glview" &&
+          l.value("light", std::string()) == "point" &&
+          l.value("point_model", std::string()) == "nearfield") {
+        pj["gl_fps"] = num_or_null(l.value("fps", kNaN));
+        pj["gl_renderer"] = l.value("renderer", std::string());
+        gl_text = fmt::format(
+            "; in OpenGL (pano-glview, compute shaders, its frames verified against these) {} "
+            "frames/s on {}",
+            fmt_num(l.value("fps", kNaN), 1), html_escape(l.value("renderer", std::string())));
+        break;
+      }
   // The seed's relight of the same lights by the main model (its tile at L = S − P).
   MapsEval tmp;
   const std::vector<Image> seed =
@@ -73,9 +91,9 @@ void section_point_lights(ReportCtx& c, const OutData& d, json& sj) {
       "looked up at L = S − P times the falloff, which holds only light from outside. "
       "Images: truth | near-field | seed, their |error|×4 below; same exposure.</p>\n",
       nf ? fmt::format("; {:.1f} MB (pointlight.bin, carried beside every fit and pack), "
-                       "{:.0f} frames/s on this machine's CPU at {}x{}",
+                       "{:.0f} frames/s on this machine's CPU at {}x{}{}",
                        double(d.heldout.nearfield_bytes) / 1e6, pj["fps"].get<double>(), d.width,
-                       d.height)
+                       d.height, gl_text)
          : std::string(),
       html_escape(me.name));
   c.h +=

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -54,6 +55,14 @@ struct HeldoutSet {
   // one: every evaluation relights point lights with it, as pano-relight does by default.
   std::shared_ptr<const PointLightRelighter> nearfield;
   uint64_t nearfield_bytes = 0;  // pointlight.bin on disk
+  // The near-field relight of each held-out point light (emissive excluded; empty images for
+  // the other lights), made once by the first relight_heldout that needs it: it is the same
+  // for every model evaluated.
+  struct NearFieldImages {
+    std::once_flag once;
+    std::vector<Image> images;
+  };
+  std::shared_ptr<NearFieldImages> nearfield_images = std::make_shared<NearFieldImages>();
   int tile_w = 16, tile_h = 16;
   int tiles_x() const { return (width + tile_w - 1) / tile_w; }
   int tiles_y() const { return (height + tile_h - 1) / tile_h; }
