@@ -242,3 +242,95 @@ TEST(PointLight, FileRoundTripsAndBadFilesAreRefused) {
   std::memcpy(nan.data() + pos_off, &qnan, 4);
   refused(nan, "a NaN hit point");
 }
+
+// A directional light over the disc floating above an open floor (direct light only): on the
+// floor the umbra is the disc's parallel projection along L (the 64-gon moved by −L·h/L.y) and
+// the lit floor is ρ·I·(N·L); the near-field directional relight (an orthographic shadow map
+// from the panorama surface) matches both outside the same band as the point light's test.
+TEST(PointLight, DirectionalLightOverDiscMatchesParallelProjection) {
+  static std::string dir;
+  if (dir.empty()) {
+    dir = temp_dir("pointlight-disc-open");
+    Scene s;
+    const uint32_t m = add_material(s, lambert(glm::vec3(kRho), true));
+    add_quad(s, {-4, 0, 4}, {8, 0, 0}, {0, 0, -8}, m);  // the floor only
+    const double pi = 3.14159265358979323846;
+    const uint32_t c = add_vertex(s, kDiscC, {0, 1, 0}, {0.5f, 0.5f});
+    for (int k = 0; k < kSides; ++k) {
+      const double a0 = 2 * pi * k / kSides, a1 = 2 * pi * (k + 1) / kSides;
+      const uint32_t v0 =
+          add_vertex(s, kDiscC + kDiscR * glm::vec3(float(std::cos(a0)), 0, float(std::sin(a0))),
+                     {0, 1, 0}, {0, 0});
+      const uint32_t v1 =
+          add_vertex(s, kDiscC + kDiscR * glm::vec3(float(std::cos(a1)), 0, float(std::sin(a1))),
+                     {0, 1, 0}, {0, 0});
+      s.triangles.push_back({c, v1, v0});
+      s.triangle_material.push_back(m);
+    }
+    finish(s, "disc-open");
+    BakeOptions o;
+    o.pano.mapping = Mapping::Equirect;
+    o.pano.width = 512;
+    o.pano.height = 256;
+    o.grid = "latlong:2x4";
+    o.eye = glm::dvec3(-0.6, 2.6, 0.9);
+    o.write_ref = false;
+    Progress p;
+    bake_scene(s, "disc-open.gltf", dir + "/bake", o, "pano-bake", p, nullptr);
+  }
+  PointLightRelighter nf(read_pointlight(dir + "/bake/pointlight.bin"));
+  const PointLightMaps& m = nf.maps();
+  const int W = m.width, H = m.height;
+  const glm::dvec3 L = glm::normalize(glm::dvec3(0.35, 1.0, -0.25));
+  Light l;
+  l.direction = L;
+  l.intensity = 2;
+  RelightAccum acc(W, H);
+  nf.add(l, acc);
+  const Image relit = acc.to_image({}, false);
+  std::vector<int8_t> umbra(m.count(), -1);
+  std::vector<uint8_t> band(m.count(), 0);
+  const glm::dvec3 E = m.eye;
+  for (size_t p = 0; p < m.count(); ++p) {
+    if (!m.hit[p] || std::fabs(m.pos[p].y) > 1e-3f || m.ng[p].y < 0.999f) continue;
+    const glm::dvec3 P(m.pos[p]);
+    const glm::dvec3 X = P + (double(kDiscC.y) - P.y) / L.y * L;  // up along L to the disc
+    const double edge = polygon_distance(X.x, X.z);
+    umbra[p] = edge < 0 ? 1 : 0;
+    const double de = glm::length(X - E);
+    band[p] =
+        std::fabs(edge) < de * 2 * 3.14159265358979323846 / W / std::max(0.2, (E.y - X.y) / de);
+  }
+  size_t lit = 0, dark = 0, bad_lit = 0, bad_dark = 0;
+  double worst = 0;
+  const double want = kRho * 2 * L.y;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const size_t p = size_t(y) * size_t(W) + size_t(x);
+      if (umbra[p] < 0 || band[p]) continue;
+      bool near_outline = false;
+      for (int dy = -2; dy <= 2 && !near_outline; ++dy)
+        for (int dx = -2; dx <= 2 && !near_outline; ++dx) {
+          const int yy = y + dy, xx = ((x + dx) % W + W) % W;
+          if (yy < 0 || yy >= H) continue;
+          const int8_t u = umbra[size_t(yy) * size_t(W) + size_t(xx)];
+          near_outline = u >= 0 && u != umbra[p];
+        }
+      if (near_outline) continue;
+      const double v = relit.data[p * 3];
+      if (umbra[p]) {
+        ++dark;
+        bad_dark += v != 0.0;
+      } else {
+        ++lit;
+        worst = std::max(worst, std::fabs(v / want - 1));
+        bad_lit += std::fabs(v / want - 1) > 1e-5;
+      }
+    }
+  std::printf("open disc, directional: %zu lit floor pixels (worst rel. error %.2e), %zu umbra\n",
+              lit, worst, dark);
+  ASSERT_GT(lit, 5000u);
+  ASSERT_GT(dark, 1000u);
+  EXPECT_EQ(bad_dark, 0u) << "umbra pixels lit";
+  EXPECT_EQ(bad_lit, 0u) << "lit floor pixels off ρ·I·(N·L) (worst " << worst << ")";
+}

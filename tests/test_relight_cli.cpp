@@ -357,6 +357,14 @@ TEST(RelightCli, PointModelOptionAndBadPointLightFiles) {
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find(fit + "/pointlight.bin"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(root + "/nf/relight.json"));
+  // --directional-model: a bad value is a usage error; nearfield needs the file.
+  r = relight({"--directional-model", "bogus"}, root + "/dbogus");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  r = relight({"--directional-model", "nearfield"}, root + "/dnf");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find(fit + "/pointlight.bin"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(root + "/dnf/relight.json"));
+  EXPECT_EQ(rj["params"]["directional_model"], "basis");
   // A model file from another bake: bad input, naming it, nothing written.
   PointLightMaps m;
   m.width = 16, m.height = 8;

@@ -23,6 +23,12 @@ int main(int argc, char** argv) {
                  "or seed (the tile at L = S - P times the falloff)")
       ->check(CLI::IsMember({"auto", "nearfield", "seed"}))
       ->capture_default_str();
+  app.add_option("--directional-model", job.directional_model,
+                 "Directional lights: basis (the folder's SH or CPCA model) or nearfield "
+                 "(pointlight.bin: BRDF, an orthographic shadow map from the panorama surface, the "
+                 "bake's bounces)")
+      ->check(CLI::IsMember({"basis", "nearfield"}))
+      ->capture_default_str();
   app.add_option(
       "--env", job.env_file,
       "Environment radiance (linear): equirect image (.exr, .hdr; panorama.hpp's mapping), or an "

@@ -271,7 +271,13 @@ std::optional<PointLightMaps> load_point_model(const std::string& dir,
 
 struct PointLightRelighter::Cube {
   int R = 0;
+  int faces = 6;  // 6: a cube map around a point light; 1: a directional light's map
   glm::vec3 s{0};
+  // A directional light's orthographic map: texel (i, j) = floor((ax·x − u0)·inv),
+  // floor((ay·x − v0)·inv), distance top − L·x (the light's side first; L toward the light).
+  bool ortho = false;
+  glm::vec3 L{0}, ax{0}, ay{0};
+  float u0 = 0, v0 = 0, inv = 1, top = 0;
   // 6·R·R texels: the smallest corner distance to S of the occluders over the texel, and the
   // nearest one's id: its quad's pixel, or kSampleBit | hidden sample (kNoQuad: none).
   struct Texel {
@@ -283,6 +289,14 @@ struct PointLightRelighter::Cube {
   // Per pixel: the texel its point P − S falls in (texel(), computed once for the quads).
   std::vector<uint32_t> pixel_texel;
 
+  // The texel and distance of a receiver at x.
+  size_t locate(const glm::vec3& x) const { return ortho ? ortho_texel(x) : texel(x - s); }
+  float dist(const glm::vec3& x) const { return ortho ? top - glm::dot(L, x) : glm::length(x - s); }
+  size_t ortho_texel(const glm::vec3& x) const {
+    const int i = std::clamp(int(std::floor((glm::dot(ax, x) - u0) * inv)), 0, R - 1);
+    const int j = std::clamp(int(std::floor((glm::dot(ay, x) - v0) * inv)), 0, R - 1);
+    return size_t(j) * size_t(R) + size_t(i);
+  }
   size_t texel(const glm::vec3& d) const {
     const int f = face_of(d);
     float u = 0, v = 0;
@@ -470,6 +484,33 @@ void sphere_footprint(int R, const glm::vec3& d, float r, float dmin, uint32_t i
   footprint(R, cs, 8, dmin, id, out);
 }
 
+// Step 2 of a shadow map: the texels, in parallel over (face, band of rows) tasks: each takes
+// its bucket of every block in block order and keeps the nearest (strictly), so each texel's
+// winner is the first nearest record whatever the split.
+void fill_texels(const std::vector<Buckets>& parts, PointLightRelighter::Cube& c) {
+  const int R = c.R;
+  c.texels.resize(size_t(c.faces) * size_t(R) * size_t(R));
+  parallel_blocks(size_t(c.faces) * kBands, 1, [&](size_t t0, size_t t1) {
+    for (size_t t = t0; t < t1; ++t) {
+      const int f = int(t / kBands), band = int(t % kBands);
+      const int j0b = band_start(band, R), j1b = band_start(band + 1, R);
+      const size_t base = size_t(f) * size_t(R) * size_t(R);
+      std::fill(c.texels.begin() + std::ptrdiff_t(base + size_t(j0b) * size_t(R)),
+                c.texels.begin() + std::ptrdiff_t(base + size_t(j1b) * size_t(R)),
+                PointLightRelighter::Cube::Texel{kInf, kNoQuad});
+      for (const Buckets& part : parts)
+        for (const Rec& e : part.b[t]) {
+          const int j0 = std::max<int>(e.j0, j0b), j1 = std::min<int>(e.j1 + 1, j1b);
+          for (int j = j0; j < j1; ++j) {
+            PointLightRelighter::Cube::Texel* row = &c.texels[base + size_t(j) * size_t(R)];
+            for (int i = e.i0; i <= e.i1; ++i)
+              if (e.dmin < row[i].depth) row[i] = {e.dmin, e.id};
+          }
+        }
+    }
+  });
+}
+
 // Per-frame work arrays, kept between a thread's relights: a fresh 13 MB cube and its helpers
 // every frame cost more in page faults than the cube takes to draw.
 struct CubeScratch {
@@ -483,6 +524,8 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
                 const glm::vec3& s, CubeScratch& w) {
   PointLightRelighter::Cube& c = w.cube;
   c.R = std::max(8, face);
+  c.faces = 6;
+  c.ortho = false;
   c.s = s;
   c.r = r;
   const int R = c.R;
@@ -552,40 +595,120 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
       }
     }
   });
-  // 2. The texels, in parallel over (face, band of rows) tasks: each takes its bucket of every
-  //    block in block order and keeps the nearest (strictly), so each texel's winner is the
-  //    first nearest record whatever the split.
-  c.texels.resize(size_t(6) * size_t(R) * size_t(R));
-  parallel_blocks(6 * kBands, 1, [&](size_t t0, size_t t1) {
-    for (size_t t = t0; t < t1; ++t) {
-      const int f = int(t / kBands), band = int(t % kBands);
-      const int j0b = band_start(band, R), j1b = band_start(band + 1, R);
-      const size_t base = size_t(f) * size_t(R) * size_t(R);
-      std::fill(c.texels.begin() + std::ptrdiff_t(base + size_t(j0b) * size_t(R)),
-                c.texels.begin() + std::ptrdiff_t(base + size_t(j1b) * size_t(R)),
-                PointLightRelighter::Cube::Texel{kInf, kNoQuad});
-      for (const Buckets& part : parts)
-        for (const Rec& e : part.b[t]) {
-          const int j0 = std::max<int>(e.j0, j0b), j1 = std::min<int>(e.j1 + 1, j1b);
-          for (int j = j0; j < j1; ++j) {
-            PointLightRelighter::Cube::Texel* row = &c.texels[base + size_t(j) * size_t(R)];
-            for (int i = e.i0; i <= e.i1; ++i)
-              if (e.dmin < row[i].depth) row[i] = {e.dmin, e.id};
-          }
-        }
+  fill_texels(parts, c);
+}
+
+// Draws the orthographic shadow map of a directional light toward unit L (size R x R over the
+// occluders' extent across L) into w.cube: the same footprints as a cube face's, in the map's
+// texel coordinates, distances from the plane through the occluder nearest the light.
+void build_ortho(const PointLightMaps& m, const PointLightRelighter::Occluders& o, int size,
+                 float r, const glm::vec3& L, CubeScratch& w) {
+  PointLightRelighter::Cube& c = w.cube;
+  c.R = std::max(8, size);
+  c.faces = 1;
+  c.ortho = true;
+  c.r = r;
+  c.L = L;
+  const glm::vec3 up = std::fabs(L.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+  c.ax = glm::normalize(glm::cross(up, L));
+  c.ay = glm::cross(L, c.ax);
+  const int R = c.R;
+  // The extent: every occluder corner and hidden sample (with its box).
+  float u0 = kInf, u1 = -kInf, v0 = kInf, v1 = -kInf, top = -kInf;
+  auto grow = [&](const glm::vec3& x, float pad) {
+    const float u = glm::dot(c.ax, x), v = glm::dot(c.ay, x), t = glm::dot(L, x);
+    u0 = std::min(u0, u - pad), u1 = std::max(u1, u + pad), v0 = std::min(v0, v - pad);
+    v1 = std::max(v1, v + pad), top = std::max(top, t + pad);
+  };
+  for (size_t q = 0; q < o.pixel.size(); ++q)
+    for (int i = 0; i < o.count[q]; ++i) grow(o.corner[q * 4 + size_t(i)], 0.0f);
+  for (const glm::vec3& x : o.hidden) grow(x, r);
+  if (!(u1 >= u0)) u0 = u1 = v0 = v1 = top = 0.0f;  // no occluders
+  const float extent = std::max({u1 - u0, v1 - v0, 1e-6f});
+  c.u0 = u0, c.v0 = v0, c.top = top;
+  c.inv = float(R) / (extent * (1.0f + 1e-6f));
+  auto texel_of = [R](float t) { return uint16_t(std::clamp(int(std::floor(t)), 0, R - 1)); };
+  // 0. Every hit pixel's point: its map coordinates (in texels), distance and texel.
+  const size_t P = m.count();
+  std::vector<Proj>& proj = w.proj;
+  proj.assign(P, Proj{0, 0, 0, 6});
+  c.pixel_texel.resize(P);
+  parallel_blocks(P, 8192, [&](size_t b, size_t en) {
+    for (size_t p = b; p < en; ++p) {
+      if (!m.hit[p]) continue;
+      const glm::vec3& x = m.pos[p];
+      Proj& q = proj[p];
+      q.u = (glm::dot(c.ax, x) - c.u0) * c.inv;
+      q.v = (glm::dot(c.ay, x) - c.v0) * c.inv;
+      q.d2 = c.dist(x);  // the distance itself
+      q.f = 0;
+      c.pixel_texel[p] = uint32_t(c.ortho_texel(x));
     }
   });
+  // 1. The footprints, bucketed as build_cube's.
+  const size_t nq = o.pixel.size(), nh = o.hidden.size(), n = nq + nh;
+  constexpr size_t kGrain = 8192;
+  std::vector<Buckets>& parts = w.parts;
+  parts.resize((n + kGrain - 1) / kGrain, Buckets(R));
+  for (Buckets& b : parts) {
+    b.R = R;
+    for (std::vector<Rec>& v : b.b) v.clear();
+  }
+  parallel_blocks(n, kGrain, [&](size_t b, size_t en) {
+    Buckets& out = parts[b / kGrain];
+    for (size_t k = b; k < en; ++k) {
+      float u0k = kInf, u1k = -kInf, v0k = kInf, v1k = -kInf, dmin = kInf;
+      uint32_t id = 0;
+      auto add = [&](float u, float v, float d, float pad) {
+        u0k = std::min(u0k, u - pad), u1k = std::max(u1k, u + pad);
+        v0k = std::min(v0k, v - pad), v1k = std::max(v1k, v + pad), dmin = std::min(dmin, d - pad);
+      };
+      if (k < nq) {
+        id = o.pixel[k];
+        const uint32_t* cp = &o.corner_px[k * 4];
+        for (int i = 0; i < o.count[k]; ++i) {
+          if (cp[i] != kNoQuad) {
+            const Proj& q = proj[cp[i]];
+            add(q.u, q.v, q.d2, 0.0f);
+          } else {
+            const glm::vec3& x = o.corner[k * 4 + size_t(i)];
+            add((glm::dot(c.ax, x) - c.u0) * c.inv, (glm::dot(c.ay, x) - c.v0) * c.inv, c.dist(x),
+                0.0f);
+          }
+        }
+      } else {
+        const glm::vec3& x = o.hidden[k - nq];
+        id = kSampleBit | o.hidden_id[k - nq];
+        const float pu = r * c.inv;
+        u0k = (glm::dot(c.ax, x) - c.u0) * c.inv - pu, u1k = u0k + 2.0f * pu;
+        v0k = (glm::dot(c.ay, x) - c.v0) * c.inv - pu, v1k = v0k + 2.0f * pu;
+        dmin = c.dist(x) - r;
+      }
+      out.push_back({dmin, id, 0, texel_of(u0k), texel_of(u1k), texel_of(v0k), texel_of(v1k)});
+    }
+  });
+  fill_texels(parts, c);
 }
 
 // Whether the entry `id` of texel t (the nearest occluder over it) leaves a receiver at x with
 // geometric normal ng, at distance dist from the light, lit: its point lies in the receiver's
 // tangent plane (2% of their distance plus `slack`: a plane does not shadow itself), or it is
 // no nearer than dist less 1e-3·dist + slack (+ the box's half-size for a hidden sample).
+// A directional light's occluder that faces away from it (N_g·L < 0) is lit from its other
+// side: a shell between the light and the receiver, with no tangent-plane or neighbourhood
+// slack (a wall just under a ceiling is in the ceiling's shadow, not on its concave corner).
+inline bool back_facing(const PointLightMaps& m, const PointLightRelighter::Cube& c, uint32_t q) {
+  if (!c.ortho) return false;
+  const glm::vec3& n = (q & kSampleBit) ? m.indirect->ls_ng[q & ~kSampleBit] : m.ng[q];
+  return glm::dot(n, c.L) < 0.0f;
+}
+
 inline bool entry_leaves_lit(const PointLightMaps& m, const PointLightRelighter::Cube& c, size_t t,
                              const glm::vec3& x, const glm::vec3& ng, float dist, float slack) {
   const uint32_t q = c.texels[t].id;
   if (q == kNoQuad) return true;
   const bool sample = (q & kSampleBit) != 0;
+  if (back_facing(m, c, q)) return c.texels[t].depth >= dist * (1.0f - 1e-3f);
   const glm::vec3 y = sample ? m.indirect->ls_org[q & ~kSampleBit] : m.pos[q];
   const float extra = sample ? c.r : 0.0f;
   const glm::vec3 xy = y - x;
@@ -595,11 +718,10 @@ inline bool entry_leaves_lit(const PointLightMaps& m, const PointLightRelighter:
 
 // Pixel p lit by the light at c.s (the shadow test only).
 inline bool pixel_lit(const PointLightMaps& m, const PointLightRelighter::Cube& c, size_t p) {
-  const glm::vec3 d = m.pos[p] - c.s;
   const size_t t = c.pixel_texel[p];
   const uint32_t q = c.texels[t].id;
   if (q == kNoQuad) return true;
-  if (!(q & kSampleBit)) {  // a quad of p's own ±2-pixel neighbourhood: p's own surface
+  if (!(q & kSampleBit) && !back_facing(m, c, q)) {  // p's own ±2-pixel neighbourhood
     const int W = m.width;
     const int px = int(p % size_t(W)), py = int(p / size_t(W));
     const int qx = int(q % uint32_t(W)), qy = int(q / uint32_t(W));
@@ -608,7 +730,7 @@ inline bool pixel_lit(const PointLightMaps& m, const PointLightRelighter::Cube& 
     if (dx <= 2 && std::abs(py - qy) <= 2) return true;
   }
   const float fp = glm::length(m.pos[p] - glm::vec3(m.eye)) * 6.2831853f / float(m.width);
-  return entry_leaves_lit(m, c, t, m.pos[p], m.ng[p], glm::length(d), 2.0f * fp);
+  return entry_leaves_lit(m, c, t, m.pos[p], m.ng[p], c.dist(m.pos[p]), 2.0f * fp);
 }
 
 }  // namespace
@@ -624,15 +746,20 @@ PointLightRelighter::PointLightRelighter(PointLightMaps maps, ShadowOptions opt)
 void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightTimes* times) const {
   using clock = std::chrono::steady_clock;
   auto t0 = clock::now();
-  if (light.type == LightType::Directional)
-    throw std::invalid_argument("PointLightRelighter: a directional light");
   if (acc.width != m_.width || acc.height != m_.height)
     throw std::invalid_argument("PointLightRelighter: accumulator size");
+  const bool directional = light.type == LightType::Directional;
   const glm::dvec3 S = light.position;
   const glm::vec3 s(S);
   const PointScale scale(light);
+  const glm::vec3 ld = directional ? glm::vec3(glm::normalize(light.direction)) : glm::vec3(0);
+  const float ld_scale = float(light.intensity);
   thread_local CubeScratch scratch;
-  build_cube(m_, *occ_, opt_.face, hidden_r_, glm::vec3(S), scratch);
+  if (directional)
+    build_ortho(m_, *occ_, opt_.ortho,
+                hidden_r_ > 0 ? float(opt_.ortho_hidden * m_.indirect->cell) : 0.0f, ld, scratch);
+  else
+    build_cube(m_, *occ_, opt_.face, hidden_r_, glm::vec3(S), scratch);
   const Cube& c = scratch.cube;
   auto t1 = clock::now();
   const glm::vec3 col(light.color);
@@ -652,21 +779,25 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
       float unshadowed[kBlock];
       for (size_t i = b; i < e; ++i) {
         tex[i - b] = kNoQuad;
-        const glm::vec3 to = s - g->ls_org[i];
-        const float dist = glm::length(to);
-        if (!(dist > 0.0f)) continue;
-        const glm::vec3 l = to / dist;
-        const float sc = scale(to, dist);
+        glm::vec3 l = ld;
+        float sc = ld_scale;
+        if (!directional) {
+          const glm::vec3 to = s - g->ls_org[i];
+          const float dist = glm::length(to);
+          if (!(dist > 0.0f)) continue;
+          l = to / dist;
+          sc = scale(to, dist);
+        }
         const float nl = glm::dot(g->ls_n[i], l), gl = glm::dot(g->ls_ng[i], l);
         if (!(nl > 0.0f) || !(gl > 0.0f) || !(sc > 0.0f)) continue;
-        tex[i - b] = uint32_t(c.texel(g->ls_org[i] - c.s));
+        tex[i - b] = uint32_t(c.locate(g->ls_org[i]));
         unshadowed[i - b] = sc * nl;
         __builtin_prefetch(&c.texels[tex[i - b]]);
       }
       for (size_t i = b; i < e; ++i) {
         if (tex[i - b] == kNoQuad) continue;
-        const glm::vec3 d = g->ls_org[i] - c.s;
-        if (entry_leaves_lit(m_, c, tex[i - b], g->ls_org[i], g->ls_ng[i], glm::length(d), bias))
+        if (entry_leaves_lit(m_, c, tex[i - b], g->ls_org[i], g->ls_ng[i], c.dist(g->ls_org[i]),
+                             bias))
           val[i] = unshadowed[i - b];
       }
     });
@@ -693,11 +824,15 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
         // The shadow lookups are random reads into the cube: start one 64 pixels ahead.
         if (p + 64 < P) __builtin_prefetch(&c.texels[c.pixel_texel[p + 64]]);
         if (!m_.hit[p]) continue;
-        const glm::vec3 to = s - m_.origin[p];
-        const float dist = glm::length(to);
-        if (!(dist > 1e-6f)) continue;
-        const glm::vec3 l = to / dist;
-        const float sc = scale(to, dist);
+        glm::vec3 l = ld;
+        float sc = ld_scale;
+        if (!directional) {
+          const glm::vec3 to = s - m_.origin[p];
+          const float dist = glm::length(to);
+          if (!(dist > 1e-6f)) continue;
+          l = to / dist;
+          sc = scale(to, dist);
+        }
         if (!(sc > 0.0f) || !(glm::dot(m_.n[p], l) > 0.0f) || !(glm::dot(m_.ng[p], l) > 0.0f))
           continue;
         if (!pixel_lit(m_, c, p)) continue;

@@ -87,6 +87,8 @@ struct Inputs {
   json hashes = json::object();
   std::vector<HeldoutEnv> heldout_envs;  // --compare: the bake's environment truths
   std::optional<PointLightRelighter> nearfield;
+  bool nearfield_points = false;       // point and spot lights through `nearfield`
+  bool nearfield_directional = false;  // directional lights through `nearfield`
 };
 
 Inputs load_inputs(const RelightJob& job) {
@@ -134,8 +136,16 @@ Inputs load_inputs(const RelightJob& job) {
     in.hashes["points"] = hash_file(in.points_path);
   }
   // The point-light model.
-  if (auto m = load_point_model(job.maps_dir, job.point_model, need_points, model.bake_hash,
-                                model.width, model.height)) {
+  if (job.directional_model != "basis" && job.directional_model != "nearfield")
+    throw_usage("--directional-model {}: expected basis or nearfield", job.directional_model);
+  in.nearfield_directional = job.directional_model == "nearfield";
+  auto m = load_point_model(job.maps_dir, job.point_model, need_points, model.bake_hash,
+                            model.width, model.height);
+  in.nearfield_points = m.has_value();
+  if (!m && in.nearfield_directional)
+    m = load_point_model(job.maps_dir, "nearfield", true, model.bake_hash, model.width,
+                         model.height);
+  if (m) {
     in.hashes["pointlight"] = hash_file(path_join(job.maps_dir, kPointLightFile));
     in.nearfield.emplace(std::move(*m));
   }
@@ -176,8 +186,9 @@ json relight_params(const RelightJob& job, const Inputs& in) {
                  {"model", maps.describe()},
                  {"maps_source", maps.source}};
   if (maps.basis() == "sh") params["k"] = sh_terms(maps);
-  params["point_model"] =
-      in.nearfield ? in.nearfield->describe() : json("seed (the tile at L = S - P x falloff)");
+  params["point_model"] = in.nearfield_points ? in.nearfield->describe()
+                                              : json("seed (the tile at L = S - P x falloff)");
+  params["directional_model"] = in.nearfield_directional ? in.nearfield->describe() : json("basis");
   return params;
 }
 
@@ -199,7 +210,8 @@ struct RelightRun {
   const std::optional<ViewSpec>& view;
   std::optional<PointMap> pmap;
   PixelMask mask;
-  const PointLightRelighter* nf = nullptr;
+  const PointLightRelighter* nf = nullptr;      // point lights' model (null: the seed's)
+  const PointLightRelighter* nf_dir = nullptr;  // directional lights' (null: the basis)
   json params, base_meta;
   json env_json;  // --env: the environment's entry
   json outputs = json::array();
@@ -233,7 +245,10 @@ struct RelightRun {
   }
 
   void accumulate_light(const Light& l, RelightAccum& acc) {
-    add_light(maps, pmap ? &*pmap : nullptr, l, acc, nf);
+    if (nf_dir && l.type == LightType::Directional)
+      nf_dir->add(l, acc);
+    else
+      add_light(maps, pmap ? &*pmap : nullptr, l, acc, nf);
   }
   // The --env environment at intensity 1; env_json takes the fields add_environment returns.
   void accumulate_env(RelightAccum& acc) {
@@ -349,7 +364,8 @@ RelightResult run_relight(const RelightJob& job) {
   RelightRun run{job, in, *in.model, view};
   if (in.points) run.pmap = block_points(*in.points, in.points_path);
   if (in.points) run.mask = hit_mask(*in.points, in.points_path);
-  run.nf = in.nearfield ? &*in.nearfield : nullptr;
+  run.nf = in.nearfield && in.nearfield_points ? &*in.nearfield : nullptr;
+  run.nf_dir = in.nearfield && in.nearfield_directional ? &*in.nearfield : nullptr;
   run.params = relight_params(job, in);
   run.base_meta = {{"provenance", provenance_json(job.tool)},
                    {"conventions", conventions_json()},

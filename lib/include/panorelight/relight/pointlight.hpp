@@ -101,6 +101,13 @@ struct ShadowOptions {
   // 1.5 pixel footprints (|P − E|·2π/W) of the other's tangent plane (N_g): one surface, not
   // an object in front of a wall (whose "skin" would cast a false wedge of shadow).
   float continuity = 0.25f;
+  // A directional light's orthographic shadow map: size x size texels over the occluders'
+  // extent across the light, hidden samples drawn as boxes of half-size ortho_hidden cells
+  // (a sun must be stopped by a whole roof: larger than a point light's 0.2, which leaves gaps
+  // between samples). Attic, 7 held-out suns, mean sRGB PSNR: 0.2 22.7 dB, 0.3 23.9, 0.45
+  // 24.2, 0.7 23.7.
+  int ortho = 1024;
+  double ortho_hidden = 0.45;
 };
 
 // Where a relight's time went (seconds), for pano-bench.
@@ -113,7 +120,12 @@ struct PointLightTimes {
 class PointLightRelighter {
  public:
   PointLightRelighter(PointLightMaps maps, ShadowOptions opt = {});
-  // Adds the light's direct and indirect value at every pixel (emissive excluded).
+  // Adds the light's direct and indirect value at every pixel (emissive excluded). Point and
+  // spot lights as above; a directional light (pano-relight --directional-model nearfield,
+  // experimental) the same way with an orthographic shadow map instead of the cube: texels over
+  // the occluders' extent across L, distance from the plane through the occluder nearest the
+  // light, an occluder facing away from the light (N_g·L < 0) tested without the tangent-plane
+  // and neighbourhood slack; direct = π f_r (N·L) · colour · intensity.
   void add(const Light& light, RelightAccum& acc, PointLightTimes* times = nullptr) const;
   const PointLightMaps& maps() const { return m_; }
   const ShadowOptions& options() const { return opt_; }

@@ -32,6 +32,10 @@ struct RelightJob {
   // <maps_dir>/pointlight.bin exists, else the seed's; "nearfield" (pointlight.bin required);
   // "seed" (the tile at L = S − P times the falloff, Wong et al.).
   std::string point_model = "auto";
+  // Directional lights: "basis" (the model's own, the default) or "nearfield" (pointlight.bin's
+  // BRDF x an orthographic shadow map from the panorama surface + the bake's bounces,
+  // pointlight.hpp; measured against the bases in the README, not yet the default).
+  std::string directional_model = "basis";
   std::string env_file;     // "" = no environment
   std::string compare_dir;  // "" = no comparison
   std::string view;         // "" = no perspective view; else "yaw,pitch,fov,WxH"
