@@ -83,23 +83,30 @@ void compare_all(const PointLightRelighter& cpu, const std::string& what) {
 
 }  // namespace
 
-TEST(GlNearField, AgreesWithTheCpuModelWithBounces) {
-  PointLightRelighter cpu(read_pointlight(gltest::nearfield_room() + "/bake/pointlight.bin"));
-  ASSERT_TRUE(cpu.maps().indirect.has_value());
-  ASSERT_FALSE(cpu.occluders().hidden.empty()) << "the scene should hide some cache samples";
-  compare_all(cpu, "bounces");
-}
-
-TEST(GlNearField, AgreesWithTheCpuModelDirectOnly) {
-  PointLightMaps m = read_pointlight(gltest::nearfield_room() + "/bake/pointlight.bin");
-  m.indirect.reset();
-  m.ls_hidden.clear();
-  PointLightRelighter cpu(std::move(m));
+// One test (one bake): with the operators, then the same maps without them (direct only).
+TEST(GlNearField, AgreesWithTheCpuModelWithAndWithoutBounces) {
+  PointLightMaps maps = read_pointlight(gltest::nearfield_room() + "/bake/pointlight.bin");
+  {
+    PointLightRelighter cpu(maps);
+    ASSERT_TRUE(cpu.maps().indirect.has_value());
+    ASSERT_FALSE(cpu.occluders().hidden.empty()) << "the scene should hide some cache samples";
+    compare_all(cpu, "bounces");
+  }
+  maps.indirect.reset();
+  maps.ls_hidden.clear();
+  PointLightRelighter cpu(std::move(maps));
   compare_all(cpu, "direct");
 }
 
+// A directional light is not the GL pass's (pano-relight --directional-model is CPU only).
 TEST(GlNearField, RefusesADirectionalLight) {
-  PointLightRelighter cpu(read_pointlight(gltest::nearfield_room() + "/bake/pointlight.bin"));
+  PointLightMaps m;
+  m.width = 8, m.height = 4;
+  m.bake_hash = "tiny";
+  m.hit.assign(m.count(), 0);
+  m.pos.assign(m.count(), glm::vec3(0)), m.origin = m.n = m.ng = m.v = m.pos;
+  m.brdf.assign(m.count(), BrdfParams{});
+  PointLightRelighter cpu(std::move(m));
   gl::HeadlessContext ctx;
   gl::NearFieldPass pass(cpu);
   Light l;
