@@ -53,17 +53,8 @@ double polygon_distance(double x, double z) {
   return r * std::cos(t) - kDiscR * std::cos(seg / 2);
 }
 
-Scene disc_box() {
-  Scene s;
-  const uint32_t m = add_material(s, lambert(glm::vec3(kRho), true));
-  // Box x, z in [-2, 2], y in [0, 3], faces toward the inside.
-  add_quad(s, {-2, 0, 2}, {4, 0, 0}, {0, 0, -4}, m);  // floor, normal +y
-  add_quad(s, {-2, 3, -2}, {4, 0, 0}, {0, 0, 4}, m);  // ceiling, normal −y
-  add_quad(s, {-2, 0, -2}, {4, 0, 0}, {0, 3, 0}, m);  // back wall z = −2, normal +z
-  add_quad(s, {2, 0, 2}, {-4, 0, 0}, {0, 3, 0}, m);   // front wall z = 2, normal −z
-  add_quad(s, {-2, 0, 2}, {0, 0, -4}, {0, 3, 0}, m);  // left wall x = −2, normal +x
-  add_quad(s, {2, 0, -2}, {0, 0, 4}, {0, 3, 0}, m);   // right wall x = 2, normal −x
-  // The disc: a fan of kSides triangles, double-sided.
+// The disc: a fan of kSides triangles, double-sided (material m).
+void add_disc(Scene& s, uint32_t m) {
   const double pi = 3.14159265358979323846;
   const uint32_t c = add_vertex(s, kDiscC, {0, 1, 0}, {0.5f, 0.5f});
   for (int k = 0; k < kSides; ++k) {
@@ -77,6 +68,19 @@ Scene disc_box() {
     s.triangles.push_back({c, v1, v0});  // counter-clockwise seen from +y
     s.triangle_material.push_back(m);
   }
+}
+
+Scene disc_box() {
+  Scene s;
+  const uint32_t m = add_material(s, lambert(glm::vec3(kRho), true));
+  // Box x, z in [-2, 2], y in [0, 3], faces toward the inside.
+  add_quad(s, {-2, 0, 2}, {4, 0, 0}, {0, 0, -4}, m);  // floor, normal +y
+  add_quad(s, {-2, 3, -2}, {4, 0, 0}, {0, 0, 4}, m);  // ceiling, normal −y
+  add_quad(s, {-2, 0, -2}, {4, 0, 0}, {0, 3, 0}, m);  // back wall z = −2, normal +z
+  add_quad(s, {2, 0, 2}, {-4, 0, 0}, {0, 3, 0}, m);   // front wall z = 2, normal −z
+  add_quad(s, {-2, 0, 2}, {0, 0, -4}, {0, 3, 0}, m);  // left wall x = −2, normal +x
+  add_quad(s, {2, 0, -2}, {0, 0, 4}, {0, 3, 0}, m);   // right wall x = 2, normal −x
+  add_disc(s, m);
   finish(s, "disc-box");
   return s;
 }
@@ -254,19 +258,7 @@ TEST(PointLight, DirectionalLightOverDiscMatchesParallelProjection) {
     Scene s;
     const uint32_t m = add_material(s, lambert(glm::vec3(kRho), true));
     add_quad(s, {-4, 0, 4}, {8, 0, 0}, {0, 0, -8}, m);  // the floor only
-    const double pi = 3.14159265358979323846;
-    const uint32_t c = add_vertex(s, kDiscC, {0, 1, 0}, {0.5f, 0.5f});
-    for (int k = 0; k < kSides; ++k) {
-      const double a0 = 2 * pi * k / kSides, a1 = 2 * pi * (k + 1) / kSides;
-      const uint32_t v0 =
-          add_vertex(s, kDiscC + kDiscR * glm::vec3(float(std::cos(a0)), 0, float(std::sin(a0))),
-                     {0, 1, 0}, {0, 0});
-      const uint32_t v1 =
-          add_vertex(s, kDiscC + kDiscR * glm::vec3(float(std::cos(a1)), 0, float(std::sin(a1))),
-                     {0, 1, 0}, {0, 0});
-      s.triangles.push_back({c, v1, v0});
-      s.triangle_material.push_back(m);
-    }
+    add_disc(s, m);
     finish(s, "disc-open");
     BakeOptions o;
     o.pano.mapping = Mapping::Equirect;

@@ -517,6 +517,15 @@ struct CubeScratch {
   PointLightRelighter::Cube cube;
   std::vector<Proj> proj;
   std::vector<Buckets> parts;
+  // `count` blocks of empty buckets for a map of size R (their capacity kept).
+  std::vector<Buckets>& empty_parts(size_t count, int R) {
+    parts.resize(count, Buckets(R));
+    for (Buckets& b : parts) {
+      b.R = R;
+      for (std::vector<Rec>& v : b.b) v.clear();
+    }
+    return parts;
+  }
 };
 
 // Draws the shadow cube of the light at s into w.cube.
@@ -551,12 +560,7 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
   //    band of rows) tasks of step 2 they reach.
   const size_t nq = o.pixel.size(), nh = o.hidden.size(), n = nq + nh;
   constexpr size_t kGrain = 8192;
-  std::vector<Buckets>& parts = w.parts;
-  parts.resize((n + kGrain - 1) / kGrain, Buckets(R));
-  for (Buckets& b : parts) {
-    b.R = R;
-    for (std::vector<Rec>& v : b.b) v.clear();
-  }
+  std::vector<Buckets>& parts = w.empty_parts((n + kGrain - 1) / kGrain, R);
   parallel_blocks(n, kGrain, [&](size_t b, size_t en) {
     Buckets& out = parts[b / kGrain];
     for (size_t k = b; k < en; ++k) {
@@ -648,12 +652,7 @@ void build_ortho(const PointLightMaps& m, const PointLightRelighter::Occluders& 
   // 1. The footprints, bucketed as build_cube's.
   const size_t nq = o.pixel.size(), nh = o.hidden.size(), n = nq + nh;
   constexpr size_t kGrain = 8192;
-  std::vector<Buckets>& parts = w.parts;
-  parts.resize((n + kGrain - 1) / kGrain, Buckets(R));
-  for (Buckets& b : parts) {
-    b.R = R;
-    for (std::vector<Rec>& v : b.b) v.clear();
-  }
+  std::vector<Buckets>& parts = w.empty_parts((n + kGrain - 1) / kGrain, R);
   parallel_blocks(n, kGrain, [&](size_t b, size_t en) {
     Buckets& out = parts[b / kGrain];
     for (size_t k = b; k < en; ++k) {
