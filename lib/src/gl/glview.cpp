@@ -321,7 +321,12 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
           }
           double spf = r.time_frames(p, L, n);
           json b = bench_line(render_path_name(p), type_name(t), n, spf);
-          if (t == LightType::Point) b["point_model"] = r.point_model(p);
+          if (t == LightType::Point) {
+            b["point_model"] = r.point_model(p);
+            if (p == RenderPath::Modern && r.nearfield())
+              b["nearfield"] = {{"model", r.nearfield()->describe()},
+                                {"gpu_bytes", r.nearfield()->buffer_bytes()}};
+          }
           if (r.cpca()) {
             const CpcaGlLayout& lay = r.cpca()->layout();
             b["clusters"] = d.cpca.clusters;
