@@ -17,7 +17,10 @@ target_compile_definitions(pano_testutil PUBLIC
 #   unit         the library called in-process, seconds in all;
 #   integration  the tools run as subprocesses (and make, and pano-bench --quick);
 #   golden       images compared with references in tests/data/golden;
-#   slow         a file whose tests take over ~30 s here (added to its kind);
+#   slow         a file whose tests take over ~30 s here, or over ~60 s under ASan (added to
+#                its kind; scripts/sanitize.sh leaves them out: test_relight_attic,
+#                test_shfit_chain and test_cpca_stream take 8, 3 and 25 s plain but 173, 129
+#                and 125 s sanitized, a third of the sanitized run);
 #   no-sanitize  the comparisons with Blender (its export and Cycles renders, minutes of
 #                Blender time): the plain build only (scripts/sanitize.sh excludes the label);
 #                the pano-bake paths they drive run under the sanitizers in the other bake tests.
@@ -27,8 +30,9 @@ set(PANO_UNIT_TESTS test_bake_analytic test_envmap test_floor test_gl_nearfield 
   test_relight_view test_scene test_scene_bad test_scene_models test_sh test_shading test_shfit
   test_tiles)
 set(PANO_GOLDEN_TESTS test_golden)
-set(PANO_SLOW_TESTS test_bake_cli test_bake_gi test_blender test_cpca test_cycles test_faults test_make
-  test_relight_cli test_report test_scenegen)
+set(PANO_SLOW_TESTS test_bake_cli test_bake_gi test_blender test_cpca test_cpca_stream test_cycles
+  test_faults test_make test_relight_attic test_relight_cli test_report test_scenegen
+  test_shfit_chain)
 set(PANO_NO_SANITIZE_TESTS test_blender test_cycles)
 
 file(GLOB PANO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)

@@ -6,9 +6,11 @@
 #include <fmt/format.h>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include "gl_nearfield_room.hpp"
 #include "gl_synthetic.hpp"
+#include "panorelight/core/fsutil.hpp"
 #include "panorelight/core/metadata.hpp"
 #include "panorelight/fit/shmap.hpp"
 #include "panorelight/io/image.hpp"
@@ -375,4 +377,13 @@ TEST(GlCli, NearFieldPointLightsAgreeWithPanoRelight) {
   r = test::run_tool("pano-glview", {fit, "--lights", lights, "--bench", "--bench-frames", "2"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("\"point_model\":\"nearfield\""), std::string::npos) << r.out;
+  // A truncated pointlight.bin: bad input naming it (exit 2); --point-model seed ignores it.
+  const std::string bytes = read_file(fit + "/pointlight.bin");
+  std::ofstream(fit + "/pointlight.bin", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  r = test::run_tool("pano-glview", {fit, "--lights", lights, "--verify", root + "/nf"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(fit + "/pointlight.bin"), std::string::npos) << r.err;
+  r = test::run_tool("pano-glview", {fit, "--lights", lights, "--verify", root + "/seed",
+                                     "--point-model", "seed"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
 }

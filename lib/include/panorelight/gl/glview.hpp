@@ -18,8 +18,9 @@
 //   {"bench": "glview", "basis", "path", "light", "width", "height", "k", "frames",
 //    "ms_per_frame", "fps", "renderer"}  for each loaded path × {directional, point (when
 //    points.exr is there)}; point lines add "point_model" and, for the near-field model,
-//    "nearfield": {"model" (pointlight.hpp describe()), "gpu_bytes" (its buffers)}; CPCA: "k" = terms, plus "clusters", "variant" (directional: both
-//    "buffer" and "lookup" are timed; point: "lookup") and "textures" (CpcaGlLayout)
+//    "nearfield": {"model" (pointlight.hpp describe()), "gpu_bytes" (its buffers)}; CPCA:
+//    "k" = terms, plus "clusters", "variant" (directional: both "buffer" and "lookup" are
+//    timed; point: "lookup") and "textures" (CpcaGlLayout)
 // Point lights: the near-field model (gl/nearfield_gl.hpp) when the folder has pointlight.bin
 // (--point-model, as pano-relight's), else the basis's tile at L = S − P. --verify refuses a
 // reference relit with the other model (DIR/relight.json params.point_model), naming both.
