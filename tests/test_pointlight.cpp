@@ -85,6 +85,18 @@ Scene disc_box() {
   return s;
 }
 
+// The disc scenes' bake: 512x256 equirect from above the disc, direct light, no references.
+BakeOptions disc_bake_options() {
+  BakeOptions o;
+  o.pano.mapping = Mapping::Equirect;
+  o.pano.width = 512;
+  o.pano.height = 256;
+  o.grid = "latlong:2x4";
+  o.eye = glm::dvec3(-0.6, 2.6, 0.9);
+  o.write_ref = false;
+  return o;
+}
+
 Light the_light() {
   Light l;
   l.type = LightType::Point;
@@ -100,13 +112,7 @@ std::string baked() {
   dir = temp_dir("pointlight-disc");
   fs::create_directories(dir);
   std::ofstream(dir + "/lights.json") << lights_to_json({the_light()}).dump();
-  BakeOptions o;
-  o.pano.mapping = Mapping::Equirect;
-  o.pano.width = 512;
-  o.pano.height = 256;
-  o.grid = "latlong:2x4";
-  o.eye = glm::dvec3(-0.6, 2.6, 0.9);
-  o.write_ref = false;
+  BakeOptions o = disc_bake_options();
   o.lights = {dir + "/lights.json"};
   Progress p;
   bake_scene(disc_box(), "disc-box.gltf", dir + "/bake", o, "pano-bake", p, nullptr);
@@ -260,13 +266,7 @@ TEST(PointLight, DirectionalLightOverDiscMatchesParallelProjection) {
     add_quad(s, {-4, 0, 4}, {8, 0, 0}, {0, 0, -8}, m);  // the floor only
     add_disc(s, m);
     finish(s, "disc-open");
-    BakeOptions o;
-    o.pano.mapping = Mapping::Equirect;
-    o.pano.width = 512;
-    o.pano.height = 256;
-    o.grid = "latlong:2x4";
-    o.eye = glm::dvec3(-0.6, 2.6, 0.9);
-    o.write_ref = false;
+    const BakeOptions o = disc_bake_options();
     Progress p;
     bake_scene(s, "disc-open.gltf", dir + "/bake", o, "pano-bake", p, nullptr);
   }

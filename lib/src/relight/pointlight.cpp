@@ -316,10 +316,11 @@ struct Rec {
   uint16_t face, i0, i1, j0, j1;
 };
 
-// A pixel's point P − S: its squared distance, face (6: none, the light at the point) and face
-// coordinates.
+// A pixel's point in a shadow map: its face (6: none, the light at the point), coordinates and
+// distance.
 struct Proj {
-  float u, v, d2;
+  float u, v;
+  float d;  // cube: the squared distance |P − S|²; orthographic map: the distance top − L·P
   uint8_t f;
 };
 
@@ -549,7 +550,7 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
       if (!m.hit[p]) continue;
       const glm::vec3 d = m.pos[p] - s;
       Proj& q = proj[p];
-      q.d2 = glm::dot(d, d);
+      q.d = glm::dot(d, d);
       const int f = face_of(d);
       if (face_uv(d, f, q.u, q.v)) q.f = uint8_t(f);
       c.pixel_texel[p] = uint32_t(c.texel(d));
@@ -574,11 +575,11 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
           one_face = cp[i] != kNoQuad && proj[cp[i]].f == proj[cp[0]].f;
         if (one_face) {
           const Proj& a = proj[cp[0]];
-          float u0 = a.u, u1 = a.u, v0 = a.v, v1 = a.v, d2 = a.d2;
+          float u0 = a.u, u1 = a.u, v0 = a.v, v1 = a.v, d2 = a.d;
           for (int i = 1; i < nc; ++i) {
             const Proj& q = proj[cp[i]];
             u0 = std::min(u0, q.u), u1 = std::max(u1, q.u), v0 = std::min(v0, q.v);
-            v1 = std::max(v1, q.v), d2 = std::min(d2, q.d2);
+            v1 = std::max(v1, q.v), d2 = std::min(d2, q.d);
           }
           out.push_back({std::sqrt(d2), o.pixel[k], uint16_t(a.f), face_texel(u0, R),
                          face_texel(u1, R), face_texel(v0, R), face_texel(v1, R)});
@@ -644,7 +645,7 @@ void build_ortho(const PointLightMaps& m, const PointLightRelighter::Occluders& 
       Proj& q = proj[p];
       q.u = (glm::dot(c.ax, x) - c.u0) * c.inv;
       q.v = (glm::dot(c.ay, x) - c.v0) * c.inv;
-      q.d2 = c.dist(x);  // the distance itself
+      q.d = c.dist(x);
       q.f = 0;
       c.pixel_texel[p] = uint32_t(c.ortho_texel(x));
     }
@@ -668,7 +669,7 @@ void build_ortho(const PointLightMaps& m, const PointLightRelighter::Occluders& 
         for (int i = 0; i < o.count[k]; ++i) {
           if (cp[i] != kNoQuad) {
             const Proj& q = proj[cp[i]];
-            add(q.u, q.v, q.d2, 0.0f);
+            add(q.u, q.v, q.d, 0.0f);
           } else {
             const glm::vec3& x = o.corner[k * 4 + size_t(i)];
             add((glm::dot(c.ax, x) - c.u0) * c.inv, (glm::dot(c.ay, x) - c.v0) * c.inv, c.dist(x),

@@ -185,8 +185,8 @@ std::vector<Image> relight_heldout(const RelightModel& model, const HeldoutSet& 
       out.push_back(std::move(img));
       continue;
     }
-    acc.clear();
-    add_light(model, &pm, light, acc, seed ? nullptr : h.nearfield.get());
+    acc.clear();  // directional lights, and point lights by the seed's model
+    add_light(model, &pm, light, acc);
     out.push_back(acc.to_image(model.emissive, false));
   }
   return out;
