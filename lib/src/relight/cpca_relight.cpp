@@ -7,9 +7,15 @@
 //   environment: E splatted onto the grid lights with the same taps (the adjoint of the
 //                interpolation, so ∫ E B̃ dω is exact for the interpolated B̃ over the
 //                environment's pixels), then per cluster and channel Σ_l e_l B(L_l).
-// Pixels are processed in fixed blocks and each pixel's sums in a fixed order: the same bytes
-// at any thread count.
+// The per-pixel arrays are held in 8-pixel blocks as the accumulator is (relight.hpp kLanes):
+// colour[(b·3 + c)·8 + lane], coefficients[(b·t + j)·8 + lane], so the directional pass is one
+// AVX2 lane per pixel (the clusters' interpolated values gathered by id). Pixels are processed
+// in fixed blocks and each pixel's sums in a fixed order (offset, then + w_j·B_j for j = 0..t−1,
+// each one fused multiply-add; value = (a'·s)·colour·intensity, added to the accumulator): the
+// same bytes at any thread count, and the scalar point and environment paths round as the
+// vector one does.
 #include <fmt/format.h>
+#include <immintrin.h>
 
 #include <algorithm>
 #include <cmath>
@@ -25,6 +31,7 @@ namespace {
 
 constexpr size_t kGrain = 1024;  // 8-pixel blocks per parallel work item
 constexpr size_t kL = size_t(kLanes);
+constexpr int kMaxTerms = 64;  // check_options' limit
 
 class CpcaRelightModel : public RelightModel {
  public:
@@ -35,13 +42,14 @@ class CpcaRelightModel : public RelightModel {
     emissive = m_.emissive;
     bake_hash = m_.bake_hash;
     source = m_.source;
+    block_arrays();
   }
   std::string basis() const override { return "cpca"; }
   std::string describe() const override {
     return fmt::format("cpca {} clusters x {} terms ({})", m_.clusters, m_.terms, m_.grid.spec());
   }
   uint64_t memory_bytes() const override {
-    return m_.npixels() * (4 + 12 + 4 * uint64_t(m_.terms)) + m_.basis.size() * 4;
+    return (cluster_.size() + colour_.size() + coeffs_.size() + m_.basis.size()) * 4;
   }
 
   void add_directional(const Light& light, RelightAccum& acc) const override {
@@ -57,10 +65,28 @@ class CpcaRelightModel : public RelightModel {
     const float lc[3] = {float(light.color.x * light.intensity),
                          float(light.color.y * light.intensity),
                          float(light.color.z * light.intensity)};
-    for_pixels(acc, [&](size_t p, float out[3]) {
-      const float* bc = &b[size_t(m_.cluster[p]) * F];
-      const float s = dot_with_offset(&m_.coeffs[p * size_t(m_.terms)], bc);
-      for (int c = 0; c < 3; ++c) out[c] = m_.colour[p * 3 + size_t(c)] * s * lc[c];
+    check_size(acc);
+    const int t = m_.terms;
+    parallel_blocks(blocks_, kGrain, [&](size_t b0, size_t b1) {
+      const __m256 l0 = _mm256_set1_ps(lc[0]), l1 = _mm256_set1_ps(lc[1]),
+                   l2 = _mm256_set1_ps(lc[2]);
+      for (size_t blk = b0; blk < b1; ++blk) {
+        const __m256i base = _mm256_mullo_epi32(
+            _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&cluster_[blk * kL])),
+            _mm256_set1_epi32(int(F)));
+        __m256 s = _mm256_i32gather_ps(b.data() + t, base, 4);
+        const float* w = &coeffs_[blk * size_t(t) * kL];
+        for (int j = 0; j < t; ++j)
+          s = _mm256_fmadd_ps(_mm256_loadu_ps(w + size_t(j) * kL),
+                              _mm256_i32gather_ps(b.data() + j, base, 4), s);
+        const float* a = &colour_[blk * 3 * kL];
+        float* o = &acc.v[blk * 3 * kL];
+        const __m256 ls[3] = {l0, l1, l2};
+        for (size_t c = 0; c < 3; ++c) {
+          const __m256 v = _mm256_mul_ps(_mm256_mul_ps(_mm256_loadu_ps(a + c * kL), s), ls[c]);
+          _mm256_storeu_ps(o + c * kL, _mm256_add_ps(_mm256_loadu_ps(o + c * kL), v));
+        }
+      }
     });
   }
 
@@ -105,14 +131,15 @@ class CpcaRelightModel : public RelightModel {
       if (i0 < 0) i0 += np;
       const int i1 = (i0 + 1) % np;
       const int j0 = std::min(int(v0), nt - 1), j1 = std::min(j0 + 1, nt - 1);
-      const uint32_t c = m_.cluster[p];
-      const float* w = &m_.coeffs[p * size_t(t)];
+      const uint32_t c = cluster_[p];
+      float w[kMaxTerms];
+      for (int j = 0; j < t; ++j) w[j] = coeff(p, j);
       const float s =
           (1 - fu) * (1 - fv) * dot_with_offset(w, m_.function_row(c, size_t(j0 * np + i0))) +
           fu * (1 - fv) * dot_with_offset(w, m_.function_row(c, size_t(j0 * np + i1))) +
           (1 - fu) * fv * dot_with_offset(w, m_.function_row(c, size_t(j1 * np + i0))) +
           fu * fv * dot_with_offset(w, m_.function_row(c, size_t(j1 * np + i1)));
-      for (int q = 0; q < 3; ++q) out[q] = m_.colour[p * 3 + size_t(q)] * s * scale * lc[q];
+      for (int q = 0; q < 3; ++q) out[q] = colour(p, q) * s * scale * lc[q];
     });
   }
 
@@ -122,12 +149,12 @@ class CpcaRelightModel : public RelightModel {
     double total[3] = {0, 0, 0};
     const std::vector<float> E = cpca_env_weights(m_, env, intensity, total);
     for_pixels(acc, [&](size_t p, float out[3]) {
-      const float* Ec = &E[size_t(m_.cluster[p]) * F * 3];
-      const float* w = &m_.coeffs[p * size_t(m_.terms)];
+      const float* Ec = &E[size_t(cluster_[p]) * F * 3];
       for (int ch = 0; ch < 3; ++ch) {
         float v = Ec[size_t(m_.terms) * 3 + size_t(ch)];
-        for (int j = 0; j < m_.terms; ++j) v += w[j] * Ec[size_t(j) * 3 + size_t(ch)];
-        out[ch] = m_.colour[p * 3 + size_t(ch)] * v;
+        for (int j = 0; j < m_.terms; ++j)
+          v = std::fma(coeff(p, j), Ec[size_t(j) * 3 + size_t(ch)], v);
+        out[ch] = colour(p, ch) * v;
       }
     });
     return {{"projection", "radiance splatted onto the grid lights by the interpolation taps"},
@@ -135,18 +162,46 @@ class CpcaRelightModel : public RelightModel {
   }
 
  private:
-  // Σ_{j<t} w_j f_j + f_t.
+  // The per-pixel arrays in 8-pixel blocks (see the top); padding pixels have cluster 0 and
+  // zero colour and coefficients. The model's own arrays are released.
+  void block_arrays() {
+    if (m_.terms < 1 || m_.terms > kMaxTerms)
+      throw std::invalid_argument("cpca relight: terms out of range 1..64");
+    const size_t P = m_.npixels(), t = size_t(m_.terms);
+    blocks_ = (P + kL - 1) / kL;
+    cluster_.assign(blocks_ * kL, 0);
+    colour_.assign(blocks_ * 3 * kL, 0.0f);
+    coeffs_.assign(blocks_ * t * kL, 0.0f);
+    for (size_t p = 0; p < P; ++p) {
+      const size_t b = p / kL, lane = p % kL;
+      cluster_[p] = m_.cluster[p];
+      for (size_t c = 0; c < 3; ++c) colour_[(b * 3 + c) * kL + lane] = m_.colour[p * 3 + c];
+      for (size_t j = 0; j < t; ++j) coeffs_[(b * t + j) * kL + lane] = m_.coeffs[p * t + j];
+    }
+    std::vector<uint32_t>().swap(m_.cluster);
+    std::vector<float>().swap(m_.colour);
+    std::vector<float>().swap(m_.coeffs);
+  }
+  float colour(size_t p, int c) const { return colour_[((p / kL) * 3 + size_t(c)) * kL + p % kL]; }
+  float coeff(size_t p, int j) const {
+    return coeffs_[((p / kL) * size_t(m_.terms) + size_t(j)) * kL + p % kL];
+  }
+  // Σ_{j<t} w_j f_j + f_t, in the directional pass's order and rounding.
   float dot_with_offset(const float* w, const float* f) const {
     float s = f[m_.terms];
-    for (int j = 0; j < m_.terms; ++j) s += w[j] * f[j];
+    for (int j = 0; j < m_.terms; ++j) s = std::fma(w[j], f[j], s);
     return s;
+  }
+
+  void check_size(const RelightAccum& acc) const {
+    if (acc.width != width || acc.height != height || acc.blocks != blocks_)
+      throw std::invalid_argument("cpca relight: accumulator size differs from the model's");
   }
 
   // acc += fn(p) for every pixel, over fixed blocks of 8-pixel blocks.
   template <class Fn>
   void for_pixels(RelightAccum& acc, const Fn& fn) const {
-    if (acc.width != width || acc.height != height)
-      throw std::invalid_argument("cpca relight: accumulator size differs from the model's");
+    check_size(acc);
     const size_t P = m_.npixels();
     parallel_blocks(acc.blocks, kGrain, [&](size_t b0, size_t b1) {
       float out[3];
@@ -160,8 +215,12 @@ class CpcaRelightModel : public RelightModel {
     });
   }
 
-  CpcaModel m_;
+  CpcaModel m_;  // grid, functions and sizes (its per-pixel arrays moved to the blocks below)
   GridInterpolator interp_;
+  size_t blocks_ = 0;
+  std::vector<uint32_t> cluster_;  // blocks_·8
+  std::vector<float> colour_;      // blocks_·3·8
+  std::vector<float> coeffs_;      // blocks_·t·8
 };
 
 }  // namespace
