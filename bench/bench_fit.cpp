@@ -185,6 +185,23 @@ const bool reg = add("fit", [](const Context& c) {
   };
   pass();  // warm the page cache
   double t = time_best(3, pass);
+  // The kernel alone, on the tiles held in memory: how much of a pass is the page-cache read.
+  double t_kernel = 0;
+  {
+    std::vector<std::vector<uint16_t>> all(L.tile_count());
+    for (size_t q = 0; q < all.size(); ++q) reader.read_tile_raw(q, all[q]);
+    t_kernel = time_best(3, [&] {
+      parallel_blocks(L.tile_count(), 1, [&](size_t lo, size_t hi) {
+        thread_local FitScratch s;
+        thread_local std::vector<float> coeffs;
+        for (size_t q = lo; q < hi; ++q) {
+          coeffs.resize(L.tile_pixels(q) * 16 * 3);
+          project_pixels(P, all[q].data(), L.tile_pixels(q), coeffs.data(), s);
+          sink = sink + coeffs[0];
+        }
+      });
+    });
+  }
   // CPU seconds of one pass: on a shared machine the wall time includes waiting for a core;
   // bytes per CPU-second x threads is the rate an otherwise idle machine would see.
   timespec c0{}, c1{};
@@ -201,9 +218,11 @@ const bool reg = add("fit", [](const Context& c) {
       {"fit.project", flops / t, peak, "flop/s",
        fmt::format("k=16 over {:.0f} MiB of half tiles ({}x{} x {} lights) in {:.3f} s "
                    "({:.3g} bytes/s; memory read {:.3g} bytes/s); limit = the FMA peak of the "
-                   "same run; page cache; {:.2f} CPU s ({} threads: {:.3g} flop/s if idle)",
+                   "same run; page cache; {:.2f} CPU s ({} threads: {:.3g} flop/s if idle); "
+                   "the kernel alone on tiles in memory {:.3f} s (ratio {:.3f})",
                    tile_bytes / 1048576.0, W, H, L.lights, t, tile_bytes / t, bw, cpu,
-                   thread_count(), flops / cpu * thread_count())});
+                   thread_count(), flops / cpu * thread_count(), t_kernel,
+                   flops / t_kernel / peak)});
   return figs;
 });
 

@@ -88,10 +88,55 @@ inline void project_block(const float* Pt, int kp, size_t N, const float* tf, in
                          a[p][c][r]);
 }
 
+// project_block<2, 2> with its 12 accumulators as named locals: GCC 12 keeps an array of
+// them in registers but also stores every element back to the stack on each iteration (12
+// stores per light, which made the kernel store-bound at 0.37 of the FMA peak). Same sums in
+// the same order as the template.
+inline void project_block22(const float* Pt, int kp, size_t N, const float* tf, int i0,
+                            float* acc /* 2×3×kp */) {
+  __m256 r0 = _mm256_setzero_ps(), r1 = r0, g0 = r0, g1 = r0, b0 = r0, b1 = r0;
+  __m256 s0 = r0, s1 = r0, h0 = r0, h1 = r0, c0 = r0, c1 = r0;
+  const float* pj = Pt + i0;
+  const float* t0 = tf;
+  const float* t1 = tf + N * 3;
+  for (size_t j = 0; j < N; ++j, pj += kp, t0 += 3, t1 += 3) {
+    const __m256 p0 = _mm256_loadu_ps(pj), p1 = _mm256_loadu_ps(pj + 8);
+    __m256 t = _mm256_broadcast_ss(t0);
+    r0 = _mm256_fmadd_ps(p0, t, r0);
+    r1 = _mm256_fmadd_ps(p1, t, r1);
+    t = _mm256_broadcast_ss(t0 + 1);
+    g0 = _mm256_fmadd_ps(p0, t, g0);
+    g1 = _mm256_fmadd_ps(p1, t, g1);
+    t = _mm256_broadcast_ss(t0 + 2);
+    b0 = _mm256_fmadd_ps(p0, t, b0);
+    b1 = _mm256_fmadd_ps(p1, t, b1);
+    t = _mm256_broadcast_ss(t1);
+    s0 = _mm256_fmadd_ps(p0, t, s0);
+    s1 = _mm256_fmadd_ps(p1, t, s1);
+    t = _mm256_broadcast_ss(t1 + 1);
+    h0 = _mm256_fmadd_ps(p0, t, h0);
+    h1 = _mm256_fmadd_ps(p1, t, h1);
+    t = _mm256_broadcast_ss(t1 + 2);
+    c0 = _mm256_fmadd_ps(p0, t, c0);
+    c1 = _mm256_fmadd_ps(p1, t, c1);
+  }
+  const __m256 out[2][3][2] = {{{r0, r1}, {g0, g1}, {b0, b1}}, {{s0, s1}, {h0, h1}, {c0, c1}}};
+  for (int p = 0; p < 2; ++p)
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 2; ++r)
+        _mm256_storeu_ps(acc + (size_t(p) * 3 + size_t(c)) * size_t(kp) + size_t(i0) + 8 * r,
+                         out[p][c][r]);
+}
+
 template <int NP>
 inline void project_group(const ShProjection& P, const float* tf, float* acc) {
   int i0 = 0;
-  for (; i0 + 16 <= P.kp; i0 += 16) project_block<NP, 2>(P.Pt.data(), P.kp, P.lights, tf, i0, acc);
+  for (; i0 + 16 <= P.kp; i0 += 16) {
+    if constexpr (NP == 2)
+      project_block22(P.Pt.data(), P.kp, P.lights, tf, i0, acc);
+    else
+      project_block<NP, 2>(P.Pt.data(), P.kp, P.lights, tf, i0, acc);
+  }
   for (; i0 < P.kp; i0 += 8) project_block<NP, 1>(P.Pt.data(), P.kp, P.lights, tf, i0, acc);
 }
 
