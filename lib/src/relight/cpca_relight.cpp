@@ -24,6 +24,7 @@
 #include "panorelight/core/parallel.hpp"
 #include "panorelight/fit/cpca.hpp"
 #include "panorelight/math/grid_interp.hpp"
+#include "panorelight/math/simd_atan.hpp"
 #include "panorelight/relight/model.hpp"
 
 namespace pano {
@@ -90,56 +91,112 @@ class CpcaRelightModel : public RelightModel {
     });
   }
 
-  // Point lights on a ring grid: the bilinear rule of grid_interp.hpp evaluated in float per
-  // pixel (φ = atan2f(y, x), θ = atan2f(√(x²+y²), z); hemi-latlong: acosf(2 cosθ − 1)), the
-  // four taps' t+1 values blended, then the pixel's coefficients. Agrees with
-  // GridInterpolator's double evaluation to float rounding of the angles (~1e-6 rad).
+  // Point lights on a ring grid: the bilinear rule of grid_interp.hpp evaluated in float, 8
+  // pixels at a time (φ = atan2(y, x), θ = atan2(√(x²+y²), z) by simd_atan.hpp; hemi-latlong:
+  // θ = acosf(2 cosθ − 1) per lane), the four taps' t+1 values gathered and blended, then the
+  // pixel's coefficients. Agrees with GridInterpolator's double evaluation to float rounding
+  // of the angles (≤ 3e-7 rad). Falloffs other than plain inverse-square are evaluated per lane.
   void add_point(const PointMap& pts, const Light& light, RelightAccum& acc) const override {
-    const int nt = m_.grid.n_theta, np = m_.grid.n_phi, t = m_.terms;
+    check_size(acc);
+    if (pts.blocks != blocks_)
+      throw std::invalid_argument("cpca relight: point map size differs from the model's");
+    const int nt = m_.grid.n_theta, np = m_.grid.n_phi, t = m_.terms, F = t + 1;
+    const int N = int(m_.grid.size());
     const bool hemi = m_.grid.kind == GridKind::HemiLatLong;
-    const float su = float(np) / (2.0f * std::numbers::pi_v<float>),
-                sv = float(nt) / std::numbers::pi_v<float>;
+    const bool plain = !light.spot && light.range == 0.0 && light.falloff == Falloff::InverseSquare;
     const float lc[3] = {float(light.color.x), float(light.color.y), float(light.color.z)};
     const glm::vec3 S(light.position);
-    const bool plain = !light.spot && light.range == 0.0;
-    for_pixels(acc, [&](size_t p, float out[3]) {
-      out[0] = out[1] = out[2] = 0.0f;
-      const size_t b = p / kL, lane = p % kL;
-      const float* d = &pts.data[b * 4 * kL];
-      if (!(d[3 * kL + lane] > 0.5f)) return;
-      const float x = S.x - d[lane], y = S.y - d[kL + lane], z = S.z - d[2 * kL + lane];
-      const float r2 = x * x + y * y + z * z;
-      if (!(r2 > 1e-12f)) return;
-      float scale;
-      if (plain && light.falloff == Falloff::InverseSquare) {
-        scale = float(light.intensity) / r2;
-      } else {
-        const double dist = std::sqrt(double(r2));
-        scale = float(light.scale_toward(glm::dvec3(x, y, z), dist));
+    const float* B = m_.basis.data();
+    parallel_blocks(blocks_, kGrain, [&](size_t b0, size_t b1) {
+      const __m256 su = _mm256_set1_ps(float(np) / (2.0f * std::numbers::pi_v<float>)),
+                   sv = _mm256_set1_ps(float(nt) / std::numbers::pi_v<float>),
+                   half = _mm256_set1_ps(0.5f), zero = _mm256_setzero_ps(),
+                   one = _mm256_set1_ps(1.0f), vmax = _mm256_set1_ps(float(nt - 1)),
+                   two_pi = _mm256_set1_ps(2.0f * std::numbers::pi_v<float>),
+                   inten = _mm256_set1_ps(float(light.intensity));
+      const __m256i vnp = _mm256_set1_epi32(np), vnt1 = _mm256_set1_epi32(nt - 1),
+                    vone = _mm256_set1_epi32(1), vN = _mm256_set1_epi32(N),
+                    vF = _mm256_set1_epi32(F);
+      for (size_t blk = b0; blk < b1; ++blk) {
+        const float* d = &pts.data[blk * 4 * kL];
+        const __m256 x = _mm256_sub_ps(_mm256_set1_ps(S.x), _mm256_loadu_ps(d)),
+                     y = _mm256_sub_ps(_mm256_set1_ps(S.y), _mm256_loadu_ps(d + kL)),
+                     z = _mm256_sub_ps(_mm256_set1_ps(S.z), _mm256_loadu_ps(d + 2 * kL));
+        const __m256 rxy2 = _mm256_add_ps(_mm256_mul_ps(x, x), _mm256_mul_ps(y, y));
+        const __m256 r2 = _mm256_add_ps(rxy2, _mm256_mul_ps(z, z));
+        __m256 ok = _mm256_and_ps(_mm256_cmp_ps(_mm256_loadu_ps(d + 3 * kL), half, _CMP_GT_OQ),
+                                  _mm256_cmp_ps(r2, _mm256_set1_ps(1e-12f), _CMP_GT_OQ));
+        if (_mm256_testz_ps(ok, ok)) continue;
+        __m256 scale;
+        __m256 th;
+        if (plain && !hemi) {
+          scale = _mm256_div_ps(inten, r2);
+          th = atan2_8(_mm256_sqrt_ps(rxy2), z);
+        } else {
+          alignas(32) float xs[kL], ys[kL], zs[kL], r2s[kL], sc[kL], ths[kL];
+          _mm256_store_ps(xs, x), _mm256_store_ps(ys, y), _mm256_store_ps(zs, z);
+          _mm256_store_ps(r2s, r2);
+          _mm256_store_ps(ths, atan2_8(_mm256_sqrt_ps(rxy2), z));
+          for (size_t l = 0; l < kL; ++l) {
+            const float r = std::sqrt(r2s[l]);
+            sc[l] = !(r2s[l] > 1e-12f) ? 0.0f
+                    : plain            ? float(light.intensity) / r2s[l]
+                                       : float(light.scale_toward(glm::dvec3(xs[l], ys[l], zs[l]),
+                                                                  std::sqrt(double(r2s[l]))));
+            if (hemi && r2s[l] > 1e-12f)
+              ths[l] = std::acos(std::clamp(2.0f * zs[l] / r - 1.0f, -1.0f, 1.0f));
+          }
+          scale = _mm256_load_ps(sc);
+          th = _mm256_load_ps(ths);
+        }
+        ok = _mm256_and_ps(ok, _mm256_cmp_ps(scale, zero, _CMP_NEQ_UQ));
+        __m256 phi = atan2_8(y, x);
+        phi = _mm256_add_ps(phi, _mm256_and_ps(_mm256_cmp_ps(phi, zero, _CMP_LT_OQ), two_pi));
+        const __m256 u = _mm256_fmsub_ps(phi, su, half);
+        const __m256 v = _mm256_min_ps(_mm256_max_ps(_mm256_fmsub_ps(th, sv, half), zero), vmax);
+        const __m256 u0 = _mm256_floor_ps(u), v0 = _mm256_floor_ps(v);
+        const __m256 fu = _mm256_sub_ps(u, u0), fv = _mm256_sub_ps(v, v0);
+        __m256i i0 = _mm256_cvttps_epi32(u0);
+        i0 = _mm256_add_epi32(
+            i0, _mm256_and_si256(_mm256_cmpgt_epi32(_mm256_setzero_si256(), i0), vnp));
+        i0 = _mm256_sub_epi32(
+            i0, _mm256_and_si256(_mm256_cmpgt_epi32(i0, _mm256_sub_epi32(vnp, vone)), vnp));
+        __m256i i1 = _mm256_add_epi32(i0, vone);
+        i1 = _mm256_andnot_si256(_mm256_cmpeq_epi32(i1, vnp), i1);
+        const __m256i j0 = _mm256_min_epi32(_mm256_cvttps_epi32(v0), vnt1);
+        const __m256i j1 = _mm256_min_epi32(_mm256_add_epi32(j0, vone), vnt1);
+        // Row of (cluster, light): (c·N + l)·F; lanes not shaded read row 0.
+        const __m256i okm = _mm256_castps_si256(ok);
+        const __m256i cN = _mm256_mullo_epi32(
+            _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&cluster_[blk * kL])), vN);
+        const __m256i r0 = _mm256_mullo_epi32(j0, vnp);
+        const __m256i r1 = _mm256_mullo_epi32(j1, vnp);
+        const __m256i rows[4] = {_mm256_add_epi32(cN, _mm256_add_epi32(r0, i0)),
+                                 _mm256_add_epi32(cN, _mm256_add_epi32(r0, i1)),
+                                 _mm256_add_epi32(cN, _mm256_add_epi32(r1, i0)),
+                                 _mm256_add_epi32(cN, _mm256_add_epi32(r1, i1))};
+        const __m256 gu = _mm256_sub_ps(one, fu), gv = _mm256_sub_ps(one, fv);
+        const __m256 wt[4] = {_mm256_mul_ps(gu, gv), _mm256_mul_ps(fu, gv), _mm256_mul_ps(gu, fv),
+                              _mm256_mul_ps(fu, fv)};
+        const float* w = &coeffs_[blk * size_t(t) * kL];
+        __m256 s = zero;
+        for (int k = 0; k < 4; ++k) {
+          const __m256i base = _mm256_and_si256(_mm256_mullo_epi32(rows[k], vF), okm);
+          __m256 dot = _mm256_i32gather_ps(B + t, base, 4);
+          for (int j = 0; j < t; ++j)
+            dot = _mm256_fmadd_ps(_mm256_loadu_ps(w + size_t(j) * kL),
+                                  _mm256_i32gather_ps(B + j, base, 4), dot);
+          s = _mm256_fmadd_ps(wt[k], dot, s);
+        }
+        s = _mm256_and_ps(_mm256_mul_ps(s, scale), ok);
+        const float* a = &colour_[blk * 3 * kL];
+        float* o = &acc.v[blk * 3 * kL];
+        for (size_t c = 0; c < 3; ++c) {
+          const __m256 val =
+              _mm256_mul_ps(_mm256_mul_ps(_mm256_loadu_ps(a + c * kL), s), _mm256_set1_ps(lc[c]));
+          _mm256_storeu_ps(o + c * kL, _mm256_add_ps(_mm256_loadu_ps(o + c * kL), val));
+        }
       }
-      if (scale == 0.0f) return;
-      float phi = std::atan2(y, x);
-      if (phi < 0.0f) phi += 2.0f * std::numbers::pi_v<float>;
-      const float rxy = std::sqrt(x * x + y * y);
-      const float th = hemi ? std::acos(std::clamp(2.0f * z / std::sqrt(r2) - 1.0f, -1.0f, 1.0f))
-                            : std::atan2(rxy, z);
-      const float u = phi * su - 0.5f;
-      const float v = std::clamp(th * sv - 0.5f, 0.0f, float(nt - 1));
-      const float u0 = std::floor(u), v0 = std::floor(v);
-      const float fu = u - u0, fv = v - v0;
-      int i0 = int(u0) % np;
-      if (i0 < 0) i0 += np;
-      const int i1 = (i0 + 1) % np;
-      const int j0 = std::min(int(v0), nt - 1), j1 = std::min(j0 + 1, nt - 1);
-      const uint32_t c = cluster_[p];
-      float w[kMaxTerms];
-      for (int j = 0; j < t; ++j) w[j] = coeff(p, j);
-      const float s =
-          (1 - fu) * (1 - fv) * dot_with_offset(w, m_.function_row(c, size_t(j0 * np + i0))) +
-          fu * (1 - fv) * dot_with_offset(w, m_.function_row(c, size_t(j0 * np + i1))) +
-          (1 - fu) * fv * dot_with_offset(w, m_.function_row(c, size_t(j1 * np + i0))) +
-          fu * fv * dot_with_offset(w, m_.function_row(c, size_t(j1 * np + i1)));
-      for (int q = 0; q < 3; ++q) out[q] = colour(p, q) * s * scale * lc[q];
     });
   }
 
@@ -167,6 +224,9 @@ class CpcaRelightModel : public RelightModel {
   void block_arrays() {
     if (m_.terms < 1 || m_.terms > kMaxTerms)
       throw std::invalid_argument("cpca relight: terms out of range 1..64");
+    // The vector passes gather functions by 32-bit row index.
+    if (m_.basis.size() >= (size_t(1) << 31))
+      throw std::length_error("cpca relight: more than 2^31 function values");
     const size_t P = m_.npixels(), t = size_t(m_.terms);
     blocks_ = (P + kL - 1) / kL;
     cluster_.assign(blocks_ * kL, 0);
@@ -186,13 +246,6 @@ class CpcaRelightModel : public RelightModel {
   float coeff(size_t p, int j) const {
     return coeffs_[((p / kL) * size_t(m_.terms) + size_t(j)) * kL + p % kL];
   }
-  // Σ_{j<t} w_j f_j + f_t, in the directional pass's order and rounding.
-  float dot_with_offset(const float* w, const float* f) const {
-    float s = f[m_.terms];
-    for (int j = 0; j < m_.terms; ++j) s = std::fma(w[j], f[j], s);
-    return s;
-  }
-
   void check_size(const RelightAccum& acc) const {
     if (acc.width != width || acc.height != height || acc.blocks != blocks_)
       throw std::invalid_argument("cpca relight: accumulator size differs from the model's");
