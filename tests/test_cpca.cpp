@@ -218,12 +218,26 @@ TEST(Cpca, BadInputIsRefusedNamingTheFile) {
   }
   refused("pano-relight", {d + "/alien-id", "--compare", d + "/bake/heldout", "--out", d + "/x11"},
           2, "cluster.png", d + "/x11/relight.json");
-  // Gauss and Fibonacci grids: refused with a reason.
-  std::string g = test::temp_dir("cpca-fib");
-  ASSERT_TRUE(
-      tool_ok("pano-bake", {d + "/sphere.gltf", "-o", g + "/bake", "--mapping", "equirect",
-                            "--size", "16x8", "--grid", "fibonacci:64", "--eye", "0,0,1.8", "-q"}));
+}
+
+// The same sphere on a Fibonacci grid (512 lights, as many as latlong:16x32): the functions
+// interpolated by the planar barycentric rule, fit and u8 pack within the same tolerance as on
+// the lat-long grid (measured 0.0097 / 0.0111).
+TEST(Cpca, FibonacciGridMatchesClosedForm) {
+  const std::string d = sphere_tiles();
+  const std::string g = test::temp_dir("cpca-fib");
+  ASSERT_TRUE(tool_ok("pano-bake",
+                      {d + "/sphere.gltf", "-o", g + "/bake", "--mapping", "equirect", "--size",
+                       "96x48", "--grid", "fibonacci:512", "--eye", "0,0,1.8", "-q"}));
   ASSERT_TRUE(tool_ok("pano-rebin", {g + "/bake", "-o", g + "/tiles", "-q"}));
-  refused("pano-fit", {g + "/tiles", "-o", g + "/fit", "--basis", "cpca"}, 2, "lat-long grid",
-          g + "/fit/fit.json");
+  ASSERT_TRUE(tool_ok("pano-fit", {g + "/tiles", "-o", g + "/fit", "--basis", "cpca", "--clusters",
+                                   "16", "--terms", "3", "-q"}));
+  ASSERT_TRUE(tool_ok("pano-pack", {g + "/fit", "-o", g + "/pack", "--format", "u8", "-q"}));
+  const double fit = lambert_error(*load_model(g + "/fit"), g + "/bake", test::off_grid_lights());
+  const double pack = lambert_error(*load_model(g + "/pack"), g + "/bake", test::off_grid_lights());
+  std::printf("Lambertian sphere on fibonacci:512, relative RMS: cpca fit %.4f, u8 pack %.4f\n",
+              fit, pack);
+  EXPECT_LT(fit, 0.02);
+  EXPECT_LT(pack, 0.02);
+  EXPECT_EQ(read_json_file(g + "/fit/fit.json")["grid"]["spec"], "fibonacci:512");
 }

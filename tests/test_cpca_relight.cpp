@@ -3,8 +3,9 @@
 // 8-wide atan2 they use (simd_atan.hpp) against std::atan2.
 //   atan2_8: ≤ 3e-7 rad from std::atan2 in double, over every octant, the axes and zeros.
 //   relight: ≤ 2e-5 of the frame's peak per pixel for directional, point (inverse-square,
-//   inverse, spot with a range), on a full and a hemisphere lat-long grid, at a size that
-//   leaves padding lanes and with pixels that miss (A = 0) or sit on the light.
+//   inverse, spot with a range), on a full and a hemisphere lat-long grid and a Fibonacci
+//   grid, at a size that leaves padding lanes and with pixels that miss (A = 0) or sit on the
+//   light.
 #include <gtest/gtest.h>
 
 #include <glm/geometric.hpp>
@@ -164,6 +165,11 @@ TEST(CpcaRelight, MatchesTheGridInterpolationOnAFullGrid) {
 
 TEST(CpcaRelight, MatchesTheGridInterpolationOnAHemisphereGrid) {
   check_grid("hemi-latlong:4x16");
+}
+
+// Point lights on a Fibonacci grid take GridInterpolator's taps per pixel (no vector path).
+TEST(CpcaRelight, MatchesTheGridInterpolationOnAFibonacciGrid) {
+  check_grid("fibonacci:64");
 }
 
 }  // namespace

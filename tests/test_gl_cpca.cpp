@@ -190,6 +190,17 @@ TEST(GlCpca, LayerLimitAndBadModels) {
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), Exit::BadInput);
   }
+  // A Fibonacci grid's functions (CPU only: barycentric, not texture filtering) are refused.
+  auto f = gltest::make_synthetic_cpca(16, 8, "fibonacci:64", 3, 2);
+  in.cpca = &f.model;
+  in.points = &f.points;
+  try {
+    gl::Relighter r(in);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), Exit::BadInput);
+    EXPECT_NE(std::string(e.what()).find("fibonacci:64"), std::string::npos) << e.what();
+  }
 }
 
 // The SRGB8 colour texture is used only where this GL decodes sRGB within 1e−4 (relative);

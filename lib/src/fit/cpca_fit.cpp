@@ -346,14 +346,6 @@ void check_options(const CpcaOptions& o, size_t lights, const std::string& file)
     throw_input(file, "{} terms but the grid has only {} lights", o.terms, lights);
 }
 
-void check_grid(const LightGrid& grid, const std::string& file) {
-  if (grid.kind != GridKind::LatLong && grid.kind != GridKind::HemiLatLong)
-    throw_input(file,
-                "--basis cpca needs a lat-long grid (latlong or hemi-latlong), not '{}': its "
-                "functions are stored as lat-long light images",
-                grid.spec());
-}
-
 Clustering cluster_pixels(const Responses& r, const CpcaOptions& opt, const std::string& file,
                           Progress* bar) {
   Clustering k;
@@ -518,7 +510,6 @@ FitInfo fit_cpca(const std::string& tiles_dir, const std::string& out_dir, const
   const LightGrid& grid = bake.grid;
   const std::string tiles_json = (fs::path(tiles_dir) / "tiles.json").string();
   check_options(opt, TL.lights, tiles_json);
-  check_grid(grid, tiles_json);
   const size_t P = size_t(TL.width) * size_t(TL.height), N = TL.lights;
   const int R = std::min<int>(opt.reduce, int(N));
   // X (float P×N) twice (raw and normalised) + Z + per-thread tiles and cluster copies.

@@ -61,8 +61,6 @@ MatF gather_rows(const MatF& A, const std::vector<uint32_t>& rows);
 MatF full_functions(const MatF& Xc, const MatF& Q0, int iterations);
 
 void check_options(const CpcaOptions& o, size_t lights, const std::string& file);
-// A lat-long grid (latlong, hemi-latlong) or Error BadInput naming `file`.
-void check_grid(const LightGrid& grid, const std::string& file);
 
 // The fit folder (cpca.hpp "Fit folder") from a finished fit; fit.json last. `source` holds
 // the fields that say where the data came from (tiles_hash or the stream's bake and coarse

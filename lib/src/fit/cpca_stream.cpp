@@ -39,6 +39,8 @@ void round_to_half(float* v, size_t n) {
 }
 
 std::string default_cluster_grid(const LightGrid& g) {
+  // Fibonacci and Gauss bakes: clustered on latlong:16x32, the grid a seed-size bake uses.
+  if (g.kind != GridKind::LatLong && g.kind != GridKind::HemiLatLong) return "latlong:16x32";
   if (g.kind == GridKind::HemiLatLong)
     return fmt::format("hemi-latlong:{}x{}", std::min(g.n_theta, 8), std::min(g.n_phi, 32));
   return fmt::format("latlong:{}x{}", std::min(g.n_theta, 16), std::min(g.n_phi, 32));
@@ -133,7 +135,6 @@ FitInfo fit_cpca_stream(const std::string& bake_dir, const std::string& out_dir,
   const BakeManifest bake = read_manifest(bake_dir);
   const LightGrid& grid = bake.grid;
   check_options(opt, grid.size(), mf);
-  check_grid(grid, mf);
   if (opt.oversample < 0 || opt.oversample > 64)
     throw_usage("--oversample must be 0..64 (got {})", opt.oversample);
   const std::string cg_spec =

@@ -42,8 +42,6 @@ void read_header(const Header& h, const std::string& file, CpcaModel& m) {
   } catch (const Error& e) {
     throw_input(file, "{}", e.what());
   }
-  if (m.grid.kind != GridKind::LatLong && m.grid.kind != GridKind::HemiLatLong)
-    throw_input(file, "cpca grid '{}' is not a lat-long grid", m.grid.spec());
   m.pano.width = m.width = h.width;
   m.pano.height = m.height = h.height;
 }

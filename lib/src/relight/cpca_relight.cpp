@@ -100,6 +100,10 @@ class CpcaRelightModel : public RelightModel {
     check_size(acc);
     if (pts.blocks != blocks_)
       throw std::invalid_argument("cpca relight: point map size differs from the model's");
+    if (m_.grid.kind != GridKind::LatLong && m_.grid.kind != GridKind::HemiLatLong) {
+      add_point_taps(pts, light, acc);
+      return;
+    }
     const int nt = m_.grid.n_theta, np = m_.grid.n_phi, t = m_.terms, F = t + 1;
     const int N = int(m_.grid.size());
     const bool hemi = m_.grid.kind == GridKind::HemiLatLong;
@@ -197,6 +201,36 @@ class CpcaRelightModel : public RelightModel {
           _mm256_storeu_ps(o + c * kL, _mm256_add_ps(_mm256_loadu_ps(o + c * kL), val));
         }
       }
+    });
+  }
+
+  // Point lights on a Fibonacci or Gauss grid: GridInterpolator's taps (the floor's planar
+  // barycentric rule) per pixel, in double.
+  void add_point_taps(const PointMap& pts, const Light& light, RelightAccum& acc) const {
+    const size_t F = size_t(m_.functions());
+    const float lc[3] = {float(light.color.x), float(light.color.y), float(light.color.z)};
+    for_pixels(acc, [&](size_t p, float out[3]) {
+      out[0] = out[1] = out[2] = 0.0f;
+      const size_t b = p / kL, lane = p % kL;
+      const float* d = &pts.data[b * 4 * kL];
+      if (!(d[3 * kL + lane] > 0.5f)) return;
+      const glm::dvec3 to(light.position.x - double(d[lane]),
+                          light.position.y - double(d[kL + lane]),
+                          light.position.z - double(d[2 * kL + lane]));
+      const double r = glm::length(to);
+      if (!(r > 1e-6)) return;
+      const double scale = light.scale_toward(to, r);
+      if (scale == 0.0) return;
+      const GridTaps tp = interp_.taps(to / r);
+      float s = 0;
+      for (int k = 0; k < 4; ++k) {
+        if (tp.weight[k] == 0.0f) continue;
+        const float* f = m_.function_row(cluster_[p], tp.index[k]);
+        float v = f[F - 1];
+        for (size_t j = 0; j + 1 < F; ++j) v = std::fma(coeff(p, int(j)), f[j], v);
+        s += tp.weight[k] * v;
+      }
+      for (int q = 0; q < 3; ++q) out[q] = colour(p, q) * s * float(scale) * lc[q];
     });
   }
 

@@ -9,7 +9,8 @@
 // coefficients' biases into it, see below). B(L) between grid lights is interpolated with
 // GridInterpolator (grid_interp.hpp) exactly as the floor is: bilinear in (φ, θ) on lat-long
 // grids, so the GL relighter's GL_LINEAR lookups of the functions stored as n_φ × n_θ
-// light-direction images give the same values.
+// light-direction images give the same values; planar barycentric on Fibonacci and Gauss
+// grids (see "Grids" below).
 //
 // Fit (pano-fit --basis cpca, fit_cpca):
 //   1. colour: per pixel, a(p) = the unit RGB vector maximising Σ_l w_l (a·T_p(L_l))² (top
@@ -50,9 +51,12 @@
 //     half: cpca.exr (half: cluster, a.R a.G a.B, w00 ..) and bases.exr (half), unquantised.
 //   A model's size is every byte of these files (size_on_disk in pack.json).
 //
-// Support: ring grids only (latlong, hemi-latlong) — the functions are stored as lat-long
-// light images; gauss and fibonacci grids are refused with a clear error (their spherical-
-// barycentric interpolation has no texture equivalent yet).
+// Grids: every kind. On ring grids (latlong, hemi-latlong) the functions are lat-long light
+// images, interpolated bilinearly, as GL_LINEAR does in the GL relighter. On Fibonacci and
+// Gauss grids they are interpolated by the floor's planar barycentric rule (grid_interp.hpp)
+// and stored in the same layout with the grid's own n_theta × n_phi (Fibonacci: N × 1, one
+// column of N values per function); the CPU relighter takes them, the GL relighter refuses
+// them (its lookups are texture filtering, which has no barycentric equivalent).
 #pragma once
 #include <nlohmann/json.hpp>
 
@@ -116,9 +120,8 @@ struct CpcaModel {
 std::vector<std::string> cpca_channels(int terms);
 
 // The fit: reads OUT/tiles, writes OUT/fit (cpca.exr, bases.exr, fit.json last, emissive.exr
-// and points.exr copied from the bake). Throws Error Usage for bad options, BadInput for a
-// grid it cannot hold (gauss, fibonacci) or too few pixels. Returns fit.json's contents,
-// with the run time.
+// and points.exr copied from the bake). Throws Error Usage for bad options, BadInput for
+// too few pixels. Returns fit.json's contents, with the run time.
 FitInfo fit_cpca(const std::string& tiles_dir, const std::string& out_dir, const CpcaOptions& opt,
                  const std::string& tool, Progress* progress = nullptr);
 
