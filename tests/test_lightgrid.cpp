@@ -87,6 +87,15 @@ TEST(LightGrid, JsonRoundTrip) {
   EXPECT_THROW(grid_from_json(j, "m.json"), Error);
 }
 
+// Fibonacci grids count lights, not rings: up to the 65536-light cap (fibonacci:8192 is a dense
+// grid the fits stream), one more is refused.
+TEST(LightGrid, FibonacciUpToTheLightCap) {
+  EXPECT_EQ(make_grid("fibonacci:8192").size(), 8192u);
+  EXPECT_EQ(make_grid("fibonacci:65536").size(), 65536u);
+  EXPECT_THROW(make_grid("fibonacci:65537"), Error);
+  EXPECT_THROW(make_grid("gauss:4097"), Error);
+}
+
 // Found by fuzz_spec: huge grids must be refused before their directions are built.
 TEST(LightGrid, TooManyLightsRefusedUpFront) {
   for (const char* s : {"gauss:822", "latlong:4096x4096", "hemi-latlong:300x300"}) {

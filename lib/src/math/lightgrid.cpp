@@ -68,14 +68,16 @@ void check_count(const std::string& spec, size_t n) {
     throw_usage("bad light grid '{}': {} lights, more than {}", spec, n, kMaxLights);
 }
 
-int parse_count(std::string_view s, const std::string& spec) {
+// A ring count or Gauss order (1..4096), or a Fibonacci grid's light count (1..kMaxLights).
+int parse_count(std::string_view s, const std::string& spec, int max = 4096) {
   if (s.empty() || s.size() > 5) throw_usage("bad light grid '{}': expected a size", spec);
   int v = 0;
   for (char c : s) {
     if (c < '0' || c > '9') throw_usage("bad light grid '{}': '{}' is not a number", spec, s);
     v = v * 10 + (c - '0');
   }
-  if (v < 1 || v > 4096) throw_usage("bad light grid '{}': size {} out of range 1..4096", spec, v);
+  if (v < 1 || v > max)
+    throw_usage("bad light grid '{}': size {} out of range 1..{}", spec, v, max);
   return v;
 }
 
@@ -163,7 +165,7 @@ LightGrid make_grid(const std::string& spec) {
     ring_grid(g, th, w);
   } else if (kind == "fibonacci") {
     g.kind = GridKind::Fibonacci;
-    g.n_theta = parse_count(rest, spec);
+    g.n_theta = parse_count(rest, spec, int(kMaxLights));
     g.n_phi = 1;
     check_count(spec, size_t(g.n_theta));
     const double golden = kPi * (3.0 - std::sqrt(5.0));
