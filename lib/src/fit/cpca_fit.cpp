@@ -427,7 +427,7 @@ FitInfo write_fit(const FitResult& f, const std::string& out_dir, FitInfo fi,
     for (int c = 0; c < 3; ++c) d[1 + c] = (*f.colour)[p * 3 + size_t(c)];
     for (int j = 0; j < t; ++j) d[4 + j] = f.coeffs[p * size_t(t) + size_t(j)];
   }
-  const int nt = grid.n_theta, np = grid.n_phi;
+  const auto [np, nt] = cpca_function_image(grid);
   Image bases(np, nt * C * (t + 1), {"Y"});
   for (int c = 0; c < C; ++c)
     for (int j = 0; j < t; ++j)

@@ -256,7 +256,7 @@ json fit_conventions_json(const std::string& basis) {
         "T_p(L) = a(p) (sum_j w_j(p) B_{c(p),j}(L) + B_{c(p),t}(L)); B between grid lights by "
         "grid_interp.hpp: bilinear in (phi, theta) on lat-long grids, planar barycentric on "
         "Fibonacci and Gauss grids; bases.exr rows [(c*(t+1)+j)*n_theta, +n_theta), n_phi "
-        "columns (Fibonacci: n_theta = N, n_phi = 1)";
+        "columns on lat-long grids, one row of the N grid lights per function on others";
   return c;
 }
 

@@ -89,7 +89,8 @@ void read_pixels(const std::string& path, CpcaModel& m) {
 
 // Functions image (n_φ × n_θ·C·(t+1), values already decoded) into m.basis [c][l][j].
 void set_basis(const std::vector<float>& img, CpcaModel& m) {
-  const size_t N = m.grid.size(), np = size_t(m.grid.n_phi), nt = size_t(m.grid.n_theta);
+  const CpcaFunctionImage fi = cpca_function_image(m.grid);
+  const size_t N = m.grid.size(), np = size_t(fi.np), nt = size_t(fi.nt);
   const size_t F = size_t(m.functions());
   m.basis.assign(size_t(m.clusters) * N * F, 0.0f);
   for (size_t c = 0; c < size_t(m.clusters); ++c)
@@ -101,12 +102,13 @@ void set_basis(const std::vector<float>& img, CpcaModel& m) {
 }
 
 void check_basis_image(const Image& img, const CpcaModel& m, const std::string& path) {
-  const int rows = m.grid.n_theta * m.clusters * m.functions();
-  if (img.width != m.grid.n_phi || img.height != rows || img.nch() != 1)
+  const CpcaFunctionImage fi = cpca_function_image(m.grid);
+  const int rows = fi.nt * m.clusters * m.functions();
+  if (img.width != fi.np || img.height != rows || img.nch() != 1)
     throw_input(path,
                 "{}x{} with {} channels, expected {}x{} with one (Y) for {} clusters x {} "
                 "functions on {}",
-                img.width, img.height, img.nch(), m.grid.n_phi, rows, m.clusters, m.functions(),
+                img.width, img.height, img.nch(), fi.np, rows, m.clusters, m.functions(),
                 m.grid.spec());
   check_bake_stamp(img, m, path);
   for (float v : img.data)
@@ -176,7 +178,7 @@ void write_half_pack(const CpcaModel& m, const std::string& fit_dir, const json&
                      PackFiles& out, json& j) {
   const size_t P = m.npixels(), t = size_t(m.terms), F = size_t(m.functions()),
                C = size_t(m.clusters), N = m.grid.size();
-  const int np = m.grid.n_phi, nt = m.grid.n_theta;
+  const auto [np, nt] = cpca_function_image(m.grid);
   Image px(m.width, m.height, cpca_channels(m.terms));
   for (size_t p = 0; p < P; ++p) {
     float* d = &px.data[p * (4 + t)];
@@ -300,7 +302,7 @@ json write_functions(const CpcaModel& m, const UnitCoefficients& uc, int bits, i
                      PackFiles& out) {
   const size_t t = size_t(m.terms), F = size_t(m.functions()), C = size_t(m.clusters),
                N = m.grid.size();
-  const int np = m.grid.n_phi, nt = m.grid.n_theta;
+  const auto [np, nt] = cpca_function_image(m.grid);
   std::vector<float> folded(C * F * N, 0.0f);  // [c][j][l]
   for (size_t c = 0; c < C; ++c)
     for (size_t l = 0; l < N; ++l) {
@@ -419,7 +421,8 @@ CpcaModel load_cpca_pack(const std::string& dir) {
   }
   const size_t P = m.npixels(), t = size_t(m.terms), F = size_t(m.functions()),
                C = size_t(m.clusters), N = m.grid.size();
-  const int W = m.width, H = m.height, np = m.grid.n_phi, nt = m.grid.n_theta;
+  const int W = m.width, H = m.height;
+  const auto [np, nt] = cpca_function_image(m.grid);
   if (format == "half") {
     read_pixels(path_join(dir, "cpca.exr"), m);
     const std::string bp = path_join(dir, "bases.exr");

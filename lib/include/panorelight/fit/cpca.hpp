@@ -31,8 +31,9 @@
 //   count.
 //
 // Fit folder (OUT/fit): cpca.exr, float32, channels cluster (the id as a float), a.R a.G a.B,
-//   w00 .. w{t−1}; bases.exr, float32, one channel Y: function (c, j) is the n_φ × n_θ image at
-//   rows [(c·(t+1) + j)·n_θ, +n_θ) (row = ring, column = light in the ring: grid order);
+//   w00 .. w{t−1}; bases.exr, float32, one channel Y: function (c, j) is the np × nt image at
+//   rows [(c·(t+1) + j)·nt, +nt) (cpca_function_image: on ring grids row = ring, column = light
+//   in the ring; elsewhere one row of N; grid order);
 //   fit.json (basis "cpca", clusters, terms, grid, residuals); emissive.exr and points.exr
 //   copied from the bake.
 //
@@ -54,9 +55,9 @@
 // Grids: every kind. On ring grids (latlong, hemi-latlong) the functions are lat-long light
 // images, interpolated bilinearly, as GL_LINEAR does in the GL relighter. On Fibonacci and
 // Gauss grids they are interpolated by the floor's planar barycentric rule (grid_interp.hpp)
-// and stored in the same layout with the grid's own n_theta × n_phi (Fibonacci: N × 1, one
-// column of N values per function); the CPU relighter takes them, the GL relighter refuses
-// them (its lookups are texture filtering, which has no barycentric equivalent).
+// and stored one row of N values per function (cpca_function_image); the CPU relighter takes
+// them, the GL relighter refuses them (its lookups are texture filtering, which has no
+// barycentric equivalent).
 #pragma once
 #include <nlohmann/json.hpp>
 
@@ -115,6 +116,18 @@ struct CpcaModel {
     return &basis[(size_t(c) * grid.size() + light) * size_t(terms + 1)];
   }
 };
+
+// The functions' image (bases.exr, bases.png): function (c, j) is the np × nt block of rows
+// [(c·(t+1) + j)·nt, +nt), light l at row l / np, column l % np: on ring grids (latlong,
+// hemi-latlong) np = n_φ, nt = n_θ (a lat-long light image, the GL relighter's texture); on
+// Fibonacci and Gauss grids one row of the N lights in grid order (np = N, nt = 1).
+struct CpcaFunctionImage {
+  int np = 0, nt = 0;
+};
+inline CpcaFunctionImage cpca_function_image(const LightGrid& g) {
+  if (g.kind == GridKind::LatLong || g.kind == GridKind::HemiLatLong) return {g.n_phi, g.n_theta};
+  return {int(g.size()), 1};
+}
 
 // Channel names of cpca.exr: "cluster", "a.R" .., "w03".
 std::vector<std::string> cpca_channels(int terms);
