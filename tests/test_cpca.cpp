@@ -241,3 +241,46 @@ TEST(Cpca, FibonacciGridMatchesClosedForm) {
   EXPECT_LT(pack, 0.02);
   EXPECT_EQ(read_json_file(g + "/fit/fit.json")["grid"]["spec"], "fibonacci:512");
 }
+
+// pano-ycube --model: one half cube-map per cluster (channels B0..Bt) and cpca_cubes.json
+// listing them with their hashes, for a fit and a pack; an SH fit, the SH-only options and a bad
+// size are refused.
+TEST(Cpca, CubeMapsOfTheFunctions) {
+  const std::string d = sphere_tiles();
+  const std::string g = test::temp_dir("cpca-cubes");
+  ASSERT_TRUE(tool_ok("pano-fit", {d + "/tiles", "-o", g + "/fit", "--basis", "cpca", "--clusters",
+                                   "6", "--terms", "2", "-q"}));
+  ASSERT_TRUE(tool_ok("pano-pack", {g + "/fit", "-o", g + "/pack", "--format", "u8", "-q"}));
+  for (const char* m : {"fit", "pack"}) {
+    SCOPED_TRACE(m);
+    const std::string out = g + "/cubes-" + m;
+    ASSERT_TRUE(tool_ok("pano-ycube", {"--model", g + "/" + m, "-o", out, "--size", "8", "-q"}));
+    const json j = read_json_file(out + "/cpca_cubes.json");
+    EXPECT_EQ(j["basis"], "cpca");
+    EXPECT_EQ(j["clusters"], 6);
+    EXPECT_EQ(j["terms"], 2);
+    ASSERT_EQ(j["files"].size(), 6u);
+    uint64_t total = 0;
+    for (const auto& f : j["files"]) {
+      const std::string path = out + "/" + f["name"].get<std::string>();
+      EXPECT_EQ(hash_file(path), f["hash"]) << path;
+      total += f["bytes"].get<uint64_t>();
+    }
+    EXPECT_EQ(j["size_on_disk"], total);
+    const Image c = read_image(out + "/c0005.exr");
+    EXPECT_EQ(c.width, 8);
+    EXPECT_EQ(c.height, 48);
+    EXPECT_EQ(c.channels, (std::vector<std::string>{"B0", "B1", "B2"}));
+  }
+  auto refused = [&](const std::vector<std::string>& args, int code, const std::string& names) {
+    test::RunResult r = test::run_tool("pano-ycube", args);
+    EXPECT_EQ(r.exit_code, code) << r.err;
+    EXPECT_NE(r.err.find(names), std::string::npos) << r.err;
+  };
+  ASSERT_TRUE(
+      tool_ok("pano-fit", {d + "/tiles", "-o", g + "/sh", "--basis", "sh", "-k", "4", "-q"}));
+  refused({"--model", g + "/sh", "-o", g + "/x1"}, 2, "fit.json");
+  EXPECT_FALSE(fs::exists(g + "/x1/cpca_cubes.json"));
+  refused({"--model", g + "/fit", "-o", g + "/x2", "-k", "9"}, 1, "-k");
+  refused({"--model", g + "/fit", "-o", g + "/x3", "--size", "1"}, 1, "--size");
+}

@@ -14,8 +14,10 @@
 #include <random>
 
 #include "panorelight/fit/cpca.hpp"
+#include "panorelight/math/cubemap.hpp"
 #include "panorelight/math/grid_interp.hpp"
 #include "panorelight/math/simd_atan.hpp"
+#include "panorelight/pack/cpca_cube.hpp"
 #include "panorelight/relight/model.hpp"
 #include "panorelight/relight/relight.hpp"
 
@@ -165,6 +167,38 @@ TEST(CpcaRelight, MatchesTheGridInterpolationOnAFullGrid) {
 
 TEST(CpcaRelight, MatchesTheGridInterpolationOnAHemisphereGrid) {
   check_grid("hemi-latlong:4x16");
+}
+
+// The cube-maps' contract (cpca_cube.hpp): a pixel's directional relight at a texel's direction
+// is a'(p)·(Σ w_j B_j + B_t) with B read from its cluster's cube-map texel, on a lat-long and a
+// Fibonacci grid (float maps: ≤ 1e-5 relative; the files hold them as half).
+TEST(CpcaCube, TexelsRelightAsTheModel) {
+  for (const char* spec : {"latlong:8x16", "fibonacci:64"}) {
+    SCOPED_TRACE(spec);
+    const CpcaModel m = random_model(spec, 16, 4, 3, 2);
+    auto model = make_model(m);
+    const int s = 6;
+    for (uint32_t c = 0; c < 3; ++c) {
+      const Image cube = make_cpca_cube(m, c, s);
+      ASSERT_EQ(cube.width, s);
+      ASSERT_EQ(cube.height, 6 * s);
+      ASSERT_EQ(cube.nch(), 3);
+      size_t p = 0;
+      while (m.cluster[p] != c) ++p;
+      for (int y = 0; y < 6 * s; y += 5)
+        for (int x = 0; x < s; x += 2) {
+          Light L;
+          L.direction = glm::normalize(exr_cube_pixel_direction(s, x, y));
+          RelightAccum acc(16, 4);
+          model->add_directional(L, acc);
+          const float got = acc.to_image({}, false).px(int(p % 16), int(p / 16))[1];
+          const float* B = cube.px(x, y);
+          const double want = double(m.colour[p * 3 + 1]) *
+                              (m.coeffs[p * 2] * B[0] + m.coeffs[p * 2 + 1] * double(B[1]) + B[2]);
+          EXPECT_NEAR(got, want, 1e-5 * std::max(1.0, std::abs(want))) << x << "," << y;
+        }
+    }
+  }
 }
 
 // Point lights on a Fibonacci grid take GridInterpolator's taps per pixel (no vector path).
