@@ -49,21 +49,24 @@ void Responses::resize(size_t pixels, size_t lights) {
 
 void pixel_response(const float* T, const LightGrid& grid, const std::vector<double>& sw, size_t p,
                     Responses& r, double& energy, double& colour_residual) {
-  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  // M: the energy Gram Σ w_l v vᵀ; Mc: the colour Gram, each light's v vᵀ / |v|^1.5 (cpca.hpp
+  // step 1).
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero(), Mc = Eigen::Matrix3d::Zero();
   for (size_t l = 0; l < r.N; ++l) {
     Eigen::Vector3d v(T[l * 3], T[l * 3 + 1], T[l * 3 + 2]);
-    M += grid.weights[l] * (v * v.transpose());
+    const Eigen::Matrix3d o = grid.weights[l] * (v * v.transpose());
+    M += o;
+    const double n = v.norm();
+    if (n > 0) Mc += o / (n * std::sqrt(n));
   }
   Eigen::Vector3d a = Eigen::Vector3d::Constant(1.0 / std::sqrt(3.0));
-  double lmax = 0;
-  if (M.trace() > 0) {
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(M);
+  if (Mc.trace() > 0) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(Mc);
     a = es.eigenvectors().col(2);
-    lmax = es.eigenvalues()(2);
     if (a.sum() < 0) a = -a;
   }
   energy += M.trace();
-  colour_residual += std::max(0.0, M.trace() - lmax);
+  colour_residual += std::max(0.0, M.trace() - a.dot(M * a));
   double n2 = 0;
   for (size_t l = 0; l < r.N; ++l) {
     double s = a(0) * T[l * 3] + a(1) * T[l * 3 + 1] + a(2) * T[l * 3 + 2];
@@ -411,7 +414,8 @@ json fit_params(const CpcaOptions& opt) {
           {"kmeans_iterations", opt.kmeans_iterations},
           {"iterations", opt.iterations},
           {"power_iterations", opt.power_iterations},
-          {"seed", opt.seed}};
+          {"seed", opt.seed},
+          {"colour_weight", "sqrt-brightness (each light's chroma by |T|^0.5)"}};
 }
 
 FitInfo write_fit(const FitResult& f, const std::string& out_dir, FitInfo fi,

@@ -13,10 +13,16 @@
 // grids (see "Grids" below).
 //
 // Fit (pano-fit --basis cpca, fit_cpca):
-//   1. colour: per pixel, a(p) = the unit RGB vector maximising Σ_l w_l (a·T_p(L_l))² (top
-//      eigenvector of the 3×3 weighted Gram matrix, sign so that Σ a ≥ 0); the scalar response
-//      s_p(l) = a·T_p(L_l). A diffuse pixel's T is its albedo times a scalar, so nothing is
-//      lost there; coloured interreflections keep their dominant colour.
+//   1. colour: per pixel, a(p) = the unit RGB vector maximising Σ_l w_l |T_l|^½ (a·T̂_l)²,
+//      T̂_l = T_p(L_l)/|T_p(L_l)| (top eigenvector of that 3×3 Gram matrix, sign so that
+//      Σ a ≥ 0); the scalar response s_p(l) = a·T_p(L_l). A diffuse pixel's T is its albedo
+//      times a scalar, so nothing is lost there; coloured interreflections keep their dominant
+//      colour. Each light's chroma counts by the square root of its brightness, not by its
+//      energy (|T_l|²): the colour of the many lights that reach a pixel only by bounces, warmer
+//      than the few that light it directly, is not outvoted by those few. Measured on the attic
+//      (1024x256, 7 held-out suns, u8 packs): +0.40 / +0.32 / +0.38 dB mean sRGB PSNR for
+//      768x2 / 1024x2 / 256x4 against the energy weighting (|T_l|^0: +0.26..0.30 dB; the
+//      intensity-40 sun +1.4..1.6 dB).
 //   2. every inner product over lights is the grid's quadrature Σ_l w_l f(L_l) g(L_l)
 //      (lightgrid.hpp weights), so the model approximates ∫ over the sphere, not the grid's
 //      sample density.
@@ -78,7 +84,7 @@ class Progress;
 
 struct CpcaOptions {
   // Defaults: measured on the attic at 1024x256 (latlong:16x32), the u8 pack fits in SH k=16
-  // u8's bytes (1.23 MB against 1.29 MB) at 28.3 dB held-out sRGB PSNR (SH: 22.7 dB).
+  // u8's bytes (1.21 MB against 1.29 MB) at 28.7 dB held-out sRGB PSNR (SH: 22.7 dB).
   int clusters = 768;  // C
   int terms = 2;       // t per pixel
   int reduce = 64;     // dimensions of the global PCA used for clustering
