@@ -1,6 +1,7 @@
 // CPU relighting of a CPCA model (cpca.hpp, model.hpp): per pixel
 //   T̃_p(L) = a'(p) · ( Σ_{j<t} w_j(p) B_{c,j}(L) + B_{c,t}(L) ),  c = c(p),
-// with B(L) = Σ_taps weight · B(L_index) (grid_interp.hpp: bilinear on lat-long grids).
+// with B(L) = Σ_taps weight · B(L_index) (grid_interp.hpp: bilinear on lat-long grids, planar
+// barycentric on Fibonacci and Gauss grids).
 //   directional: the C·(t+1) interpolated function values once, then t + 1 multiply-adds per
 //                pixel;
 //   point:       the taps per pixel (L(p) = S − P(p)), each a run of t + 1 consecutive floats;
