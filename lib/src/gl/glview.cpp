@@ -48,8 +48,7 @@ GlviewData load_glview_data(const GlviewOptions& o, bool need_seed) {
     throw_io(o.maps_dir, "no such folder (want OUT/pack or OUT/fit)");
   d.basis = model_basis(o.maps_dir);
   if (d.basis == "cpca") {
-    const bool pack = fs::exists(fs::path(o.maps_dir) / "pack.json", ec);
-    d.cpca = pack ? load_cpca_pack(o.maps_dir) : load_cpca_fit(o.maps_dir);
+    d.cpca = load_cpca_model(o.maps_dir);
     d.cpca_options = o.cpca;
     need_seed = false;
   } else {

@@ -82,9 +82,10 @@ Image make_cpca_cube(const CpcaModel& m, uint32_t c, int s) {
 CpcaCubeInfo write_cpca_cubes(const std::string& model_dir, const std::string& out_dir, int size,
                               const std::string& tool) {
   if (size < 2 || size > 1024) throw_usage("--size {}: must be 2..1024", size);
-  const bool pack = std::filesystem::exists(path_join(model_dir, "pack.json"));
-  const std::string sidecar = path_join(model_dir, pack ? "pack.json" : "fit.json");
-  const CpcaModel m = pack ? load_cpca_pack(model_dir) : load_cpca_fit(model_dir);
+  const CpcaModel m = load_cpca_model(model_dir);
+  const std::string sidecar =
+      path_join(model_dir, std::filesystem::exists(path_join(model_dir, "pack.json")) ? "pack.json"
+                                                                                      : "fit.json");
   make_dirs(out_dir);
   check_writable_dir(out_dir);
   CpcaCubeInfo info;

@@ -404,6 +404,11 @@ PackInfo pack_cpca(const std::string& fit_dir, const std::string& out_dir,
   return pack_info_from_json(j, path_join(out_dir, "pack.json"));
 }
 
+CpcaModel load_cpca_model(const std::string& dir) {
+  return std::filesystem::exists(path_join(dir, "pack.json")) ? load_cpca_pack(dir)
+                                                              : load_cpca_fit(dir);
+}
+
 CpcaModel load_cpca_pack(const std::string& dir) {
   const std::string pj = path_join(dir, "pack.json");
   const json j = read_json_file(pj);

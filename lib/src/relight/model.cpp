@@ -73,8 +73,7 @@ std::unique_ptr<RelightModel> make_model(ShMaps maps) {
 std::unique_ptr<RelightModel> load_model(const std::string& dir) {
   std::unique_ptr<RelightModel> m;
   if (model_basis(dir) == "cpca") {
-    const bool pack = fs::exists(fs::path(dir) / "pack.json");
-    m = make_model(pack ? load_cpca_pack(dir) : load_cpca_fit(dir));
+    m = make_model(load_cpca_model(dir));
   } else {
     m = make_model(load_shmaps(dir));
   }

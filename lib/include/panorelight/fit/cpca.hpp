@@ -177,6 +177,8 @@ std::vector<float> cpca_env_weights(const CpcaModel& m, const EnvImage& env, dou
 CpcaModel load_cpca_fit(const std::string& fit_dir);
 // Reads OUT/pack of a cpca pack, dequantised as a relighter does. Throws BadInput/IO.
 CpcaModel load_cpca_pack(const std::string& pack_dir);
+// A cpca pack when the folder has pack.json, else a cpca fit.
+CpcaModel load_cpca_model(const std::string& dir);
 
 // Packs a cpca fit into OUT/pack (format "u8", "u16" or "half"; PNG zlib `png_level`).
 // Returns what it wrote to pack.json (written last).
