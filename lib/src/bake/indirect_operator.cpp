@@ -12,7 +12,7 @@ namespace pano {
 
 void CsrOperator::apply_rgb(const std::vector<float>& x, std::vector<float>& y) const {
   const size_t R = rows();
-  y.assign(R * 3, 0.0f);
+  y.resize(R * 3);  // every row is written
   parallel_blocks(R, 1024, [&](size_t b, size_t e) {
     for (size_t r = b; r < e; ++r) {
       float acc[3] = {0, 0, 0};
@@ -27,27 +27,35 @@ void CsrOperator::apply_rgb(const std::vector<float>& x, std::vector<float>& y) 
 }
 
 std::vector<float> IndirectOperator::gather_cache(std::vector<float> b0) const {
+  Work w;
+  gather_cache(b0, w);
+  return std::move(w.gathered);
+}
+
+const std::vector<float>& IndirectOperator::gather_cache(std::vector<float>& b0, Work& w) const {
   const size_t C = org.size();
   if (b0.size() != C * 3) throw std::invalid_argument("gather_cache: B0 size");
-  // Σ_{n<N} B_n with B_{n+1}(x) = ρ(x) Σ_y T(x, y) B_n(y).
-  std::vector<float> total = b0, cur = std::move(b0), next;
+  // Σ_{n<N} B_n with B_{n+1}(x) = ρ(x) Σ_y T(x, y) B_n(y); b0 holds B_n.
+  std::vector<float>& total = w.total;
+  total = b0;
   for (int bounce = 1; bounce < bounces; ++bounce) {
-    transport.apply_rgb(cur, next);
-    for (size_t i = 0; i < C; ++i)
-      for (int c = 0; c < 3; ++c) {
-        next[i * 3 + size_t(c)] *= rho[i][c];
-        total[i * 3 + size_t(c)] += next[i * 3 + size_t(c)];
-      }
-    std::swap(cur, next);
+    transport.apply_rgb(b0, w.next);
+    parallel_blocks(C, 4096, [&](size_t b, size_t e) {
+      for (size_t i = b; i < e; ++i)
+        for (int c = 0; c < 3; ++c) {
+          w.next[i * 3 + size_t(c)] *= rho[i][c];
+          total[i * 3 + size_t(c)] += w.next[i * 3 + size_t(c)];
+        }
+    });
+    std::swap(b0, w.next);
   }
   // Final gather at the samples, then the edge-aware à-trous levels.
-  std::vector<float> gathered, f;
-  gather.apply_rgb(total, gathered);
+  gather.apply_rgb(total, w.gathered);
   for (const CsrOperator& L : levels) {
-    L.apply_rgb(gathered, f);
-    std::swap(f, gathered);
+    L.apply_rgb(w.gathered, w.tmp);
+    std::swap(w.tmp, w.gathered);
   }
-  return gathered;
+  return w.gathered;
 }
 
 void IndirectOperator::add_range(const std::vector<float>& gathered, size_t begin, size_t end,

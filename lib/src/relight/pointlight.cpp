@@ -8,8 +8,11 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <limits>
+
+#include <immintrin.h>
 
 #include "panorelight/bake/bake.hpp"
 #include "panorelight/bake/gi.hpp"
@@ -485,6 +488,31 @@ void sphere_footprint(int R, const glm::vec3& d, float r, float dmin, uint32_t i
   footprint(R, cs, 8, dmin, id, out);
 }
 
+// row[i] = {dmin, id} where dmin < row[i].depth, for i in [i0, i1] of a row of R ≥ 4 texels
+// that this task owns whole: 4 texels per AVX2 step, branch-free (the depth test of a shadow map
+// is unpredictable); a step past i1 stores its other texels back unchanged.
+inline void min_row(PointLightRelighter::Cube::Texel* row, int R, int i0, int i1, float dmin,
+                    uint32_t id) {
+  static_assert(sizeof(PointLightRelighter::Cube::Texel) == 8, "texel: depth, id");
+  uint32_t bits;
+  std::memcpy(&bits, &dmin, 4);
+  const __m256i rec = _mm256_set1_epi64x(int64_t(uint64_t(id) << 32 | bits));
+  const __m256 d = _mm256_set1_ps(dmin);
+  const __m256i lane = _mm256_setr_epi64x(0, 1, 2, 3);
+  for (int i = i0; i <= i1; i += 4) {
+    const int a = std::min(i, R - 4);
+    const __m256i idx = _mm256_add_epi64(_mm256_set1_epi64x(a), lane);
+    const __m256i in = _mm256_andnot_si256(_mm256_cmpgt_epi64(_mm256_set1_epi64x(i), idx),
+                                           _mm256_cmpgt_epi64(_mm256_set1_epi64x(i1 + 1), idx));
+    __m256i* p = reinterpret_cast<__m256i*>(row + a);
+    const __m256i old = _mm256_loadu_si256(p);
+    // depth lanes (even) compared; moveldup copies each texel's result over its id lane.
+    const __m256 lt = _mm256_moveldup_ps(_mm256_cmp_ps(d, _mm256_castsi256_ps(old), _CMP_LT_OQ));
+    const __m256i take = _mm256_and_si256(in, _mm256_castps_si256(lt));
+    _mm256_storeu_si256(p, _mm256_blendv_epi8(old, rec, take));
+  }
+}
+
 // Step 2 of a shadow map: the texels, in parallel over (face, band of rows) tasks: each takes
 // its bucket of every block in block order and keeps the nearest (strictly), so each texel's
 // winner is the first nearest record whatever the split.
@@ -502,11 +530,8 @@ void fill_texels(const std::vector<Buckets>& parts, PointLightRelighter::Cube& c
       for (const Buckets& part : parts)
         for (const Rec& e : part.b[t]) {
           const int j0 = std::max<int>(e.j0, j0b), j1 = std::min<int>(e.j1 + 1, j1b);
-          for (int j = j0; j < j1; ++j) {
-            PointLightRelighter::Cube::Texel* row = &c.texels[base + size_t(j) * size_t(R)];
-            for (int i = e.i0; i <= e.i1; ++i)
-              if (e.dmin < row[i].depth) row[i] = {e.dmin, e.id};
-          }
+          for (int j = j0; j < j1; ++j)
+            min_row(&c.texels[base + size_t(j) * size_t(R)], R, e.i0, e.i1, e.dmin, e.id);
         }
     }
   });
@@ -514,9 +539,11 @@ void fill_texels(const std::vector<Buckets>& parts, PointLightRelighter::Cube& c
 
 // Per-frame work arrays, kept between a thread's relights: a fresh 13 MB cube and its helpers
 // every frame cost more in page faults than the cube takes to draw.
-struct CubeScratch {
+struct FrameScratch {
   PointLightRelighter::Cube cube;
   std::vector<Proj> proj;
+  std::vector<float> val, b0;  // the indirect light's sample values and B₀
+  IndirectOperator::Work gather;
   std::vector<Buckets> parts;
   // `count` blocks of empty buckets for a map of size R (their capacity kept).
   std::vector<Buckets>& empty_parts(size_t count, int R) {
@@ -531,7 +558,7 @@ struct CubeScratch {
 
 // Draws the shadow cube of the light at s into w.cube.
 void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o, int face, float r,
-                const glm::vec3& s, CubeScratch& w) {
+                const glm::vec3& s, FrameScratch& w) {
   PointLightRelighter::Cube& c = w.cube;
   c.R = std::max(8, face);
   c.faces = 6;
@@ -607,7 +634,7 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
 // occluders' extent across L) into w.cube: the same footprints as a cube face's, in the map's
 // texel coordinates, distances from the plane through the occluder nearest the light.
 void build_ortho(const PointLightMaps& m, const PointLightRelighter::Occluders& o, int size,
-                 float r, const glm::vec3& L, CubeScratch& w) {
+                 float r, const glm::vec3& L, FrameScratch& w) {
   PointLightRelighter::Cube& c = w.cube;
   c.R = std::max(8, size);
   c.faces = 1;
@@ -754,7 +781,7 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
   const PointScale scale(light);
   const glm::vec3 ld = directional ? glm::vec3(glm::normalize(light.direction)) : glm::vec3(0);
   const float ld_scale = float(light.intensity);
-  thread_local CubeScratch scratch;
+  thread_local FrameScratch scratch;
   if (directional)
     build_ortho(m_, *occ_, opt_.ortho,
                 hidden_r_ > 0 ? float(opt_.ortho_hidden * m_.indirect->cell) : 0.0f, ld, scratch);
@@ -765,11 +792,12 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
   const glm::vec3 col(light.color);
   const size_t P = m_.count();
   // Indirect first (its gathered samples), then direct + indirect per pixel in one pass.
-  std::vector<float> gathered;
+  const std::vector<float>* gathered = nullptr;
   const IndirectOperator* g = m_.indirect ? &*m_.indirect : nullptr;
   if (g) {
     const size_t L = g->ls_org.size(), C = g->org.size();
-    std::vector<float> val(L, 0.0f);
+    std::vector<float>& val = scratch.val;
+    val.assign(L, 0.0f);
     const float bias = float(0.5 * g->cell);
     constexpr size_t kBlock = 1024;
     parallel_blocks(L, kBlock, [&](size_t b, size_t e) {
@@ -801,16 +829,19 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
           val[i] = unshadowed[i - b];
       }
     });
-    std::vector<float> b0(C * 3, 0.0f);
-    for (size_t x = 0; x < C; ++x) {
-      float sum = 0;
-      for (uint32_t k = g->cell_first[x]; k < g->cell_first[x + 1]; ++k) sum += val[k];
-      const float mean =
-          sum / float(std::max<uint32_t>(1, g->cell_first[x + 1] - g->cell_first[x]));
-      const glm::vec3 v = g->rho[x] * col * mean;
-      b0[x * 3] = v.x, b0[x * 3 + 1] = v.y, b0[x * 3 + 2] = v.z;
-    }
-    gathered = g->gather_cache(std::move(b0));
+    std::vector<float>& b0 = scratch.b0;
+    b0.resize(C * 3);
+    parallel_blocks(C, 4096, [&](size_t xb, size_t xe) {
+      for (size_t x = xb; x < xe; ++x) {
+        float sum = 0;
+        for (uint32_t k = g->cell_first[x]; k < g->cell_first[x + 1]; ++k) sum += val[k];
+        const float mean =
+            sum / float(std::max<uint32_t>(1, g->cell_first[x + 1] - g->cell_first[x]));
+        const glm::vec3 v = g->rho[x] * col * mean;
+        b0[x * 3] = v.x, b0[x * 3 + 1] = v.y, b0[x * 3 + 2] = v.z;
+      }
+    });
+    gathered = &g->gather_cache(b0, scratch.gather);
   }
   auto t2 = clock::now();
   parallel_blocks(acc.blocks, 64, [&](size_t b, size_t e) {
@@ -840,7 +871,7 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
         float* o = rgb + 3 * (p - p0);
         o[0] = v.x, o[1] = v.y, o[2] = v.z;
       }
-      if (g) g->add_range(gathered, p0, p1, rgb);
+      if (g) g->add_range(*gathered, p0, p1, rgb);
       for (size_t p = p0; p < p1; ++p)
         for (int ch = 0; ch < 3; ++ch)
           acc.v[(blk * 3 + size_t(ch)) * kLanes + (p - p0)] += rgb[3 * (p - p0) + size_t(ch)];

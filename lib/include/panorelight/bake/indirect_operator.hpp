@@ -24,7 +24,7 @@ struct CsrOperator {
   std::vector<uint32_t> start, idx;
   std::vector<float> w;
   size_t rows() const { return start.empty() ? 0 : start.size() - 1; }
-  // y_r = Σ_k w_k · x[idx_k] for RGB vectors (3 floats per entry).
+  // y_r = Σ_k w_k · x[idx_k] for RGB vectors (3 floats per entry); y is resized to 3·rows.
   void apply_rgb(const std::vector<float>& x, std::vector<float>& y) const;
 };
 
@@ -47,8 +47,15 @@ struct IndirectOperator {
   std::vector<glm::vec3> pixel_rho;    // ρ_d(p)
 
   size_t cache_size() const { return org.size(); }
+  // gather_cache's work arrays: kept by a caller that relights many lights, so that each light
+  // does not fault in fresh megabytes (the point-light relighter's frames).
+  struct Work {
+    std::vector<float> total, next, tmp, gathered;
+  };
   // B₀ (3 floats per cache point) → gathered (3 floats per sample).
   std::vector<float> gather_cache(std::vector<float> b0) const;
+  // The same into w.gathered (b0 is overwritten: it holds the last bounce).
+  const std::vector<float>& gather_cache(std::vector<float>& b0, Work& w) const;
   // Adds ρ_d(p)·Σ_s W(p, s)·gathered(s) to rgb for pixels [begin, end) (rgb[0] = pixel begin).
   void add_range(const std::vector<float>& gathered, size_t begin, size_t end, float* rgb) const;
   // Bytes of every array.
