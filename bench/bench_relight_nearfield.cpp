@@ -4,9 +4,11 @@
 // once, the light moved by a millimetre every frame so nothing is cached between frames).
 //   relight.nearfield         frames per second vs the 100 fps goal (issue 13)
 //   relight.nearfield.direct  the same without the indirect operator (shadow map + BRDF only)
-// The note splits a frame into the shadow cube map, the indirect operator and the pixel pass.
+// The figure splits a frame into the shadow cube map, the indirect operator and the pixel pass
+// (each part's best over the frames).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -52,17 +54,24 @@ const bool reg = add("relight.nearfield", [](const Context& c) {
   };
   nf.add(pl, acc);
   const double t = run(nf), td = run(direct);
-  // One more frame, split.
-  PointLightTimes split;
-  nf.add(pl, acc, &split);
+  // The split: each part's best over as many more frames (one frame's split is noise on a
+  // shared VM).
+  PointLightTimes split{1e30, 1e30, 1e30}, one;
+  for (int i = 0; i < reps; ++i) {
+    pl.position.x = 1e-3 * double(frame++ % 100);
+    nf.add(pl, acc, &one);
+    split.cube = std::min(split.cube, one.cube);
+    split.indirect = std::min(split.indirect, one.indirect);
+    split.pixels = std::min(split.pixels, one.pixels);
+  }
   std::vector<Figure> figs;
   figs.push_back(
       {"relight.nearfield", 1.0 / t, 100.0, "frames/s",
        fmt::format("{}x{} attic, 2 bounces ({} cache points), shadow cube {}^2 x 6, "
-                   "hot; one frame: cube {:.1f} ms, indirect {:.1f} ms, pixels {:.1f} "
+                   "hot; best of {} frames: cube {:.1f} ms, indirect {:.1f} ms, pixels {:.1f} "
                    "ms; limit = the 100 fps goal",
                    W, H, nf.maps().indirect ? nf.maps().indirect->org.size() : 0, nf.options().face,
-                   split.cube * 1e3, split.indirect * 1e3, split.pixels * 1e3)});
+                   reps, split.cube * 1e3, split.indirect * 1e3, split.pixels * 1e3)});
   figs.push_back({"relight.nearfield.direct", 1.0 / td, 100.0, "frames/s",
                   fmt::format("the same without the indirect operator: {:.1f} ms of the {:.1f} ms "
                               "frame are the bounces",

@@ -344,13 +344,19 @@ inline int band_start(int k, int R) {
 struct Buckets {
   int R = 0;
   std::array<std::vector<Rec>, 6 * kBands> b;
-  explicit Buckets(int r) : R(r) {}
+  std::vector<uint8_t> band_of;  // row → its band (no division per record)
+  explicit Buckets(int r) { resize(r); }
+  void resize(int r) {
+    if (R == r) return;
+    R = r;
+    band_of.resize(size_t(R));
+    for (int k = 0; k < kBands; ++k)
+      for (int j = band_start(k, R); j < band_start(k + 1, R); ++j) band_of[size_t(j)] = uint8_t(k);
+  }
   void push_back(const Rec& e) {
-    int k = std::min(kBands - 1, int(e.j0) * kBands / R);
-    while (k > 0 && band_start(k, R) > e.j0) --k;
-    while (k + 1 < kBands && band_start(k + 1, R) <= e.j0) ++k;
-    for (; k < kBands && band_start(k, R) <= e.j1; ++k)
-      b[size_t(e.face) * kBands + size_t(k)].push_back(e);
+    const size_t f = size_t(e.face) * kBands;
+    const int k0 = band_of[e.j0], k1 = band_of[e.j1];
+    for (int k = k0; k <= k1; ++k) b[f + size_t(k)].push_back(e);
   }
 };
 
@@ -499,11 +505,14 @@ inline void min_row(PointLightRelighter::Cube::Texel* row, int R, int i0, int i1
   const __m256i rec = _mm256_set1_epi64x(int64_t(uint64_t(id) << 32 | bits));
   const __m256 d = _mm256_set1_ps(dmin);
   const __m256i lane = _mm256_setr_epi64x(0, 1, 2, 3);
-  for (int i = i0; i <= i1; i += 4) {
+  // Steps on groups of 4 from the row's start: a neighbouring record's step loads what this one
+  // stored at the same address (a shifted, overlapping load would stall store forwarding).
+  for (int i = i0 & ~3; i <= i1; i += 4) {
     const int a = std::min(i, R - 4);
     const __m256i idx = _mm256_add_epi64(_mm256_set1_epi64x(a), lane);
-    const __m256i in = _mm256_andnot_si256(_mm256_cmpgt_epi64(_mm256_set1_epi64x(i), idx),
-                                           _mm256_cmpgt_epi64(_mm256_set1_epi64x(i1 + 1), idx));
+    const __m256i in =
+        _mm256_andnot_si256(_mm256_cmpgt_epi64(_mm256_set1_epi64x(std::max(i, i0)), idx),
+                            _mm256_cmpgt_epi64(_mm256_set1_epi64x(i1 + 1), idx));
     __m256i* p = reinterpret_cast<__m256i*>(row + a);
     const __m256i old = _mm256_loadu_si256(p);
     // depth lanes (even) compared; moveldup copies each texel's result over its id lane.
@@ -511,6 +520,17 @@ inline void min_row(PointLightRelighter::Cube::Texel* row, int R, int i0, int i1
     const __m256i take = _mm256_and_si256(in, _mm256_castps_si256(lt));
     _mm256_storeu_si256(p, _mm256_blendv_epi8(old, rec, take));
   }
+}
+
+// n texels = {inf, none}, 4 per AVX2 store.
+inline void clear_texels(PointLightRelighter::Cube::Texel* t, size_t n) {
+  const PointLightRelighter::Cube::Texel none{kInf, kNoQuad};
+  int64_t v;
+  std::memcpy(&v, &none, 8);
+  const __m256i e = _mm256_set1_epi64x(v);
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4) _mm256_storeu_si256(reinterpret_cast<__m256i*>(t + i), e);
+  for (; i < n; ++i) t[i] = none;
 }
 
 // Step 2 of a shadow map: the texels, in parallel over (face, band of rows) tasks: each takes
@@ -524,9 +544,7 @@ void fill_texels(const std::vector<Buckets>& parts, PointLightRelighter::Cube& c
       const int f = int(t / kBands), band = int(t % kBands);
       const int j0b = band_start(band, R), j1b = band_start(band + 1, R);
       const size_t base = size_t(f) * size_t(R) * size_t(R);
-      std::fill(c.texels.begin() + std::ptrdiff_t(base + size_t(j0b) * size_t(R)),
-                c.texels.begin() + std::ptrdiff_t(base + size_t(j1b) * size_t(R)),
-                PointLightRelighter::Cube::Texel{kInf, kNoQuad});
+      clear_texels(&c.texels[base + size_t(j0b) * size_t(R)], size_t(j1b - j0b) * size_t(R));
       for (const Buckets& part : parts)
         for (const Rec& e : part.b[t]) {
           const int j0 = std::max<int>(e.j0, j0b), j1 = std::min<int>(e.j1 + 1, j1b);
@@ -549,7 +567,7 @@ struct FrameScratch {
   std::vector<Buckets>& empty_parts(size_t count, int R) {
     parts.resize(count, Buckets(R));
     for (Buckets& b : parts) {
-      b.R = R;
+      b.resize(R);
       for (std::vector<Rec>& v : b.b) v.clear();
     }
     return parts;
@@ -730,6 +748,15 @@ inline bool back_facing(const PointLightMaps& m, const PointLightRelighter::Cube
   return glm::dot(n, c.L) < 0.0f;
 }
 
+// Fetches the point of texel entry `id` (a quad's pixel or a hidden sample) toward the cache.
+inline void prefetch_occluder(const PointLightMaps& m, uint32_t id) {
+  if (id == kNoQuad) return;
+  if (id & kSampleBit)
+    __builtin_prefetch(&m.indirect->ls_org[id & ~kSampleBit]);
+  else
+    __builtin_prefetch(&m.pos[id]);
+}
+
 inline bool entry_leaves_lit(const PointLightMaps& m, const PointLightRelighter::Cube& c, size_t t,
                              const glm::vec3& x, const glm::vec3& ng, float dist, float slack) {
   const uint32_t q = c.texels[t].id;
@@ -822,6 +849,9 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
         unshadowed[i - b] = sc * nl;
         __builtin_prefetch(&c.texels[tex[i - b]]);
       }
+      // The nearest occluders' points are random reads too: fetched a pass ahead of the tests.
+      for (size_t i = b; i < e; ++i)
+        if (tex[i - b] != kNoQuad) prefetch_occluder(m_, c.texels[tex[i - b]].id);
       for (size_t i = b; i < e; ++i) {
         if (tex[i - b] == kNoQuad) continue;
         if (entry_leaves_lit(m_, c, tex[i - b], g->ls_org[i], g->ls_ng[i], c.dist(g->ls_org[i]),
@@ -852,8 +882,10 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
       if (p0 >= P) continue;
       std::fill(rgb, rgb + 3 * kLanes, 0.0f);
       for (size_t p = p0; p < p1; ++p) {
-        // The shadow lookups are random reads into the cube: start one 64 pixels ahead.
+        // The shadow lookups are random reads into the cube, then into the occluder's point:
+        // the texel fetched 64 pixels ahead, its occluder's point 32 ahead.
         if (p + 64 < P) __builtin_prefetch(&c.texels[c.pixel_texel[p + 64]]);
+        if (p + 32 < P) prefetch_occluder(m_, c.texels[c.pixel_texel[p + 32]].id);
         if (!m_.hit[p]) continue;
         glm::vec3 l = ld;
         float sc = ld_scale;
