@@ -88,6 +88,12 @@ TEST(CpcaStream, DenseGridMatchesClosedFormAsTheInMemoryFit) {
   json fj = read_json_file(d + "/fit-stream/fit.json");
   EXPECT_EQ(fj["grid"]["spec"], "latlong:32x64");
   EXPECT_EQ(fj["stream"]["cluster_grid"], "latlong:8x16");
+  // By default a grid of up to 2048 lights is clustered on itself: the tile-store fit exactly.
+  ASSERT_TRUE(tool_ok("pano-fit", {d + "/bake", "-o", d + "/fit-own", "--basis", "cpca",
+                                   "--clusters", "16", "--terms", "3", "-q"}));
+  EXPECT_EQ(read_json_file(d + "/fit-own/fit.json")["stream"]["cluster_grid"], "latlong:32x64");
+  expect_same_pixels(d + "/fit-tiles/cpca.exr", d + "/fit-own/cpca.exr");
+  expect_same_pixels(d + "/fit-tiles/bases.exr", d + "/fit-own/bases.exr");
 }
 
 TEST(CpcaStream, SameBytesAtAnyThreadCount) {

@@ -111,7 +111,8 @@ int main(int argc, char** argv) {
   cli.app.add_option("--seed", o.cpca.seed, "cpca: k-means++ seed");
   cli.app.add_option("--cluster-grid", o.cpca.cluster_grid,
                      "cpca from a bake folder: the grid the pixels are clustered on (default "
-                     "latlong:16x32, hemi-latlong:8x32, or the bake's grid if smaller)");
+                     "the bake's own grid up to 2048 lights, else latlong:16x32 or "
+                     "hemi-latlong:8x32)");
   cli.app.add_option("--oversample", o.cpca.oversample,
                      "cpca from a bake folder: extra pixel-space directions per cluster (0..64)");
   cli.app.add_option(

@@ -38,9 +38,16 @@ void round_to_half(float* v, size_t n) {
   half_to_floats(h.data(), v, n);
 }
 
+// Lat-long bakes of up to this many lights are clustered on their own grid (the tile-store fit,
+// bit for bit). Attic, 1024x256, latlong:32x64, cpca 1024x2 u8, 7 held-out suns: clustered on
+// 16x32 29.6 dB, on 32x64 30.05 dB (5.6 GB peak instead of 1.6 GB); denser grids keep 16x32
+// (64x128 clustered on 32x64: +1.0 dB, but 358 s and 5.6 GB against 185 s and 1.6 GB).
+constexpr size_t kOwnClusterGridLights = 2048;
+
 std::string default_cluster_grid(const LightGrid& g) {
   // Fibonacci and Gauss bakes: clustered on latlong:16x32, the grid a seed-size bake uses.
   if (g.kind != GridKind::LatLong && g.kind != GridKind::HemiLatLong) return "latlong:16x32";
+  if (g.size() <= kOwnClusterGridLights) return g.spec();
   if (g.kind == GridKind::HemiLatLong)
     return fmt::format("hemi-latlong:{}x{}", std::min(g.n_theta, 8), std::min(g.n_phi, 32));
   return fmt::format("latlong:{}x{}", std::min(g.n_theta, 16), std::min(g.n_phi, 32));

@@ -94,9 +94,9 @@ struct CpcaOptions {
   uint64_t seed = 1;
   uint64_t max_memory = 0;  // refuse up front above it (0 = no cap)
   // The streamed fit of a bake (fit_cpca_stream) only: the grid the pixels are clustered on
-  // ("" = latlong:16x32, hemi-latlong:8x32 on hemisphere grids, or the bake's grid when it
-  // has no more lights) and the extra pixel-space directions per cluster kept for the dense
-  // pass (its range, t + oversample).
+  // ("" = a lat-long bake's own grid up to 2048 lights, else latlong:16x32, hemi-latlong:8x32
+  // on hemisphere grids; Fibonacci and Gauss bakes latlong:16x32) and the extra pixel-space
+  // directions per cluster kept for the dense pass (its range, t + oversample).
   std::string cluster_grid;
   int oversample = 4;
 };
