@@ -516,7 +516,7 @@ size_t IndirectLight::sample_count() const {
 
 std::vector<float> IndirectLight::gather(const Light& light, uint64_t* rays) const {
   const Impl& m = *impl_;
-  const size_t C = m.org.size(), S = m.ls_org.size();
+  const size_t S = m.ls_org.size();
   // The light's value (white surface) at every cell sample (shadow rays in packets of 16).
   std::vector<float> val(S, 0.0f);
   std::vector<uint64_t> traced((S + 1023) / 1024, 0);
@@ -571,18 +571,8 @@ std::vector<float> IndirectLight::gather(const Light& light, uint64_t* rays) con
   });
   if (rays)
     for (uint64_t r : traced) *rays += r;
-  // B₀(x) = ρ(x) · colour · mean over the cell's samples (a fixed order: same bytes always).
-  std::vector<float> b0(C * 3, 0.0f);
-  const glm::vec3 col(light.color);
-  parallel_blocks(C, 4096, [&](size_t b, size_t e) {
-    for (size_t c = b; c < e; ++c) {
-      float sum = 0;
-      for (uint32_t k = m.cell_first[c]; k < m.cell_first[c + 1]; ++k) sum += val[k];
-      const float mean = sum / float(std::max<uint32_t>(1, m.cell_first[c + 1] - m.cell_first[c]));
-      const glm::vec3 v = m.rho[c] * col * mean;
-      b0[c * 3] = v.x, b0[c * 3 + 1] = v.y, b0[c * 3 + 2] = v.z;
-    }
-  });
+  std::vector<float> b0;
+  m.cache_b0(val, glm::vec3(light.color), b0);
   return gather_cache(std::move(b0));
 }
 

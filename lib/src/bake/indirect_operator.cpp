@@ -2,7 +2,9 @@
 #include "panorelight/bake/indirect_operator.hpp"
 
 #include <fmt/format.h>
+#include <glm/vec3.hpp>
 
+#include <algorithm>
 #include <stdexcept>
 #include <utility>
 
@@ -22,6 +24,22 @@ void CsrOperator::apply_rgb(const std::vector<float>& x, std::vector<float>& y) 
         acc[0] += wk * src[0], acc[1] += wk * src[1], acc[2] += wk * src[2];
       }
       y[r * 3] = acc[0], y[r * 3 + 1] = acc[1], y[r * 3 + 2] = acc[2];
+    }
+  });
+}
+
+void IndirectOperator::cache_b0(const std::vector<float>& val, const glm::vec3& col,
+                                std::vector<float>& b0) const {
+  const size_t C = org.size();
+  if (val.size() != ls_org.size()) throw std::invalid_argument("cache_b0: sample values");
+  b0.resize(C * 3);
+  parallel_blocks(C, 4096, [&](size_t b, size_t e) {
+    for (size_t c = b; c < e; ++c) {
+      float sum = 0;
+      for (uint32_t k = cell_first[c]; k < cell_first[c + 1]; ++k) sum += val[k];
+      const float mean = sum / float(std::max<uint32_t>(1, cell_first[c + 1] - cell_first[c]));
+      const glm::vec3 v = rho[c] * col * mean;
+      b0[c * 3] = v.x, b0[c * 3 + 1] = v.y, b0[c * 3 + 2] = v.z;
     }
   });
 }

@@ -822,7 +822,7 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
   const std::vector<float>* gathered = nullptr;
   const IndirectOperator* g = m_.indirect ? &*m_.indirect : nullptr;
   if (g) {
-    const size_t L = g->ls_org.size(), C = g->org.size();
+    const size_t L = g->ls_org.size();
     std::vector<float>& val = scratch.val;
     val.assign(L, 0.0f);
     const float bias = float(0.5 * g->cell);
@@ -859,19 +859,8 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
           val[i] = unshadowed[i - b];
       }
     });
-    std::vector<float>& b0 = scratch.b0;
-    b0.resize(C * 3);
-    parallel_blocks(C, 4096, [&](size_t xb, size_t xe) {
-      for (size_t x = xb; x < xe; ++x) {
-        float sum = 0;
-        for (uint32_t k = g->cell_first[x]; k < g->cell_first[x + 1]; ++k) sum += val[k];
-        const float mean =
-            sum / float(std::max<uint32_t>(1, g->cell_first[x + 1] - g->cell_first[x]));
-        const glm::vec3 v = g->rho[x] * col * mean;
-        b0[x * 3] = v.x, b0[x * 3 + 1] = v.y, b0[x * 3 + 2] = v.z;
-      }
-    });
-    gathered = &g->gather_cache(b0, scratch.gather);
+    g->cache_b0(val, col, scratch.b0);
+    gathered = &g->gather_cache(scratch.b0, scratch.gather);
   }
   auto t2 = clock::now();
   parallel_blocks(acc.blocks, 64, [&](size_t b, size_t e) {

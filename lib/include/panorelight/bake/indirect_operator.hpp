@@ -52,6 +52,9 @@ struct IndirectOperator {
   struct Work {
     std::vector<float> total, next, tmp, gathered;
   };
+  // B₀(x) = ρ(x) · col · mean over cell x's light samples of val (one value per sample,
+  // ls_org order) into b0 (3 floats per cache point; a fixed order: same bytes always).
+  void cache_b0(const std::vector<float>& val, const glm::vec3& col, std::vector<float>& b0) const;
   // B₀ (3 floats per cache point) → gathered (3 floats per sample).
   std::vector<float> gather_cache(std::vector<float> b0) const;
   // The same into w.gathered (b0 is overwritten: it holds the last bounce).
