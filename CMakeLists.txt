@@ -45,6 +45,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt 9 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)  # PNG container checks in the glTF texture loader
+find_package(zstd 1.4 REQUIRED)  # the arrays of blob.hpp files (pointlight.bin)
 find_package(Qhull 8 REQUIRED)  # convex hulls of point light grids (grid_interp.cpp)
 
 # ---- warnings and flags: one interface target ---------------------------------------------

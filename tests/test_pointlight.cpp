@@ -7,7 +7,7 @@
 //     obliquely from the eye) — umbra pixels exactly 0, lit pixels within 0.2% (the shadow-ray
 //     origin's offset along N_g and float arithmetic are the only departures).
 //   - The seed's model (the tile at L = S − P) is black there: the test states how much better.
-//   - pointlight.bin round-trips; a truncated or foreign file is refused naming it.
+//   - pointlight.bin round-trips; a truncated, foreign or corrupt file is refused naming it.
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
@@ -237,20 +237,22 @@ TEST(PointLight, FileRoundTripsAndBadFilesAreRefused) {
   refused(bytes.substr(0, bytes.size() / 2), "truncated");
   refused("PANOXX01" + bytes.substr(8), "another magic");
   refused(bytes.substr(0, 12), "header cut");
-  std::string nan = bytes;
-  // The first 3-vector array after the header: poison one float of "pos" with a NaN.
-  const size_t at = nan.find("\"pos\"");
-  ASSERT_NE(at, std::string::npos);
-  const PointLightMaps m = read_pointlight(f);
-  size_t first_hit = 0;
-  while (!m.hit[first_hit]) ++first_hit;
+  // A corrupt frame: a byte of the data (after the header) flipped; the frame sizes stay valid.
   uint64_t hl = 0;
   std::memcpy(&hl, bytes.data() + 8, 8);
-  // pos is the second array: offset = the hit array's length rounded up to 8.
-  const size_t pos_off = 16 + hl + ((m.count() + 7) / 8) * 8 + first_hit * 12;
-  const float qnan = std::nanf("");
-  std::memcpy(nan.data() + pos_off, &qnan, 4);
-  refused(nan, "a NaN hit point");
+  std::string flipped = bytes;
+  flipped[16 + hl + (bytes.size() - 16 - hl) / 2] ^= 0x5A;
+  refused(flipped, "a corrupt zstd frame");
+  // A model with a NaN hit point, written by the writer: refused on reading.
+  PointLightMaps nan = read_pointlight(f);
+  size_t first_hit = 0;
+  while (!nan.hit[first_hit]) ++first_hit;
+  nan.pos[first_hit].y = std::nanf("");
+  const std::string nf = dir + "/nan.bin";
+  write_pointlight(nf, nan, {});
+  std::ifstream nin(nf, std::ios::binary);
+  refused(std::string((std::istreambuf_iterator<char>(nin)), std::istreambuf_iterator<char>()),
+          "a NaN hit point");
 }
 
 // A directional light over the disc floating above an open floor (direct light only): on the

@@ -1,5 +1,8 @@
-// Named typed arrays in one file (blob.hpp).
+// Named typed arrays in one file (blob.hpp): zstd frames of delta-coded, byte-shuffled arrays.
 #include "panorelight/core/blob.hpp"
+
+#include <tbb/parallel_for.h>
+#include <zstd.h>
 
 #include <bit>
 #include <cstring>
@@ -13,11 +16,51 @@ static_assert(std::endian::native == std::endian::little, "blob.hpp files are li
 
 using json = nlohmann::ordered_json;
 
+namespace {
+
+constexpr int kLevel = 3;                               // zstd level: 0.3 s for the attic's 100 MB
+constexpr uint64_t kMaxArrayBytes = uint64_t(1) << 32;  // refused above (a frame's claim)
+
+size_t element_size(const std::string& type) {
+  return type == "u8" ? 1 : (type == "u32" || type == "f32") ? 4 : 0;
+}
+
+// The transform before compression: u32 delta-coded, 4-byte types byte-shuffled.
+std::string encode(const std::string& raw, const std::string& type) {
+  const size_t es = element_size(type);
+  if (es == 1) return raw;
+  const size_t n = raw.size() / es;
+  std::vector<uint32_t> v(n);
+  std::memcpy(v.data(), raw.data(), raw.size());
+  if (type == "u32")
+    for (size_t i = n; i-- > 1;) v[i] -= v[i - 1];
+  std::string out(raw.size(), '\0');
+  for (size_t i = 0; i < n; ++i)
+    for (size_t b = 0; b < 4; ++b) out[b * n + i] = char(v[i] >> (8 * b) & 0xFFu);
+  return out;
+}
+
+// The inverse of encode into `out` (count elements of `type`).
+void decode(const std::string& enc, const std::string& type, void* out) {
+  const size_t es = element_size(type);
+  if (es == 1) {
+    std::memcpy(out, enc.data(), enc.size());
+    return;
+  }
+  const size_t n = enc.size() / es;
+  std::vector<uint32_t> v(n, 0);
+  for (size_t b = 0; b < 4; ++b)
+    for (size_t i = 0; i < n; ++i) v[i] |= uint32_t(uint8_t(enc[b * n + i])) << (8 * b);
+  if (type == "u32")
+    for (size_t i = 1; i < n; ++i) v[i] += v[i - 1];
+  std::memcpy(out, v.data(), n * 4);
+}
+
+}  // namespace
+
 void BlobWriter::add_raw(const std::string& name, const char* type, size_t count, const void* p,
                          size_t bytes) {
-  while (data_.size() % 8) data_.push_back('\0');
-  arrays_.push_back({{"name", name}, {"type", type}, {"count", count}, {"offset", data_.size()}});
-  data_.append(static_cast<const char*>(p), bytes);
+  pending_.push_back({name, type, count, std::string(static_cast<const char*>(p), bytes)});
 }
 void BlobWriter::add(const std::string& name, const std::vector<uint8_t>& a) {
   add_raw(name, "u8", a.size(), a.data(), a.size());
@@ -32,12 +75,37 @@ void BlobWriter::add(const std::string& name, const std::vector<float>& a) {
 uint64_t BlobWriter::write(const std::string& path, const std::string& magic,
                            const json& meta) const {
   if (magic.size() != 8) throw std::invalid_argument("blob magic must be 8 bytes");
-  const std::string header = json{{"meta", meta}, {"arrays", arrays_}}.dump();
+  // Every array compressed on its own (in parallel: the frames do not depend on the split).
+  std::vector<std::string> frames(pending_.size());
+  tbb::parallel_for(size_t(0), pending_.size(), [&](size_t i) {
+    const std::string enc = encode(pending_[i].bytes, pending_[i].type);
+    std::string& f = frames[i];
+    f.resize(ZSTD_compressBound(enc.size()));
+    ZSTD_CCtx* z = ZSTD_createCCtx();
+    if (!z) throw_io(path, "zstd: out of memory");
+    ZSTD_CCtx_setParameter(z, ZSTD_c_compressionLevel, kLevel);
+    ZSTD_CCtx_setParameter(z, ZSTD_c_checksumFlag, 1);  // a corrupt frame fails to decode
+    const size_t n = ZSTD_compress2(z, f.data(), f.size(), enc.data(), enc.size());
+    ZSTD_freeCCtx(z);
+    if (ZSTD_isError(n)) throw_io(path, "zstd: {}", ZSTD_getErrorName(n));
+    f.resize(n);
+  });
+  json arrays = json::array();
+  std::string data;
+  for (size_t i = 0; i < pending_.size(); ++i) {
+    arrays.push_back({{"name", pending_[i].name},
+                      {"type", pending_[i].type},
+                      {"count", pending_[i].count},
+                      {"offset", data.size()},
+                      {"stored", frames[i].size()}});
+    data += frames[i];
+  }
+  const std::string header = json{{"meta", meta}, {"codec", "zstd"}, {"arrays", arrays}}.dump();
   std::string out = magic;
   const uint64_t n = header.size();
   out.append(reinterpret_cast<const char*>(&n), 8);
   out += header;
-  out += data_;
+  out += data;
   write_file_atomic(path, out);
   return out.size();
 }
@@ -56,6 +124,8 @@ Blob Blob::read(const std::string& path, const std::string& magic) {
   if (h.is_discarded() || !h.is_object() || !h.contains("meta") || !h["meta"].is_object() ||
       !h.contains("arrays") || !h["arrays"].is_array())
     throw_input(path, "header is not JSON with 'meta' and 'arrays'");
+  if (!h.contains("codec") || h["codec"] != "zstd")
+    throw_input(path, "header names no codec 'zstd'");
   b.meta_ = h["meta"];
   b.arrays_ = h["arrays"];
   b.data_begin_ = 16 + size_t(n);
@@ -63,16 +133,22 @@ Blob Blob::read(const std::string& path, const std::string& magic) {
   for (const json& a : b.arrays_) {
     if (!a.is_object() || !a.contains("name") || !a["name"].is_string() || !a.contains("type") ||
         !a["type"].is_string() || !a.contains("count") || !a["count"].is_number_unsigned() ||
-        !a.contains("offset") || !a["offset"].is_number_unsigned())
-      throw_input(path, "an array entry lacks name, type, count or offset");
-    const std::string t = a["type"].get<std::string>();
-    const size_t es = t == "u8" ? 1 : (t == "u32" || t == "f32") ? 4 : 0;
-    if (es == 0)
-      throw_input(path, "array '{}': unknown type '{}'", a["name"].get<std::string>(), t);
-    const uint64_t count = a["count"].get<uint64_t>(), off = a["offset"].get<uint64_t>();
-    if (off > data || count > (data - off) / es)
-      throw_input(path, "truncated: array '{}' ({} x {}) runs past the end",
-                  a["name"].get<std::string>(), count, t);
+        !a.contains("offset") || !a["offset"].is_number_unsigned() || !a.contains("stored") ||
+        !a["stored"].is_number_unsigned())
+      throw_input(path, "an array entry lacks name, type, count, offset or stored");
+    const std::string name = a["name"].get<std::string>(), t = a["type"].get<std::string>();
+    const size_t es = element_size(t);
+    if (es == 0) throw_input(path, "array '{}': unknown type '{}'", name, t);
+    const uint64_t count = a["count"].get<uint64_t>(), off = a["offset"].get<uint64_t>(),
+                   stored = a["stored"].get<uint64_t>();
+    if (off > data || stored > data - off)
+      throw_input(path, "truncated: array '{}' ({} bytes stored) runs past the end", name, stored);
+    if (count > kMaxArrayBytes / es)
+      throw_input(path, "array '{}': {} elements of {} exceed 4 GiB", name, count, t);
+    const unsigned long long content =
+        ZSTD_getFrameContentSize(s.data() + b.data_begin_ + off, size_t(stored));
+    if (content != count * es)
+      throw_input(path, "array '{}': its zstd frame does not hold {} x {}", name, count, t);
   }
   return b;
 }
@@ -97,20 +173,26 @@ const json& Blob::entry(const std::string& name, const char* type, size_t count)
 }
 
 template <class T>
-static std::vector<T> copy_out(const std::string& bytes, size_t begin, const json& a) {
+std::vector<T> Blob::decoded(const json& a) const {
   std::vector<T> v(a["count"].get<uint64_t>());
-  if (!v.empty())
-    std::memcpy(v.data(), bytes.data() + begin + a["offset"].get<uint64_t>(), v.size() * sizeof(T));
+  std::string enc(v.size() * sizeof(T), '\0');
+  const char* frame = bytes_.data() + data_begin_ + a["offset"].get<uint64_t>();
+  const size_t got =
+      ZSTD_decompress(enc.data(), enc.size(), frame, size_t(a["stored"].get<uint64_t>()));
+  if (ZSTD_isError(got) || got != enc.size())
+    throw_input(path_, "array '{}': corrupt zstd frame ({})", a["name"].get<std::string>(),
+                ZSTD_isError(got) ? ZSTD_getErrorName(got) : "short");
+  decode(enc, a["type"].get<std::string>(), v.data());
   return v;
 }
 std::vector<uint8_t> Blob::u8(const std::string& name, size_t count) const {
-  return copy_out<uint8_t>(bytes_, data_begin_, entry(name, "u8", count));
+  return decoded<uint8_t>(entry(name, "u8", count));
 }
 std::vector<uint32_t> Blob::u32(const std::string& name, size_t count) const {
-  return copy_out<uint32_t>(bytes_, data_begin_, entry(name, "u32", count));
+  return decoded<uint32_t>(entry(name, "u32", count));
 }
 std::vector<float> Blob::f32(const std::string& name, size_t count) const {
-  return copy_out<float>(bytes_, data_begin_, entry(name, "f32", count));
+  return decoded<float>(entry(name, "f32", count));
 }
 
 }  // namespace pano

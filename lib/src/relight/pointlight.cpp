@@ -28,7 +28,7 @@ using json = nlohmann::ordered_json;
 
 namespace {
 
-constexpr const char* kMagic = "PANOPL01";
+constexpr const char* kMagic = "PANOPL02";
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr uint32_t kNoQuad = PointLightRelighter::kNoOccluder;
 constexpr uint32_t kSampleBit = PointLightRelighter::kSampleBit;

@@ -32,7 +32,8 @@
 // without bounces only surfaces the eye sees cast shadows.
 // Same bytes at any thread count: quads are drawn in pixel order, each face by one thread.
 //
-// On disk: pointlight.bin (blob.hpp, magic "PANOPL01"): the per-pixel arrays and, with
+// On disk: pointlight.bin (blob.hpp, magic "PANOPL02": zstd-compressed arrays, lossless; the
+// attic's 25 MB instead of 100 MB raw): the per-pixel arrays and, with
 // bounces, the operator's arrays ("gi.*"); meta names the bake_hash, size, eye and counts.
 // pano-bake writes it beside points.exr; the fit and pano-pack carry it into their folders.
 #pragma once
