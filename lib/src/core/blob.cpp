@@ -100,7 +100,10 @@ uint64_t BlobWriter::write(const std::string& path, const std::string& magic,
                       {"stored", frames[i].size()}});
     data += frames[i];
   }
-  const std::string header = json{{"meta", meta}, {"codec", "zstd"}, {"arrays", arrays}}.dump();
+  // `{}` from a caller is a null json: stored as the empty object its reader requires.
+  if (!meta.is_null() && !meta.is_object()) throw std::invalid_argument("blob meta: an object");
+  const json m = meta.is_null() ? json::object() : meta;
+  const std::string header = json{{"meta", m}, {"codec", "zstd"}, {"arrays", arrays}}.dump();
   std::string out = magic;
   const uint64_t n = header.size();
   out.append(reinterpret_cast<const char*>(&n), 8);
