@@ -156,6 +156,13 @@ Blob Blob::read(const std::string& path, const std::string& magic) {
   return b;
 }
 
+uint64_t Blob::decoded_bytes() const {
+  uint64_t n = 0;
+  for (const json& a : arrays_)
+    n += a["count"].get<uint64_t>() * element_size(a["type"].get<std::string>());
+  return n;
+}
+
 bool Blob::has(const std::string& name) const {
   for (const json& a : arrays_)
     if (a["name"] == name) return true;

@@ -52,6 +52,9 @@ class Blob {
   static Blob read(const std::string& path, const std::string& magic);
   const nlohmann::ordered_json& meta() const { return meta_; }
   bool has(const std::string& name) const;
+  // The bytes every array takes decoded (count x element size, summed): what reading them all
+  // allocates.
+  uint64_t decoded_bytes() const;
   // The array `name` of `count` elements (any length when count is SIZE_MAX).
   std::vector<uint8_t> u8(const std::string& name, size_t count = SIZE_MAX) const;
   std::vector<uint32_t> u32(const std::string& name, size_t count = SIZE_MAX) const;
