@@ -28,7 +28,7 @@ size_t element_size(const std::string& type) {
 // The transform before compression: u32 delta-coded, 4-byte types byte-shuffled.
 std::string encode(const std::string& raw, const std::string& type) {
   const size_t es = element_size(type);
-  if (es == 1) return raw;
+  if (es == 1 || raw.empty()) return raw;  // (an empty array: no memcpy from a null pointer)
   const size_t n = raw.size() / es;
   std::vector<uint32_t> v(n);
   std::memcpy(v.data(), raw.data(), raw.size());
@@ -42,6 +42,7 @@ std::string encode(const std::string& raw, const std::string& type) {
 
 // The inverse of encode into `out` (count elements of `type`).
 void decode(const std::string& enc, const std::string& type, void* out) {
+  if (enc.empty()) return;  // an empty array: `out` may be null
   const size_t es = element_size(type);
   if (es == 1) {
     std::memcpy(out, enc.data(), enc.size());
