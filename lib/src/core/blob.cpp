@@ -25,22 +25,27 @@ size_t element_size(const std::string& type) {
   return type == "u8" ? 1 : (type == "u32" || type == "f32") ? 4 : 0;
 }
 
-// The transform before compression: u32 delta-coded, 4-byte types byte-shuffled.
+// The transform before compression: u32 delta-coded, 4-byte types byte-shuffled (one pass,
+// each element read once from `raw`).
 std::string encode(const std::string& raw, const std::string& type) {
   const size_t es = element_size(type);
-  if (es == 1 || raw.empty()) return raw;  // (an empty array: no memcpy from a null pointer)
+  if (es == 1) return raw;
   const size_t n = raw.size() / es;
-  std::vector<uint32_t> v(n);
-  std::memcpy(v.data(), raw.data(), raw.size());
-  if (type == "u32")
-    for (size_t i = n; i-- > 1;) v[i] -= v[i - 1];
+  const bool delta = type == "u32";
   std::string out(raw.size(), '\0');
-  for (size_t i = 0; i < n; ++i)
-    for (size_t b = 0; b < 4; ++b) out[b * n + i] = char(v[i] >> (8 * b) & 0xFFu);
+  uint32_t prev = 0;
+  for (size_t i = 0; i < n; ++i) {
+    uint32_t x;
+    std::memcpy(&x, raw.data() + i * 4, 4);
+    const uint32_t v = delta ? x - prev : x;
+    prev = x;
+    for (size_t b = 0; b < 4; ++b) out[b * n + i] = char(v >> (8 * b) & 0xFFu);
+  }
   return out;
 }
 
-// The inverse of encode into `out` (count elements of `type`).
+// The inverse of encode into `out` (count elements of `type`; one pass, each element written
+// once).
 void decode(const std::string& enc, const std::string& type, void* out) {
   if (enc.empty()) return;  // an empty array: `out` may be null
   const size_t es = element_size(type);
@@ -49,12 +54,14 @@ void decode(const std::string& enc, const std::string& type, void* out) {
     return;
   }
   const size_t n = enc.size() / es;
-  std::vector<uint32_t> v(n, 0);
-  for (size_t b = 0; b < 4; ++b)
-    for (size_t i = 0; i < n; ++i) v[i] |= uint32_t(uint8_t(enc[b * n + i])) << (8 * b);
-  if (type == "u32")
-    for (size_t i = 1; i < n; ++i) v[i] += v[i - 1];
-  std::memcpy(out, v.data(), n * 4);
+  const bool delta = type == "u32";
+  uint32_t prev = 0;
+  for (size_t i = 0; i < n; ++i) {
+    uint32_t v = 0;
+    for (size_t b = 0; b < 4; ++b) v |= uint32_t(uint8_t(enc[b * n + i])) << (8 * b);
+    if (delta) v = prev += v;
+    std::memcpy(static_cast<char*>(out) + i * 4, &v, 4);
+  }
 }
 
 }  // namespace
