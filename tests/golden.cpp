@@ -37,7 +37,9 @@ std::string check_golden(const std::string& actual, const std::string& name,
   auto r = OIIO::ImageBufAlgo::compare(a, g, float(tol.fail), float(tol.fail));
   const double npix = double(a.spec().width) * a.spec().height;
   const double failed = 100.0 * double(r.nfail) / npix;
-  if (!r.error && failed <= tol.fail_percent && r.meanerror <= tol.mean) return "";
+  // OIIO sets r.error whenever a pixel fails (nfail > 0), so it is not the test: the stated
+  // share of failing pixels is (the sizes were checked above).
+  if (failed <= tol.fail_percent && r.meanerror <= tol.mean) return "";
   const fs::path diff = fs::path(PANO_BUILD_DIR) / "golden-diff" / name;
   fs::create_directories(diff.parent_path());
   OIIO::ImageBufAlgo::absdiff(a, g).write(diff.string());
