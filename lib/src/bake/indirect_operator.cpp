@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 #include <glm/vec3.hpp>
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <stdexcept>
 #include <utility>
@@ -12,19 +14,40 @@
 
 namespace pano {
 
+namespace {
+
+// Σ_k w[k] · x[3·idx[k] .. 3·idx[k] + 2] for k in [k0, k1) into out[0..2]: the RGB triple as one
+// 4-lane vector (its fourth lane unused), entry k into accumulator k − k0 mod 4, summed
+// (a0 + a1) + (a2 + a3) at the end — a fixed order, so the same bytes at any thread count, and
+// four independent FMA chains instead of one (a single chain's latency bounded the products).
+// A column whose 4-lane load would read past x (the last one) is loaded as 3 floats.
+inline void row_rgb(const uint32_t* idx, const float* w, uint32_t k0, uint32_t k1, const float* x,
+                    size_t x_size, float* out) {
+  const size_t safe = x_size >= 4 ? (x_size - 4) / 3 + 1 : 0;  // columns i with 3i + 4 ≤ size
+  auto load = [&](uint32_t i) {
+    if (i < safe) return _mm_loadu_ps(x + size_t(i) * 3);
+    const float* s = x + size_t(i) * 3;
+    return _mm_setr_ps(s[0], s[1], s[2], 0.0f);
+  };
+  __m128 a[4] = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
+  uint32_t k = k0;
+  for (; k + 4 <= k1; k += 4)
+    for (int j = 0; j < 4; ++j)
+      a[j] = _mm_fmadd_ps(_mm_set1_ps(w[k + uint32_t(j)]), load(idx[k + uint32_t(j)]), a[j]);
+  for (int j = 0; k < k1; ++k, ++j) a[j] = _mm_fmadd_ps(_mm_set1_ps(w[k]), load(idx[k]), a[j]);
+  alignas(16) float r[4];
+  _mm_store_ps(r, _mm_add_ps(_mm_add_ps(a[0], a[1]), _mm_add_ps(a[2], a[3])));
+  out[0] = r[0], out[1] = r[1], out[2] = r[2];
+}
+
+}  // namespace
+
 void CsrOperator::apply_rgb(const std::vector<float>& x, std::vector<float>& y) const {
   const size_t R = rows();
   y.resize(R * 3);  // every row is written
   parallel_blocks(R, 1024, [&](size_t b, size_t e) {
-    for (size_t r = b; r < e; ++r) {
-      float acc[3] = {0, 0, 0};
-      for (uint32_t k = start[r]; k < start[r + 1]; ++k) {
-        const float* src = &x[size_t(idx[k]) * 3];
-        const float wk = w[k];
-        acc[0] += wk * src[0], acc[1] += wk * src[1], acc[2] += wk * src[2];
-      }
-      y[r * 3] = acc[0], y[r * 3 + 1] = acc[1], y[r * 3 + 2] = acc[2];
-    }
+    for (size_t r = b; r < e; ++r)
+      row_rgb(idx.data(), w.data(), start[r], start[r + 1], x.data(), x.size(), &y[r * 3]);
   });
 }
 
@@ -79,12 +102,9 @@ const std::vector<float>& IndirectOperator::gather_cache(std::vector<float>& b0,
 void IndirectOperator::add_range(const std::vector<float>& gathered, size_t begin, size_t end,
                                  float* rgb) const {
   for (size_t p = begin; p < end; ++p) {
-    float acc[3] = {0, 0, 0};
-    for (uint32_t k = interp.start[p]; k < interp.start[p + 1]; ++k) {
-      const float* src = &gathered[size_t(interp.idx[k]) * 3];
-      const float wk = interp.w[k];
-      acc[0] += wk * src[0], acc[1] += wk * src[1], acc[2] += wk * src[2];
-    }
+    float acc[3];
+    row_rgb(interp.idx.data(), interp.w.data(), interp.start[p], interp.start[p + 1],
+            gathered.data(), gathered.size(), acc);
     float* o = rgb + 3 * (p - begin);
     for (int c = 0; c < 3; ++c) o[c] += pixel_rho[p][c] * acc[c];
   }
