@@ -114,7 +114,7 @@ const char* kFootprint = R"(
 layout(std430, binding = 0) buffer Depth { uint depth[]; };
 layout(std430, binding = 1) buffer Ids { uint ids[]; };
 layout(std430, binding = 2) readonly buffer Corners { float corner[]; };
-layout(std430, binding = 3) readonly buffer Quads { uint quad[]; };  // count, pixel
+layout(std430, binding = 3) readonly buffer Quads { uint quad[]; };  // first corner, count, id
 layout(std430, binding = 4) readonly buffer Hidden { float hidden[]; };
 layout(std430, binding = 5) readonly buffer HiddenIds { uint hidden_id[]; };
 uniform uint uQuads;
@@ -133,7 +133,7 @@ void put(int f, int i0, int i1, int j0, int j1, float dmin, uint id) {
       }
     }
 }
-void footprint(vec3 cs[8], int nc, float dmin, uint id) {
+void footprint(vec3 cs[9], int nc, float dmin, uint id) {
   int faces = 0;
   for (int k = 0; k < nc; ++k) faces |= 1 << face_of(cs[k]);
   const float inf = uintBitsToFloat(0x7F800000u);
@@ -162,7 +162,7 @@ void sphere_footprint(vec3 d, float r, float dmin, uint id) {
     put(f, tx(u - du), tx(u + du), tx(v - dv), tx(v + dv), dmin, id);
     return;
   }
-  vec3 cs[8];
+  vec3 cs[9];
   for (int i = 0; i < 8; ++i)
     cs[i] = d + r * vec3((i & 1) != 0 ? 1.0 : -1.0, (i & 2) != 0 ? 1.0 : -1.0,
                          (i & 4) != 0 ? 1.0 : -1.0);
@@ -171,16 +171,17 @@ void sphere_footprint(vec3 d, float r, float dmin, uint id) {
 void main() {
   uint k = gid();
   if (k >= uQuads + uHidden) return;
-  vec3 cs[8];
+  vec3 cs[9];
   if (k < uQuads) {
-    int nc = int(quad[2u * k]);
+    uint c0 = quad[3u * k];
+    int nc = int(quad[3u * k + 1u]);
     precise float d2 = uintBitsToFloat(0x7F800000u);
     for (int i = 0; i < nc; ++i) {
-      uint b = k * 12u + uint(i) * 3u;
+      uint b = (c0 + uint(i)) * 3u;
       cs[i] = vec3(corner[b], corner[b + 1u], corner[b + 2u]) - uLightPos;
       d2 = min(d2, dot(cs[i], cs[i]));
     }
-    footprint(cs, nc, sqrt(d2), quad[2u * k + 1u]);
+    footprint(cs, nc, sqrt(d2), quad[3u * k + 2u]);
   } else {
     uint h = k - uQuads;
     precise vec3 d = vec3(hidden[3u * h], hidden[3u * h + 1u], hidden[3u * h + 2u]) - uLightPos;
@@ -455,9 +456,10 @@ NearFieldPass::NearFieldPass(const PointLightRelighter& cpu) : impl_(std::make_u
   m.bytes += texels * 8;
   fits(o.corner.size() * 12, "occluder corners");
   m.corner = buffer_of(floats_of(o.corner), m.bytes);
-  std::vector<uint32_t> quad(o.pixel.size() * 2);
+  std::vector<uint32_t> quad(o.pixel.size() * 3);
   for (size_t q = 0; q < o.pixel.size(); ++q)
-    quad[q * 2] = o.count[q], quad[q * 2 + 1] = o.pixel[q];
+    quad[q * 3] = o.first[q], quad[q * 3 + 1] = uint32_t(o.corners(q)),
+             quad[q * 3 + 2] = o.pixel[q];
   m.quad = buffer_of(quad, m.bytes);
   m.hidden_pos = buffer_of(floats_of(o.hidden), m.bytes);
   m.hidden_id = buffer_of(o.hidden_id, m.bytes);

@@ -31,6 +31,7 @@ namespace {
 constexpr const char* kMagic = "PANOPL02";
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr uint32_t kNoQuad = PointLightRelighter::kNoOccluder;
+constexpr int kMaxPatch = 3;  // points along a patch's side (build_quads)
 constexpr uint32_t kSampleBit = PointLightRelighter::kSampleBit;
 // A hidden sample's box half-size, in cells (samples lie about half a cell apart). Measured on
 // the attic's 7 held-out point lights (mean sRGB PSNR): 0 (points) 29.7 dB, 0.15 31.8, 0.2 31.6,
@@ -404,26 +405,27 @@ namespace {
 // The quad (x, y), (x+1, y), (x, y+1), (x+1, y+1) of every hit pixel (columns wrap; the last
 // row uses the row above). A neighbour on another surface contributes its eye ray at this
 // pixel's distance instead (a miss: nothing), so that every surface reaches its silhouette and
-// the shadow map has no gaps there.
+// the shadow map has no gaps there. Then the quads of every 2x2 block of pixels (x, y even) that
+// are all joined on all sides are one occluder: a patch of the 3x3 points, its id the middle
+// pixel (so that each of its points is in the ±2-pixel neighbourhood of pixel_lit). Its box is
+// the four quads' boxes' union and its distance their least: one footprint record instead of
+// four, where a record's cost, not its texels', bounds the cube (about 25 ns each).
 void build_quads(const PointLightMaps& m, float continuity, PointLightRelighter::Occluders& o) {
   const int W = m.width, H = m.height;
   const glm::vec3 e(m.eye);
   const size_t P = m.count();
-  std::vector<uint32_t> idx;
-  for (size_t p = 0; p < P; ++p)
-    if (m.hit[p]) idx.push_back(uint32_t(p));
-  o.pixel = idx;
-  o.corner.assign(idx.size() * 4, glm::vec3(0));
-  o.count.assign(idx.size(), 1);
-  o.corner_px.assign(idx.size() * 4, kNoQuad);
-  parallel_blocks(idx.size(), 4096, [&](size_t b, size_t en) {
-    for (size_t k0 = b; k0 < en; ++k0) {
-      const size_t p = idx[k0];
+  // Every hit pixel's quad: corners cs[4·p, 4·p + nc[p]), their pixels (kNoQuad: an eye ray).
+  std::vector<glm::vec3> cs(P * 4, glm::vec3(0));
+  std::vector<uint32_t> cpx(P * 4, kNoQuad);
+  std::vector<uint8_t> nc(P, 0);
+  parallel_blocks(P, 4096, [&](size_t b, size_t en) {
+    for (size_t p = b; p < en; ++p) {
+      if (!m.hit[p]) continue;
       const int x = int(p % size_t(W)), y = int(p / size_t(W));
-      glm::vec3* cs = &o.corner[k0 * 4];
-      int nc = 1;
-      cs[0] = m.pos[p];
-      uint32_t* cp = &o.corner_px[k0 * 4];
+      glm::vec3* c = &cs[p * 4];
+      uint32_t* cp = &cpx[p * 4];
+      int n = 1;
+      c[0] = m.pos[p];
       cp[0] = uint32_t(p);
       const int xr = (x + 1) % W;
       const int yd = y + 1 < H ? y + 1 : y - 1;
@@ -440,13 +442,71 @@ void build_quads(const PointLightMaps& m, float continuity, PointLightRelighter:
           const float tol = continuity * glm::length(pq) + 1.5f * fp;
           const bool joined =
               std::fabs(glm::dot(m.ng[p], pq)) <= tol && std::fabs(glm::dot(m.ng[q[k]], pq)) <= tol;
-          cp[nc] = joined ? uint32_t(q[k]) : kNoQuad;
-          cs[nc++] = joined ? m.pos[q[k]] : e + r * (de / std::max(dq, 1e-20f));
+          cp[n] = joined ? uint32_t(q[k]) : kNoQuad;
+          c[n++] = joined ? m.pos[q[k]] : e + r * (de / std::max(dq, 1e-20f));
         }
       }
-      o.count[k0] = uint8_t(nc);
+      nc[p] = uint8_t(n);
     }
   });
+  // A quad joined on all sides: its 4 corners are pixels' points (the last row's quads, which
+  // use the row above, never are).
+  auto full = [&](size_t p) {
+    if (nc[p] != 4 || int(p / size_t(W)) + 1 >= H) return false;
+    for (int k = 1; k < 4; ++k)
+      if (cpx[p * 4 + size_t(k)] == kNoQuad) return false;
+    return true;
+  };
+  // The occluders, each with its id: first found in the order of the 2x2 blocks, then stored in
+  // the order of their ids (the record order whose first nearest wins a texel, which the GL
+  // pass reproduces as the least id).
+  struct Found {
+    uint32_t id, first, count;
+  };
+  std::vector<Found> found;
+  std::vector<glm::vec3> corner;
+  std::vector<uint32_t> corner_px;
+  auto add = [&](const uint32_t* px, const glm::vec3* c, int n, uint32_t id) {
+    found.push_back({id, uint32_t(corner.size()), uint32_t(n)});
+    for (int k = 0; k < n; ++k) corner.push_back(c[k]), corner_px.push_back(px[k]);
+  };
+  // The n x n block of quads at (bx, by) as one patch of (n + 1)² points, when they are all
+  // joined on all sides; returns whether it was.
+  auto patch = [&](int bx, int by, int n) {
+    if (bx + n > W || by + n > H) return false;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        if (!full(size_t(by + j) * size_t(W) + size_t(bx + i))) return false;
+    uint32_t px[kMaxPatch * kMaxPatch];
+    glm::vec3 c[kMaxPatch * kMaxPatch];
+    int k = 0;
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i, ++k) {
+        const size_t q = size_t(by + j) * size_t(W) + size_t((bx + i) % W);
+        px[k] = uint32_t(q);
+        c[k] = m.pos[q];
+      }
+    add(px, c, k, uint32_t(size_t(by + n / 2) * size_t(W) + size_t(bx + n / 2)));
+    return true;
+  };
+  for (int by = 0; by < H; by += 2)
+    for (int bx = 0; bx < W; bx += 2) {
+      if (patch(bx, by, 2)) continue;
+      for (int y = by; y < std::min(by + 2, H); ++y)
+        for (int x = bx; x < std::min(bx + 2, W); ++x) {
+          const size_t p = size_t(y) * size_t(W) + size_t(x);
+          if (m.hit[p]) add(&cpx[p * 4], &cs[p * 4], nc[p], uint32_t(p));
+        }
+    }
+  std::sort(found.begin(), found.end(), [](const Found& a, const Found& b) { return a.id < b.id; });
+  o.first.assign(1, 0);
+  for (const Found& f : found) {
+    o.corner.insert(o.corner.end(), corner.begin() + f.first, corner.begin() + f.first + f.count);
+    o.corner_px.insert(o.corner_px.end(), corner_px.begin() + f.first,
+                       corner_px.begin() + f.first + f.count);
+    o.first.push_back(uint32_t(o.corner.size()));
+    o.pixel.push_back(f.id);
+  }
   if (!m.indirect || m.ls_hidden.empty()) return;
   // Hidden samples of the cells the panorama's surfaces see (the final gather's columns) and
   // the cells those see (the transport's rows): the surfaces inside the viewed space. The
@@ -602,7 +662,7 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
     }
   });
   // 1. Every occluder's footprint records, in parallel over fixed blocks, kept per block in
-  //    occluder order (quads in pixel order, then hidden samples) and bucketed by the (face,
+  //    occluder order (quads and patches by id, then hidden samples) and bucketed by the (face,
   //    band of rows) tasks of step 2 they reach.
   const size_t nq = o.pixel.size(), nh = o.hidden.size(), n = nq + nh;
   constexpr size_t kGrain = 8192;
@@ -611,10 +671,11 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
     Buckets& out = parts[b / kGrain];
     for (size_t k = b; k < en; ++k) {
       if (k < nq) {
-        const int nc = o.count[k];
+        const size_t f0 = o.first[k];
+        const int nc = int(o.corners(k));
         // Every corner a pixel's point on one face: the box from their projections (the same
         // values footprint() computes).
-        const uint32_t* cp = &o.corner_px[k * 4];
+        const uint32_t* cp = &o.corner_px[f0];
         bool one_face = cp[0] != kNoQuad && proj[cp[0]].f < 6;
         for (int i = 1; i < nc && one_face; ++i)
           one_face = cp[i] != kNoQuad && proj[cp[i]].f == proj[cp[0]].f;
@@ -630,10 +691,10 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
                          face_texel(u1, R), face_texel(v0, R), face_texel(v1, R)});
           continue;
         }
-        glm::vec3 cs[4];
+        glm::vec3 cs[kMaxPatch * kMaxPatch];
         float d2 = kInf;
         for (int i = 0; i < nc; ++i) {
-          cs[i] = o.corner[k * 4 + size_t(i)] - s;
+          cs[i] = o.corner[f0 + size_t(i)] - s;
           d2 = std::min(d2, glm::dot(cs[i], cs[i]));
         }
         footprint(R, cs, nc, std::sqrt(d2), o.pixel[k], out);
@@ -671,7 +732,7 @@ void build_ortho(const PointLightMaps& m, const PointLightRelighter::Occluders& 
     v1 = std::max(v1, v + pad), top = std::max(top, t + pad);
   };
   for (size_t q = 0; q < o.pixel.size(); ++q)
-    for (int i = 0; i < o.count[q]; ++i) grow(o.corner[q * 4 + size_t(i)], 0.0f);
+    for (size_t i = o.first[q]; i < o.first[q + 1]; ++i) grow(o.corner[i], 0.0f);
   for (const glm::vec3& x : o.hidden) grow(x, r);
   if (!(u1 >= u0)) u0 = u1 = v0 = v1 = top = 0.0f;  // no occluders
   const float extent = std::max({u1 - u0, v1 - v0, 1e-6f});
@@ -710,13 +771,12 @@ void build_ortho(const PointLightMaps& m, const PointLightRelighter::Occluders& 
       };
       if (k < nq) {
         id = o.pixel[k];
-        const uint32_t* cp = &o.corner_px[k * 4];
-        for (int i = 0; i < o.count[k]; ++i) {
-          if (cp[i] != kNoQuad) {
-            const Proj& q = proj[cp[i]];
+        for (size_t i = o.first[k]; i < o.first[k + 1]; ++i) {
+          if (o.corner_px[i] != kNoQuad) {
+            const Proj& q = proj[o.corner_px[i]];
             add(q.u, q.v, q.d, 0.0f);
           } else {
-            const glm::vec3& x = o.corner[k * 4 + size_t(i)];
+            const glm::vec3& x = o.corner[i];
             add((glm::dot(c.ax, x) - c.u0) * c.inv, (glm::dot(c.ay, x) - c.v0) * c.inv, c.dist(x),
                 0.0f);
           }

@@ -2,12 +2,13 @@
 // shaders: pano-glview's point and spot lights when the model folder has pointlight.bin, the
 // same relight as pano-relight's default, step for step:
 //
-//   1. shadow cube: every occluder of PointLightRelighter::occluders() (panorama quads in pixel
-//      order, then hidden cache samples) stamps its conservative footprint box on each cube
-//      face, as pointlight.cpp's footprint() and sphere_footprint() do. Two passes keep the
-//      CPU's winner per texel (the first nearest record): atomicMin of the distance's bits
-//      (positive floats order as their bits), then atomicMin of the id among the records at
-//      that distance (ids grow with record order: pixel indices, then kSampleBit | sample).
+//   1. shadow cube: every occluder of PointLightRelighter::occluders() (panorama quads and
+//      patches in the order of their ids, then hidden cache samples) stamps its conservative
+//      footprint box on each cube face, as pointlight.cpp's footprint() and sphere_footprint()
+//      do. Two passes keep the CPU's winner per texel (the first nearest record): atomicMin of
+//      the distance's bits (positive floats order as their bits), then atomicMin of the id
+//      among the records at that distance (ids grow with record order: pixel indices, then
+//      kSampleBit | sample).
 //   2. cache: per cell, the mean of its light samples' scale·(N·L)·vis, summed in sample order
 //      → B₀ = ρ · colour · mean;
 //   3. the bake's operators (indirect_operator.hpp) as CSR products, one row per invocation in

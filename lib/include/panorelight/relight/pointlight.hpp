@@ -16,21 +16,23 @@
 // Visibility (vis) comes from a shadow cube map around S rasterised at every relight from the
 // panorama's own surface, no scene geometry: each 2x2 block of neighbouring hit pixels is a
 // quad, a neighbour on another surface (ShadowOptions::continuity) replaced by its eye ray at
-// the pixel's own distance so that surfaces reach their silhouettes; on every cube face
-// one of its corners projects to, its conservative bounding box stores the smallest corner
-// distance to S and the quad's pixel (x, y). A pixel is lit when the nearest quad in its texel
-// is in its own ±2-pixel neighbourhood (an ID shadow map: no self-shadowing bias), or lies in
-// the pixel's tangent plane (within 2% of their distance plus 2 footprints f = |P − E|·2π/W: a
-// plane does not shadow itself), or is no nearer than the pixel's own distance d less
-// 1e-3·d + 2f (the other side of a concave corner); a cache sample is lit when it is within
-// 0.5·cell + 1e-3·d of the nearest quad. Cube faces: +X, −X, +Y, −Y, +Z, −Z by the major axis
-// of S → X (ties x, y, z), face coordinates the two other axes in x, y, z order over the major
-// one; texel (i, j) of a face of size R covers [2i/R − 1, 2(i + 1)/R − 1).
-// Occluders the eye does not see: with bounces, the bake's cache light samples hidden from the
-// eye (about 2 per cell side) are drawn too, as boxes of half-size 0.2 cells (so those shadows
-// are blurred to the cache's resolution, and their boxes are tested with that much slack);
-// without bounces only surfaces the eye sees cast shadows.
-// Same bytes at any thread count: quads are drawn in pixel order, each face by one thread.
+// the pixel's own distance so that surfaces reach their silhouettes; the four quads of a 2x2
+// pixel block (x, y even) joined on all sides are one patch of 3x3 points whose id is its
+// middle pixel (2.9x fewer occluders on the attic: a record's cost bounds the cube, not its
+// texels'); on every cube face one of an occluder's corners projects to, its conservative
+// bounding box stores the smallest corner distance to S and its id pixel (x, y). A pixel is lit
+// when the nearest quad in its texel is in its own ±2-pixel neighbourhood (an ID shadow map: no
+// self-shadowing bias), or lies in the pixel's tangent plane (within 2% of their distance plus 2
+// footprints f = |P − E|·2π/W: a plane does not shadow itself), or is no nearer than the pixel's
+// own distance d less 1e-3·d + 2f (the other side of a concave corner); a cache sample is lit when
+// it is within 0.5·cell + 1e-3·d of the nearest quad. Cube faces: +X, −X, +Y, −Y, +Z, −Z by the
+// major axis of S → X (ties x, y, z), face coordinates the two other axes in x, y, z order over the
+// major one; texel (i, j) of a face of size R covers [2i/R − 1, 2(i + 1)/R − 1). Occluders the eye
+// does not see: with bounces, the bake's cache light samples hidden from the eye (about 2 per cell
+// side) are drawn too, as boxes of half-size 0.2 cells (so those shadows are blurred to the cache's
+// resolution, and their boxes are tested with that much slack); without bounces only surfaces the
+// eye sees cast shadows. Same bytes at any thread count: occluders are drawn in the order of their
+// ids, each face by one thread.
 //
 // On disk: pointlight.bin (blob.hpp, magic "PANOPL02": zstd-compressed arrays, lossless; the
 // attic's 25 MB instead of 100 MB raw): the per-pixel arrays and, with
@@ -139,12 +141,15 @@ class PointLightRelighter {
   static constexpr uint32_t kSampleBit = 0x80000000u;
   // The light-independent occluder geometry (world space), built once per relighter.
   struct Occluders {
-    // Panorama quads in pixel order: corners [4·q, 4·q + count[q]) of pixel pixel[q].
+    // Panorama quads and 3x3-point patches (build_quads), in the order of their 2x2 pixel
+    // blocks: occluder q's corners are [first[q], first[q + 1]) (1 to 4 for a quad, 9 for a
+    // patch), its id pixel[q] (a quad's pixel, a patch's middle pixel).
     std::vector<glm::vec3> corner;
-    std::vector<uint8_t> count;
+    std::vector<uint32_t> first;
     std::vector<uint32_t> pixel;
-    // 4 per quad: the pixel whose point a corner is (kNoOccluder: an eye ray, or unused).
+    // Per corner: the pixel whose point it is (kNoOccluder: an eye ray).
     std::vector<uint32_t> corner_px;
+    size_t corners(size_t q) const { return first[q + 1] - first[q]; }
     // Hidden cache samples (PointLightMaps::ls_hidden) in sample order: centre and index.
     std::vector<glm::vec3> hidden;
     std::vector<uint32_t> hidden_id;
