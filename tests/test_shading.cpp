@@ -2,8 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <random>
 
 #include "panorelight/bake/shading.hpp"
+#include "panorelight/bake/shading_x8.hpp"
 
 using namespace pano;
 
@@ -140,4 +144,59 @@ TEST(Shading, DirectionalAlbedoAtMostOne) {
     EXPECT_LE(sum, 1.0 + 1e-3) << rough;
     EXPECT_GT(sum, 0.8) << rough;  // mostly diffuse white: close to 1
   }
+}
+
+// brdf_cos_x8 is brdf_cos bit for bit on every branch: random unit N, V, L (half of them behind
+// the surface), pure diffuse, dielectric, metal and mixed lanes, α² from 1e-4 to 1, plus the
+// degenerate cases: L = −V (no half vector), N·H ≤ 0, N·L = 0 exactly.
+TEST(Shading, EightLaneBrdfIsTheScalarOneBitForBit) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), w(0.0f, 1.0f);
+  auto unit = [&] {
+    for (;;) {
+      glm::vec3 d(u(rng), u(rng), u(rng));
+      const float len = glm::length(d);
+      if (len > 0.1f && len <= 1.0f) return d / len;
+    }
+  };
+  auto params = [&](int kind) {
+    BrdfParams p;
+    p.base_color = {w(rng), w(rng), w(rng)};
+    p.f0 = {0.04f * w(rng), 0.04f, std::min(1.0f, 0.1f * w(rng))};
+    p.specular = kind == 0 ? 0.0f : w(rng);
+    p.metallic = kind == 0 ? 0.0f : (kind == 1 ? 0.0f : (kind == 2 ? 1.0f : w(rng)));
+    p.alpha2 = kind == 3 ? 1e-4f : std::max(1e-4f, w(rng) * w(rng));
+    return p;
+  };
+  size_t lanes = 0, lit = 0, mismatches = 0;
+  for (int group = 0; group < 4000; ++group) {
+    BrdfLanes in;
+    BrdfParams p[8];
+    glm::vec3 n[8], v[8], l[8];
+    for (int i = 0; i < 8; ++i) {
+      p[i] = params((group + i) % 4);
+      n[i] = unit(), v[i] = unit(), l[i] = unit();
+      if (group % 50 == 1 && i == 0) l[i] = -v[i];  // L + V = 0
+      if (group % 50 == 2 && i == 0) l[i] = glm::vec3(1, 0, 0), n[i] = glm::vec3(0, 0, 1);
+      if (group % 50 == 3 && i == 0) v[i] = -n[i], l[i] = n[i];  // H = 0 as well
+      in.set(i, p[i], n[i], v[i], l[i]);
+    }
+    float out[3][8];
+    brdf_cos_x8(in, out);
+    for (int i = 0; i < 8; ++i) {
+      const glm::vec3 ref = brdf_cos(p[i], n[i], v[i], l[i]);
+      ++lanes;
+      if (ref != glm::vec3(0.0f)) ++lit;
+      for (int c = 0; c < 3; ++c)
+        if (std::memcmp(&ref[c], &out[c][i], sizeof(float)) != 0) {
+          if (++mismatches <= 5)
+            ADD_FAILURE() << "group " << group << " lane " << i << " channel " << c << ": "
+                          << out[c][i] << " against " << ref[c];
+        }
+    }
+  }
+  EXPECT_EQ(mismatches, 0u) << "of " << lanes * 3 << " values";
+  // Both branches were exercised: lit and unlit lanes.
+  EXPECT_GT(lit, lanes / 4);
+  EXPECT_LT(lit, lanes * 3 / 4);
 }

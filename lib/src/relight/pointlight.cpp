@@ -17,6 +17,7 @@
 #include "panorelight/bake/bake.hpp"
 #include "panorelight/bake/gi.hpp"
 #include "panorelight/bake/raytrace.hpp"
+#include "panorelight/bake/shading_x8.hpp"
 #include "panorelight/core/blob.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
@@ -554,11 +555,12 @@ void sphere_footprint(int R, const glm::vec3& d, float r, float dmin, uint32_t i
   footprint(R, cs, 8, dmin, id, out);
 }
 
-// row[i] = {dmin, id} where dmin < row[i].depth, for i in [i0, i1] of a row of R ≥ 4 texels
-// that this task owns whole: 4 texels per AVX2 step, branch-free (the depth test of a shadow map
-// is unpredictable); a step past i1 stores its other texels back unchanged.
-inline void min_row(PointLightRelighter::Cube::Texel* row, int R, int i0, int i1, float dmin,
-                    uint32_t id) {
+// t[j·R + i] = {dmin, id} where dmin < its depth, for i in [i0, i1], j in [j0, j1) of a face
+// of R ≥ 4 texels a row that this task owns whole: 4 texels per AVX2 step, branch-free (the
+// depth test of a shadow map is unpredictable); a step past [i0, i1] stores its other texels
+// back unchanged. The steps' lane masks are the same on every row: computed once.
+inline void min_rect(PointLightRelighter::Cube::Texel* t, int R, int i0, int i1, int j0, int j1,
+                     float dmin, uint32_t id) {
   static_assert(sizeof(PointLightRelighter::Cube::Texel) == 8, "texel: depth, id");
   uint32_t bits;
   std::memcpy(&bits, &dmin, 4);
@@ -567,18 +569,29 @@ inline void min_row(PointLightRelighter::Cube::Texel* row, int R, int i0, int i1
   const __m256i lane = _mm256_setr_epi64x(0, 1, 2, 3);
   // Steps on groups of 4 from the row's start: a neighbouring record's step loads what this one
   // stored at the same address (a shifted, overlapping load would stall store forwarding).
-  for (int i = i0 & ~3; i <= i1; i += 4) {
-    const int a = std::min(i, R - 4);
-    const __m256i idx = _mm256_add_epi64(_mm256_set1_epi64x(a), lane);
-    const __m256i in =
-        _mm256_andnot_si256(_mm256_cmpgt_epi64(_mm256_set1_epi64x(std::max(i, i0)), idx),
-                            _mm256_cmpgt_epi64(_mm256_set1_epi64x(i1 + 1), idx));
-    __m256i* p = reinterpret_cast<__m256i*>(row + a);
-    const __m256i old = _mm256_loadu_si256(p);
-    // depth lanes (even) compared; moveldup copies each texel's result over its id lane.
-    const __m256 lt = _mm256_moveldup_ps(_mm256_cmp_ps(d, _mm256_castsi256_ps(old), _CMP_LT_OQ));
-    const __m256i take = _mm256_and_si256(in, _mm256_castps_si256(lt));
-    _mm256_storeu_si256(p, _mm256_blendv_epi8(old, rec, take));
+  constexpr int kSteps = 8;  // wider boxes: in chunks of 8 steps
+  for (int c0 = i0 & ~3; c0 <= i1; c0 += 4 * kSteps) {
+    int at[kSteps];
+    __m256i in[kSteps];
+    int n = 0;
+    for (int i = c0; i <= i1 && n < kSteps; i += 4, ++n) {
+      at[n] = std::min(i, R - 4);
+      const __m256i idx = _mm256_add_epi64(_mm256_set1_epi64x(at[n]), lane);
+      in[n] = _mm256_andnot_si256(_mm256_cmpgt_epi64(_mm256_set1_epi64x(std::max(i, i0)), idx),
+                                  _mm256_cmpgt_epi64(_mm256_set1_epi64x(i1 + 1), idx));
+    }
+    for (int j = j0; j < j1; ++j) {
+      PointLightRelighter::Cube::Texel* row = t + size_t(j) * size_t(R);
+      for (int k = 0; k < n; ++k) {
+        __m256i* p = reinterpret_cast<__m256i*>(row + at[k]);
+        const __m256i old = _mm256_loadu_si256(p);
+        // depth lanes (even) compared; moveldup copies each texel's result over its id lane.
+        const __m256 lt =
+            _mm256_moveldup_ps(_mm256_cmp_ps(d, _mm256_castsi256_ps(old), _CMP_LT_OQ));
+        _mm256_storeu_si256(
+            p, _mm256_blendv_epi8(old, rec, _mm256_and_si256(in[k], _mm256_castps_si256(lt))));
+      }
+    }
   }
 }
 
@@ -608,8 +621,7 @@ void fill_texels(const std::vector<Buckets>& parts, PointLightRelighter::Cube& c
       for (const Buckets& part : parts)
         for (const Rec& e : part.b[t]) {
           const int j0 = std::max<int>(e.j0, j0b), j1 = std::min<int>(e.j1 + 1, j1b);
-          for (int j = j0; j < j1; ++j)
-            min_row(&c.texels[base + size_t(j) * size_t(R)], R, e.i0, e.i1, e.dmin, e.id);
+          min_rect(&c.texels[base], R, e.i0, e.i1, j0, j1, e.dmin, e.id);
         }
     }
   });
@@ -923,39 +935,58 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
     gathered = &g->gather_cache(scratch.b0, scratch.gather);
   }
   auto t2 = clock::now();
-  parallel_blocks(acc.blocks, 64, [&](size_t b, size_t e) {
-    float rgb[3 * kLanes];
-    for (size_t blk = b; blk < e; ++blk) {
-      const size_t p0 = blk * kLanes;
-      const size_t p1 = std::min(P, p0 + kLanes);
-      if (p0 >= P) continue;
-      std::fill(rgb, rgb + 3 * kLanes, 0.0f);
-      for (size_t p = p0; p < p1; ++p) {
-        // The shadow lookups are random reads into the cube, then into the occluder's point:
-        // the texel fetched 64 pixels ahead, its occluder's point 32 ahead.
-        if (p + 64 < P) __builtin_prefetch(&c.texels[c.pixel_texel[p + 64]]);
-        if (p + 32 < P) prefetch_occluder(m_, c.texels[c.pixel_texel[p + 32]].id);
-        if (!m_.hit[p]) continue;
-        glm::vec3 l = ld;
-        float sc = ld_scale;
-        if (!directional) {
-          const glm::vec3 to = s - m_.origin[p];
-          const float dist = glm::length(to);
-          if (!(dist > 1e-6f)) continue;
-          l = to / dist;
-          sc = scale(to, dist);
-        }
-        if (!(sc > 0.0f) || !(glm::dot(m_.n[p], l) > 0.0f) || !(glm::dot(m_.ng[p], l) > 0.0f))
-          continue;
-        if (!pixel_lit(m_, c, p)) continue;
-        const glm::vec3 v = brdf_cos(m_.brdf[p], m_.n[p], m_.v[p], l) * col * sc;
-        float* o = rgb + 3 * (p - p0);
-        o[0] = v.x, o[1] = v.y, o[2] = v.z;
+  constexpr size_t kTask = 64;  // blocks of kLanes pixels per task
+  parallel_blocks(acc.blocks, kTask, [&](size_t b, size_t e) {
+    const size_t q0 = b * kLanes, q1 = std::min(P, e * kLanes);
+    if (q0 >= q1) return;
+    // 1. The task's lit pixels (facing the light, unshadowed): index, L and scale.
+    uint32_t lit[kTask * kLanes];
+    glm::vec3 lit_l[kTask * kLanes];
+    float lit_sc[kTask * kLanes];
+    size_t nlit = 0;
+    for (size_t p = q0; p < q1; ++p) {
+      // The shadow lookups are random reads into the cube, then into the occluder's point:
+      // the texel fetched 64 pixels ahead, its occluder's point 32 ahead.
+      if (p + 64 < P) __builtin_prefetch(&c.texels[c.pixel_texel[p + 64]]);
+      if (p + 32 < P) prefetch_occluder(m_, c.texels[c.pixel_texel[p + 32]].id);
+      if (!m_.hit[p]) continue;
+      glm::vec3 l = ld;
+      float sc = ld_scale;
+      if (!directional) {
+        const glm::vec3 to = s - m_.origin[p];
+        const float dist = glm::length(to);
+        if (!(dist > 1e-6f)) continue;
+        l = to / dist;
+        sc = scale(to, dist);
       }
-      if (g) g->add_range(*gathered, p0, p1, rgb);
-      for (size_t p = p0; p < p1; ++p)
-        for (int ch = 0; ch < 3; ++ch)
-          acc.v[(blk * 3 + size_t(ch)) * kLanes + (p - p0)] += rgb[3 * (p - p0) + size_t(ch)];
+      if (!(sc > 0.0f) || !(glm::dot(m_.n[p], l) > 0.0f) || !(glm::dot(m_.ng[p], l) > 0.0f))
+        continue;
+      if (!pixel_lit(m_, c, p)) continue;
+      lit[nlit] = uint32_t(p), lit_l[nlit] = l, lit_sc[nlit++] = sc;
+    }
+    // 2. Their direct light, 8 at a time (brdf_cos_x8: brdf_cos bit for bit) · colour · scale.
+    float rgb[3 * kTask * kLanes];
+    std::fill(rgb, rgb + 3 * (q1 - q0), 0.0f);
+    BrdfLanes in;
+    float out[3][8];
+    for (size_t k0 = 0; k0 < nlit; k0 += 8) {
+      const int n = int(std::min<size_t>(8, nlit - k0));
+      for (int i = 0; i < 8; ++i) {
+        const size_t k = k0 + size_t(std::min(i, n - 1));  // spare lanes repeat the last
+        in.set(i, m_.brdf[lit[k]], m_.n[lit[k]], m_.v[lit[k]], lit_l[k]);
+      }
+      brdf_cos_x8(in, out);
+      for (int i = 0; i < n; ++i) {
+        float* o = rgb + 3 * (lit[k0 + size_t(i)] - q0);
+        for (int ch = 0; ch < 3; ++ch) o[ch] = out[ch][i] * col[ch] * lit_sc[k0 + size_t(i)];
+      }
+    }
+    // 3. The indirect light, then into the accumulator's blocks.
+    if (g) g->add_range(*gathered, q0, q1, rgb);
+    for (size_t p = q0; p < q1; ++p) {
+      const size_t blk = p / kLanes, lane = p % kLanes;
+      for (int ch = 0; ch < 3; ++ch)
+        acc.v[(blk * 3 + size_t(ch)) * kLanes + lane] += rgb[3 * (p - q0) + size_t(ch)];
     }
   });
   if (times) {
