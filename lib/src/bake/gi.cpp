@@ -502,6 +502,7 @@ IndirectLight::IndirectLight(const Scene& scene, const RayTracer& tracer, const 
     const float f0 = std::max({b.f0.x, b.f0.y, b.f0.z});
     m.pixel_rho[p] = b.base_color * (1.0f - b.metallic) * (1.0f - b.specular * f0);
   }
+  m.plan();
   m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -517,11 +518,14 @@ size_t IndirectLight::sample_count() const {
 std::vector<float> IndirectLight::gather(const Light& light, uint64_t* rays) const {
   const Impl& m = *impl_;
   const size_t S = m.ls_org.size();
-  // The light's value (white surface) at every cell sample (shadow rays in packets of 16).
+  // The light's value (white surface) at every cell sample whose value reaches a pixel
+  // (IndirectOperator::plan; the others stay 0), shadow rays in packets of 16.
   std::vector<float> val(S, 0.0f);
-  std::vector<uint64_t> traced((S + 1023) / 1024, 0);
+  const size_t n = m.planned ? m.b0_samples.size() : S;
+  auto sample = [&](size_t j) { return m.planned ? size_t(m.b0_samples[j]) : j; };
+  std::vector<uint64_t> traced((n + 1023) / 1024, 0);
   const bool point = light.type == LightType::Point;
-  parallel_blocks(S, 1024, [&](size_t b, size_t e) {
+  parallel_blocks(n, 1024, [&](size_t b, size_t e) {
     RayPacket16 pk;
     float scale[16];
     uint64_t r = 0;
@@ -540,7 +544,7 @@ std::vector<float> IndirectLight::gather(const Light& light, uint64_t* rays) con
         pk.dir_x[k] = 0, pk.dir_y[k] = 1, pk.dir_z[k] = 0;
         scale[k] = 0;
         if (k >= cnt) continue;
-        const size_t i = i0 + size_t(k);
+        const size_t i = sample(i0 + size_t(k));
         glm::vec3 dir = glm::vec3(light.direction);
         float tfar = std::numeric_limits<float>::infinity(), sc = float(light.intensity);
         if (point) {
@@ -565,7 +569,7 @@ std::vector<float> IndirectLight::gather(const Light& light, uint64_t* rays) con
       r += uint64_t(active);
       for (int k = 0; k < cnt; ++k)
         if (pk.valid[k] && pk.tfar[k] != -std::numeric_limits<float>::infinity())
-          val[i0 + size_t(k)] = scale[k];
+          val[sample(i0 + size_t(k))] = scale[k];
     }
     traced[b / 1024] = r;
   });

@@ -51,6 +51,47 @@ void CsrOperator::apply_rgb(const std::vector<float>& x, std::vector<float>& y) 
   });
 }
 
+void CsrOperator::apply_rgb_rows(const std::vector<float>& x, std::vector<float>& y,
+                                 const std::vector<uint32_t>& list) const {
+  if (y.size() < rows() * 3) y.resize(rows() * 3);
+  parallel_blocks(list.size(), 1024, [&](size_t b, size_t e) {
+    for (size_t j = b; j < e; ++j) {
+      const size_t r = list[j];
+      row_rgb(idx.data(), w.data(), start[r], start[r + 1], x.data(), x.size(), &y[r * 3]);
+    }
+  });
+}
+
+void IndirectOperator::plan() {
+  const size_t C = org.size();
+  planned = false;
+  if (bounces >= 2 && transport.rows() != C) return;  // not a valid operator: no plan
+  // need: the cells B_n is read at, from the last bounce back to B₀.
+  std::vector<uint8_t> gcols(C, 0);
+  for (uint32_t c : gather.idx) gcols[c] = 1;
+  std::vector<uint8_t> need = gcols;
+  auto list = [](const std::vector<uint8_t>& v) {
+    std::vector<uint32_t> r;
+    for (size_t i = 0; i < v.size(); ++i)
+      if (v[i]) r.push_back(uint32_t(i));
+    return r;
+  };
+  bounce_rows.assign(size_t(std::max(0, bounces - 1)), {});
+  for (int bounce = bounces - 1; bounce >= 1; --bounce) {
+    bounce_rows[size_t(bounce - 1)] = list(need);
+    std::vector<uint8_t> prev = gcols;
+    for (uint32_t r : bounce_rows[size_t(bounce - 1)])
+      for (uint32_t k = transport.start[r]; k < transport.start[r + 1]; ++k)
+        prev[transport.idx[k]] = 1;
+    need = std::move(prev);
+  }
+  b0_samples.clear();
+  for (size_t c = 0; c < C; ++c)
+    if (need[c])
+      for (uint32_t j = cell_first[c]; j < cell_first[c + 1]; ++j) b0_samples.push_back(j);
+  planned = true;
+}
+
 void IndirectOperator::cache_b0(const std::vector<float>& val, const glm::vec3& col,
                                 std::vector<float>& b0) const {
   const size_t C = org.size();
@@ -80,6 +121,21 @@ const std::vector<float>& IndirectOperator::gather_cache(std::vector<float>& b0,
   std::vector<float>& total = w.total;
   total = b0;
   for (int bounce = 1; bounce < bounces; ++bounce) {
+    if (planned) {
+      const std::vector<uint32_t>& rows = bounce_rows[size_t(bounce - 1)];
+      transport.apply_rgb_rows(b0, w.next, rows);
+      parallel_blocks(rows.size(), 4096, [&](size_t b, size_t e) {
+        for (size_t j = b; j < e; ++j) {
+          const size_t i = rows[j];
+          for (int c = 0; c < 3; ++c) {
+            w.next[i * 3 + size_t(c)] *= rho[i][c];
+            total[i * 3 + size_t(c)] += w.next[i * 3 + size_t(c)];
+          }
+        }
+      });
+      std::swap(b0, w.next);
+      continue;
+    }
     transport.apply_rgb(b0, w.next);
     parallel_blocks(C, 4096, [&](size_t b, size_t e) {
       for (size_t i = b; i < e; ++i)

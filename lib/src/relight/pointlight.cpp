@@ -247,6 +247,7 @@ PointLightMaps read_pointlight(const std::string& path) {
     g.sample_pixel = b.u32("gi.sample_pixel");
     g.pixel_rho = vec3s(b, "gi.pixel_rho", P);
     if (const std::string e = g.check(); !e.empty()) throw_input(path, "gi operator: {}", e);
+    g.plan();
     if (!(g.cell > 0.0) || !std::isfinite(g.cell)) throw_input(path, "gi: cell size {}", g.cell);
     m.indirect = std::move(g);
   }
@@ -899,13 +900,18 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
     val.assign(L, 0.0f);
     const float bias = float(0.5 * g->cell);
     constexpr size_t kBlock = 1024;
-    parallel_blocks(L, kBlock, [&](size_t b, size_t e) {
+    // Only the samples whose value reaches a pixel (IndirectOperator::plan): the others stay 0.
+    const bool listed = g->planned;
+    const size_t n = listed ? g->b0_samples.size() : L;
+    parallel_blocks(n, kBlock, [&](size_t b, size_t e) {
       // The samples facing the light, their value unshadowed and their texel (prefetched: the
       // lookups are random reads into the cube), then the shadow tests (point_lit).
-      uint32_t tex[kBlock];
+      uint32_t tex[kBlock], at[kBlock];
       float unshadowed[kBlock];
-      for (size_t i = b; i < e; ++i) {
-        tex[i - b] = kNoQuad;
+      for (size_t j = b; j < e; ++j) {
+        const size_t i = listed ? g->b0_samples[j] : j;
+        at[j - b] = uint32_t(i);
+        tex[j - b] = kNoQuad;
         glm::vec3 l = ld;
         float sc = ld_scale;
         if (!directional) {
@@ -917,18 +923,19 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
         }
         const float nl = glm::dot(g->ls_n[i], l), gl = glm::dot(g->ls_ng[i], l);
         if (!(nl > 0.0f) || !(gl > 0.0f) || !(sc > 0.0f)) continue;
-        tex[i - b] = uint32_t(c.locate(g->ls_org[i]));
-        unshadowed[i - b] = sc * nl;
-        __builtin_prefetch(&c.texels[tex[i - b]]);
+        tex[j - b] = uint32_t(c.locate(g->ls_org[i]));
+        unshadowed[j - b] = sc * nl;
+        __builtin_prefetch(&c.texels[tex[j - b]]);
       }
       // The nearest occluders' points are random reads too: fetched a pass ahead of the tests.
-      for (size_t i = b; i < e; ++i)
-        if (tex[i - b] != kNoQuad) prefetch_occluder(m_, c.texels[tex[i - b]].id);
-      for (size_t i = b; i < e; ++i) {
-        if (tex[i - b] == kNoQuad) continue;
-        if (entry_leaves_lit(m_, c, tex[i - b], g->ls_org[i], g->ls_ng[i], c.dist(g->ls_org[i]),
+      for (size_t j = b; j < e; ++j)
+        if (tex[j - b] != kNoQuad) prefetch_occluder(m_, c.texels[tex[j - b]].id);
+      for (size_t j = b; j < e; ++j) {
+        if (tex[j - b] == kNoQuad) continue;
+        const size_t i = at[j - b];
+        if (entry_leaves_lit(m_, c, tex[j - b], g->ls_org[i], g->ls_ng[i], c.dist(g->ls_org[i]),
                              bias))
-          val[i] = unshadowed[i - b];
+          val[i] = unshadowed[j - b];
       }
     });
     g->cache_b0(val, col, scratch.b0);

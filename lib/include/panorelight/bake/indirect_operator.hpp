@@ -26,6 +26,9 @@ struct CsrOperator {
   size_t rows() const { return start.empty() ? 0 : start.size() - 1; }
   // y_r = Σ_k w_k · x[idx_k] for RGB vectors (3 floats per entry); y is resized to 3·rows.
   void apply_rgb(const std::vector<float>& x, std::vector<float>& y) const;
+  // The same for the rows listed only (y holds at least 3·rows(); its other rows are left).
+  void apply_rgb_rows(const std::vector<float>& x, std::vector<float>& y,
+                      const std::vector<uint32_t>& rows) const;
 };
 
 struct IndirectOperator {
@@ -46,6 +49,16 @@ struct IndirectOperator {
   std::vector<uint32_t> sample_pixel;  // sample → pixel (kNone where the pixel misses)
   std::vector<glm::vec3> pixel_rho;    // ρ_d(p)
 
+  // What reaches the samples (plan(); derived, not stored): the light samples of the cells
+  // whose B₀ is read (ascending), and per bounce n = 1..N−1 the rows of T that B_n is read at
+  // — the final gather's columns and what the next bounce reads. The other cells' values never
+  // reach a sample: gather_cache computes the listed rows only, and a light's B₀ is needed at
+  // b0_samples only (on the attic, 2 bounces: 56% of the light samples, 83% of T's entries).
+  std::vector<uint32_t> b0_samples;
+  std::vector<std::vector<uint32_t>> bounce_rows;
+  bool planned = false;
+  void plan();
+
   size_t cache_size() const { return org.size(); }
   // gather_cache's work arrays: kept by a caller that relights many lights, so that each light
   // does not fault in fresh megabytes (the point-light relighter's frames).
@@ -57,7 +70,7 @@ struct IndirectOperator {
   void cache_b0(const std::vector<float>& val, const glm::vec3& col, std::vector<float>& b0) const;
   // B₀ (3 floats per cache point) → gathered (3 floats per sample).
   std::vector<float> gather_cache(std::vector<float> b0) const;
-  // The same into w.gathered (b0 is overwritten: it holds the last bounce).
+  // The same into w.gathered (b0 is overwritten: scratch).
   const std::vector<float>& gather_cache(std::vector<float>& b0, Work& w) const;
   // Adds ρ_d(p)·Σ_s W(p, s)·gathered(s) to rgb for pixels [begin, end) (rgb[0] = pixel begin).
   void add_range(const std::vector<float>& gathered, size_t begin, size_t end, float* rgb) const;
