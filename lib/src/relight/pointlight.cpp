@@ -13,6 +13,7 @@
 #include <limits>
 
 #include <immintrin.h>
+#include <tbb/cache_aligned_allocator.h>
 
 #include "panorelight/bake/bake.hpp"
 #include "panorelight/bake/gi.hpp"
@@ -285,12 +286,17 @@ struct PointLightRelighter::Cube {
   glm::vec3 L{0}, ax{0}, ay{0};
   float u0 = 0, v0 = 0, inv = 1, top = 0;
   // 6·R·R texels: the smallest corner distance to S of the occluders over the texel, and the
-  // nearest one's id: its quad's pixel, or kSampleBit | hidden sample (kNoQuad: none).
+  // nearest one's id: its quad's pixel, or kSampleBit | hidden sample (kNoQuad: none); of
+  // several at that distance the least id. As one 64-bit integer (id low, the distance's bits
+  // high: a distance is ≥ 0, so its bits order as it does) the winner is the least: the same
+  // whatever order the occluders are drawn in.
   struct Texel {
-    float depth;
     uint32_t id;
+    float depth;
   };
-  std::vector<Texel> texels;
+  // Cache-line aligned: the fill's 32-byte steps never straddle two lines (with the default
+  // 16-byte alignment half of them did).
+  std::vector<Texel, tbb::cache_aligned_allocator<Texel>> texels;
   float r = 0;  // hidden samples' box half-size
   // Per pixel: the texel its point P − S falls in (texel(), computed once for the quads).
   std::vector<uint32_t> pixel_texel;
@@ -509,6 +515,12 @@ void build_quads(const PointLightMaps& m, float continuity, PointLightRelighter:
     o.first.push_back(uint32_t(o.corner.size()));
     o.pixel.push_back(f.id);
   }
+  // Eye-ray corners: points of their own, projected with the pixels' (every corner a point).
+  for (size_t i = 0; i < o.corner_px.size(); ++i)
+    if (o.corner_px[i] == kNoQuad) {
+      o.corner_px[i] = uint32_t(P + o.extra.size());
+      o.extra.push_back(o.corner[i]);
+    }
   if (!m.indirect || m.ls_hidden.empty()) return;
   // Hidden samples of the cells the panorama's surfaces see (the final gather's columns) and
   // the cells those see (the transport's rows): the surfaces inside the viewed space. The
@@ -556,17 +568,17 @@ void sphere_footprint(int R, const glm::vec3& d, float r, float dmin, uint32_t i
   footprint(R, cs, 8, dmin, id, out);
 }
 
-// t[j·R + i] = {dmin, id} where dmin < its depth, for i in [i0, i1], j in [j0, j1) of a face
-// of R ≥ 4 texels a row that this task owns whole: 4 texels per AVX2 step, branch-free (the
-// depth test of a shadow map is unpredictable); a step past [i0, i1] stores its other texels
-// back unchanged. The steps' lane masks are the same on every row: computed once.
+// t[j·R + i] = {dmin, id} where (dmin, id) is less than its (depth, id), for i in [i0, i1],
+// j in [j0, j1) of a face of R ≥ 4 texels a row that this task owns whole: 4 texels per AVX2
+// step, branch-free (the depth test of a shadow map is unpredictable); a step past [i0, i1]
+// stores its other texels back unchanged. The steps' lane masks are the same on every row:
+// computed once.
 inline void min_rect(PointLightRelighter::Cube::Texel* t, int R, int i0, int i1, int j0, int j1,
                      float dmin, uint32_t id) {
-  static_assert(sizeof(PointLightRelighter::Cube::Texel) == 8, "texel: depth, id");
+  static_assert(sizeof(PointLightRelighter::Cube::Texel) == 8, "texel: id, depth");
   uint32_t bits;
   std::memcpy(&bits, &dmin, 4);
-  const __m256i rec = _mm256_set1_epi64x(int64_t(uint64_t(id) << 32 | bits));
-  const __m256 d = _mm256_set1_ps(dmin);
+  const __m256i rec = _mm256_set1_epi64x(int64_t(uint64_t(bits) << 32 | id));
   const __m256i lane = _mm256_setr_epi64x(0, 1, 2, 3);
   // Steps on groups of 4 from the row's start: a neighbouring record's step loads what this one
   // stored at the same address (a shifted, overlapping load would stall store forwarding).
@@ -586,11 +598,8 @@ inline void min_rect(PointLightRelighter::Cube::Texel* t, int R, int i0, int i1,
       for (int k = 0; k < n; ++k) {
         __m256i* p = reinterpret_cast<__m256i*>(row + at[k]);
         const __m256i old = _mm256_loadu_si256(p);
-        // depth lanes (even) compared; moveldup copies each texel's result over its id lane.
-        const __m256 lt =
-            _mm256_moveldup_ps(_mm256_cmp_ps(d, _mm256_castsi256_ps(old), _CMP_LT_OQ));
-        _mm256_storeu_si256(
-            p, _mm256_blendv_epi8(old, rec, _mm256_and_si256(in[k], _mm256_castps_si256(lt))));
+        const __m256i take = _mm256_and_si256(in[k], _mm256_cmpgt_epi64(old, rec));
+        _mm256_storeu_si256(p, _mm256_blendv_epi8(old, rec, take));
       }
     }
   }
@@ -598,7 +607,7 @@ inline void min_rect(PointLightRelighter::Cube::Texel* t, int R, int i0, int i1,
 
 // n texels = {inf, none}, 4 per AVX2 store.
 inline void clear_texels(PointLightRelighter::Cube::Texel* t, size_t n) {
-  const PointLightRelighter::Cube::Texel none{kInf, kNoQuad};
+  const PointLightRelighter::Cube::Texel none{kNoQuad, kInf};
   int64_t v;
   std::memcpy(&v, &none, 8);
   const __m256i e = _mm256_set1_epi64x(v);
@@ -608,8 +617,11 @@ inline void clear_texels(PointLightRelighter::Cube::Texel* t, size_t n) {
 }
 
 // Step 2 of a shadow map: the texels, in parallel over (face, band of rows) tasks: each takes
-// its bucket of every block in block order and keeps the nearest (strictly), so each texel's
-// winner is the first nearest record whatever the split.
+// its bucket of every block and keeps the least (distance, id) (Cube::Texel), so each texel's
+// winner is the same whatever the split and order. The blocks are taken as two interleaved
+// streams (the first half's and the second half's records alternately): neighbouring records
+// of one stream overlap, so each waits for the stores of the one before it; two hide that
+// wait.
 void fill_texels(const std::vector<Buckets>& parts, PointLightRelighter::Cube& c) {
   const int R = c.R;
   c.texels.resize(size_t(c.faces) * size_t(R) * size_t(R));
@@ -619,11 +631,30 @@ void fill_texels(const std::vector<Buckets>& parts, PointLightRelighter::Cube& c
       const int j0b = band_start(band, R), j1b = band_start(band + 1, R);
       const size_t base = size_t(f) * size_t(R) * size_t(R);
       clear_texels(&c.texels[base + size_t(j0b) * size_t(R)], size_t(j1b - j0b) * size_t(R));
-      for (const Buckets& part : parts)
-        for (const Rec& e : part.b[t]) {
-          const int j0 = std::max<int>(e.j0, j0b), j1 = std::min<int>(e.j1 + 1, j1b);
-          min_rect(&c.texels[base], R, e.i0, e.i1, j0, j1, e.dmin, e.id);
+      auto draw = [&](const Rec& e) {
+        const int j0 = std::max<int>(e.j0, j0b), j1 = std::min<int>(e.j1 + 1, j1b);
+        min_rect(&c.texels[base], R, e.i0, e.i1, j0, j1, e.dmin, e.id);
+      };
+      // A stream: the records of blocks [p, p_end) in order.
+      struct Stream {
+        size_t p, p_end, k = 0;
+      };
+      auto next = [&](Stream& st) -> const Rec* {
+        while (st.p < st.p_end) {
+          const std::vector<Rec>& v = parts[st.p].b[t];
+          if (st.k < v.size()) return &v[st.k++];
+          ++st.p, st.k = 0;
         }
+        return nullptr;
+      };
+      Stream a{0, parts.size() / 2}, b{parts.size() / 2, parts.size()};
+      for (;;) {
+        const Rec* ea = next(a);
+        const Rec* eb = next(b);
+        if (!ea && !eb) break;
+        if (ea) draw(*ea);
+        if (eb) draw(*eb);
+      }
     }
   });
 }
@@ -661,17 +692,27 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
   //    quads' corners and the pixels' own texels; face 6: the light is at the point).
   const size_t P = m.count();
   std::vector<Proj>& proj = w.proj;
-  proj.assign(P, Proj{0, 0, 0, 6});
+  proj.assign(P + o.extra.size(), Proj{0, 0, 0, 6});
   c.pixel_texel.resize(P);
-  parallel_blocks(P, 8192, [&](size_t b, size_t en) {
+  parallel_blocks(P + o.extra.size(), 8192, [&](size_t b, size_t en) {
     for (size_t p = b; p < en; ++p) {
+      if (p >= P) {  // an eye-ray corner
+        const glm::vec3 d = o.extra[p - P] - s;
+        Proj& q = proj[p];
+        q.d = glm::dot(d, d);
+        const int f = face_of(d);
+        if (face_uv(d, f, q.u, q.v)) q.f = uint8_t(f);
+        continue;
+      }
       if (!m.hit[p]) continue;
       const glm::vec3 d = m.pos[p] - s;
       Proj& q = proj[p];
       q.d = glm::dot(d, d);
       const int f = face_of(d);
       if (face_uv(d, f, q.u, q.v)) q.f = uint8_t(f);
-      c.pixel_texel[p] = uint32_t(c.texel(d));
+      // Cube::texel(d) from the same face and coordinates (0, 0 where face_uv fails, as there).
+      c.pixel_texel[p] =
+          uint32_t((size_t(f) * size_t(R) + face_texel(q.v, R)) * size_t(R) + face_texel(q.u, R));
     }
   });
   // 1. Every occluder's footprint records, in parallel over fixed blocks, kept per block in
@@ -689,9 +730,8 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
         // Every corner a pixel's point on one face: the box from their projections (the same
         // values footprint() computes).
         const uint32_t* cp = &o.corner_px[f0];
-        bool one_face = cp[0] != kNoQuad && proj[cp[0]].f < 6;
-        for (int i = 1; i < nc && one_face; ++i)
-          one_face = cp[i] != kNoQuad && proj[cp[i]].f == proj[cp[0]].f;
+        bool one_face = proj[cp[0]].f < 6;
+        for (int i = 1; i < nc && one_face; ++i) one_face = proj[cp[i]].f == proj[cp[0]].f;
         if (one_face) {
           const Proj& a = proj[cp[0]];
           float u0 = a.u, u1 = a.u, v0 = a.v, v1 = a.v, d2 = a.d;
@@ -755,18 +795,18 @@ void build_ortho(const PointLightMaps& m, const PointLightRelighter::Occluders& 
   // 0. Every hit pixel's point: its map coordinates (in texels), distance and texel.
   const size_t P = m.count();
   std::vector<Proj>& proj = w.proj;
-  proj.assign(P, Proj{0, 0, 0, 6});
+  proj.assign(P + o.extra.size(), Proj{0, 0, 0, 6});
   c.pixel_texel.resize(P);
-  parallel_blocks(P, 8192, [&](size_t b, size_t en) {
+  parallel_blocks(P + o.extra.size(), 8192, [&](size_t b, size_t en) {
     for (size_t p = b; p < en; ++p) {
-      if (!m.hit[p]) continue;
-      const glm::vec3& x = m.pos[p];
+      if (p < P && !m.hit[p]) continue;
+      const glm::vec3& x = p < P ? m.pos[p] : o.extra[p - P];
       Proj& q = proj[p];
       q.u = (glm::dot(c.ax, x) - c.u0) * c.inv;
       q.v = (glm::dot(c.ay, x) - c.v0) * c.inv;
       q.d = c.dist(x);
       q.f = 0;
-      c.pixel_texel[p] = uint32_t(c.ortho_texel(x));
+      if (p < P) c.pixel_texel[p] = uint32_t(c.ortho_texel(x));
     }
   });
   // 1. The footprints, bucketed as build_cube's.
@@ -785,14 +825,8 @@ void build_ortho(const PointLightMaps& m, const PointLightRelighter::Occluders& 
       if (k < nq) {
         id = o.pixel[k];
         for (size_t i = o.first[k]; i < o.first[k + 1]; ++i) {
-          if (o.corner_px[i] != kNoQuad) {
-            const Proj& q = proj[o.corner_px[i]];
-            add(q.u, q.v, q.d, 0.0f);
-          } else {
-            const glm::vec3& x = o.corner[i];
-            add((glm::dot(c.ax, x) - c.u0) * c.inv, (glm::dot(c.ay, x) - c.v0) * c.inv, c.dist(x),
-                0.0f);
-          }
+          const Proj& q = proj[o.corner_px[i]];
+          add(q.u, q.v, q.d, 0.0f);
         }
       } else {
         const glm::vec3& x = o.hidden[k - nq];

@@ -147,8 +147,10 @@ class PointLightRelighter {
     std::vector<glm::vec3> corner;
     std::vector<uint32_t> first;
     std::vector<uint32_t> pixel;
-    // Per corner: the pixel whose point it is (kNoOccluder: an eye ray).
+    // Per corner: its point, the pixel whose point it is (< the pixel count P) or P + i for
+    // extra[i], an eye ray's (a neighbour on another surface).
     std::vector<uint32_t> corner_px;
+    std::vector<glm::vec3> extra;
     size_t corners(size_t q) const { return first[q + 1] - first[q]; }
     // Hidden cache samples (PointLightMaps::ls_hidden) in sample order: centre and index.
     std::vector<glm::vec3> hidden;
