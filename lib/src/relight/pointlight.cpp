@@ -692,21 +692,23 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
   //    quads' corners and the pixels' own texels; face 6: the light is at the point).
   const size_t P = m.count();
   std::vector<Proj>& proj = w.proj;
-  proj.assign(P + o.extra.size(), Proj{0, 0, 0, 6});
+  proj.resize(P + o.extra.size());  // every entry written below (in parallel)
   c.pixel_texel.resize(P);
   parallel_blocks(P + o.extra.size(), 8192, [&](size_t b, size_t en) {
     for (size_t p = b; p < en; ++p) {
       if (p >= P) {  // an eye-ray corner
         const glm::vec3 d = o.extra[p - P] - s;
         Proj& q = proj[p];
+        q = Proj{0, 0, 0, 6};
         q.d = glm::dot(d, d);
         const int f = face_of(d);
         if (face_uv(d, f, q.u, q.v)) q.f = uint8_t(f);
         continue;
       }
+      Proj& q = proj[p];
+      q = Proj{0, 0, 0, 6};
       if (!m.hit[p]) continue;
       const glm::vec3 d = m.pos[p] - s;
-      Proj& q = proj[p];
       q.d = glm::dot(d, d);
       const int f = face_of(d);
       if (face_uv(d, f, q.u, q.v)) q.f = uint8_t(f);
@@ -795,13 +797,14 @@ void build_ortho(const PointLightMaps& m, const PointLightRelighter::Occluders& 
   // 0. Every hit pixel's point: its map coordinates (in texels), distance and texel.
   const size_t P = m.count();
   std::vector<Proj>& proj = w.proj;
-  proj.assign(P + o.extra.size(), Proj{0, 0, 0, 6});
+  proj.resize(P + o.extra.size());  // every entry written below (in parallel)
   c.pixel_texel.resize(P);
   parallel_blocks(P + o.extra.size(), 8192, [&](size_t b, size_t en) {
     for (size_t p = b; p < en; ++p) {
+      Proj& q = proj[p];
+      q = Proj{0, 0, 0, 6};
       if (p < P && !m.hit[p]) continue;
       const glm::vec3& x = p < P ? m.pos[p] : o.extra[p - P];
-      Proj& q = proj[p];
       q.u = (glm::dot(c.ax, x) - c.u0) * c.inv;
       q.v = (glm::dot(c.ay, x) - c.v0) * c.inv;
       q.d = c.dist(x);
@@ -931,7 +934,8 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
   if (g) {
     const size_t L = g->ls_org.size();
     std::vector<float>& val = scratch.val;
-    val.assign(L, 0.0f);
+    // Every listed sample is written below; the others are 0 from here on.
+    if (val.size() != L) val.assign(L, 0.0f);
     const float bias = float(0.5 * g->cell);
     constexpr size_t kBlock = 1024;
     // Only the samples whose value reaches a pixel (IndirectOperator::plan): the others stay 0.
@@ -965,11 +969,11 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
       for (size_t j = b; j < e; ++j)
         if (tex[j - b] != kNoQuad) prefetch_occluder(m_, c.texels[tex[j - b]].id);
       for (size_t j = b; j < e; ++j) {
-        if (tex[j - b] == kNoQuad) continue;
         const size_t i = at[j - b];
-        if (entry_leaves_lit(m_, c, tex[j - b], g->ls_org[i], g->ls_ng[i], c.dist(g->ls_org[i]),
-                             bias))
-          val[i] = unshadowed[j - b];
+        val[i] = tex[j - b] != kNoQuad && entry_leaves_lit(m_, c, tex[j - b], g->ls_org[i],
+                                                           g->ls_ng[i], c.dist(g->ls_org[i]), bias)
+                     ? unshadowed[j - b]
+                     : 0.0f;
       }
     });
     g->cache_b0(val, col, scratch.b0);
