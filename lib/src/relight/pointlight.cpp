@@ -522,21 +522,17 @@ void build_quads(const PointLightMaps& m, float continuity, PointLightRelighter:
       o.extra.push_back(o.corner[i]);
     }
   if (!m.indirect || m.ls_hidden.empty()) return;
-  // Hidden samples of the cells the panorama's surfaces see (the final gather's columns) and
-  // the cells those see (the transport's rows): the surfaces inside the viewed space. The
-  // outer side of an enclosing shell — seen by nothing inside — never stands between an
-  // inside light and an inside surface.
+  // Hidden samples of the cells the panorama's surfaces see (the final gather's columns): an
+  // occluder between a light and a surface the eye sees shows that surface its other side.
+  // The outer side of an enclosing shell — seen by nothing inside — never stands between an
+  // inside light and an inside surface. (Adding the cells those cells see, the transport's
+  // columns: 69 254 hidden samples on the attic instead of 47 897, 0.37 ms more a frame, mean
+  // sRGB PSNR over its 7 point lights 31.477 dB instead of 31.455.)
   const IndirectOperator& g = *m.indirect;
-  std::vector<uint8_t> seen(g.org.size(), 0), seen2;
+  std::vector<uint8_t> seen(g.org.size(), 0);
   for (uint32_t c : g.gather.idx) seen[c] = 1;
-  seen2 = seen;
-  if (g.transport.rows() == g.org.size())
-    for (size_t c = 0; c < g.org.size(); ++c)
-      if (seen[c])
-        for (uint32_t k = g.transport.start[c]; k < g.transport.start[c + 1]; ++k)
-          seen2[g.transport.idx[k]] = 1;
   for (size_t c = 0; c < g.org.size(); ++c) {
-    if (!seen2[c]) continue;
+    if (!seen[c]) continue;
     for (uint32_t j = g.cell_first[c]; j < g.cell_first[c + 1]; ++j)
       if (m.ls_hidden[j]) {
         o.hidden.push_back(g.ls_org[j]);
