@@ -1,6 +1,7 @@
 // panorelight — brdf_cos (shading.hpp) for 8 points at once in AVX2, bit for bit: the same
-// single-precision operations in the same order (no fused multiply-adds: the build's
-// -ffp-contract=off scalar code has none either), every branch of the scalar code computed
+// single-precision operations in the same order, unfused (GCC 12 compiles brdf_cos without
+// contracting its products into fused multiply-adds; a compiler that did would fail the test
+// below, and shift the relight by an ulp, not more), every branch of the scalar code computed
 // on all lanes and selected per lane. The near-field relighter's pixel pass (pointlight.cpp)
 // shades its lit pixels with it; tests/test_shading.cpp holds it to brdf_cos bit for bit.
 #pragma once
