@@ -121,28 +121,20 @@ const std::vector<float>& IndirectOperator::gather_cache(std::vector<float>& b0,
   std::vector<float>& total = w.total;
   total = b0;
   for (int bounce = 1; bounce < bounces; ++bounce) {
-    if (planned) {
-      const std::vector<uint32_t>& rows = bounce_rows[size_t(bounce - 1)];
-      transport.apply_rgb_rows(b0, w.next, rows);
-      parallel_blocks(rows.size(), 4096, [&](size_t b, size_t e) {
-        for (size_t j = b; j < e; ++j) {
-          const size_t i = rows[j];
-          for (int c = 0; c < 3; ++c) {
-            w.next[i * 3 + size_t(c)] *= rho[i][c];
-            total[i * 3 + size_t(c)] += w.next[i * 3 + size_t(c)];
-          }
-        }
-      });
-      std::swap(b0, w.next);
-      continue;
-    }
-    transport.apply_rgb(b0, w.next);
-    parallel_blocks(C, 4096, [&](size_t b, size_t e) {
-      for (size_t i = b; i < e; ++i)
+    // The rows B_n is read at (plan), or all of them.
+    const std::vector<uint32_t>* rows = planned ? &bounce_rows[size_t(bounce - 1)] : nullptr;
+    if (rows)
+      transport.apply_rgb_rows(b0, w.next, *rows);
+    else
+      transport.apply_rgb(b0, w.next);
+    parallel_blocks(rows ? rows->size() : C, 4096, [&](size_t b, size_t e) {
+      for (size_t j = b; j < e; ++j) {
+        const size_t i = rows ? (*rows)[j] : j;
         for (int c = 0; c < 3; ++c) {
           w.next[i * 3 + size_t(c)] *= rho[i][c];
           total[i * 3 + size_t(c)] += w.next[i * 3 + size_t(c)];
         }
+      }
     });
     std::swap(b0, w.next);
   }

@@ -614,10 +614,7 @@ inline void clear_texels(PointLightRelighter::Cube::Texel* t, size_t n) {
 
 // Step 2 of a shadow map: the texels, in parallel over (face, band of rows) tasks: each takes
 // its bucket of every block and keeps the least (distance, id) (Cube::Texel), so each texel's
-// winner is the same whatever the split and order. The blocks are taken as two interleaved
-// streams (the first half's and the second half's records alternately): neighbouring records
-// of one stream overlap, so each waits for the stores of the one before it; two hide that
-// wait.
+// winner is the same whatever the split and order.
 void fill_texels(const std::vector<Buckets>& parts, PointLightRelighter::Cube& c) {
   const int R = c.R;
   c.texels.resize(size_t(c.faces) * size_t(R) * size_t(R));
@@ -627,30 +624,11 @@ void fill_texels(const std::vector<Buckets>& parts, PointLightRelighter::Cube& c
       const int j0b = band_start(band, R), j1b = band_start(band + 1, R);
       const size_t base = size_t(f) * size_t(R) * size_t(R);
       clear_texels(&c.texels[base + size_t(j0b) * size_t(R)], size_t(j1b - j0b) * size_t(R));
-      auto draw = [&](const Rec& e) {
-        const int j0 = std::max<int>(e.j0, j0b), j1 = std::min<int>(e.j1 + 1, j1b);
-        min_rect(&c.texels[base], R, e.i0, e.i1, j0, j1, e.dmin, e.id);
-      };
-      // A stream: the records of blocks [p, p_end) in order.
-      struct Stream {
-        size_t p, p_end, k = 0;
-      };
-      auto next = [&](Stream& st) -> const Rec* {
-        while (st.p < st.p_end) {
-          const std::vector<Rec>& v = parts[st.p].b[t];
-          if (st.k < v.size()) return &v[st.k++];
-          ++st.p, st.k = 0;
+      for (const Buckets& part : parts)
+        for (const Rec& e : part.b[t]) {
+          const int j0 = std::max<int>(e.j0, j0b), j1 = std::min<int>(e.j1 + 1, j1b);
+          min_rect(&c.texels[base], R, e.i0, e.i1, j0, j1, e.dmin, e.id);
         }
-        return nullptr;
-      };
-      Stream a{0, parts.size() / 2}, b{parts.size() / 2, parts.size()};
-      for (;;) {
-        const Rec* ea = next(a);
-        const Rec* eb = next(b);
-        if (!ea && !eb) break;
-        if (ea) draw(*ea);
-        if (eb) draw(*eb);
-      }
     }
   });
 }
@@ -692,25 +670,17 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
   c.pixel_texel.resize(P);
   parallel_blocks(P + o.extra.size(), 8192, [&](size_t b, size_t en) {
     for (size_t p = b; p < en; ++p) {
-      if (p >= P) {  // an eye-ray corner
-        const glm::vec3 d = o.extra[p - P] - s;
-        Proj& q = proj[p];
-        q = Proj{0, 0, 0, 6};
-        q.d = glm::dot(d, d);
-        const int f = face_of(d);
-        if (face_uv(d, f, q.u, q.v)) q.f = uint8_t(f);
-        continue;
-      }
       Proj& q = proj[p];
       q = Proj{0, 0, 0, 6};
-      if (!m.hit[p]) continue;
-      const glm::vec3 d = m.pos[p] - s;
+      if (p < P && !m.hit[p]) continue;
+      const glm::vec3 d = (p < P ? m.pos[p] : o.extra[p - P]) - s;  // a pixel or an eye-ray corner
       q.d = glm::dot(d, d);
       const int f = face_of(d);
       if (face_uv(d, f, q.u, q.v)) q.f = uint8_t(f);
       // Cube::texel(d) from the same face and coordinates (0, 0 where face_uv fails, as there).
-      c.pixel_texel[p] =
-          uint32_t((size_t(f) * size_t(R) + face_texel(q.v, R)) * size_t(R) + face_texel(q.u, R));
+      if (p < P)
+        c.pixel_texel[p] =
+            uint32_t((size_t(f) * size_t(R) + face_texel(q.v, R)) * size_t(R) + face_texel(q.u, R));
     }
   });
   // 1. Every occluder's footprint records, in parallel over fixed blocks, kept per block in
