@@ -8,6 +8,7 @@
 //     origin's offset along N_g and float arithmetic are the only departures).
 //   - The seed's model (the tile at L = S − P) is black there: the test states how much better.
 //   - pointlight.bin round-trips; a truncated, foreign or corrupt file is refused naming it.
+//   - The 8-wide passes (cube_face.hpp, ShadowOptions::simd) are the scalar ones bit for bit.
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
@@ -17,11 +18,13 @@
 #include <fstream>
 
 #include "bake_testscenes.hpp"
+#include "gl_nearfield_room.hpp"
 #include "panorelight/bake/bake.hpp"
 #include "panorelight/bake/manifest.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/io/image.hpp"
 #include "panorelight/math/lights.hpp"
+#include "panorelight/relight/cube_face.hpp"
 #include "panorelight/relight/pointlight.hpp"
 #include "panorelight/relight/relight.hpp"
 #include "testutil.hpp"
@@ -327,4 +330,64 @@ TEST(PointLight, DirectionalLightOverDiscMatchesParallelProjection) {
   ASSERT_GT(dark, 1000u);
   EXPECT_EQ(bad_dark, 0u) << "umbra pixels lit";
   EXPECT_EQ(bad_lit, 0u) << "lit floor pixels off ρ·I·(N·L) (worst " << worst << ")";
+}
+
+// cube_face.hpp: cube_texel_x8 is cube_texel bit for bit: random directions of every length,
+// the axes and the cube's edges and corners (face ties), both signs of zero, a zero vector.
+TEST(PointLight, EightWideCubeTexelIsTheScalarOne) {
+  std::vector<glm::vec3> d;
+  uint64_t st = 0x9E3779B97F4A7C15ull;
+  auto uni = [&] {
+    st = st * 6364136223846793005ull + 1442695040888963407ull;
+    return float(double(st >> 11) / 9007199254740992.0) * 2.0f - 1.0f;
+  };
+  for (int i = 0; i < 20000; ++i) {
+    const float s = std::ldexp(1.0f, int(uni() * 20.0f));
+    d.push_back(s * glm::vec3(uni(), uni(), uni()));
+  }
+  for (float a : {-1.0f, -0.0f, 0.0f, 1.0f})
+    for (float b : {-1.0f, -0.0f, 0.0f, 1.0f})
+      for (float c : {-1.0f, -0.0f, 0.0f, 1.0f}) d.push_back({a, b, c});
+  d.push_back({1e-30f, 1.0f, 1e-30f});
+  while (d.size() % 8) d.push_back(d[d.size() % 7]);
+  for (int R : {8, 512, 1000}) {
+    for (size_t i = 0; i < d.size(); i += 8) {
+      __m256 lanes[3];
+      load_vec3x8(&d[i], lanes);
+      alignas(32) int32_t got[8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(got), cube_texel_x8(lanes, R));
+      for (size_t k = 0; k < 8; ++k)
+        ASSERT_EQ(size_t(got[k]), cube_texel(d[i + k], R))
+            << "R " << R << " d (" << d[i + k].x << ", " << d[i + k].y << ", " << d[i + k].z << ")";
+    }
+  }
+}
+
+// ShadowOptions::simd: the 8-wide pixel and cache-sample passes of a plain point light give the
+// scalar passes' bytes, on a room with two bounces and hidden samples (gl_nearfield_room.hpp),
+// for lights over the slab, by a wall and in a corner; a spot light (always scalar) alike.
+TEST(PointLight, EightWidePassesGiveTheScalarBytes) {
+  const PointLightMaps maps = read_pointlight(gltest::nearfield_room() + "/bake/pointlight.bin");
+  ASSERT_TRUE(maps.indirect.has_value());
+  ShadowOptions scalar;
+  scalar.simd = false;
+  const PointLightRelighter a(maps), b(maps, scalar);
+  std::vector<Light> ls(4);
+  for (Light& l : ls) l.type = LightType::Point, l.intensity = 5;
+  ls[0].position = {0.1, 1.6, -0.1};
+  ls[1].position = {1.9, 1.0, 0.0};
+  ls[2].position = {-1.8, 2.8, -1.8};
+  ls[3].position = {0.8, 2.5, 0.5};
+  ls[3].spot = true;
+  ls[3].cone.axis = glm::normalize(glm::dvec3(1.2, 0.5, -1.2) - ls[3].position);
+  ls[3].cone.outer = 0.6;
+  for (size_t i = 0; i < ls.size(); ++i) {
+    RelightAccum x(maps.width, maps.height), y(maps.width, maps.height);
+    a.add(ls[i], x);
+    b.add(ls[i], y);
+    double sum = 0;
+    for (float v : x.v) sum += v;
+    EXPECT_GT(sum, 0.0) << "light " << i << " lights nothing";
+    EXPECT_EQ(0, std::memcmp(x.v.data(), y.v.data(), x.v.size() * sizeof(float))) << "light " << i;
+  }
 }

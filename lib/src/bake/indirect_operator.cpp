@@ -148,13 +148,15 @@ const std::vector<float>& IndirectOperator::gather_cache(std::vector<float>& b0,
 }
 
 void IndirectOperator::add_range(const std::vector<float>& gathered, size_t begin, size_t end,
-                                 float* rgb) const {
+                                 float* rgb, int lanes) const {
+  const size_t L = size_t(std::max(0, lanes));
   for (size_t p = begin; p < end; ++p) {
     float acc[3];
     row_rgb(interp.idx.data(), interp.w.data(), interp.start[p], interp.start[p + 1],
             gathered.data(), gathered.size(), acc);
-    float* o = rgb + 3 * (p - begin);
-    for (int c = 0; c < 3; ++c) o[c] += pixel_rho[p][c] * acc[c];
+    const size_t i = p - begin;
+    for (size_t c = 0; c < 3; ++c)
+      rgb[L ? (i / L * 3 + c) * L + i % L : 3 * i + c] += pixel_rho[p][c] * acc[c];
   }
 }
 

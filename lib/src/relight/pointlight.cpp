@@ -23,6 +23,7 @@
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
 #include "panorelight/core/parallel.hpp"
+#include "panorelight/relight/cube_face.hpp"
 
 namespace pano {
 
@@ -68,22 +69,6 @@ CsrOperator read_csr(const Blob& b, const std::string& name) {
   o.idx = b.u32(name + ".idx");
   o.w = b.f32(name + ".w", o.idx.size());
   return o;
-}
-
-// Cube face of direction d (major axis, ties x, y, z) and its coordinates over the major one.
-inline int face_of(const glm::vec3& d) {
-  const float ax = std::fabs(d.x), ay = std::fabs(d.y), az = std::fabs(d.z);
-  const int a = ax >= ay && ax >= az ? 0 : (ay >= az ? 1 : 2);
-  return 2 * a + (d[a] < 0.0f ? 1 : 0);
-}
-inline bool face_uv(const glm::vec3& d, int f, float& u, float& v) {
-  const int a = f / 2;
-  const float m = (f & 1) ? -d[a] : d[a];
-  if (!(m > 1e-6f * (std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z)))) return false;
-  const int a1 = a == 0 ? 1 : 0, a2 = a == 2 ? 1 : 2;
-  u = d[a1] / m;
-  v = d[a2] / m;
-  return true;
 }
 
 }  // namespace
@@ -309,14 +294,7 @@ struct PointLightRelighter::Cube {
     const int j = std::clamp(int(std::floor((glm::dot(ay, x) - v0) * inv)), 0, R - 1);
     return size_t(j) * size_t(R) + size_t(i);
   }
-  size_t texel(const glm::vec3& d) const {
-    const int f = face_of(d);
-    float u = 0, v = 0;
-    face_uv(d, f, u, v);
-    const int i = std::clamp(int(std::floor((u + 1.0f) * 0.5f * float(R))), 0, R - 1);
-    const int j = std::clamp(int(std::floor((v + 1.0f) * 0.5f * float(R))), 0, R - 1);
-    return (size_t(f) * size_t(R) + size_t(j)) * size_t(R) + size_t(i);
-  }
+  size_t texel(const glm::vec3& d) const { return cube_texel(d, R); }
 };
 
 namespace {
@@ -335,11 +313,6 @@ struct Proj {
   float d;  // cube: the squared distance |P − S|²; orthographic map: the distance top − L·P
   uint8_t f;
 };
-
-// A face coordinate's texel index in a face of size R.
-inline uint16_t face_texel(float w, int R) {
-  return uint16_t(std::clamp(int(std::floor((w + 1.0f) * 0.5f * float(R))), 0, R - 1));
-}
 
 // The cube's texel rows are split into kBands bands per face, the tasks of build_cube's step 2;
 // band k holds rows [band_start(k), band_start(k + 1)).
@@ -388,6 +361,16 @@ void footprint(int R, const glm::vec3* cs, int nc, float dmin, uint32_t id, Out&
     auto tx = [R](float w) { return face_texel(w, R); };
     out.push_back({dmin, id, uint16_t(f), tx(u0), tx(u1), tx(v0), tx(v1)});
   }
+}
+
+// glm::dot of vec3 lanes in its order, (x·x' + y·y') + z·z' (contracted into FMAs as the scalar
+// code is: shading_x8.hpp), and a > b per lane.
+inline __m256 dot_x8(const __m256 a[3], const __m256 b[3]) {
+  return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(a[0], b[0]), _mm256_mul_ps(a[1], b[1])),
+                       _mm256_mul_ps(a[2], b[2]));
+}
+inline __m256 gt_x8(__m256 a, __m256 b) {
+  return _mm256_cmp_ps(a, b, _CMP_GT_OQ);
 }
 
 // The light's scale at a receiver, to_light = S − x (float; the plain inverse-square point
@@ -865,12 +848,37 @@ inline bool pixel_lit(const PointLightMaps& m, const PointLightRelighter::Cube& 
 
 }  // namespace
 
+// The cache light samples a frame tests (IndirectOperator::plan's b0_samples, or all), in that
+// order as lanes: index, point, shading and geometric normal, each coordinate its own array.
+struct PointLightRelighter::Samples {
+  std::vector<uint32_t> index;
+  std::array<std::vector<float>, 3> org, n, ng;
+  size_t size() const { return index.size(); }
+  uint64_t bytes() const { return size() * (sizeof(uint32_t) + 9 * sizeof(float)); }
+};
+
 PointLightRelighter::PointLightRelighter(PointLightMaps maps, ShadowOptions opt)
     : m_(std::move(maps)), opt_(opt) {
   auto o = std::make_shared<Occluders>();
   build_quads(m_, opt_.continuity, *o);
   hidden_r_ = o->hidden.empty() ? 0.0f : float(kHiddenRadius * m_.indirect->cell);
   occ_ = std::move(o);
+  if (const auto& g = m_.indirect) {
+    auto sm = std::make_shared<Samples>();
+    const size_t n = g->planned ? g->b0_samples.size() : g->ls_org.size();
+    sm->index.resize(n);
+    for (int k = 0; k < 3; ++k) sm->org[k].resize(n), sm->n[k].resize(n), sm->ng[k].resize(n);
+    for (size_t j = 0; j < n; ++j) {
+      const uint32_t i = g->planned ? g->b0_samples[j] : uint32_t(j);
+      sm->index[j] = i;
+      for (int k = 0; k < 3; ++k) {
+        sm->org[size_t(k)][j] = g->ls_org[i][k];
+        sm->n[size_t(k)][j] = g->ls_n[i][k];
+        sm->ng[size_t(k)][j] = g->ls_ng[i][k];
+      }
+    }
+    samples_ = std::move(sm);
+  }
 }
 
 void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightTimes* times) const {
@@ -884,6 +892,8 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
   const PointScale scale(light);
   const glm::vec3 ld = directional ? glm::vec3(glm::normalize(light.direction)) : glm::vec3(0);
   const float ld_scale = float(light.intensity);
+  // The 8-wide passes (ShadowOptions::simd) for the plain point light.
+  const bool simd = opt_.simd && !directional && scale.plain;
   thread_local FrameScratch scratch;
   if (directional)
     build_ortho(m_, *occ_, opt_.ortho,
@@ -907,12 +917,45 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
     // Only the samples whose value reaches a pixel (IndirectOperator::plan): the others stay 0.
     const bool listed = g->planned;
     const size_t n = listed ? g->b0_samples.size() : L;
+    const bool lanes = simd && samples_ && samples_->size() == n;
     parallel_blocks(n, kBlock, [&](size_t b, size_t e) {
       // The samples facing the light, their value unshadowed and their texel (prefetched: the
       // lookups are random reads into the cube), then the shadow tests (point_lit).
       uint32_t tex[kBlock], at[kBlock];
       float unshadowed[kBlock];
-      for (size_t j = b; j < e; ++j) {
+      size_t j = b;
+      if (lanes) {  // 8 at a time: the loop below's operations, in its order
+        const __m256 zero = _mm256_setzero_ps(), inten = _mm256_set1_ps(scale.intensity);
+        const __m256 sv[3] = {_mm256_set1_ps(s.x), _mm256_set1_ps(s.y), _mm256_set1_ps(s.z)};
+        const Samples& sm = *samples_;
+        for (; j + 8 <= e; j += 8) {
+          __m256 to[3], d[3], nn[3], ng[3], l[3];
+          for (size_t k = 0; k < 3; ++k) {
+            const __m256 o = _mm256_loadu_ps(&sm.org[k][j]);
+            nn[k] = _mm256_loadu_ps(&sm.n[k][j]);
+            ng[k] = _mm256_loadu_ps(&sm.ng[k][j]);
+            to[k] = _mm256_sub_ps(sv[k], o);
+            d[k] = _mm256_sub_ps(o, sv[k]);  // Cube::locate's x − s
+          }
+          const __m256 dist = _mm256_sqrt_ps(dot_x8(to, to));
+          for (size_t k = 0; k < 3; ++k) l[k] = _mm256_div_ps(to[k], dist);
+          const __m256 sc = _mm256_div_ps(inten, _mm256_mul_ps(dist, dist));
+          const __m256 nl = dot_x8(nn, l);
+          const __m256 ok =
+              _mm256_and_ps(_mm256_and_ps(gt_x8(dist, zero), gt_x8(nl, zero)),
+                            _mm256_and_ps(gt_x8(dot_x8(ng, l), zero), gt_x8(sc, zero)));
+          const __m256i none = _mm256_set1_epi32(int32_t(kNoQuad));
+          _mm256_storeu_si256(reinterpret_cast<__m256i*>(&at[j - b]),
+                              _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&sm.index[j])));
+          _mm256_storeu_si256(
+              reinterpret_cast<__m256i*>(&tex[j - b]),
+              _mm256_blendv_epi8(none, cube_texel_x8(d, c.R), _mm256_castps_si256(ok)));
+          _mm256_storeu_ps(&unshadowed[j - b], _mm256_mul_ps(sc, nl));
+          for (unsigned bits = unsigned(_mm256_movemask_ps(ok)); bits; bits &= bits - 1)
+            __builtin_prefetch(&c.texels[tex[j - b + size_t(__builtin_ctz(bits))]]);
+        }
+      }
+      for (; j < e; ++j) {
         const size_t i = listed ? g->b0_samples[j] : j;
         at[j - b] = uint32_t(i);
         tex[j - b] = kNoQuad;
@@ -932,13 +975,13 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
         __builtin_prefetch(&c.texels[tex[j - b]]);
       }
       // The nearest occluders' points are random reads too: fetched a pass ahead of the tests.
-      for (size_t j = b; j < e; ++j)
-        if (tex[j - b] != kNoQuad) prefetch_occluder(m_, c.texels[tex[j - b]].id);
-      for (size_t j = b; j < e; ++j) {
-        const size_t i = at[j - b];
-        val[i] = tex[j - b] != kNoQuad && entry_leaves_lit(m_, c, tex[j - b], g->ls_org[i],
-                                                           g->ls_ng[i], c.dist(g->ls_org[i]), bias)
-                     ? unshadowed[j - b]
+      for (size_t k = 0; k < e - b; ++k)
+        if (tex[k] != kNoQuad) prefetch_occluder(m_, c.texels[tex[k]].id);
+      for (size_t k = 0; k < e - b; ++k) {
+        const size_t i = at[k];
+        val[i] = tex[k] != kNoQuad && entry_leaves_lit(m_, c, tex[k], g->ls_org[i], g->ls_ng[i],
+                                                       c.dist(g->ls_org[i]), bias)
+                     ? unshadowed[k]
                      : 0.0f;
       }
     });
@@ -955,11 +998,51 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
     glm::vec3 lit_l[kTask * kLanes];
     float lit_sc[kTask * kLanes];
     size_t nlit = 0;
-    for (size_t p = q0; p < q1; ++p) {
+    auto prefetch = [&](size_t p) {
       // The shadow lookups are random reads into the cube, then into the occluder's point:
       // the texel fetched 64 pixels ahead, its occluder's point 32 ahead.
       if (p + 64 < P) __builtin_prefetch(&c.texels[c.pixel_texel[p + 64]]);
       if (p + 32 < P) prefetch_occluder(m_, c.texels[c.pixel_texel[p + 32]].id);
+    };
+    size_t p0 = q0;
+    if (simd) {  // 8 at a time: the loop below's operations, in its order
+      const __m256 zero = _mm256_setzero_ps(), tiny = _mm256_set1_ps(1e-6f);
+      const __m256 inten = _mm256_set1_ps(scale.intensity);
+      const __m256 sv[3] = {_mm256_set1_ps(s.x), _mm256_set1_ps(s.y), _mm256_set1_ps(s.z)};
+      alignas(32) float lv[3][8], scv[8];
+      for (; p0 + 8 <= q1; p0 += 8) {
+        for (size_t i = 0; i < 8; ++i) prefetch(p0 + i);
+        uint64_t hits;
+        std::memcpy(&hits, &m_.hit[p0], 8);
+        if (!hits) continue;
+        __m256 o[3], nn[3], ng[3], to[3], l[3];
+        load_vec3x8(&m_.origin[p0], o);
+        load_vec3x8(&m_.n[p0], nn);
+        load_vec3x8(&m_.ng[p0], ng);
+        for (size_t k = 0; k < 3; ++k) to[k] = _mm256_sub_ps(sv[k], o[k]);
+        const __m256 dist = _mm256_sqrt_ps(dot_x8(to, to));
+        for (size_t k = 0; k < 3; ++k) l[k] = _mm256_div_ps(to[k], dist);
+        const __m256 sc = _mm256_div_ps(inten, _mm256_mul_ps(dist, dist));
+        const __m256 hit = _mm256_castsi256_ps(_mm256_cmpgt_epi32(
+            _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(int64_t(hits))), _mm256_setzero_si256()));
+        const __m256 ok =
+            _mm256_and_ps(_mm256_and_ps(hit, _mm256_and_ps(gt_x8(dist, tiny), gt_x8(sc, zero))),
+                          _mm256_and_ps(gt_x8(dot_x8(nn, l), zero), gt_x8(dot_x8(ng, l), zero)));
+        unsigned bits = unsigned(_mm256_movemask_ps(ok));
+        if (!bits) continue;
+        for (size_t k = 0; k < 3; ++k) _mm256_store_ps(lv[k], l[k]);
+        _mm256_store_ps(scv, sc);
+        for (; bits; bits &= bits - 1) {
+          const int i = __builtin_ctz(bits);
+          const size_t p = p0 + size_t(i);
+          if (!pixel_lit(m_, c, p)) continue;
+          lit[nlit] = uint32_t(p), lit_l[nlit] = glm::vec3(lv[0][i], lv[1][i], lv[2][i]);
+          lit_sc[nlit++] = scv[i];
+        }
+      }
+    }
+    for (size_t p = p0; p < q1; ++p) {
+      prefetch(p);
       if (!m_.hit[p]) continue;
       glm::vec3 l = ld;
       float sc = ld_scale;
@@ -975,9 +1058,16 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
       if (!pixel_lit(m_, c, p)) continue;
       lit[nlit] = uint32_t(p), lit_l[nlit] = l, lit_sc[nlit++] = sc;
     }
-    // 2. Their direct light, 8 at a time (brdf_cos_x8: brdf_cos bit for bit) · colour · scale.
-    float rgb[3 * kTask * kLanes];
-    std::fill(rgb, rgb + 3 * (q1 - q0), 0.0f);
+    // 2. Their direct light, 8 at a time (brdf_cos_x8: brdf_cos bit for bit) · colour · scale,
+    //    into the task's share of the accumulator, in its layout (blocks of kLanes pixels, by
+    //    channel).
+    alignas(32) float rgb[3 * kTask * kLanes];
+    const size_t nv = 3 * (e - b) * kLanes;
+    std::fill(rgb, rgb + nv, 0.0f);
+    auto at = [q0](size_t p, size_t ch) {
+      const size_t i = p - q0;
+      return (i / kLanes * 3 + ch) * kLanes + i % kLanes;
+    };
     BrdfLanes in;
     float out[3][8];
     for (size_t k0 = 0; k0 < nlit; k0 += 8) {
@@ -987,18 +1077,15 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
         in.set(i, m_.brdf[lit[k]], m_.n[lit[k]], m_.v[lit[k]], lit_l[k]);
       }
       brdf_cos_x8(in, out);
-      for (int i = 0; i < n; ++i) {
-        float* o = rgb + 3 * (lit[k0 + size_t(i)] - q0);
-        for (int ch = 0; ch < 3; ++ch) o[ch] = out[ch][i] * col[ch] * lit_sc[k0 + size_t(i)];
-      }
+      for (int i = 0; i < n; ++i)
+        for (size_t ch = 0; ch < 3; ++ch)
+          rgb[at(lit[k0 + size_t(i)], ch)] = out[ch][i] * col[ch] * lit_sc[k0 + size_t(i)];
     }
-    // 3. The indirect light, then into the accumulator's blocks.
-    if (g) g->add_range(*gathered, q0, q1, rgb);
-    for (size_t p = q0; p < q1; ++p) {
-      const size_t blk = p / kLanes, lane = p % kLanes;
-      for (int ch = 0; ch < 3; ++ch)
-        acc.v[(blk * 3 + size_t(ch)) * kLanes + lane] += rgb[3 * (p - q0) + size_t(ch)];
-    }
+    // 3. The indirect light, then into the accumulator (the padding lanes of its last block
+    //    add 0).
+    if (g) g->add_range(*gathered, q0, q1, rgb, kLanes);
+    float* dst = &acc.v[b * 3 * kLanes];
+    for (size_t i = 0; i < nv; ++i) dst[i] += rgb[i];
   });
   if (times) {
     auto sec = [](clock::duration d) { return std::chrono::duration<double>(d).count(); };
@@ -1012,6 +1099,7 @@ uint64_t PointLightRelighter::memory_bytes() const {
   const uint64_t P = m_.count();
   uint64_t b = P * (1 + 5 * sizeof(glm::vec3) + sizeof(BrdfParams));
   if (m_.indirect) b += m_.indirect->bytes();
+  if (samples_) b += samples_->bytes();
   return b + uint64_t(6) * uint64_t(opt_.face) * uint64_t(opt_.face) * 8;
 }
 

@@ -72,8 +72,11 @@ struct IndirectOperator {
   std::vector<float> gather_cache(std::vector<float> b0) const;
   // The same into w.gathered (b0 is overwritten: scratch).
   const std::vector<float>& gather_cache(std::vector<float>& b0, Work& w) const;
-  // Adds ρ_d(p)·Σ_s W(p, s)·gathered(s) to rgb for pixels [begin, end) (rgb[0] = pixel begin).
-  void add_range(const std::vector<float>& gathered, size_t begin, size_t end, float* rgb) const;
+  // Adds ρ_d(p)·Σ_s W(p, s)·gathered(s) to rgb for pixels [begin, end) (rgb[0] = pixel begin):
+  // interleaved, rgb[3i + c] for pixel begin + i; or with lanes L > 0 in blocks of L pixels by
+  // channel, rgb[(i / L · 3 + c) · L + i mod L] (RelightAccum's layout; begin a multiple of L).
+  void add_range(const std::vector<float>& gathered, size_t begin, size_t end, float* rgb,
+                 int lanes = 0) const;
   // Bytes of every array.
   uint64_t bytes() const;
   // Checks every size and index against the others; returns "" or what is wrong.

@@ -1,9 +1,12 @@
 // panorelight — brdf_cos (shading.hpp) for 8 points at once in AVX2, bit for bit: the same
-// single-precision operations in the same order, unfused (GCC 12 compiles brdf_cos without
-// contracting its products into fused multiply-adds; a compiler that did would fail the test
-// below, and shift the relight by an ulp, not more), every branch of the scalar code computed
-// on all lanes and selected per lane. The near-field relighter's pixel pass (pointlight.cpp)
-// shades its lit pixels with it; tests/test_shading.cpp holds it to brdf_cos bit for bit.
+// single-precision operations in the same order, every branch of the scalar code computed on
+// all lanes and selected per lane. Written as separate products and sums; GCC (its default
+// -ffp-contract=fast for C++: the library is not built with -ffp-contract=off) contracts a
+// product feeding a sum into one fused multiply-add in both alike, intrinsics included (objdump
+// of GCC 12's code: 24 FMAs in brdf_cos, 29 in brdf_cos_x8, the same results). A compiler that
+// contracted the two differently would fail the test and shift the relight by an ulp, not more. The
+// near-field relighter's pixel pass (pointlight.cpp) shades its lit pixels with it;
+// tests/test_shading.cpp holds it to brdf_cos bit for bit.
 #pragma once
 #include <immintrin.h>
 

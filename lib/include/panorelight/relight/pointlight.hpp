@@ -111,6 +111,11 @@ struct ShadowOptions {
   // 24.2, 0.7 23.7.
   int ortho = 1024;
   double ortho_hidden = 0.45;
+  // A plain point light's (inverse square, no range, no cone) pixels and cache samples: their
+  // distance, direction, falloff and facing tests 8 at a time in AVX2 (cube_face.hpp), the
+  // scalar code's operations in the same order. false: one at a time, the reference the tests
+  // hold the 8-wide passes to, bit for bit.
+  bool simd = true;
 };
 
 // Where a relight's time went (seconds), for pano-bench.
@@ -160,12 +165,14 @@ class PointLightRelighter {
   // Hidden samples' box half-size (metres; 0: none).
   float hidden_radius() const { return hidden_r_; }
 
-  struct Cube;  // the shadow cube map of one light (pointlight.cpp)
+  struct Cube;     // the shadow cube map of one light (pointlight.cpp)
+  struct Samples;  // the listed cache light samples as lanes (pointlight.cpp)
 
  private:
   PointLightMaps m_;
   ShadowOptions opt_;
   std::shared_ptr<const Occluders> occ_;
+  std::shared_ptr<const Samples> samples_;
   float hidden_r_ = 0;  // hidden samples' box half-size (0: none)
 };
 
