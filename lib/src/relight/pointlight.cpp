@@ -635,9 +635,9 @@ struct FrameScratch {
   }
 };
 
-// Draws the shadow cube of the light at s into w.cube.
+// Draws the shadow cube of the light at s into w.cube (simd: step 0's pixels 8 at a time).
 void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o, int face, float r,
-                const glm::vec3& s, FrameScratch& w) {
+                const glm::vec3& s, bool simd, FrameScratch& w) {
   PointLightRelighter::Cube& c = w.cube;
   c.R = std::max(8, face);
   c.faces = 6;
@@ -652,7 +652,35 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
   proj.resize(P + o.extra.size());  // every entry written below (in parallel)
   c.pixel_texel.resize(P);
   parallel_blocks(P + o.extra.size(), 8192, [&](size_t b, size_t en) {
-    for (size_t p = b; p < en; ++p) {
+    size_t p0 = b;
+    if (simd) {  // the pixels 8 at a time: the loop below's operations, in its order
+      const __m256 sv[3] = {_mm256_set1_ps(s.x), _mm256_set1_ps(s.y), _mm256_set1_ps(s.z)};
+      alignas(32) float u[8], v[8], d2[8];
+      alignas(32) int32_t f[8], t[8];
+      for (; p0 + 8 <= std::min(en, P); p0 += 8) {
+        __m256 d[3];
+        load_vec3x8(&m.pos[p0], d);
+        for (size_t k = 0; k < 3; ++k) d[k] = _mm256_sub_ps(d[k], sv[k]);
+        const CubeFaceX8 cf = cube_face_x8(d);
+        _mm256_store_ps(d2, dot_x8(d, d));
+        _mm256_store_ps(u, cf.u);
+        _mm256_store_ps(v, cf.v);
+        _mm256_store_si256(
+            reinterpret_cast<__m256i*>(f),
+            _mm256_blendv_epi8(_mm256_set1_epi32(6), cf.f, _mm256_castps_si256(cf.ok)));
+        _mm256_store_si256(reinterpret_cast<__m256i*>(t), cube_texel_x8(cf, R));
+        for (size_t i = 0; i < 8; ++i) {
+          const size_t p = p0 + i;
+          if (!m.hit[p]) {
+            proj[p] = Proj{0, 0, 0, 6};
+            continue;
+          }
+          proj[p] = Proj{u[i], v[i], d2[i], uint8_t(f[i])};
+          c.pixel_texel[p] = uint32_t(t[i]);
+        }
+      }
+    }
+    for (size_t p = p0; p < en; ++p) {
       Proj& q = proj[p];
       q = Proj{0, 0, 0, 6};
       if (p < P && !m.hit[p]) continue;
@@ -899,7 +927,7 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
     build_ortho(m_, *occ_, opt_.ortho,
                 hidden_r_ > 0 ? float(opt_.ortho_hidden * m_.indirect->cell) : 0.0f, ld, scratch);
   else
-    build_cube(m_, *occ_, opt_.face, hidden_r_, glm::vec3(S), scratch);
+    build_cube(m_, *occ_, opt_.face, hidden_r_, glm::vec3(S), opt_.simd, scratch);
   const Cube& c = scratch.cube;
   auto t1 = clock::now();
   const glm::vec3 col(light.color);

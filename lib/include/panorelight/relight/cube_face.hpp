@@ -65,9 +65,13 @@ inline void load_vec3x8(const glm::vec3* p, __m256 out[3]) {
   out[2] = _mm256_shuffle_ps(yz, m25, _MM_SHUFFLE(3, 0, 3, 1));
 }
 
-// cube_texel of 8 directions (x, y, z lanes), as 8 32-bit indices (a cube of fewer than 2^31
-// texels).
-inline __m256i cube_texel_x8(const __m256 d[3], int R) {
+// face_of and face_uv of 8 directions (x, y, z lanes): the face, the coordinates (0, 0 where
+// face_uv fails) and whether face_uv succeeded (a lane of set bits).
+struct CubeFaceX8 {
+  __m256i f;
+  __m256 u, v, ok;
+};
+inline CubeFaceX8 cube_face_x8(const __m256 d[3]) {
   const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7FFFFFFF));
   const __m256 zero = _mm256_setzero_ps();
   auto ge = [](__m256 a, __m256 b) { return _mm256_cmp_ps(a, b, _CMP_GE_OQ); };
@@ -81,28 +85,39 @@ inline __m256i cube_texel_x8(const __m256 d[3], int R) {
       _mm256_andnot_ps(_mm256_or_ps(is_x, is_y), _mm256_cmp_ps(zero, zero, _CMP_EQ_OQ));
   const __m256 major = sel(is_x, d[0], sel(is_y, d[1], d[2]));
   const __m256 neg = _mm256_cmp_ps(major, zero, _CMP_LT_OQ);
-  // face_uv: m = ±d[a] (−d[a] on the negative face), the other two axes over it.
-  const __m256 m = sel(neg, _mm256_sub_ps(zero, major), major);
-  const __m256 ok = _mm256_cmp_ps(
-      m, _mm256_mul_ps(_mm256_set1_ps(1e-6f), _mm256_add_ps(_mm256_add_ps(ax, ay), az)),
-      _CMP_GT_OQ);
-  const __m256 u = _mm256_and_ps(ok, _mm256_div_ps(sel(is_x, d[1], d[0]), m));
-  const __m256 v = _mm256_and_ps(ok, _mm256_div_ps(sel(is_z, d[1], d[2]), m));
-  // face_texel.
-  const __m256 one = _mm256_set1_ps(1.0f), half = _mm256_set1_ps(0.5f),
-               rf = _mm256_set1_ps(float(R));
-  auto texel = [&](__m256 w) {
-    const __m256 t = _mm256_floor_ps(_mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(w, one), half), rf));
-    return _mm256_min_epi32(_mm256_max_epi32(_mm256_cvttps_epi32(t), _mm256_setzero_si256()),
-                            _mm256_set1_epi32(R - 1));
-  };
   const __m256i axis2 =
       _mm256_or_si256(_mm256_and_si256(_mm256_castps_si256(is_y), _mm256_set1_epi32(2)),
                       _mm256_and_si256(_mm256_castps_si256(is_z), _mm256_set1_epi32(4)));
-  const __m256i f = _mm256_sub_epi32(axis2, _mm256_castps_si256(neg));  // 2a + 1 where negative
+  // face_uv: m = ±d[a] (−d[a] on the negative face), the other two axes over it.
+  const __m256 m = sel(neg, _mm256_sub_ps(zero, major), major);
+  CubeFaceX8 r;
+  r.f = _mm256_sub_epi32(axis2, _mm256_castps_si256(neg));  // 2a + 1 where negative
+  r.ok = _mm256_cmp_ps(
+      m, _mm256_mul_ps(_mm256_set1_ps(1e-6f), _mm256_add_ps(_mm256_add_ps(ax, ay), az)),
+      _CMP_GT_OQ);
+  r.u = _mm256_and_ps(r.ok, _mm256_div_ps(sel(is_x, d[1], d[0]), m));
+  r.v = _mm256_and_ps(r.ok, _mm256_div_ps(sel(is_z, d[1], d[2]), m));
+  return r;
+}
+
+// face_texel of 8 coordinates.
+inline __m256i face_texel_x8(__m256 w, int R) {
+  const __m256 t = _mm256_floor_ps(
+      _mm256_mul_ps(_mm256_mul_ps(_mm256_add_ps(w, _mm256_set1_ps(1.0f)), _mm256_set1_ps(0.5f)),
+                    _mm256_set1_ps(float(R))));
+  return _mm256_min_epi32(_mm256_max_epi32(_mm256_cvttps_epi32(t), _mm256_setzero_si256()),
+                          _mm256_set1_epi32(R - 1));
+}
+
+// cube_texel's index of a face and coordinates, 8 at a time (a cube of fewer than 2^31 texels).
+inline __m256i cube_texel_x8(const CubeFaceX8& c, int R) {
   const __m256i r = _mm256_set1_epi32(R);
   return _mm256_add_epi32(
-      _mm256_mullo_epi32(_mm256_add_epi32(_mm256_mullo_epi32(f, r), texel(v)), r), texel(u));
+      _mm256_mullo_epi32(_mm256_add_epi32(_mm256_mullo_epi32(c.f, r), face_texel_x8(c.v, R)), r),
+      face_texel_x8(c.u, R));
+}
+inline __m256i cube_texel_x8(const __m256 d[3], int R) {
+  return cube_texel_x8(cube_face_x8(d), R);
 }
 
 }  // namespace pano

@@ -111,10 +111,10 @@ struct ShadowOptions {
   // 24.2, 0.7 23.7.
   int ortho = 1024;
   double ortho_hidden = 0.45;
-  // A plain point light's (inverse square, no range, no cone) pixels and cache samples: their
-  // distance, direction, falloff and facing tests 8 at a time in AVX2 (cube_face.hpp), the
-  // scalar code's operations in the same order. false: one at a time, the reference the tests
-  // hold the 8-wide passes to, bit for bit.
+  // 8 at a time in AVX2 (cube_face.hpp), the scalar code's operations in the same order: a
+  // point light's pixels projected into its cube, and a plain point light's (inverse square,
+  // no range, no cone) pixels' and cache samples' distance, direction, falloff, facing and
+  // texel. false: one at a time, the reference the tests hold the 8-wide passes to, bit for bit.
   bool simd = true;
 };
 
