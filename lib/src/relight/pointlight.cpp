@@ -706,30 +706,31 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
       if (k < nq) {
         const size_t f0 = o.first[k];
         const int nc = int(o.corners(k));
-        // Every corner a pixel's point on one face: the box from their projections (the same
-        // values footprint() computes).
+        // Every corner a pixel's point on one face (their faces' AND and OR agree, not 6): the
+        // box from their projections (the same values footprint() computes), found in one
+        // branch-free pass over the corners.
         const uint32_t* cp = &o.corner_px[f0];
-        bool one_face = proj[cp[0]].f < 6;
-        for (int i = 1; i < nc && one_face; ++i) one_face = proj[cp[i]].f == proj[cp[0]].f;
-        if (one_face) {
-          const Proj& a = proj[cp[0]];
-          float u0 = a.u, u1 = a.u, v0 = a.v, v1 = a.v, d2 = a.d;
-          for (int i = 1; i < nc; ++i) {
-            const Proj& q = proj[cp[i]];
-            u0 = std::min(u0, q.u), u1 = std::max(u1, q.u), v0 = std::min(v0, q.v);
-            v1 = std::max(v1, q.v), d2 = std::min(d2, q.d);
-          }
+        const Proj& a = proj[cp[0]];
+        float u0 = a.u, u1 = a.u, v0 = a.v, v1 = a.v, d2 = a.d;
+        unsigned f_and = a.f, f_or = a.f;
+        for (int i = 1; i < nc; ++i) {
+          const Proj& q = proj[cp[i]];
+          u0 = std::min(u0, q.u), u1 = std::max(u1, q.u), v0 = std::min(v0, q.v);
+          v1 = std::max(v1, q.v), d2 = std::min(d2, q.d);
+          f_and &= q.f, f_or |= q.f;
+        }
+        if (f_and == f_or && a.f < 6) {
           out.push_back({std::sqrt(d2), o.pixel[k], uint16_t(a.f), face_texel(u0, R),
                          face_texel(u1, R), face_texel(v0, R), face_texel(v1, R)});
           continue;
         }
         glm::vec3 cs[kMaxPatch * kMaxPatch];
-        float d2 = kInf;
+        float e2 = kInf;
         for (int i = 0; i < nc; ++i) {
           cs[i] = o.corner[f0 + size_t(i)] - s;
-          d2 = std::min(d2, glm::dot(cs[i], cs[i]));
+          e2 = std::min(e2, glm::dot(cs[i], cs[i]));
         }
-        footprint(R, cs, nc, std::sqrt(d2), o.pixel[k], out);
+        footprint(R, cs, nc, std::sqrt(e2), o.pixel[k], out);
       } else {
         const glm::vec3 d = o.hidden[k - nq] - s;
         const float dist = glm::length(d);
