@@ -7,6 +7,10 @@
 #include <string>
 #include <vector>
 
+namespace pano {
+struct CpcaModel;
+}
+
 namespace pano::bench {
 
 struct Figure {
@@ -37,6 +41,10 @@ double fma_peak_flops();
 
 // Wall seconds of a shell command (std::system); a non-zero exit throws Error IO.
 double wall_of(const std::string& cmd);
+
+// A cpca model of random values on latlong:16x32 (the relight benchmarks' workload;
+// bench_relight_cpca.cpp).
+CpcaModel random_cpca(int w, int h, int clusters, int terms);
 
 // Wall time of fn in seconds (best of `reps`).
 double time_best(int reps, const std::function<void()>& fn);

@@ -16,7 +16,6 @@
 #include "panorelight/relight/model.hpp"
 
 namespace pano::bench {
-namespace {
 
 CpcaModel random_cpca(int w, int h, int clusters, int terms) {
   CpcaModel m;
@@ -38,6 +37,8 @@ CpcaModel random_cpca(int w, int h, int clusters, int terms) {
   m.source = "fit";
   return m;
 }
+
+namespace {
 
 const bool reg = add("relight.cpca", [](const Context& c) {
   const int W = 1024, H = 256, C = 768, t = 2;

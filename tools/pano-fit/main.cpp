@@ -1,5 +1,6 @@
 // pano-fit: fits a basis to a tile store (OUT/tiles -> OUT/fit): SH (shfit.hpp) or clustered
-// PCA (cpca.hpp). pano-shfit is the SH-only name of the same fit.
+// PCA (cpca.hpp), or to a bake folder: cpca streamed, vis (direct_vis.hpp). pano-shfit is the
+// SH-only name of the same fit.
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -9,6 +10,7 @@
 #include "panorelight/core/memlimit.hpp"
 #include "panorelight/core/progress.hpp"
 #include "panorelight/fit/cpca.hpp"
+#include "panorelight/fit/direct_vis.hpp"
 #include "panorelight/fit/shfit.hpp"
 #include "panorelight/math/sh.hpp"
 
@@ -25,6 +27,9 @@ struct Options {
   std::string window = "none";
   std::string max_memory = "none";
   pano::CpcaOptions cpca;
+  bool cpca_counts_given = false;  // --clusters or --terms on the command line
+  std::string indirect_grid = pano::VisOptions().indirect_grid;
+  std::string vis_grid;
 };
 
 std::string num(const std::optional<double>& v) {
@@ -73,17 +78,43 @@ void fit_cpca(const pano::Cli& cli, const Options& o) {
     cli.info(fmt::format("stream: cluster grid {:.2f} s, dense pass {:.2f} s (rendering {:.2f} s)",
                          f.seconds_cluster, f.seconds_dense, f.seconds_dense_render));
 }
+void fit_vis(const pano::Cli& cli, const Options& o) {
+  if (!is_bake(o.tiles))
+    pano::throw_input(o.tiles,
+                      "not a bake folder: --basis vis replays the bake (give pano-bake's output "
+                      "folder, with or without tiles)");
+  pano::VisOptions vo;
+  vo.indirect_grid = o.indirect_grid;
+  vo.vis_grid = o.vis_grid;
+  pano::CpcaOptions co = o.cpca;
+  if (!o.cpca_counts_given) co.clusters = vo.indirect.clusters, co.terms = vo.indirect.terms;
+  co.max_memory = pano::parse_max_memory(o.max_memory);
+  vo.indirect = co;
+  pano::Progress bar("fit", 0, cli.progress() && pano::Progress::stderr_is_tty());
+  const pano::FitInfo f = pano::fit_vis(o.tiles, o.out, vo, cli.tool(), &bar);
+  if (f.clusters == 0)
+    cli.info(
+        fmt::format("vis: direct visibility on {}, no indirect light (the bake has no "
+                    "bounces), {:.2f} s",
+                    f.grid->spec, f.seconds));
+  else
+    cli.info(fmt::format(
+        "vis: direct visibility on {}, indirect cpca {} clusters x {} terms on "
+        "{}, {:.2f} s (indirect {:.2f} s)",
+        f.grid->spec, f.clusters, f.terms, f.vis_indirect_grid, f.seconds, f.seconds_cluster));
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   pano::Cli cli(PANO_FIT_TOOL,
-                "Fit a basis (SH or clustered PCA) to a tile store "
+                "Fit a basis (SH, clustered PCA or vis) to a tile store or a bake "
                 "(OUT/tiles -> OUT/fit)");
   Options o;
   cli.app
       .add_option("tiles", o.tiles,
                   "Tile store folder (pano-rebin's output), or, for --basis cpca, a bake folder "
-                  "without tiles (dense grids): the bake is replayed and streamed through the fit")
+                  "without tiles (dense grids): the bake is replayed and streamed through the "
+                  "fit; --basis vis always takes the bake folder")
       ->required();
   cli.app
       .add_option("-o,--output", o.out,
@@ -94,15 +125,25 @@ int main(int argc, char** argv) {
                                    "sh: k spherical-harmonic maps (the seed's); cpca: clustered "
                                    "PCA (per pixel a cluster, a colour and --terms "
                                    "coefficients; per cluster --terms+1 functions over light "
-                                   "directions)");
-  basis->check(CLI::IsMember({"sh", "cpca"}));
+                                   "directions); vis: the direct light from per-pixel "
+                                   "visibility of the grid lights and the BRDF, the bounces "
+                                   "as cpca (from a bake folder)");
+  basis->check(CLI::IsMember({"sh", "cpca", "vis"}));
   cli.app.add_option("-k", o.k, "sh: number of SH coefficients, a square (L+1)^2 from 1 to 64");
   cli.app.add_option("--method", o.method,
                      "sh: auto | quadrature | lsq | ridge:LAMBDA (auto: lsq, or ridge:0.01 on "
                      "ill-conditioned/hemisphere grids)");
   cli.app.add_option("--window", o.window, "sh: none | hanning | lanczos | sloan:LAMBDA");
-  cli.app.add_option("--clusters", o.cpca.clusters, "cpca: pixel clusters (1..65535)");
-  cli.app.add_option("--terms", o.cpca.terms, "cpca: coefficients per pixel (1..64)");
+  auto* clusters = cli.app.add_option("--clusters", o.cpca.clusters,
+                                      "cpca: pixel clusters (1..65535; vis: of the indirect "
+                                      "model, default 256)");
+  auto* terms = cli.app.add_option("--terms", o.cpca.terms,
+                                   "cpca: coefficients per pixel (1..64; vis: default 2)");
+  cli.app.add_option("--indirect-grid", o.indirect_grid,
+                     "vis: the grid the indirect (bounce) model is fitted on");
+  cli.app.add_option("--vis-grid", o.vis_grid,
+                     "vis: the grid whose visibility is traced (default: the bake's; denser "
+                     "grids give a finer direct light, at ~N/8 bytes a pixel before zstd)");
   cli.app.add_option("--reduce", o.cpca.reduce,
                      "cpca: dimensions of the global PCA the clustering works in");
   cli.app.add_option("--iterations", o.cpca.iterations, "cpca: reassignment rounds after k-means");
@@ -120,9 +161,13 @@ int main(int argc, char** argv) {
       "Refuse up front (exit 1, before any output) when the estimated peak memory exceeds this: "
       "none, or bytes with K/M/G suffixes (binary)");
   return cli.run(argc, argv, [&] {
+    Options oo = o;
+    oo.cpca_counts_given = clusters->count() > 0 || terms->count() > 0;
     if (o.basis == "sh")
-      fit_sh(cli, o);
+      fit_sh(cli, oo);
+    else if (o.basis == "vis")
+      fit_vis(cli, oo);
     else
-      fit_cpca(cli, o);
+      fit_cpca(cli, oo);
   });
 }

@@ -7,6 +7,7 @@
 #include "panorelight/core/error.hpp"
 #include "panorelight/fit/cpca.hpp"
 #include "panorelight/pack/pack.hpp"
+#include "panorelight/pack/vis_pack.hpp"
 #include "panorelight/relight/model.hpp"
 
 namespace {
@@ -39,6 +40,15 @@ int main(int argc, char** argv) {
                   "Off-grid directions of the relight error check")
       ->check(CLI::Range(1, 4096));
   return cli.run(argc, argv, [&] {
+    if (pano::model_basis(o.fit_dir) == "vis") {
+      if (sb_opt->count() > 0)
+        throw pano::Error(pano::Exit::Usage, "", "--scale-bias applies to SH maps only");
+      const pano::PackInfo p =
+          pano::pack_vis(o.fit_dir, o.out_dir, o.format, o.png_level, cli.tool());
+      cli.info(fmt::format("vis {} + cpca {} clusters x {} terms, {}: {} bytes on disk", p.grid,
+                           p.clusters, p.terms, p.format, p.size_on_disk));
+      return;
+    }
     if (pano::model_basis(o.fit_dir) == "cpca") {
       if (sb_opt->count() > 0)
         throw pano::Error(pano::Exit::Usage, "", "--scale-bias applies to SH maps only");

@@ -161,7 +161,8 @@ uint64_t Baker::render_range(const Light& light, size_t begin, size_t end, float
   uint64_t rays = 0;
   RayPacket16 pk;
   alignas(64) float lx[16], ly[16], lz[16], scale[16];
-  for (size_t p0 = begin; p0 < end; p0 += 16) {
+  if (part_ == RenderPart::Indirect) std::fill(rgb, rgb + 3 * (end - begin), 0.0f);
+  for (size_t p0 = begin; p0 < end && part_ != RenderPart::Indirect; p0 += 16) {
     int n = int(std::min<size_t>(16, end - p0));
     int active = make_packet(light, p0, n, pk, lx, ly, lz, scale);
     if (active > 0) {
@@ -182,7 +183,7 @@ uint64_t Baker::render_range(const Light& light, size_t begin, size_t end, float
       o[2] = c.z;
     }
   }
-  if (gi_) {
+  if (gi_ && part_ != RenderPart::Direct) {
     if (!gathered) throw std::logic_error("Baker::render_range: indirect light needs gather()");
     gi_->add_range(*gathered, begin, end, rgb);
   }
@@ -195,12 +196,24 @@ uint64_t Baker::render(const Light& light, float* rgb) const {
   std::vector<uint64_t> rays(blocks, 0);
   uint64_t total = 0;
   std::vector<float> gathered;
-  if (gi_) gathered = gi_->gather(light, &total);
+  const bool indirect = gi_ && part_ != RenderPart::Direct;
+  if (indirect) gathered = gi_->gather(light, &total);
   parallel_blocks(n, kBlock, [&](size_t b, size_t e) {
-    rays[b / kBlock] = render_range(light, b, e, rgb + 3 * b, gi_ ? &gathered : nullptr);
+    rays[b / kBlock] = render_range(light, b, e, rgb + 3 * b, indirect ? &gathered : nullptr);
   });
   for (uint64_t r : rays) total += r;
   return total;
+}
+
+void Baker::lit_range(const Light& light, size_t begin, size_t end, uint8_t* lit) const {
+  RayPacket16 pk;
+  alignas(64) float lx[16], ly[16], lz[16], scale[16];
+  for (size_t p0 = begin; p0 < end; p0 += 16) {
+    const int n = int(std::min<size_t>(16, end - p0));
+    if (make_packet(light, p0, n, pk, lx, ly, lz, scale) > 0) tracer_.occluded16(pk);
+    for (int k = 0; k < n; ++k)
+      lit[p0 - begin + size_t(k)] = pk.valid[k] && pk.tfar[k] != -kInf ? 1 : 0;
+  }
 }
 
 std::vector<RayPacket16> Baker::shadow_packets(const Light& light) const {

@@ -5,6 +5,7 @@
 #include <zstd.h>
 
 #include <bit>
+#include <cmath>
 #include <cstring>
 
 #include "panorelight/core/error.hpp"
@@ -67,11 +68,12 @@ void decode(const std::string& enc, const std::string& type, void* out) {
 }  // namespace
 
 void BlobWriter::add_raw(const std::string& name, const char* type, size_t count, const void* p,
-                         size_t bytes) {
-  pending_.push_back({name, type, count, std::string(static_cast<const char*>(p), bytes)});
+                         size_t bytes, int level) {
+  pending_.push_back(
+      {name, type, count, std::string(static_cast<const char*>(p), bytes), level ? level : kLevel});
 }
-void BlobWriter::add(const std::string& name, const std::vector<uint8_t>& a) {
-  add_raw(name, "u8", a.size(), a.data(), a.size());
+void BlobWriter::add(const std::string& name, const std::vector<uint8_t>& a, int level) {
+  add_raw(name, "u8", a.size(), a.data(), a.size(), level);
 }
 void BlobWriter::add(const std::string& name, const std::vector<uint32_t>& a) {
   add_raw(name, "u32", a.size(), a.data(), a.size() * 4);
@@ -91,7 +93,7 @@ uint64_t BlobWriter::write(const std::string& path, const std::string& magic,
     f.resize(ZSTD_compressBound(enc.size()));
     ZSTD_CCtx* z = ZSTD_createCCtx();
     if (!z) throw_io(path, "zstd: out of memory");
-    ZSTD_CCtx_setParameter(z, ZSTD_c_compressionLevel, kLevel);
+    ZSTD_CCtx_setParameter(z, ZSTD_c_compressionLevel, pending_[i].level);
     ZSTD_CCtx_setParameter(z, ZSTD_c_checksumFlag, 1);  // a corrupt frame fails to decode
     const size_t n = ZSTD_compress2(z, f.data(), f.size(), enc.data(), enc.size());
     ZSTD_freeCCtx(z);
@@ -211,6 +213,24 @@ std::vector<uint32_t> Blob::u32(const std::string& name, size_t count) const {
 }
 std::vector<float> Blob::f32(const std::string& name, size_t count) const {
   return decoded<float>(entry(name, "f32", count));
+}
+
+std::vector<float> flatten(const std::vector<glm::vec3>& a) {
+  std::vector<float> f(a.size() * 3);
+  for (size_t i = 0; i < a.size(); ++i)
+    f[i * 3] = a[i].x, f[i * 3 + 1] = a[i].y, f[i * 3 + 2] = a[i].z;
+  return f;
+}
+
+std::vector<glm::vec3> read_vec3s(const Blob& b, const std::string& name, size_t count) {
+  std::vector<float> f = b.f32(name, count == SIZE_MAX ? SIZE_MAX : count * 3);
+  if (f.size() % 3) throw_input(b.path(), "array '{}' is not a list of 3-vectors", name);
+  std::vector<glm::vec3> v(f.size() / 3);
+  for (size_t i = 0; i < v.size(); ++i) v[i] = {f[i * 3], f[i * 3 + 1], f[i * 3 + 2]};
+  for (const glm::vec3& x : v)
+    if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
+      throw_input(b.path(), "array '{}' has a non-finite value", name);
+  return v;
 }
 
 }  // namespace pano

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "cpca_fit_internal.hpp"
 #include "panorelight/bake/bake_replay.hpp"
@@ -136,11 +137,20 @@ std::vector<MatF> cluster_ranges(const Clustering& k, const std::vector<std::vec
 }  // namespace
 
 FitInfo fit_cpca_stream(const std::string& bake_dir, const std::string& out_dir,
-                        const CpcaOptions& opt, const std::string& tool, Progress* bar) {
+                        const CpcaOptions& opt, const std::string& tool, Progress* bar,
+                        BakeReplay* replay) {
   auto t0 = std::chrono::steady_clock::now();
   const std::string mf = path_join(bake_dir, "manifest.json");
   const BakeManifest bake = read_manifest(bake_dir);
-  const LightGrid& grid = bake.grid;
+  LightGrid own_grid;
+  if (!opt.fit_grid.empty()) {
+    try {
+      own_grid = make_grid(opt.fit_grid);
+    } catch (const Error& e) {
+      throw_usage("the fit grid: {}", e.what());
+    }
+  }
+  const LightGrid& grid = opt.fit_grid.empty() ? bake.grid : own_grid;
   check_options(opt, grid.size(), mf);
   if (opt.oversample < 0 || opt.oversample > 64)
     throw_usage("--oversample must be 0..64 (got {})", opt.oversample);
@@ -170,7 +180,20 @@ FitInfo fit_cpca_stream(const std::string& bake_dir, const std::string& out_dir,
                    fmt::format("{}x{} pixels, {} lights, cluster grid {}", bake.pano.width,
                                bake.pano.height, N, cg.spec()));
 
-  BakeReplay rp = replay_bake(bake_dir);
+  std::optional<BakeReplay> own;
+  if (!replay) own.emplace(replay_bake(bake_dir));
+  BakeReplay& rp = replay ? *replay : *own;
+  const RenderPart part = rp.baker->part();
+  if (opt.indirect_only) {
+    if (!rp.baker->indirect())
+      throw_input(mf, "the bake has no bounces (--bounces 0): no indirect light to fit");
+    rp.baker->set_part(RenderPart::Indirect);
+  }
+  struct RestorePart {
+    Baker& b;
+    RenderPart p;
+    ~RestorePart() { b.set_part(p); }
+  } restore{*rp.baker, part};
   if (bar) bar->set_total(same ? Nc : Nc + N, "lights");
   Responses r = cluster_grid_responses(rp, cg, bar);
   Clustering k = cluster_pixels(r, opt, mf, nullptr);
@@ -300,6 +323,8 @@ FitInfo fit_cpca_stream(const std::string& bake_dir, const std::string& out_dir,
   fi.params["cluster_grid"] = cg.spec();
   fi.params["oversample"] = opt.oversample;
   fi.params["bake"] = bake_dir;
+  if (!opt.fit_grid.empty()) fi.params["fit_grid"] = grid.spec();
+  if (opt.indirect_only) fi.params["part"] = "indirect (the bounces only)";
   fi.cpca.stream_cluster_grid = cg.spec();
   fi.cpca.stream_rule = same ? "the cluster grid is the bake's grid: the in-memory fit"
                              : "cluster grid in memory, then every grid light once through "

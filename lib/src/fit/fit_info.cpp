@@ -89,7 +89,7 @@ void read_cpca(const json& j, const std::string& file, FitInfo& f) {
 
 json fit_grid_json(const FitInfo& f) {
   const FitGridInfo& g = *f.grid;
-  if (f.basis == "cpca")
+  if (f.basis == "cpca" || f.basis == "vis")
     return {{"spec", g.spec},
             {"count", g.count},
             {"n_theta", g.n_theta},
@@ -182,6 +182,25 @@ json cpca_to_json(const FitInfo& f) {
   return j;
 }
 
+// The vis basis (direct_vis.hpp): the indirect model's counts, the visibility grid.
+json vis_to_json(const FitInfo& f) {
+  json j;
+  j["format"] = "panorelight-fit";
+  j["provenance"] = provenance_json(f.tool);
+  j["basis"] = "vis";
+  if (f.clusters > 0) j["clusters"] = f.clusters, j["terms"] = f.terms;
+  if (f.grid) j["grid"] = fit_grid_json(f);
+  // No indirect model (a bake without bounces): indirect and indirect_grid null, no counts.
+  const bool indirect = f.clusters > 0;
+  j["indirect"] = indirect ? json("indirect") : json(nullptr);
+  j["indirect_grid"] = indirect ? json(f.vis_indirect_grid) : json(nullptr);
+  j["bake_hash"] = f.bake_hash;
+  j["scene_hash"] = f.scene_hash;
+  j["source"] = "stream";
+  write_identity(f, j);
+  return j;
+}
+
 }  // namespace
 
 std::pair<int, int> read_size_array(const json& j, const char* key, const std::string& file) {
@@ -204,6 +223,7 @@ std::string FitInfo::method_spec() const {
 
 std::optional<double> FitInfo::residual_rms_relative() const {
   if (basis == "cpca") return cpca.residual_rms_relative;
+  if (basis == "vis") return std::nullopt;
   return sh.residual_rms_relative;
 }
 
@@ -211,11 +231,11 @@ FitInfo fit_info_from_json(const json& j, const std::string& file) {
   if (!j.is_object()) throw_input(file, "not a JSON object");
   FitInfo f;
   f.basis = optional_string(j, "basis", file).value_or("sh");
-  if (f.basis != "sh" && f.basis != "cpca")
-    throw_input(file, "unknown basis '{}' (this reader knows sh and cpca)", f.basis);
-  if (f.basis == "cpca")
+  if (f.basis != "sh" && f.basis != "cpca" && f.basis != "vis")
+    throw_input(file, "unknown basis '{}' (this reader knows sh, cpca and vis)", f.basis);
+  if (f.basis == "cpca" || (f.basis == "vis" && !j.value("indirect", json()).is_null()))
     read_cpca_counts(j, file, f);
-  else
+  else if (f.basis == "sh")
     read_sh_count(j, file, f);
   f.bake_hash = require_string(j, "bake_hash", file);
   try {
@@ -224,8 +244,10 @@ FitInfo fit_info_from_json(const json& j, const std::string& file) {
     throw_input(file, "{}", e.what());
   }
   read_grid(j, file, f);
-  if (f.basis == "cpca" && (!f.grid || f.grid->spec.empty()))
-    throw_input(file, "'grid.spec' missing (the cpca grid)");
+  if ((f.basis == "cpca" || f.basis == "vis") && (!f.grid || f.grid->spec.empty()))
+    throw_input(file, "'grid.spec' missing (the {} grid)", f.basis);
+  if (f.basis == "vis" && f.clusters > 0)
+    f.vis_indirect_grid = require_string(j, "indirect_grid", file);
   std::tie(f.width, f.height) = read_size_array(j, "size", file);
   f.scene_hash = optional_string(j, "scene_hash", file).value_or("");
   f.tiles_hash = optional_string(j, "tiles_hash", file).value_or("");
@@ -239,7 +261,7 @@ FitInfo fit_info_from_json(const json& j, const std::string& file) {
   f.tool = optional_string(optional_object(j, "provenance", file), "tool", file).value_or("");
   if (f.basis == "cpca")
     read_cpca(j, file, f);
-  else
+  else if (f.basis == "sh")
     read_sh(j, file, f);
   return f;
 }
@@ -257,10 +279,16 @@ json fit_conventions_json(const std::string& basis) {
         "grid_interp.hpp: bilinear in (phi, theta) on lat-long grids, planar barycentric on "
         "Fibonacci and Gauss grids; bases.exr rows [(c*(t+1)+j)*n_theta, +n_theta), n_phi "
         "columns on lat-long grids, one row of the N grid lights per function on others";
+  if (basis == "vis")
+    c["vis"] =
+        "T_p(L) = brdf_cos(p, L) V(p, L) + cpca_indirect_p(L); V = sum over the grid taps "
+        "(grid_interp.hpp) of the bake's lit bits at the grid lights; direct.bin bit l of pixel "
+        "p: byte p*ceil(N/8) + l/8, bit l%8; indirect/: the cpca model of the bounces only";
   return c;
 }
 
 json fit_info_to_json(const FitInfo& f) {
+  if (f.basis == "vis") return vis_to_json(f);
   return f.basis == "cpca" ? cpca_to_json(f) : sh_to_json(f);
 }
 

@@ -47,6 +47,14 @@ GlviewData load_glview_data(const GlviewOptions& o, bool need_seed) {
   if (!fs::is_directory(o.maps_dir, ec))
     throw_io(o.maps_dir, "no such folder (want OUT/pack or OUT/fit)");
   d.basis = model_basis(o.maps_dir);
+  // The vis basis (direct_vis.hpp) relights on the CPU only: its per-pixel visibility bits and
+  // BRDF have no GL pass yet.
+  if (d.basis == "vis")
+    throw_input(
+        path_join(o.maps_dir,
+                  fs::exists(fs::path(o.maps_dir) / "pack.json", ec) ? "pack.json" : "fit.json"),
+        "basis vis relights on the CPU only (pano-relight); pano-glview relights sh and "
+        "cpca");
   if (d.basis == "cpca") {
     d.cpca = load_cpca_model(o.maps_dir);
     d.cpca_options = o.cpca;

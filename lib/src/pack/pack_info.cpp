@@ -15,17 +15,20 @@ namespace {
 
 void read_identity(const json& j, const std::string& file, PackInfo& p) {
   p.basis = optional_string(j, "basis", file).value_or("sh");
-  if (p.basis != "sh" && p.basis != "cpca")
-    throw_input(file, "unknown basis '{}' (this reader knows sh and cpca)", p.basis);
+  if (p.basis != "sh" && p.basis != "cpca" && p.basis != "vis")
+    throw_input(file, "unknown basis '{}' (this reader knows sh, cpca and vis)", p.basis);
   p.format = require_string(j, "format", file);
   if (p.format != "u8" && p.format != "u16" && p.format != "half")
     throw_input(file, "unknown format '{}' (u8, u16, half)", p.format);
-  if (p.basis == "cpca") {
-    p.clusters = require_int(j, "clusters", file);
-    p.terms = require_int(j, "terms", file);
-    if (p.clusters < 1 || p.clusters > 65535)
-      throw_input(file, "clusters = {} out of range 1..65535", p.clusters);
-    if (p.terms < 1 || p.terms > 64) throw_input(file, "terms = {} out of range 1..64", p.terms);
+  if (p.basis == "cpca" || p.basis == "vis") {
+    // A vis pack without an indirect model ("indirect": null) has no cpca counts.
+    if (p.basis == "cpca" || !j.value("indirect", json()).is_null()) {
+      p.clusters = require_int(j, "clusters", file);
+      p.terms = require_int(j, "terms", file);
+      if (p.clusters < 1 || p.clusters > 65535)
+        throw_input(file, "clusters = {} out of range 1..65535", p.clusters);
+      if (p.terms < 1 || p.terms > 64) throw_input(file, "terms = {} out of range 1..64", p.terms);
+    }
     p.grid = require_string(require(j, "grid", file), "spec", file);
     std::tie(p.width, p.height) = read_size_array(j, "size", file);
   } else {

@@ -313,10 +313,9 @@ class CpcaRelightModel : public RelightModel {
 
 }  // namespace
 
-std::vector<float> cpca_env_weights(const CpcaModel& m, const EnvImage& env, double intensity,
-                                    double irradiance[3]) {
-  const GridInterpolator interp(m.grid);
-  const size_t N = m.grid.size(), F = size_t(m.functions()), C = size_t(m.clusters);
+std::vector<double> env_grid_splat(const LightGrid& grid, const EnvImage& env) {
+  const GridInterpolator interp(grid);
+  const size_t N = grid.size();
   const Image& img = env.image;
   const int nc = img.nch();
   const bool grey = nc < 3;
@@ -340,6 +339,13 @@ std::vector<float> cpca_env_weights(const CpcaModel& m, const EnvImage& env, dou
   std::vector<double> e(N * 3, 0.0);
   for (size_t y = 0; y < size_t(img.height); ++y)
     for (size_t i = 0; i < N * 3; ++i) e[i] += rows[y * N * 3 + i];
+  return e;
+}
+
+std::vector<float> cpca_env_weights(const CpcaModel& m, const EnvImage& env, double intensity,
+                                    double irradiance[3]) {
+  const size_t N = m.grid.size(), F = size_t(m.functions()), C = size_t(m.clusters);
+  const std::vector<double> e = env_grid_splat(m.grid, env);
   // Per cluster, function and channel: (intensity/π) Σ_l e_l B(L_l).
   std::vector<float> E(C * F * 3, 0.0f);
   const double s = intensity / std::numbers::pi;

@@ -59,8 +59,8 @@ std::string model_basis(const std::string& dir) {
     if (!j.is_object() || !j.contains("basis")) return "sh";
     if (!j["basis"].is_string()) throw_input(path, "'basis' is not a string");
     const std::string b = j["basis"].get<std::string>();
-    if (b != "sh" && b != "cpca")
-      throw_input(path, "unknown basis '{}' (this reader knows sh and cpca)", b);
+    if (b != "sh" && b != "cpca" && b != "vis")
+      throw_input(path, "unknown basis '{}' (this reader knows sh, cpca and vis)", b);
     return b;
   }
   return "sh";  // neither: the SH readers report what is missing, as they always have
@@ -72,8 +72,11 @@ std::unique_ptr<RelightModel> make_model(ShMaps maps) {
 
 std::unique_ptr<RelightModel> load_model(const std::string& dir) {
   std::unique_ptr<RelightModel> m;
-  if (model_basis(dir) == "cpca") {
+  const std::string basis = model_basis(dir);
+  if (basis == "cpca") {
     m = make_model(load_cpca_model(dir));
+  } else if (basis == "vis") {
+    m = load_vis_model(dir);
   } else {
     m = make_model(load_shmaps(dir));
   }

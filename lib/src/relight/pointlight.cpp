@@ -42,22 +42,6 @@ constexpr uint32_t kSampleBit = PointLightRelighter::kSampleBit;
 // fatten every shadow they cast; 0.2 has the lowest mean relative RMSE (0.107).
 constexpr double kHiddenRadius = 0.2;
 
-std::vector<float> flat(const std::vector<glm::vec3>& a) {
-  std::vector<float> f(a.size() * 3);
-  for (size_t i = 0; i < a.size(); ++i)
-    f[i * 3] = a[i].x, f[i * 3 + 1] = a[i].y, f[i * 3 + 2] = a[i].z;
-  return f;
-}
-std::vector<glm::vec3> vec3s(const Blob& b, const std::string& name, size_t count) {
-  std::vector<float> f = b.f32(name, count == SIZE_MAX ? SIZE_MAX : count * 3);
-  if (f.size() % 3) throw_input(b.path(), "array '{}' is not a list of 3-vectors", name);
-  std::vector<glm::vec3> v(f.size() / 3);
-  for (size_t i = 0; i < v.size(); ++i) v[i] = {f[i * 3], f[i * 3 + 1], f[i * 3 + 2]};
-  for (const glm::vec3& x : v)
-    if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
-      throw_input(b.path(), "array '{}' has a non-finite value", name);
-  return v;
-}
 void add_csr(BlobWriter& w, const std::string& name, const CsrOperator& o) {
   w.add(name + ".start", o.start);
   w.add(name + ".idx", o.idx);
@@ -120,19 +104,19 @@ bool carry_pointlight(const std::string& from_dir, const std::string& to_dir) {
 uint64_t write_pointlight(const std::string& path, const PointLightMaps& m, json meta) {
   BlobWriter w;
   w.add("hit", m.hit);
-  w.add("pos", flat(m.pos));
-  w.add("origin", flat(m.origin));
-  w.add("n", flat(m.n));
-  w.add("ng", flat(m.ng));
-  w.add("v", flat(m.v));
+  w.add("pos", flatten(m.pos));
+  w.add("origin", flatten(m.origin));
+  w.add("n", flatten(m.n));
+  w.add("ng", flatten(m.ng));
+  w.add("v", flatten(m.v));
   std::vector<glm::vec3> base(m.brdf.size()), f0(m.brdf.size());
   std::vector<float> spec(m.brdf.size()), metal(m.brdf.size()), a2(m.brdf.size());
   for (size_t i = 0; i < m.brdf.size(); ++i) {
     base[i] = m.brdf[i].base_color, f0[i] = m.brdf[i].f0;
     spec[i] = m.brdf[i].specular, metal[i] = m.brdf[i].metallic, a2[i] = m.brdf[i].alpha2;
   }
-  w.add("brdf.base_color", flat(base));
-  w.add("brdf.f0", flat(f0));
+  w.add("brdf.base_color", flatten(base));
+  w.add("brdf.f0", flatten(f0));
   w.add("brdf.specular", spec);
   w.add("brdf.metallic", metal);
   w.add("brdf.alpha2", a2);
@@ -145,13 +129,13 @@ uint64_t write_pointlight(const std::string& path, const PointLightMaps& m, json
       "near-field point light: direct BRDF x ID shadow cube map from the panorama "
       "surface + the bake's GI operators (pointlight.hpp)";
   if (const auto& g = m.indirect) {
-    w.add("gi.org", flat(g->org));
-    w.add("gi.n", flat(g->n));
-    w.add("gi.ng", flat(g->ng));
-    w.add("gi.rho", flat(g->rho));
-    w.add("gi.ls_org", flat(g->ls_org));
-    w.add("gi.ls_n", flat(g->ls_n));
-    w.add("gi.ls_ng", flat(g->ls_ng));
+    w.add("gi.org", flatten(g->org));
+    w.add("gi.n", flatten(g->n));
+    w.add("gi.ng", flatten(g->ng));
+    w.add("gi.rho", flatten(g->rho));
+    w.add("gi.ls_org", flatten(g->ls_org));
+    w.add("gi.ls_n", flatten(g->ls_n));
+    w.add("gi.ls_ng", flatten(g->ls_ng));
     w.add("gi.cell_first", g->cell_first);
     w.add("gi.ls_hidden", m.ls_hidden);
     add_csr(w, "gi.t", g->transport);
@@ -160,7 +144,7 @@ uint64_t write_pointlight(const std::string& path, const PointLightMaps& m, json
       add_csr(w, fmt::format("gi.level{}", l), g->levels[l]);
     add_csr(w, "gi.w", g->interp);
     w.add("gi.sample_pixel", g->sample_pixel);
-    w.add("gi.pixel_rho", flat(g->pixel_rho));
+    w.add("gi.pixel_rho", flatten(g->pixel_rho));
     meta["gi"] = {{"bounces", g->bounces},
                   {"cell", g->cell},
                   {"levels", g->levels.size()},
@@ -189,12 +173,12 @@ PointLightMaps read_pointlight(const std::string& path) {
     throw_input(path, "size {}x{} out of range", m.width, m.height);
   const size_t P = m.count();
   m.hit = b.u8("hit", P);
-  m.pos = vec3s(b, "pos", P);
-  m.origin = vec3s(b, "origin", P);
-  m.n = vec3s(b, "n", P);
-  m.ng = vec3s(b, "ng", P);
-  m.v = vec3s(b, "v", P);
-  const auto base = vec3s(b, "brdf.base_color", P), f0 = vec3s(b, "brdf.f0", P);
+  m.pos = read_vec3s(b, "pos", P);
+  m.origin = read_vec3s(b, "origin", P);
+  m.n = read_vec3s(b, "n", P);
+  m.ng = read_vec3s(b, "ng", P);
+  m.v = read_vec3s(b, "v", P);
+  const auto base = read_vec3s(b, "brdf.base_color", P), f0 = read_vec3s(b, "brdf.f0", P);
   const auto spec = b.f32("brdf.specular", P), metal = b.f32("brdf.metallic", P),
              a2 = b.f32("brdf.alpha2", P);
   m.brdf.resize(P);
@@ -218,20 +202,20 @@ PointLightMaps read_pointlight(const std::string& path) {
     }
     g.width = m.width;
     g.height = m.height;
-    g.org = vec3s(b, "gi.org", SIZE_MAX);
-    g.n = vec3s(b, "gi.n", g.org.size());
-    g.ng = vec3s(b, "gi.ng", g.org.size());
-    g.rho = vec3s(b, "gi.rho", g.org.size());
-    g.ls_org = vec3s(b, "gi.ls_org", SIZE_MAX);
-    g.ls_n = vec3s(b, "gi.ls_n", g.ls_org.size());
-    g.ls_ng = vec3s(b, "gi.ls_ng", g.ls_org.size());
+    g.org = read_vec3s(b, "gi.org", SIZE_MAX);
+    g.n = read_vec3s(b, "gi.n", g.org.size());
+    g.ng = read_vec3s(b, "gi.ng", g.org.size());
+    g.rho = read_vec3s(b, "gi.rho", g.org.size());
+    g.ls_org = read_vec3s(b, "gi.ls_org", SIZE_MAX);
+    g.ls_n = read_vec3s(b, "gi.ls_n", g.ls_org.size());
+    g.ls_ng = read_vec3s(b, "gi.ls_ng", g.ls_org.size());
     g.cell_first = b.u32("gi.cell_first", g.org.size() + 1);
     m.ls_hidden = b.u8("gi.ls_hidden", g.ls_org.size());
     g.transport = read_csr(b, "gi.t");
     g.gather = read_csr(b, "gi.g");
     g.interp = read_csr(b, "gi.w");
     g.sample_pixel = b.u32("gi.sample_pixel");
-    g.pixel_rho = vec3s(b, "gi.pixel_rho", P);
+    g.pixel_rho = read_vec3s(b, "gi.pixel_rho", P);
     if (const std::string e = g.check(); !e.empty()) throw_input(path, "gi operator: {}", e);
     g.plan();
     if (!(g.cell > 0.0) || !std::isfinite(g.cell)) throw_input(path, "gi: cell size {}", g.cell);

@@ -190,10 +190,12 @@ bool on_main_grid(const OutData& d, const MapsEval& e) {
   return e.grid.empty() || e.grid == d.grid;
 }
 
-// A pack the recommendation may name: one of the main grid, or a swept grid's
-// (OUT/sweep/grid-*/pack-*, scope "grid": e.g. a dense grid's, baked without a tile store).
+// A pack the recommendation may name: one of the main grid, a swept grid's
+// (OUT/sweep/grid-*/pack-*, scope "grid": e.g. a dense grid's, baked without a tile store), or
+// one of the main bake's on another grid (OUT/sweep/pack-*: a vis model whose visibility the
+// fit traced on a denser grid, --vis-grid).
 bool candidate_pack(const OutData& d, const MapsEval& e) {
-  return e.kind == "pack" && (on_main_grid(d, e) || e.scope == "grid");
+  return e.kind == "pack" && (on_main_grid(d, e) || e.scope == "grid" || e.scope == "sweep");
 }
 
 // The reference size: the SH k=16 u8 pack of the main grid, else the main pack.
@@ -215,8 +217,9 @@ std::string model_size(const MapsEval& e) {
 Recommendation recommend(const OutData& d, const Budget& b) {
   Recommendation r;
   r.rule = fmt::format(
-      "among the packed models of every basis on the main grid (OUT/pack and "
-      "OUT/sweep/pack-*: SH maps, CPCA) and on the swept grids (OUT/sweep/grid-*/pack-*), "
+      "among the packed models of every basis on the main bake (OUT/pack and "
+      "OUT/sweep/pack-*: SH maps, CPCA, vis on any visibility grid) and on the swept grids "
+      "(OUT/sweep/grid-*/pack-*), "
       "the one with the fewest bytes on disk whose mean {} over the held-out directional "
       "lights {} the budget {} (ties: the better value, then "
       "smaller k); for SH, the grid: the one with the fewest lights among the main grid and the "

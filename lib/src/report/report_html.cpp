@@ -228,6 +228,8 @@ std::string floor_what(Metric m) {
 
 // A point's label on the charts: "k16", "256x4".
 std::string short_size(const MapsEval& e) {
+  if (e.basis == "vis")
+    return e.clusters > 0 ? fmt::format("vis {}x{}", e.clusters, e.terms) : "vis";
   return e.basis == "cpca" ? fmt::format("{}x{}", e.clusters, e.terms) : fmt::format("k{}", e.k);
 }
 
@@ -245,8 +247,10 @@ void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
   json jr = json::array(), jc = json::array();
   for (const MapsEval& e : d.evals) {
     const bool main_grid = e.grid.empty() || e.grid == d.grid;
+    // The main grid's models, swept grids' packs, and the main bake's packs on another grid
+    // (a vis model with a denser visibility grid: the recommendation's candidates).
     if (!std::isfinite(metric_value(e, m)) ||
-        !(main_grid || (e.scope == "grid" && e.kind == "pack")))
+        !(main_grid || ((e.scope == "grid" || e.scope == "sweep") && e.kind == "pack")))
       continue;
     const std::string grid = main_grid ? d.grid : e.grid;
     jc.push_back({{"dir", e.label},
@@ -257,8 +261,8 @@ void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
                   {"format", e.format},
                   {"grid", grid},
                   {"k", e.basis == "sh" ? json(e.k) : json(nullptr)},
-                  {"clusters", e.basis == "cpca" ? json(e.clusters) : json(nullptr)},
-                  {"terms", e.basis == "cpca" ? json(e.terms) : json(nullptr)},
+                  {"clusters", e.clusters > 0 ? json(e.clusters) : json(nullptr)},
+                  {"terms", e.clusters > 0 ? json(e.terms) : json(nullptr)},
                   {"bytes", e.bytes},
                   {"value", num_or_null(metric_value(e, m))},
                   {"srgb_psnr_directional_mean_db", num_or_null(e.srgb_psnr_dir)},

@@ -53,6 +53,11 @@ struct PrimaryData {
   std::vector<glm::vec3> albedo, emissive;
 };
 
+// What Baker::render computes: the whole value (the default), the direct light only, or the
+// indirect light only (the bounces; direct + indirect = all, value for value). The vis basis
+// (direct_vis.hpp) fits the indirect part and holds the direct part as visibility.
+enum class RenderPart { All, Direct, Indirect };
+
 // The scene's BVH and the primary pass from one eye; renders any light.
 class Baker {
  public:
@@ -71,6 +76,13 @@ class Baker {
   // indirect()->gather(light) (computed once per light for all ranges).
   uint64_t render_range(const Light& light, size_t begin, size_t end, float* rgb,
                         const std::vector<float>* gathered = nullptr) const;
+  // The part of the value render() and render_range() compute (RenderPart::All unless set).
+  void set_part(RenderPart part) { part_ = part; }
+  RenderPart part() const { return part_; }
+  // lit[i] = 1 when pixel begin + i is lit by directional or point `light` (hit, N·L > 0,
+  // N_g·L > 0, a positive scale and the shadow ray unblocked: the bake's test, bit for bit),
+  // else 0, for pixels [begin, end) (no parallelism).
+  void lit_range(const Light& light, size_t begin, size_t end, uint8_t* lit) const;
   // The shadow-ray packets render() traces for `light` (for benchmarks).
   std::vector<RayPacket16> shadow_packets(const Light& light) const;
 
@@ -81,6 +93,7 @@ class Baker {
   RayTracer tracer_;
   PrimaryData prim_;
   std::unique_ptr<IndirectLight> gi_;
+  RenderPart part_ = RenderPart::All;
 };
 
 // Which axes the panorama takes (panorama.hpp orientation): Default = the camera's when the

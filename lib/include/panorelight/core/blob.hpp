@@ -5,7 +5,8 @@
 //   bytes 8..15   n = header length (uint64)
 //   n bytes       JSON: {"meta": {...}, "codec": "zstd", "arrays": [{"name", "type":
 //                 "u8"|"u32"|"f32", "count", "offset", "stored"}, ...]}
-//   data          the arrays, each one zstd frame (level 3, with its content checksum) of
+//   data          the arrays, each one zstd frame (level 3 unless the writer asks for another,
+//                 with its content checksum) of
 //                 `stored` bytes at its offset (bytes from the start of the data) holding its
 //                 count elements after a lossless transform: u32 arrays delta-coded (x_i − x_{i−1}
 //                 mod 2^32, x_{−1} = 0: index lists and row starts become small numbers), then
@@ -19,6 +20,8 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include <glm/vec3.hpp>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -27,7 +30,8 @@ namespace pano {
 
 class BlobWriter {
  public:
-  void add(const std::string& name, const std::vector<uint8_t>& a);
+  // `level`: the zstd level of this array's frame (0: the default, 3); the reader needs none.
+  void add(const std::string& name, const std::vector<uint8_t>& a, int level = 0);
   void add(const std::string& name, const std::vector<uint32_t>& a);
   void add(const std::string& name, const std::vector<float>& a);
   // Writes magic + header + data atomically (AtomicFile). Returns the bytes written.
@@ -35,13 +39,14 @@ class BlobWriter {
                  const nlohmann::ordered_json& meta) const;
 
  private:
-  void add_raw(const std::string& name, const char* type, size_t count, const void* p,
-               size_t bytes);
+  void add_raw(const std::string& name, const char* type, size_t count, const void* p, size_t bytes,
+               int level = 0);
   struct Array {
     std::string name;
     const char* type;
     size_t count;
     std::string bytes;  // the raw little-endian elements
+    int level;          // zstd level
   };
   std::vector<Array> pending_;
 };
@@ -71,5 +76,11 @@ class Blob {
   size_t data_begin_ = 0;
   nlohmann::ordered_json meta_, arrays_;
 };
+
+// 3-vectors as the flat float arrays a blob stores (x, y, z per element), and back: the array
+// `name` of `count` vectors (any number when SIZE_MAX), every value finite (else Error BadInput
+// naming the file).
+std::vector<float> flatten(const std::vector<glm::vec3>& a);
+std::vector<glm::vec3> read_vec3s(const Blob& b, const std::string& name, size_t count);
 
 }  // namespace pano

@@ -81,6 +81,7 @@
 namespace pano {
 
 class Progress;
+struct BakeReplay;
 
 struct CpcaOptions {
   // Defaults: measured on the attic at 1024x256 (latlong:16x32), the u8 pack fits in SH k=16
@@ -99,6 +100,11 @@ struct CpcaOptions {
   // directions per cluster kept for the dense pass (its range, t + oversample).
   std::string cluster_grid;
   int oversample = 4;
+  // The streamed fit only, for the vis basis (direct_vis.hpp): the grid the functions are
+  // fitted on ("" = the bake's) and whether the bounces alone are fitted (Baker RenderPart::
+  // Indirect) instead of the whole value.
+  std::string fit_grid;
+  bool indirect_only = false;
 };
 
 // The model in memory (float fit or dequantised pack): what every relighter reads.
@@ -161,15 +167,21 @@ FitInfo fit_cpca(const std::string& tiles_dir, const std::string& out_dir, const
 // half and float responses (P·N_c·14 bytes) + C·r·N·4 + the bake's GI operators. fit.json
 // records "source": "stream", the bake folder and the cluster grid. Throws like fit_cpca, and
 // BadInput naming the manifest when the bake cannot be replayed (bake_replay.hpp).
+// `replay`: the bake already replayed (replay_bake(bake_dir)) by a caller that needs it too (the
+// vis fit); null: replayed here. Its render part is set for the fit and restored after.
 FitInfo fit_cpca_stream(const std::string& bake_dir, const std::string& out_dir,
                         const CpcaOptions& opt, const std::string& tool,
-                        Progress* progress = nullptr);
+                        Progress* progress = nullptr, BakeReplay* replay = nullptr);
 
 // An environment's weights for a CPCA model: E[(c·(t+1) + j)·3 + ch] = (intensity/π)
 // Σ_l e_l,ch B_{c,j}(L_l), e the environment splatted onto the grid lights by the
 // interpolation taps (cpca_relight.cpp); a pixel's value is a'(p)·(Σ_j w_j E_{c,j} + E_{c,t}).
 // The CPU relighter and the GL one (gl/cpca_gl.hpp) both use it. irradiance (3 values, when
 // given): Σ_l e_l per channel.
+// The environment splatted onto the grid lights by the interpolation taps (the adjoint of
+// grid_interp.hpp's rule): e[l·3 + c] = Σ_pixels E_c ΔΩ weight_l, rows summed in order (the
+// same bytes at any thread count). cpca_env_weights and the vis basis's direct part use it.
+std::vector<double> env_grid_splat(const LightGrid& grid, const EnvImage& env);
 std::vector<float> cpca_env_weights(const CpcaModel& m, const EnvImage& env, double intensity,
                                     double irradiance[3] = nullptr);
 

@@ -61,7 +61,7 @@ struct CpcaFitStats {
 };
 
 struct FitInfo {
-  std::string basis = "sh";     // "sh" or "cpca"
+  std::string basis = "sh";     // "sh", "cpca" or "vis" (direct_vis.hpp)
   int k = 0;                    // sh
   int clusters = 0, terms = 0;  // cpca: t terms, t + 1 functions per cluster
   std::string bake_hash, scene_hash, tiles_hash;
@@ -76,6 +76,7 @@ struct FitInfo {
   std::string tool;  // provenance
   ShFitStats sh;
   CpcaFitStats cpca;
+  std::string vis_indirect_grid;  // vis: the grid of its indirect cpca model
   // Returned by the fit, not written.
   double seconds = 0, seconds_cluster = 0, seconds_dense = 0, seconds_dense_render = 0;
 

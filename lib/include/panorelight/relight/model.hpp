@@ -25,6 +25,7 @@
 namespace pano {
 
 struct CpcaModel;
+struct DirectVisibility;
 struct ShMaps;
 
 class RelightModel {
@@ -57,5 +58,10 @@ std::string model_basis(const std::string& dir);
 std::unique_ptr<RelightModel> load_model(const std::string& dir);
 std::unique_ptr<RelightModel> make_model(ShMaps maps);
 std::unique_ptr<RelightModel> make_model(CpcaModel model);
+// A vis fit or pack (direct_vis.hpp): direct.bin and the indirect/ cpca model.
+std::unique_ptr<RelightModel> load_vis_model(const std::string& dir);
+// A vis model in memory: its direct part and the indirect model (null: none).
+std::unique_ptr<RelightModel> make_model(DirectVisibility direct,
+                                         std::unique_ptr<RelightModel> indirect);
 
 }  // namespace pano
