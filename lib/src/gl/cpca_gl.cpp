@@ -12,6 +12,7 @@
 #include "panorelight/core/error.hpp"
 #include "panorelight/gl/context.hpp"
 #include "panorelight/gl/glutil.hpp"
+#include "panorelight/gl/grid_glsl.hpp"
 #include "panorelight/gl/light_glsl.hpp"
 #include "panorelight/io/image.hpp"
 #include "panorelight/math/grid_interp.hpp"
@@ -106,22 +107,8 @@ uniform int uFalloff;
 out vec4 oColor;
 const float PI = 3.14159265358979;
 
-// (s, t) of the grid's light image for a unit direction (gl/cpca_gl.hpp).
-vec2 light_st(vec3 d) {
-  float phi = (d.x == 0.0 && d.y == 0.0) ? 0.0 : atan(d.y, d.x);
-  float t;
-  if (HEMI) {
-    if (d.z < 0.0) {
-      t = 1.0;
-    } else {
-      float omz = dot(d.xy, d.xy) / (1.0 + d.z);
-      t = 2.0 * atan(sqrt(omz), sqrt(d.z)) / PI;
-    }
-  } else {
-    t = atan(length(d.xy), d.z) / PI;
-  }
-  return vec2(phi / (2.0 * PI), t);
-}
+// (s, t) of the grid's light image for a unit direction (gl/grid_glsl.hpp).
+vec2 light_st(vec3 d) { return ring_st(d, HEMI); }
 
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
@@ -400,7 +387,7 @@ CpcaPass::CpcaPass(const CpcaModel& m, const CpcaGlOptions& o) : impl_(std::make
           "#version 450 core\nconst int T = {};\nconst int NW = {};\nconst int FL = {};\n"
           "const bool HEMI = {};\n",
           s.t, s.nw, FL, m.grid.kind == GridKind::HemiLatLong ? "true" : "false") +
-      falloff_glsl() + body;
+      falloff_glsl() + ring_st_glsl() + body;
   s.prog = make_program(fullscreen_vs(), fs, "cpca relight");
 }
 

@@ -22,9 +22,29 @@ namespace pano::gl {
 
 namespace fs = std::filesystem;
 
+int GlviewData::width() const {
+  return basis == "vis" ? vis.width() : basis == "cpca" ? cpca.width : maps.width;
+}
+int GlviewData::height() const {
+  return basis == "vis" ? vis.height() : basis == "cpca" ? cpca.height : maps.height;
+}
+int GlviewData::k() const {
+  if (basis == "vis") return vis.indirect ? vis.indirect->terms : 0;
+  return basis == "cpca" ? cpca.terms : maps.k;
+}
+const std::string& GlviewData::source() const {
+  return basis == "vis" ? vis.source : basis == "cpca" ? cpca.source : maps.source;
+}
+const std::string& GlviewData::bake_hash() const {
+  return basis == "vis" ? vis.direct.bake_hash : basis == "cpca" ? cpca.bake_hash : maps.bake_hash;
+}
+
 RelightInputs GlviewData::inputs() const {
   RelightInputs in;
-  if (basis == "cpca") {
+  if (basis == "vis") {
+    in.vis = &vis;
+    in.cpca_options = cpca_options;
+  } else if (basis == "cpca") {
     in.cpca = &cpca;
     in.cpca_options = cpca_options;
   } else {
@@ -47,15 +67,11 @@ GlviewData load_glview_data(const GlviewOptions& o, bool need_seed) {
   if (!fs::is_directory(o.maps_dir, ec))
     throw_io(o.maps_dir, "no such folder (want OUT/pack or OUT/fit)");
   d.basis = model_basis(o.maps_dir);
-  // The vis basis (direct_vis.hpp) relights on the CPU only: its per-pixel visibility bits and
-  // BRDF have no GL pass yet.
-  if (d.basis == "vis")
-    throw_input(
-        path_join(o.maps_dir,
-                  fs::exists(fs::path(o.maps_dir) / "pack.json", ec) ? "pack.json" : "fit.json"),
-        "basis vis relights on the CPU only (pano-relight); pano-glview relights sh and "
-        "cpca");
-  if (d.basis == "cpca") {
+  if (d.basis == "vis") {
+    d.vis = load_vis(o.maps_dir);
+    d.cpca_options = o.cpca;
+    need_seed = false;
+  } else if (d.basis == "cpca") {
     d.cpca = load_cpca_model(o.maps_dir);
     d.cpca_options = o.cpca;
     need_seed = false;
@@ -269,6 +285,11 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
           line, frame, i, verify_reference_path(o.verify_dir, i),
           [&](double peak) {
             if (nf) return frame_tolerance(RenderPath::Modern, L, peak, nullptr, nullptr, nullptr);
+            if (r.vis_indirect())  // the direct part needs no more than the modern bound
+              return cpca_frame_tolerance(*d.vis.indirect, L, peak, r.vis_indirect()->filters(L),
+                                          pts);
+            if (r.vis())
+              return frame_tolerance(RenderPath::Modern, L, peak, nullptr, nullptr, nullptr);
             return r.cpca() ? cpca_frame_tolerance(d.cpca, L, peak, r.cpca()->filters(L), pts)
                             : frame_tolerance(o.path, L, peak, d.has_seed ? &d.seed : nullptr,
                                               d.has_seed ? &d.cubes : nullptr, pts);
@@ -333,6 +354,12 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
             if (p == RenderPath::Modern && r.nearfield())
               b["nearfield"] = {{"model", r.nearfield()->describe()},
                                 {"gpu_bytes", r.nearfield()->buffer_bytes()}};
+          }
+          if (r.vis()) {
+            b["vis"] = {{"grid", r.vis()->grid()},
+                        {"lights", r.vis()->lights()},
+                        {"texture_bytes", r.vis()->texture_bytes()}};
+            if (d.vis.indirect) b["clusters"] = d.vis.indirect->clusters;
           }
           if (r.cpca()) {
             const CpcaGlLayout& lay = r.cpca()->layout();

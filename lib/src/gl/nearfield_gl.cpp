@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "panorelight/core/error.hpp"
+#include "panorelight/gl/brdf_glsl.hpp"
 #include "panorelight/gl/context.hpp"
 #include "panorelight/gl/light_glsl.hpp"
 #include "panorelight/relight/pointlight.hpp"
@@ -271,40 +272,10 @@ layout(binding = 0) uniform sampler2D uEmissive;
 uniform int uH;
 uniform uint uIdx;
 uniform int uGi;
-const float kPi = 3.14159265358979323846;
-// shading.hpp brdf_cos: π f_r(L, V) (N·L) of the pixel's glTF BRDF.
+// shading.hpp brdf_cos of pixel p's stored parameters (gl/brdf_glsl.hpp).
 vec3 brdf_cos(uint p, vec3 n, vec3 v, vec3 l) {
-  float nl = dot(n, l);
-  if (!(nl > 0.0)) return vec3(0.0);
-  vec3 base = px3(p, 15), f0 = px3(p, 18);
   uint b = p * uint(PS);
-  float specular = px[b + 21u], metallic = px[b + 22u], a2 = px[b + 23u];
-  vec3 diffuse = base;
-  if (specular == 0.0 && metallic == 0.0) return diffuse * nl;
-  vec3 h = l + v;
-  float hl = length(h);
-  float spec = 0.0, vh = 0.0;
-  if (hl > 0.0) {
-    h /= hl;
-    float nh = dot(n, h);
-    vh = abs(dot(v, h));
-    if (nh > 0.0) {
-      float dd = nh * nh * (a2 - 1.0) + 1.0;
-      float d = a2 / (kPi * dd * dd);
-      float nv = abs(dot(n, v));
-      float gL = nl + sqrt(a2 + (1.0 - a2) * nl * nl);
-      float gV = nv + sqrt(a2 + (1.0 - a2) * nv * nv);
-      spec = d / (gL * gV);
-    }
-  }
-  float s = 1.0 - vh;
-  float s5 = (s * s) * (s * s) * s;
-  vec3 fr = f0 + (vec3(1.0) - f0) * s5;
-  float frmax = max(fr.x, max(fr.y, fr.z));
-  vec3 dielectric = (1.0 - specular * frmax) * (diffuse / kPi) + specular * fr * spec;
-  vec3 metal = spec * (base + (vec3(1.0) - base) * s5);
-  vec3 f = dielectric + (metal - dielectric) * metallic;
-  return kPi * f * nl;
+  return brdf_cos_of(px3(p, 15), px3(p, 18), px[b + 21u], px[b + 22u], px[b + 23u], n, v, l);
 }
 void main() {
   uint p = gid();
@@ -499,7 +470,7 @@ NearFieldPass::NearFieldPass(const PointLightRelighter& cpu) : impl_(std::make_u
   const std::string head = std::string("#version 450 core\n") + kCommon;
   m.footprint_prog = make_compute_program(head + kFootprint, "near-field shadow cube");
   const std::string tests = head + kTestBuffers + falloff_glsl() + kScale;
-  m.pixels_prog = make_compute_program(tests + kPixels, "near-field pixels");
+  m.pixels_prog = make_compute_program(tests + brdf_glsl() + kPixels, "near-field pixels");
   if (m.gi) {
     m.cells_prog = make_compute_program(tests + kCells, "near-field cache");
     m.csr_prog = make_compute_program(std::string("#version 450 core\n") + kCsr, "GI operator");

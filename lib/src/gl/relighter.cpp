@@ -133,20 +133,31 @@ struct Relighter::Impl {
   std::unique_ptr<CpcaPass> cpca;
   std::unique_ptr<NearFieldPass> nearfield;
   const CpcaModel* cpca_model = nullptr;  // RelightInputs::cpca, for environment weights
+  // vis
+  std::unique_ptr<VisPass> vis;
+  std::unique_ptr<CpcaPass> vis_indirect;
+  const CpcaModel* vis_indirect_model = nullptr;
 };
 
 Relighter::Relighter(const RelightInputs& in) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
-  if (!in.maps && !in.cpca) throw_usage("Relighter: no SH maps or CPCA model");
-  if (in.maps && in.cpca) throw_usage("Relighter: SH maps and a CPCA model at once");
+  if (int(bool(in.maps)) + int(bool(in.cpca)) + int(bool(in.vis)) != 1)
+    throw_usage("Relighter: give one of SH maps, a CPCA model or a vis model");
   const ShMaps empty_maps;
   const ShMaps& maps = in.maps ? *in.maps : empty_maps;
-  const std::string source = in.cpca ? in.cpca->source : maps.source;
-  m.w = in.cpca ? in.cpca->width : maps.width;
-  m.h = in.cpca ? in.cpca->height : maps.height;
-  m.k = in.cpca ? in.cpca->terms : maps.k;
-  if (m.w < 1 || m.h < 1 || m.k < 1 || (!in.cpca && m.k > kMaxCoeffs))
-    throw_input(source, "bad {} {}x{} k = {}", in.cpca ? "CPCA model" : "SH maps", m.w, m.h, m.k);
+  const std::string source = in.vis ? in.vis->source : in.cpca ? in.cpca->source : maps.source;
+  if (in.vis) {
+    m.w = in.vis->width();
+    m.h = in.vis->height();
+    m.k = in.vis->indirect ? in.vis->indirect->terms : 0;
+    if (m.w < 1 || m.h < 1) throw_input(source, "bad vis model {}x{}", m.w, m.h);
+  } else {
+    m.w = in.cpca ? in.cpca->width : maps.width;
+    m.h = in.cpca ? in.cpca->height : maps.height;
+    m.k = in.cpca ? in.cpca->terms : maps.k;
+    if (m.w < 1 || m.h < 1 || m.k < 1 || (!in.cpca && m.k > kMaxCoeffs))
+      throw_input(source, "bad {} {}x{} k = {}", in.cpca ? "CPCA model" : "SH maps", m.w, m.h, m.k);
+  }
   GLint max_size = 0;
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
   if (m.w > max_size || m.h > max_size)
@@ -155,7 +166,9 @@ Relighter::Relighter(const RelightInputs& in) : impl_(std::make_unique<Impl>()) 
   m.target.create(m.w, m.h);
   m.vao = make_vertex_array();
   std::vector<float> em(np * 3, 0.0f);
-  const std::vector<float>& emissive = in.cpca ? in.cpca->emissive : maps.emissive;
+  const std::vector<float>& emissive = in.vis    ? in.vis->emissive
+                                       : in.cpca ? in.cpca->emissive
+                                                 : maps.emissive;
   if (emissive.size() == np * 3) em = emissive;
   m.emissive = upload_rgb_float(m.w, m.h, em.data());
   m.emissive_prog = make_program(fullscreen_vs(), kEmissiveFs, "emissive");
@@ -181,7 +194,15 @@ Relighter::Relighter(const RelightInputs& in) : impl_(std::make_unique<Impl>()) 
     m.cpca_model = in.cpca;
     m.modern = true;
   }
-  if (!in.cpca && maps.coeffs.size() == np * m.k * 3) {
+  if (in.vis) {
+    m.vis = std::make_unique<VisPass>(in.vis->direct, source);
+    if (in.vis->indirect) {
+      m.vis_indirect = std::make_unique<CpcaPass>(*in.vis->indirect, in.cpca_options);
+      m.vis_indirect_model = &*in.vis->indirect;
+    }
+    m.modern = true;
+  }
+  if (in.maps && maps.coeffs.size() == np * m.k * 3) {
     m.maps_array = make_texture(GL_TEXTURE_2D_ARRAY);
     glTextureStorage3D(m.maps_array.id(), 1, GL_RGB32F, m.w, m.h, m.k);
     glTextureParameteri(m.maps_array.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
@@ -211,7 +232,7 @@ Relighter::Relighter(const RelightInputs& in) : impl_(std::make_unique<Impl>()) 
     m.modern_prog = make_program(fullscreen_vs(), fs, "modern relight");
     m.modern = true;
   }
-  if (!in.cpca && in.seed && in.cubes) {
+  if (in.maps && in.seed && in.cubes) {
     const SeedMaps& s = *in.seed;
     const SeedCubes& cb = *in.cubes;
     if (s.width != m.w || s.height != m.h || s.k != m.k)
@@ -274,10 +295,16 @@ int Relighter::k() const {
   return impl_->k;
 }
 std::string Relighter::basis() const {
-  return impl_->cpca ? "cpca" : "sh";
+  return impl_->vis ? "vis" : impl_->cpca ? "cpca" : "sh";
 }
 CpcaPass* Relighter::cpca() const {
   return impl_->cpca.get();
+}
+VisPass* Relighter::vis() const {
+  return impl_->vis.get();
+}
+CpcaPass* Relighter::vis_indirect() const {
+  return impl_->vis_indirect.get();
 }
 bool Relighter::has_path(RenderPath p) const {
   return p == RenderPath::Seed ? impl_->seed : impl_->modern;
@@ -308,7 +335,18 @@ void Relighter::render(RenderPath path, const Light& light, int k_used) {
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.target.fbo.id());
   glViewport(0, 0, m.w, m.h);
   glBindVertexArray(m.vao.id());
-  if (path == RenderPath::Modern && m.cpca) {
+  if (path == RenderPath::Modern && m.vis) {
+    // The indirect light and the emissive (or the emissive alone), then the direct light added.
+    if (m.vis_indirect) {
+      m.vis_indirect->draw(light, m.points ? m.points.id() : 0, m.emissive.id());
+    } else {
+      glDisable(GL_BLEND);
+      glUseProgram(m.emissive_prog.id());
+      glBindTextureUnit(0, m.emissive.id());
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
+    m.vis->draw(light, m.points ? m.points.id() : 0);
+  } else if (path == RenderPath::Modern && m.cpca) {
     m.cpca->draw(light, m.points ? m.points.id() : 0, m.emissive.id(), k);
   } else if (path == RenderPath::Modern) {
     glDisable(GL_BLEND);
@@ -364,6 +402,13 @@ void Relighter::render(RenderPath path, const Light& light, int k_used) {
 std::vector<float> Relighter::environment_weights(const EnvImage& env, double intensity) const {
   const Impl& m = *impl_;
   if (m.cpca_model) return cpca_env_weights(*m.cpca_model, env, intensity);
+  if (m.vis) {
+    std::vector<float> w;
+    if (m.vis_indirect_model) w = cpca_env_weights(*m.vis_indirect_model, env, intensity);
+    const std::vector<float> e = m.vis->environment_lights(env, intensity);
+    w.insert(w.end(), e.begin(), e.end());
+    return w;
+  }
   std::vector<float> w = env_weights(project_env(env, m.k));
   if (intensity != 1.0)  // as model.cpp's SH add_environment
     for (float& x : w) x = float(double(x) * intensity);
@@ -379,7 +424,21 @@ void Relighter::render_environment(RenderPath path, const std::vector<float>& we
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.target.fbo.id());
   glViewport(0, 0, m.w, m.h);
   glBindVertexArray(m.vao.id());
-  if (m.cpca) {
+  if (m.vis) {
+    const size_t n = m.vis->lights() * 3;
+    if (weights.size() < n)
+      throw std::invalid_argument("Relighter::render_environment: weights of another model");
+    const std::vector<float> indirect(weights.begin(), weights.end() - ptrdiff_t(n));
+    if (m.vis_indirect) {
+      m.vis_indirect->draw_environment(indirect, m.emissive.id());
+    } else {
+      glDisable(GL_BLEND);
+      glUseProgram(m.emissive_prog.id());
+      glBindTextureUnit(0, m.emissive.id());
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
+    m.vis->draw_environment(std::vector<float>(weights.end() - ptrdiff_t(n), weights.end()));
+  } else if (m.cpca) {
     m.cpca->draw_environment(weights, m.emissive.id(), k);
   } else {
     if (weights.size() != size_t(m.k) * 3)

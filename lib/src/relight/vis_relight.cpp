@@ -21,6 +21,7 @@
 #include "panorelight/math/grid_interp.hpp"
 #include "panorelight/relight/model.hpp"
 #include "panorelight/relight/model_info.hpp"
+#include "panorelight/relight/vis_model.hpp"
 
 namespace pano {
 namespace {
@@ -222,7 +223,7 @@ std::unique_ptr<RelightModel> make_model(DirectVisibility direct,
   return m;
 }
 
-std::unique_ptr<RelightModel> load_vis_model(const std::string& dir) {
+VisModel load_vis(const std::string& dir) {
   const ModelInfo info = read_model_info(dir);
   const std::string side = path_join(dir, info.is_pack() ? "pack.json" : "fit.json");
   if (info.basis() != "vis") throw_input(side, "not a vis model");
@@ -240,30 +241,46 @@ std::unique_ptr<RelightModel> load_vis_model(const std::string& dir) {
       if (!fs::exists(path_join(dir, name)))
         throw_input(side, "lists {}, which is missing", path_join(dir, name));
   }
+  VisModel m;
   const std::string dp = path_join(dir, kDirectVisFile);
-  DirectVisibility d = read_direct_visibility(dp);
+  m.direct = read_direct_visibility(dp);
   const std::string bake = info.is_pack() ? info.pack->bake_hash : info.fit->bake_hash;
   const int w = info.is_pack() ? info.pack->width : info.fit->width;
   const int h = info.is_pack() ? info.pack->height : info.fit->height;
-  if (d.bake_hash != bake)
-    throw_input(dp, "from bake {}, the model ({}) is from bake {}", d.bake_hash, side, bake);
-  if (d.width != w || d.height != h)
-    throw_input(dp, "size {}x{}, the model ({}) is {}x{}", d.width, d.height, side, w, h);
-  std::unique_ptr<RelightModel> ind;
+  if (m.direct.bake_hash != bake)
+    throw_input(dp, "from bake {}, the model ({}) is from bake {}", m.direct.bake_hash, side, bake);
+  if (m.direct.width != w || m.direct.height != h)
+    throw_input(dp, "size {}x{}, the model ({}) is {}x{}", m.direct.width, m.direct.height, side, w,
+                h);
   if (info.clusters() > 0) {
     const std::string ind_dir = path_join(dir, kVisIndirectDir);
-    ind = make_model(load_cpca_model(ind_dir));
-    if (ind->bake_hash != bake || ind->width != w || ind->height != h)
-      throw_input(ind_dir, "its model (bake {}, {}x{}) is not {}'s (bake {}, {}x{})",
-                  ind->bake_hash, ind->width, ind->height, side, bake, w, h);
+    m.indirect = load_cpca_model(ind_dir);
+    const CpcaModel& ind = *m.indirect;
+    if (ind.bake_hash != bake || ind.width != w || ind.height != h)
+      throw_input(ind_dir, "its model (bake {}, {}x{}) is not {}'s (bake {}, {}x{})", ind.bake_hash,
+                  ind.width, ind.height, side, bake, w, h);
   }
-  auto m = std::make_unique<VisRelightModel>(std::move(d), std::move(ind));
-  m->pano.mapping = info.is_pack() ? info.pack->mapping : info.fit->mapping;
-  m->pano.width = w;
-  m->pano.height = h;
-  m->emissive = read_emissive(path_join(dir, "emissive.exr"), w, h);
-  m->source = info.is_pack() ? "pack:" + info.pack->format : "fit";
+  m.pano = m.direct.pano;
+  m.pano.mapping = info.is_pack() ? info.pack->mapping : info.fit->mapping;
+  m.pano.width = w;
+  m.pano.height = h;
+  m.emissive = read_emissive(path_join(dir, "emissive.exr"), w, h);
+  m.source = info.is_pack() ? "pack:" + info.pack->format : "fit";
   return m;
+}
+
+std::unique_ptr<RelightModel> make_model(VisModel v) {
+  std::unique_ptr<RelightModel> ind;
+  if (v.indirect) ind = make_model(std::move(*v.indirect));
+  auto m = std::make_unique<VisRelightModel>(std::move(v.direct), std::move(ind));
+  m->pano = v.pano;
+  m->emissive = std::move(v.emissive);
+  m->source = v.source;
+  return m;
+}
+
+std::unique_ptr<RelightModel> load_vis_model(const std::string& dir) {
+  return make_model(load_vis(dir));
 }
 
 }  // namespace pano

@@ -3,9 +3,11 @@
 // in OpenGL — headless (EGL) for --verify, --bench and --screenshot or when no display is
 // there, or in a GLFW window (window.hpp).
 //
-// The basis is model.hpp's model_basis(dir): "sh" (SH maps, both paths) or "cpca" (cpca.hpp:
+// The basis is model.hpp's model_basis(dir): "sh" (SH maps, both paths), "cpca" (cpca.hpp:
 // load_cpca_pack for a pack, load_cpca_fit for a fit; the modern path only, gl/cpca_gl.hpp,
-// with --cpca-directional and --cpca-layout choosing its variants).
+// with --cpca-directional and --cpca-layout choosing its variants) or "vis" (vis_model.hpp
+// load_vis; the modern path only: gl/vis_gl.hpp for the direct light, the indirect model's
+// CpcaPass with the same options).
 //
 // Inputs: load_shmaps(dir) (shmap.hpp) for the float maps and emissive; dir/points.exr for
 // point lights; for the seed path the u8 maps of OUT/pack read directly (seed_inputs.hpp) or,
@@ -20,7 +22,8 @@
 //    points.exr is there)}; point lines add "point_model" and, for the near-field model,
 //    "nearfield": {"model" (pointlight.hpp describe()), "gpu_bytes" (its buffers)}; CPCA:
 //    "k" = terms, plus "clusters", "variant" (directional: both "buffer" and "lookup" are
-//    timed; point: "lookup") and "textures" (CpcaGlLayout)
+//    timed; point: "lookup") and "textures" (CpcaGlLayout); vis: "k" = the indirect's terms,
+//    plus "vis": {"grid", "lights", "texture_bytes"} and the indirect's "clusters"
 // Point lights: the near-field model (gl/nearfield_gl.hpp) when the folder has pointlight.bin
 // (--point-model, as pano-relight's), else the basis's tile at L = S − P. --verify refuses a
 // reference relit with the other model (DIR/relight.json params.point_model), naming both.
@@ -41,6 +44,7 @@
 #include "panorelight/gl/relighter.hpp"
 #include "panorelight/math/lights.hpp"
 #include "panorelight/relight/pointlight.hpp"
+#include "panorelight/relight/vis_model.hpp"
 
 namespace pano::gl {
 
@@ -65,9 +69,10 @@ struct GlviewOptions {
 
 // Everything pano-glview loads from disk, CPU side.
 struct GlviewData {
-  std::string basis;  // "sh" or "cpca"
+  std::string basis;  // "sh", "cpca" or "vis"
   ShMaps maps;        // sh
   CpcaModel cpca;     // cpca
+  VisModel vis;       // vis
   CpcaGlOptions cpca_options;
   Image points;  // empty when the folder has no points.exr
   bool has_points = false;
@@ -78,11 +83,11 @@ struct GlviewData {
   std::string lights_hash;
   std::optional<PointLightRelighter> nearfield;  // the folder's pointlight.bin (modern path)
   RelightInputs inputs() const;
-  int width() const { return basis == "cpca" ? cpca.width : maps.width; }
-  int height() const { return basis == "cpca" ? cpca.height : maps.height; }
-  int k() const { return basis == "cpca" ? cpca.terms : maps.k; }
-  const std::string& source() const { return basis == "cpca" ? cpca.source : maps.source; }
-  const std::string& bake_hash() const { return basis == "cpca" ? cpca.bake_hash : maps.bake_hash; }
+  int width() const;
+  int height() const;
+  int k() const;  // SH: k; cpca: terms; vis: the indirect model's terms (0 without one)
+  const std::string& source() const;
+  const std::string& bake_hash() const;
 };
 
 // Loads the model, points, lights and (when `need_seed` and the basis is sh) the seed inputs.

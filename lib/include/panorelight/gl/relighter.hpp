@@ -21,6 +21,10 @@
 // Environment (render_environment, modern path): SH I_c = Σ_i C_ic w_ic + emissive_c with
 //   w = E_ic/π · intensity (the environment's SH projection, envmap.hpp env_weights) as
 //   uniforms; CPCA from cpca_env_weights (gl/cpca_gl.hpp).
+// `vis`: a vis model (relight/vis_model.hpp), modern path only: the indirect model's CpcaPass
+//   (with the emissive; the emissive alone without one), then the direct light added on top
+//   (gl/vis_gl.hpp). Environment weights: the indirect model's cpca_env_weights followed by
+//   VisPass::environment_lights' N·3 values.
 // Point lights with a near-field model (RelightInputs::nearfield, modern path): its compute
 //   passes (gl/nearfield_gl.hpp) write light + emissive, as pano-relight's default point model.
 // `k_used` ≤ k renders with the first k_used coefficients (CPCA: terms) (the window's k key).
@@ -33,9 +37,11 @@
 #include "panorelight/gl/glutil.hpp"
 #include "panorelight/gl/nearfield_gl.hpp"
 #include "panorelight/gl/seed_inputs.hpp"
+#include "panorelight/gl/vis_gl.hpp"
 #include "panorelight/io/image.hpp"
 #include "panorelight/math/envmap.hpp"
 #include "panorelight/math/lights.hpp"
+#include "panorelight/relight/vis_model.hpp"
 
 namespace pano::gl {
 
@@ -49,7 +55,8 @@ struct RelightInputs {
   const SeedMaps* seed = nullptr;    // seed path
   const SeedCubes* cubes = nullptr;  // seed path
   const CpcaModel* cpca = nullptr;   // a CPCA model instead of `maps` (modern path)
-  CpcaGlOptions cpca_options;
+  CpcaGlOptions cpca_options;        // also the vis model's indirect pass
+  const VisModel* vis = nullptr;     // a vis model instead of `maps` (modern path)
   // The near-field point-light model (pointlight.hpp): the modern path's point and spot lights
   // (gl/nearfield_gl.hpp) instead of the basis's tile at L = S − P. Must outlive the Relighter.
   const PointLightRelighter* nearfield = nullptr;
@@ -66,9 +73,11 @@ class Relighter {
 
   int width() const;
   int height() const;
-  int k() const;              // SH: k; CPCA: terms per pixel
-  std::string basis() const;  // "sh" or "cpca"
-  CpcaPass* cpca() const;     // the CPCA pass, null for SH
+  int k() const;                   // SH: k; CPCA: terms per pixel; vis: the indirect's terms (or 0)
+  std::string basis() const;       // "sh", "cpca" or "vis"
+  CpcaPass* cpca() const;          // the CPCA pass, null for SH and vis
+  VisPass* vis() const;            // the vis model's direct pass, null for SH and CPCA
+  CpcaPass* vis_indirect() const;  // the vis model's indirect pass, null without one
   bool has_path(RenderPath p) const;
   bool has_points() const;
   // The model the modern path relights point lights with: "nearfield" or "seed" (the basis's

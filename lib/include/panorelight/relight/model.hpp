@@ -27,6 +27,7 @@ namespace pano {
 struct CpcaModel;
 struct DirectVisibility;
 struct ShMaps;
+struct VisModel;
 
 class RelightModel {
  public:
@@ -60,6 +61,7 @@ std::unique_ptr<RelightModel> make_model(ShMaps maps);
 std::unique_ptr<RelightModel> make_model(CpcaModel model);
 // A vis fit or pack (direct_vis.hpp): direct.bin and the indirect/ cpca model.
 std::unique_ptr<RelightModel> load_vis_model(const std::string& dir);
+std::unique_ptr<RelightModel> make_model(VisModel model);  // vis_model.hpp's parts
 // A vis model in memory: its direct part and the indirect model (null: none).
 std::unique_ptr<RelightModel> make_model(DirectVisibility direct,
                                          std::unique_ptr<RelightModel> indirect);

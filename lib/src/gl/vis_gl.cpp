@@ -1,0 +1,316 @@
+// The GL relighter's vis path: the direct light (gl/vis_gl.hpp).
+#include "panorelight/gl/vis_gl.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstring>
+#include <numbers>
+
+#include "panorelight/core/error.hpp"
+#include "panorelight/fit/cpca.hpp"
+#include "panorelight/gl/brdf_glsl.hpp"
+#include "panorelight/gl/context.hpp"
+#include "panorelight/gl/glutil.hpp"
+#include "panorelight/gl/grid_glsl.hpp"
+#include "panorelight/gl/light_glsl.hpp"
+#include "panorelight/math/grid_interp.hpp"
+
+namespace pano::gl {
+
+namespace {
+
+const char* kVisFs = R"(
+layout(binding = 0) uniform sampler2DArray uSurf;
+layout(binding = 1) uniform usampler2DArray uBits;
+layout(binding = 2) uniform sampler2D uPoints;
+layout(std430, binding = 0) readonly buffer Dirs { vec4 uDir[]; };
+layout(std430, binding = 1) readonly buffer Env { float uE[]; };
+uniform int uMode;  // 0 directional, 1 point, 2 environment
+uniform uvec4 uTapI;  // directional: the taps (GridInterpolator on the CPU)
+uniform vec4 uTapW;
+uniform vec3 uL;
+uniform vec3 uLC;  // directional: colour · intensity
+uniform vec3 uColor;
+uniform float uIntensity;
+uniform vec3 uLightPos;
+uniform int uFalloff;
+out vec4 oColor;
+
+bool lit_bit(ivec2 p, uint l) {
+  uvec4 t = texelFetch(uBits, ivec3(p, int(l >> 7u)), 0);
+  return ((t[(l >> 5u) & 3u] >> (l & 31u)) & 1u) != 0u;
+}
+
+// direct_vis.hpp's V: the facing taps' weighted mean of the lit bits (0 when N_g·L ≤ 0).
+float visibility(ivec2 p, vec3 n, vec3 ng, vec3 L, uvec4 idx, vec4 w) {
+  if (!(ng.x * L.x + ng.y * L.y + ng.z * L.z > 0.0)) return 0.0;
+  float lit = 0.0, facing = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    vec3 t = uDir[idx[k]].xyz;
+    bool f = w[k] != 0.0 && n.x * t.x + n.y * t.y + n.z * t.z > 0.0 &&
+             ng.x * t.x + ng.y * t.y + ng.z * t.z > 0.0;
+    bool on = f && lit_bit(p, idx[k]);
+    facing += f ? w[k] : 0.0;
+    lit += on ? w[k] : 0.0;
+  }
+  if (lit == 0.0) return 0.0;
+  return lit / facing;
+}
+
+// grid_interp.hpp's ring taps of a unit direction (float; weights that are 0 leave their index
+// unused).
+void ring_taps(vec3 d, out uvec4 idx, out vec4 w) {
+  vec2 st = ring_st(d, HEMI);
+  if (st.x < 0.0) st.x += 1.0;  // φ in [0, 2π)
+  float u = st.x * float(NPHI) - 0.5;
+  float v = clamp(st.y * float(NTHETA) - 0.5, 0.0, float(NTHETA - 1));
+  float fu0 = floor(u), fv0 = floor(v);
+  float fu = u - fu0, fv = v - fv0;
+  int i0 = int(fu0);
+  if (i0 < 0) i0 += NPHI;
+  if (i0 >= NPHI) i0 -= NPHI;
+  int i1 = (i0 + 1) % NPHI;
+  int j0 = min(int(fv0), NTHETA - 1), j1 = min(j0 + 1, NTHETA - 1);
+  idx = uvec4(uint(j0 * NPHI + i0), uint(j0 * NPHI + i1), uint(j1 * NPHI + i0),
+              uint(j1 * NPHI + i1));
+  w = vec4((1.0 - fu) * (1.0 - fv), fu * (1.0 - fv), (1.0 - fu) * fv, fu * fv);
+}
+
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  vec4 s0 = texelFetch(uSurf, ivec3(p, 0), 0);
+  oColor = vec4(0.0);
+  if (!(s0.w > 0.5)) return;  // a miss pixel: no direct light
+  vec4 s1 = texelFetch(uSurf, ivec3(p, 1), 0), s2 = texelFetch(uSurf, ivec3(p, 2), 0);
+  vec4 s3 = texelFetch(uSurf, ivec3(p, 3), 0), s4 = texelFetch(uSurf, ivec3(p, 4), 0);
+  vec3 n = s0.xyz, ng = s1.xyz, v = s2.xyz;
+  vec3 rgb = vec3(0.0);
+  if (uMode == 2) {
+    for (int i = 0; i < LAYERS; ++i) {
+      uvec4 q = texelFetch(uBits, ivec3(p, i), 0);
+      for (int c = 0; c < 4; ++c) {
+        uint m = q[c];
+        while (m != 0u) {
+          uint l = uint(i * 128 + c * 32 + findLSB(m));
+          rgb += brdf_cos_of(s3.rgb, s4.rgb, s1.w, s2.w, s3.w, n, v, uDir[l].xyz) *
+                 vec3(uE[3u * l], uE[3u * l + 1u], uE[3u * l + 2u]);
+          m &= m - 1u;
+        }
+      }
+    }
+  } else if (uMode == 0) {
+    float vis = visibility(p, n, ng, uL, uTapI, uTapW);
+    if (vis > 0.0) rgb = (brdf_cos_of(s3.rgb, s4.rgb, s1.w, s2.w, s3.w, n, v, uL) * vis) * uLC;
+  } else if (RING) {
+    vec4 P = texelFetch(uPoints, p, 0);
+    if (P.w > 0.5) {
+      vec3 to = uLightPos - P.xyz;
+      float r = length(to);
+      if (r > 1e-6) {
+        vec3 u = to / r;
+        float sc = uIntensity * falloff(r, uFalloff, u);
+        if (sc != 0.0) {
+          uvec4 ti;
+          vec4 tw;
+          ring_taps(u, ti, tw);
+          float vis = visibility(p, n, ng, u, ti, tw);
+          if (vis > 0.0)
+            rgb = brdf_cos_of(s3.rgb, s4.rgb, s1.w, s2.w, s3.w, n, v, u) * vis * uColor * sc;
+        }
+      }
+    }
+  }
+  oColor = vec4(rgb, 0.0);
+}
+)";
+
+}  // namespace
+
+struct VisPass::Impl {
+  std::string source;
+  LightGrid grid;
+  std::unique_ptr<GridInterpolator> interp;
+  bool ring = false;
+  size_t N = 0;
+  uint64_t bytes = 0;
+  Name surf, bits, dirs, env, prog;
+
+  GLint loc(const char* name) const { return glGetUniformLocation(prog.id(), name); }
+  // Draws the pass (its uniforms set) added onto the bound framebuffer.
+  void add_frame(GLuint points) const {
+    glEnable(GL_BLEND);
+    glBlendEquation(GL_FUNC_ADD);
+    glBlendFunc(GL_ONE, GL_ONE);
+    glUseProgram(prog.id());
+    glBindTextureUnit(0, surf.id());
+    glBindTextureUnit(1, bits.id());
+    glBindTextureUnit(2, points);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, dirs.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, env.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDisable(GL_BLEND);
+  }
+};
+
+VisPass::VisPass(const DirectVisibility& d, const std::string& source)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.source = source;
+  s.grid = d.grid;
+  s.interp = std::make_unique<GridInterpolator>(d.grid);
+  s.ring = s.interp->bilinear();
+  s.N = d.grid.size();
+  const int W = d.width, H = d.height;
+  const size_t P = d.count(), B = d.bytes_per_pixel;
+  if (W < 1 || H < 1 || s.N < 1 || B != (s.N + 7) / 8 || d.bits.size() != P * B ||
+      d.hit.size() != P || d.n.size() != P || d.ng.size() != P || d.v.size() != P ||
+      d.brdf.size() != P)
+    throw_input(source, "inconsistent vis model ({}x{}, {} grid lights)", W, H, s.N);
+  const size_t words = (B + 3) / 4, layers = (words + 3) / 4;
+  GLint max_layers = 0;
+  glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &max_layers);
+  if (layers > size_t(max_layers))
+    throw_input(source,
+                "{} grid lights need {} RGBA32UI texture layers of visibility; this GL "
+                "allows {}",
+                s.N, layers, max_layers);
+  // Surface, 5 RGBA32F layers.
+  {
+    std::vector<float> layer(P * 4);
+    s.surf = make_texture(GL_TEXTURE_2D_ARRAY);
+    glTextureStorage3D(s.surf.id(), 1, GL_RGBA32F, W, H, 5);
+    for (int i = 0; i < 5; ++i) {
+      for (size_t p = 0; p < P; ++p) {
+        const BrdfParams& b = d.brdf[p];
+        glm::vec3 a;
+        float w = 0;
+        switch (i) {
+          case 0:
+            a = d.n[p], w = d.hit[p] ? 1.0f : 0.0f;
+            break;
+          case 1:
+            a = d.ng[p], w = b.specular;
+            break;
+          case 2:
+            a = d.v[p], w = b.metallic;
+            break;
+          case 3:
+            a = b.base_color, w = b.alpha2;
+            break;
+          default:
+            a = b.f0;
+            break;
+        }
+        float* r = &layer[p * 4];
+        r[0] = a.x, r[1] = a.y, r[2] = a.z, r[3] = w;
+      }
+      glTextureSubImage3D(s.surf.id(), 0, 0, 0, i, W, H, 1, GL_RGBA, GL_FLOAT, layer.data());
+    }
+    s.bytes += P * 5 * 16;
+  }
+  // Visibility bits: 4 little-endian words per texel.
+  {
+    std::vector<uint32_t> layer(P * 4);
+    s.bits = make_texture(GL_TEXTURE_2D_ARRAY);
+    glTextureStorage3D(s.bits.id(), 1, GL_RGBA32UI, W, H, GLsizei(layers));
+    for (size_t i = 0; i < layers; ++i) {
+      std::fill(layer.begin(), layer.end(), 0u);
+      for (size_t p = 0; p < P; ++p) {
+        const uint8_t* row = &d.bits[p * B];
+        for (size_t c = 0; c < 4; ++c) {
+          const size_t w = i * 4 + c;
+          uint32_t v = 0;
+          for (size_t k = 0; k < 4 && w * 4 + k < B; ++k) v |= uint32_t(row[w * 4 + k]) << (8 * k);
+          layer[p * 4 + c] = v;
+        }
+      }
+      glTextureSubImage3D(s.bits.id(), 0, 0, 0, GLint(i), W, H, 1, GL_RGBA_INTEGER, GL_UNSIGNED_INT,
+                          layer.data());
+    }
+    s.bytes += P * layers * 16;
+  }
+  for (const Name* n : {&s.surf, &s.bits}) {
+    glTextureParameteri(n->id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(n->id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  }
+  {
+    std::vector<float> dirs(s.N * 4, 0.0f);
+    for (size_t l = 0; l < s.N; ++l) {
+      const glm::vec3 t(d.grid.dirs[l]);  // the CPU's float directions
+      dirs[l * 4] = t.x, dirs[l * 4 + 1] = t.y, dirs[l * 4 + 2] = t.z;
+    }
+    s.dirs = make_buffer(dirs.size() * sizeof(float), dirs.data());
+    s.env = make_buffer(s.N * 3 * sizeof(float));
+    s.bytes += s.N * 28;
+  }
+  check_gl("vis upload");
+  const std::string fs =
+      fmt::format(
+          "#version 450 core\nconst int NPHI = {};\nconst int NTHETA = {};\nconst bool HEMI = {};\n"
+          "const bool RING = {};\nconst int LAYERS = {};\n",
+          std::max(1, d.grid.n_phi), std::max(1, d.grid.n_theta),
+          d.grid.kind == GridKind::HemiLatLong ? "true" : "false", s.ring ? "true" : "false",
+          layers) +
+      falloff_glsl() + ring_st_glsl() + brdf_glsl() + kVisFs;
+  s.prog = make_program(fullscreen_vs(), fs, "vis relight");
+}
+
+VisPass::~VisPass() = default;
+
+size_t VisPass::lights() const {
+  return impl_->N;
+}
+uint64_t VisPass::texture_bytes() const {
+  return impl_->bytes;
+}
+std::string VisPass::grid() const {
+  return impl_->grid.spec();
+}
+
+void VisPass::draw(const Light& light, GLuint points) {
+  Impl& s = *impl_;
+  const GLuint prog = s.prog.id();
+  set_light_uniforms(prog, light);
+  if (light.type == LightType::Directional) {
+    const GridTaps tp = s.interp->taps(light.direction);
+    glProgramUniform1i(prog, s.loc("uMode"), 0);
+    glProgramUniform4ui(prog, s.loc("uTapI"), tp.index[0], tp.index[1], tp.index[2], tp.index[3]);
+    glProgramUniform4f(prog, s.loc("uTapW"), tp.weight[0], tp.weight[1], tp.weight[2],
+                       tp.weight[3]);
+    const glm::vec3 L(light.direction);
+    glProgramUniform3f(prog, s.loc("uL"), L.x, L.y, L.z);
+    // As vis_relight.cpp: colour·intensity in double, then float.
+    const glm::vec3 col(light.color * light.intensity);
+    glProgramUniform3f(prog, s.loc("uLC"), col.x, col.y, col.z);
+  } else {
+    if (!s.ring)
+      throw_input(s.source,
+                  "the GL relighter relights a vis model's point lights on lat-long visibility "
+                  "grids only, not {} (pano-relight relights it)",
+                  s.grid.spec());
+    glProgramUniform1i(prog, s.loc("uMode"), 1);
+  }
+  s.add_frame(points);
+}
+
+std::vector<float> VisPass::environment_lights(const EnvImage& env, double intensity) const {
+  const Impl& s = *impl_;
+  const std::vector<double> e = env_grid_splat(s.grid, env);
+  const double k = intensity / std::numbers::pi;
+  std::vector<float> el(s.N * 3);
+  for (size_t i = 0; i < el.size(); ++i) el[i] = float(e[i] * k);
+  return el;
+}
+
+void VisPass::draw_environment(const std::vector<float>& lights) {
+  Impl& s = *impl_;
+  if (lights.size() != s.N * 3)
+    throw std::invalid_argument("VisPass::draw_environment: lights of another grid");
+  const GLuint prog = s.prog.id();
+  glProgramUniform1i(prog, s.loc("uMode"), 2);
+  glNamedBufferSubData(s.env.id(), 0, GLsizeiptr(lights.size() * sizeof(float)), lights.data());
+  s.add_frame(0);
+}
+
+}  // namespace pano::gl
