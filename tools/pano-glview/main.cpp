@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
                 "seed (SH, 8-bit, pass per coefficient) and modern (float, one pass) paths");
   pano::gl::GlviewOptions o;
   std::string path = "modern", cpca_dir = "buffer", cpca_layout = "auto";
-  cli.app.add_option("maps", o.maps_dir, "Model folder (SH or CPCA): OUT/pack or OUT/fit")
+  cli.app.add_option("maps", o.maps_dir, "Model folder (SH, CPCA or vis): OUT/pack or OUT/fit")
       ->required();
   cli.app.add_option("--lights", o.lights_file, "Light list JSON (DESIGN.md)")->required();
   cli.app.add_option("--env", o.env_file,
@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
                      "Y_i cube-maps folder from pano-ycube (seed path; empty = generate them)");
   cli.app.add_option("--verify", o.verify_dir,
                      "Compare each frame with DIR/NNNN.exr (pano-relight); exit 4 on a mismatch");
+  cli.app.add_flag("--sum", o.sum,
+                   "One frame: every light and the environment summed, as pano-relight --sum; "
+                   "--verify compares it with DIR/sum.exr");
   cli.app.add_flag("--bench", o.bench, "Print frames per second for each path and light type");
   cli.app
       .add_option("--bench-frames", o.bench_frames,

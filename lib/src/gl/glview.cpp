@@ -270,7 +270,49 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
       worst_note = note;
     }
   };
-  for (size_t i = 0; frames && i < d.lights.size(); ++i) {
+  std::vector<float> env_w;
+  if (!o.env_file.empty()) {
+    const EnvImage env = read_env_image(o.env_file);
+    env_w = r.environment_weights(env, 1.0);
+  }
+  const Image* pts = d.has_points ? &d.points : nullptr;
+  // The tolerance of light L's frame at reference peak `peak` (verify.hpp).
+  auto light_tolerance = [&](const Light& L, double peak) {
+    if (L.type == LightType::Point && r.point_model(o.path) == "nearfield")
+      return frame_tolerance(RenderPath::Modern, L, peak, nullptr, nullptr, nullptr);
+    if (r.vis_indirect())  // the direct part needs no more than the modern bound
+      return cpca_frame_tolerance(*d.vis.indirect, L, peak, r.vis_indirect()->filters(L), pts);
+    if (r.vis()) return frame_tolerance(RenderPath::Modern, L, peak, nullptr, nullptr, nullptr);
+    return r.cpca() ? cpca_frame_tolerance(d.cpca, L, peak, r.cpca()->filters(L), pts)
+                    : frame_tolerance(o.path, L, peak, d.has_seed ? &d.seed : nullptr,
+                                      d.has_seed ? &d.cubes : nullptr, pts);
+  };
+  if (o.sum && frames) {
+    r.render_sum(o.path, d.lights, env_w.empty() ? nullptr : &env_w);
+    Image frame = r.read_frame();
+    json line{{"frame", 0},
+              {"path", render_path_name(o.path)},
+              {"light", "sum"},
+              {"lights", d.lights.size()},
+              {"peak", image_peak(frame)}};
+    if (!env_w.empty()) line["env"] = o.env_file;
+    bool nf = false;
+    for (const Light& L : d.lights)
+      nf |= L.type == LightType::Point && r.point_model(o.path) == "nearfield";
+    if (!o.verify_dir.empty())
+      verify(
+          line, frame, 0, path_join(o.verify_dir, "sum.exr"),
+          [&](double peak) {
+            double tol = 1e-3 * peak;
+            for (const Light& L : d.lights)
+              tol += std::max(0.0, light_tolerance(L, peak) - 1e-3 * peak);
+            return std::max(tol, 1e-6);
+          },
+          nf);
+    if (!o.screenshot.empty()) write_screenshot(o.screenshot, frame, o, d, tool);
+    out(line.dump());
+  }
+  for (size_t i = 0; frames && !o.sum && i < d.lights.size(); ++i) {
     const Light& L = d.lights[i];
     r.render(o.path, L);
     Image frame = r.read_frame();
@@ -279,34 +321,17 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
               {"light", type_name(L.type)},
               {"peak", image_peak(frame)}};
     if (!o.verify_dir.empty()) {
-      const Image* pts = d.has_points ? &d.points : nullptr;
       const bool nf = L.type == LightType::Point && r.point_model(o.path) == "nearfield";
       verify(
           line, frame, i, verify_reference_path(o.verify_dir, i),
-          [&](double peak) {
-            if (nf) return frame_tolerance(RenderPath::Modern, L, peak, nullptr, nullptr, nullptr);
-            if (r.vis_indirect())  // the direct part needs no more than the modern bound
-              return cpca_frame_tolerance(*d.vis.indirect, L, peak, r.vis_indirect()->filters(L),
-                                          pts);
-            if (r.vis())
-              return frame_tolerance(RenderPath::Modern, L, peak, nullptr, nullptr, nullptr);
-            return r.cpca() ? cpca_frame_tolerance(d.cpca, L, peak, r.cpca()->filters(L), pts)
-                            : frame_tolerance(o.path, L, peak, d.has_seed ? &d.seed : nullptr,
-                                              d.has_seed ? &d.cubes : nullptr, pts);
-          },
-          nf);
+          [&](double peak) { return light_tolerance(L, peak); }, nf);
     }
     if (i == 0 && !o.screenshot.empty()) write_screenshot(o.screenshot, frame, o, d, tool);
     out(line.dump());
   }
   // The environment (--env): one frame after the lights, verified against DIR/env.exr
   // (pano-relight --env's image) at the modern path's tolerance (no texture filtering).
-  std::vector<float> env_w;
-  if (!o.env_file.empty()) {
-    const EnvImage env = read_env_image(o.env_file);
-    env_w = r.environment_weights(env, 1.0);
-  }
-  if (frames && !env_w.empty()) {
+  if (frames && !o.sum && !env_w.empty()) {
     const size_t i = d.lights.size();
     r.render_environment(o.path, env_w);
     Image frame = r.read_frame();

@@ -121,6 +121,10 @@ struct Relighter::Impl {
   int w = 0, h = 0, k = 0;
   FloatTarget target;
   Name vao, emissive, points;
+  Name zero;                 // a black emissive: render_sum's lights after the first
+  bool no_emissive = false;  // render_sum: the emissive is already in the sum
+  FloatTarget sum;           // render_sum's accumulator (created on first use)
+  GLuint em() const { return no_emissive ? zero.id() : emissive.id(); }
   bool modern = false, seed = false;
   // modern
   Name maps_array, modern_prog;
@@ -171,6 +175,8 @@ Relighter::Relighter(const RelightInputs& in) : impl_(std::make_unique<Impl>()) 
                                                  : maps.emissive;
   if (emissive.size() == np * 3) em = emissive;
   m.emissive = upload_rgb_float(m.w, m.h, em.data());
+  std::fill(em.begin(), em.end(), 0.0f);
+  m.zero = upload_rgb_float(m.w, m.h, em.data());
   m.emissive_prog = make_program(fullscreen_vs(), kEmissiveFs, "emissive");
   if (in.points) {
     const Image& P = *in.points;
@@ -326,7 +332,7 @@ void Relighter::render(RenderPath path, const Light& light, int k_used) {
   Impl& m = *impl_;
   if (!has_path(path)) throw_usage("the {} path has no inputs loaded", render_path_name(path));
   if (light.type == LightType::Point && path == RenderPath::Modern && m.nearfield) {
-    m.nearfield->draw(light, m.target.tex.id(), m.emissive.id());
+    m.nearfield->draw(light, m.target.tex.id(), m.em());
     return;
   }
   if (light.type == LightType::Point && !m.points)
@@ -338,16 +344,16 @@ void Relighter::render(RenderPath path, const Light& light, int k_used) {
   if (path == RenderPath::Modern && m.vis) {
     // The indirect light and the emissive (or the emissive alone), then the direct light added.
     if (m.vis_indirect) {
-      m.vis_indirect->draw(light, m.points ? m.points.id() : 0, m.emissive.id());
+      m.vis_indirect->draw(light, m.points ? m.points.id() : 0, m.em());
     } else {
       glDisable(GL_BLEND);
       glUseProgram(m.emissive_prog.id());
-      glBindTextureUnit(0, m.emissive.id());
+      glBindTextureUnit(0, m.em());
       glDrawArrays(GL_TRIANGLES, 0, 3);
     }
     m.vis->draw(light, m.points ? m.points.id() : 0);
   } else if (path == RenderPath::Modern && m.cpca) {
-    m.cpca->draw(light, m.points ? m.points.id() : 0, m.emissive.id(), k);
+    m.cpca->draw(light, m.points ? m.points.id() : 0, m.em(), k);
   } else if (path == RenderPath::Modern) {
     glDisable(GL_BLEND);
     const Name& prog = m.modern_prog;
@@ -364,13 +370,13 @@ void Relighter::render(RenderPath path, const Light& light, int k_used) {
     glUseProgram(prog.id());
     glBindTextureUnit(0, m.maps_array.id());
     glBindTextureUnit(1, m.points ? m.points.id() : 0);
-    glBindTextureUnit(2, m.emissive.id());
+    glBindTextureUnit(2, m.em());
     glDrawArrays(GL_TRIANGLES, 0, 3);
   } else {
     // Emissive first, overwriting; then one additive pass per coefficient.
     glDisable(GL_BLEND);
     glUseProgram(m.emissive_prog.id());
-    glBindTextureUnit(0, m.emissive.id());
+    glBindTextureUnit(0, m.em());
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glEnable(GL_BLEND);
     glBlendEquation(GL_FUNC_ADD);
@@ -430,16 +436,16 @@ void Relighter::render_environment(RenderPath path, const std::vector<float>& we
       throw std::invalid_argument("Relighter::render_environment: weights of another model");
     const std::vector<float> indirect(weights.begin(), weights.end() - ptrdiff_t(n));
     if (m.vis_indirect) {
-      m.vis_indirect->draw_environment(indirect, m.emissive.id());
+      m.vis_indirect->draw_environment(indirect, m.em());
     } else {
       glDisable(GL_BLEND);
       glUseProgram(m.emissive_prog.id());
-      glBindTextureUnit(0, m.emissive.id());
+      glBindTextureUnit(0, m.em());
       glDrawArrays(GL_TRIANGLES, 0, 3);
     }
     m.vis->draw_environment(std::vector<float>(weights.end() - ptrdiff_t(n), weights.end()));
   } else if (m.cpca) {
-    m.cpca->draw_environment(weights, m.emissive.id(), k);
+    m.cpca->draw_environment(weights, m.em(), k);
   } else {
     if (weights.size() != size_t(m.k) * 3)
       throw std::invalid_argument("Relighter::render_environment: weights of another k");
@@ -450,11 +456,55 @@ void Relighter::render_environment(RenderPath path, const std::vector<float>& we
     glProgramUniform3fv(prog.id(), loc(prog, "uWenv"), m.k, weights.data());
     glUseProgram(prog.id());
     glBindTextureUnit(0, m.maps_array.id());
-    glBindTextureUnit(2, m.emissive.id());
+    glBindTextureUnit(2, m.em());
     glDrawArrays(GL_TRIANGLES, 0, 3);
   }
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
   check_gl("relight environment");
+}
+
+void Relighter::render_sum(RenderPath path, const std::vector<Light>& lights,
+                           const std::vector<float>* env_weights) {
+  Impl& m = *impl_;
+  if (!m.sum.tex) m.sum.create(m.w, m.h);
+  // Each frame copied (the first) or added onto the sum; the emissive only with the first.
+  struct Reset {
+    bool& flag;
+    ~Reset() { flag = false; }
+  } reset{m.no_emissive};
+  m.no_emissive = false;
+  bool first = true;
+  auto add = [&] {
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.sum.fbo.id());
+    glViewport(0, 0, m.w, m.h);
+    glBindVertexArray(m.vao.id());
+    if (first) {
+      glDisable(GL_BLEND);
+    } else {
+      glEnable(GL_BLEND);
+      glBlendEquation(GL_FUNC_ADD);
+      glBlendFunc(GL_ONE, GL_ONE);
+    }
+    glUseProgram(m.emissive_prog.id());  // texelFetch of unit 0, alpha 1
+    glBindTextureUnit(0, m.target.tex.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDisable(GL_BLEND);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    first = false;
+    m.no_emissive = true;
+  };
+  for (const Light& l : lights) {
+    render(path, l);
+    add();
+  }
+  if (env_weights) {
+    render_environment(path, *env_weights);
+    add();
+  }
+  if (first) throw_usage("Relighter::render_sum: no lights and no environment");
+  glBlitNamedFramebuffer(m.sum.fbo.id(), m.target.fbo.id(), 0, 0, m.w, m.h, 0, 0, m.w, m.h,
+                         GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  check_gl("relight sum");
 }
 
 double Relighter::time_environment(const std::vector<float>& weights, int frames) {

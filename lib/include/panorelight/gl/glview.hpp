@@ -33,6 +33,11 @@
 // --env FILE adds one environment frame after the lights (modern path, Relighter::
 // render_environment), {"light": "environment"}; --verify compares it with DIR/env.exr (what
 // pano-relight --env FILE writes) at the modern tolerance; --bench times it too.
+// --sum renders one frame instead, {"frame": 0, "light": "sum", "lights": n, ["env"]}: every
+// light and the environment summed (Relighter::render_sum); --verify compares it with
+// DIR/sum.exr (pano-relight --sum) at 1e−3·peak of the sum plus each light's own allowance
+// beyond 1e−3·peak (its filtering bound), with the near-field check when a light took the
+// near-field model.
 // --screenshot FILE writes frame 0: .exr (float R G B, linear, pano:* metadata) or .png
 // (8-bit sRGB preview).
 #pragma once
@@ -56,6 +61,7 @@ struct GlviewOptions {
   std::string verify_dir;
   std::string screenshot;
   bool bench = false;
+  bool sum = false;  // --sum: one frame of every light and the environment (Relighter::render_sum)
   RenderPath path = RenderPath::Modern;
   double tolerance = 0;  // 0 = per-path tolerance (verify.hpp); else X·peak
   int bench_frames = 0;  // 0 = as many as fit in about a second (at least 10)

@@ -31,6 +31,7 @@
 #pragma once
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "panorelight/fit/shmap.hpp"
 #include "panorelight/gl/cpca_gl.hpp"
@@ -95,6 +96,11 @@ class Relighter {
   // per light; Error Usage for seed). SH: Σ_i C_i(p) w_i + emissive; CPCA:
   // CpcaPass::draw_environment.
   void render_environment(RenderPath path, const std::vector<float>& weights, int k_used = 0);
+  // Renders every light and then the environment (its weights; null: none) summed into one
+  // frame, as pano-relight --sum: each frame rendered as above, the emissive with the first only,
+  // added in a second float target (GL_FUNC_ADD, ONE, ONE) and copied back. Throws as render.
+  void render_sum(RenderPath path, const std::vector<Light>& lights,
+                  const std::vector<float>* env_weights);
   // Seconds per environment frame (modern path), as time_frames.
   double time_environment(const std::vector<float>& weights, int frames);
   // Reads the last frame back (R G B, image order).
