@@ -4,10 +4,12 @@
 // pixel, half of them set; glossy dielectric pixels), its indirect part a cpca 256x2 model on
 // latlong:16x32, random values; hot (one model relit repeatedly).
 //   relight.vis.directional  bytes per second moved by a frame vs memory.read: per pixel its
-//                            surface (hit, n, ng, v, BRDF: 73 bytes), one 64-byte line of its
-//                            visibility bits (the 4 taps of a light lie within one or two), the
-//                            indirect model's per-pixel arrays and the accumulator read and
-//                            written
+//                            surface as the relighter holds it (vis_relight.cpp VisBlock: 10 of
+//                            the 11 cache lines of 8 pixels, 640 bytes, the 11th holding only the
+//                            unused BrdfLanes::l), the visibility of the 4 taps from the
+//                            light-major planes (4 bytes per 8 pixels), the indirect model's
+//                            per-pixel arrays and the accumulator read and written by each part
+//   relight.vis.directional.direct  the same without the indirect model
 #include <fmt/format.h>
 
 #include <glm/geometric.hpp>
@@ -49,14 +51,16 @@ const bool reg = add("relight.vis", [](const Context& c) {
   const int W = 1024, H = 256, C = 256, t = 2;
   const int reps = c.quick ? 5 : 30;
   auto model = make_model(random_vis(W, H, "latlong:64x128"), make_model(random_cpca(W, H, C, t)));
+  auto direct = make_model(random_vis(W, H, "latlong:64x128"), nullptr);
   Light dir;
   dir.direction = glm::normalize(glm::dvec3(0.3, 0.8, -0.5));
   RelightAccum acc(W, H);
   const double bw = memory_read_bandwidth(c.threads);
   model->add_directional(dir, acc);
   const double t_d = time_best(reps, [&] { model->add_directional(dir, acc); });
+  const double t_direct = time_best(reps, [&] { direct->add_directional(dir, acc); });
   const double px = double(W) * H;
-  const double direct_bytes = px * (73 + 64), indirect_bytes = px * (4 + 12 + 4.0 * t),
+  const double direct_bytes = px * (640.0 / 8 + 4.0 / 8), indirect_bytes = px * (4 + 12 + 4.0 * t),
                acc_bytes = px * 12 * 2 * 2;  // both parts read and write the accumulator
   const double frame_bytes = direct_bytes + indirect_bytes + acc_bytes;
   return std::vector<Figure>{
@@ -65,7 +69,9 @@ const bool reg = add("relight.vis", [](const Context& c) {
                    "float: direct {:.1f} MB + indirect {:.1f} MB + accumulator {:.1f} MB per "
                    "frame, hot: {:.0f} fps (bandwidth-bound {:.0f} fps); goal ratio >= 0.5",
                    C, t, direct_bytes * 1e-6, indirect_bytes * 1e-6, acc_bytes * 1e-6, 1.0 / t_d,
-                   bw / frame_bytes)}};
+                   bw / frame_bytes)},
+      {"relight.vis.directional.direct", (direct_bytes + acc_bytes / 2) / t_direct, bw, "bytes/s",
+       fmt::format("the direct part alone (no indirect model): {:.0f} fps", 1.0 / t_direct)}};
 });
 
 }  // namespace

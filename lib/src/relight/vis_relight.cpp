@@ -30,72 +30,124 @@ namespace fs = std::filesystem;
 
 constexpr size_t kL = size_t(kLanes);
 constexpr size_t kGrain = 4096;  // pixels per parallel work item
-constexpr size_t kAhead = 32;    // pixels the visibility rows are prefetched ahead
+
+// Eight pixels of a row of the panorama, as the relighter holds them (structure of arrays): the
+// BRDF lanes (BrdfLanes::l unused: the light comes apart), N_g, and which lanes are hit pixels.
+struct VisBlock {
+  BrdfLanes s;
+  alignas(32) float ng[3][8];
+  uint32_t hit = 0;  // bit `lane`
+};
+
+// 8x8 bit transpose: byte i, bit j of x → byte j, bit i.
+uint64_t transpose8(uint64_t x) {
+  uint64_t t = (x ^ (x >> 7)) & 0x00AA00AA00AA00AAull;
+  x ^= t ^ (t << 7);
+  t = (x ^ (x >> 14)) & 0x0000CCCC0000CCCCull;
+  x ^= t ^ (t << 14);
+  t = (x ^ (x >> 28)) & 0x00000000F0F0F0F0ull;
+  x ^= t ^ (t << 28);
+  return x;
+}
 
 class VisRelightModel : public RelightModel {
  public:
-  // `indirect`: the cpca model of the bounces, or null (a bake without bounces).
+  // `indirect`: the cpca model of the bounces, or null (a bake without bounces). The pixels are
+  // re-laid out once: surface as VisBlocks, the visibility bits light-major ("planes": light l's
+  // byte b holds the bits of block b's 8 pixels), so a directional frame reads one byte per tap
+  // and block, in order, instead of a 64-byte line of each pixel's ⌈N/8⌉-byte row (relight.vis:
+  // 223 → see README fps). The pixel-major arrays are freed.
   VisRelightModel(DirectVisibility d, std::unique_ptr<RelightModel> indirect)
       : d_(std::move(d)), interp_(d_.grid), ind_(std::move(indirect)) {
     for (const glm::dvec3& l : d_.grid.dirs) dirs_.push_back(glm::vec3(l));
     width = d_.width;
     height = d_.height;
     bake_hash = d_.bake_hash;
+    pixels_ = d_.count();
+    nblocks_ = (pixels_ + kL - 1) / kL;
+    build_blocks();
+    build_planes();
+    d_.bits = {}, d_.hit = {}, d_.n = {}, d_.ng = {}, d_.v = {}, d_.brdf = {};
   }
   std::string basis() const override { return "vis"; }
   const PanoramaSpec& direct_pano() const { return d_.pano; }
-  size_t direct_count() const { return d_.count(); }
+  size_t direct_count() const { return pixels_; }
   std::string describe() const override {
     return fmt::format("vis: direct visibility on {} + indirect {}", d_.grid.spec(),
                        ind_ ? ind_->describe() : std::string("none (no bounces)"));
   }
   uint64_t memory_bytes() const override {
-    return d_.bits.size() + d_.count() * (1 + 9 * 4 + sizeof(BrdfParams)) +
-           (ind_ ? ind_->memory_bytes() : 0);
+    return planes_size_ + blocks_.size() * sizeof(VisBlock) + (ind_ ? ind_->memory_bytes() : 0);
   }
 
-  // 8 pixels at a time: each lane's visibility, then brdf_cos_x8 (shading_x8.hpp: brdf_cos bit
-  // for bit) for the blocks with a lit lane; the same bytes as direct() one pixel at a time.
+  // 8 pixels at a time: the visibility of the 4 taps from the planes (the same taps for every
+  // pixel), then brdf_cos_x8 (shading_x8.hpp: brdf_cos bit for bit) for the blocks with a lit
+  // lane; the operations of visibility() below in its order, so the same bytes as one pixel at
+  // a time.
   void add_directional(const Light& light, RelightAccum& acc) const override {
     const GridTaps tp = interp_.taps(light.direction);
     const glm::vec3 L(light.direction), col(light.color * light.intensity);
     if (acc.width != width || acc.height != height)
       throw std::invalid_argument("vis relight: accumulator size differs from the model's");
-    const size_t P = d_.count(), blocks = (P + kL - 1) / kL;
-    const BrdfParams dummy{};
-    // Each pixel's taps lie in its own ⌈N/8⌉-byte row, the same bytes of every row: a stride the
-    // hardware prefetchers lose at each page, so the rows kAhead pixels on are fetched ahead
-    // (relight.vis: 157 → 196 fps; then the branch-free taps 210 fps).
-    size_t first = SIZE_MAX;
-    for (int k = 0; k < 4; ++k)
-      if (tp.weight[k] != 0.0f) first = std::min<size_t>(first, tp.index[k] / 8);
-    if (first == SIZE_MAX) first = 0;
-    const size_t B = d_.bytes_per_pixel;
-    parallel_blocks(blocks, kGrain / kL, [&](size_t b0, size_t b1) {
-      BrdfLanes in;
+    using V = __m256;
+    const V zero = _mm256_setzero_ps();
+    alignas(32) float lb[3][8];
+    for (int c = 0; c < 3; ++c)
+      for (size_t lane = 0; lane < kL; ++lane) lb[c][lane] = L[c];
+    V t[4][3], w[4];
+    const uint8_t* plane[4];
+    for (int k = 0; k < 4; ++k) {
+      for (int c = 0; c < 3; ++c) t[k][c] = _mm256_set1_ps(dirs_[tp.index[k]][c]);
+      w[k] = _mm256_set1_ps(tp.weight[k]);
+      plane[k] = &planes_[size_t(tp.index[k]) * nb()];
+    }
+    const __m256i lane_bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    // A lane mask from a byte of bits (bit `lane`).
+    auto lanes_of = [&](uint32_t byte) {
+      const __m256i b = _mm256_and_si256(_mm256_set1_epi32(int(byte)), lane_bit);
+      return _mm256_castsi256_ps(_mm256_cmpeq_epi32(b, lane_bit));
+    };
+    // The scalar code's n.x·t.x + n.y·t.y + n.z·t.z, in its order.
+    auto dot = [](const V a[3], const V b[3]) {
+      return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(a[0], b[0]), _mm256_mul_ps(a[1], b[1])),
+                           _mm256_mul_ps(a[2], b[2]));
+    };
+    const V Lv[3] = {_mm256_set1_ps(L.x), _mm256_set1_ps(L.y), _mm256_set1_ps(L.z)};
+    const V cv[3] = {_mm256_set1_ps(col.x), _mm256_set1_ps(col.y), _mm256_set1_ps(col.z)};
+    const V wnz[4] = {
+        _mm256_cmp_ps(w[0], zero, _CMP_NEQ_UQ), _mm256_cmp_ps(w[1], zero, _CMP_NEQ_UQ),
+        _mm256_cmp_ps(w[2], zero, _CMP_NEQ_UQ), _mm256_cmp_ps(w[3], zero, _CMP_NEQ_UQ)};
+    parallel_blocks(nb(), kGrain / kL, [&](size_t b0, size_t b1) {
       alignas(32) float out[3][8];
-      float vis[kL];
       for (size_t b = b0; b < b1; ++b) {
-        bool any = false;
-        for (size_t lane = 0; lane < kL; ++lane) {
-          const size_t p = b * kL + lane;
-          if (p + kAhead < P)
-            _mm_prefetch(reinterpret_cast<const char*>(&d_.bits[(p + kAhead) * B + first]),
-                         _MM_HINT_T0);
-          vis[lane] = p < P ? visibility(p, L, tp) : 0.0f;
-          if (vis[lane] > 0.0f) {
-            in.set(int(lane), d_.brdf[p], d_.n[p], d_.v[p], L);
-            any = true;
-          } else {
-            in.set(int(lane), dummy, L, L, L);  // finite values, not used
-          }
+        const VisBlock& blk = blocks_[b];
+        if (!blk.hit) continue;
+        V n[3], ng[3];
+        for (int c = 0; c < 3; ++c)
+          n[c] = _mm256_load_ps(blk.s.n[c]), ng[c] = _mm256_load_ps(blk.ng[c]);
+        const V front =
+            _mm256_and_ps(lanes_of(blk.hit), _mm256_cmp_ps(dot(ng, Lv), zero, _CMP_GT_OQ));
+        if (_mm256_testz_ps(front, front)) continue;
+        V lit = zero, facing = zero;
+        for (int k = 0; k < 4; ++k) {
+          const V f =
+              _mm256_and_ps(wnz[k], _mm256_and_ps(_mm256_cmp_ps(dot(n, t[k]), zero, _CMP_GT_OQ),
+                                                  _mm256_cmp_ps(dot(ng, t[k]), zero, _CMP_GT_OQ)));
+          const V on = _mm256_and_ps(f, lanes_of(plane[k][b]));
+          facing = _mm256_add_ps(facing, _mm256_and_ps(f, w[k]));
+          lit = _mm256_add_ps(lit, _mm256_and_ps(on, w[k]));
         }
-        if (!any) continue;
-        brdf_cos_x8(in, out);
-        for (size_t lane = 0; lane < kL; ++lane) {
-          if (!(vis[lane] > 0.0f)) continue;
-          for (size_t c = 0; c < 3; ++c)
-            acc.v[(b * 3 + c) * kL + lane] += (out[c][lane] * vis[lane]) * col[int(c)];
+        // vis = lit / facing where lit ≠ 0 (and the pixel faces L), else 0.
+        const V shown = _mm256_and_ps(front, _mm256_cmp_ps(lit, zero, _CMP_NEQ_UQ));
+        if (_mm256_testz_ps(shown, shown)) continue;
+        const V vis = _mm256_and_ps(shown, _mm256_div_ps(lit, facing));
+        const V any = _mm256_cmp_ps(vis, zero, _CMP_GT_OQ);
+        brdf_cos_x8(blk.s, lb, out);
+        for (size_t c = 0; c < 3; ++c) {
+          float* a = &acc.v[(b * 3 + c) * kL];
+          const V add = _mm256_mul_ps(_mm256_mul_ps(_mm256_loadu_ps(out[c]), vis), cv[c]);
+          const V old = _mm256_loadu_ps(a);
+          _mm256_storeu_ps(a, _mm256_blendv_ps(old, _mm256_add_ps(old, add), any));
         }
       }
     });
@@ -136,18 +188,23 @@ class VisRelightModel : public RelightModel {
       el[l] = glm::vec3(float(e[l * 3] * s), float(e[l * 3 + 1] * s), float(e[l * 3 + 2] * s));
       for (int c = 0; c < 3; ++c) total[c] += e[l * 3 + size_t(c)];
     }
-    for_pixels(acc, [&](size_t p, float out[3]) {
-      glm::vec3 sum(0.0f);
-      if (d_.hit[p]) {
-        const uint8_t* bits = &d_.bits[p * d_.bytes_per_pixel];
-        for (size_t by = 0; by < d_.bytes_per_pixel; ++by) {
-          for (uint32_t m = bits[by]; m; m &= m - 1) {
-            const size_t l = by * 8 + size_t(__builtin_ctz(m));
-            sum += brdf_cos(d_.brdf[p], d_.n[p], d_.v[p], dirs_[l]) * el[l];
+    if (acc.width != width || acc.height != height)
+      throw std::invalid_argument("vis relight: accumulator size differs from the model's");
+    // Per block, the lights in ascending order: each pixel's sum in the order of its lit lights.
+    parallel_blocks(nb(), kGrain / kL, [&](size_t b0, size_t b1) {
+      for (size_t b = b0; b < b1; ++b) {
+        const VisBlock& blk = blocks_[b];
+        glm::vec3 sum[kL] = {};
+        for (size_t l = 0; blk.hit && l < N; ++l) {
+          for (uint32_t m = planes_[l * nb() + b] & blk.hit; m; m &= m - 1) {
+            const size_t lane = size_t(__builtin_ctz(m));
+            sum[lane] +=
+                brdf_cos(params(blk, lane), normal(blk, lane), view(blk, lane), dirs_[l]) * el[l];
           }
         }
+        for (size_t lane = 0; lane < kL; ++lane)
+          for (size_t c = 0; c < 3; ++c) acc.v[(b * 3 + c) * kL + lane] += sum[lane][int(c)];
       }
-      out[0] = sum.x, out[1] = sum.y, out[2] = sum.z;
     });
     nlohmann::ordered_json j = ind_ ? ind_->add_environment(env, intensity, acc) : nullptr;
     return {{"direct",
@@ -157,44 +214,104 @@ class VisRelightModel : public RelightModel {
   }
 
  private:
+  size_t nb() const { return nblocks_; }
+  static glm::vec3 lane3(const float (&a)[3][8], size_t lane) {
+    return glm::vec3(a[0][lane], a[1][lane], a[2][lane]);
+  }
+  static glm::vec3 normal(const VisBlock& b, size_t lane) { return lane3(b.s.n, lane); }
+  static glm::vec3 view(const VisBlock& b, size_t lane) { return lane3(b.s.v, lane); }
+  static BrdfParams params(const VisBlock& b, size_t lane) {
+    BrdfParams p;
+    p.base_color = lane3(b.s.base, lane);
+    p.f0 = lane3(b.s.f0, lane);
+    p.specular = b.s.specular[lane], p.metallic = b.s.metallic[lane];
+    p.alpha2 = b.s.alpha2[lane];
+    return p;
+  }
+  bool lit(size_t p, size_t l) const { return (planes_[l * nb() + p / kL] >> (p % kL)) & 1u; }
+
+  void build_blocks() {
+    blocks_.assign(nb(), VisBlock{});
+    const BrdfParams none{};
+    for (size_t p = 0; p < pixels_; ++p) {
+      VisBlock& b = blocks_[p / kL];
+      const int lane = int(p % kL);
+      b.s.set(lane, d_.brdf[p], d_.n[p], d_.v[p], glm::vec3(0.0f));
+      for (int c = 0; c < 3; ++c) b.ng[c][lane] = d_.ng[p][c];
+      if (d_.hit[p]) b.hit |= 1u << lane;
+    }
+    // Lanes past the last pixel: finite values, never used.
+    for (size_t p = pixels_; p < nb() * kL; ++p)
+      blocks_[p / kL].s.set(int(p % kL), none, glm::vec3(0, 0, 1), glm::vec3(0, 0, 1),
+                            glm::vec3(0.0f));
+  }
+
+  // planes_[l·blocks + b] bit lane = light l of pixel 8b + lane, from the rows 8 pixels and 8
+  // lights at a time, in tiles of 64 blocks: each tile fills one cache line of every plane while
+  // its 512 rows stay in cache.
+  void build_planes() {
+    const size_t B = d_.bytes_per_pixel, N = d_.grid.size(), tile = 64;
+    // Every byte is written below: no zero fill (268 MB at latlong:64x128), and the pages are
+    // first touched by the worker threads.
+    planes_size_ = N * nb();
+    planes_.reset(new uint8_t[planes_size_]);
+    parallel_blocks((nb() + tile - 1) / tile, 1, [&](size_t t0, size_t t1) {
+      for (size_t t = t0; t < t1; ++t) {
+        const size_t b0 = t * tile, b1 = std::min(nb(), b0 + tile);
+        for (size_t k = 0; k < B; ++k)
+          for (size_t b = b0; b < b1; ++b) {
+            uint64_t x = 0;
+            for (size_t lane = 0; lane < kL && b * kL + lane < pixels_; ++lane)
+              x |= uint64_t(d_.bits[(b * kL + lane) * B + k]) << (8 * lane);
+            x = transpose8(x);
+            for (size_t j = 0; j < 8 && k * 8 + j < N; ++j)
+              planes_[(k * 8 + j) * nb() + b] = uint8_t(x >> (8 * j));
+          }
+      }
+    });
+  }
+
   // brdf_cos(p, L) · V(p, L) for a unit white light from L (the bake's facing tests at L).
   glm::vec3 direct(size_t p, const glm::vec3& L, const GridTaps& tp) const {
     const float vis = visibility(p, L, tp);
     if (!(vis > 0.0f)) return glm::vec3(0.0f);
-    return brdf_cos(d_.brdf[p], d_.n[p], d_.v[p], L) * vis;
+    const VisBlock& b = blocks_[p / kL];
+    const size_t lane = p % kL;
+    return brdf_cos(params(b, lane), normal(b, lane), view(b, lane), L) * vis;
   }
 
   // V(p, L) (0 for a miss pixel or N_g·L ≤ 0).
   float visibility(size_t p, const glm::vec3& L, const GridTaps& tp) const {
-    if (!d_.hit[p]) return 0.0f;
-    const glm::vec3& ng = d_.ng[p];
+    const VisBlock& b = blocks_[p / kL];
+    const size_t lane = p % kL;
+    if (!((b.hit >> lane) & 1u)) return 0.0f;
+    const glm::vec3 ng = lane3(b.ng, lane);
     if (!(ng.x * L.x + ng.y * L.y + ng.z * L.z > 0.0f)) return 0.0f;
     // Taps the surface faces away from (N·L_k ≤ 0 or N_g·L_k ≤ 0) were never lit in the bake
     // whatever the occluders: they say nothing of the visibility, and near the horizon they
     // would darken an unshadowed pixel. V is the facing taps' weighted mean.
-    const glm::vec3& n = d_.n[p];
+    const glm::vec3 n = normal(b, lane);
     // Branch-free (the tests are unpredictable at shadow edges and on rough normals): a tap
     // left out adds 0, which leaves the sums' bits as skipping it would.
-    float lit = 0.0f, facing = 0.0f;
-    const uint8_t* row = &d_.bits[p * d_.bytes_per_pixel];
+    float lit_w = 0.0f, facing = 0.0f;
     for (int k = 0; k < 4; ++k) {
       const uint32_t l = tp.index[k];
       const glm::vec3& t = dirs_[l];
       const bool f = (tp.weight[k] != 0.0f) & (n.x * t.x + n.y * t.y + n.z * t.z > 0.0f) &
                      (ng.x * t.x + ng.y * t.y + ng.z * t.z > 0.0f);
-      const bool on = f & bool((row[l / 8] >> (l % 8)) & 1u);
+      const bool on = f & lit(p, l);
       facing += f ? tp.weight[k] : 0.0f;
-      lit += on ? tp.weight[k] : 0.0f;
+      lit_w += on ? tp.weight[k] : 0.0f;
     }
-    if (lit == 0.0f) return 0.0f;
-    return lit / facing;
+    if (lit_w == 0.0f) return 0.0f;
+    return lit_w / facing;
   }
 
   template <class Fn>
   void for_pixels(RelightAccum& acc, const Fn& fn) const {
     if (acc.width != width || acc.height != height)
       throw std::invalid_argument("vis relight: accumulator size differs from the model's");
-    const size_t P = d_.count();
+    const size_t P = pixels_;
     parallel_blocks(P, kGrain, [&](size_t b, size_t e) {
       float out[3];
       for (size_t p = b; p < e; ++p) {
@@ -204,10 +321,14 @@ class VisRelightModel : public RelightModel {
     });
   }
 
-  DirectVisibility d_;
+  DirectVisibility d_;  // the grid and metadata (its pixel arrays freed: blocks_ and planes_)
   GridInterpolator interp_;
   std::vector<glm::vec3> dirs_;  // the visibility grid's lights, float
   std::unique_ptr<RelightModel> ind_;
+  size_t pixels_ = 0, nblocks_ = 0;
+  std::vector<VisBlock> blocks_;
+  std::unique_ptr<uint8_t[]> planes_;
+  size_t planes_size_ = 0;
 };
 
 }  // namespace

@@ -31,8 +31,9 @@ struct BrdfLanes {
   }
 };
 
-// out[c][i] = brdf_cos(lane i)[c].
-inline void brdf_cos_x8(const BrdfLanes& in, float out[3][8]) {
+// out[c][i] = brdf_cos(lane i)[c], with lane i's L from `light` instead of in.l (e.g. one
+// directional light for all 8: the vis relighter, which keeps its pixels as BrdfLanes).
+inline void brdf_cos_x8(const BrdfLanes& in, const float (&light)[3][8], float out[3][8]) {
   using V = __m256;
   auto ld = [](const float* p) { return _mm256_load_ps(p); };
   auto mul = [](V a, V b) { return _mm256_mul_ps(a, b); };
@@ -51,7 +52,7 @@ inline void brdf_cos_x8(const BrdfLanes& in, float out[3][8]) {
   };
   V n[3], v[3], l[3], base[3], f0[3];
   for (int c = 0; c < 3; ++c) {
-    n[c] = ld(in.n[c]), v[c] = ld(in.v[c]), l[c] = ld(in.l[c]);
+    n[c] = ld(in.n[c]), v[c] = ld(in.v[c]), l[c] = ld(light[c]);
     base[c] = ld(in.base[c]), f0[c] = ld(in.f0[c]);
   }
   const V specular = ld(in.specular), metallic = ld(in.metallic), a2 = ld(in.alpha2);
@@ -88,6 +89,11 @@ inline void brdf_cos_x8(const BrdfLanes& in, float out[3][8]) {
     const V r = sel(diffuse_only, mul(base[c], nl), mul(mul(pi, f), nl));
     _mm256_storeu_ps(out[c], sel(lit, r, zero));
   }
+}
+
+// out[c][i] = brdf_cos(lane i)[c].
+inline void brdf_cos_x8(const BrdfLanes& in, float out[3][8]) {
+  brdf_cos_x8(in, in.l, out);
 }
 
 }  // namespace pano
