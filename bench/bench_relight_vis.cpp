@@ -10,6 +10,9 @@
 //                            light-major planes (4 bytes per 8 pixels), the indirect model's
 //                            per-pixel arrays and the accumulator read and written by each part
 //   relight.vis.directional.direct  the same without the indirect model
+//   relight.vis.point        frames per second of the basis's own point light (the seed's point
+//                            model: V and the BRDF at L = S − P per pixel; points on a sphere of
+//                            radius 3 around the eye) vs the 100 fps goal
 #include <fmt/format.h>
 
 #include <glm/geometric.hpp>
@@ -19,6 +22,7 @@
 #include "bench.hpp"
 #include "panorelight/fit/cpca.hpp"
 #include "panorelight/fit/direct_vis.hpp"
+#include "panorelight/io/image.hpp"
 #include "panorelight/relight/model.hpp"
 
 namespace pano::bench {
@@ -59,6 +63,22 @@ const bool reg = add("relight.vis", [](const Context& c) {
   model->add_directional(dir, acc);
   const double t_d = time_best(reps, [&] { model->add_directional(dir, acc); });
   const double t_direct = time_best(reps, [&] { direct->add_directional(dir, acc); });
+  PointMap pts;
+  {
+    Image img(W, H, {"P.X", "P.Y", "P.Z", "A"});
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        const glm::dvec3 d = model->pano.pixel_direction(x, y) * 3.0;
+        float* p = img.px(x, y);
+        p[0] = float(d.x), p[1] = float(d.y), p[2] = float(d.z), p[3] = 1;
+      }
+    pts = block_points(img, "bench");
+  }
+  Light pl;
+  pl.type = LightType::Point;
+  pl.position = {0.5, 1.0, 0.2};
+  model->add_point(pts, pl, acc);
+  const double t_p = time_best(reps, [&] { model->add_point(pts, pl, acc); });
   const double px = double(W) * H;
   const double direct_bytes = px * (640.0 / 8 + 4.0 / 8), indirect_bytes = px * (4 + 12 + 4.0 * t),
                acc_bytes = px * 12 * 2 * 2;  // both parts read and write the accumulator
@@ -71,7 +91,10 @@ const bool reg = add("relight.vis", [](const Context& c) {
                    C, t, direct_bytes * 1e-6, indirect_bytes * 1e-6, acc_bytes * 1e-6, 1.0 / t_d,
                    bw / frame_bytes)},
       {"relight.vis.directional.direct", (direct_bytes + acc_bytes / 2) / t_direct, bw, "bytes/s",
-       fmt::format("the direct part alone (no indirect model): {:.0f} fps", 1.0 / t_direct)}};
+       fmt::format("the direct part alone (no indirect model): {:.0f} fps", 1.0 / t_direct)},
+      {"relight.vis.point", 1.0 / t_p, 100.0, "frames/s",
+       "1024x256 vis latlong:64x128 + cpca indirect, the basis's point light (L = S - P per "
+       "pixel), inverse-square, hot; limit = the 100 fps goal"}};
 });
 
 }  // namespace

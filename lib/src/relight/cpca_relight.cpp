@@ -25,8 +25,8 @@
 #include "panorelight/core/parallel.hpp"
 #include "panorelight/fit/cpca.hpp"
 #include "panorelight/math/grid_interp.hpp"
-#include "panorelight/math/simd_atan.hpp"
 #include "panorelight/relight/model.hpp"
+#include "point_taps_x8.hpp"
 
 namespace pano {
 namespace {
@@ -105,84 +105,24 @@ class CpcaRelightModel : public RelightModel {
       add_point_taps(pts, light, acc);
       return;
     }
-    const int nt = m_.grid.n_theta, np = m_.grid.n_phi, t = m_.terms, F = t + 1;
+    const int t = m_.terms, F = t + 1;
     const int N = int(m_.grid.size());
-    const bool hemi = m_.grid.kind == GridKind::HemiLatLong;
-    const bool plain = !light.spot && light.range == 0.0 && light.falloff == Falloff::InverseSquare;
     const float lc[3] = {float(light.color.x), float(light.color.y), float(light.color.z)};
-    const glm::vec3 S(light.position);
     const float* B = m_.basis.data();
     parallel_blocks(blocks_, kGrain, [&](size_t b0, size_t b1) {
-      const __m256 su = _mm256_set1_ps(float(np) / (2.0f * std::numbers::pi_v<float>)),
-                   sv = _mm256_set1_ps(float(nt) / std::numbers::pi_v<float>),
-                   half = _mm256_set1_ps(0.5f), zero = _mm256_setzero_ps(),
-                   one = _mm256_set1_ps(1.0f), vmax = _mm256_set1_ps(float(nt - 1)),
-                   two_pi = _mm256_set1_ps(2.0f * std::numbers::pi_v<float>),
-                   inten = _mm256_set1_ps(float(light.intensity));
-      const __m256i vnp = _mm256_set1_epi32(np), vnt1 = _mm256_set1_epi32(nt - 1),
-                    vone = _mm256_set1_epi32(1), vN = _mm256_set1_epi32(N),
-                    vF = _mm256_set1_epi32(F);
+      const __m256 zero = _mm256_setzero_ps();
+      const __m256i vN = _mm256_set1_epi32(N), vF = _mm256_set1_epi32(F);
+      PointTaps8 pt(m_.grid, light);
       for (size_t blk = b0; blk < b1; ++blk) {
-        const float* d = &pts.data[blk * 4 * kL];
-        const __m256 x = _mm256_sub_ps(_mm256_set1_ps(S.x), _mm256_loadu_ps(d)),
-                     y = _mm256_sub_ps(_mm256_set1_ps(S.y), _mm256_loadu_ps(d + kL)),
-                     z = _mm256_sub_ps(_mm256_set1_ps(S.z), _mm256_loadu_ps(d + 2 * kL));
-        const __m256 rxy2 = _mm256_add_ps(_mm256_mul_ps(x, x), _mm256_mul_ps(y, y));
-        const __m256 r2 = _mm256_add_ps(rxy2, _mm256_mul_ps(z, z));
-        __m256 ok = _mm256_and_ps(_mm256_cmp_ps(_mm256_loadu_ps(d + 3 * kL), half, _CMP_GT_OQ),
-                                  _mm256_cmp_ps(r2, _mm256_set1_ps(1e-12f), _CMP_GT_OQ));
-        if (_mm256_testz_ps(ok, ok)) continue;
-        __m256 scale;
-        __m256 th;
-        if (plain && !hemi) {
-          scale = _mm256_div_ps(inten, r2);
-          th = atan2_8(_mm256_sqrt_ps(rxy2), z);
-        } else {
-          alignas(32) float xs[kL], ys[kL], zs[kL], r2s[kL], sc[kL], ths[kL];
-          _mm256_store_ps(xs, x), _mm256_store_ps(ys, y), _mm256_store_ps(zs, z);
-          _mm256_store_ps(r2s, r2);
-          _mm256_store_ps(ths, atan2_8(_mm256_sqrt_ps(rxy2), z));
-          for (size_t l = 0; l < kL; ++l) {
-            const float r = std::sqrt(r2s[l]);
-            sc[l] = !(r2s[l] > 1e-12f) ? 0.0f
-                    : plain            ? float(light.intensity) / r2s[l]
-                                       : float(light.scale_toward(glm::dvec3(xs[l], ys[l], zs[l]),
-                                                                  std::sqrt(double(r2s[l]))));
-            if (hemi && r2s[l] > 1e-12f)
-              ths[l] = std::acos(std::clamp(2.0f * zs[l] / r - 1.0f, -1.0f, 1.0f));
-          }
-          scale = _mm256_load_ps(sc);
-          th = _mm256_load_ps(ths);
-        }
-        ok = _mm256_and_ps(ok, _mm256_cmp_ps(scale, zero, _CMP_NEQ_UQ));
-        __m256 phi = atan2_8(y, x);
-        phi = _mm256_add_ps(phi, _mm256_and_ps(_mm256_cmp_ps(phi, zero, _CMP_LT_OQ), two_pi));
-        const __m256 u = _mm256_fmsub_ps(phi, su, half);
-        const __m256 v = _mm256_min_ps(_mm256_max_ps(_mm256_fmsub_ps(th, sv, half), zero), vmax);
-        const __m256 u0 = _mm256_floor_ps(u), v0 = _mm256_floor_ps(v);
-        const __m256 fu = _mm256_sub_ps(u, u0), fv = _mm256_sub_ps(v, v0);
-        __m256i i0 = _mm256_cvttps_epi32(u0);
-        i0 = _mm256_add_epi32(
-            i0, _mm256_and_si256(_mm256_cmpgt_epi32(_mm256_setzero_si256(), i0), vnp));
-        i0 = _mm256_sub_epi32(
-            i0, _mm256_and_si256(_mm256_cmpgt_epi32(i0, _mm256_sub_epi32(vnp, vone)), vnp));
-        __m256i i1 = _mm256_add_epi32(i0, vone);
-        i1 = _mm256_andnot_si256(_mm256_cmpeq_epi32(i1, vnp), i1);
-        const __m256i j0 = _mm256_min_epi32(_mm256_cvttps_epi32(v0), vnt1);
-        const __m256i j1 = _mm256_min_epi32(_mm256_add_epi32(j0, vone), vnt1);
+        if (!pt.at(&pts.data[blk * 4 * kL])) continue;
+        const __m256 ok = pt.ok, scale = pt.scale;
         // Row of (cluster, light): (c·N + l)·F; lanes not shaded read row 0.
         const __m256i okm = _mm256_castps_si256(ok);
         const __m256i cN = _mm256_mullo_epi32(
             _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&cluster_[blk * kL])), vN);
-        const __m256i r0 = _mm256_mullo_epi32(j0, vnp);
-        const __m256i r1 = _mm256_mullo_epi32(j1, vnp);
-        const __m256i rows[4] = {_mm256_add_epi32(cN, _mm256_add_epi32(r0, i0)),
-                                 _mm256_add_epi32(cN, _mm256_add_epi32(r0, i1)),
-                                 _mm256_add_epi32(cN, _mm256_add_epi32(r1, i0)),
-                                 _mm256_add_epi32(cN, _mm256_add_epi32(r1, i1))};
-        const __m256 gu = _mm256_sub_ps(one, fu), gv = _mm256_sub_ps(one, fv);
-        const __m256 wt[4] = {_mm256_mul_ps(gu, gv), _mm256_mul_ps(fu, gv), _mm256_mul_ps(gu, fv),
-                              _mm256_mul_ps(fu, fv)};
+        const __m256i rows[4] = {_mm256_add_epi32(cN, pt.tap[0]), _mm256_add_epi32(cN, pt.tap[1]),
+                                 _mm256_add_epi32(cN, pt.tap[2]), _mm256_add_epi32(cN, pt.tap[3])};
+        const __m256* wt = pt.w;
         const float* w = &coeffs_[blk * size_t(t) * kL];
         __m256 s = zero;
         for (int k = 0; k < 4; ++k) {

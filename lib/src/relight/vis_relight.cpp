@@ -22,6 +22,7 @@
 #include "panorelight/relight/model.hpp"
 #include "panorelight/relight/model_info.hpp"
 #include "panorelight/relight/vis_model.hpp"
+#include "point_taps_x8.hpp"
 
 namespace pano {
 namespace {
@@ -59,7 +60,10 @@ class VisRelightModel : public RelightModel {
   // 223 → see README fps). The pixel-major arrays are freed.
   VisRelightModel(DirectVisibility d, std::unique_ptr<RelightModel> indirect)
       : d_(std::move(d)), interp_(d_.grid), ind_(std::move(indirect)) {
-    for (const glm::dvec3& l : d_.grid.dirs) dirs_.push_back(glm::vec3(l));
+    for (const glm::dvec3& l : d_.grid.dirs) {
+      dirs_.push_back(glm::vec3(l));
+      dx_.push_back(dirs_.back().x), dy_.push_back(dirs_.back().y), dz_.push_back(dirs_.back().z);
+    }
     width = d_.width;
     height = d_.height;
     bake_hash = d_.bake_hash;
@@ -154,25 +158,77 @@ class VisRelightModel : public RelightModel {
     if (ind_) ind_->add_directional(light, acc);
   }
 
+  // Ring grids: 8 pixels at a time (point_taps_x8.hpp: the direction, scale and taps in float,
+  // as the cpca relighter and the GL pass find them), the visibility and brdf_cos_x8 as for a
+  // directional light. Point grids: per pixel, GridInterpolator's taps in double.
   void add_point(const PointMap& pts, const Light& light, RelightAccum& acc) const override {
     if (pts.width != width || pts.height != height)
       throw std::invalid_argument("vis relight: point map size differs from the model's");
+    if (!interp_.bilinear()) {
+      add_point_taps(pts, light, acc);
+      if (ind_) ind_->add_point(pts, light, acc);
+      return;
+    }
+    if (acc.width != width || acc.height != height)
+      throw std::invalid_argument("vis relight: accumulator size differs from the model's");
+    using V = __m256;
+    const V zero = _mm256_setzero_ps();
     const glm::vec3 col(light.color);
-    for_pixels(acc, [&](size_t p, float out[3]) {
-      out[0] = out[1] = out[2] = 0.0f;
-      const size_t b = p / kL, lane = p % kL;
-      const float* x = &pts.data[b * 4 * kL];
-      if (!(x[3 * kL + lane] > 0.5f)) return;
-      const glm::dvec3 to(light.position.x - double(x[lane]),
-                          light.position.y - double(x[kL + lane]),
-                          light.position.z - double(x[2 * kL + lane]));
-      const double r = glm::length(to);
-      if (!(r > 1e-6)) return;
-      const double scale = light.scale_toward(to, r);
-      if (scale == 0.0) return;
-      const glm::dvec3 u = to / r;
-      const glm::vec3 c = direct(p, glm::vec3(u), interp_.taps(u)) * col * float(scale);
-      out[0] = c.x, out[1] = c.y, out[2] = c.z;
+    const V cv[3] = {_mm256_set1_ps(col.x), _mm256_set1_ps(col.y), _mm256_set1_ps(col.z)};
+    const __m256i lane_bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    const __m256i vnb = _mm256_set1_epi32(int(nb()));
+    auto dot = [](const V a[3], const V b[3]) {
+      return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(a[0], b[0]), _mm256_mul_ps(a[1], b[1])),
+                           _mm256_mul_ps(a[2], b[2]));
+    };
+    parallel_blocks(nb(), kGrain / kL, [&](size_t b0, size_t b1) {
+      PointTaps8 pt(d_.grid, light);
+      alignas(32) float lb[3][8], out[3][8];
+      for (size_t b = b0; b < b1; ++b) {
+        const VisBlock& blk = blocks_[b];
+        if (!blk.hit || !pt.at(&pts.data[b * 4 * kL])) continue;
+        const __m256i hit = _mm256_cmpeq_epi32(
+            _mm256_and_si256(_mm256_set1_epi32(int(blk.hit)), lane_bit), lane_bit);
+        const V r = _mm256_sqrt_ps(pt.r2);
+        const V u[3] = {_mm256_div_ps(pt.x, r), _mm256_div_ps(pt.y, r), _mm256_div_ps(pt.z, r)};
+        V n[3], ng[3];
+        for (int c = 0; c < 3; ++c)
+          n[c] = _mm256_load_ps(blk.s.n[c]), ng[c] = _mm256_load_ps(blk.ng[c]);
+        const V front = _mm256_and_ps(_mm256_and_ps(pt.ok, _mm256_castsi256_ps(hit)),
+                                      _mm256_cmp_ps(dot(ng, u), zero, _CMP_GT_OQ));
+        if (_mm256_testz_ps(front, front)) continue;
+        const __m256i row = _mm256_set1_epi32(int(b));
+        V lit = zero, facing = zero;
+        for (int k = 0; k < 4; ++k) {
+          const V t[3] = {_mm256_i32gather_ps(dx_.data(), pt.tap[k], 4),
+                          _mm256_i32gather_ps(dy_.data(), pt.tap[k], 4),
+                          _mm256_i32gather_ps(dz_.data(), pt.tap[k], 4)};
+          const V f = _mm256_and_ps(_mm256_cmp_ps(pt.w[k], zero, _CMP_NEQ_UQ),
+                                    _mm256_and_ps(_mm256_cmp_ps(dot(n, t), zero, _CMP_GT_OQ),
+                                                  _mm256_cmp_ps(dot(ng, t), zero, _CMP_GT_OQ)));
+          // Light l's byte of this block (4 bytes read: planes_ is padded), bit `lane`.
+          const __m256i at = _mm256_add_epi32(_mm256_mullo_epi32(pt.tap[k], vnb), row);
+          const __m256i bits =
+              _mm256_i32gather_epi32(reinterpret_cast<const int*>(planes_.get()), at, 1);
+          const V on = _mm256_and_ps(f, _mm256_castsi256_ps(_mm256_cmpeq_epi32(
+                                            _mm256_and_si256(bits, lane_bit), lane_bit)));
+          facing = _mm256_add_ps(facing, _mm256_and_ps(f, pt.w[k]));
+          lit = _mm256_add_ps(lit, _mm256_and_ps(on, pt.w[k]));
+        }
+        const V shown = _mm256_and_ps(front, _mm256_cmp_ps(lit, zero, _CMP_NEQ_UQ));
+        if (_mm256_testz_ps(shown, shown)) continue;
+        const V vis = _mm256_and_ps(shown, _mm256_div_ps(lit, facing));
+        const V any = _mm256_cmp_ps(vis, zero, _CMP_GT_OQ);
+        for (int c = 0; c < 3; ++c) _mm256_store_ps(lb[c], u[c]);
+        brdf_cos_x8(blk.s, lb, out);
+        for (size_t c = 0; c < 3; ++c) {
+          float* a = &acc.v[(b * 3 + c) * kL];
+          const V add = _mm256_mul_ps(
+              _mm256_mul_ps(_mm256_mul_ps(_mm256_loadu_ps(out[c]), vis), cv[c]), pt.scale);
+          const V old = _mm256_loadu_ps(a);
+          _mm256_storeu_ps(a, _mm256_blendv_ps(old, _mm256_add_ps(old, add), any));
+        }
+      }
     });
     if (ind_) ind_->add_point(pts, light, acc);
   }
@@ -254,7 +310,8 @@ class VisRelightModel : public RelightModel {
     // Every byte is written below: no zero fill (268 MB at latlong:64x128), and the pages are
     // first touched by the worker threads.
     planes_size_ = N * nb();
-    planes_.reset(new uint8_t[planes_size_]);
+    planes_.reset(new uint8_t[planes_size_ + 4]);  // + 4: the point lights' 4-byte gathers
+    std::fill_n(&planes_[planes_size_], 4, uint8_t(0));
     parallel_blocks((nb() + tile - 1) / tile, 1, [&](size_t t0, size_t t1) {
       for (size_t t = t0; t < t1; ++t) {
         const size_t b0 = t * tile, b1 = std::min(nb(), b0 + tile);
@@ -268,6 +325,27 @@ class VisRelightModel : public RelightModel {
               planes_[(k * 8 + j) * nb() + b] = uint8_t(x >> (8 * j));
           }
       }
+    });
+  }
+
+  // Point lights on a point grid: per pixel, GridInterpolator's taps of L = S − P in double.
+  void add_point_taps(const PointMap& pts, const Light& light, RelightAccum& acc) const {
+    const glm::vec3 col(light.color);
+    for_pixels(acc, [&](size_t p, float out[3]) {
+      out[0] = out[1] = out[2] = 0.0f;
+      const size_t b = p / kL, lane = p % kL;
+      const float* x = &pts.data[b * 4 * kL];
+      if (!(x[3 * kL + lane] > 0.5f)) return;
+      const glm::dvec3 to(light.position.x - double(x[lane]),
+                          light.position.y - double(x[kL + lane]),
+                          light.position.z - double(x[2 * kL + lane]));
+      const double r = glm::length(to);
+      if (!(r > 1e-6)) return;
+      const double scale = light.scale_toward(to, r);
+      if (scale == 0.0) return;
+      const glm::dvec3 u = to / r;
+      const glm::vec3 c = direct(p, glm::vec3(u), interp_.taps(u)) * col * float(scale);
+      out[0] = c.x, out[1] = c.y, out[2] = c.z;
     });
   }
 
@@ -323,7 +401,8 @@ class VisRelightModel : public RelightModel {
 
   DirectVisibility d_;  // the grid and metadata (its pixel arrays freed: blocks_ and planes_)
   GridInterpolator interp_;
-  std::vector<glm::vec3> dirs_;  // the visibility grid's lights, float
+  std::vector<glm::vec3> dirs_;      // the visibility grid's lights, float
+  std::vector<float> dx_, dy_, dz_;  // the same as arrays (the point lights' gathers)
   std::unique_ptr<RelightModel> ind_;
   size_t pixels_ = 0, nblocks_ = 0;
   std::vector<VisBlock> blocks_;
