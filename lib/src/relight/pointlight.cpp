@@ -870,8 +870,29 @@ struct PointLightRelighter::Samples {
   uint64_t bytes() const { return size() * (sizeof(uint32_t) + 9 * sizeof(float)); }
 };
 
+// The pixels' BRDF inputs as BrdfLanes, one per block of kLanes pixels (l unused: each frame's
+// L comes apart), for the 8-wide pixel pass: no per-lane gathers of the lit pixels.
+struct PointLightRelighter::Pixels {
+  std::vector<BrdfLanes> block;
+  uint64_t bytes() const { return block.size() * sizeof(BrdfLanes); }
+};
+
 PointLightRelighter::PointLightRelighter(PointLightMaps maps, ShadowOptions opt)
     : m_(std::move(maps)), opt_(opt) {
+  {
+    auto px = std::make_shared<Pixels>();
+    const size_t P = m_.count();
+    px->block.resize((P + kLanes - 1) / kLanes);
+    const BrdfParams none{};
+    for (size_t p = 0; p < px->block.size() * kLanes; ++p) {
+      BrdfLanes& b = px->block[p / kLanes];
+      if (p < P)
+        b.set(int(p % kLanes), m_.brdf[p], m_.n[p], m_.v[p], glm::vec3(0.0f));
+      else  // finite values, never used
+        b.set(int(p % kLanes), none, glm::vec3(0, 0, 1), glm::vec3(0, 0, 1), glm::vec3(0.0f));
+    }
+    pixels_ = std::move(px);
+  }
   auto o = std::make_shared<Occluders>();
   build_quads(m_, opt_.continuity, *o);
   hidden_r_ = o->hidden.empty() ? 0.0f : float(kHiddenRadius * m_.indirect->cell);
@@ -1006,7 +1027,8 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
   parallel_blocks(acc.blocks, kTask, [&](size_t b, size_t e) {
     const size_t q0 = b * kLanes, q1 = std::min(P, e * kLanes);
     if (q0 >= q1) return;
-    // 1. The task's lit pixels (facing the light, unshadowed): index, L and scale.
+    // 1. The lit pixels (facing the light, unshadowed): 8 at a time shaded in place (the plain
+    //    point light), the others listed with L and scale for step 2.
     uint32_t lit[kTask * kLanes];
     glm::vec3 lit_l[kTask * kLanes];
     float lit_sc[kTask * kLanes];
@@ -1017,12 +1039,18 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
       if (p + 64 < P) __builtin_prefetch(&c.texels[c.pixel_texel[p + 64]]);
       if (p + 32 < P) prefetch_occluder(m_, c.texels[c.pixel_texel[p + 32]].id);
     };
+    // The task's light in the accumulator's layout (blocks of kLanes pixels, by channel).
+    alignas(32) float rgb[3 * kTask * kLanes];
+    const size_t nv = 3 * (e - b) * kLanes;
+    std::fill(rgb, rgb + nv, 0.0f);
     size_t p0 = q0;
     if (simd) {  // 8 at a time: the loop below's operations, in its order
       const __m256 zero = _mm256_setzero_ps(), tiny = _mm256_set1_ps(1e-6f);
+      const __m256i lane_bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+      alignas(32) float out8[3][8];
       const __m256 inten = _mm256_set1_ps(scale.intensity);
       const __m256 sv[3] = {_mm256_set1_ps(s.x), _mm256_set1_ps(s.y), _mm256_set1_ps(s.z)};
-      alignas(32) float lv[3][8], scv[8];
+      alignas(32) float lv[3][8];
       for (; p0 + 8 <= q1; p0 += 8) {
         for (size_t i = 0; i < 8; ++i) prefetch(p0 + i);
         uint64_t hits;
@@ -1043,15 +1071,24 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
                           _mm256_and_ps(gt_x8(dot_x8(nn, l), zero), gt_x8(dot_x8(ng, l), zero)));
         unsigned bits = unsigned(_mm256_movemask_ps(ok));
         if (!bits) continue;
-        for (size_t k = 0; k < 3; ++k) _mm256_store_ps(lv[k], l[k]);
-        _mm256_store_ps(scv, sc);
+        unsigned shown = 0;
         for (; bits; bits &= bits - 1) {
           const int i = __builtin_ctz(bits);
-          const size_t p = p0 + size_t(i);
-          if (!pixel_lit(m_, c, p)) continue;
-          lit[nlit] = uint32_t(p), lit_l[nlit] = glm::vec3(lv[0][i], lv[1][i], lv[2][i]);
-          lit_sc[nlit++] = scv[i];
+          if (pixel_lit(m_, c, p0 + size_t(i))) shown |= 1u << i;
         }
+        if (!shown) continue;
+        // The block's lit lanes shaded in place (brdf_cos_x8 per lane = brdf_cos), written
+        // into rgb as step 2 writes them: out · colour · scale, 0 elsewhere.
+        for (size_t k = 0; k < 3; ++k) _mm256_store_ps(lv[k], l[k]);
+        brdf_cos_x8(pixels_->block[p0 / kLanes], lv, out8);
+        const __m256 on = _mm256_castsi256_ps(_mm256_cmpeq_epi32(
+            _mm256_and_si256(_mm256_set1_epi32(int(shown)), lane_bit), lane_bit));
+        float* r = &rgb[(p0 - q0) / kLanes * 3 * kLanes];
+        for (size_t ch = 0; ch < 3; ++ch)
+          _mm256_store_ps(r + ch * kLanes,
+                          _mm256_and_ps(on, _mm256_mul_ps(_mm256_mul_ps(_mm256_loadu_ps(out8[ch]),
+                                                                        _mm256_set1_ps(col[ch])),
+                                                          sc)));
       }
     }
     for (size_t p = p0; p < q1; ++p) {
@@ -1071,12 +1108,8 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
       if (!pixel_lit(m_, c, p)) continue;
       lit[nlit] = uint32_t(p), lit_l[nlit] = l, lit_sc[nlit++] = sc;
     }
-    // 2. Their direct light, 8 at a time (brdf_cos_x8: brdf_cos bit for bit) · colour · scale,
-    //    into the task's share of the accumulator, in its layout (blocks of kLanes pixels, by
-    //    channel).
-    alignas(32) float rgb[3 * kTask * kLanes];
-    const size_t nv = 3 * (e - b) * kLanes;
-    std::fill(rgb, rgb + nv, 0.0f);
+    // 2. The listed pixels' direct light (the scalar loop's), 8 at a time (brdf_cos_x8: brdf_cos
+    //    bit for bit) · colour · scale, into rgb.
     auto at = [q0](size_t p, size_t ch) {
       const size_t i = p - q0;
       return (i / kLanes * 3 + ch) * kLanes + i % kLanes;
@@ -1113,6 +1146,7 @@ uint64_t PointLightRelighter::memory_bytes() const {
   uint64_t b = P * (1 + 5 * sizeof(glm::vec3) + sizeof(BrdfParams));
   if (m_.indirect) b += m_.indirect->bytes();
   if (samples_) b += samples_->bytes();
+  if (pixels_) b += pixels_->bytes();
   return b + uint64_t(6) * uint64_t(opt_.face) * uint64_t(opt_.face) * 8;
 }
 

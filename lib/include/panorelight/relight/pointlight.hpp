@@ -167,12 +167,14 @@ class PointLightRelighter {
 
   struct Cube;     // the shadow cube map of one light (pointlight.cpp)
   struct Samples;  // the listed cache light samples as lanes (pointlight.cpp)
+  struct Pixels;   // the pixels' BRDF inputs in 8-pixel blocks (pointlight.cpp)
 
  private:
   PointLightMaps m_;
   ShadowOptions opt_;
   std::shared_ptr<const Occluders> occ_;
   std::shared_ptr<const Samples> samples_;
+  std::shared_ptr<const Pixels> pixels_;
   float hidden_r_ = 0;  // hidden samples' box half-size (0: none)
 };
 
