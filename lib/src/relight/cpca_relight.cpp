@@ -152,16 +152,9 @@ class CpcaRelightModel : public RelightModel {
     const float lc[3] = {float(light.color.x), float(light.color.y), float(light.color.z)};
     for_pixels(acc, [&](size_t p, float out[3]) {
       out[0] = out[1] = out[2] = 0.0f;
-      const size_t b = p / kL, lane = p % kL;
-      const float* d = &pts.data[b * 4 * kL];
-      if (!(d[3 * kL + lane] > 0.5f)) return;
-      const glm::dvec3 to(light.position.x - double(d[lane]),
-                          light.position.y - double(d[kL + lane]),
-                          light.position.z - double(d[2 * kL + lane]));
-      const double r = glm::length(to);
-      if (!(r > 1e-6)) return;
-      const double scale = light.scale_toward(to, r);
-      if (scale == 0.0) return;
+      glm::dvec3 to;
+      double r, scale;
+      if (!point_toward(&pts.data[p / kL * 4 * kL], p % kL, light, to, r, scale)) return;
       const GridTaps tp = interp_.taps(to / r);
       float s = 0;
       for (int k = 0; k < 4; ++k) {

@@ -10,11 +10,28 @@
 #include <cmath>
 #include <numbers>
 
+#include <glm/geometric.hpp>
+
 #include "panorelight/math/lightgrid.hpp"
 #include "panorelight/math/lights.hpp"
 #include "panorelight/math/simd_atan.hpp"
 
 namespace pano {
+
+// The same for one pixel p of a PointMap, in double (the relighters' per-pixel paths: point
+// grids): false for a miss pixel, |S − P| ≤ 1e−6 or scale 0; else `to` = S − P, its length r
+// and Light::scale_toward.
+inline bool point_toward(const float* block, size_t lane, const Light& light, glm::dvec3& to,
+                         double& r, double& scale) {
+  if (!(block[24 + lane] > 0.5f)) return false;
+  to =
+      glm::dvec3(light.position.x - double(block[lane]), light.position.y - double(block[8 + lane]),
+                 light.position.z - double(block[16 + lane]));
+  r = glm::length(to);
+  if (!(r > 1e-6)) return false;
+  scale = light.scale_toward(to, r);
+  return scale != 0.0;
+}
 
 class PointTaps8 {
  public:

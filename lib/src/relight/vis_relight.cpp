@@ -333,16 +333,9 @@ class VisRelightModel : public RelightModel {
     const glm::vec3 col(light.color);
     for_pixels(acc, [&](size_t p, float out[3]) {
       out[0] = out[1] = out[2] = 0.0f;
-      const size_t b = p / kL, lane = p % kL;
-      const float* x = &pts.data[b * 4 * kL];
-      if (!(x[3 * kL + lane] > 0.5f)) return;
-      const glm::dvec3 to(light.position.x - double(x[lane]),
-                          light.position.y - double(x[kL + lane]),
-                          light.position.z - double(x[2 * kL + lane]));
-      const double r = glm::length(to);
-      if (!(r > 1e-6)) return;
-      const double scale = light.scale_toward(to, r);
-      if (scale == 0.0) return;
+      glm::dvec3 to;
+      double r, scale;
+      if (!point_toward(&pts.data[p / kL * 4 * kL], p % kL, light, to, r, scale)) return;
       const glm::dvec3 u = to / r;
       const glm::vec3 c = direct(p, glm::vec3(u), interp_.taps(u)) * col * float(scale);
       out[0] = c.x, out[1] = c.y, out[2] = c.z;
