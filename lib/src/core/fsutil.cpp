@@ -3,6 +3,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -25,7 +26,11 @@ char g_live[kMaxLive][512];
 volatile sig_atomic_t g_live_used[kMaxLive];
 std::mutex g_mu;
 
+// Set by the signal handler: from then on no thread registers (and so creates) a temporary.
+volatile sig_atomic_t g_dying = 0;
+
 int register_tmp(const std::string& p) {
+  while (g_dying) pause();  // the process is about to die by its signal
   std::lock_guard<std::mutex> lock(g_mu);
   for (int i = 0; i < kMaxLive; ++i) {
     if (!g_live_used[i]) {
@@ -43,9 +48,19 @@ void unregister_tmp(int slot) {
   g_live_used[slot] = 0;
 }
 
+// Other threads keep running until the process dies: a temporary registered before the signal
+// may be created (opened) after the first pass. So: no new registrations, a pass, a pause for
+// the files being opened, a second pass, then the default action.
 extern "C" void pano_cleanup_handler(int sig) {
-  for (int i = 0; i < kMaxLive; ++i)
-    if (g_live_used[i]) unlink(g_live[i]);
+  g_dying = 1;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int i = 0; i < kMaxLive; ++i)
+      if (g_live_used[i]) unlink(g_live[i]);
+    if (pass == 0) {
+      const timespec t{0, 50 * 1000 * 1000};  // 50 ms
+      nanosleep(&t, nullptr);
+    }
+  }
   signal(sig, SIG_DFL);
   raise(sig);
 }
