@@ -22,13 +22,11 @@
 
 using namespace pano;
 using pano::test::lambert_error;
+using pano::test::mean_srgb_psnr;
+using pano::test::tool_ok;
 namespace fs = std::filesystem;
 
 namespace {
-
-::testing::AssertionResult tool_ok(const std::string& tool, const std::vector<std::string>& args) {
-  return test::exited_ok(test::run_tool(tool, args), tool);
-}
 
 // A Lambertian sphere seen from outside (direct light only), baked on latlong:16x32.
 const std::string& sphere_tiles() {
@@ -43,13 +41,6 @@ const std::string& sphere_tiles() {
     return dir;
   }();
   return d;
-}
-
-double mean_srgb_psnr(const std::string& compare_json) {
-  json j = read_json_file(compare_json);
-  double s = 0;
-  for (const auto& l : j["lights"]) s += l["psnr_srgb"].get<double>();
-  return s / double(j["lights"].size());
 }
 
 }  // namespace

@@ -15,13 +15,11 @@
 #include "testutil.hpp"
 
 using namespace pano;
+using pano::test::mean_srgb_psnr;
+using pano::test::tool_ok;
 namespace fs = std::filesystem;
 
 namespace {
-
-::testing::AssertionResult tool_ok(const std::string& tool, const std::vector<std::string>& args) {
-  return test::exited_ok(test::run_tool(tool, args), tool);
-}
 
 // A Lambertian sphere seen from outside (direct light only) on `grid`, with its tile store.
 std::string sphere_bake(const std::string& name, const std::string& grid) {

@@ -10,14 +10,7 @@
 #include "testutil.hpp"
 
 using namespace pano;
-
-namespace {
-
-bool ok(const std::string& tool, const std::vector<std::string>& args) {
-  return test::exited_ok(test::run_tool(tool, args), tool);
-}
-
-}  // namespace
+constexpr auto ok = pano::test::tool_ok;
 
 TEST(GlSum, EveryBasisAgreesWithPanoRelightSum) {
   const std::string d = test::temp_dir("gl-sum");

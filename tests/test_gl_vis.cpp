@@ -12,12 +12,9 @@
 #include "testutil.hpp"
 
 using namespace pano;
+constexpr auto ok = pano::test::tool_ok;
 
 namespace {
-
-bool ok(const std::string& tool, const std::vector<std::string>& args) {
-  return test::exited_ok(test::run_tool(tool, args), tool);
-}
 
 // The attic (glossy, metallic, emissive and alpha-masked materials) at 128x64 with one bounce,
 // baked on `grid` and fitted as vis into d/fit; returns d.

@@ -22,20 +22,11 @@
 
 using namespace pano;
 using pano::test::lambert_error;
+using pano::test::mean_srgb_psnr;
+using pano::test::tool_ok;
 namespace fs = std::filesystem;
 
 namespace {
-
-::testing::AssertionResult tool_ok(const std::string& tool, const std::vector<std::string>& args) {
-  return test::exited_ok(test::run_tool(tool, args), tool);
-}
-
-double mean_srgb_psnr(const std::string& compare_json) {
-  json j = read_json_file(compare_json);
-  double s = 0;
-  for (const auto& l : j["lights"]) s += l["psnr_srgb"].get<double>();
-  return s / double(j["lights"].size());
-}
 
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream f(path);

@@ -1,6 +1,8 @@
 // Test helpers (testutil.hpp).
 #include "testutil.hpp"
 
+#include "panorelight/core/metadata.hpp"
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -59,6 +61,17 @@ static std::string slurp(const std::string& path) {
 ::testing::AssertionResult exited_ok(const RunResult& r, const std::string& what) {
   if (r.exit_code == 0) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << what << " exited " << r.exit_code << ": " << r.err;
+}
+
+::testing::AssertionResult tool_ok(const std::string& tool, const std::vector<std::string>& args) {
+  return exited_ok(run_tool(tool, args), tool);
+}
+
+double mean_srgb_psnr(const std::string& compare_json) {
+  const auto j = pano::read_json_file(compare_json);
+  double s = 0;
+  for (const auto& l : j["lights"]) s += l["psnr_srgb"].get<double>();
+  return s / double(j["lights"].size());
 }
 
 RunResult run_tool(const std::string& tool, const std::vector<std::string>& args) {

@@ -19,6 +19,10 @@ RunResult run_tool(const std::string& tool, const std::vector<std::string>& args
 // ASSERT_TRUE(exited_ok(run_tool(...), "pano-bake")): an ASSERT inside a lambda or a helper
 // returns from that only, and the test goes on.
 ::testing::AssertionResult exited_ok(const RunResult& r, const std::string& what);
+// exited_ok(run_tool(tool, args), tool).
+::testing::AssertionResult tool_ok(const std::string& tool, const std::vector<std::string>& args);
+// The mean of the lights' psnr_srgb in a pano-relight --compare compare.json.
+double mean_srgb_psnr(const std::string& compare_json);
 // A fresh empty folder under the build tree, removed when the test process exits unless
 // PANO_KEEP_TMP=1.
 std::string temp_dir(const std::string& name);
