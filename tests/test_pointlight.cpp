@@ -372,11 +372,15 @@ TEST(PointLight, EightWidePassesGiveTheScalarBytes) {
   ShadowOptions scalar;
   scalar.simd = false;
   const PointLightRelighter a(maps), b(maps, scalar);
-  std::vector<Light> ls(4);
+  std::vector<Light> ls(7);
   for (Light& l : ls) l.type = LightType::Point, l.intensity = 5;
   ls[0].position = {0.1, 1.6, -0.1};
   ls[1].position = {1.9, 1.0, 0.0};
   ls[2].position = {-1.8, 2.8, -1.8};
+  // Behind the ball and beside it: shadows of its hidden samples (the eye sees its front only).
+  ls[4].position = {1.8, 0.3, -1.8};
+  ls[5].position = {1.5, 1.0, -1.9};
+  ls[6].position = {1.9, 0.5, -0.6};
   ls[3].position = {0.8, 2.5, 0.5};
   ls[3].spot = true;
   ls[3].cone.axis = glm::normalize(glm::dvec3(1.2, 0.5, -1.2) - ls[3].position);

@@ -267,7 +267,7 @@ uint64_t bake_fused_tiles(const Baker& baker, const BakeManifest& m, const BakeO
   writer.set_params({{"tile", fmt::format("{}x{}", o.tile_w, o.tile_h)}, {"fused", true}});
   const size_t nl = m.grid.size();
   // With bounces, each grid light's final gather once (sample count x 3 floats per light).
-  std::vector<std::vector<float>> gathered(baker.indirect() ? nl : 0);
+  std::vector<RgbVector> gathered(baker.indirect() ? nl : 0);
   tbb::parallel_for(size_t(0), gathered.size(), [&](size_t j) {
     Light l;
     l.direction = m.grid.dirs[j];

@@ -149,7 +149,7 @@ EnvRenderStats render_env(const Baker& baker, const EnvLight& env, float* rgb) {
       crays[b / kBlock] = r;
     });
     for (uint64_t r : crays) st.rays += r;
-    const std::vector<float> g = gi->gather_cache(std::move(b0));
+    const RgbVector g = gi->gather_cache(b0);
     parallel_blocks(d.count, 1024,
                     [&](size_t b, size_t e) { gi->add_range(g, b, e, rgb + 3 * b); });
   }

@@ -155,7 +155,7 @@ void Baker::enable_indirect(const Scene& scene, const GiOptions& opt) {
 }
 
 uint64_t Baker::render_range(const Light& light, size_t begin, size_t end, float* rgb,
-                             const std::vector<float>* gathered) const {
+                             const RgbVector* gathered) const {
   const PrimaryData& d = prim_;
   const glm::vec3 col(light.color);
   uint64_t rays = 0;
@@ -195,7 +195,7 @@ uint64_t Baker::render(const Light& light, float* rgb) const {
   const size_t blocks = (n + kBlock - 1) / kBlock;
   std::vector<uint64_t> rays(blocks, 0);
   uint64_t total = 0;
-  std::vector<float> gathered;
+  RgbVector gathered;
   const bool indirect = gi_ && part_ != RenderPart::Direct;
   if (indirect) gathered = gi_->gather(light, &total);
   parallel_blocks(n, kBlock, [&](size_t b, size_t e) {

@@ -515,7 +515,7 @@ size_t IndirectLight::sample_count() const {
   return impl_->sample_pixel.size();
 }
 
-std::vector<float> IndirectLight::gather(const Light& light, uint64_t* rays) const {
+RgbVector IndirectLight::gather(const Light& light, uint64_t* rays) const {
   const Impl& m = *impl_;
   const size_t S = m.ls_org.size();
   // The light's value (white surface) at every cell sample whose value reaches a pixel
@@ -577,7 +577,7 @@ std::vector<float> IndirectLight::gather(const Light& light, uint64_t* rays) con
     for (uint64_t r : traced) *rays += r;
   std::vector<float> b0;
   m.cache_b0(val, glm::vec3(light.color), b0);
-  return gather_cache(std::move(b0));
+  return gather_cache(b0);
 }
 
 IndirectLight::CachePoint IndirectLight::cache_point(size_t i) const {
@@ -585,12 +585,11 @@ IndirectLight::CachePoint IndirectLight::cache_point(size_t i) const {
   return {m.org.at(i), m.n[i], m.ng[i], m.rho[i]};
 }
 
-std::vector<float> IndirectLight::gather_cache(std::vector<float> b0) const {
-  return impl_->gather_cache(std::move(b0));
+RgbVector IndirectLight::gather_cache(const std::vector<float>& b0) const {
+  return impl_->gather_cache(b0);
 }
 
-void IndirectLight::add_range(const std::vector<float>& g, size_t begin, size_t end,
-                              float* rgb) const {
+void IndirectLight::add_range(const RgbVector& g, size_t begin, size_t end, float* rgb) const {
   impl_->add_range(g, begin, end, rgb);
 }
 

@@ -16,48 +16,48 @@ namespace pano {
 
 namespace {
 
-// Σ_k w[k] · x[3·idx[k] .. 3·idx[k] + 2] for k in [k0, k1) into out[0..2]: the RGB triple as one
-// 4-lane vector (its fourth lane unused), entry k into accumulator k − k0 mod 4, summed
+// Σ_k w[k] · x[3·idx[k] .. 3·idx[k] + 2] for k in [k0, k1) (x an RgbVector: each entry one
+// 4-lane load, its fourth lane the next entry's, unused), entry k into accumulator k − k0 mod 4,
+// summed
 // (a0 + a1) + (a2 + a3) at the end — a fixed order, so the same bytes at any thread count, and
 // four independent FMA chains instead of one (a single chain's latency bounded the products).
-// A column whose 4-lane load would read past x (the last one) is loaded as 3 floats.
-inline void row_rgb(const uint32_t* idx, const float* w, uint32_t k0, uint32_t k1, const float* x,
-                    size_t x_size, float* out) {
-  const size_t safe = x_size >= 4 ? (x_size - 4) / 3 + 1 : 0;  // columns i with 3i + 4 ≤ size
-  auto load = [&](uint32_t i) {
-    if (i < safe) return _mm_loadu_ps(x + size_t(i) * 3);
-    const float* s = x + size_t(i) * 3;
-    return _mm_setr_ps(s[0], s[1], s[2], 0.0f);
-  };
+inline __m128 row_rgb(const uint32_t* idx, const float* w, uint32_t k0, uint32_t k1,
+                      const float* x) {
+  auto load = [x](uint32_t i) { return _mm_loadu_ps(x + size_t(i) * kRgbStride); };
   __m128 a[4] = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
   uint32_t k = k0;
   for (; k + 4 <= k1; k += 4)
     for (int j = 0; j < 4; ++j)
       a[j] = _mm_fmadd_ps(_mm_set1_ps(w[k + uint32_t(j)]), load(idx[k + uint32_t(j)]), a[j]);
   for (int j = 0; k < k1; ++k, ++j) a[j] = _mm_fmadd_ps(_mm_set1_ps(w[k]), load(idx[k]), a[j]);
-  alignas(16) float r[4];
-  _mm_store_ps(r, _mm_add_ps(_mm_add_ps(a[0], a[1]), _mm_add_ps(a[2], a[3])));
-  out[0] = r[0], out[1] = r[1], out[2] = r[2];
+  return _mm_add_ps(_mm_add_ps(a[0], a[1]), _mm_add_ps(a[2], a[3]));
+}
+// The first 3 lanes of v into y[0..2] (not y[3]: the next entry's, perhaps another task's).
+inline void store_rgb(float* y, __m128 v) {
+  _mm_storel_pi(reinterpret_cast<__m64*>(y), v);
+  _mm_store_ss(y + 2, _mm_movehl_ps(v, v));
 }
 
 }  // namespace
 
-void CsrOperator::apply_rgb(const std::vector<float>& x, std::vector<float>& y) const {
+void CsrOperator::apply_rgb(const RgbVector& x, RgbVector& y) const {
   const size_t R = rows();
-  y.resize(R * 3);  // every row is written
+  y.resize(rgb_size(R));  // every row is written
   parallel_blocks(R, 1024, [&](size_t b, size_t e) {
     for (size_t r = b; r < e; ++r)
-      row_rgb(idx.data(), w.data(), start[r], start[r + 1], x.data(), x.size(), &y[r * 3]);
+      store_rgb(&y[r * kRgbStride],
+                row_rgb(idx.data(), w.data(), start[r], start[r + 1], x.data()));
   });
 }
 
-void CsrOperator::apply_rgb_rows(const std::vector<float>& x, std::vector<float>& y,
+void CsrOperator::apply_rgb_rows(const RgbVector& x, RgbVector& y,
                                  const std::vector<uint32_t>& list) const {
-  if (y.size() < rows() * 3) y.resize(rows() * 3);
+  if (y.size() < rgb_size(rows())) y.resize(rgb_size(rows()));
   parallel_blocks(list.size(), 1024, [&](size_t b, size_t e) {
     for (size_t j = b; j < e; ++j) {
       const size_t r = list[j];
-      row_rgb(idx.data(), w.data(), start[r], start[r + 1], x.data(), x.size(), &y[r * 3]);
+      store_rgb(&y[r * kRgbStride],
+                row_rgb(idx.data(), w.data(), start[r], start[r + 1], x.data()));
     }
   });
 }
@@ -108,35 +108,38 @@ void IndirectOperator::cache_b0(const std::vector<float>& val, const glm::vec3& 
   });
 }
 
-std::vector<float> IndirectOperator::gather_cache(std::vector<float> b0) const {
+RgbVector IndirectOperator::gather_cache(const std::vector<float>& b0) const {
   Work w;
   gather_cache(b0, w);
   return std::move(w.gathered);
 }
 
-const std::vector<float>& IndirectOperator::gather_cache(std::vector<float>& b0, Work& w) const {
+const RgbVector& IndirectOperator::gather_cache(const std::vector<float>& b0, Work& w) const {
   const size_t C = org.size();
   if (b0.size() != C * 3) throw std::invalid_argument("gather_cache: B0 size");
-  // Σ_{n<N} B_n with B_{n+1}(x) = ρ(x) Σ_y T(x, y) B_n(y); b0 holds B_n.
-  std::vector<float>& total = w.total;
-  total = b0;
+  // Σ_{n<N} B_n with B_{n+1}(x) = ρ(x) Σ_y T(x, y) B_n(y); w.cur holds B_n.
+  RgbVector& cur = w.cur;
+  cur.assign(b0.begin(), b0.end());
+  cur.push_back(0.0f);  // rgb_size(C)
+  RgbVector& total = w.total;
+  total = cur;
   for (int bounce = 1; bounce < bounces; ++bounce) {
     // The rows B_n is read at (plan), or all of them.
     const std::vector<uint32_t>* rows = planned ? &bounce_rows[size_t(bounce - 1)] : nullptr;
     if (rows)
-      transport.apply_rgb_rows(b0, w.next, *rows);
+      transport.apply_rgb_rows(cur, w.next, *rows);
     else
-      transport.apply_rgb(b0, w.next);
+      transport.apply_rgb(cur, w.next);
     parallel_blocks(rows ? rows->size() : C, 4096, [&](size_t b, size_t e) {
       for (size_t j = b; j < e; ++j) {
         const size_t i = rows ? (*rows)[j] : j;
-        for (int c = 0; c < 3; ++c) {
-          w.next[i * 3 + size_t(c)] *= rho[i][c];
-          total[i * 3 + size_t(c)] += w.next[i * 3 + size_t(c)];
+        for (size_t c = 0; c < 3; ++c) {
+          w.next[i * kRgbStride + c] *= rho[i][int(c)];
+          total[i * kRgbStride + c] += w.next[i * kRgbStride + c];
         }
       }
     });
-    std::swap(b0, w.next);
+    std::swap(cur, w.next);
   }
   // Final gather at the samples, then the edge-aware à-trous levels.
   gather.apply_rgb(total, w.gathered);
@@ -147,16 +150,16 @@ const std::vector<float>& IndirectOperator::gather_cache(std::vector<float>& b0,
   return w.gathered;
 }
 
-void IndirectOperator::add_range(const std::vector<float>& gathered, size_t begin, size_t end,
-                                 float* rgb, int lanes) const {
+void IndirectOperator::add_range(const RgbVector& gathered, size_t begin, size_t end, float* rgb,
+                                 int lanes) const {
   const size_t L = size_t(std::max(0, lanes));
   for (size_t p = begin; p < end; ++p) {
-    float acc[3];
-    row_rgb(interp.idx.data(), interp.w.data(), interp.start[p], interp.start[p + 1],
-            gathered.data(), gathered.size(), acc);
+    alignas(16) float acc[4];
+    _mm_store_ps(acc, row_rgb(interp.idx.data(), interp.w.data(), interp.start[p],
+                              interp.start[p + 1], gathered.data()));
     const size_t i = p - begin;
     for (size_t c = 0; c < 3; ++c)
-      rgb[L ? (i / L * 3 + c) * L + i % L : 3 * i + c] += pixel_rho[p][c] * acc[c];
+      rgb[L ? (i / L * 3 + c) * L + i % L : 3 * i + c] += pixel_rho[p][int(c)] * acc[c];
   }
 }
 

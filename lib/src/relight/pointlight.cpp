@@ -290,12 +290,18 @@ struct Rec {
   uint16_t face, i0, i1, j0, j1;
 };
 
-// A pixel's point in a shadow map: its face (6: none, the light at the point), coordinates and
-// distance.
+// A point in a shadow cube: its squared distance |P − S|², face (6: none, the light at the
+// point) and texel column and row on it (face_texel: monotonic, so the texels of a box of
+// points are the least and greatest of theirs).
 struct Proj {
-  float u, v;
-  float d;  // cube: the squared distance |P − S|²; orthographic map: the distance top − L·P
+  float d;
+  uint16_t iu, iv;
   uint8_t f;
+};
+// A point in an orthographic map: its coordinates in texels (not yet floored) and distance
+// top − L·P.
+struct OrthoProj {
+  float u, v, d;
 };
 
 // The cube's texel rows are split into kBands bands per face, the tasks of build_cube's step 2;
@@ -605,6 +611,7 @@ void fill_texels(const std::vector<Buckets>& parts, PointLightRelighter::Cube& c
 struct FrameScratch {
   PointLightRelighter::Cube cube;
   std::vector<Proj> proj;
+  std::vector<OrthoProj> ortho_proj;
   std::vector<float> val, b0;  // the indirect light's sample values and B₀
   IndirectOperator::Work gather;
   std::vector<Buckets> parts;
@@ -639,27 +646,33 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
     size_t p0 = b;
     if (simd) {  // the pixels 8 at a time: the loop below's operations, in its order
       const __m256 sv[3] = {_mm256_set1_ps(s.x), _mm256_set1_ps(s.y), _mm256_set1_ps(s.z)};
-      alignas(32) float u[8], v[8], d2[8];
-      alignas(32) int32_t f[8], t[8];
+      alignas(32) float d2[8];
+      alignas(32) int32_t f[8], t[8], iu[8], iv[8];
+      const __m256i rv = _mm256_set1_epi32(R);
       for (; p0 + 8 <= std::min(en, P); p0 += 8) {
         __m256 d[3];
         load_vec3x8(&m.pos[p0], d);
         for (size_t k = 0; k < 3; ++k) d[k] = _mm256_sub_ps(d[k], sv[k]);
         const CubeFaceX8 cf = cube_face_x8(d);
         _mm256_store_ps(d2, dot_x8(d, d));
-        _mm256_store_ps(u, cf.u);
-        _mm256_store_ps(v, cf.v);
+        const __m256i tu = face_texel_x8(cf.u, R), tv = face_texel_x8(cf.v, R);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(iu), tu);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(iv), tv);
         _mm256_store_si256(
             reinterpret_cast<__m256i*>(f),
             _mm256_blendv_epi8(_mm256_set1_epi32(6), cf.f, _mm256_castps_si256(cf.ok)));
-        _mm256_store_si256(reinterpret_cast<__m256i*>(t), cube_texel_x8(cf, R));
+        // cube_texel_x8's index from the same texels.
+        _mm256_store_si256(
+            reinterpret_cast<__m256i*>(t),
+            _mm256_add_epi32(
+                _mm256_mullo_epi32(_mm256_add_epi32(_mm256_mullo_epi32(cf.f, rv), tv), rv), tu));
         for (size_t i = 0; i < 8; ++i) {
           const size_t p = p0 + i;
           if (!m.hit[p]) {
             proj[p] = Proj{0, 0, 0, 6};
             continue;
           }
-          proj[p] = Proj{u[i], v[i], d2[i], uint8_t(f[i])};
+          proj[p] = Proj{d2[i], uint16_t(iu[i]), uint16_t(iv[i]), uint8_t(f[i])};
           c.pixel_texel[p] = uint32_t(t[i]);
         }
       }
@@ -671,11 +684,11 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
       const glm::vec3 d = (p < P ? m.pos[p] : o.extra[p - P]) - s;  // a pixel or an eye-ray corner
       q.d = glm::dot(d, d);
       const int f = face_of(d);
-      if (face_uv(d, f, q.u, q.v)) q.f = uint8_t(f);
+      float u = 0, v = 0;
+      if (face_uv(d, f, u, v)) q.f = uint8_t(f);
+      q.iu = face_texel(u, R), q.iv = face_texel(v, R);
       // Cube::texel(d) from the same face and coordinates (0, 0 where face_uv fails, as there).
-      if (p < P)
-        c.pixel_texel[p] =
-            uint32_t((size_t(f) * size_t(R) + face_texel(q.v, R)) * size_t(R) + face_texel(q.u, R));
+      if (p < P) c.pixel_texel[p] = uint32_t((size_t(f) * size_t(R) + q.iv) * size_t(R) + q.iu);
     }
   });
   // 1. Every occluder's footprint records, in parallel over fixed blocks, kept per block in
@@ -695,17 +708,17 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
         // branch-free pass over the corners.
         const uint32_t* cp = &o.corner_px[f0];
         const Proj& a = proj[cp[0]];
-        float u0 = a.u, u1 = a.u, v0 = a.v, v1 = a.v, d2 = a.d;
+        uint16_t u0 = a.iu, u1 = a.iu, v0 = a.iv, v1 = a.iv;
+        float d2 = a.d;
         unsigned f_and = a.f, f_or = a.f;
         for (int i = 1; i < nc; ++i) {
           const Proj& q = proj[cp[i]];
-          u0 = std::min(u0, q.u), u1 = std::max(u1, q.u), v0 = std::min(v0, q.v);
-          v1 = std::max(v1, q.v), d2 = std::min(d2, q.d);
+          u0 = std::min(u0, q.iu), u1 = std::max(u1, q.iu), v0 = std::min(v0, q.iv);
+          v1 = std::max(v1, q.iv), d2 = std::min(d2, q.d);
           f_and &= q.f, f_or |= q.f;
         }
         if (f_and == f_or && a.f < 6) {
-          out.push_back({std::sqrt(d2), o.pixel[k], uint16_t(a.f), face_texel(u0, R),
-                         face_texel(u1, R), face_texel(v0, R), face_texel(v1, R)});
+          out.push_back({std::sqrt(d2), o.pixel[k], uint16_t(a.f), u0, u1, v0, v1});
           continue;
         }
         glm::vec3 cs[kMaxPatch * kMaxPatch];
@@ -758,19 +771,18 @@ void build_ortho(const PointLightMaps& m, const PointLightRelighter::Occluders& 
   auto texel_of = [R](float t) { return uint16_t(std::clamp(int(std::floor(t)), 0, R - 1)); };
   // 0. Every hit pixel's point: its map coordinates (in texels), distance and texel.
   const size_t P = m.count();
-  std::vector<Proj>& proj = w.proj;
+  std::vector<OrthoProj>& proj = w.ortho_proj;
   proj.resize(P + o.extra.size());  // every entry written below (in parallel)
   c.pixel_texel.resize(P);
   parallel_blocks(P + o.extra.size(), 8192, [&](size_t b, size_t en) {
     for (size_t p = b; p < en; ++p) {
-      Proj& q = proj[p];
-      q = Proj{0, 0, 0, 6};
+      OrthoProj& q = proj[p];
+      q = OrthoProj{0, 0, 0};
       if (p < P && !m.hit[p]) continue;
       const glm::vec3& x = p < P ? m.pos[p] : o.extra[p - P];
       q.u = (glm::dot(c.ax, x) - c.u0) * c.inv;
       q.v = (glm::dot(c.ay, x) - c.v0) * c.inv;
       q.d = c.dist(x);
-      q.f = 0;
       if (p < P) c.pixel_texel[p] = uint32_t(c.ortho_texel(x));
     }
   });
@@ -790,7 +802,7 @@ void build_ortho(const PointLightMaps& m, const PointLightRelighter::Occluders& 
       if (k < nq) {
         id = o.pixel[k];
         for (size_t i = o.first[k]; i < o.first[k + 1]; ++i) {
-          const Proj& q = proj[o.corner_px[i]];
+          const OrthoProj& q = proj[o.corner_px[i]];
           add(q.u, q.v, q.d, 0.0f);
         }
       } else {
@@ -857,6 +869,104 @@ inline bool pixel_lit(const PointLightMaps& m, const PointLightRelighter::Cube& 
   }
   const float fp = glm::length(m.pos[p] - glm::vec3(m.eye)) * 6.2831853f / float(m.width);
   return entry_leaves_lit(m, c, t, m.pos[p], m.ng[p], c.dist(m.pos[p]), 2.0f * fp);
+}
+
+// pixel_lit of the 8 pixels p0 + i whose bit i is set in `cand` (the others: 0 bits), for a
+// point light's cube (not an orthographic map): the same single-precision operations in the
+// same order, every branch on all lanes, the texel entries and occluder points by AVX2 gathers,
+// the pixels' columns and rows by a double-precision division (exact below 2^31). Needs the
+// gathers' 32-bit offsets: 2·(cube texels) and 3·(pixels or samples) below 2^31 (lit_x8_fits).
+inline bool lit_x8_fits(const PointLightMaps& m, const PointLightRelighter::Cube& c) {
+  constexpr size_t kMax = size_t(1) << 31;
+  const size_t samples = m.indirect ? m.indirect->ls_org.size() : 0;
+  return !c.ortho && 2 * c.texels.size() < kMax && 3 * std::max(m.count(), samples) < kMax;
+}
+inline unsigned pixel_lit_x8(const PointLightMaps& m, const PointLightRelighter::Cube& c, size_t p0,
+                             unsigned cand) {
+  const __m256i lane_bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+  const __m256i want =
+      _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(int(cand)), lane_bit), lane_bit);
+  const __m256i t = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&c.pixel_texel[p0]));
+  const int* tex = reinterpret_cast<const int*>(c.texels.data());
+  const __m256i t2 = _mm256_add_epi32(t, t);
+  const __m256i q = _mm256_mask_i32gather_epi32(_mm256_set1_epi32(-1), tex, t2, want, 4);
+  const __m256 depth =
+      _mm256_mask_i32gather_ps(_mm256_setzero_ps(), reinterpret_cast<const float*>(tex) + 1, t2,
+                               _mm256_castsi256_ps(want), 4);
+  const __m256i ones = _mm256_set1_epi32(-1);
+  const __m256i none = _mm256_cmpeq_epi32(q, ones);
+  const __m256i sbit = _mm256_set1_epi32(int(kSampleBit));
+  const __m256i sample = _mm256_cmpeq_epi32(_mm256_and_si256(q, sbit), sbit);
+  // p's own ±2-pixel neighbourhood (a quad's entry): columns wrap.
+  const int W = m.width;
+  auto col_row = [W](__m256i i, __m256i& x, __m256i& y) {
+    const __m256d w = _mm256_set1_pd(double(W));
+    const __m128i lo = _mm256_castsi256_si128(i), hi = _mm256_extracti128_si256(i, 1);
+    // i as unsigned (a pixel id is below 2^31): exact in double.
+    const __m128i ylo = _mm256_cvttpd_epi32(_mm256_div_pd(_mm256_cvtepi32_pd(lo), w));
+    const __m128i yhi = _mm256_cvttpd_epi32(_mm256_div_pd(_mm256_cvtepi32_pd(hi), w));
+    y = _mm256_inserti128_si256(_mm256_castsi128_si256(ylo), yhi, 1);
+    x = _mm256_sub_epi32(i, _mm256_mullo_epi32(y, _mm256_set1_epi32(W)));
+  };
+  __m256i px, py, qx, qy;
+  col_row(_mm256_add_epi32(_mm256_set1_epi32(int(p0)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)),
+          px, py);
+  col_row(_mm256_andnot_si256(sbit, q), qx, qy);
+  __m256i dx = _mm256_abs_epi32(_mm256_sub_epi32(px, qx));
+  dx = _mm256_min_epi32(dx, _mm256_sub_epi32(_mm256_set1_epi32(W), dx));
+  const __m256i two = _mm256_set1_epi32(2);
+  const __m256i near = _mm256_andnot_si256(
+      _mm256_or_si256(
+          sample,
+          _mm256_or_si256(_mm256_cmpgt_epi32(dx, two),
+                          _mm256_cmpgt_epi32(_mm256_abs_epi32(_mm256_sub_epi32(py, qy)), two))),
+      ones);
+  const __m256i lit_now = _mm256_or_si256(none, near);
+  const __m256i need = _mm256_andnot_si256(lit_now, want);
+  unsigned lit = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_and_si256(lit_now, want))));
+  if (_mm256_testz_si256(need, need)) return lit;
+  // entry_leaves_lit for the others.
+  __m256 x[3], ng[3], xe[3], xs[3], y[3], xy[3];
+  load_vec3x8(&m.pos[p0], x);
+  load_vec3x8(&m.ng[p0], ng);
+  const glm::vec3 e(m.eye);
+  for (int k = 0; k < 3; ++k) {
+    xe[k] = _mm256_sub_ps(x[k], _mm256_set1_ps(e[k]));
+    xs[k] = _mm256_sub_ps(x[k], _mm256_set1_ps(c.s[k]));
+  }
+  const __m256 fp =
+      _mm256_div_ps(_mm256_mul_ps(_mm256_sqrt_ps(dot_x8(xe, xe)), _mm256_set1_ps(6.2831853f)),
+                    _mm256_set1_ps(float(W)));
+  const __m256 slack = _mm256_mul_ps(_mm256_set1_ps(2.0f), fp);
+  const __m256 dist = _mm256_sqrt_ps(dot_x8(xs, xs));
+  const __m256i quad_need = _mm256_andnot_si256(sample, need);
+  const __m256i sample_need = _mm256_and_si256(sample, need);
+  const __m256i i3 = _mm256_mullo_epi32(_mm256_andnot_si256(sbit, q), _mm256_set1_epi32(3));
+  const float* pos = &m.pos[0].x;
+  const float* ls = m.indirect && !m.indirect->ls_org.empty() ? &m.indirect->ls_org[0].x : pos;
+  for (int k = 0; k < 3; ++k) {
+    y[k] = _mm256_mask_i32gather_ps(_mm256_setzero_ps(), pos + k, i3,
+                                    _mm256_castsi256_ps(quad_need), 4);
+    y[k] = _mm256_mask_i32gather_ps(y[k], ls + k, i3, _mm256_castsi256_ps(sample_need), 4);
+    xy[k] = _mm256_sub_ps(y[k], x[k]);
+  }
+  const __m256 extra = _mm256_and_ps(_mm256_castsi256_ps(sample), _mm256_set1_ps(c.r));
+  const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7FFFFFFF));
+  const __m256 dn = _mm256_and_ps(dot_x8(ng, xy), abs_mask);
+  const __m256 tangent = _mm256_cmp_ps(
+      dn,
+      _mm256_add_ps(
+          _mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(0.02f), _mm256_sqrt_ps(dot_x8(xy, xy))),
+                        slack),
+          extra),
+      _CMP_LE_OQ);
+  const __m256 deep = _mm256_cmp_ps(
+      depth,
+      _mm256_sub_ps(_mm256_sub_ps(_mm256_mul_ps(dist, _mm256_set1_ps(1.0f - 1e-3f)), slack), extra),
+      _CMP_GE_OQ);
+  lit |= unsigned(
+      _mm256_movemask_ps(_mm256_and_ps(_mm256_castsi256_ps(need), _mm256_or_ps(tangent, deep))));
+  return lit;
 }
 
 }  // namespace
@@ -939,7 +1049,7 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
   const glm::vec3 col(light.color);
   const size_t P = m_.count();
   // Indirect first (its gathered samples), then direct + indirect per pixel in one pass.
-  const std::vector<float>* gathered = nullptr;
+  const RgbVector* gathered = nullptr;
   const IndirectOperator* g = m_.indirect ? &*m_.indirect : nullptr;
   if (g) {
     const size_t L = g->ls_org.size();
@@ -1044,6 +1154,7 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
     const size_t nv = 3 * (e - b) * kLanes;
     std::fill(rgb, rgb + nv, 0.0f);
     size_t p0 = q0;
+    const bool lit_x8 = lit_x8_fits(m_, c);
     if (simd) {  // 8 at a time: the loop below's operations, in its order
       const __m256 zero = _mm256_setzero_ps(), tiny = _mm256_set1_ps(1e-6f);
       const __m256i lane_bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
@@ -1072,10 +1183,13 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
         unsigned bits = unsigned(_mm256_movemask_ps(ok));
         if (!bits) continue;
         unsigned shown = 0;
-        for (; bits; bits &= bits - 1) {
-          const int i = __builtin_ctz(bits);
-          if (pixel_lit(m_, c, p0 + size_t(i))) shown |= 1u << i;
-        }
+        if (lit_x8)
+          shown = pixel_lit_x8(m_, c, p0, bits);
+        else
+          for (; bits; bits &= bits - 1) {
+            const int i = __builtin_ctz(bits);
+            if (pixel_lit(m_, c, p0 + size_t(i))) shown |= 1u << i;
+          }
         if (!shown) continue;
         // The block's lit lanes shaded in place (brdf_cos_x8 per lane = brdf_cos), written
         // into rgb as step 2 writes them: out · colour · scale, 0 elsewhere.

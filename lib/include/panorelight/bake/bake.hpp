@@ -75,7 +75,7 @@ class Baker {
   // returns shadow rays traced. With indirect light enabled, `gathered` must be
   // indirect()->gather(light) (computed once per light for all ranges).
   uint64_t render_range(const Light& light, size_t begin, size_t end, float* rgb,
-                        const std::vector<float>* gathered = nullptr) const;
+                        const RgbVector* gathered = nullptr) const;
   // The part of the value render() and render_range() compute (RenderPart::All unless set).
   void set_part(RenderPart part) { part_ = part; }
   RenderPart part() const { return part_; }

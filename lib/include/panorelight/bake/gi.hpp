@@ -60,6 +60,7 @@
 #include <memory>
 #include <vector>
 
+#include "panorelight/bake/indirect_operator.hpp"
 #include "panorelight/bake/raytrace.hpp"
 #include "panorelight/math/lights.hpp"
 #include "panorelight/scene/scene.hpp"
@@ -67,7 +68,6 @@
 namespace pano {
 
 struct PrimaryData;
-struct IndirectOperator;
 
 struct GiOptions {
   int bounces = 0;              // N; 0 = direct light only (no cache is built)
@@ -103,13 +103,13 @@ class IndirectLight {
   IndirectLight(const IndirectLight&) = delete;
   IndirectLight& operator=(const IndirectLight&) = delete;
 
-  // The gathered radiance Σ_y G(s, y) Σ_{n<N} B_n(y) at every sample (3 floats each) for
-  // `light`. Adds the shadow rays it traced to *rays when given.
-  std::vector<float> gather(const Light& light, uint64_t* rays = nullptr) const;
+  // The gathered radiance Σ_y G(s, y) Σ_{n<N} B_n(y) at every sample (an RgbVector:
+  // indirect_operator.hpp) for `light`. Adds the shadow rays it traced to *rays when given.
+  RgbVector gather(const Light& light, uint64_t* rays = nullptr) const;
   // The same from a given B₀ at every cache point (3 floats each, cache order): the value
   // (radiance) leaving the point after the first hit, ρ(x)·(the light's value on white there),
   // for light sources other than Light (environments), which compute B₀ themselves.
-  std::vector<float> gather_cache(std::vector<float> b0) const;
+  RgbVector gather_cache(const std::vector<float>& b0) const;
   // Cache point i: shadow-ray origin (on the surface, offset along ng), shading normal n,
   // geometric normal ng of its side, diffuse albedo ρ — what a light needs to compute B₀.
   struct CachePoint {
@@ -117,7 +117,7 @@ class IndirectLight {
   };
   CachePoint cache_point(size_t i) const;
   // Adds ρ_d(p)·Σ_s W(p, s)·gathered(s) to rgb for pixels [begin, end) (rgb[0] = pixel begin).
-  void add_range(const std::vector<float>& gathered, size_t begin, size_t end, float* rgb) const;
+  void add_range(const RgbVector& gathered, size_t begin, size_t end, float* rgb) const;
 
   // The light-independent operators (indirect_operator.hpp), for the point-light model.
   const IndirectOperator& op() const;

@@ -11,6 +11,7 @@
 //
 // Every sum runs in CSR row order over fixed blocks: the same bytes at any thread count.
 #pragma once
+#include <tbb/cache_aligned_allocator.h>
 #include <glm/vec3.hpp>
 
 #include <cstdint>
@@ -19,16 +20,24 @@
 
 namespace pano {
 
+// The operators' RGB vectors: 3 floats per entry and one spare float at the end (rgb_size), so
+// that every entry is one 4-lane load with no bounds test; cache-line aligned.
+constexpr size_t kRgbStride = 3;
+using RgbVector = std::vector<float, tbb::cache_aligned_allocator<float>>;
+constexpr size_t rgb_size(size_t entries) {
+  return entries * kRgbStride + 1;
+}
+
 // One sparse operator, compressed rows: row r's entries are [start[r], start[r + 1]).
 struct CsrOperator {
   std::vector<uint32_t> start, idx;
   std::vector<float> w;
   size_t rows() const { return start.empty() ? 0 : start.size() - 1; }
-  // y_r = Σ_k w_k · x[idx_k] for RGB vectors (3 floats per entry); y is resized to 3·rows.
-  void apply_rgb(const std::vector<float>& x, std::vector<float>& y) const;
-  // The same for the rows listed only (y holds at least 3·rows(); its other rows are left).
-  void apply_rgb_rows(const std::vector<float>& x, std::vector<float>& y,
-                      const std::vector<uint32_t>& rows) const;
+  // y_r = Σ_k w_k · x[idx_k] for RgbVectors; y is resized to kRgbStride·rows.
+  void apply_rgb(const RgbVector& x, RgbVector& y) const;
+  // The same for the rows listed only (y holds at least kRgbStride·rows(); its other rows are
+  // left).
+  void apply_rgb_rows(const RgbVector& x, RgbVector& y, const std::vector<uint32_t>& rows) const;
 };
 
 struct IndirectOperator {
@@ -63,19 +72,19 @@ struct IndirectOperator {
   // gather_cache's work arrays: kept by a caller that relights many lights, so that each light
   // does not fault in fresh megabytes (the point-light relighter's frames).
   struct Work {
-    std::vector<float> total, next, tmp, gathered;
+    RgbVector cur, total, next, tmp, gathered;
   };
   // B₀(x) = ρ(x) · col · mean over cell x's light samples of val (one value per sample,
   // ls_org order) into b0 (3 floats per cache point; a fixed order: same bytes always).
   void cache_b0(const std::vector<float>& val, const glm::vec3& col, std::vector<float>& b0) const;
-  // B₀ (3 floats per cache point) → gathered (3 floats per sample).
-  std::vector<float> gather_cache(std::vector<float> b0) const;
-  // The same into w.gathered (b0 is overwritten: scratch).
-  const std::vector<float>& gather_cache(std::vector<float>& b0, Work& w) const;
+  // B₀ (3 floats per cache point) → gathered (an RgbVector over the samples).
+  RgbVector gather_cache(const std::vector<float>& b0) const;
+  // The same into w.gathered.
+  const RgbVector& gather_cache(const std::vector<float>& b0, Work& w) const;
   // Adds ρ_d(p)·Σ_s W(p, s)·gathered(s) to rgb for pixels [begin, end) (rgb[0] = pixel begin):
   // interleaved, rgb[3i + c] for pixel begin + i; or with lanes L > 0 in blocks of L pixels by
   // channel, rgb[(i / L · 3 + c) · L + i mod L] (RelightAccum's layout; begin a multiple of L).
-  void add_range(const std::vector<float>& gathered, size_t begin, size_t end, float* rgb,
+  void add_range(const RgbVector& gathered, size_t begin, size_t end, float* rgb,
                  int lanes = 0) const;
   // Bytes of every array.
   uint64_t bytes() const;
