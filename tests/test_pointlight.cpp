@@ -332,8 +332,9 @@ TEST(PointLight, DirectionalLightOverDiscMatchesParallelProjection) {
   EXPECT_EQ(bad_lit, 0u) << "lit floor pixels off ρ·I·(N·L) (worst " << worst << ")";
 }
 
-// cube_face.hpp: cube_texel_x8 is cube_texel bit for bit: random directions of every length,
-// the axes and the cube's edges and corners (face ties), both signs of zero, a zero vector.
+// cube_face.hpp: cube_texel_x8 is cube_texel bit for bit (rows R or R + 8 texels apart): random
+// directions of every length, the axes and the cube's edges and corners (face ties), both signs
+// of zero, a zero vector.
 TEST(PointLight, EightWideCubeTexelIsTheScalarOne) {
   std::vector<glm::vec3> d;
   uint64_t st = 0x9E3779B97F4A7C15ull;
@@ -351,15 +352,21 @@ TEST(PointLight, EightWideCubeTexelIsTheScalarOne) {
   d.push_back({1e-30f, 1.0f, 1e-30f});
   while (d.size() % 8) d.push_back(d[d.size() % 7]);
   for (int R : {8, 512, 1000}) {
-    for (size_t i = 0; i < d.size(); i += 8) {
-      __m256 lanes[3];
-      load_vec3x8(&d[i], lanes);
-      alignas(32) int32_t got[8];
-      _mm256_store_si256(reinterpret_cast<__m256i*>(got), cube_texel_x8(lanes, R));
-      for (size_t k = 0; k < 8; ++k)
-        ASSERT_EQ(size_t(got[k]), cube_texel(d[i + k], R))
-            << "R " << R << " d (" << d[i + k].x << ", " << d[i + k].y << ", " << d[i + k].z << ")";
+    for (int pitch : {R, R + 8}) {
+      for (size_t i = 0; i < d.size(); i += 8) {
+        __m256 lanes[3];
+        load_vec3x8(&d[i], lanes);
+        alignas(32) int32_t got[8];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(got), cube_texel_x8(lanes, R, pitch));
+        for (size_t k = 0; k < 8; ++k)
+          ASSERT_EQ(size_t(got[k]), cube_texel(d[i + k], R, pitch))
+              << "R " << R << " pitch " << pitch << " d (" << d[i + k].x << ", " << d[i + k].y
+              << ", " << d[i + k].z << ")";
+      }
     }
+    // The row pitch: texel (i, j) of face f at (f·R + j)·pitch + i.
+    EXPECT_EQ(cube_texel(glm::vec3(-1, 1e-3f, 1e-3f), R, R + 8),
+              (size_t(1) * size_t(R) + size_t(R / 2)) * size_t(R + 8) + size_t(R / 2));
   }
 }
 

@@ -254,7 +254,10 @@ struct PointLightRelighter::Cube {
   bool ortho = false;
   glm::vec3 L{0}, ax{0}, ay{0};
   float u0 = 0, v0 = 0, inv = 1, top = 0;
-  // 6·R·R texels: the smallest corner distance to S of the occluders over the texel, and the
+  // faces·R rows of `pitch` texels (R used, then kRowPad never drawn: rows a power-of-two
+  // 4 KiB apart would all fall in one L1 set, and a record's rows are read one below the
+  // other), the index of texel (i, j) of face f (f·R + j)·pitch + i. Each texel holds the
+  // smallest corner distance to S of the occluders over the texel, and the
   // nearest one's id: its quad's pixel, or kSampleBit | hidden sample (kNoQuad: none); of
   // several at that distance the least id. As one 64-bit integer (id low, the distance's bits
   // high: a distance is ≥ 0, so its bits order as it does) the winner is the least: the same
@@ -266,7 +269,9 @@ struct PointLightRelighter::Cube {
   // Cache-line aligned: the fill's 32-byte steps never straddle two lines (with the default
   // 16-byte alignment half of them did).
   std::vector<Texel, tbb::cache_aligned_allocator<Texel>> texels;
-  float r = 0;  // hidden samples' box half-size
+  static constexpr int kRowPad = 8;  // one cache line
+  int pitch = 0;                     // R + kRowPad
+  float r = 0;                       // hidden samples' box half-size
   // Per pixel: the texel its point P − S falls in (texel(), computed once for the quads).
   std::vector<uint32_t> pixel_texel;
 
@@ -276,9 +281,9 @@ struct PointLightRelighter::Cube {
   size_t ortho_texel(const glm::vec3& x) const {
     const int i = std::clamp(int(std::floor((glm::dot(ax, x) - u0) * inv)), 0, R - 1);
     const int j = std::clamp(int(std::floor((glm::dot(ay, x) - v0) * inv)), 0, R - 1);
-    return size_t(j) * size_t(R) + size_t(i);
+    return size_t(j) * size_t(pitch) + size_t(i);
   }
-  size_t texel(const glm::vec3& d) const { return cube_texel(d, R); }
+  size_t texel(const glm::vec3& d) const { return cube_texel(d, R, pitch); }
 };
 
 namespace {
@@ -537,13 +542,13 @@ void sphere_footprint(int R, const glm::vec3& d, float r, float dmin, uint32_t i
   footprint(R, cs, 8, dmin, id, out);
 }
 
-// t[j·R + i] = {dmin, id} where (dmin, id) is less than its (depth, id), for i in [i0, i1],
+// t[j·pitch + i] = {dmin, id} where (dmin, id) is less than its (depth, id), for i in [i0, i1],
 // j in [j0, j1) of a face of R ≥ 4 texels a row that this task owns whole: 4 texels per AVX2
 // step, branch-free (the depth test of a shadow map is unpredictable); a step past [i0, i1]
 // stores its other texels back unchanged. The steps' lane masks are the same on every row:
 // computed once.
-inline void min_rect(PointLightRelighter::Cube::Texel* t, int R, int i0, int i1, int j0, int j1,
-                     float dmin, uint32_t id) {
+inline void min_rect(PointLightRelighter::Cube::Texel* t, int R, int pitch, int i0, int i1, int j0,
+                     int j1, float dmin, uint32_t id) {
   static_assert(sizeof(PointLightRelighter::Cube::Texel) == 8, "texel: id, depth");
   uint32_t bits;
   std::memcpy(&bits, &dmin, 4);
@@ -563,7 +568,7 @@ inline void min_rect(PointLightRelighter::Cube::Texel* t, int R, int i0, int i1,
                                   _mm256_cmpgt_epi64(_mm256_set1_epi64x(i1 + 1), idx));
     }
     for (int j = j0; j < j1; ++j) {
-      PointLightRelighter::Cube::Texel* row = t + size_t(j) * size_t(R);
+      PointLightRelighter::Cube::Texel* row = t + size_t(j) * size_t(pitch);
       for (int k = 0; k < n; ++k) {
         __m256i* p = reinterpret_cast<__m256i*>(row + at[k]);
         const __m256i old = _mm256_loadu_si256(p);
@@ -589,18 +594,19 @@ inline void clear_texels(PointLightRelighter::Cube::Texel* t, size_t n) {
 // its bucket of every block and keeps the least (distance, id) (Cube::Texel), so each texel's
 // winner is the same whatever the split and order.
 void fill_texels(const std::vector<Buckets>& parts, PointLightRelighter::Cube& c) {
-  const int R = c.R;
-  c.texels.resize(size_t(c.faces) * size_t(R) * size_t(R));
+  const int R = c.R, pitch = c.pitch;
+  c.texels.resize(size_t(c.faces) * size_t(R) * size_t(pitch));
   parallel_blocks(size_t(c.faces) * kBands, 1, [&](size_t t0, size_t t1) {
     for (size_t t = t0; t < t1; ++t) {
       const int f = int(t / kBands), band = int(t % kBands);
       const int j0b = band_start(band, R), j1b = band_start(band + 1, R);
-      const size_t base = size_t(f) * size_t(R) * size_t(R);
-      clear_texels(&c.texels[base + size_t(j0b) * size_t(R)], size_t(j1b - j0b) * size_t(R));
+      const size_t base = size_t(f) * size_t(R) * size_t(pitch);
+      clear_texels(&c.texels[base + size_t(j0b) * size_t(pitch)],
+                   size_t(j1b - j0b) * size_t(pitch));
       for (const Buckets& part : parts)
         for (const Rec& e : part.b[t]) {
           const int j0 = std::max<int>(e.j0, j0b), j1 = std::min<int>(e.j1 + 1, j1b);
-          min_rect(&c.texels[base], R, e.i0, e.i1, j0, j1, e.dmin, e.id);
+          min_rect(&c.texels[base], R, pitch, e.i0, e.i1, j0, j1, e.dmin, e.id);
         }
     }
   });
@@ -631,6 +637,7 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
                 const glm::vec3& s, bool simd, FrameScratch& w) {
   PointLightRelighter::Cube& c = w.cube;
   c.R = std::max(8, face);
+  c.pitch = c.R + PointLightRelighter::Cube::kRowPad;
   c.faces = 6;
   c.ortho = false;
   c.s = s;
@@ -648,7 +655,6 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
       const __m256 sv[3] = {_mm256_set1_ps(s.x), _mm256_set1_ps(s.y), _mm256_set1_ps(s.z)};
       alignas(32) float d2[8];
       alignas(32) int32_t f[8], t[8], iu[8], iv[8];
-      const __m256i rv = _mm256_set1_epi32(R);
       for (; p0 + 8 <= std::min(en, P); p0 += 8) {
         __m256 d[3];
         load_vec3x8(&m.pos[p0], d);
@@ -662,10 +668,7 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
             reinterpret_cast<__m256i*>(f),
             _mm256_blendv_epi8(_mm256_set1_epi32(6), cf.f, _mm256_castps_si256(cf.ok)));
         // cube_texel_x8's index from the same texels.
-        _mm256_store_si256(
-            reinterpret_cast<__m256i*>(t),
-            _mm256_add_epi32(
-                _mm256_mullo_epi32(_mm256_add_epi32(_mm256_mullo_epi32(cf.f, rv), tv), rv), tu));
+        _mm256_store_si256(reinterpret_cast<__m256i*>(t), cube_index_x8(cf.f, tu, tv, R, c.pitch));
         for (size_t i = 0; i < 8; ++i) {
           const size_t p = p0 + i;
           if (!m.hit[p]) {
@@ -688,7 +691,8 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
       if (face_uv(d, f, u, v)) q.f = uint8_t(f);
       q.iu = face_texel(u, R), q.iv = face_texel(v, R);
       // Cube::texel(d) from the same face and coordinates (0, 0 where face_uv fails, as there).
-      if (p < P) c.pixel_texel[p] = uint32_t((size_t(f) * size_t(R) + q.iv) * size_t(R) + q.iu);
+      if (p < P)
+        c.pixel_texel[p] = uint32_t((size_t(f) * size_t(R) + q.iv) * size_t(c.pitch) + q.iu);
     }
   });
   // 1. Every occluder's footprint records, in parallel over fixed blocks, kept per block in
@@ -746,6 +750,7 @@ void build_ortho(const PointLightMaps& m, const PointLightRelighter::Occluders& 
                  float r, const glm::vec3& L, FrameScratch& w) {
   PointLightRelighter::Cube& c = w.cube;
   c.R = std::max(8, size);
+  c.pitch = c.R + PointLightRelighter::Cube::kRowPad;
   c.faces = 1;
   c.ortho = true;
   c.r = r;
@@ -1093,7 +1098,7 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
                               _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&sm.index[j])));
           _mm256_storeu_si256(
               reinterpret_cast<__m256i*>(&tex[j - b]),
-              _mm256_blendv_epi8(none, cube_texel_x8(d, c.R), _mm256_castps_si256(ok)));
+              _mm256_blendv_epi8(none, cube_texel_x8(d, c.R, c.pitch), _mm256_castps_si256(ok)));
           _mm256_storeu_ps(&unshadowed[j - b], _mm256_mul_ps(sc, nl));
           for (unsigned bits = unsigned(_mm256_movemask_ps(ok)); bits; bits &= bits - 1)
             __builtin_prefetch(&c.texels[tex[j - b + size_t(__builtin_ctz(bits))]]);
@@ -1261,7 +1266,7 @@ uint64_t PointLightRelighter::memory_bytes() const {
   if (m_.indirect) b += m_.indirect->bytes();
   if (samples_) b += samples_->bytes();
   if (pixels_) b += pixels_->bytes();
-  return b + uint64_t(6) * uint64_t(opt_.face) * uint64_t(opt_.face) * 8;
+  return b + uint64_t(6) * uint64_t(opt_.face) * uint64_t(opt_.face + Cube::kRowPad) * 8;
 }
 
 json PointLightRelighter::describe() const {

@@ -41,12 +41,16 @@ inline uint16_t face_texel(float w, int R) {
   return uint16_t(std::clamp(int(std::floor((w + 1.0f) * 0.5f * float(R))), 0, R - 1));
 }
 
-// The texel of direction d in a cube of faces R x R (coordinates 0, 0 where face_uv fails).
-inline size_t cube_texel(const glm::vec3& d, int R) {
+// The texel of direction d in a cube of faces R x R (coordinates 0, 0 where face_uv fails), its
+// rows `pitch` ≥ R texels apart: texel (i, j) of face f at (f·R + j)·pitch + i.
+inline size_t cube_texel(const glm::vec3& d, int R, int pitch) {
   const int f = face_of(d);
   float u = 0, v = 0;
   face_uv(d, f, u, v);
-  return (size_t(f) * size_t(R) + face_texel(v, R)) * size_t(R) + face_texel(u, R);
+  return (size_t(f) * size_t(R) + face_texel(v, R)) * size_t(pitch) + face_texel(u, R);
+}
+inline size_t cube_texel(const glm::vec3& d, int R) {
+  return cube_texel(d, R, R);
 }
 
 // Eight consecutive vec3s (24 packed floats) as x, y and z lanes.
@@ -109,15 +113,23 @@ inline __m256i face_texel_x8(__m256 w, int R) {
                           _mm256_set1_epi32(R - 1));
 }
 
-// cube_texel's index of a face and coordinates, 8 at a time (a cube of fewer than 2^31 texels).
-inline __m256i cube_texel_x8(const CubeFaceX8& c, int R) {
-  const __m256i r = _mm256_set1_epi32(R);
+// cube_texel's index from a face and its texel column and row, 8 at a time (a cube of fewer
+// than 2^31 texels).
+inline __m256i cube_index_x8(__m256i f, __m256i tu, __m256i tv, int R, int pitch) {
   return _mm256_add_epi32(
-      _mm256_mullo_epi32(_mm256_add_epi32(_mm256_mullo_epi32(c.f, r), face_texel_x8(c.v, R)), r),
-      face_texel_x8(c.u, R));
+      _mm256_mullo_epi32(_mm256_add_epi32(_mm256_mullo_epi32(f, _mm256_set1_epi32(R)), tv),
+                         _mm256_set1_epi32(pitch)),
+      tu);
+}
+// cube_texel's index of a face and coordinates, 8 at a time.
+inline __m256i cube_texel_x8(const CubeFaceX8& c, int R, int pitch) {
+  return cube_index_x8(c.f, face_texel_x8(c.u, R), face_texel_x8(c.v, R), R, pitch);
+}
+inline __m256i cube_texel_x8(const __m256 d[3], int R, int pitch) {
+  return cube_texel_x8(cube_face_x8(d), R, pitch);
 }
 inline __m256i cube_texel_x8(const __m256 d[3], int R) {
-  return cube_texel_x8(cube_face_x8(d), R);
+  return cube_texel_x8(d, R, R);
 }
 
 }  // namespace pano
