@@ -876,6 +876,61 @@ inline bool pixel_lit(const PointLightMaps& m, const PointLightRelighter::Cube& 
   return entry_leaves_lit(m, c, t, m.pos[p], m.ng[p], c.dist(m.pos[p]), 2.0f * fp);
 }
 
+// The entries (id, depth) of texels t of the lanes set in `want` (the others: kNoQuad, 0).
+inline void texel_entries_x8(const PointLightRelighter::Cube& c, __m256i t, __m256i want,
+                             __m256i& q, __m256& depth) {
+  const int* tex = reinterpret_cast<const int*>(c.texels.data());
+  const __m256i t2 = _mm256_add_epi32(t, t);
+  q = _mm256_mask_i32gather_epi32(_mm256_set1_epi32(-1), tex, t2, want, 4);
+  depth = _mm256_mask_i32gather_ps(_mm256_setzero_ps(), reinterpret_cast<const float*>(tex) + 1, t2,
+                                   _mm256_castsi256_ps(want), 4);
+}
+
+// entry_leaves_lit of 8 receivers at x (normal ng, slack per lane) whose texel entries are
+// (q, depth), for the lanes set in `need` (the others: 0 bits), a point light's cube: the same
+// single-precision operations in the same order, the occluders' points by AVX2 gathers (32-bit
+// offsets: lit_x8_fits).
+inline unsigned entry_leaves_lit_x8(const PointLightMaps& m, const PointLightRelighter::Cube& c,
+                                    __m256i q, __m256 depth, const __m256 x[3], const __m256 ng[3],
+                                    __m256 slack, __m256i need) {
+  const __m256i none = _mm256_cmpeq_epi32(q, _mm256_set1_epi32(-1));
+  unsigned lit = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_and_si256(none, need))));
+  need = _mm256_andnot_si256(none, need);
+  if (_mm256_testz_si256(need, need)) return lit;
+  const __m256i sbit = _mm256_set1_epi32(int(kSampleBit));
+  const __m256i sample = _mm256_cmpeq_epi32(_mm256_and_si256(q, sbit), sbit);
+  __m256 xs[3], y[3], xy[3];
+  for (int k = 0; k < 3; ++k) xs[k] = _mm256_sub_ps(x[k], _mm256_set1_ps(c.s[k]));
+  const __m256 dist = _mm256_sqrt_ps(dot_x8(xs, xs));
+  const __m256i quad_need = _mm256_andnot_si256(sample, need);
+  const __m256i sample_need = _mm256_and_si256(sample, need);
+  const __m256i i3 = _mm256_mullo_epi32(_mm256_andnot_si256(sbit, q), _mm256_set1_epi32(3));
+  const float* pos = &m.pos[0].x;
+  const float* ls = m.indirect && !m.indirect->ls_org.empty() ? &m.indirect->ls_org[0].x : pos;
+  for (int k = 0; k < 3; ++k) {
+    y[k] = _mm256_mask_i32gather_ps(_mm256_setzero_ps(), pos + k, i3,
+                                    _mm256_castsi256_ps(quad_need), 4);
+    y[k] = _mm256_mask_i32gather_ps(y[k], ls + k, i3, _mm256_castsi256_ps(sample_need), 4);
+    xy[k] = _mm256_sub_ps(y[k], x[k]);
+  }
+  const __m256 extra = _mm256_and_ps(_mm256_castsi256_ps(sample), _mm256_set1_ps(c.r));
+  const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7FFFFFFF));
+  const __m256 dn = _mm256_and_ps(dot_x8(ng, xy), abs_mask);
+  const __m256 tangent = _mm256_cmp_ps(
+      dn,
+      _mm256_add_ps(
+          _mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(0.02f), _mm256_sqrt_ps(dot_x8(xy, xy))),
+                        slack),
+          extra),
+      _CMP_LE_OQ);
+  const __m256 deep = _mm256_cmp_ps(
+      depth,
+      _mm256_sub_ps(_mm256_sub_ps(_mm256_mul_ps(dist, _mm256_set1_ps(1.0f - 1e-3f)), slack), extra),
+      _CMP_GE_OQ);
+  return lit | unsigned(_mm256_movemask_ps(
+                   _mm256_and_ps(_mm256_castsi256_ps(need), _mm256_or_ps(tangent, deep))));
+}
+
 // pixel_lit of the 8 pixels p0 + i whose bit i is set in `cand` (the others: 0 bits), for a
 // point light's cube (not an orthographic map): the same single-precision operations in the
 // same order, every branch on all lanes, the texel entries and occluder points by AVX2 gathers,
@@ -891,13 +946,10 @@ inline unsigned pixel_lit_x8(const PointLightMaps& m, const PointLightRelighter:
   const __m256i lane_bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
   const __m256i want =
       _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(int(cand)), lane_bit), lane_bit);
-  const __m256i t = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&c.pixel_texel[p0]));
-  const int* tex = reinterpret_cast<const int*>(c.texels.data());
-  const __m256i t2 = _mm256_add_epi32(t, t);
-  const __m256i q = _mm256_mask_i32gather_epi32(_mm256_set1_epi32(-1), tex, t2, want, 4);
-  const __m256 depth =
-      _mm256_mask_i32gather_ps(_mm256_setzero_ps(), reinterpret_cast<const float*>(tex) + 1, t2,
-                               _mm256_castsi256_ps(want), 4);
+  __m256i q;
+  __m256 depth;
+  texel_entries_x8(c, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&c.pixel_texel[p0])),
+                   want, q, depth);
   const __m256i ones = _mm256_set1_epi32(-1);
   const __m256i none = _mm256_cmpeq_epi32(q, ones);
   const __m256i sbit = _mm256_set1_epi32(int(kSampleBit));
@@ -931,47 +983,16 @@ inline unsigned pixel_lit_x8(const PointLightMaps& m, const PointLightRelighter:
   unsigned lit = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_and_si256(lit_now, want))));
   if (_mm256_testz_si256(need, need)) return lit;
   // entry_leaves_lit for the others.
-  __m256 x[3], ng[3], xe[3], xs[3], y[3], xy[3];
+  __m256 x[3], ng[3], xe[3];
   load_vec3x8(&m.pos[p0], x);
   load_vec3x8(&m.ng[p0], ng);
   const glm::vec3 e(m.eye);
-  for (int k = 0; k < 3; ++k) {
-    xe[k] = _mm256_sub_ps(x[k], _mm256_set1_ps(e[k]));
-    xs[k] = _mm256_sub_ps(x[k], _mm256_set1_ps(c.s[k]));
-  }
+  for (int k = 0; k < 3; ++k) xe[k] = _mm256_sub_ps(x[k], _mm256_set1_ps(e[k]));
   const __m256 fp =
       _mm256_div_ps(_mm256_mul_ps(_mm256_sqrt_ps(dot_x8(xe, xe)), _mm256_set1_ps(6.2831853f)),
                     _mm256_set1_ps(float(W)));
   const __m256 slack = _mm256_mul_ps(_mm256_set1_ps(2.0f), fp);
-  const __m256 dist = _mm256_sqrt_ps(dot_x8(xs, xs));
-  const __m256i quad_need = _mm256_andnot_si256(sample, need);
-  const __m256i sample_need = _mm256_and_si256(sample, need);
-  const __m256i i3 = _mm256_mullo_epi32(_mm256_andnot_si256(sbit, q), _mm256_set1_epi32(3));
-  const float* pos = &m.pos[0].x;
-  const float* ls = m.indirect && !m.indirect->ls_org.empty() ? &m.indirect->ls_org[0].x : pos;
-  for (int k = 0; k < 3; ++k) {
-    y[k] = _mm256_mask_i32gather_ps(_mm256_setzero_ps(), pos + k, i3,
-                                    _mm256_castsi256_ps(quad_need), 4);
-    y[k] = _mm256_mask_i32gather_ps(y[k], ls + k, i3, _mm256_castsi256_ps(sample_need), 4);
-    xy[k] = _mm256_sub_ps(y[k], x[k]);
-  }
-  const __m256 extra = _mm256_and_ps(_mm256_castsi256_ps(sample), _mm256_set1_ps(c.r));
-  const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7FFFFFFF));
-  const __m256 dn = _mm256_and_ps(dot_x8(ng, xy), abs_mask);
-  const __m256 tangent = _mm256_cmp_ps(
-      dn,
-      _mm256_add_ps(
-          _mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(0.02f), _mm256_sqrt_ps(dot_x8(xy, xy))),
-                        slack),
-          extra),
-      _CMP_LE_OQ);
-  const __m256 deep = _mm256_cmp_ps(
-      depth,
-      _mm256_sub_ps(_mm256_sub_ps(_mm256_mul_ps(dist, _mm256_set1_ps(1.0f - 1e-3f)), slack), extra),
-      _CMP_GE_OQ);
-  lit |= unsigned(
-      _mm256_movemask_ps(_mm256_and_ps(_mm256_castsi256_ps(need), _mm256_or_ps(tangent, deep))));
-  return lit;
+  return lit | entry_leaves_lit_x8(m, c, q, depth, x, ng, slack, need);
 }
 
 }  // namespace
@@ -1067,6 +1088,7 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
     const bool listed = g->planned;
     const size_t n = listed ? g->b0_samples.size() : L;
     const bool lanes = simd && samples_ && samples_->size() == n;
+    const bool lit_x8 = lit_x8_fits(m_, c);
     parallel_blocks(n, kBlock, [&](size_t b, size_t e) {
       // The samples facing the light, their value unshadowed and their texel (prefetched: the
       // lookups are random reads into the cube), then the shadow tests (point_lit).
@@ -1126,7 +1148,27 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
       // The nearest occluders' points are random reads too: fetched a pass ahead of the tests.
       for (size_t k = 0; k < e - b; ++k)
         if (tex[k] != kNoQuad) prefetch_occluder(m_, c.texels[tex[k]].id);
-      for (size_t k = 0; k < e - b; ++k) {
+      size_t k0 = 0;
+      if (lanes && lit_x8) {  // 8 at a time: entry_leaves_lit_x8 (the listed samples as lanes)
+        const Samples& sm = *samples_;
+        const __m256 slack = _mm256_set1_ps(bias);
+        for (; k0 + 8 <= e - b; k0 += 8) {
+          const __m256i t = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&tex[k0]));
+          const __m256i want = _mm256_xor_si256(
+              _mm256_cmpeq_epi32(t, _mm256_set1_epi32(int32_t(kNoQuad))), _mm256_set1_epi32(-1));
+          __m256i q;
+          __m256 depth, x[3], ng[3];
+          texel_entries_x8(c, t, want, q, depth);
+          for (size_t d = 0; d < 3; ++d) {
+            x[d] = _mm256_loadu_ps(&sm.org[d][b + k0]);
+            ng[d] = _mm256_loadu_ps(&sm.ng[d][b + k0]);
+          }
+          const unsigned lit = entry_leaves_lit_x8(m_, c, q, depth, x, ng, slack, want);
+          for (size_t i = 0; i < 8; ++i)
+            val[at[k0 + i]] = (lit >> i & 1) ? unshadowed[k0 + i] : 0.0f;
+        }
+      }
+      for (size_t k = k0; k < e - b; ++k) {
         const size_t i = at[k];
         val[i] = tex[k] != kNoQuad && entry_leaves_lit(m_, c, tex[k], g->ls_org[i], g->ls_ng[i],
                                                        c.dist(g->ls_org[i]), bias)
