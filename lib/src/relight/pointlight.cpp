@@ -295,9 +295,9 @@ struct Rec {
   uint16_t face, i0, i1, j0, j1;
 };
 
-// A point in a shadow cube: its squared distance |P − S|², face (6: none, the light at the
-// point) and texel column and row on it (face_texel: monotonic, so the texels of a box of
-// points are the least and greatest of theirs).
+// A point in a shadow cube: its distance |P − S|, face (6: none, the light at the point) and
+// texel column and row on it (face_texel and the square root are monotonic: the texels of a box
+// of points are the least and greatest of theirs, its distance theirs least).
 struct Proj {
   float d;
   uint16_t iu, iv;
@@ -660,7 +660,7 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
         load_vec3x8(&m.pos[p0], d);
         for (size_t k = 0; k < 3; ++k) d[k] = _mm256_sub_ps(d[k], sv[k]);
         const CubeFaceX8 cf = cube_face_x8(d);
-        _mm256_store_ps(d2, dot_x8(d, d));
+        _mm256_store_ps(d2, _mm256_sqrt_ps(dot_x8(d, d)));
         const __m256i tu = face_texel_x8(cf.u, R), tv = face_texel_x8(cf.v, R);
         _mm256_store_si256(reinterpret_cast<__m256i*>(iu), tu);
         _mm256_store_si256(reinterpret_cast<__m256i*>(iv), tv);
@@ -685,7 +685,7 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
       q = Proj{0, 0, 0, 6};
       if (p < P && !m.hit[p]) continue;
       const glm::vec3 d = (p < P ? m.pos[p] : o.extra[p - P]) - s;  // a pixel or an eye-ray corner
-      q.d = glm::dot(d, d);
+      q.d = glm::length(d);
       const int f = face_of(d);
       float u = 0, v = 0;
       if (face_uv(d, f, u, v)) q.f = uint8_t(f);
@@ -703,6 +703,7 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
   std::vector<Buckets>& parts = w.empty_parts((n + kGrain - 1) / kGrain, R);
   parallel_blocks(n, kGrain, [&](size_t b, size_t en) {
     Buckets& out = parts[b / kGrain];
+    const __m256 sv[3] = {_mm256_set1_ps(s.x), _mm256_set1_ps(s.y), _mm256_set1_ps(s.z)};
     for (size_t k = b; k < en; ++k) {
       if (k < nq) {
         const size_t f0 = o.first[k];
@@ -713,16 +714,16 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
         const uint32_t* cp = &o.corner_px[f0];
         const Proj& a = proj[cp[0]];
         uint16_t u0 = a.iu, u1 = a.iu, v0 = a.iv, v1 = a.iv;
-        float d2 = a.d;
+        float dmin = a.d;
         unsigned f_and = a.f, f_or = a.f;
         for (int i = 1; i < nc; ++i) {
           const Proj& q = proj[cp[i]];
           u0 = std::min(u0, q.iu), u1 = std::max(u1, q.iu), v0 = std::min(v0, q.iv);
-          v1 = std::max(v1, q.iv), d2 = std::min(d2, q.d);
+          v1 = std::max(v1, q.iv), dmin = std::min(dmin, q.d);
           f_and &= q.f, f_or |= q.f;
         }
         if (f_and == f_or && a.f < 6) {
-          out.push_back({std::sqrt(d2), o.pixel[k], uint16_t(a.f), u0, u1, v0, v1});
+          out.push_back({dmin, o.pixel[k], uint16_t(a.f), u0, u1, v0, v1});
           continue;
         }
         glm::vec3 cs[kMaxPatch * kMaxPatch];
@@ -732,6 +733,51 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
           e2 = std::min(e2, glm::dot(cs[i], cs[i]));
         }
         footprint(R, cs, nc, std::sqrt(e2), o.pixel[k], out);
+      } else if (simd && k + 8 <= en) {
+        // 8 hidden samples: sphere_footprint's single-face box on all lanes (its operations in
+        // its order); a lane near a face's border (or the light inside its sphere) one at a time.
+        const size_t h = k - nq;
+        __m256 d[3];
+        load_vec3x8(&o.hidden[h], d);
+        for (size_t i = 0; i < 3; ++i) d[i] = _mm256_sub_ps(d[i], sv[i]);
+        const __m256 dist = _mm256_sqrt_ps(dot_x8(d, d));
+        const CubeFaceX8 cf = cube_face_x8(d);
+        const __m256 rv = _mm256_set1_ps(r), one = _mm256_set1_ps(1.0f),
+                     minus_one = _mm256_set1_ps(-1.0f), two_r = _mm256_set1_ps(2.0f * r);
+        const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7FFFFFFF));
+        const __m256 den = _mm256_sub_ps(cf.m, rv);
+        const __m256 du = _mm256_div_ps(
+            _mm256_mul_ps(rv, _mm256_add_ps(one, _mm256_and_ps(cf.u, abs_mask))), den);
+        const __m256 dv = _mm256_div_ps(
+            _mm256_mul_ps(rv, _mm256_add_ps(one, _mm256_and_ps(cf.v, abs_mask))), den);
+        const __m256 u0 = _mm256_sub_ps(cf.u, du), u1 = _mm256_add_ps(cf.u, du);
+        const __m256 v0 = _mm256_sub_ps(cf.v, dv), v1 = _mm256_add_ps(cf.v, dv);
+        auto ge = [](__m256 a, __m256 b) { return _mm256_cmp_ps(a, b, _CMP_GE_OQ); };
+        const __m256 boxed = _mm256_and_ps(
+            _mm256_and_ps(_mm256_and_ps(gt_x8(dist, two_r), cf.ok), gt_x8(cf.m, two_r)),
+            _mm256_and_ps(_mm256_and_ps(ge(u0, minus_one), ge(one, u1)),
+                          _mm256_and_ps(ge(v0, minus_one), ge(one, v1))));
+        alignas(32) int32_t f8[8], ti[4][8];
+        alignas(32) float dm[8];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(f8), cf.f);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(ti[0]), face_texel_x8(u0, R));
+        _mm256_store_si256(reinterpret_cast<__m256i*>(ti[1]), face_texel_x8(u1, R));
+        _mm256_store_si256(reinterpret_cast<__m256i*>(ti[2]), face_texel_x8(v0, R));
+        _mm256_store_si256(reinterpret_cast<__m256i*>(ti[3]), face_texel_x8(v1, R));
+        _mm256_store_ps(dm, _mm256_sub_ps(dist, rv));
+        const unsigned in_face = unsigned(_mm256_movemask_ps(boxed));
+        for (size_t i = 0; i < 8; ++i) {
+          const uint32_t id = kSampleBit | o.hidden_id[h + i];
+          if (in_face >> i & 1) {
+            out.push_back({dm[i], id, uint16_t(f8[i]), uint16_t(ti[0][i]), uint16_t(ti[1][i]),
+                           uint16_t(ti[2][i]), uint16_t(ti[3][i])});
+            continue;
+          }
+          const glm::vec3 ds = o.hidden[h + i] - s;
+          const float dd = glm::length(ds);
+          if (dd > 2.0f * r) sphere_footprint(R, ds, r, dd - r, id, out);
+        }
+        k += 7;
       } else {
         const glm::vec3 d = o.hidden[k - nq] - s;
         const float dist = glm::length(d);

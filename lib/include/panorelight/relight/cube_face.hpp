@@ -70,10 +70,11 @@ inline void load_vec3x8(const glm::vec3* p, __m256 out[3]) {
 }
 
 // face_of and face_uv of 8 directions (x, y, z lanes): the face, the coordinates (0, 0 where
-// face_uv fails) and whether face_uv succeeded (a lane of set bits).
+// face_uv fails), whether face_uv succeeded (a lane of set bits) and m, the major axis'
+// coordinate on its face (|d[a]|; face_uv divides by it).
 struct CubeFaceX8 {
   __m256i f;
-  __m256 u, v, ok;
+  __m256 u, v, ok, m;
 };
 inline CubeFaceX8 cube_face_x8(const __m256 d[3]) {
   const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7FFFFFFF));
@@ -95,6 +96,7 @@ inline CubeFaceX8 cube_face_x8(const __m256 d[3]) {
   // face_uv: m = ±d[a] (−d[a] on the negative face), the other two axes over it.
   const __m256 m = sel(neg, _mm256_sub_ps(zero, major), major);
   CubeFaceX8 r;
+  r.m = m;
   r.f = _mm256_sub_epi32(axis2, _mm256_castps_si256(neg));  // 2a + 1 where negative
   r.ok = _mm256_cmp_ps(
       m, _mm256_mul_ps(_mm256_set1_ps(1e-6f), _mm256_add_ps(_mm256_add_ps(ax, ay), az)),
