@@ -50,18 +50,6 @@ void CsrOperator::apply_rgb(const RgbVector& x, RgbVector& y) const {
   });
 }
 
-void CsrOperator::apply_rgb_rows(const RgbVector& x, RgbVector& y,
-                                 const std::vector<uint32_t>& list) const {
-  if (y.size() < rgb_size(rows())) y.resize(rgb_size(rows()));
-  parallel_blocks(list.size(), 1024, [&](size_t b, size_t e) {
-    for (size_t j = b; j < e; ++j) {
-      const size_t r = list[j];
-      store_rgb(&y[r * kRgbStride],
-                row_rgb(idx.data(), w.data(), start[r], start[r + 1], x.data()));
-    }
-  });
-}
-
 void IndirectOperator::plan() {
   const size_t C = org.size();
   planned = false;
@@ -124,18 +112,20 @@ const RgbVector& IndirectOperator::gather_cache(const std::vector<float>& b0, Wo
   RgbVector& total = w.total;
   total = cur;
   for (int bounce = 1; bounce < bounces; ++bounce) {
-    // The rows B_n is read at (plan), or all of them.
+    // The rows B_n is read at (plan), or all of them: B_{n+1} = ρ · (T B_n) there, added to
+    // the total in the same pass (the other rows of w.next are never read).
     const std::vector<uint32_t>* rows = planned ? &bounce_rows[size_t(bounce - 1)] : nullptr;
-    if (rows)
-      transport.apply_rgb_rows(cur, w.next, *rows);
-    else
-      transport.apply_rgb(cur, w.next);
-    parallel_blocks(rows ? rows->size() : C, 4096, [&](size_t b, size_t e) {
+    if (w.next.size() < rgb_size(C)) w.next.resize(rgb_size(C));
+    const CsrOperator& T = transport;
+    parallel_blocks(rows ? rows->size() : C, 1024, [&](size_t b, size_t e) {
       for (size_t j = b; j < e; ++j) {
         const size_t i = rows ? (*rows)[j] : j;
+        alignas(16) float v[4];
+        _mm_store_ps(v, row_rgb(T.idx.data(), T.w.data(), T.start[i], T.start[i + 1], cur.data()));
         for (size_t c = 0; c < 3; ++c) {
-          w.next[i * kRgbStride + c] *= rho[i][int(c)];
-          total[i * kRgbStride + c] += w.next[i * kRgbStride + c];
+          const float next = v[c] * rho[i][int(c)];
+          w.next[i * kRgbStride + c] = next;
+          total[i * kRgbStride + c] += next;
         }
       }
     });

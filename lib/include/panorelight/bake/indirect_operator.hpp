@@ -35,9 +35,6 @@ struct CsrOperator {
   size_t rows() const { return start.empty() ? 0 : start.size() - 1; }
   // y_r = Σ_k w_k · x[idx_k] for RgbVectors; y is resized to kRgbStride·rows.
   void apply_rgb(const RgbVector& x, RgbVector& y) const;
-  // The same for the rows listed only (y holds at least kRgbStride·rows(); its other rows are
-  // left).
-  void apply_rgb_rows(const RgbVector& x, RgbVector& y, const std::vector<uint32_t>& rows) const;
 };
 
 struct IndirectOperator {
