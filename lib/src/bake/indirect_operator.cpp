@@ -43,7 +43,7 @@ inline void store_rgb(float* y, __m128 v) {
 void CsrOperator::apply_rgb(const RgbVector& x, RgbVector& y) const {
   const size_t R = rows();
   y.resize(rgb_size(R));  // every row is written
-  parallel_blocks(R, 1024, [&](size_t b, size_t e) {
+  parallel_blocks(R, 256, [&](size_t b, size_t e) {
     for (size_t r = b; r < e; ++r)
       store_rgb(&y[r * kRgbStride],
                 row_rgb(idx.data(), w.data(), start[r], start[r + 1], x.data()));
