@@ -653,14 +653,14 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
     size_t p0 = b;
     if (simd) {  // the pixels 8 at a time: the loop below's operations, in its order
       const __m256 sv[3] = {_mm256_set1_ps(s.x), _mm256_set1_ps(s.y), _mm256_set1_ps(s.z)};
-      alignas(32) float d2[8];
+      alignas(32) float dist[8];
       alignas(32) int32_t f[8], t[8], iu[8], iv[8];
       for (; p0 + 8 <= std::min(en, P); p0 += 8) {
         __m256 d[3];
         load_vec3x8(&m.pos[p0], d);
         for (size_t k = 0; k < 3; ++k) d[k] = _mm256_sub_ps(d[k], sv[k]);
         const CubeFaceX8 cf = cube_face_x8(d);
-        _mm256_store_ps(d2, _mm256_sqrt_ps(dot_x8(d, d)));
+        _mm256_store_ps(dist, _mm256_sqrt_ps(dot_x8(d, d)));
         const __m256i tu = face_texel_x8(cf.u, R), tv = face_texel_x8(cf.v, R);
         _mm256_store_si256(reinterpret_cast<__m256i*>(iu), tu);
         _mm256_store_si256(reinterpret_cast<__m256i*>(iv), tv);
@@ -675,7 +675,7 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
             proj[p] = Proj{0, 0, 0, 6};
             continue;
           }
-          proj[p] = Proj{d2[i], uint16_t(iu[i]), uint16_t(iv[i]), uint8_t(f[i])};
+          proj[p] = Proj{dist[i], uint16_t(iu[i]), uint16_t(iv[i]), uint8_t(f[i])};
           c.pixel_texel[p] = uint32_t(t[i]);
         }
       }
@@ -752,7 +752,7 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
             _mm256_mul_ps(rv, _mm256_add_ps(one, _mm256_and_ps(cf.v, abs_mask))), den);
         const __m256 u0 = _mm256_sub_ps(cf.u, du), u1 = _mm256_add_ps(cf.u, du);
         const __m256 v0 = _mm256_sub_ps(cf.v, dv), v1 = _mm256_add_ps(cf.v, dv);
-        auto ge = [](__m256 a, __m256 b) { return _mm256_cmp_ps(a, b, _CMP_GE_OQ); };
+        auto ge = [](__m256 x, __m256 y) { return _mm256_cmp_ps(x, y, _CMP_GE_OQ); };
         const __m256 boxed = _mm256_and_ps(
             _mm256_and_ps(_mm256_and_ps(gt_x8(dist, two_r), cf.ok), gt_x8(cf.m, two_r)),
             _mm256_and_ps(_mm256_and_ps(ge(u0, minus_one), ge(one, u1)),
