@@ -23,6 +23,7 @@
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
 #include "panorelight/core/parallel.hpp"
+#include "panorelight/math/lanes_x8.hpp"
 #include "panorelight/relight/cube_face.hpp"
 
 namespace pano {
@@ -358,12 +359,7 @@ void footprint(int R, const glm::vec3* cs, int nc, float dmin, uint32_t id, Out&
   }
 }
 
-// glm::dot of vec3 lanes in its order, (x·x' + y·y') + z·z' (contracted into FMAs as the scalar
-// code is: shading_x8.hpp), and a > b per lane.
-inline __m256 dot_x8(const __m256 a[3], const __m256 b[3]) {
-  return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(a[0], b[0]), _mm256_mul_ps(a[1], b[1])),
-                       _mm256_mul_ps(a[2], b[2]));
-}
+// a > b per lane.
 inline __m256 gt_x8(__m256 a, __m256 b) {
   return _mm256_cmp_ps(a, b, _CMP_GT_OQ);
 }
@@ -989,9 +985,7 @@ inline bool lit_x8_fits(const PointLightMaps& m, const PointLightRelighter::Cube
 }
 inline unsigned pixel_lit_x8(const PointLightMaps& m, const PointLightRelighter::Cube& c, size_t p0,
                              unsigned cand) {
-  const __m256i lane_bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
-  const __m256i want =
-      _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(int(cand)), lane_bit), lane_bit);
+  const __m256i want = lanes_of_bits(cand);
   __m256i q;
   __m256 depth;
   texel_entries_x8(c, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&c.pixel_texel[p0])),
@@ -1250,7 +1244,6 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
     const bool lit_x8 = lit_x8_fits(m_, c);
     if (simd) {  // 8 at a time: the loop below's operations, in its order
       const __m256 zero = _mm256_setzero_ps(), tiny = _mm256_set1_ps(1e-6f);
-      const __m256i lane_bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
       alignas(32) float out8[3][8];
       const __m256 inten = _mm256_set1_ps(scale.intensity);
       const __m256 sv[3] = {_mm256_set1_ps(s.x), _mm256_set1_ps(s.y), _mm256_set1_ps(s.z)};
@@ -1288,8 +1281,7 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
         // into rgb as step 2 writes them: out · colour · scale, 0 elsewhere.
         for (size_t k = 0; k < 3; ++k) _mm256_store_ps(lv[k], l[k]);
         brdf_cos_x8(pixels_->block[p0 / kLanes], lv, out8);
-        const __m256 on = _mm256_castsi256_ps(_mm256_cmpeq_epi32(
-            _mm256_and_si256(_mm256_set1_epi32(int(shown)), lane_bit), lane_bit));
+        const __m256 on = _mm256_castsi256_ps(lanes_of_bits(shown));
         float* r = &rgb[(p0 - q0) / kLanes * 3 * kLanes];
         for (size_t ch = 0; ch < 3; ++ch)
           _mm256_store_ps(r + ch * kLanes,

@@ -19,6 +19,7 @@
 #include "panorelight/fit/direct_vis.hpp"
 #include "panorelight/io/image.hpp"
 #include "panorelight/math/grid_interp.hpp"
+#include "panorelight/math/lanes_x8.hpp"
 #include "panorelight/relight/model.hpp"
 #include "panorelight/relight/model_info.hpp"
 #include "panorelight/relight/vis_model.hpp"
@@ -105,17 +106,8 @@ class VisRelightModel : public RelightModel {
       w[k] = _mm256_set1_ps(tp.weight[k]);
       plane[k] = &planes_[size_t(tp.index[k]) * nb()];
     }
-    const __m256i lane_bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
     // A lane mask from a byte of bits (bit `lane`).
-    auto lanes_of = [&](uint32_t byte) {
-      const __m256i b = _mm256_and_si256(_mm256_set1_epi32(int(byte)), lane_bit);
-      return _mm256_castsi256_ps(_mm256_cmpeq_epi32(b, lane_bit));
-    };
-    // The scalar code's n.x·t.x + n.y·t.y + n.z·t.z, in its order.
-    auto dot = [](const V a[3], const V b[3]) {
-      return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(a[0], b[0]), _mm256_mul_ps(a[1], b[1])),
-                           _mm256_mul_ps(a[2], b[2]));
-    };
+    auto lanes_of = [](uint32_t byte) { return _mm256_castsi256_ps(lanes_of_bits(byte)); };
     const V Lv[3] = {_mm256_set1_ps(L.x), _mm256_set1_ps(L.y), _mm256_set1_ps(L.z)};
     const V cv[3] = {_mm256_set1_ps(col.x), _mm256_set1_ps(col.y), _mm256_set1_ps(col.z)};
     const V wnz[4] = {
@@ -130,13 +122,13 @@ class VisRelightModel : public RelightModel {
         for (int c = 0; c < 3; ++c)
           n[c] = _mm256_load_ps(blk.s.n[c]), ng[c] = _mm256_load_ps(blk.ng[c]);
         const V front =
-            _mm256_and_ps(lanes_of(blk.hit), _mm256_cmp_ps(dot(ng, Lv), zero, _CMP_GT_OQ));
+            _mm256_and_ps(lanes_of(blk.hit), _mm256_cmp_ps(dot_x8(ng, Lv), zero, _CMP_GT_OQ));
         if (_mm256_testz_ps(front, front)) continue;
         V lit = zero, facing = zero;
         for (int k = 0; k < 4; ++k) {
-          const V f =
-              _mm256_and_ps(wnz[k], _mm256_and_ps(_mm256_cmp_ps(dot(n, t[k]), zero, _CMP_GT_OQ),
-                                                  _mm256_cmp_ps(dot(ng, t[k]), zero, _CMP_GT_OQ)));
+          const V f = _mm256_and_ps(
+              wnz[k], _mm256_and_ps(_mm256_cmp_ps(dot_x8(n, t[k]), zero, _CMP_GT_OQ),
+                                    _mm256_cmp_ps(dot_x8(ng, t[k]), zero, _CMP_GT_OQ)));
           const V on = _mm256_and_ps(f, lanes_of(plane[k][b]));
           facing = _mm256_add_ps(facing, _mm256_and_ps(f, w[k]));
           lit = _mm256_add_ps(lit, _mm256_and_ps(on, w[k]));
@@ -175,27 +167,21 @@ class VisRelightModel : public RelightModel {
     const V zero = _mm256_setzero_ps();
     const glm::vec3 col(light.color);
     const V cv[3] = {_mm256_set1_ps(col.x), _mm256_set1_ps(col.y), _mm256_set1_ps(col.z)};
-    const __m256i lane_bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
     const __m256i vnb = _mm256_set1_epi32(int(nb()));
-    auto dot = [](const V a[3], const V b[3]) {
-      return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(a[0], b[0]), _mm256_mul_ps(a[1], b[1])),
-                           _mm256_mul_ps(a[2], b[2]));
-    };
     parallel_blocks(nb(), kGrain / kL, [&](size_t b0, size_t b1) {
       PointTaps8 pt(d_.grid, light);
       alignas(32) float lb[3][8], out[3][8];
       for (size_t b = b0; b < b1; ++b) {
         const VisBlock& blk = blocks_[b];
         if (!blk.hit || !pt.at(&pts.data[b * 4 * kL])) continue;
-        const __m256i hit = _mm256_cmpeq_epi32(
-            _mm256_and_si256(_mm256_set1_epi32(int(blk.hit)), lane_bit), lane_bit);
+        const __m256i hit = lanes_of_bits(unsigned(blk.hit));
         const V r = _mm256_sqrt_ps(pt.r2);
         const V u[3] = {_mm256_div_ps(pt.x, r), _mm256_div_ps(pt.y, r), _mm256_div_ps(pt.z, r)};
         V n[3], ng[3];
         for (int c = 0; c < 3; ++c)
           n[c] = _mm256_load_ps(blk.s.n[c]), ng[c] = _mm256_load_ps(blk.ng[c]);
         const V front = _mm256_and_ps(_mm256_and_ps(pt.ok, _mm256_castsi256_ps(hit)),
-                                      _mm256_cmp_ps(dot(ng, u), zero, _CMP_GT_OQ));
+                                      _mm256_cmp_ps(dot_x8(ng, u), zero, _CMP_GT_OQ));
         if (_mm256_testz_ps(front, front)) continue;
         const __m256i row = _mm256_set1_epi32(int(b));
         V lit = zero, facing = zero;
@@ -204,14 +190,13 @@ class VisRelightModel : public RelightModel {
                           _mm256_i32gather_ps(dy_.data(), pt.tap[k], 4),
                           _mm256_i32gather_ps(dz_.data(), pt.tap[k], 4)};
           const V f = _mm256_and_ps(_mm256_cmp_ps(pt.w[k], zero, _CMP_NEQ_UQ),
-                                    _mm256_and_ps(_mm256_cmp_ps(dot(n, t), zero, _CMP_GT_OQ),
-                                                  _mm256_cmp_ps(dot(ng, t), zero, _CMP_GT_OQ)));
+                                    _mm256_and_ps(_mm256_cmp_ps(dot_x8(n, t), zero, _CMP_GT_OQ),
+                                                  _mm256_cmp_ps(dot_x8(ng, t), zero, _CMP_GT_OQ)));
           // Light l's byte of this block (4 bytes read: planes_ is padded), bit `lane`.
           const __m256i at = _mm256_add_epi32(_mm256_mullo_epi32(pt.tap[k], vnb), row);
           const __m256i bits =
               _mm256_i32gather_epi32(reinterpret_cast<const int*>(planes_.get()), at, 1);
-          const V on = _mm256_and_ps(f, _mm256_castsi256_ps(_mm256_cmpeq_epi32(
-                                            _mm256_and_si256(bits, lane_bit), lane_bit)));
+          const V on = _mm256_and_ps(f, _mm256_castsi256_ps(lanes_of_bits(bits)));
           facing = _mm256_add_ps(facing, _mm256_and_ps(f, pt.w[k]));
           lit = _mm256_add_ps(lit, _mm256_and_ps(on, pt.w[k]));
         }
