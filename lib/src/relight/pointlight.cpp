@@ -973,16 +973,18 @@ inline unsigned entry_leaves_lit_x8(const PointLightMaps& m, const PointLightRel
                    _mm256_and_ps(_mm256_castsi256_ps(need), _mm256_or_ps(tangent, deep))));
 }
 
-// pixel_lit of the 8 pixels p0 + i whose bit i is set in `cand` (the others: 0 bits), for a
-// point light's cube (not an orthographic map): the same single-precision operations in the
-// same order, every branch on all lanes, the texel entries and occluder points by AVX2 gathers,
-// the pixels' columns and rows by a double-precision division (exact below 2^31). Needs the
-// gathers' 32-bit offsets: 2·(cube texels) and 3·(pixels or samples) below 2^31 (lit_x8_fits).
+// Whether the 8-wide shadow tests apply: a point light's cube (not an orthographic map), and
+// the gathers' 32-bit offsets, 2·(cube texels) and 3·(pixels or samples), below 2^31.
 inline bool lit_x8_fits(const PointLightMaps& m, const PointLightRelighter::Cube& c) {
   constexpr size_t kMax = size_t(1) << 31;
   const size_t samples = m.indirect ? m.indirect->ls_org.size() : 0;
   return !c.ortho && 2 * c.texels.size() < kMax && 3 * std::max(m.count(), samples) < kMax;
 }
+
+// pixel_lit of the 8 pixels p0 + i whose bit i is set in `cand` (the others: 0 bits), where
+// lit_x8_fits: the same single-precision operations in the same order, every branch on all
+// lanes, the texel entries and occluder points by AVX2 gathers, the pixels' columns and rows by
+// a double-precision division (exact below 2^31).
 inline unsigned pixel_lit_x8(const PointLightMaps& m, const PointLightRelighter::Cube& c, size_t p0,
                              unsigned cand) {
   const __m256i want = lanes_of_bits(cand);
