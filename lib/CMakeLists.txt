@@ -1,7 +1,7 @@
 # The library: all real work lives here (no argv, no exit()). One concern per file.
 # Sources by pipeline stage, headers mirrored under include/panorelight/<stage>/; headers
 # internal to a stage beside its sources.
-set(PANO_STAGES core io math scene bake tiles fit pack relight report)
+set(PANO_STAGES core io math shade scene bake tiles fit pack relight report)
 set(PANO_LIB_SOURCES)
 foreach(stage ${PANO_STAGES})
   file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp)

@@ -7,7 +7,6 @@
 #include <random>
 
 #include "panorelight/bake/shading.hpp"
-#include "panorelight/bake/shading_x8.hpp"
 
 using namespace pano;
 
@@ -146,9 +145,9 @@ TEST(Shading, DirectionalAlbedoAtMostOne) {
   }
 }
 
-// brdf_cos_x8 is brdf_cos bit for bit on every branch: random unit N, V, L (half of them behind
-// the surface), pure diffuse, dielectric, metal and mixed lanes, α² from 1e-4 to 1, plus the
-// degenerate cases: L = −V (no half vector), N·H ≤ 0, N·L = 0 exactly.
+// brdf_cos over F8 lanes is the float one bit for bit on every branch: random unit N, V, L (half of
+// them behind the surface), pure diffuse, dielectric, metal and mixed lanes, α² from 1e-4 to 1,
+// plus the degenerate cases: L = −V (no half vector), N·H ≤ 0, N·L = 0 exactly.
 TEST(Shading, EightLaneBrdfIsTheScalarOneBitForBit) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f), w(0.0f, 1.0f);
@@ -182,7 +181,7 @@ TEST(Shading, EightLaneBrdfIsTheScalarOneBitForBit) {
       in.set(i, p[i], n[i], v[i], l[i]);
     }
     float out[3][8];
-    brdf_cos_x8(in, out);
+    store3(brdf_cos(in), out);
     for (int i = 0; i < 8; ++i) {
       const glm::vec3 ref = brdf_cos(p[i], n[i], v[i], l[i]);
       ++lanes;

@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "panorelight/bake/bake_env.hpp"
+#include "panorelight/bake/pointlight_file.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
 #include "panorelight/core/hash.hpp"
@@ -19,7 +20,6 @@
 #include "panorelight/core/parallel.hpp"
 #include "panorelight/math/env_light.hpp"
 #include "panorelight/math/lightgrid.hpp"
-#include "panorelight/relight/pointlight.hpp"
 #include "panorelight/tiles/tiles.hpp"
 
 namespace fs = std::filesystem;

@@ -8,6 +8,7 @@
 
 #include "panorelight/bake/bake.hpp"
 #include "panorelight/core/parallel.hpp"
+#include "panorelight/shade/light_at.hpp"
 
 namespace pano {
 
@@ -119,16 +120,10 @@ int Baker::make_packet(const Light& light, size_t p0, int n, RayPacket16& pk, fl
     if (k >= n) continue;
     size_t i = p0 + size_t(k);
     if (!d.hit[i]) continue;
-    glm::vec3 l = ldir;
-    float tfar = kInf, s = float(light.intensity);
-    if (point) {
-      glm::dvec3 to = light.position - glm::dvec3(d.px[i], d.py[i], d.pz[i]);
-      double dist = std::sqrt(to.x * to.x + to.y * to.y + to.z * to.z);
-      if (!(dist > 0.0)) continue;
-      l = glm::vec3(to / dist);
-      tfar = float(dist * (1.0 - 1e-4));
-      s = float(light.scale_toward(to, dist));
-    }
+    ExactLight a;
+    if (!light_at_exact(light, glm::dvec3(d.px[i], d.py[i], d.pz[i]), a)) continue;
+    const glm::vec3 l = a.l;
+    const float tfar = point ? float(a.dist * (1.0 - 1e-4)) : kInf, s = a.scale;
     float nl = d.nx[i] * l.x + d.ny[i] * l.y + d.nz[i] * l.z;
     float gl = d.gx[i] * l.x + d.gy[i] * l.y + d.gz[i] * l.z;
     if (!(nl > 0.0f) || !(gl > 0.0f) || !(s > 0.0f)) continue;

@@ -16,6 +16,7 @@
 #include "panorelight/bake/bake.hpp"
 #include "panorelight/bake/shading.hpp"
 #include "panorelight/core/parallel.hpp"
+#include "panorelight/shade/light_at.hpp"
 
 namespace pano {
 
@@ -545,16 +546,12 @@ RgbVector IndirectLight::gather(const Light& light, uint64_t* rays) const {
         scale[k] = 0;
         if (k >= cnt) continue;
         const size_t i = sample(i0 + size_t(k));
-        glm::vec3 dir = glm::vec3(light.direction);
-        float tfar = std::numeric_limits<float>::infinity(), sc = float(light.intensity);
-        if (point) {
-          glm::dvec3 to = light.position - glm::dvec3(m.ls_org[i]);
-          double dist = glm::length(to);
-          if (!(dist > 0.0)) continue;
-          dir = glm::vec3(to / dist);
-          tfar = float(dist * (1.0 - 1e-4));
-          sc = float(light.scale_toward(to, dist));
-        }
+        ExactLight a;
+        if (!light_at_exact(light, glm::dvec3(m.ls_org[i]), a)) continue;
+        const glm::vec3 dir = a.l;
+        const float tfar = point ? float(a.dist * (1.0 - 1e-4))
+                                 : std::numeric_limits<float>::infinity(),
+                    sc = a.scale;
         const float nl = glm::dot(m.ls_n[i], dir), gl = glm::dot(m.ls_ng[i], dir);
         if (!(nl > 0.0f) || !(gl > 0.0f) || !(sc > 0.0f)) continue;
         pk.valid[k] = -1;

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "cpca_fit_internal.hpp"
+#include "panorelight/bake/pointlight_file.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
 #include "panorelight/core/hash.hpp"
@@ -16,7 +17,6 @@
 #include "panorelight/core/progress.hpp"
 #include "panorelight/fit/cpca.hpp"
 #include "panorelight/io/image.hpp"
-#include "panorelight/relight/pointlight.hpp"
 #include "panorelight/tiles/tiles.hpp"
 
 namespace fs = std::filesystem;

@@ -11,6 +11,7 @@
 #include "panorelight/bake/bake.hpp"
 #include "panorelight/bake/bake_replay.hpp"
 #include "panorelight/bake/manifest.hpp"
+#include "panorelight/bake/pointlight_file.hpp"
 #include "panorelight/core/blob.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
@@ -19,7 +20,6 @@
 #include "panorelight/core/parallel.hpp"
 #include "panorelight/core/progress.hpp"
 #include "panorelight/io/image.hpp"
-#include "panorelight/relight/pointlight.hpp"
 
 namespace fs = std::filesystem;
 

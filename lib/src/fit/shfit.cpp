@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <numbers>
 
+#include "panorelight/bake/pointlight_file.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
 #include "panorelight/core/hash.hpp"
@@ -19,7 +20,6 @@
 #include "panorelight/fit/shmap.hpp"
 #include "panorelight/io/image.hpp"
 #include "panorelight/math/sh.hpp"
-#include "panorelight/relight/pointlight.hpp"
 #include "panorelight/tiles/tiles.hpp"
 
 namespace fs = std::filesystem;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "panorelight/bake/pointlight_file.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
 #include "panorelight/core/hash.hpp"
@@ -14,7 +15,6 @@
 #include "panorelight/io/image.hpp"
 #include "panorelight/pack/pack.hpp"
 #include "panorelight/pack/pack_info.hpp"
-#include "panorelight/relight/pointlight.hpp"
 
 namespace fs = std::filesystem;
 

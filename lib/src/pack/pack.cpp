@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "../io/image_oiio.hpp"
+#include "panorelight/bake/pointlight_file.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
 #include "panorelight/core/hash.hpp"
@@ -20,7 +21,6 @@
 #include "panorelight/io/image.hpp"
 #include "panorelight/math/lightgrid.hpp"
 #include "panorelight/math/sh.hpp"
-#include "panorelight/relight/pointlight.hpp"
 
 namespace fs = std::filesystem;
 

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "panorelight/bake/pointlight_file.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
 #include "panorelight/core/hash.hpp"
@@ -10,7 +11,6 @@
 #include "panorelight/fit/cpca.hpp"
 #include "panorelight/fit/direct_vis.hpp"
 #include "panorelight/fit/fit_info.hpp"
-#include "panorelight/relight/pointlight.hpp"
 
 namespace fs = std::filesystem;
 

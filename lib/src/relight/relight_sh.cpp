@@ -1,4 +1,5 @@
-// Float SH evaluation by the Cartesian recurrences, scalar and 8-wide AVX2 (relight.hpp).
+// Float SH evaluation by the Cartesian recurrences, one body over the lane type (math/lanes.hpp):
+// scalar and 8-wide AVX2 (relight.hpp).
 // No trigonometry: the azimuthal factors are C_m + i·S_m = (x + iy)^m and the polar factors
 // the polynomials Q_l^m(z) = P_l^m(cosθ) / sin^m θ, so for unit d, sin^m θ·cos(mφ) = C_m.
 #include <immintrin.h>
@@ -6,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "panorelight/math/lanes.hpp"
 #include "panorelight/math/sh.hpp"
 #include "panorelight/relight/relight.hpp"
 
@@ -39,50 +41,30 @@ const FastShTable& table() {
   return t;
 }
 
-// A float lane type with the four operations the recurrences need.
-struct V8 {
-  __m256 v;
-};
-inline V8 operator*(V8 a, V8 b) {
-  return {_mm256_mul_ps(a.v, b.v)};
-}
-inline V8 operator+(V8 a, V8 b) {
-  return {_mm256_add_ps(a.v, b.v)};
-}
-inline V8 operator-(V8 a, V8 b) {
-  return {_mm256_sub_ps(a.v, b.v)};
-}
-inline V8 splat(V8, float s) {
-  return {_mm256_set1_ps(s)};
-}
-inline float splat(float, float s) {
-  return s;
-}
-
 template <typename T>
 void eval(T x, T y, T z, int k, T* out) {
   const FastShTable& t = table();
   int L = 0;
   while ((L + 1) * (L + 1) < k && L < kMaxBand) ++L;
-  T c = splat(x, 1.0f), s = splat(x, 0.0f);  // C_0, S_0
+  T c = T(1.0f), s = T(0.0f);  // C_0, S_0
   for (int m = 0; m <= L; ++m) {
     if (m > 0) {
       T cn = x * c - y * s;
       s = x * s + y * c;
       c = cn;
     }
-    T qm2 = splat(x, 0.0f), qm1 = qm2;  // Q_{l-2}^m, Q_{l-1}^m
+    T qm2 = T(0.0f), qm1 = qm2;  // Q_{l-2}^m, Q_{l-1}^m
     for (int l = m; l <= L; ++l) {
       T q;
       if (l == m)
-        q = splat(x, t.qmm[m]);
+        q = T(t.qmm[m]);
       else if (l == m + 1)
-        q = splat(x, float(2 * m + 1)) * z * qm1;
+        q = T(float(2 * m + 1)) * z * qm1;
       else
-        q = splat(x, t.a[l][m]) * z * qm1 - splat(x, t.b[l][m]) * qm2;
+        q = T(t.a[l][m]) * z * qm1 - T(t.b[l][m]) * qm2;
       qm2 = qm1;
       qm1 = q;
-      T nq = splat(x, t.norm[l][m]) * q;
+      T nq = T(t.norm[l][m]) * q;
       int ip = sh_index(l, m), in = sh_index(l, -m);
       if (m == 0) {
         if (ip < k) out[ip] = nq;
@@ -101,8 +83,8 @@ void sh_eval_fast(const glm::vec3& d, int k, float* out) {
 }
 
 void sh_eval_fast8(const float* x, const float* y, const float* z, int k, float* out) {
-  V8 tmp[kMaxCoeffs];
-  eval<V8>({_mm256_loadu_ps(x)}, {_mm256_loadu_ps(y)}, {_mm256_loadu_ps(z)}, k, tmp);
+  F8 tmp[kMaxCoeffs];
+  eval<F8>(F8::load(x), F8::load(y), F8::load(z), k, tmp);
   for (int i = 0; i < k; ++i) _mm256_storeu_ps(out + i * kLanes, tmp[i].v);
 }
 

@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <numbers>
 
-#include "panorelight/bake/shading_x8.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
 #include "panorelight/core/hash.hpp"
@@ -23,6 +22,8 @@
 #include "panorelight/relight/model.hpp"
 #include "panorelight/relight/model_info.hpp"
 #include "panorelight/relight/vis_model.hpp"
+#include "panorelight/shade/brdf.hpp"
+#include "panorelight/shade/visibility.hpp"
 #include "point_taps_x8.hpp"
 
 namespace pano {
@@ -85,73 +86,40 @@ class VisRelightModel : public RelightModel {
     return planes_size_ + blocks_.size() * sizeof(VisBlock) + (ind_ ? ind_->memory_bytes() : 0);
   }
 
-  // 8 pixels at a time: the visibility of the 4 taps from the planes (the same taps for every
-  // pixel), then brdf_cos_x8 (shading_x8.hpp: brdf_cos bit for bit) for the blocks with a lit
-  // lane; the operations of visibility() below in its order, so the same bytes as one pixel at
-  // a time.
+  // 8 pixels at a time: the taps' bits from the planes (the same taps for every pixel), then
+  // grid_visibility and brdf_cos over F8 lanes, the per-pixel code's operations in its order.
   void add_directional(const Light& light, RelightAccum& acc) const override {
+    check_size(acc);
     const GridTaps tp = interp_.taps(light.direction);
-    const glm::vec3 L(light.direction), col(light.color * light.intensity);
-    if (acc.width != width || acc.height != height)
-      throw std::invalid_argument("vis relight: accumulator size differs from the model's");
-    using V = __m256;
-    const V zero = _mm256_setzero_ps();
-    alignas(32) float lb[3][8];
-    for (int c = 0; c < 3; ++c)
-      for (size_t lane = 0; lane < kL; ++lane) lb[c][lane] = L[c];
-    V t[4][3], w[4];
+    const Vec3<F8> L(glm::vec3(light.direction)), col(glm::vec3(light.color * light.intensity));
+    GridTap<F8> taps[4];
     const uint8_t* plane[4];
     for (int k = 0; k < 4; ++k) {
-      for (int c = 0; c < 3; ++c) t[k][c] = _mm256_set1_ps(dirs_[tp.index[k]][c]);
-      w[k] = _mm256_set1_ps(tp.weight[k]);
+      taps[k].t = Vec3<F8>(dirs_[tp.index[k]]);
+      taps[k].w = F8(tp.weight[k]);
       plane[k] = &planes_[size_t(tp.index[k]) * nb()];
     }
-    // A lane mask from a byte of bits (bit `lane`).
-    auto lanes_of = [](uint32_t byte) { return _mm256_castsi256_ps(lanes_of_bits(byte)); };
-    const V Lv[3] = {_mm256_set1_ps(L.x), _mm256_set1_ps(L.y), _mm256_set1_ps(L.z)};
-    const V cv[3] = {_mm256_set1_ps(col.x), _mm256_set1_ps(col.y), _mm256_set1_ps(col.z)};
-    const V wnz[4] = {
-        _mm256_cmp_ps(w[0], zero, _CMP_NEQ_UQ), _mm256_cmp_ps(w[1], zero, _CMP_NEQ_UQ),
-        _mm256_cmp_ps(w[2], zero, _CMP_NEQ_UQ), _mm256_cmp_ps(w[3], zero, _CMP_NEQ_UQ)};
     parallel_blocks(nb(), kGrain / kL, [&](size_t b0, size_t b1) {
-      alignas(32) float out[3][8];
+      GridTap<F8> tap[4] = {taps[0], taps[1], taps[2], taps[3]};
       for (size_t b = b0; b < b1; ++b) {
         const VisBlock& blk = blocks_[b];
         if (!blk.hit) continue;
-        V n[3], ng[3];
-        for (int c = 0; c < 3; ++c)
-          n[c] = _mm256_load_ps(blk.s.n[c]), ng[c] = _mm256_load_ps(blk.ng[c]);
-        const V front =
-            _mm256_and_ps(lanes_of(blk.hit), _mm256_cmp_ps(dot_x8(ng, Lv), zero, _CMP_GT_OQ));
-        if (_mm256_testz_ps(front, front)) continue;
-        V lit = zero, facing = zero;
-        for (int k = 0; k < 4; ++k) {
-          const V f = _mm256_and_ps(
-              wnz[k], _mm256_and_ps(_mm256_cmp_ps(dot_x8(n, t[k]), zero, _CMP_GT_OQ),
-                                    _mm256_cmp_ps(dot_x8(ng, t[k]), zero, _CMP_GT_OQ)));
-          const V on = _mm256_and_ps(f, lanes_of(plane[k][b]));
-          facing = _mm256_add_ps(facing, _mm256_and_ps(f, w[k]));
-          lit = _mm256_add_ps(lit, _mm256_and_ps(on, w[k]));
-        }
-        // vis = lit / facing where lit ≠ 0 (and the pixel faces L), else 0.
-        const V shown = _mm256_and_ps(front, _mm256_cmp_ps(lit, zero, _CMP_NEQ_UQ));
-        if (_mm256_testz_ps(shown, shown)) continue;
-        const V vis = _mm256_and_ps(shown, _mm256_div_ps(lit, facing));
-        const V any = _mm256_cmp_ps(vis, zero, _CMP_GT_OQ);
-        brdf_cos_x8(blk.s, lb, out);
-        for (size_t c = 0; c < 3; ++c) {
-          float* a = &acc.v[(b * 3 + c) * kL];
-          const V add = _mm256_mul_ps(_mm256_mul_ps(_mm256_loadu_ps(out[c]), vis), cv[c]);
-          const V old = _mm256_loadu_ps(a);
-          _mm256_storeu_ps(a, _mm256_blendv_ps(old, _mm256_add_ps(old, add), any));
-        }
+        const Vec3<F8> n = load3(blk.s.n), ng = load3(blk.ng);
+        const M8 front = mask_of_bits(blk.hit) & (dot(ng, L) > F8(0.0f));
+        if (none(front)) continue;
+        for (int k = 0; k < 4; ++k) tap[k].bit = mask_of_bits(plane[k][b]);
+        const F8 vis = keep(front, grid_visibility(n, ng, tap));
+        const M8 any = vis > F8(0.0f);
+        if (none(any)) continue;
+        const Vec3<F8> c = brdf_cos(blk.s, L);
+        add_lanes(acc, b, any, {c.x * vis * col.x, c.y * vis * col.y, c.z * vis * col.z});
       }
     });
     if (ind_) ind_->add_directional(light, acc);
   }
 
   // Ring grids: 8 pixels at a time (point_taps_x8.hpp: the direction, scale and taps in float,
-  // as the cpca relighter and the GL pass find them), the visibility and brdf_cos_x8 as for a
+  // as the cpca relighter and the GL pass find them), the visibility and brdf_cos as for a
   // directional light. Point grids: per pixel, GridInterpolator's taps in double.
   void add_point(const PointMap& pts, const Light& light, RelightAccum& acc) const override {
     if (pts.width != width || pts.height != height)
@@ -161,58 +129,39 @@ class VisRelightModel : public RelightModel {
       if (ind_) ind_->add_point(pts, light, acc);
       return;
     }
-    if (acc.width != width || acc.height != height)
-      throw std::invalid_argument("vis relight: accumulator size differs from the model's");
-    using V = __m256;
-    const V zero = _mm256_setzero_ps();
-    const glm::vec3 col(light.color);
-    const V cv[3] = {_mm256_set1_ps(col.x), _mm256_set1_ps(col.y), _mm256_set1_ps(col.z)};
+    check_size(acc);
+    const Vec3<F8> col(glm::vec3(light.color));
     const __m256i vnb = _mm256_set1_epi32(int(nb()));
     parallel_blocks(nb(), kGrain / kL, [&](size_t b0, size_t b1) {
       PointTaps8 pt(d_.grid, light);
-      alignas(32) float lb[3][8], out[3][8];
       for (size_t b = b0; b < b1; ++b) {
         const VisBlock& blk = blocks_[b];
         if (!blk.hit || !pt.at(&pts.data[b * 4 * kL])) continue;
-        const __m256i hit = lanes_of_bits(unsigned(blk.hit));
-        const V r = _mm256_sqrt_ps(pt.r2);
-        const V u[3] = {_mm256_div_ps(pt.x, r), _mm256_div_ps(pt.y, r), _mm256_div_ps(pt.z, r)};
-        V n[3], ng[3];
-        for (int c = 0; c < 3; ++c)
-          n[c] = _mm256_load_ps(blk.s.n[c]), ng[c] = _mm256_load_ps(blk.ng[c]);
-        const V front = _mm256_and_ps(_mm256_and_ps(pt.ok, _mm256_castsi256_ps(hit)),
-                                      _mm256_cmp_ps(dot_x8(ng, u), zero, _CMP_GT_OQ));
-        if (_mm256_testz_ps(front, front)) continue;
+        const F8 r = sqrt(F8(pt.r2));
+        const Vec3<F8> u = Vec3<F8>(F8(pt.x), F8(pt.y), F8(pt.z)) / r;
+        const Vec3<F8> n = load3(blk.s.n), ng = load3(blk.ng);
+        const M8 front = M8{pt.ok} & mask_of_bits(unsigned(blk.hit)) & (dot(ng, u) > F8(0.0f));
+        if (none(front)) continue;
         const __m256i row = _mm256_set1_epi32(int(b));
-        V lit = zero, facing = zero;
+        GridTap<F8> tap[4];
         for (int k = 0; k < 4; ++k) {
-          const V t[3] = {_mm256_i32gather_ps(dx_.data(), pt.tap[k], 4),
-                          _mm256_i32gather_ps(dy_.data(), pt.tap[k], 4),
-                          _mm256_i32gather_ps(dz_.data(), pt.tap[k], 4)};
-          const V f = _mm256_and_ps(_mm256_cmp_ps(pt.w[k], zero, _CMP_NEQ_UQ),
-                                    _mm256_and_ps(_mm256_cmp_ps(dot_x8(n, t), zero, _CMP_GT_OQ),
-                                                  _mm256_cmp_ps(dot_x8(ng, t), zero, _CMP_GT_OQ)));
+          tap[k].t = {_mm256_i32gather_ps(dx_.data(), pt.tap[k], 4),
+                      _mm256_i32gather_ps(dy_.data(), pt.tap[k], 4),
+                      _mm256_i32gather_ps(dz_.data(), pt.tap[k], 4)};
+          tap[k].w = pt.w[k];
           // Light l's byte of this block (4 bytes read: planes_ is padded), bit `lane`.
           const __m256i at = _mm256_add_epi32(_mm256_mullo_epi32(pt.tap[k], vnb), row);
           const __m256i bits =
               _mm256_i32gather_epi32(reinterpret_cast<const int*>(planes_.get()), at, 1);
-          const V on = _mm256_and_ps(f, _mm256_castsi256_ps(lanes_of_bits(bits)));
-          facing = _mm256_add_ps(facing, _mm256_and_ps(f, pt.w[k]));
-          lit = _mm256_add_ps(lit, _mm256_and_ps(on, pt.w[k]));
+          tap[k].bit = M8{_mm256_castsi256_ps(lanes_of_bits(bits))};
         }
-        const V shown = _mm256_and_ps(front, _mm256_cmp_ps(lit, zero, _CMP_NEQ_UQ));
-        if (_mm256_testz_ps(shown, shown)) continue;
-        const V vis = _mm256_and_ps(shown, _mm256_div_ps(lit, facing));
-        const V any = _mm256_cmp_ps(vis, zero, _CMP_GT_OQ);
-        for (int c = 0; c < 3; ++c) _mm256_store_ps(lb[c], u[c]);
-        brdf_cos_x8(blk.s, lb, out);
-        for (size_t c = 0; c < 3; ++c) {
-          float* a = &acc.v[(b * 3 + c) * kL];
-          const V add = _mm256_mul_ps(
-              _mm256_mul_ps(_mm256_mul_ps(_mm256_loadu_ps(out[c]), vis), cv[c]), pt.scale);
-          const V old = _mm256_loadu_ps(a);
-          _mm256_storeu_ps(a, _mm256_blendv_ps(old, _mm256_add_ps(old, add), any));
-        }
+        const F8 vis = keep(front, grid_visibility(n, ng, tap));
+        const M8 any = vis > F8(0.0f);
+        if (none(any)) continue;
+        const Vec3<F8> c = brdf_cos(blk.s, u);
+        const F8 sc = pt.scale;
+        add_lanes(acc, b, any,
+                  {c.x * vis * col.x * sc, c.y * vis * col.y * sc, c.z * vis * col.z * sc});
       }
     });
     if (ind_) ind_->add_point(pts, light, acc);
@@ -229,8 +178,7 @@ class VisRelightModel : public RelightModel {
       el[l] = glm::vec3(float(e[l * 3] * s), float(e[l * 3 + 1] * s), float(e[l * 3 + 2] * s));
       for (int c = 0; c < 3; ++c) total[c] += e[l * 3 + size_t(c)];
     }
-    if (acc.width != width || acc.height != height)
-      throw std::invalid_argument("vis relight: accumulator size differs from the model's");
+    check_size(acc);
     // Per block, the lights in ascending order: each pixel's sum in the order of its lit lights.
     parallel_blocks(nb(), kGrain / kL, [&](size_t b0, size_t b1) {
       for (size_t b = b0; b < b1; ++b) {
@@ -343,30 +291,28 @@ class VisRelightModel : public RelightModel {
     if (!((b.hit >> lane) & 1u)) return 0.0f;
     const glm::vec3 ng = lane3(b.ng, lane);
     if (!(ng.x * L.x + ng.y * L.y + ng.z * L.z > 0.0f)) return 0.0f;
-    // Taps the surface faces away from (N·L_k ≤ 0 or N_g·L_k ≤ 0) were never lit in the bake
-    // whatever the occluders: they say nothing of the visibility, and near the horizon they
-    // would darken an unshadowed pixel. V is the facing taps' weighted mean.
-    const glm::vec3 n = normal(b, lane);
-    // Branch-free (the tests are unpredictable at shadow edges and on rough normals): a tap
-    // left out adds 0, which leaves the sums' bits as skipping it would.
-    float lit_w = 0.0f, facing = 0.0f;
-    for (int k = 0; k < 4; ++k) {
-      const uint32_t l = tp.index[k];
-      const glm::vec3& t = dirs_[l];
-      const bool f = (tp.weight[k] != 0.0f) & (n.x * t.x + n.y * t.y + n.z * t.z > 0.0f) &
-                     (ng.x * t.x + ng.y * t.y + ng.z * t.z > 0.0f);
-      const bool on = f & lit(p, l);
-      facing += f ? tp.weight[k] : 0.0f;
-      lit_w += on ? tp.weight[k] : 0.0f;
+    GridTap<float> tap[4];
+    for (int k = 0; k < 4; ++k) tap[k] = {dirs_[tp.index[k]], tp.weight[k], lit(p, tp.index[k])};
+    return grid_visibility(normal(b, lane), ng, tap);
+  }
+
+  void check_size(const RelightAccum& acc) const {
+    if (acc.width != width || acc.height != height)
+      throw std::invalid_argument("vis relight: accumulator size differs from the model's");
+  }
+
+  // acc's block b += v in the lanes of `on`.
+  static void add_lanes(RelightAccum& acc, size_t b, M8 on, const Vec3<F8>& v) {
+    for (int c = 0; c < 3; ++c) {
+      float* a = &acc.v[(b * 3 + size_t(c)) * kL];
+      const F8 old = F8::load(a);
+      select(on, old + v[c], old).store(a);
     }
-    if (lit_w == 0.0f) return 0.0f;
-    return lit_w / facing;
   }
 
   template <class Fn>
   void for_pixels(RelightAccum& acc, const Fn& fn) const {
-    if (acc.width != width || acc.height != height)
-      throw std::invalid_argument("vis relight: accumulator size differs from the model's");
+    check_size(acc);
     const size_t P = pixels_;
     parallel_blocks(P, kGrain, [&](size_t b, size_t e) {
       float out[3];

@@ -5,7 +5,7 @@
 //   D = α² χ⁺(N·H) / (π ((N·H)²(α² − 1) + 1)²)                        (GGX / Trowbridge–Reitz)
 //   V = 1 / ((|N·L| + √(α² + (1 − α²)(N·L)²)) (|N·V| + √(α² + (1 − α²)(N·V)²)))
 //                                                         (Smith height-correlated visibility)
-//   specular_brdf = V·D,   diffuse_brdf = baseColor/π
+//   specular_brdf = V·D,   diffuse_brdf = baseColor/π   (evaluated by shade/brdf.hpp brdf_cos)
 //   dielectric (KHR_materials_specular's fresnel_mix):
 //     f0 = min(((ior − 1)/(ior + 1))² · specularColor, 1),  F = f0 + (1 − f0)(1 − |V·H|)⁵
 //     dielectric_brdf = (1 − specular · max(F)) · diffuse_brdf + specular · F · specular_brdf
@@ -34,6 +34,7 @@
 
 #include "panorelight/bake/raytrace.hpp"
 #include "panorelight/scene/scene.hpp"
+#include "panorelight/shade/brdf.hpp"
 
 namespace pano {
 
@@ -57,51 +58,6 @@ float surface_alpha(const Scene& scene, uint32_t tri, float u, float v);
 
 SurfacePoint eval_surface(const Scene& scene, const Hit& hit, const glm::vec3& view);
 
-// Light-independent BRDF parameters of one surface point.
-struct BrdfParams {
-  glm::vec3 base_color{1};  // diffuse colour and the metal's f0
-  glm::vec3 f0{0.04f};      // dielectric f0 = min(((ior−1)/(ior+1))² · specularColor, 1)
-  float specular = 1;       // KHR_materials_specular weight
-  float metallic = 0;
-  float alpha2 = 1;  // α²
-};
-
 BrdfParams brdf_params(const SurfacePoint& s);
-
-// π · f_r(L, V) · (N·L): the value of the point under a unit white light from L (all unit).
-// 0 when N·L ≤ 0.
-inline glm::vec3 brdf_cos(const BrdfParams& p, const glm::vec3& n, const glm::vec3& v,
-                          const glm::vec3& l) {
-  const float nl = glm::dot(n, l);
-  if (!(nl > 0.0f)) return glm::vec3(0.0f);
-  const float kPi = 3.14159265358979323846f;
-  glm::vec3 diffuse = p.base_color;  // π · baseColor/π
-  if (p.specular == 0.0f && p.metallic == 0.0f) return diffuse * nl;
-  glm::vec3 h = l + v;
-  float hl = glm::length(h);
-  float spec = 0.0f, vh = 0.0f;
-  if (hl > 0.0f) {
-    h /= hl;
-    float nh = glm::dot(n, h);
-    vh = std::fabs(glm::dot(v, h));
-    if (nh > 0.0f) {
-      float a2 = p.alpha2;
-      float dd = nh * nh * (a2 - 1.0f) + 1.0f;
-      float d = a2 / (kPi * dd * dd);
-      float nv = std::fabs(glm::dot(n, v));
-      float gl = nl + std::sqrt(a2 + (1.0f - a2) * nl * nl);
-      float gv = nv + std::sqrt(a2 + (1.0f - a2) * nv * nv);
-      spec = d / (gl * gv);
-    }
-  }
-  float s = 1.0f - vh;
-  float s5 = (s * s) * (s * s) * s;
-  glm::vec3 fr = p.f0 + (glm::vec3(1.0f) - p.f0) * s5;
-  float frmax = std::max(fr.x, std::max(fr.y, fr.z));
-  glm::vec3 dielectric = (1.0f - p.specular * frmax) * (diffuse / kPi) + p.specular * fr * spec;
-  glm::vec3 metal = spec * (p.base_color + (glm::vec3(1.0f) - p.base_color) * s5);
-  glm::vec3 f = dielectric + (metal - dielectric) * p.metallic;
-  return kPi * f * nl;
-}
 
 }  // namespace pano

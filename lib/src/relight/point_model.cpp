@@ -1,0 +1,30 @@
+// The point-light model of a model folder (pointlight.hpp load_point_model): which one a relight
+// uses, and the checks that the file belongs to the model.
+#include <filesystem>
+
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/relight/pointlight.hpp"
+
+namespace pano {
+
+std::optional<PointLightMaps> load_point_model(const std::string& dir,
+                                               const std::string& point_model, bool point_lights,
+                                               const std::string& bake_hash, int width,
+                                               int height) {
+  if (point_model != "auto" && point_model != "nearfield" && point_model != "seed")
+    throw_usage("--point-model {}: expected auto, nearfield or seed", point_model);
+  const std::string pl = path_join(dir, kPointLightFile);
+  std::error_code ec;
+  const bool want = point_model == "nearfield" ||
+                    (point_model == "auto" && point_lights && std::filesystem::exists(pl, ec));
+  if (!want) return std::nullopt;
+  PointLightMaps m = read_pointlight(pl);
+  if (m.bake_hash != bake_hash)
+    throw_input(pl, "from bake {}, the model is from bake {}", m.bake_hash, bake_hash);
+  if (m.width != width || m.height != height)
+    throw_input(pl, "size {}x{}, the model is {}x{}", m.width, m.height, width, height);
+  return m;
+}
+
+}  // namespace pano
