@@ -303,6 +303,18 @@ uint64_t bake_fused_tiles(const Baker& baker, const BakeManifest& m, const BakeO
 
 }  // namespace
 
+uint64_t bake_memory_estimate(int width, int height, size_t grid_lights, bool tiles, int tile_w,
+                              int tile_h, int threads) {
+  const uint64_t px = uint64_t(width) * uint64_t(height);
+  const uint64_t t = uint64_t(std::max(threads, 1));
+  // hit + depth + 18 float arrays + BRDF parameters + albedo + emissive.
+  const uint64_t per_pixel = 1 + 4 + 18 * 4 + sizeof(BrdfParams) + 2 * 12;
+  uint64_t est = px * per_pixel + px * 16;  // + the largest primary map (points, 4 floats)
+  est += t * px * 12 * 2;                   // per thread: RGB float panorama + encode copy
+  if (tiles) est += t * uint64_t(tile_w) * uint64_t(tile_h) * grid_lights * 12;
+  return est;
+}
+
 BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const std::string& out_dir,
                       const BakeOptions& o, const std::string& tool, Progress& progress,
                       const WarnFn& warn) {

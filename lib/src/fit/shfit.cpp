@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -398,6 +399,15 @@ void write_sh_fit(const std::string& out_dir, const TileStoreReader& reader,
 }
 
 }  // namespace
+
+uint64_t fit_memory_estimate(int width, int height, int k, int tile_w, int tile_h, size_t lights,
+                             int threads) {
+  const uint64_t px = uint64_t(width) * uint64_t(height);
+  const uint64_t tpx = uint64_t(tile_w) * uint64_t(tile_h);
+  const uint64_t t = uint64_t(std::max(threads, 1));
+  const uint64_t maps = px * uint64_t(k) * 3 * 4;
+  return 2 * maps + t * (tpx * lights * 3 * (2 + 4) + tpx * uint64_t(k) * 3 * 4);
+}
 
 FitInfo fit_tile_store(const std::string& tiles_dir, const std::string& out_dir, FitOptions opt,
                        const std::string& tool, const std::function<void(const std::string&)>& warn,

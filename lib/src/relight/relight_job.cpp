@@ -3,6 +3,7 @@
 #include "panorelight/bake/heldout_info.hpp"
 #include "panorelight/relight/compare_info.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -350,6 +351,13 @@ struct RelightRun {
 };
 
 }  // namespace
+
+uint64_t relight_memory_estimate(int width, int height, int k, bool points) {
+  const uint64_t px = uint64_t(width) * uint64_t(height);
+  uint64_t est = 2 * px * uint64_t(k) * 3 * 4;
+  if (points) est += 2 * px * 4 * 4;
+  return est + 2 * px * 3 * 4;
+}
 
 RelightResult run_relight(const RelightJob& job) {
   if (job.sum && !job.compare_dir.empty())

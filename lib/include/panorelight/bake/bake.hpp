@@ -147,6 +147,12 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
                       const BakeOptions& o, const std::string& tool, Progress& progress,
                       const WarnFn& warn);
 
+// --max-memory's estimate of a bake (memlimit.hpp): the primary pass's per-pixel arrays + the
+// primary maps' image, + per thread one float RGB panorama and its EXR encode copy, + per
+// thread a fused tile (--tiles).
+uint64_t bake_memory_estimate(int width, int height, size_t grid_lights, bool tiles, int tile_w,
+                              int tile_h, int threads);
+
 // load_scene + bake_scene.
 BakeResult bake(const std::string& scene_file, const std::string& out_dir, const BakeOptions& o,
                 const std::string& tool, Progress& progress, const WarnFn& warn);

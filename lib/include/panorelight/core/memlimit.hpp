@@ -1,15 +1,15 @@
 // panorelight — --max-memory: a request whose estimated peak memory exceeds the cap is refused
 // up front (Error Usage, exit 1: the request is at fault, not the input), before any output is
-// written. The estimates count the big buffers each tool allocates (per-pixel arrays, images
-// in flight, per-thread tile buffers), not the code, the scene's BVH or allocator slack; they
-// are upper-bound style but not a guarantee of the resident set.
+// written. Each stage estimates its own peak (bake.hpp bake_memory_estimate, shfit.hpp
+// fit_memory_estimate, relight_job.hpp relight_memory_estimate, the cpca fits and rebin
+// beside their code): the big buffers each tool allocates (per-pixel arrays, images in flight,
+// per-thread tile buffers), not the code, the scene's BVH or allocator slack; upper-bound style
+// but not a guarantee of the resident set.
 #pragma once
 #include <cstdint>
 #include <string>
 
 namespace pano {
-
-struct BakeOptions;
 
 // Parses "1G", "512M", "64K", "1000000" (binary multiples: K = 1024, up to T); throws Error
 // Usage naming `option`.
@@ -20,18 +20,6 @@ uint64_t parse_max_memory(const std::string& s);
 // "estimated peak memory N MiB (detail) exceeds --max-memory M MiB".
 void check_max_memory(const std::string& file, uint64_t estimate, uint64_t cap,
                       const std::string& detail);
-
-// pano-bake: the primary pass's per-pixel arrays + the primary maps' image, + per thread one
-// float RGB panorama and its EXR encode copy, + per thread a fused tile (--tiles).
-uint64_t bake_memory_estimate(int width, int height, size_t grid_lights, bool tiles, int tile_w,
-                              int tile_h, int threads);
-// pano-shfit: the SH maps (W·H·3k floats) and the EXR writer's copy, + per thread a raw half
-// tile (tile pixels × N × 3), its float samples and its coefficients.
-uint64_t fit_memory_estimate(int width, int height, int k, int tile_w, int tile_h, size_t lights,
-                             int threads);
-// pano-relight: the SH maps read and blocked (2 × W·H·3k floats), the point map read and
-// blocked (2 × W·H·4 floats, when used), + one accumulator and its output image in flight.
-uint64_t relight_memory_estimate(int width, int height, int k, bool points);
 
 // Peak resident set size of this process: /proc/self/status VmHWM (else ru_maxrss).
 uint64_t peak_rss_bytes();

@@ -120,6 +120,12 @@ FitInfo fit_tile_store(const std::string& tiles_dir, const std::string& out_dir,
                        const std::string& tool, const std::function<void(const std::string&)>& warn,
                        Progress* progress = nullptr);
 
+// --max-memory's estimate of pano-shfit (memlimit.hpp): the SH maps (W·H·3k floats) and the
+// EXR writer's copy, + per thread a raw half tile (tile pixels × N × 3), its float samples and
+// its coefficients.
+uint64_t fit_memory_estimate(int width, int height, int k, int tile_w, int tile_h, size_t lights,
+                             int threads);
+
 // Condition number above which a grid is reported as ill-conditioned (warning).
 constexpr double kIllConditioned = 1e3;
 

@@ -19,6 +19,7 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <string>
 
 namespace pano {
@@ -61,6 +62,11 @@ struct RelightInfo {
 };
 // Reads DIR/relight.json. Throws Error IO when missing, BadInput when malformed.
 RelightInfo read_relight_info(const std::string& dir);
+
+// --max-memory's estimate of pano-relight (memlimit.hpp): the SH maps read and blocked
+// (2 × W·H·3k floats), the point map read and blocked (2 × W·H·4 floats, when used), + one
+// accumulator and its output image in flight.
+uint64_t relight_memory_estimate(int width, int height, int k, bool points);
 
 // Runs the job. Throws Error: Usage (nothing to relight, --sum with --compare), BadInput
 // (mismatched sizes or lights, bad files), IO, Verify (--max-rmse exceeded, after every
