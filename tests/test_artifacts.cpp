@@ -213,7 +213,9 @@ TEST(FitInfo, BadFieldsNameTheFile) {
                    "terms = 65 out of range");
 }
 
-TEST(PackInfo, ReadsShAndCpcaPacks) {
+// pack.json as the packers wrote it before the one schema: SH "width"/"height", "extra_files"
+// as objects (SH) or names (cpca), "fit" with "<stem>_hash" keys.
+TEST(PackInfo, ReadsOldSchemaShAndCpcaPacks) {
   json sh = {{"format", "u8"},
              {"layout", "rgb"},
              {"scale_bias", "per-map"},
@@ -222,7 +224,7 @@ TEST(PackInfo, ReadsShAndCpcaPacks) {
              {"height", 2},
              {"mapping", "cylindrical"},
              {"bake_hash", "b"},
-             {"fit", {{"dir", "out/fit"}, {"fit_json_hash", "h"}}},
+             {"fit", {{"dir", "out/fit"}, {"shmaps_hash", "hs"}, {"fit_json_hash", "h"}}},
              {"maps", json::array()},
              {"files", {{{"name", "c00.png"}, {"bytes", 10}, {"hash", "h0"}}}},
              {"size_on_disk", 10},
@@ -239,13 +241,16 @@ TEST(PackInfo, ReadsShAndCpcaPacks) {
   EXPECT_EQ(p.maps[1].c, "G");
   EXPECT_EQ(p.maps[2].bias, -1);
   EXPECT_EQ(p.size_on_disk, 10u);
-  EXPECT_EQ(p.extra_files, std::vector<std::string>{"emissive.exr"});
+  EXPECT_EQ(p.width, 4);
+  EXPECT_EQ(p.height, 2);
+  EXPECT_EQ(p.extra_files, (std::vector<PackFile>{{"emissive.exr", 5, "h1"}}));
   EXPECT_EQ(p.fit_dir, "out/fit");
+  EXPECT_EQ(p.fit_files, (std::vector<PackSourceFile>{{"shmaps.exr", "hs"}}));
   ASSERT_TRUE(p.quantisation && p.relight);
   EXPECT_EQ(p.quantisation->clamped, 3u);
   EXPECT_FALSE(p.relight->psnr_db.has_value());
 
-  const json cp = {{"format", "half"},
+  const json cp = {{"format", "u8"},
                    {"basis", "cpca"},
                    {"clusters", 4},
                    {"terms", 2},
@@ -256,12 +261,18 @@ TEST(PackInfo, ReadsShAndCpcaPacks) {
                    {"files", json::array()},
                    {"size_on_disk", 0},
                    {"extra_files", {"emissive.exr", "points.exr"}},
-                   {"colour_scale", 2.5}};
+                   {"cluster_bits", 8},
+                   {"colour_scale", 2.5},
+                   {"colour_transfer", "srgb"},
+                   {"function_codes", {0.5, 0.25}}};
   const PackInfo q = pack_info_from_json(cp, "pack.json");
   EXPECT_EQ(q.basis, "cpca");
-  EXPECT_EQ(q.grid, "latlong:4x8");
-  EXPECT_EQ(q.extra_files.size(), 2u);
-  EXPECT_EQ(q.colour_scale.value_or(0), 2.5);
+  EXPECT_EQ(q.grid_spec(), "latlong:4x8");
+  EXPECT_EQ(q.width, 4);
+  EXPECT_EQ(q.extra_files, (std::vector<PackFile>{{"emissive.exr", 0, ""}, {"points.exr", 0, ""}}));
+  ASSERT_TRUE(q.cpca_codes.has_value());
+  EXPECT_EQ(q.cpca_codes->colour_scale, 2.5);
+  EXPECT_EQ(q.cpca_codes->function_codes, (std::vector<double>{0.5, 0.25}));
 
   json bad = sh;
   bad.erase("size_on_disk");
@@ -278,6 +289,137 @@ TEST(PackInfo, ReadsShAndCpcaPacks) {
   bad["clusters"] = 0;
   expect_bad_input([&] { pack_info_from_json(bad, "y/pack.json"); }, "y/pack.json",
                    "clusters = 0 out of range");
+  bad = cp;
+  bad["function_codes"][1] = -1;
+  expect_bad_input([&] { pack_info_from_json(bad, "y/pack.json"); }, "y/pack.json",
+                   "function_codes[1] is not a finite peak");
+  bad = sh;
+  bad.erase("width");
+  expect_bad_input([&] { pack_info_from_json(bad, "y/pack.json"); }, "y/pack.json", "width");
+}
+
+namespace {
+
+// The identity of a pack of a fit in `fit_dir`, as pack_info_of_fit records it.
+PackInfo pack_base(const std::string& basis, const std::string& format,
+                   const std::string& fit_dir) {
+  PackInfo p;
+  p.tool = "test";
+  p.format = format;
+  p.basis = basis;
+  p.width = 4;
+  p.height = 2;
+  p.bake_hash = "b0b0";
+  p.fit_dir = fit_dir;
+  p.fit_json_hash = "hf";
+  return p;
+}
+
+PackInfo sh_pack(const std::string& format) {
+  PackInfo p = pack_base("sh", format, "out/fit");
+  p.k = 1;
+  p.mapping = Mapping::Cylindrical;
+  p.layout = format == "half" ? "exr" : "rgba";
+  p.scale_bias = format == "half" ? "none" : "global";
+  p.fit_files = {{"shmaps.exr", "hs"}};
+  for (int c = 0; c < 3; ++c)
+    p.maps.push_back({0, std::string(1, "RGB"[c]), format == "half" ? "shmaps.exr" : "p00.png", c,
+                      0.1f * (c + 1), -0.5 + c, 1e-3 * c, 2e-3, format == "half" ? 0u : 7u * c});
+  p.files = {{format == "half" ? "shmaps.exr" : "p00.png", 100, "h0"}};
+  p.size_on_disk = 100;
+  p.extra_files = {{"emissive.exr", 5, "h1"}, {"points.exr", 6, "h2"}};
+  p.quantisation = PackQuantisation{0.01, 0.02, 3, "SH coefficients, all maps"};
+  p.relight = PackRelightCheck{64, 0.001, 0.004, 1.5, 61.5};
+  p.params = {{"format", format}, {"png_level", 9}};
+  return p;
+}
+
+PackInfo cpca_pack(const std::string& format) {
+  PackInfo p = pack_base("cpca", format, "sweep/fit-cpca");
+  p.clusters = 2;
+  p.terms = 1;
+  p.grid = FitGridInfo{"latlong:4x8", 32, false, 0, 0, 4, 8};
+  p.fit_files = {{"cpca.exr", "hc"}, {"bases.exr", "hb"}};
+  if (format != "half")
+    p.cpca_codes =
+        PackCpcaCodes{8, 2.5f, format == "u8" ? "srgb" : "linear", 4, {0.5, 0.25f, 1, 2}};
+  p.files = {{"cluster.png", 10, "h0"}, {"colour.png", 20, "h1"}};
+  p.size_on_disk = 30;
+  p.extra_files = {{"emissive.exr", 5, "h1"}, {"points.exr", 6, "h2"}, {"pointlight.bin", 7, "h3"}};
+  return p;
+}
+
+PackInfo vis_pack(bool indirect) {
+  PackInfo p = pack_base("vis", "u16", "sweep/fit-vis");
+  if (indirect) {
+    p.clusters = 3;
+    p.terms = 2;
+    p.indirect = "indirect";
+    p.indirect_grid = "latlong:8x16";
+  }
+  p.grid = FitGridInfo{"latlong:16x32", 512, false, 0, 0, 16, 32};
+  p.width = 8;
+  p.height = 4;
+  p.files = {{"direct.bin", 10, "h0"}, {"indirect/cluster.png", 20, "h1"}};
+  p.size_on_disk = 30;
+  p.extra_files = {{"emissive.exr", 5, "h1"}, {"points.exr", 6, "h2"}};
+  return p;
+}
+
+}  // namespace
+
+// One writer for every basis: from_json(to_json(x)) == x field for field, and
+// to_json(from_json(j)) == j key for key, in one schema ("size", extra_files as objects).
+TEST(PackInfo, RoundTripsKeyForKeyForEveryBasis) {
+  std::vector<PackInfo> packs;
+  for (const char* f : {"u8", "u16", "half"}) {
+    packs.push_back(sh_pack(f));
+    packs.push_back(cpca_pack(f));
+  }
+  packs.push_back(vis_pack(true));
+  packs.push_back(vis_pack(false));
+  for (const PackInfo& x : packs) {
+    SCOPED_TRACE(x.basis + " " + x.format);
+    const json j = pack_info_to_json(x);
+    const PackInfo r = pack_info_from_json(j, "pack.json");
+    EXPECT_EQ(r.format, x.format);
+    EXPECT_EQ(r.basis, x.basis);
+    EXPECT_EQ(r.k, x.k);
+    EXPECT_EQ(r.clusters, x.clusters);
+    EXPECT_EQ(r.terms, x.terms);
+    EXPECT_EQ(r.grid, x.grid);
+    EXPECT_EQ(r.indirect, x.indirect);
+    EXPECT_EQ(r.indirect_grid, x.indirect_grid);
+    EXPECT_EQ(r.width, x.width);
+    EXPECT_EQ(r.height, x.height);
+    EXPECT_EQ(r.mapping, x.mapping);
+    EXPECT_EQ(r.bake_hash, x.bake_hash);
+    EXPECT_EQ(r.layout, x.layout);
+    EXPECT_EQ(r.scale_bias, x.scale_bias);
+    EXPECT_EQ(r.fit_dir, x.fit_dir);
+    EXPECT_EQ(r.fit_json_hash, x.fit_json_hash);
+    EXPECT_EQ(r.fit_files, x.fit_files);
+    EXPECT_EQ(r.maps, x.maps);
+    EXPECT_EQ(r.cpca_codes, x.cpca_codes);
+    EXPECT_EQ(r.files, x.files);
+    EXPECT_EQ(r.size_on_disk, x.size_on_disk);
+    EXPECT_EQ(r.extra_files, x.extra_files);
+    EXPECT_EQ(r.quantisation, x.quantisation);
+    EXPECT_EQ(r.relight, x.relight);
+    EXPECT_EQ(r.params, x.params);
+    EXPECT_EQ(r.tool, x.tool);
+    EXPECT_TRUE(r == x);  // and no field left out above
+    EXPECT_EQ(pack_info_to_json(r).dump(), j.dump());
+    // Every key, in order, and none of another schema.
+    EXPECT_TRUE(j.contains("size"));
+    EXPECT_FALSE(j.contains("width"));
+    for (const json& e : j["extra_files"]) EXPECT_TRUE(e.is_object());
+  }
+  // Written files read back as written.
+  const std::string d = test::temp_dir("packinfo");
+  write_pack_info(d, cpca_pack("u8"));
+  EXPECT_TRUE(read_pack_info(d) == cpca_pack("u8"));
+  EXPECT_EQ(read_json_file(d + "/pack.json").dump(), pack_info_to_json(cpca_pack("u8")).dump());
 }
 
 TEST(ModelInfo, LabelAndBytesFromTheSidecar) {

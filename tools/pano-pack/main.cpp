@@ -45,8 +45,8 @@ int main(int argc, char** argv) {
         throw pano::Error(pano::Exit::Usage, "", "--scale-bias applies to SH maps only");
       const pano::PackInfo p =
           pano::pack_vis(o.fit_dir, o.out_dir, o.format, o.png_level, cli.tool());
-      cli.info(fmt::format("vis {} + cpca {} clusters x {} terms, {}: {} bytes on disk", p.grid,
-                           p.clusters, p.terms, p.format, p.size_on_disk));
+      cli.info(fmt::format("vis {} + cpca {} clusters x {} terms, {}: {} bytes on disk",
+                           p.grid_spec(), p.clusters, p.terms, p.format, p.size_on_disk));
       return;
     }
     if (pano::model_basis(o.fit_dir) == "cpca") {

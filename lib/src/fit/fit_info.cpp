@@ -21,18 +21,7 @@ json finite_or_null(const std::optional<double>& v) {
 }
 
 void read_grid(const json& j, const std::string& file, FitInfo& f) {
-  const json* g = optional_field(j, "grid");
-  if (!g) return;
-  if (!g->is_object()) throw_input(file, "'grid' is not an object");
-  FitGridInfo gi;
-  gi.spec = optional_string(*g, "spec", file).value_or("");
-  gi.count = optional_count(*g, "count", file).value_or(0);
-  gi.hemisphere = optional_bool(*g, "hemisphere", file);
-  gi.exact_band = int(optional_number(*g, "exact_band", file).value_or(0));
-  gi.weights_sum = optional_number(*g, "weights_sum", file).value_or(0);
-  gi.n_theta = int(optional_count(*g, "n_theta", file).value_or(0));
-  gi.n_phi = int(optional_count(*g, "n_phi", file).value_or(0));
-  f.grid = gi;
+  if (const json* g = optional_field(j, "grid")) f.grid = fit_grid_from_json(*g, file);
 }
 
 void read_sh_count(const json& j, const std::string& file, FitInfo& f) {
@@ -87,9 +76,21 @@ void read_cpca(const json& j, const std::string& file, FitInfo& f) {
 
 }  // namespace
 
-json fit_grid_json(const FitInfo& f) {
-  const FitGridInfo& g = *f.grid;
-  if (f.basis == "cpca" || f.basis == "vis")
+FitGridInfo fit_grid_from_json(const json& g, const std::string& file) {
+  if (!g.is_object()) throw_input(file, "'grid' is not an object");
+  FitGridInfo gi;
+  gi.spec = optional_string(g, "spec", file).value_or("");
+  gi.count = optional_count(g, "count", file).value_or(0);
+  gi.hemisphere = optional_bool(g, "hemisphere", file);
+  gi.exact_band = int(optional_number(g, "exact_band", file).value_or(0));
+  gi.weights_sum = optional_number(g, "weights_sum", file).value_or(0);
+  gi.n_theta = int(optional_count(g, "n_theta", file).value_or(0));
+  gi.n_phi = int(optional_count(g, "n_phi", file).value_or(0));
+  return gi;
+}
+
+json fit_grid_json(const FitGridInfo& g, const std::string& basis) {
+  if (basis == "cpca" || basis == "vis")
     return {{"spec", g.spec},
             {"count", g.count},
             {"n_theta", g.n_theta},
@@ -130,7 +131,7 @@ json sh_to_json(const FitInfo& f) {
   j["method"] = s.method;
   j["lambda"] = s.method == "ridge" ? s.lambda : 0.0;
   j["window"] = {{"kind", s.window}, {"band_weights", s.band_weights}};
-  if (f.grid) j["grid"] = fit_grid_json(f);
+  if (f.grid) j["grid"] = fit_grid_json(*f.grid, f.basis);
   j["condition_number"] = finite_or_null(s.condition_number);
   j["gram_eigenvalues"] = {{"min", s.gram_min}, {"max", s.gram_max}};
   j["fit_condition_number"] = finite_or_null(s.fit_condition_number);
@@ -160,7 +161,7 @@ json cpca_to_json(const FitInfo& f) {
   j["clusters"] = f.clusters;
   j["terms"] = f.terms;
   j["functions_per_cluster"] = f.terms + 1;
-  if (f.grid) j["grid"] = fit_grid_json(f);
+  if (f.grid) j["grid"] = fit_grid_json(*f.grid, f.basis);
   j["active_pixels"] = c.active_pixels;
   j["cluster_sizes"] = {{"min", c.cluster_min}, {"max", c.cluster_max}};
   j["tile_rms"] = c.tile_rms;
@@ -189,7 +190,7 @@ json vis_to_json(const FitInfo& f) {
   j["provenance"] = provenance_json(f.tool);
   j["basis"] = "vis";
   if (f.clusters > 0) j["clusters"] = f.clusters, j["terms"] = f.terms;
-  if (f.grid) j["grid"] = fit_grid_json(f);
+  if (f.grid) j["grid"] = fit_grid_json(*f.grid, f.basis);
   // No indirect model (a bake without bounces): indirect and indirect_grid null, no counts.
   const bool indirect = f.clusters > 0;
   j["indirect"] = indirect ? json("indirect") : json(nullptr);

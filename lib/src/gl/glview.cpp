@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
@@ -15,6 +16,7 @@
 #include "panorelight/gl/verify.hpp"
 #include "panorelight/io/image.hpp"
 #include "panorelight/math/envmap.hpp"
+#include "panorelight/pack/pack_info.hpp"
 #include "panorelight/relight/model.hpp"
 #include "panorelight/relight/relight_job.hpp"
 
@@ -95,13 +97,10 @@ GlviewData load_glview_data(const GlviewOptions& o, bool need_seed) {
     if (l.type == LightType::Point && !d.has_points && !d.nearfield)
       throw_input(pf, "the light list has point lights but the maps folder has no points.exr");
   if (need_seed) {
-    const std::string pj = (fs::path(o.maps_dir) / "pack.json").string();
-    bool packed_u8 = false;
-    if (fs::exists(pj, ec)) {
-      json j = read_json_file(pj);
-      packed_u8 = j.is_object() && j.value("format", std::string()) == "u8";
-    }
-    d.seed = packed_u8 ? load_seed_maps(o.maps_dir) : seed_maps_from_float(d.maps);
+    std::optional<PackInfo> pack;
+    if (fs::exists(fs::path(o.maps_dir) / "pack.json", ec)) pack = read_pack_info(o.maps_dir);
+    d.seed = pack && pack->format == "u8" ? load_seed_maps(*pack, o.maps_dir)
+                                          : seed_maps_from_float(d.maps);
     d.cubes = o.ycube_dir.empty() ? make_seed_cubes(d.maps.k, o.cube_size, true)
                                   : load_seed_cubes(o.ycube_dir, d.maps.k);
     d.has_seed = true;

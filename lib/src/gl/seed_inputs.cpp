@@ -35,51 +35,41 @@ SeedMaps seed_maps_from_float(const ShMaps& maps) {
   return s;
 }
 
-SeedMaps load_seed_maps(const std::string& dir) {
+SeedMaps load_seed_maps(const PackInfo& info, const std::string& dir) {
   const std::string jf = (fs::path(dir) / "pack.json").string();
-  json j = read_json_file(jf);
-  std::string format = require_string(j, "format", jf);
-  std::string layout = j.contains("layout") && j["layout"].is_string()
-                           ? j["layout"].get<std::string>()
-                           : std::string("rgb");
-  if (format != "u8")
+  if (info.basis != "sh")
+    throw_input(jf, "the seed path relights SH maps, this pack is {}", info.basis);
+  if (info.format != "u8")
     throw_input(jf,
                 "the seed path needs u8 maps (pano-pack --format u8), this pack is {} ({}); "
                 "use --path modern",
-                format, layout);
+                info.format, info.layout);
   SeedMaps s;
-  s.k = require_int(j, "k", jf);
-  s.width = require_int(j, "width", jf);
-  s.height = require_int(j, "height", jf);
-  if (sh_band_for_count(s.k) < 0) throw_input(jf, "k = {} is not a square 1..64", s.k);
-  if (s.width < 1 || s.height < 1 || s.width > 16384 || s.height > 16384)
-    throw_input(jf, "bad size {}x{}", s.width, s.height);
-  const json& maps = require(j, "maps", jf);
-  if (!maps.is_array() || maps.size() != size_t(s.k) * 3)
-    throw_input(jf, "'maps' must list {} maps (3 per coefficient)", s.k * 3);
+  s.k = info.k;
+  s.width = info.width;
+  s.height = info.height;
   // Map s = 3i + c (pack.hpp order): its file, that file's channel, scale and bias.
   s.codes.assign(size_t(s.k) * 3, MapCode{});
   const size_t np = size_t(s.width) * s.height;
   s.q.resize(np * s.k * 3);
-  const int nch = layout == "rgba" ? 4 : 3;
+  const int nch = info.layout == "rgba" ? 4 : 3;
   std::string cur;
   std::vector<uint16_t> img;
-  for (size_t n = 0; n < maps.size(); ++n) {
-    const json& m = maps[n];
-    const std::string file = require_string(m, "file", jf);
-    const int ch = require_int(m, "channel", jf);
-    MapCode code{float(require_number(m, "scale", jf)), float(require_number(m, "bias", jf))};
+  for (size_t n = 0; n < info.maps.size(); ++n) {
+    const PackMap& m = info.maps[n];
+    MapCode code{float(m.scale), float(m.bias)};
     if (!std::isfinite(code.scale) || !std::isfinite(code.bias))
       throw_input(jf, "map {}: scale/bias not finite", n);
     s.codes[n] = code;
-    if (ch < 0 || ch >= nch) throw_input(jf, "map {}: channel {} out of range", n, ch);
-    if (file != cur) {
+    if (m.channel < 0 || m.channel >= nch)
+      throw_input(jf, "map {}: channel {} out of range", n, m.channel);
+    if (m.file != cur) {
       // The stored bytes exactly (no colour or alpha conversion; size and depth checked).
-      img = read_png_raw((fs::path(dir) / file).string(), s.width, s.height, nch, 8);
-      cur = file;
+      img = read_png_raw((fs::path(dir) / m.file).string(), s.width, s.height, nch, 8);
+      cur = m.file;
     }
     const size_t i = n / 3, c = n % 3;
-    for (size_t p = 0; p < np; ++p) s.q[(i * np + p) * 3 + c] = uint8_t(img[p * nch + ch]);
+    for (size_t p = 0; p < np; ++p) s.q[(i * np + p) * 3 + c] = uint8_t(img[p * nch + m.channel]);
   }
   s.source = "pack:u8";
   return s;

@@ -14,7 +14,6 @@
 #include "panorelight/io/image.hpp"
 #include "panorelight/pack/pack.hpp"
 #include "panorelight/pack/pack_info.hpp"
-#include "panorelight/relight/pointlight.hpp"
 
 namespace fs = std::filesystem;
 
@@ -163,19 +162,19 @@ namespace {
 // The pack's model files in write order: pack.json's "files" and their total bytes.
 struct PackFiles {
   std::string dir;
-  json list = json::array();
+  std::vector<PackFile> list;
   uint64_t total = 0;
   void record(const std::string& name) {
     const std::string path = path_join(dir, name);
     uint64_t bytes = fs::file_size(path);
     total += bytes;
-    list.push_back({{"name", name}, {"bytes", bytes}, {"hash", hash_file(path)}});
+    list.push_back({name, bytes, hash_file(path)});
   }
 };
 
 // half: the fit's values as IEEE half (no scale/bias), cpca.exr and bases.exr.
 void write_half_pack(const CpcaModel& m, const std::string& fit_dir, const json& meta,
-                     PackFiles& out, json& j) {
+                     PackFiles& out) {
   const size_t P = m.npixels(), t = size_t(m.terms), F = size_t(m.functions()),
                C = size_t(m.clusters), N = m.grid.size();
   const auto [np, nt] = cpca_function_image(m.grid);
@@ -203,7 +202,6 @@ void write_half_pack(const CpcaModel& m, const std::string& fit_dir, const json&
   out.record("cpca.exr");
   write_image(path_join(out.dir, "bases.exr"), b, wo);
   out.record("bases.exr");
-  j["decode"] = "values as stored (half); a' = a, coefficients w, functions B";
 }
 
 // Each pixel's coefficients as a unit vector u (times its norm, folded into the colour) and
@@ -240,9 +238,9 @@ UnitCoefficients unit_coefficients(const CpcaModel& m) {
   return r;
 }
 
-// Coefficient images wNN.png, RGBA, terms 4·NN .. 4·NN+3; returns their count.
-size_t write_coefficients(const CpcaModel& m, const UnitCoefficients& uc, uint32_t Q, int bits,
-                          int png_level, PackFiles& out) {
+// Coefficient images wNN.png, RGBA, terms 4·NN .. 4·NN+3 (ceil(t/4) images).
+void write_coefficients(const CpcaModel& m, const UnitCoefficients& uc, uint32_t Q, int bits,
+                        int png_level, PackFiles& out) {
   const size_t P = m.npixels(), t = size_t(m.terms);
   const size_t nimg = (t + 3) / 4;
   for (size_t i = 0; i < nimg; ++i) {
@@ -257,7 +255,6 @@ size_t write_coefficients(const CpcaModel& m, const UnitCoefficients& uc, uint32
     write_png_raw(path_join(out.dir, name), m.width, m.height, 4, bits, buf, png_level);
     out.record(name);
   }
-  return nimg;
 }
 
 // Cluster ids, cluster.png (8 or 16 bits); returns the bits.
@@ -270,10 +267,10 @@ int write_cluster_ids(const CpcaModel& m, int png_level, PackFiles& out) {
   return cbits;
 }
 
-// Colour a' = a·n, colour.png: u8 sRGB-encoded, u16 linear, over one global scale (written to
-// j with the count of negative values clamped to 0).
+// Colour a' = a·n, colour.png: u8 sRGB-encoded, u16 linear, over one global scale (recorded
+// in codes with the count of negative values clamped to 0).
 void write_colour(const CpcaModel& m, const UnitCoefficients& uc, uint32_t Q, int bits, bool srgb,
-                  int png_level, PackFiles& out, json& j) {
+                  int png_level, PackFiles& out, PackCpcaCodes& codes) {
   const size_t P = m.npixels();
   float cmax = 0;
   for (size_t p = 0; p < P; ++p)
@@ -291,15 +288,15 @@ void write_colour(const CpcaModel& m, const UnitCoefficients& uc, uint32_t Q, in
     }
   write_png_raw(path_join(out.dir, "colour.png"), m.width, m.height, 3, bits, buf, png_level);
   out.record("colour.png");
-  j["colour_scale"] = cscale;
-  j["colour_transfer"] = srgb ? "srgb" : "linear";
-  j["colour_clamped"] = clamped;
+  codes.colour_scale = cscale;
+  codes.colour_transfer = srgb ? "srgb" : "linear";
+  codes.colour_clamped = clamped;
 }
 
 // The functions with the coefficient codes folded in, quantised per function (bases.png);
 // returns each function's peak M ("function_codes").
-json write_functions(const CpcaModel& m, const UnitCoefficients& uc, int bits, int png_level,
-                     PackFiles& out) {
+std::vector<double> write_functions(const CpcaModel& m, const UnitCoefficients& uc, int bits,
+                                    int png_level, PackFiles& out) {
   const size_t t = size_t(m.terms), F = size_t(m.functions()), C = size_t(m.clusters),
                N = m.grid.size();
   const auto [np, nt] = cpca_function_image(m.grid);
@@ -315,7 +312,7 @@ json write_functions(const CpcaModel& m, const UnitCoefficients& uc, int bits, i
       }
       folded[(c * F + t) * N + l] = off;
     }
-  json fcodes = json::array();
+  std::vector<double> fcodes;
   std::vector<uint16_t> buf(C * F * N);
   for (size_t f = 0; f < C * F; ++f) {
     float M = 0;
@@ -333,25 +330,20 @@ json write_functions(const CpcaModel& m, const UnitCoefficients& uc, int bits, i
   return fcodes;
 }
 
-// u8 / u16: coefficients, cluster ids, colour and functions as PNGs, with their decode table.
-void write_integer_pack(const CpcaModel& m, const std::string& format, int png_level,
-                        PackFiles& out, json& j) {
+// u8 / u16: coefficients, cluster ids, colour and functions as PNGs; returns their decode
+// table.
+PackCpcaCodes write_integer_pack(const CpcaModel& m, const std::string& format, int png_level,
+                                 PackFiles& out) {
   const uint32_t Q = levels_of(format);
   const int bits = format == "u16" ? 16 : 8;
   const bool srgb = format == "u8";
   const UnitCoefficients uc = unit_coefficients(m);
-  const size_t nimg = write_coefficients(m, uc, Q, bits, png_level, out);
-  j["cluster_bits"] = write_cluster_ids(m, png_level, out);
-  write_colour(m, uc, Q, bits, srgb, png_level, out, j);
-  const json fcodes = write_functions(m, uc, bits, png_level, out);
-  j["coefficient_images"] = nimg;
-  j["function_encoding"] = "signed-sqrt";
-  j["function_codes"] = fcodes;
-  j["decode"] = fmt::format(
-      "a' = colour_scale * {}(q/Q); coefficient j = q/Q from wNN.png channel j%4 (NN = j/4); "
-      "function f = c*(t+1)+j: y = (q - h)/h, h = 2^(bits-1) - 1, B'_f = sign(y) y^2 M_f "
-      "(function_codes[f] = M_f); relit = a' (sum_{{j<t}} coeff_j B'_j(L) + B'_t(L)); Q = {}",
-      srgb ? "srgb_to_linear" : "", Q);
+  write_coefficients(m, uc, Q, bits, png_level, out);
+  PackCpcaCodes codes;
+  codes.cluster_bits = write_cluster_ids(m, png_level, out);
+  write_colour(m, uc, Q, bits, srgb, png_level, out, codes);
+  codes.function_codes = write_functions(m, uc, bits, png_level, out);
+  return codes;
 }
 
 }  // namespace
@@ -373,35 +365,21 @@ PackInfo pack_cpca(const std::string& fit_dir, const std::string& out_dir,
                {"terms", m.terms},
                {"provenance", provenance_json(tool)},
                {"conventions", fit_conventions_json("cpca")}};
-  json j;
-  j["format"] = format;
-  j["basis"] = "cpca";
-  j["provenance"] = provenance_json(tool);
-  j["clusters"] = m.clusters;
-  j["terms"] = m.terms;
-  j["functions_per_cluster"] = m.functions();
-  j["grid"] = fit_grid_json(fit);
-  j["size"] = {m.width, m.height};
-  j["mapping"] = mapping_name(m.pano.mapping);
-  j["bake_hash"] = m.bake_hash;
-  j["fit"] = {{"dir", fit_dir},
-              {"fit_json_hash", hash_file(path_join(fit_dir, "fit.json"))},
-              {"cpca_hash", hash_file(path_join(fit_dir, "cpca.exr"))},
-              {"bases_hash", hash_file(path_join(fit_dir, "bases.exr"))}};
+  PackInfo info = pack_info_of_fit(fit_dir, fit, format, tool);
+  info.clusters = m.clusters;
+  info.terms = m.terms;
+  info.fit_files = {{"cpca.exr", hash_file(path_join(fit_dir, "cpca.exr"))},
+                    {"bases.exr", hash_file(path_join(fit_dir, "bases.exr"))}};
   PackFiles out{out_dir};
   if (format == "half")
-    write_half_pack(m, fit_dir, meta, out, j);
+    write_half_pack(m, fit_dir, meta, out);
   else
-    write_integer_pack(m, format, png_level, out, j);
-  for (const char* name : {"emissive.exr", "points.exr"})
-    copy_file_atomic(path_join(fit_dir, name), path_join(out_dir, name), "a pack carries it");
-  j["files"] = out.list;
-  j["size_on_disk"] = out.total;
-  j["extra_files"] = {"emissive.exr", "points.exr"};
-  if (carry_pointlight(fit_dir, out_dir)) j["extra_files"].push_back(kPointLightFile);
-  j["conventions"] = meta["conventions"];
-  write_json_file(path_join(out_dir, "pack.json"), j);  // last: the pack is complete
-  return pack_info_from_json(j, path_join(out_dir, "pack.json"));
+    info.cpca_codes = write_integer_pack(m, format, png_level, out);
+  info.extra_files = carry_extra_files(fit_dir, out_dir, true);
+  info.files = out.list;
+  info.size_on_disk = out.total;
+  write_pack_info(out_dir, info);  // last: the pack is complete
+  return info;
 }
 
 CpcaModel load_cpca_model(const std::string& dir) {
@@ -411,11 +389,10 @@ CpcaModel load_cpca_model(const std::string& dir) {
 
 CpcaModel load_cpca_pack(const std::string& dir) {
   const std::string pj = path_join(dir, "pack.json");
-  const json j = read_json_file(pj);
-  const PackInfo info = pack_info_from_json(j, pj);
+  const PackInfo info = read_pack_info(dir);
   CpcaModel m;
   read_header({info.basis, info.clusters, info.terms, info.width, info.height, info.mapping,
-               info.bake_hash, info.grid},
+               info.bake_hash, info.grid_spec()},
               pj, m);
   const std::string format = info.format;
   m.source = "pack:" + format;
@@ -437,8 +414,8 @@ CpcaModel load_cpca_pack(const std::string& dir) {
   } else if (format == "u8" || format == "u16") {
     const uint32_t Q = levels_of(format);
     const int bits = format == "u16" ? 16 : 8;
-    const int cbits = require_int(j, "cluster_bits", pj);
-    if (cbits != 8 && cbits != 16) throw_input(pj, "cluster_bits must be 8 or 16");
+    const PackCpcaCodes& codes = *info.cpca_codes;  // read for every u8/u16 cpca pack
+    const int cbits = codes.cluster_bits;
     std::vector<uint16_t> cid = read_png_raw(path_join(dir, "cluster.png"), W, H, 1, cbits);
     m.cluster.resize(P);
     for (size_t p = 0; p < P; ++p) {
@@ -448,9 +425,9 @@ CpcaModel load_cpca_pack(const std::string& dir) {
                     p / size_t(W), m.clusters - 1);
       m.cluster[p] = cid[p];
     }
-    const double cscale = require_number(j, "colour_scale", pj);
+    const double cscale = codes.colour_scale;
     m.colour_scale = float(cscale);
-    const bool srgb = require_string(j, "colour_transfer", pj) == "srgb";
+    const bool srgb = codes.colour_transfer == "srgb";
     std::vector<uint16_t> col = read_png_raw(path_join(dir, "colour.png"), W, H, 3, bits);
     m.colour.resize(P * 3);
     for (size_t i = 0; i < P * 3; ++i) {
@@ -465,16 +442,14 @@ CpcaModel load_cpca_pack(const std::string& dir) {
         for (size_t ch = 0; ch < 4 && 4 * i + ch < t; ++ch)
           m.coeffs[p * t + 4 * i + ch] = float(w[p * 4 + ch]) / float(Q);
     }
-    const json& fc = require(j, "function_codes", pj);
-    if (!fc.is_array() || fc.size() != C * F)
+    const std::vector<double>& fc = codes.function_codes;
+    if (fc.size() != C * F)
       throw_input(pj, "'function_codes' must list {} peaks M (one per function)", C * F);
     const int rows = nt * m.clusters * int(F);
     std::vector<uint16_t> bq = read_png_raw(path_join(dir, "bases.png"), np, rows, 1, bits);
     std::vector<float> img(bq.size());
     for (size_t f = 0; f < C * F; ++f) {
-      if (!fc[f].is_number() || !std::isfinite(fc[f].get<double>()) || fc[f].get<double>() < 0)
-        throw_input(pj, "function_codes[{}] is not a finite peak M >= 0", f);
-      const float M = fc[f].get<float>();
+      const float M = float(fc[f]);
       for (size_t r = 0; r < size_t(nt); ++r)
         for (size_t x = 0; x < size_t(np); ++x) {
           const size_t i = (f * size_t(nt) + r) * size_t(np) + x;

@@ -286,21 +286,19 @@ Quantised quantise_maps(const ShMaps& m, const PackOptions& o, const std::string
   return r;
 }
 
-// pack.json's entry of a file written to out_dir: {name, bytes, hash}; adds its bytes to *total.
-json file_entry(const std::string& out_dir, const std::string& name, uint64_t* total = nullptr) {
+// pack.json's entry of a file written to out_dir: {name, bytes, hash}.
+PackFile file_entry(const std::string& out_dir, const std::string& name) {
   const std::string path = path_join(out_dir, name);
-  const uint64_t bytes = fs::file_size(path);
-  if (total) *total += bytes;
-  return {{"name", name}, {"bytes", bytes}, {"hash", hash_file(path)}};
+  return {name, fs::file_size(path), hash_file(path)};
 }
 
-// The model's files (shmaps.exr for half; cNN.png or pNN.png): pack.json's "files"; *total
-// receives their bytes.
-json write_map_files(const std::string& out_dir, const ShMaps& m, const PackOptions& o,
-                     const Quantised& qz, const std::string& tool, uint64_t* total) {
+// The model's files (shmaps.exr for half; cNN.png or pNN.png): pack.json's "files".
+std::vector<PackFile> write_map_files(const std::string& out_dir, const ShMaps& m,
+                                      const PackOptions& o, const Quantised& qz,
+                                      const std::string& tool) {
   const int k = m.k, ns = 3 * k, W = m.width, H = m.height;
   const size_t np = size_t(W) * H;
-  json files = json::array();
+  std::vector<PackFile> files;
   if (o.format == PackFormat::Half) {
     Image img(W, H, expected_channels(k));
     img.data = qz.deq;
@@ -313,7 +311,7 @@ json write_map_files(const std::string& out_dir, const ShMaps& m, const PackOpti
     // An empty DateTime keeps OIIO from stamping the wall-clock time (same inputs, same bytes).
     write_image(path_join(out_dir, "shmaps.exr"), img,
                 WriteOptions{PixelType::Half, "zip", {{"DateTime", ""}}});
-    files.push_back(file_entry(out_dir, "shmaps.exr", total));
+    files.push_back(file_entry(out_dir, "shmaps.exr"));
     return files;
   }
   const int bits = o.format == PackFormat::U16 ? 16 : 8;
@@ -329,32 +327,16 @@ json write_map_files(const std::string& out_dir, const ShMaps& m, const PackOpti
     }
     std::string name = map_file(o.format, o.layout, n * per).first;
     write_png_raw(path_join(out_dir, name), W, H, per, bits, buf, o.png_level);
-    files.push_back(file_entry(out_dir, name, total));
+    files.push_back(file_entry(out_dir, name));
   }
   return files;
 }
 
-// What travels beside the model (emissive, intersection and point-light maps): "extra_files".
-json carry_extra_files(const std::string& fit_dir, const std::string& out_dir) {
-  json extra = json::array();
-  for (const char* name : {"emissive.exr", "points.exr"}) {
-    std::string src = path_join(fit_dir, name);
-    if (!fs::exists(src)) continue;
-    copy_file_atomic(src, path_join(out_dir, name), "a pack carries it");
-    extra.push_back(file_entry(out_dir, name));
-  }
-  if (carry_pointlight(fit_dir, out_dir)) extra.push_back(file_entry(out_dir, kPointLightFile));
-  return extra;
-}
-
 // Per map its code and error in coefficient space ("maps"), and over all maps
 // ("quantisation").
-void map_errors(const ShMaps& m, const PackOptions& o, const Quantised& qz, json& maps,
-                json& quantisation) {
+void map_errors(const ShMaps& m, const PackOptions& o, const Quantised& qz, PackInfo& info) {
   const int ns = 3 * m.k;
   const size_t np = size_t(m.width) * m.height;
-  const uint32_t Q = levels(o.format);
-  maps = json::array();
   double sse_all = 0, max_all = 0;
   size_t clamped_all = 0;
   for (int s = 0; s < ns; ++s) {
@@ -368,66 +350,49 @@ void map_errors(const ShMaps& m, const PackOptions& o, const Quantised& qz, json
     max_all = std::max(max_all, mx);
     clamped_all += qz.clamped[s];
     auto [file, channel] = map_file(o.format, o.layout, s);
-    json e{{"i", s / 3},
-           {"c", std::string(1, kRGBA[s % 3])},
-           {"file", file},
-           {"channel", channel},
-           {"scale", qz.codes[s].scale},
-           {"bias", qz.codes[s].bias},
-           {"rms_error", std::sqrt(sse / double(np))},
-           {"max_error", mx}};
-    if (o.format != PackFormat::Half) {
-      e["error_bound"] = qz.codes[s].scale / (2.0 * Q);
-      e["clamped"] = qz.clamped[s];
-    }
-    maps.push_back(e);
+    PackMap e;
+    e.i = s / 3;
+    e.c = std::string(1, kRGBA[s % 3]);
+    e.file = file;
+    e.channel = channel;
+    e.scale = qz.codes[s].scale;
+    e.bias = qz.codes[s].bias;
+    e.rms_error = std::sqrt(sse / double(np));
+    e.max_error = mx;
+    e.clamped = o.format != PackFormat::Half ? qz.clamped[s] : 0;
+    info.maps.push_back(e);
   }
-  quantisation = {{"rms_error", std::sqrt(sse_all / (double(np) * ns))},
-                  {"max_error", max_all},
-                  {"clamped", clamped_all},
-                  {"space", "SH coefficients, all maps"}};
+  info.quantisation = PackQuantisation{std::sqrt(sse_all / (double(np) * ns)), max_all, clamped_all,
+                                       "SH coefficients, all maps"};
 }
 
 // The packed maps relit against the float ones at off-grid directions ("relight").
-json relight_check(const ShMaps& m, const PackOptions& o, const Quantised& qz) {
+PackRelightCheck relight_check(const ShMaps& m, const PackOptions& o, const Quantised& qz) {
   RelightErr re = relight_error(m, qz.deq, relight_dirs(o.relight_dirs));
   double rmse = std::sqrt(re.sse / double(std::max<size_t>(re.n, 1)));
-  return {
-      {"directions", o.relight_dirs},
-      {"direction_set", fmt::format("fibonacci:{} rotated 0.5 rad about "
-                                    "normalize(1,2,3)",
-                                    o.relight_dirs)},
-      {"relit", "I = sum_i C_i Y_i(L) per RGB channel, emissive excluded"},
-      {"rmse", rmse},
-      {"max_abs_error", re.maxabs},
-      {"peak", re.peak},
-      {"psnr_db", rmse > 0 && re.peak > 0 ? json(20 * std::log10(re.peak / rmse)) : json(nullptr)},
-      {"psnr_peak", "max float relit value over all pixels, channels, directions"}};
-}
-
-// The format's encoding, decoding and file packing, in words.
-void describe_format(const PackOptions& o, json& j) {
-  std::string qname = o.format == PackFormat::U16 ? "65535" : "255";
-  j["format"] = pack_format_name(o.format);
-  j["layout"] = o.format == PackFormat::Half ? "exr" : pack_layout_name(o.layout);
-  j["scale_bias"] = o.format == PackFormat::Half ? "none" : pack_scale_bias_name(o.scale_bias);
-  if (o.format == PackFormat::Half) {
-    j["encode"] = "h = half(c) (round to nearest even)";
-    j["decode"] = "c = h";
-  } else {
-    j["encode"] =
-        "q = clamp(round((c - bias) / scale * " + qname + "), 0, " + qname + ") (scale 0: q = 0)";
-    j["decode"] = "c = bias + scale * q / " + qname;
-  }
-  j["packing"] = o.format == PackFormat::Half
-                     ? "one EXR shmaps.exr, channels c00.R c00.G c00.B ... (half, zip)"
-                 : o.layout == PackLayout::RGB
-                     ? "cNN.png per coefficient i = NN, R G B = colour channels"
-                     : "scalar map s = 3i + c in pNN.png, NN = s / 4, channel s % 4 (RGBA; "
-                       "unassociated, A is data)";
+  PackRelightCheck c;
+  c.directions = o.relight_dirs;
+  c.rmse = rmse;
+  c.max_abs_error = re.maxabs;
+  c.peak = re.peak;
+  if (rmse > 0 && re.peak > 0) c.psnr_db = 20 * std::log10(re.peak / rmse);
+  return c;
 }
 
 }  // namespace
+
+std::vector<PackFile> carry_extra_files(const std::string& fit_dir, const std::string& out_dir,
+                                        bool required) {
+  std::vector<PackFile> extra;
+  for (const char* name : {"emissive.exr", "points.exr"}) {
+    std::string src = path_join(fit_dir, name);
+    if (!required && !fs::exists(src)) continue;
+    copy_file_atomic(src, path_join(out_dir, name), "a pack carries it");
+    extra.push_back(file_entry(out_dir, name));
+  }
+  if (carry_pointlight(fit_dir, out_dir)) extra.push_back(file_entry(out_dir, kPointLightFile));
+  return extra;
+}
 
 PackInfo pack_shmaps(const std::string& fit_dir, const std::string& out_dir, const PackOptions& o,
                      const std::string& tool) {
@@ -440,38 +405,23 @@ PackInfo pack_shmaps(const std::string& fit_dir, const std::string& out_dir, con
   check_writable_dir(out_dir);
 
   const Quantised qz = quantise_maps(m, o, fit_dir);
-  uint64_t total = 0;
-  const json files = write_map_files(out_dir, m, o, qz, tool, &total);
-  const json extra = carry_extra_files(fit_dir, out_dir);
-  json maps, quantisation;
-  map_errors(m, o, qz, maps, quantisation);
-
-  json j;
-  describe_format(o, j);
-  j["k"] = m.k;
-  j["band"] = sh_band_for_count(m.k);
-  j["width"] = m.width;
-  j["height"] = m.height;
-  j["mapping"] = mapping_name(m.pano.mapping);
-  j["bake_hash"] = m.bake_hash;
-  j["fit"] = {{"dir", fit_dir},
-              {"shmaps_hash", hash_file(path_join(fit_dir, "shmaps.exr"))},
-              {"fit_json_hash", hash_file(path_join(fit_dir, "fit.json"))}};
-  j["maps"] = maps;
-  j["files"] = files;
-  j["size_on_disk"] = total;
-  j["extra_files"] = extra;
-  j["quantisation"] = quantisation;
-  j["relight"] = relight_check(m, o, qz);
-  j["params"] = {{"format", pack_format_name(o.format)},
+  PackInfo info =
+      pack_info_of_fit(fit_dir, read_fit_info(fit_dir), pack_format_name(o.format), tool);
+  info.layout = o.format == PackFormat::Half ? "exr" : pack_layout_name(o.layout);
+  info.scale_bias = o.format == PackFormat::Half ? "none" : pack_scale_bias_name(o.scale_bias);
+  info.fit_files = {{"shmaps.exr", hash_file(path_join(fit_dir, "shmaps.exr"))}};
+  info.files = write_map_files(out_dir, m, o, qz, tool);
+  for (const PackFile& f : info.files) info.size_on_disk += f.bytes;
+  info.extra_files = carry_extra_files(fit_dir, out_dir, false);
+  map_errors(m, o, qz, info);
+  info.relight = relight_check(m, o, qz);
+  info.params = {{"format", pack_format_name(o.format)},
                  {"scale_bias", pack_scale_bias_name(o.scale_bias)},
                  {"layout", pack_layout_name(o.layout)},
                  {"png_level", o.png_level},
                  {"relight_dirs", o.relight_dirs}};
-  j["provenance"] = provenance_json(tool);
-  j["conventions"] = conventions_json();
-  write_json_file(path_join(out_dir, "pack.json"), j);  // last: the pack is complete
-  return pack_info_from_json(j, path_join(out_dir, "pack.json"));
+  write_pack_info(out_dir, info);  // last: the pack is complete
+  return info;
 }
 
 // ---- loading -------------------------------------------------------------------------------

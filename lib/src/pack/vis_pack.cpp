@@ -10,7 +10,7 @@
 #include "panorelight/fit/cpca.hpp"
 #include "panorelight/fit/direct_vis.hpp"
 #include "panorelight/fit/fit_info.hpp"
-#include "panorelight/relight/pointlight.hpp"
+#include "panorelight/pack/pack.hpp"
 
 namespace fs = std::filesystem;
 
@@ -40,36 +40,21 @@ PackInfo pack_vis(const std::string& fit_dir, const std::string& out_dir, const 
     write_direct_visibility(path_join(out_dir, kDirectVisFile), d, tool, true);
   else
     link_or_copy_atomic(dsrc, path_join(out_dir, kDirectVisFile), "a pack carries it");
-  for (const char* name : {"emissive.exr", "points.exr"})
-    copy_file_atomic(path_join(fit_dir, name), path_join(out_dir, name), "a pack carries it");
-  nlohmann::ordered_json files = nlohmann::ordered_json::array();
-  const std::string dpath = path_join(out_dir, kDirectVisFile);
-  uint64_t total = fs::file_size(dpath);
-  files.push_back({{"name", kDirectVisFile}, {"bytes", total}, {"hash", hash_file(dpath)}});
-  for (const PackFile& f : ind.files) {
-    const std::string name = std::string(kVisIndirectDir) + "/" + f.name;
-    files.push_back({{"name", name}, {"bytes", f.bytes}, {"hash", f.hash}});
+  PackInfo info = pack_info_of_fit(fit_dir, fit, format, tool);
+  if (indirect) {
+    info.clusters = ind.clusters;
+    info.terms = ind.terms;
+    info.indirect = kVisIndirectDir;
+    info.indirect_grid = ind.grid_spec();
   }
-  total += ind.size_on_disk;
-  nlohmann::ordered_json j;
-  j["format"] = format;
-  j["basis"] = "vis";
-  j["provenance"] = provenance_json(tool);
-  if (indirect) j["clusters"] = ind.clusters, j["terms"] = ind.terms;
-  j["grid"] = fit_grid_json(fit);
-  j["indirect"] = indirect ? json(kVisIndirectDir) : json(nullptr);
-  j["indirect_grid"] = indirect ? json(ind.grid) : json(nullptr);
-  j["size"] = {fit.width, fit.height};
-  j["mapping"] = mapping_name(fit.mapping);
-  j["bake_hash"] = fit.bake_hash;
-  j["fit"] = {{"dir", fit_dir}, {"fit_json_hash", hash_file(path_join(fit_dir, "fit.json"))}};
-  j["files"] = files;
-  j["size_on_disk"] = total;
-  j["extra_files"] = {"emissive.exr", "points.exr"};
-  if (carry_pointlight(fit_dir, out_dir)) j["extra_files"].push_back(kPointLightFile);
-  j["conventions"] = fit_conventions_json("vis");
-  write_json_file(path_join(out_dir, "pack.json"), j);  // last: the pack is complete
-  return pack_info_from_json(j, path_join(out_dir, "pack.json"));
+  const std::string dpath = path_join(out_dir, kDirectVisFile);
+  info.files.push_back({kDirectVisFile, fs::file_size(dpath), hash_file(dpath)});
+  for (const PackFile& f : ind.files)
+    info.files.push_back({std::string(kVisIndirectDir) + "/" + f.name, f.bytes, f.hash});
+  for (const PackFile& f : info.files) info.size_on_disk += f.bytes;
+  info.extra_files = carry_extra_files(fit_dir, out_dir, true);
+  write_pack_info(out_dir, info);  // last: the pack is complete
+  return info;
 }
 
 }  // namespace pano

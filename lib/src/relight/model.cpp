@@ -52,18 +52,10 @@ class ShRelightModel : public RelightModel {
 }  // namespace
 
 std::string model_basis(const std::string& dir) {
-  for (const char* name : {"pack.json", "fit.json"}) {
-    const std::string path = (fs::path(dir) / name).string();
-    if (!fs::exists(path)) continue;
-    const json j = read_json_file(path);
-    if (!j.is_object() || !j.contains("basis")) return "sh";
-    if (!j["basis"].is_string()) throw_input(path, "'basis' is not a string");
-    const std::string b = j["basis"].get<std::string>();
-    if (b != "sh" && b != "cpca" && b != "vis")
-      throw_input(path, "unknown basis '{}' (this reader knows sh, cpca and vis)", b);
-    return b;
-  }
-  return "sh";  // neither: the SH readers report what is missing, as they always have
+  std::error_code ec;
+  if (!fs::exists(fs::path(dir) / "pack.json", ec) && !fs::exists(fs::path(dir) / "fit.json", ec))
+    return "sh";  // neither: the SH readers report what is missing, as they always have
+  return read_model_info(dir).basis();
 }
 
 std::unique_ptr<RelightModel> make_model(ShMaps maps) {

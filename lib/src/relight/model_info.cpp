@@ -35,7 +35,7 @@ std::string ModelInfo::format() const {
 std::string ModelInfo::label() const {
   if (basis() == "cpca") return fmt::format("cpca {}x{} {}", clusters(), terms(), format());
   if (basis() == "vis") {
-    const std::string grid = pack ? pack->grid : fit->grid->spec;
+    const std::string grid = pack ? pack->grid_spec() : fit->grid->spec;
     if (clusters() == 0) return fmt::format("vis {} {}", grid, format());
     return fmt::format("vis {} + cpca {}x{} {}", grid, clusters(), terms(), format());
   }

@@ -33,6 +33,7 @@ struct FitGridInfo {
   int exact_band = 0;          // sh: the band the grid's quadrature integrates exactly
   double weights_sum = 0;      // sh: Σ w_j (4π on a full sphere)
   int n_theta = 0, n_phi = 0;  // cpca: the lat-long grid's rings and directions per ring
+  bool operator==(const FitGridInfo&) const = default;
 };
 
 // The SH fit's figures (shfit.hpp fit_tile_store).
@@ -97,8 +98,12 @@ nlohmann::ordered_json fit_info_to_json(const FitInfo& f);
 // The conventions a fit of `basis` stamps into fit.json and its images: conventions_json(),
 // and for cpca the model's formula ("cpca").
 nlohmann::ordered_json fit_conventions_json(const std::string& basis);
-// fit.json's "grid" object of `f` (f.grid set), as the fits write it and packs copy it.
-nlohmann::ordered_json fit_grid_json(const FitInfo& f);
+// fit.json's "grid" object as a fit of `basis` writes it (and its packs copy it): cpca and vis
+// {spec, count, n_theta, n_phi, hemisphere}, sh {spec, count, hemisphere, exact_band,
+// weights_sum}.
+nlohmann::ordered_json fit_grid_json(const FitGridInfo& g, const std::string& basis);
+// Parses a "grid" object (every key optional; `file` names it in errors).
+FitGridInfo fit_grid_from_json(const nlohmann::ordered_json& g, const std::string& file);
 // Writes DIR/fit.json atomically (write it last: it marks the fit complete).
 void write_fit_info(const std::string& dir, const FitInfo& f);
 

@@ -37,10 +37,11 @@ struct SeedMaps {
 
 // Quantises float maps (u8, per-map scale/bias: pack_codes(maps, U8, PerMap)).
 SeedMaps seed_maps_from_float(const ShMaps& maps);
-// Reads OUT/pack's u8 PNGs (rgb or rgba layout: each map's file and channel as pack.json
-// lists them, map s = 3i + c) and per-map codes directly. Throws Error BadInput (other
-// formats, sizes, channels) or IO.
-SeedMaps load_seed_maps(const std::string& pack_dir);
+// Reads the u8 PNGs of the SH pack in `pack_dir` whose pack.json is `info` (rgb or rgba
+// layout: each map's file and channel as info.maps lists them, map s = 3i + c) and its
+// per-map codes directly. Throws Error BadInput (another basis or format, sizes, channels)
+// or IO.
+SeedMaps load_seed_maps(const PackInfo& info, const std::string& pack_dir);
 
 struct SeedCubes {
   int size = 0, k = 0;  // GL face size n

@@ -28,9 +28,9 @@
 //     half, zip compression), with pano:* attributes; --layout is rgb only.
 //   PNG: 8- or 16-bit, compression level 9, no gamma chunk meaning (values are data).
 //   emissive.exr and points.exr are copied from the fit byte for byte.
-//   pack.json (written last): format, layout, scale_bias mode, "decode" formula, k, width,
-//     height, mapping, bake_hash, fit hashes (shmaps.exr, fit.json), per map (i, c): file,
-//     channel, scale, bias, quantisation error (rms, max), clamped count; files: name, bytes,
+//   pack.json (written last, pack_info.hpp): format, layout, scale_bias mode, "decode"
+//     formula, k, size, mapping, bake_hash, fit hashes (shmaps.exr, fit.json), per map (i, c):
+//     file, channel, scale, bias, quantisation error (rms, max), clamped count; files: name, bytes,
 //     hash; size_on_disk (total bytes of the map files, not pack.json/emissive/points);
 //     relight error over 64 off-grid directions; provenance, conventions, parameters.
 //
@@ -94,6 +94,12 @@ std::vector<uint16_t> read_png_raw(const std::string& path, int w, int h, int nc
 // Reads and validates OUT/fit for packing (shmaps.exr channel set, fit.json k and bake_hash
 // against the EXR's pano:bake_hash, sizes). Throws Error BadInput / IO.
 ShMaps read_fit_for_pack(const std::string& fit_dir);
+
+// Copies what a pack carries beside its model from fit_dir to out_dir: emissive.exr and
+// points.exr (skipped when the fit has none, unless `required`: then a missing one is Error IO)
+// and the point-light maps when the fit has them. Returns pack.json's "extra_files".
+std::vector<PackFile> carry_extra_files(const std::string& fit_dir, const std::string& out_dir,
+                                        bool required);
 
 // Packs OUT/fit into OUT/pack. Returns what it wrote to pack.json (written last). Throws Error.
 PackInfo pack_shmaps(const std::string& fit_dir, const std::string& out_dir, const PackOptions& opt,
