@@ -48,6 +48,16 @@ struct PointLightRelighter::Cube {
   // Per pixel: the texel its point P − S falls in (texel(), computed once for the quads).
   std::vector<uint32_t> pixel_texel;
 
+  // A map of `faces` faces (6: a point light's cube, 1: a directional light's orthographic map)
+  // of size max(8, size), hidden samples' boxes of half-size r.
+  void begin(int size, int nfaces, float box) {
+    R = std::max(8, size);
+    pitch = R + kRowPad;
+    faces = nfaces;
+    ortho = nfaces == 1;
+    r = box;
+  }
+
   // The texel and distance of a receiver at x.
   size_t locate(const glm::vec3& x) const { return ortho ? ortho_texel(x) : texel(x - s); }
   float dist(const glm::vec3& x) const { return ortho ? top - glm::dot(L, x) : glm::length(x - s); }

@@ -136,12 +136,8 @@ void fill_texels(const std::vector<Buckets>& parts, PointLightRelighter::Cube& c
 void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o, int face, float r,
                 const glm::vec3& s, bool simd, FrameScratch& w) {
   PointLightRelighter::Cube& c = w.cube;
-  c.R = std::max(8, face);
-  c.pitch = c.R + PointLightRelighter::Cube::kRowPad;
-  c.faces = 6;
-  c.ortho = false;
+  c.begin(face, 6, r);
   c.s = s;
-  c.r = r;
   const int R = c.R;
   // 0. Every hit pixel's point P − S: its squared distance, face and face coordinates (the
   //    quads' corners and the pixels' own texels; face 6: the light is at the point).
@@ -295,11 +291,7 @@ void build_cube(const PointLightMaps& m, const PointLightRelighter::Occluders& o
 void build_ortho(const PointLightMaps& m, const PointLightRelighter::Occluders& o, int size,
                  float r, const glm::vec3& L, FrameScratch& w) {
   PointLightRelighter::Cube& c = w.cube;
-  c.R = std::max(8, size);
-  c.pitch = c.R + PointLightRelighter::Cube::kRowPad;
-  c.faces = 1;
-  c.ortho = true;
-  c.r = r;
+  c.begin(size, 1, r);
   c.L = L;
   const glm::vec3 up = std::fabs(L.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
   c.ax = glm::normalize(glm::cross(up, L));
