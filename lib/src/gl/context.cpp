@@ -21,17 +21,20 @@ bool has_ext(const char* list, const char* ext) {
   return false;
 }
 
-// Initialises `d`; returns false (and terminates it) when it cannot give a 4.5 core context.
-EGLContext try_context(EGLDisplay d) {
+// Initialises `d`; returns EGL_NO_CONTEXT (and terminates it) when it cannot give a context of
+// `api` (GL 4.5 core or GLES 3.0).
+EGLContext try_context(EGLDisplay d, ContextApi api) {
+  const bool es = api == ContextApi::Es30;
   EGLint major = 0, minor = 0;
   if (d == EGL_NO_DISPLAY || !eglInitialize(d, &major, &minor)) return EGL_NO_CONTEXT;
   const char* ext = eglQueryString(d, EGL_EXTENSIONS);
   if ((major < 1 || (major == 1 && minor < 5)) || !has_ext(ext, "EGL_KHR_surfaceless_context") ||
-      !eglBindAPI(EGL_OPENGL_API)) {
+      !eglBindAPI(es ? EGL_OPENGL_ES_API : EGL_OPENGL_API)) {
     eglTerminate(d);
     return EGL_NO_CONTEXT;
   }
-  const EGLint cfg_attr[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+  const EGLint cfg_attr[] = {EGL_RENDERABLE_TYPE, es ? EGL_OPENGL_ES3_BIT : EGL_OPENGL_BIT,
+                             EGL_NONE};
   EGLConfig cfg = nullptr;
   EGLint n = 0;
   if (!eglChooseConfig(d, cfg_attr, &cfg, 1, &n) || n < 1) cfg = nullptr;
@@ -39,14 +42,16 @@ EGLContext try_context(EGLDisplay d) {
     eglTerminate(d);
     return EGL_NO_CONTEXT;
   }
-  const EGLint ctx_attr[] = {EGL_CONTEXT_MAJOR_VERSION,
-                             4,
-                             EGL_CONTEXT_MINOR_VERSION,
-                             5,
-                             EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                             EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                             EGL_NONE};
-  EGLContext c = eglCreateContext(d, cfg ? cfg : EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, ctx_attr);
+  const EGLint gl_attr[] = {EGL_CONTEXT_MAJOR_VERSION,
+                            4,
+                            EGL_CONTEXT_MINOR_VERSION,
+                            5,
+                            EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                            EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                            EGL_NONE};
+  const EGLint es_attr[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0, EGL_NONE};
+  EGLContext c =
+      eglCreateContext(d, cfg ? cfg : EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, es ? es_attr : gl_attr);
   if (c == EGL_NO_CONTEXT) {
     eglTerminate(d);
     return EGL_NO_CONTEXT;
@@ -61,13 +66,15 @@ EGLContext try_context(EGLDisplay d) {
 
 }  // namespace
 
-HeadlessContext::HeadlessContext() {
+HeadlessContext::HeadlessContext(ContextApi api) {
+  const bool es = api == ContextApi::Es30;
+  const char* what = es ? "OpenGL ES 3.0" : "OpenGL 4.5 core";
   const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   EGLContext c = EGL_NO_CONTEXT;
   EGLDisplay d = EGL_NO_DISPLAY;
   if (has_ext(client, "EGL_MESA_platform_surfaceless")) {
     d = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-    c = try_context(d);
+    c = try_context(d, api);
     if (c) platform_ = "surfaceless";
   }
   if (!c && has_ext(client, "EGL_EXT_platform_device") &&
@@ -76,28 +83,29 @@ HeadlessContext::HeadlessContext() {
     EGLint n = 0;
     if (eglQueryDevicesEXT(4, dev, &n) && n > 0) {
       d = eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, dev[0], nullptr);
-      c = try_context(d);
+      c = try_context(d, api);
       if (c) platform_ = "device";
     }
   }
   if (!c) {
     d = eglGetDisplay(EGL_DEFAULT_DISPLAY);
-    c = try_context(d);
+    c = try_context(d, api);
     if (c) platform_ = "default";
   }
   if (!c)
     throw_io("OpenGL",
-             "no OpenGL 4.5 core context through EGL (surfaceless, device or "
-             "default display); is Mesa (libegl-mesa0, libgl1-mesa-dri) installed?");
+             "no {} context through EGL (surfaceless, device or "
+             "default display); is Mesa (libegl-mesa0, libgl1-mesa-dri) installed?",
+             what);
   display_ = d;
   context_ = c;
-  if (epoxy_gl_version() < 45) {
+  if (epoxy_is_desktop_gl() == es || epoxy_gl_version() < (es ? 30 : 45)) {
     std::string v = gl_description();
     eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglDestroyContext(d, c);
     eglTerminate(d);
     display_ = context_ = nullptr;
-    throw_io("OpenGL", "OpenGL 4.5 core needed, got {}", v);
+    throw_io("OpenGL", "{} needed, got {}", what, v);
   }
 }
 

@@ -8,14 +8,20 @@
 //     only. On a machine without a GPU this is Mesa llvmpipe.
 //   * a GLFW window (window.hpp) when a display is there.
 // Failure to get a 4.5 core context is an I/O error (exit 3) naming "OpenGL".
+// A HeadlessContext of ContextApi::Es30 (eglBindAPI(EGL_OPENGL_ES_API), version 3.0) is what a
+// WebGL2 page gets: tests compile the version-neutral GLSL snippets with it
+// (gl/glsl_version.hpp).
 #pragma once
 #include <string>
 
 namespace pano::gl {
 
+enum class ContextApi { Gl45Core, Es30 };
+
 class HeadlessContext {
  public:
-  HeadlessContext();  // creates and makes current; throws Error IO
+  // Creates and makes current a context of `api`; throws Error IO.
+  explicit HeadlessContext(ContextApi api = ContextApi::Gl45Core);
   ~HeadlessContext();
   HeadlessContext(const HeadlessContext&) = delete;
   HeadlessContext& operator=(const HeadlessContext&) = delete;
