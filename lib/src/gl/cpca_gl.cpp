@@ -11,6 +11,7 @@
 
 #include "panorelight/core/error.hpp"
 #include "panorelight/gl/context.hpp"
+#include "panorelight/gl/glsl_version.hpp"
 #include "panorelight/gl/glutil.hpp"
 #include "panorelight/gl/grid_glsl.hpp"
 #include "panorelight/gl/light_glsl.hpp"
@@ -101,14 +102,7 @@ uniform vec2 uST;
 uniform int uT;     // terms used
 uniform float uColourScale;
 uniform vec3 uLC;   // colour (directional: times intensity)
-uniform float uIntensity;
-uniform vec3 uLightPos;
-uniform int uFalloff;
 out vec4 oColor;
-const float PI = 3.14159265358979;
-
-// (s, t) of the grid's light image for a unit direction (gl/grid_glsl.hpp).
-vec2 light_st(vec3 d) { return ring_st(d, HEMI); }
 
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
@@ -134,14 +128,13 @@ void main() {
   vec2 st = uST;
   if (uMode == 2) {
     vec4 P = texelFetch(uPoints, p, 0);
-    vec3 L = uLightPos - P.xyz;
-    float d = length(L);
-    if (P.w <= 0.5 || d <= 1e-6) {
+    vec3 l;
+    float d;
+    if (!(P.w > 0.5 && point_light_at(P.xyz, 1e-6, l, d, s))) {
       oColor = vec4(em, 1.0);
       return;
     }
-    s = uIntensity * falloff(d, uFalloff, L / d);
-    st = light_st(L / d);
+    st = ring_st(l, HEMI);  // (s, t) of the grid's light image
   }
   float v;
   if (uMode == 0) {
@@ -383,11 +376,11 @@ CpcaPass::CpcaPass(const CpcaModel& m, const CpcaGlOptions& o) : impl_(std::make
   std::string body = kCpcaFs;
   body.replace(body.find("@LOOKUP@"), 8, s.layout.packed ? kLookupPacked : kLookupSingle);
   const std::string fs =
+      glsl_header(GlslVersion::Gl450Core) +
       fmt::format(
-          "#version 450 core\nconst int T = {};\nconst int NW = {};\nconst int FL = {};\n"
-          "const bool HEMI = {};\n",
-          s.t, s.nw, FL, m.grid.kind == GridKind::HemiLatLong ? "true" : "false") +
-      falloff_glsl() + ring_st_glsl() + body;
+          "const int T = {};\nconst int NW = {};\nconst int FL = {};\nconst bool HEMI = {};\n", s.t,
+          s.nw, FL, m.grid.kind == GridKind::HemiLatLong ? "true" : "false") +
+      light_glsl() + grid_glsl() + body;
   s.prog = make_program(fullscreen_vs(), fs, "cpca relight");
 }
 

@@ -3,8 +3,13 @@
 
 namespace pano::gl {
 
-const char* falloff_glsl() {
+const char* light_glsl() {
   return R"(
+uniform int uPoint;  // 0 directional, 1 point or spot
+uniform vec3 uColor;
+uniform float uIntensity;
+uniform vec3 uLightPos;
+uniform int uFalloff;
 uniform float uRange;
 uniform int uSpot;
 uniform vec3 uSpotAxis;
@@ -25,6 +30,15 @@ float falloff(float d, int kind, vec3 L) {
   }
   return s;
 }
+bool point_light_at(vec3 P, float min_dist, out vec3 l, out float dist, out float scale) {
+  vec3 to = uLightPos - P;
+  dist = length(to);
+  if (!(dist > min_dist)) return false;
+  l = to / dist;
+  scale = uIntensity * falloff(dist, uFalloff, l);
+  return true;
+}
+bool faces_light(vec3 n, vec3 ng, vec3 l) { return dot(n, l) > 0.0 && dot(ng, l) > 0.0; }
 )";
 }
 

@@ -11,7 +11,9 @@
 #include "panorelight/core/error.hpp"
 #include "panorelight/gl/brdf_glsl.hpp"
 #include "panorelight/gl/context.hpp"
+#include "panorelight/gl/glsl_version.hpp"
 #include "panorelight/gl/light_glsl.hpp"
+#include "panorelight/gl/visibility_glsl.hpp"
 #include "panorelight/relight/pointlight.hpp"
 
 namespace pano::gl {
@@ -26,88 +28,13 @@ constexpr int kGroup = 64;  // local size of every pass
 constexpr int kPixelStride = 28;
 constexpr int kSampleStride = 9;  // cache light sample: origin, N, N_g
 
-// What every pass shares: the invocation index, the cube's faces and texels, the shadow tests
-// (pointlight.cpp's face_of, face_uv, Cube::texel, entry_leaves_lit, pixel_lit, point_lit).
+// What every pass shares: the invocation index and the record strides (visibility_glsl.hpp's
+// shadow tests read the records).
 const char* kCommon = R"(
 layout(local_size_x = 64) in;
-const uint kNone = 0xFFFFFFFFu;
-const uint kSample = 0x80000000u;
 const int PS = 28;
 const int LS = 9;
-uniform int uR;  // cube face size
-uniform int uW;  // panorama width
-uniform vec3 uEye;
-uniform float uBoxR;  // hidden samples' box half-size
 uint gid() { return gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * 64u; }
-int face_of(vec3 d) {
-  float ax = abs(d.x), ay = abs(d.y), az = abs(d.z);
-  int a = ax >= ay && ax >= az ? 0 : (ay >= az ? 1 : 2);
-  return 2 * a + (d[a] < 0.0 ? 1 : 0);
-}
-bool face_uv(vec3 d, int f, out float u, out float v) {
-  int a = f / 2;
-  precise float m = (f & 1) != 0 ? -d[a] : d[a];
-  u = 0.0;
-  v = 0.0;
-  if (!(m > 1e-6 * (abs(d.x) + abs(d.y) + abs(d.z)))) return false;
-  int a1 = a == 0 ? 1 : 0, a2 = a == 2 ? 1 : 2;
-  u = d[a1] / m;
-  v = d[a2] / m;
-  return true;
-}
-int tx(float w) {
-  precise float t = (clamp(w, -1.0, 1.0) + 1.0) * 0.5 * float(uR);
-  return clamp(int(floor(t)), 0, uR - 1);
-}
-uint texel(vec3 d) {
-  int f = face_of(d);
-  float u, v;
-  face_uv(d, f, u, v);
-  return uint((f * uR + tx(v)) * uR + tx(u));
-}
-)";
-
-// The buffers the shadow tests read (bindings 0-3).
-const char* kTestBuffers = R"(
-layout(std430, binding = 0) readonly buffer Depth { uint depth[]; };
-layout(std430, binding = 1) readonly buffer Ids { uint ids[]; };
-layout(std430, binding = 2) readonly buffer Px { float px[]; };
-layout(std430, binding = 3) readonly buffer Ls { float ls[]; };
-vec3 px3(uint p, int o) { uint b = p * uint(PS) + uint(o); return vec3(px[b], px[b + 1u], px[b + 2u]); }
-vec3 ls3(uint s, int o) { uint b = s * uint(LS) + uint(o); return vec3(ls[b], ls[b + 1u], ls[b + 2u]); }
-bool entry_leaves_lit(uint t, vec3 x, vec3 ng, float dist, float slack) {
-  uint q = ids[t];
-  if (q == kNone) return true;
-  bool is_sample = (q & kSample) != 0u;
-  vec3 y = is_sample ? ls3(q & ~kSample, 0) : px3(q, 0);
-  float extra = is_sample ? uBoxR : 0.0;
-  precise vec3 xy = y - x;
-  precise float plane = 0.02 * length(xy) + slack + extra;
-  if (abs(dot(ng, xy)) <= plane) return true;
-  precise float lim = dist * (1.0 - 1e-3) - slack - extra;
-  return uintBitsToFloat(depth[t]) >= lim;
-}
-bool pixel_lit(uint p, vec3 S) {
-  vec3 P = px3(p, 0);
-  precise vec3 d = P - S;
-  uint t = texel(d);
-  uint q = ids[t];
-  if (q == kNone) return true;
-  if ((q & kSample) == 0u) {
-    int W = uW;
-    int pxx = int(p % uint(W)), py = int(p / uint(W));
-    int qx = int(q % uint(W)), qy = int(q / uint(W));
-    int dx = abs(pxx - qx);
-    dx = min(dx, W - dx);
-    if (dx <= 2 && abs(py - qy) <= 2) return true;
-  }
-  precise float fp = length(P - uEye) * 6.2831853 / float(uW);
-  return entry_leaves_lit(t, P, px3(p, 9), length(d), 2.0 * fp);
-}
-bool point_lit(vec3 x, vec3 ng, float slack, vec3 S) {
-  precise vec3 d = x - S;
-  return entry_leaves_lit(texel(d), x, ng, length(d), slack);
-}
 )";
 
 // 1. The shadow cube: footprints (pass 0: nearest distance, pass 1: first id at it).
@@ -121,7 +48,6 @@ layout(std430, binding = 5) readonly buffer HiddenIds { uint hidden_id[]; };
 uniform uint uQuads;
 uniform uint uHidden;
 uniform int uPass;
-uniform vec3 uLightPos;
 void put(int f, int i0, int i1, int j0, int j1, float dmin, uint id) {
   uint bits = floatBitsToUint(dmin);
   for (int j = j0; j <= j1; ++j)
@@ -193,15 +119,6 @@ void main() {
 }
 )";
 
-// The light's scale at a receiver (pointlight.cpp PointScale; falloff_glsl's rule).
-const char* kScale = R"(
-uniform vec3 uLightPos;
-uniform vec3 uColor;
-uniform float uIntensity;
-uniform int uFalloff;
-float light_scale(vec3 to_light, float d) { return uIntensity * falloff(d, uFalloff, to_light / d); }
-)";
-
 // 2. B₀ per cache cell.
 const char* kCells = R"(
 layout(std430, binding = 4) readonly buffer CellFirst { uint cell_first[]; };
@@ -217,15 +134,12 @@ void main() {
   // The bounds read once: llvmpipe (Mesa 22) miscompiled the count from a second read.
   uint k0 = cell_first[x], k1 = cell_first[x + 1u];
   for (uint k = k0; k < k1; ++k) {
-    vec3 o = ls3(k, 0);
-    precise vec3 to = uLightPos - o;
-    float dist = length(to);
-    if (!(dist > 0.0)) continue;
-    vec3 l = to / dist;
-    float sc = light_scale(to, dist);
-    float nl = dot(ls3(k, 3), l), gn = dot(ls3(k, 6), l);
-    if (!(nl > 0.0) || !(gn > 0.0) || !(sc > 0.0)) continue;
-    if (point_lit(o, ls3(k, 6), uBias, uLightPos)) sum += sc * nl;
+    vec3 o = ls3(k, 0), n = ls3(k, 3), ng = ls3(k, 6);
+    vec3 l;
+    float dist, sc;
+    if (!point_light_at(o, 0.0, l, dist, sc)) continue;
+    if (!faces_light(n, ng, l) || !(sc > 0.0)) continue;
+    if (point_lit(o, ng, uBias, uLightPos)) sum += sc * dot(n, l);
   }
   float mean = sum / float(max(1u, k1 - k0));
   vec3 v = vec3(rho[3u * x], rho[3u * x + 1u], rho[3u * x + 2u]) * uColor * mean;
@@ -282,16 +196,12 @@ void main() {
   if (p >= uint(uW * uH)) return;
   uint b = p * uint(PS);
   vec3 rgb = vec3(0.0);
-  if (px[b + 24u] > 0.5) {
-    precise vec3 to = uLightPos - px3(p, 3);
-    float dist = length(to);
-    if (dist > 1e-6) {
-      vec3 l = to / dist;
-      float sc = light_scale(to, dist);
-      vec3 n = px3(p, 6);
-      if (sc > 0.0 && dot(n, l) > 0.0 && dot(px3(p, 9), l) > 0.0 && pixel_lit(p, uLightPos))
-        rgb = brdf_cos(p, n, px3(p, 12), l) * uColor * sc;
-    }
+  vec3 l;
+  float dist, sc;
+  if (px[b + 24u] > 0.5 && point_light_at(px3(p, 3), 1e-6, l, dist, sc)) {
+    vec3 n = px3(p, 6);
+    if (sc > 0.0 && faces_light(n, px3(p, 9), l) && pixel_lit(p, uLightPos))
+      rgb = brdf_cos(p, n, px3(p, 12), l) * uColor * sc;
   }
   if (uGi != 0) {
     vec3 acc = vec3(0.0);
@@ -467,13 +377,14 @@ NearFieldPass::NearFieldPass(const PointLightRelighter& cpu) : impl_(std::make_u
   } else {
     m.ls = make_buffer(4);
   }
-  const std::string head = std::string("#version 450 core\n") + kCommon;
+  const std::string version = glsl_header(GlslVersion::Gl450Core);
+  const std::string head = version + kCommon + shadow_cube_glsl() + light_glsl();
   m.footprint_prog = make_compute_program(head + kFootprint, "near-field shadow cube");
-  const std::string tests = head + kTestBuffers + falloff_glsl() + kScale;
+  const std::string tests = head + shadow_test_glsl();
   m.pixels_prog = make_compute_program(tests + brdf_glsl() + kPixels, "near-field pixels");
   if (m.gi) {
     m.cells_prog = make_compute_program(tests + kCells, "near-field cache");
-    m.csr_prog = make_compute_program(std::string("#version 450 core\n") + kCsr, "GI operator");
+    m.csr_prog = make_compute_program(version + kCsr, "GI operator");
   }
   for (const Name* p : {&m.footprint_prog, &m.pixels_prog, &m.cells_prog})
     if (p->id()) m.common_uniforms(*p);

@@ -10,6 +10,7 @@
 #include "panorelight/core/error.hpp"
 #include "panorelight/fit/cpca.hpp"
 #include "panorelight/gl/context.hpp"
+#include "panorelight/gl/glsl_version.hpp"
 #include "panorelight/gl/light_glsl.hpp"
 #include "panorelight/gl/sh_glsl.hpp"
 #include "panorelight/math/envmap.hpp"
@@ -35,14 +36,9 @@ layout(binding = 0) uniform sampler2DArray uMaps;
 layout(binding = 1) uniform sampler2D uPoints;
 layout(binding = 2) uniform sampler2D uEmissive;
 uniform int uK;
-uniform int uPoint;          // 0 directional, 1 point
 uniform float uYdir[SH_K];   // Y_i(L0), directional
 uniform int uEnv;            // 1: an environment's weights uWenv (E_i/π · intensity per channel)
 uniform vec3 uWenv[SH_K];
-uniform vec3 uColor;         // colour
-uniform float uIntensity;
-uniform vec3 uLightPos;
-uniform int uFalloff;
 out vec4 oColor;
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
@@ -51,14 +47,12 @@ void main() {
   Y = uYdir;  // directional; also finite filler for missed pixels (s = 0 there)
   if (uPoint != 0) {
     vec4 P = texelFetch(uPoints, p, 0);
-    vec3 L = uLightPos - P.xyz;
-    float d = length(L);
-    if (P.w <= 0.5 || d <= 1e-6) {
+    vec3 l;
+    float d;
+    if (P.w > 0.5 && point_light_at(P.xyz, 1e-6, l, d, s))
+      sh_eval(l, Y);
+    else
       s = 0.0;
-    } else {
-      sh_eval(L / d, Y);
-      s *= falloff(d, uFalloff, L / d);
-    }
   }
   vec3 sum = vec3(0.0);
   if (uEnv != 0) {
@@ -77,12 +71,7 @@ uniform vec3 uScale;
 uniform vec3 uBias;
 uniform float uYScale;
 uniform float uYBias;
-uniform int uPoint;
 uniform vec3 uDir;
-uniform vec3 uLightPos;
-uniform int uFalloff;
-uniform vec3 uColor;
-uniform float uIntensity;
 out vec4 oColor;
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
@@ -91,14 +80,11 @@ void main() {
   float s = uIntensity;
   if (uPoint != 0) {
     vec4 P = texelFetch(uPoints, p, 0);
-    L = uLightPos - P.xyz;
-    float d = length(L);
-    if (P.w <= 0.5 || d <= 1e-6) {
+    float d;
+    if (!(P.w > 0.5 && point_light_at(P.xyz, 1e-6, L, d, s))) {
       oColor = vec4(0.0);
       return;
     }
-    L /= d;
-    s *= falloff(d, uFalloff, L);
   }
   float Y = uYBias + uYScale * texture(uY, L).r;
   oColor = vec4(C * Y * uColor * s, 0.0);
@@ -234,7 +220,7 @@ Relighter::Relighter(const RelightInputs& in) : impl_(std::make_unique<Impl>()) 
     std::string body = kModernFs;
     body.replace(body.find("@ENVACCUM@"), 10, env_accum);
     body.replace(body.find("@ACCUM@"), 7, accum);
-    std::string fs = "#version 450 core\n" + sh_glsl(m.k) + falloff_glsl() + body;
+    std::string fs = glsl_header(GlslVersion::Gl450Core) + sh_glsl(m.k) + light_glsl() + body;
     m.modern_prog = make_program(fullscreen_vs(), fs, "modern relight");
     m.modern = true;
   }
@@ -275,7 +261,7 @@ Relighter::Relighter(const RelightInputs& in) : impl_(std::make_unique<Impl>()) 
     m.map_codes = s.codes;
     m.cubes_u8 = cb.u8;
     m.cube_codes = cb.u8 ? cb.codes : std::vector<MapCode>(size_t(cb.k), MapCode{1, 0});
-    std::string fs = std::string("#version 450 core\n") + falloff_glsl() + kSeedFs;
+    std::string fs = glsl_header(GlslVersion::Gl450Core) + light_glsl() + kSeedFs;
     m.seed_prog = make_program(fullscreen_vs(), fs, "seed relight pass");
     m.seed = true;
   }

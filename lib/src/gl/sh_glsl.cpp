@@ -8,6 +8,7 @@
 
 #include "panorelight/core/error.hpp"
 #include "panorelight/gl/context.hpp"
+#include "panorelight/gl/glsl_version.hpp"
 #include "panorelight/gl/glutil.hpp"
 #include "panorelight/math/sh.hpp"
 
@@ -72,7 +73,7 @@ std::string sh_glsl(int k) {
 std::vector<float> gpu_sh_eval(const std::vector<glm::vec3>& dirs, int k) {
   const int n = int(dirs.size());
   if (n < 1) return {};
-  std::string fs = "#version 450 core\n" + sh_glsl(k) + R"(
+  std::string fs = glsl_header(GlslVersion::Gl450Core) + sh_glsl(k) + R"(
 layout(binding = 0) uniform sampler2D uDirs;
 out vec4 oColor;
 void main() {

@@ -11,71 +11,28 @@
 #include "panorelight/fit/cpca.hpp"
 #include "panorelight/gl/brdf_glsl.hpp"
 #include "panorelight/gl/context.hpp"
+#include "panorelight/gl/glsl_version.hpp"
 #include "panorelight/gl/glutil.hpp"
 #include "panorelight/gl/grid_glsl.hpp"
 #include "panorelight/gl/light_glsl.hpp"
+#include "panorelight/gl/visibility_glsl.hpp"
 #include "panorelight/math/grid_interp.hpp"
 
 namespace pano::gl {
 
 namespace {
 
+// The pass's own resources; the visibility bits and the grid directions are vis_grid_glsl()'s.
 const char* kVisFs = R"(
 layout(binding = 0) uniform sampler2DArray uSurf;
-layout(binding = 1) uniform usampler2DArray uBits;
 layout(binding = 2) uniform sampler2D uPoints;
-layout(std430, binding = 0) readonly buffer Dirs { vec4 uDir[]; };
 layout(std430, binding = 1) readonly buffer Env { float uE[]; };
 uniform int uMode;  // 0 directional, 1 point, 2 environment
 uniform uvec4 uTapI;  // directional: the taps (GridInterpolator on the CPU)
 uniform vec4 uTapW;
 uniform vec3 uL;
 uniform vec3 uLC;  // directional: colour · intensity
-uniform vec3 uColor;
-uniform float uIntensity;
-uniform vec3 uLightPos;
-uniform int uFalloff;
 out vec4 oColor;
-
-bool lit_bit(ivec2 p, uint l) {
-  uvec4 t = texelFetch(uBits, ivec3(p, int(l >> 7u)), 0);
-  return ((t[(l >> 5u) & 3u] >> (l & 31u)) & 1u) != 0u;
-}
-
-// direct_vis.hpp's V: the facing taps' weighted mean of the lit bits (0 when N_g·L ≤ 0).
-float visibility(ivec2 p, vec3 n, vec3 ng, vec3 L, uvec4 idx, vec4 w) {
-  if (!(ng.x * L.x + ng.y * L.y + ng.z * L.z > 0.0)) return 0.0;
-  float lit = 0.0, facing = 0.0;
-  for (int k = 0; k < 4; ++k) {
-    vec3 t = uDir[idx[k]].xyz;
-    bool f = w[k] != 0.0 && n.x * t.x + n.y * t.y + n.z * t.z > 0.0 &&
-             ng.x * t.x + ng.y * t.y + ng.z * t.z > 0.0;
-    bool on = f && lit_bit(p, idx[k]);
-    facing += f ? w[k] : 0.0;
-    lit += on ? w[k] : 0.0;
-  }
-  if (lit == 0.0) return 0.0;
-  return lit / facing;
-}
-
-// grid_interp.hpp's ring taps of a unit direction (float; weights that are 0 leave their index
-// unused).
-void ring_taps(vec3 d, out uvec4 idx, out vec4 w) {
-  vec2 st = ring_st(d, HEMI);
-  if (st.x < 0.0) st.x += 1.0;  // φ in [0, 2π)
-  float u = st.x * float(NPHI) - 0.5;
-  float v = clamp(st.y * float(NTHETA) - 0.5, 0.0, float(NTHETA - 1));
-  float fu0 = floor(u), fv0 = floor(v);
-  float fu = u - fu0, fv = v - fv0;
-  int i0 = int(fu0);
-  if (i0 < 0) i0 += NPHI;
-  if (i0 >= NPHI) i0 -= NPHI;
-  int i1 = (i0 + 1) % NPHI;
-  int j0 = min(int(fv0), NTHETA - 1), j1 = min(j0 + 1, NTHETA - 1);
-  idx = uvec4(uint(j0 * NPHI + i0), uint(j0 * NPHI + i1), uint(j1 * NPHI + i0),
-              uint(j1 * NPHI + i1));
-  w = vec4((1.0 - fu) * (1.0 - fv), fu * (1.0 - fv), (1.0 - fu) * fv, fu * fv);
-}
 
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
@@ -100,25 +57,19 @@ void main() {
       }
     }
   } else if (uMode == 0) {
-    float vis = visibility(p, n, ng, uL, uTapI, uTapW);
+    float vis = grid_visibility(p, n, ng, uL, uTapI, uTapW);
     if (vis > 0.0) rgb = (brdf_cos_of(s3.rgb, s4.rgb, s1.w, s2.w, s3.w, n, v, uL) * vis) * uLC;
   } else if (RING) {
     vec4 P = texelFetch(uPoints, p, 0);
-    if (P.w > 0.5) {
-      vec3 to = uLightPos - P.xyz;
-      float r = length(to);
-      if (r > 1e-6) {
-        vec3 u = to / r;
-        float sc = uIntensity * falloff(r, uFalloff, u);
-        if (sc != 0.0) {
-          uvec4 ti;
-          vec4 tw;
-          ring_taps(u, ti, tw);
-          float vis = visibility(p, n, ng, u, ti, tw);
-          if (vis > 0.0)
-            rgb = brdf_cos_of(s3.rgb, s4.rgb, s1.w, s2.w, s3.w, n, v, u) * vis * uColor * sc;
-        }
-      }
+    vec3 u;
+    float r, sc;
+    if (P.w > 0.5 && point_light_at(P.xyz, 1e-6, u, r, sc) && sc != 0.0) {
+      uvec4 ti;
+      vec4 tw;
+      ring_taps(u, HEMI, NPHI, NTHETA, ti, tw);
+      float vis = grid_visibility(p, n, ng, u, ti, tw);
+      if (vis > 0.0)
+        rgb = brdf_cos_of(s3.rgb, s4.rgb, s1.w, s2.w, s3.w, n, v, u) * vis * uColor * sc;
     }
   }
   oColor = vec4(rgb, 0.0);
@@ -245,14 +196,14 @@ VisPass::VisPass(const DirectVisibility& d, const std::string& source)
     s.bytes += s.N * 28;
   }
   check_gl("vis upload");
-  const std::string fs =
-      fmt::format(
-          "#version 450 core\nconst int NPHI = {};\nconst int NTHETA = {};\nconst bool HEMI = {};\n"
-          "const bool RING = {};\nconst int LAYERS = {};\n",
-          std::max(1, d.grid.n_phi), std::max(1, d.grid.n_theta),
-          d.grid.kind == GridKind::HemiLatLong ? "true" : "false", s.ring ? "true" : "false",
-          layers) +
-      falloff_glsl() + ring_st_glsl() + brdf_glsl() + kVisFs;
+  const std::string fs = glsl_header(GlslVersion::Gl450Core) +
+                         fmt::format(
+                             "const int NPHI = {};\nconst int NTHETA = {};\nconst bool HEMI = {};\n"
+                             "const bool RING = {};\nconst int LAYERS = {};\n",
+                             std::max(1, d.grid.n_phi), std::max(1, d.grid.n_theta),
+                             d.grid.kind == GridKind::HemiLatLong ? "true" : "false",
+                             s.ring ? "true" : "false", layers) +
+                         light_glsl() + grid_glsl() + brdf_glsl() + vis_grid_glsl() + kVisFs;
   s.prog = make_program(fullscreen_vs(), fs, "vis relight");
 }
 

@@ -1,6 +1,7 @@
 // panorelight — the bake's BRDF (shading.hpp brdf_cos) in GLSL, shared by the GL passes that
 // shade from stored surface parameters (the near-field point light, gl/nearfield_gl.hpp; the vis
-// basis's direct light, gl/vis_gl.hpp).
+// basis's direct light, gl/vis_gl.hpp). Version-neutral (GLSL 4.50 core and ES 3.00,
+// gl/glsl_version.hpp).
 //
 // brdf_glsl() defines
 //   vec3 brdf_cos_of(vec3 base, vec3 f0, float specular, float metallic, float a2,

@@ -18,8 +18,8 @@
 
 namespace pano::gl {
 
-// GLSL (no #version line) defining `const int SH_K = k;` and
-// `void sh_eval(vec3 d, out float Y[SH_K])`. k in 1..64.
+// GLSL (no #version line; version-neutral, GLSL 4.50 core and ES 3.00) defining `const int SH_K =
+// k;` and `void sh_eval(vec3 d, out float Y[SH_K])`. k in 1..64.
 std::string sh_glsl(int k);
 
 // Evaluates Y_0..Y_{k−1} on the GPU at each direction by rendering a dirs.size() × k float
