@@ -133,27 +133,19 @@ TEST(GlEs, RefusesGl450OnlySyntax) {
       "int lowest(uint m) { return findLSB(m); }\n",
       "double twice(double x) { return 2.0 * x; }\n",
   };
+  // Whether `snippets` compile in a trivial fragment shader of version v (current context).
+  auto compiles = [](GlslVersion v, const std::string& snippets) {
+    return compile_error(v, fragment_shader(v, snippets, "", "vec4(uA, 1.0)")).empty();
+  };
   {
     gl::HeadlessContext es(gl::ContextApi::Es30);
     for (const char* s : gl_only)
-      EXPECT_FALSE(
-          compile_error(GlslVersion::Es300,
-                        fragment_shader(GlslVersion::Es300, std::string(gl::light_glsl()) + s, "",
-                                        "vec4(uA, 1.0)"))
-              .empty())
-          << s;
+      EXPECT_FALSE(compiles(GlslVersion::Es300, std::string(gl::light_glsl()) + s)) << s;
     // The visibility sources read storage buffers: GLSL 4.50 only, as documented.
-    for (const char* s : {gl::vis_grid_glsl(), gl::shadow_cube_glsl()})
-      EXPECT_FALSE(compile_error(GlslVersion::Es300,
-                                 fragment_shader(GlslVersion::Es300, s, "", "vec4(uA, 1.0)"))
-                       .empty());
+    EXPECT_FALSE(compiles(GlslVersion::Es300, gl::vis_grid_glsl()));
+    EXPECT_FALSE(compiles(GlslVersion::Es300, gl::shadow_cube_glsl()));
   }
   gl::HeadlessContext core;
   for (const char* s : gl_only)
-    EXPECT_TRUE(
-        compile_error(GlslVersion::Gl450Core,
-                      fragment_shader(GlslVersion::Gl450Core, std::string(gl::light_glsl()) + s, "",
-                                      "vec4(uA, 1.0)"))
-            .empty())
-        << s;
+    EXPECT_TRUE(compiles(GlslVersion::Gl450Core, std::string(gl::light_glsl()) + s)) << s;
 }
