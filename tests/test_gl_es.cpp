@@ -1,8 +1,8 @@
 // The GLSL snippets a WebGL2 page needs (light, BRDF, grid interpolation, SH: gl/glsl_version.hpp)
 // compile as GLSL ES 3.00 on the driver's ES profile (an EGL context of EGL_OPENGL_ES_API 3.0;
 // Mesa llvmpipe here), and as GLSL 4.50 core. Each snippet goes into a fragment shader whose
-// main() calls what it defines, linked with an ES vertex shader. GL-4.5-only syntax is refused
-// by the same compile, so a snippet that uses it fails these tests.
+// main() calls what it defines, linked with the full-screen triangle (glutil.hpp). GL-4.5-only
+// syntax is refused by the same compile, so a snippet that uses it fails these tests.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,16 +25,6 @@ using gl::GlslVersion;
 
 namespace {
 
-// The full-screen triangle in either version (glutil's fullscreen_vs is GLSL 4.50).
-std::string vertex_shader(GlslVersion v) {
-  return gl::glsl_header(v) + R"(
-void main() {
-  vec2 p = vec2(float((gl_VertexID & 1) << 2) - 1.0, float((gl_VertexID & 2) << 1) - 1.0);
-  gl_Position = vec4(p, 0.0, 1.0);
-}
-)";
-}
-
 // A fragment shader of version `v`: `snippets`, then main() writing `colour` (a vec4
 // expression that may use the uniforms uA, uB and uC).
 std::string fragment_shader(GlslVersion v, const std::string& snippets, const std::string& body,
@@ -52,7 +42,7 @@ void main() {
 // Empty when the program compiles and links in the current context, else the driver's log.
 std::string compile_error(GlslVersion v, const std::string& fs) {
   try {
-    gl::make_program(vertex_shader(v), fs, "snippet test");
+    gl::make_program(gl::fullscreen_vs(v), fs, "snippet test");
     return {};
   } catch (const Error& e) {
     std::string what = e.what();

@@ -102,8 +102,8 @@ Name make_buffer(size_t bytes, const void* data) {
   return b;
 }
 
-const char* fullscreen_vs() {
-  return R"(#version 450 core
+std::string fullscreen_vs(GlslVersion v) {
+  return glsl_header(v) + R"(
 // One triangle covering the viewport: (-1,-1), (3,-1), (-1,3).
 void main() {
   vec2 p = vec2(float((gl_VertexID & 1) << 2) - 1.0, float((gl_VertexID & 2) << 1) - 1.0);

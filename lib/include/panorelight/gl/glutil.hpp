@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "panorelight/gl/glsl_version.hpp"
 #include "panorelight/io/image.hpp"
 
 namespace pano::gl {
@@ -57,8 +58,8 @@ Name make_compute_program(const std::string& cs, const std::string& what);
 // it is not null.
 Name make_buffer(size_t bytes, const void* data = nullptr);
 
-// The full-screen triangle vertex shader (no attributes; gl_VertexID 0..2).
-const char* fullscreen_vs();
+// The full-screen triangle vertex shader (no attributes; gl_VertexID 0..2) in GLSL `v`.
+std::string fullscreen_vs(GlslVersion v = GlslVersion::Gl450Core);
 
 // An RGBA32F colour target of w×h with its FBO.
 struct FloatTarget {
