@@ -16,6 +16,8 @@
 //      levels;
 //   4. per pixel: direct = brdf_cos (shading.hpp, ported) · colour · scale · vis, + ρ_d ·
 //      Σ W·gathered, + emissive, written into the relighter's RGBA32F target.
+// The light, BRDF and shadow tests are the shared snippets (gl/light_glsl.hpp, brdf_glsl.hpp,
+// visibility_glsl.hpp's shadow cube).
 //
 // Agreement with the CPU: the sums run in the same order; the GPU may round single operations
 // differently (fused multiply-adds, division), which moves values by a few ulps and, at a

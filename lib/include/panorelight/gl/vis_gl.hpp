@@ -10,9 +10,10 @@
 //   environment:         Σ_l e_l · brdf_cos(p, L_l) · bit(p, l) over the pixel's lit grid lights,
 //                        in ascending l, e_l = the environment splatted onto the grid lights
 //                        times intensity/π (environment_lights: the CPU's values)
-// with V the facing taps' weighted mean of the lit bits (direct_vis.hpp) and brdf_cos the bake's
-// BRDF (gl/brdf_glsl.hpp). Directional taps: GridInterpolator on the CPU (any grid), as uniforms.
-// Point taps: per pixel in GLSL, grid_interp.hpp's ring rule in float (lat-long and hemi-lat-long
+// with V the facing taps' weighted mean of the lit bits (direct_vis.hpp; gl/visibility_glsl.hpp
+// grid_visibility), brdf_cos the bake's BRDF (gl/brdf_glsl.hpp) and the light's falloff
+// gl/light_glsl.hpp's point_light_at. Directional taps: GridInterpolator on the CPU (any grid),
+// as uniforms. Point taps: per pixel, gl/grid_glsl.hpp's ring_taps (lat-long and hemi-lat-long
 // grids only: a point grid's per-pixel triangle search has no GL version, so point lights on a
 // fibonacci or gauss visibility grid throw Error BadInput naming the model; pano-relight
 // relights them).
