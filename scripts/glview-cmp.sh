@@ -14,9 +14,10 @@
 # two spot, one inverse and one no-falloff light), the --sum of all, the first light's --sum with
 # an --env (modern path), the --verify lines (errors against OUT/relight) of the held-out
 # lights, and each run's stdout and failure (exit code and message). Files go to
-# WORK/{old,new}/<scene>/<model>/; exits 1 when any pair differs (listed on stdout).
+# WORK/{old,new}/<scene>/<model>/ (REUSE_OLD=1: the old build's files already there are kept);
+# exits 1 when any pair differs (listed on stdout).
 set -euo pipefail
-[[ $# -ge 4 ]] || { sed -n '2,17p' "$0"; exit 1; }
+[[ $# -ge 4 ]] || { sed -n '2,18p' "$0"; exit 1; }
 OLD=$1 NEW=$2 WORK=$3
 shift 3
 mkdir -p "$WORK"
@@ -110,7 +111,8 @@ for OUTD in "$@"; do
     [[ -n "${SKIP:-}" && "$name" =~ $SKIP ]] && continue
     echo "== $scene $name ($model $args)" >&2
     # shellcheck disable=SC2086
-    run "$OLD" "$WORK/old/$scene/$name" "$model" $args
+    [[ -n "${REUSE_OLD:-}" && -d "$WORK/old/$scene/$name" ]] ||
+      run "$OLD" "$WORK/old/$scene/$name" "$model" $args
     # shellcheck disable=SC2086
     run "$NEW" "$WORK/new/$scene/$name" "$model" $args
   done
