@@ -17,6 +17,10 @@
 #include <cmath>
 #include <cstdint>
 
+// Kernels (shade/*.hpp) are inlined into their loops: out of line, their 8-lane results would
+// go through memory on every call.
+#define PANO_KERNEL __attribute__((always_inline)) inline
+
 namespace pano {
 
 struct M8 {

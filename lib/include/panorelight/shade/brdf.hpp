@@ -40,7 +40,8 @@ inline BrdfIn<float> lanes(const BrdfParams& p) {
 // width gives the other's bits (lanes.hpp); a branch taken only when some lane needs it skips
 // work whose result would be discarded (for one lane: the plain scalar code's branches).
 template <class T>
-Vec3<T> brdf_cos(const BrdfIn<T>& p, const Vec3<T>& n, const Vec3<T>& v, const Vec3<T>& l) {
+PANO_KERNEL Vec3<T> brdf_cos(const BrdfIn<T>& p, const Vec3<T>& n, const Vec3<T>& v,
+                             const Vec3<T>& l) {
   const T zero(0.0f), one(1.0f), pi(3.14159265358979323846f);
   const T nl = dot(n, l);
   const Mask<T> lit = nl > zero;

@@ -69,7 +69,7 @@ inline F8 scale_lanes(const LightFrame& f, const Vec3<F8>& to, F8 d) {
 
 // The light at receivers x (their shadow-ray origins).
 template <class T>
-LightAt<T> light_at_lanes(const LightFrame& f, const Vec3<T>& x, float min_dist) {
+PANO_KERNEL LightAt<T> light_at_lanes(const LightFrame& f, const Vec3<T>& x, float min_dist) {
   if (f.directional)
     return {Vec3<T>(f.dir), T(std::numeric_limits<float>::infinity()), T(f.intensity),
             T(0.0f) == T(0.0f)};
@@ -86,7 +86,7 @@ inline LightAt<F8> light_at(const LightFrame& f, const Lanes3<F8>& x, float min_
 
 // Where the receiver (shading normal n, geometric normal ng) gets direct light.
 template <class T>
-Mask<T> facing(const LightAt<T>& a, const Vec3<T>& n, const Vec3<T>& ng) {
+PANO_KERNEL Mask<T> facing(const LightAt<T>& a, const Vec3<T>& n, const Vec3<T>& ng) {
   const T zero(0.0f);
   return a.ok & (a.scale > zero) & (dot(n, a.l) > zero) & (dot(ng, a.l) > zero);
 }

@@ -27,7 +27,7 @@ struct GridTap {
 // Branch-free: a tap left out adds 0, which leaves the sums' bits as skipping it would. 0 where
 // no facing tap is lit. (The caller tests the pixel's own facing, N_g·L > 0.)
 template <class T>
-T grid_visibility(const Vec3<T>& n, const Vec3<T>& ng, const GridTap<T> (&tap)[4]) {
+PANO_KERNEL T grid_visibility(const Vec3<T>& n, const Vec3<T>& ng, const GridTap<T> (&tap)[4]) {
   const T zero(0.0f);
   T lit = zero, facing = zero;
   for (const GridTap<T>& k : tap) {
