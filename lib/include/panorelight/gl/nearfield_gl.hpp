@@ -4,7 +4,7 @@
 //
 //   1. shadow cube: every occluder of PointLightRelighter::occluders() (panorama quads and
 //      patches in the order of their ids, then hidden cache samples) stamps its conservative
-//      footprint box on each cube face, as pointlight.cpp's footprint() and sphere_footprint()
+//      footprint box on each cube face, as shadow_cube.cpp's footprint() and sphere_footprint()
 //      do. Two passes keep the CPU's winner per texel (the first nearest record): atomicMin of
 //      the distance's bits (positive floats order as their bits), then atomicMin of the id
 //      among the records at that distance (ids grow with record order: pixel indices, then

@@ -11,14 +11,14 @@
 //         0 when n_g·L ≤ 0. The dots are written out, so the driver contracts them into fused
 //         multiply-adds as the CPU's dot_x8 (math/lanes_x8.hpp) does.
 //
-// shadow_cube_glsl(): the near-field shadow cube's addressing (pointlight.cpp's face_of,
+// shadow_cube_glsl(): the near-field shadow cube's addressing (cube_face.hpp's face_of,
 //   face_uv, Cube::texel), for the pass that rasterises it and the tests that read it
 //   (gl/nearfield_gl.hpp). Declares uR (face size), uBoxR (a hidden cache sample's box
 //   half-size) and the record ids kNone, kSample (bit of a cache sample's id); defines
 //     int face_of(vec3 d); bool face_uv(vec3 d, int f, out float u, out float v);
 //     int tx(float w);  uint texel(vec3 d)
 //
-// shadow_test_glsl(): the shadow tests against that cube (pointlight.cpp's entry_leaves_lit,
+// shadow_test_glsl(): the shadow tests against that cube (shadow_test.hpp's entry_leaves_lit,
 //   pixel_lit, point_lit); after shadow_cube_glsl(). Declares uW (panorama width), uEye and the
 //   storage buffers at bindings 0-3: the cube's depth bits and record ids, the pixel records
 //   (PS floats each: P at 0, N_g at 9) and the cache's light samples (LS floats each: origin at

@@ -1,12 +1,13 @@
 // panorelight — small 8-lane AVX2 helpers shared by the CPU relighters' vectorised passes
-// (pointlight.cpp, vis_relight.cpp): each is the scalar code's operations in its order.
+// (pointlight.cpp, shadow_test.hpp, shadow_cube.cpp, vis_relight.cpp): each is the scalar code's
+// operations in its order.
 #pragma once
 #include <immintrin.h>
 
 namespace pano {
 
 // glm::dot of vec3 lanes in its order, (x·x' + y·y') + z·z' (contracted into FMAs as the scalar
-// code is: shading_x8.hpp).
+// code is: math/lanes.hpp).
 inline __m256 dot_x8(const __m256 a[3], const __m256 b[3]) {
   return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(a[0], b[0]), _mm256_mul_ps(a[1], b[1])),
                        _mm256_mul_ps(a[2], b[2]));

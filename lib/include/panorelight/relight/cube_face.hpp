@@ -1,7 +1,7 @@
 // panorelight — a direction's face, face coordinates and texel in the near-field shadow cube
 // (pointlight.hpp), one at a time and 8 at a time (AVX2). The 8-wide functions do the scalar
 // ones' single-precision operations in the same order, every branch computed on all lanes and
-// selected per lane (and contracted into FMAs alike: shading_x8.hpp), so they give the same
+// selected per lane (and contracted into FMAs alike: math/lanes.hpp), so they give the same
 // texel bit for bit; tests/test_pointlight.cpp holds them to it. The GL shader (nearfield_gl.cpp)
 // states the same rules.
 //

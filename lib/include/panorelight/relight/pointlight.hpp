@@ -127,7 +127,7 @@ class PointLightRelighter {
   // Hidden samples' box half-size (metres; 0: none).
   float hidden_radius() const { return hidden_r_; }
 
-  struct Cube;     // the shadow cube map of one light (pointlight.cpp)
+  struct Cube;     // the shadow cube map of one light (nearfield_cube.hpp)
   struct Samples;  // the listed cache light samples as lanes (pointlight.cpp)
   struct Pixels;   // the pixels' BRDF inputs in 8-pixel blocks (pointlight.cpp)
 
