@@ -62,7 +62,7 @@ void compare_all(const PointLightRelighter& cpu, const std::string& what) {
   in.maps = &maps;
   in.nearfield = &cpu;
   gl::Relighter r(in);
-  ASSERT_EQ(r.point_model(gl::RenderPath::Modern), "nearfield");
+  ASSERT_EQ(r.point_model(gl::RenderPath::Modern), PointModel::Nearfield);
   const std::vector<Light> ls = lights();
   for (size_t i = 0; i < ls.size(); ++i) {
     RelightAccum acc(W, H);

@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
                 "Relight SH maps or a CPCA model in OpenGL 4.5 (headless EGL or a GLFW window): "
                 "seed (SH, 8-bit, pass per coefficient) and modern (float, one pass) paths");
   pano::gl::GlviewOptions o;
-  std::string path = "modern", cpca_dir = "buffer", cpca_layout = "auto";
+  std::string path = "modern", cpca_dir = "buffer", cpca_layout = "auto", point_model = "auto";
   cli.app.add_option("maps", o.maps_dir, "Model folder (SH, CPCA or vis): OUT/pack or OUT/fit")
       ->required();
   cli.app.add_option("--lights", o.lights_file, "Light list JSON (DESIGN.md)")->required();
@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   cli.app.add_option("--screenshot", o.screenshot,
                      "Write the first frame (.exr linear, .png sRGB)");
   cli.app
-      .add_option("--point-model", o.point_model,
+      .add_option("--point-model", point_model,
                   "Point and spot lights (modern path), as pano-relight's: auto (nearfield when "
                   "the folder has pointlight.bin), nearfield (compute shaders) or seed (the tile "
                   "at L = S - P)")
@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "single", "packed"}));
   return cli.run(argc, argv, [&] {
     o.path = pano::gl::parse_render_path(path);
+    o.point_model = pano::parse_point_model(point_model);
     o.cpca.directional = pano::gl::parse_cpca_directional(cpca_dir);
     o.cpca.layout = pano::gl::parse_cpca_layout(cpca_layout);
     const bool headless = o.bench || !o.verify_dir.empty() || !o.screenshot.empty() ||

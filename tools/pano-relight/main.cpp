@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
                        job.out_dir);
   app.add_option("--points", job.points_file,
                  "Intersection map P.X P.Y P.Z A (default: <maps>/points.exr)");
-  app.add_option("--point-model", job.point_model,
+  std::string point_model = "auto";
+  app.add_option("--point-model", point_model,
                  "Point and spot lights: auto (nearfield when the folder has pointlight.bin), "
                  "nearfield (direct BRDF, shadows from the panorama surface, the bake's bounces) "
                  "or seed (the tile at L = S - P times the falloff)")
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
                  "Refuse up front (exit 1, before any output) when the estimated peak memory "
                  "exceeds this: none, or bytes with K/M/G suffixes (binary)");
   return cli.run(argc, argv, [&] {
+    job.point_model = pano::parse_point_model(point_model);
     job.max_memory = pano::parse_max_memory(max_memory);
     job.progress = cli.progress();
     pano::run_relight(job);

@@ -87,7 +87,7 @@ GlviewData load_glview_data(const GlviewOptions& o, bool need_seed) {
   }
   bool point_lights = o.bench;
   for (const Light& l : d.lights) point_lights |= l.type == LightType::Point;
-  if (o.path == RenderPath::Seed && o.point_model == "nearfield")
+  if (o.path == RenderPath::Seed && o.point_model == PointModel::Nearfield)
     throw_usage("--point-model nearfield relights on the modern path (--path seed is the seed's)");
   if (o.path == RenderPath::Modern)
     if (auto m = load_point_model(o.maps_dir, o.point_model, point_lights, d.bake_hash(), d.width(),
@@ -190,19 +190,21 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
     const std::string rj = path_join(o.verify_dir, "relight.json");
     bool points = false;
     for (const Light& L : d.lights) points |= L.type != LightType::Directional;
-    const std::string gl_model = o.path == RenderPath::Modern && d.nearfield ? "nearfield" : "seed";
+    const PointModel gl_model =
+        o.path == RenderPath::Modern && d.nearfield ? PointModel::Nearfield : PointModel::Seed;
     std::error_code ec;
     if (points && fs::exists(rj, ec)) {
-      const std::string ref_model = read_relight_info(o.verify_dir).point_model;
+      const PointModel ref_model = read_relight_info(o.verify_dir).point_model;
       if (ref_model != gl_model)
         throw_input(rj,
                     "relights point lights with the {} model, these GL frames with the {} "
                     "model ({} path{}): verify against pano-relight --point-model {}",
-                    ref_model, gl_model, render_path_name(o.path),
-                    gl_model == "seed" && o.path == RenderPath::Modern
+                    point_model_name(ref_model), point_model_name(gl_model),
+                    render_path_name(o.path),
+                    gl_model == PointModel::Seed && o.path == RenderPath::Modern
                         ? fmt::format(", no {} in {}", kPointLightFile, o.maps_dir)
                         : std::string(),
-                    gl_model);
+                    point_model_name(gl_model));
     }
   }
   if (d.basis != "sh" && o.path == RenderPath::Seed)
@@ -277,7 +279,7 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
   const Image* pts = d.has_points ? &d.points : nullptr;
   // The tolerance of light L's frame at reference peak `peak` (verify.hpp).
   auto light_tolerance = [&](const Light& L, double peak) {
-    if (L.type == LightType::Point && r.point_model(o.path) == "nearfield")
+    if (L.type == LightType::Point && r.point_model(o.path) == PointModel::Nearfield)
       return frame_tolerance(RenderPath::Modern, L, peak, nullptr, nullptr, nullptr);
     if (r.vis_indirect())  // the direct part needs no more than the modern bound
       return cpca_frame_tolerance(*d.vis.indirect, L, peak, r.vis_indirect()->filters(L), pts);
@@ -297,7 +299,7 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
     if (!env_w.empty()) line["env"] = o.env_file;
     bool nf = false;
     for (const Light& L : d.lights)
-      nf |= L.type == LightType::Point && r.point_model(o.path) == "nearfield";
+      nf |= L.type == LightType::Point && r.point_model(o.path) == PointModel::Nearfield;
     if (!o.verify_dir.empty())
       verify(
           line, frame, 0, path_join(o.verify_dir, "sum.exr"),
@@ -320,7 +322,7 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
               {"light", type_name(L.type)},
               {"peak", image_peak(frame)}};
     if (!o.verify_dir.empty()) {
-      const bool nf = L.type == LightType::Point && r.point_model(o.path) == "nearfield";
+      const bool nf = L.type == LightType::Point && r.point_model(o.path) == PointModel::Nearfield;
       verify(
           line, frame, i, verify_reference_path(o.verify_dir, i),
           [&](double peak) { return light_tolerance(L, peak); }, nf);
@@ -374,7 +376,7 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
           double spf = r.time_frames(p, L, n);
           json b = bench_line(render_path_name(p), type_name(t), n, spf);
           if (t == LightType::Point) {
-            b["point_model"] = r.point_model(p);
+            b["point_model"] = point_model_name(r.point_model(p));
             if (p == RenderPath::Modern && r.nearfield())
               b["nearfield"] = {{"model", r.nearfield()->describe()},
                                 {"gpu_bytes", r.nearfield()->buffer_bytes()}};

@@ -304,8 +304,8 @@ bool Relighter::has_path(RenderPath p) const {
 bool Relighter::has_points() const {
   return bool(impl_->points);
 }
-std::string Relighter::point_model(RenderPath path) const {
-  return path == RenderPath::Modern && impl_->nearfield ? "nearfield" : "seed";
+PointModel Relighter::point_model(RenderPath path) const {
+  return path == RenderPath::Modern && impl_->nearfield ? PointModel::Nearfield : PointModel::Seed;
 }
 NearFieldPass* Relighter::nearfield() const {
   return impl_->nearfield.get();

@@ -8,16 +8,25 @@
 
 namespace pano {
 
-std::optional<PointLightMaps> load_point_model(const std::string& dir,
-                                               const std::string& point_model, bool point_lights,
-                                               const std::string& bake_hash, int width,
-                                               int height) {
-  if (point_model != "auto" && point_model != "nearfield" && point_model != "seed")
-    throw_usage("--point-model {}: expected auto, nearfield or seed", point_model);
+PointModel parse_point_model(const std::string& s) {
+  if (s == "auto") return PointModel::Auto;
+  if (s == "nearfield") return PointModel::Nearfield;
+  if (s == "seed") return PointModel::Seed;
+  throw_usage("--point-model {}: expected auto, nearfield or seed", s);
+}
+
+std::string point_model_name(PointModel m) {
+  return m == PointModel::Auto ? "auto" : m == PointModel::Nearfield ? "nearfield" : "seed";
+}
+
+std::optional<PointLightMaps> load_point_model(const std::string& dir, PointModel point_model,
+                                               bool point_lights, const std::string& bake_hash,
+                                               int width, int height) {
   const std::string pl = path_join(dir, kPointLightFile);
   std::error_code ec;
-  const bool want = point_model == "nearfield" ||
-                    (point_model == "auto" && point_lights && std::filesystem::exists(pl, ec));
+  const bool want =
+      point_model == PointModel::Nearfield ||
+      (point_model == PointModel::Auto && point_lights && std::filesystem::exists(pl, ec));
   if (!want) return std::nullopt;
   PointLightMaps m = read_pointlight(pl);
   if (m.bake_hash != bake_hash)

@@ -346,7 +346,7 @@ uint64_t PointLightRelighter::memory_bytes() const {
 
 json PointLightRelighter::describe() const {
   return {
-      {"model", "nearfield"},
+      {"model", point_model_name(PointModel::Nearfield)},
       {"shadow", "ID shadow cube map from the panorama surface (pointlight.hpp)"},
       {"shadow_face", opt_.face},
       {"continuity", opt_.continuity},

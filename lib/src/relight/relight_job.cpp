@@ -144,7 +144,7 @@ Inputs load_inputs(const RelightJob& job) {
                             model.width, model.height);
   in.nearfield_points = m.has_value();
   if (!m && in.nearfield_directional)
-    m = load_point_model(job.maps_dir, "nearfield", true, model.bake_hash, model.width,
+    m = load_point_model(job.maps_dir, PointModel::Nearfield, true, model.bake_hash, model.width,
                          model.height);
   if (m) {
     in.hashes["pointlight"] = hash_file(path_join(job.maps_dir, kPointLightFile));
@@ -419,9 +419,11 @@ RelightInfo read_relight_info(const std::string& dir) {
   r.basis = optional_string(r.params, "basis", file).value_or("sh");
   // params.point_model: the near-field model's describe() object, or the seed's sentence.
   const json* pm = optional_field(r.params, "point_model");
-  r.point_model = pm && pm->is_object() && pm->value("model", std::string()) == "nearfield"
-                      ? "nearfield"
-                      : "seed";
+  r.point_model =
+      pm && pm->is_object() &&
+              pm->value("model", std::string()) == point_model_name(PointModel::Nearfield)
+          ? PointModel::Nearfield
+          : PointModel::Seed;
   return r;
 }
 

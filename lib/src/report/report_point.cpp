@@ -55,7 +55,7 @@ void section_point_lights(ReportCtx& c, const OutData& d, json& sj) {
     c.h +=
         "<p class=\"nodata\">The bake has no pointlight.bin (baked before the near-field model): "
         "point lights are relit by the seed's model only.</p>\n";
-    pj["model"] = "seed";
+    pj["model"] = point_model_name(PointModel::Seed);
   } else {
     pj["model"] = nf->describe();
     pj["bytes"] = d.heldout.nearfield_bytes;
@@ -69,7 +69,7 @@ void section_point_lights(ReportCtx& c, const OutData& d, json& sj) {
     for (const json& l : d.verify)
       if (l.value("bench", std::string()) == "glview" &&
           l.value("light", std::string()) == "point" &&
-          l.value("point_model", std::string()) == "nearfield") {
+          l.value("point_model", std::string()) == point_model_name(PointModel::Nearfield)) {
         pj["gl_fps"] = num_or_null(l.value("fps", kNaN));
         pj["gl_renderer"] = l.value("renderer", std::string());
         gl_text = fmt::format(

@@ -68,9 +68,9 @@ struct GlviewOptions {
   int cube_size = 64;    // generated cube-map face size
   bool window = false;   // interactive window (needs a display)
   CpcaGlOptions cpca;    // CPCA models: directional variant, function layout
-  // Point and spot lights on the modern path, as pano-relight --point-model: "auto" (the
-  // near-field model when the folder has pointlight.bin), "nearfield" or "seed".
-  std::string point_model = "auto";
+  // Point and spot lights on the modern path, as pano-relight --point-model: Auto (the
+  // near-field model when the folder has pointlight.bin), Nearfield or Seed.
+  PointModel point_model = PointModel::Auto;
 };
 
 // Everything pano-glview loads from disk, CPU side.

@@ -42,6 +42,7 @@
 #include "panorelight/io/image.hpp"
 #include "panorelight/math/envmap.hpp"
 #include "panorelight/math/lights.hpp"
+#include "panorelight/relight/point_model.hpp"
 #include "panorelight/relight/vis_model.hpp"
 
 namespace pano::gl {
@@ -81,9 +82,9 @@ class Relighter {
   CpcaPass* vis_indirect() const;  // the vis model's indirect pass, null without one
   bool has_path(RenderPath p) const;
   bool has_points() const;
-  // The model the modern path relights point lights with: "nearfield" or "seed" (the basis's
+  // The model the modern path relights point lights with: Nearfield or Seed (the basis's
   // tile at L = S − P; the seed path always uses that).
-  std::string point_model(RenderPath path) const;
+  PointModel point_model(RenderPath path) const;
   NearFieldPass* nearfield() const;  // null without a near-field model
   // Renders one frame into the target (not waiting for it). Throws Error BadInput for a point
   // light without an intersection map, Usage for a path that was not uploaded.

@@ -48,17 +48,17 @@
 
 #include "panorelight/bake/pointlight_file.hpp"
 #include "panorelight/math/lights.hpp"
+#include "panorelight/relight/point_model.hpp"
 #include "panorelight/relight/relight.hpp"
 
 namespace pano {
 
-// The point-light model for a model folder: `point_model` "auto" (dir/pointlight.bin when it
-// exists and `point_lights`), "nearfield" (required: Error IO when missing) or "seed" (none).
-// A file from another bake or of another size is Error BadInput naming it. Error Usage for
-// another value.
-std::optional<PointLightMaps> load_point_model(const std::string& dir,
-                                               const std::string& point_model, bool point_lights,
-                                               const std::string& bake_hash, int width, int height);
+// The point-light model for a model folder: `point_model` Auto (dir/pointlight.bin when it
+// exists and `point_lights`), Nearfield (required: Error IO when missing) or Seed (none).
+// A file from another bake or of another size is Error BadInput naming it.
+std::optional<PointLightMaps> load_point_model(const std::string& dir, PointModel point_model,
+                                               bool point_lights, const std::string& bake_hash,
+                                               int width, int height);
 
 struct ShadowOptions {
   int face = 512;  // cube face size R

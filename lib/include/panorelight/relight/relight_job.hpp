@@ -12,7 +12,7 @@
 //   --compare DIR:    error/NNNN.exr = |relit − truth| (hit pixels), compare.json (metrics.hpp
 //                     conventions) against DIR/NNNN.exr with DIR/heldout.json's lights.
 // Point lights use the near-field model (pointlight.hpp) when the folder carries pointlight.bin
-// (point_model "auto"), and relight.json params name the model used ("point_model").
+// (point_model Auto), and relight.json params name the model used ("point_model").
 // Miss pixels are those with A = 0 in the intersection map (points.exr). The intersection map,
 // heldout.json and the truth images are refused (exit 2) when stamped with another bake_hash
 // than the model's.
@@ -22,6 +22,8 @@
 #include <cstdint>
 #include <string>
 
+#include "panorelight/relight/point_model.hpp"
+
 namespace pano {
 
 struct RelightJob {
@@ -29,10 +31,10 @@ struct RelightJob {
   std::string lights_file;  // "" = none (then --env or --compare's lights)
   std::string out_dir;
   std::string points_file;  // "" = <maps_dir>/points.exr
-  // Point and spot lights: "auto" = the near-field model (pointlight.hpp) when
-  // <maps_dir>/pointlight.bin exists, else the seed's; "nearfield" (pointlight.bin required);
-  // "seed" (the tile at L = S − P times the falloff, Wong et al.).
-  std::string point_model = "auto";
+  // Point and spot lights: Auto = the near-field model (pointlight.hpp) when
+  // <maps_dir>/pointlight.bin exists, else the seed's; Nearfield (pointlight.bin required);
+  // Seed (the tile at L = S − P times the falloff, Wong et al.).
+  PointModel point_model = PointModel::Auto;
   // Directional lights: "basis" (the model's own, the default) or "nearfield" (pointlight.bin's
   // BRDF x an orthographic shadow map from the panorama surface + the bake's bounces,
   // pointlight.hpp; measured against the bases in the README, not yet the default).
@@ -57,7 +59,7 @@ struct RelightResult {
 // bake_hash, outputs, compare).
 struct RelightInfo {
   std::string bake_hash, basis;
-  std::string point_model;  // "nearfield" (pointlight.hpp) or "seed" (the tile at L = S − P)
+  PointModel point_model = PointModel::Seed;  // Nearfield (pointlight.hpp) or Seed
   nlohmann::ordered_json params = nlohmann::ordered_json::object();
 };
 // Reads DIR/relight.json. Throws Error IO when missing, BadInput when malformed.
