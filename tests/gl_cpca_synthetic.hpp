@@ -95,7 +95,7 @@ inline void write_cpca_fit(const SyntheticCpca& s, const std::string& dir) {
   pano::write_image(dir + "/emissive.exr", e, pano::WriteOptions{pano::PixelType::Float});
   pano::write_image(dir + "/points.exr", s.points, pano::WriteOptions{pano::PixelType::Float});
   pano::FitInfo fi;  // the identity a reader needs (fit_info.hpp)
-  fi.basis = "cpca";
+  fi.basis = pano::Basis::Cpca;
   fi.clusters = m.clusters;
   fi.terms = m.terms;
   fi.bake_hash = m.bake_hash;

@@ -56,7 +56,7 @@ FitInfo sh_fit() {
 
 FitInfo cpca_fit(bool stream) {
   FitInfo f;
-  f.basis = "cpca";
+  f.basis = Basis::Cpca;
   f.tool = "test";
   f.clusters = 16;
   f.terms = 3;
@@ -170,7 +170,7 @@ TEST(FitInfo, TheSeedsMinimalFileReads) {
   // What hand-made SH fits (and the seed's) hold: the identity alone.
   const json j = {{"k", 16}, {"bake_hash", "b"}, {"mapping", "equirect"}, {"size", {8, 4}}};
   const FitInfo f = fit_info_from_json(j, "fit.json");
-  EXPECT_EQ(f.basis, "sh");
+  EXPECT_EQ(f.basis, Basis::Sh);
   EXPECT_EQ(f.k, 16);
   EXPECT_EQ(f.width, 8);
   EXPECT_EQ(f.height, 4);
@@ -235,7 +235,7 @@ TEST(PackInfo, ReadsOldSchemaShAndCpcaPacks) {
     sh["maps"].push_back(
         {{"i", 0}, {"c", c}, {"file", "c00.png"}, {"channel", 0}, {"scale", 2}, {"bias", -1}});
   const PackInfo p = pack_info_from_json(sh, "pack.json");
-  EXPECT_EQ(p.basis, "sh");
+  EXPECT_EQ(p.basis, Basis::Sh);
   EXPECT_EQ(p.k, 1);
   EXPECT_EQ(p.maps.size(), 3u);
   EXPECT_EQ(p.maps[1].c, "G");
@@ -266,7 +266,7 @@ TEST(PackInfo, ReadsOldSchemaShAndCpcaPacks) {
                    {"colour_transfer", "srgb"},
                    {"function_codes", {0.5, 0.25}}};
   const PackInfo q = pack_info_from_json(cp, "pack.json");
-  EXPECT_EQ(q.basis, "cpca");
+  EXPECT_EQ(q.basis, Basis::Cpca);
   EXPECT_EQ(q.grid_spec(), "latlong:4x8");
   EXPECT_EQ(q.width, 4);
   EXPECT_EQ(q.extra_files, (std::vector<PackFile>{{"emissive.exr", 0, ""}, {"points.exr", 0, ""}}));
@@ -301,8 +301,7 @@ TEST(PackInfo, ReadsOldSchemaShAndCpcaPacks) {
 namespace {
 
 // The identity of a pack of a fit in `fit_dir`, as pack_info_of_fit records it.
-PackInfo pack_base(const std::string& basis, const std::string& format,
-                   const std::string& fit_dir) {
+PackInfo pack_base(Basis basis, const std::string& format, const std::string& fit_dir) {
   PackInfo p;
   p.tool = "test";
   p.format = format;
@@ -316,7 +315,7 @@ PackInfo pack_base(const std::string& basis, const std::string& format,
 }
 
 PackInfo sh_pack(const std::string& format) {
-  PackInfo p = pack_base("sh", format, "out/fit");
+  PackInfo p = pack_base(Basis::Sh, format, "out/fit");
   p.k = 1;
   p.mapping = Mapping::Cylindrical;
   p.layout = format == "half" ? "exr" : "rgba";
@@ -335,7 +334,7 @@ PackInfo sh_pack(const std::string& format) {
 }
 
 PackInfo cpca_pack(const std::string& format) {
-  PackInfo p = pack_base("cpca", format, "sweep/fit-cpca");
+  PackInfo p = pack_base(Basis::Cpca, format, "sweep/fit-cpca");
   p.clusters = 2;
   p.terms = 1;
   p.grid = FitGridInfo{"latlong:4x8", 32, false, 0, 0, 4, 8};
@@ -350,7 +349,7 @@ PackInfo cpca_pack(const std::string& format) {
 }
 
 PackInfo vis_pack(bool indirect) {
-  PackInfo p = pack_base("vis", "u16", "sweep/fit-vis");
+  PackInfo p = pack_base(Basis::Vis, "u16", "sweep/fit-vis");
   if (indirect) {
     p.clusters = 3;
     p.terms = 2;
@@ -379,7 +378,7 @@ TEST(PackInfo, RoundTripsKeyForKeyForEveryBasis) {
   packs.push_back(vis_pack(true));
   packs.push_back(vis_pack(false));
   for (const PackInfo& x : packs) {
-    SCOPED_TRACE(x.basis + " " + x.format);
+    SCOPED_TRACE(basis_name(x.basis) + " " + x.format);
     const json j = pack_info_to_json(x);
     const PackInfo r = pack_info_from_json(j, "pack.json");
     EXPECT_EQ(r.format, x.format);
@@ -438,7 +437,7 @@ TEST(ModelInfo, LabelAndBytesFromTheSidecar) {
 
   ModelInfo c;
   c.pack = PackInfo{};
-  c.pack->basis = "cpca";
+  c.pack->basis = Basis::Cpca;
   c.pack->format = "u8";
   c.pack->clusters = 768;
   c.pack->terms = 2;

@@ -76,7 +76,7 @@ TEST(Cpca, LambertianSphereMatchesClosedFormAsShDoes) {
   EXPECT_EQ(fj["basis"], "cpca");
   EXPECT_EQ(fj["clusters"], 16);
   EXPECT_EQ(fj["terms"], 3);
-  EXPECT_EQ(model_basis(d + "/pack-cpca"), "cpca");
+  EXPECT_EQ(model_basis(d + "/pack-cpca"), Basis::Cpca);
 }
 
 TEST(Cpca, SameBytesAtAnyThreadCount) {

@@ -94,7 +94,7 @@ double check_all(const gltest::SyntheticCpca& s, const gl::CpcaGlOptions& o,
   in.points = &s.points;
   in.cpca_options = o;
   gl::Relighter r(in);
-  EXPECT_EQ(r.basis(), "cpca");
+  EXPECT_EQ(r.basis(), Basis::Cpca);
   EXPECT_TRUE(r.has_path(gl::RenderPath::Modern));
   EXPECT_FALSE(r.has_path(gl::RenderPath::Seed));
   EXPECT_EQ(r.cpca()->layout().packed, expect_packed);

@@ -86,7 +86,7 @@ TEST(Vis, GridLightsAreTheBakesDirectLight) {
   const LightGrid g = make_grid("latlong:16x32");
   for (const char* f : {"fit", "fit8"}) {
     const auto m = load_model(d + "/" + f);
-    EXPECT_EQ(m->basis(), "vis");
+    EXPECT_EQ(m->basis(), Basis::Vis);
     double worst = 0;
     size_t lit = 0;
     for (size_t l = 0; l < g.size(); ++l) {
@@ -129,7 +129,7 @@ TEST(Vis, LambertianSphereMatchesClosedForm) {
               pack);
   EXPECT_LT(fit, 3e-3);
   EXPECT_LT(pack, 6e-3);
-  EXPECT_EQ(model_basis(d + "/pack"), "vis");
+  EXPECT_EQ(model_basis(d + "/pack"), Basis::Vis);
 }
 
 // A point light outside the sphere: a·max(0, N·L(p))/|S − P|² at every hit pixel (relative RMS

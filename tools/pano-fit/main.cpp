@@ -163,9 +163,10 @@ int main(int argc, char** argv) {
   return cli.run(argc, argv, [&] {
     Options oo = o;
     oo.cpca_counts_given = clusters->count() > 0 || terms->count() > 0;
-    if (o.basis == "sh")
+    const pano::Basis fit_basis = pano::parse_basis(o.basis, "--basis");
+    if (fit_basis == pano::Basis::Sh)
       fit_sh(cli, oo);
-    else if (o.basis == "vis")
+    else if (fit_basis == pano::Basis::Vis)
       fit_vis(cli, oo);
     else
       fit_cpca(cli, oo);

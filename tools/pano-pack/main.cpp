@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
                   "Off-grid directions of the relight error check")
       ->check(CLI::Range(1, 4096));
   return cli.run(argc, argv, [&] {
-    if (pano::model_basis(o.fit_dir) == "vis") {
+    if (pano::model_basis(o.fit_dir) == pano::Basis::Vis) {
       if (sb_opt->count() > 0)
         throw pano::Error(pano::Exit::Usage, "", "--scale-bias applies to SH maps only");
       const pano::PackInfo p =
@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
                            p.grid_spec(), p.clusters, p.terms, p.format, p.size_on_disk));
       return;
     }
-    if (pano::model_basis(o.fit_dir) == "cpca") {
+    if (pano::model_basis(o.fit_dir) == pano::Basis::Cpca) {
       if (sb_opt->count() > 0)
         throw pano::Error(pano::Exit::Usage, "", "--scale-bias applies to SH maps only");
       const pano::PackInfo p =

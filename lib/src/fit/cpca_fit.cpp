@@ -407,7 +407,7 @@ FitResult fit_functions(const Responses& r, const Clustering& k, const CpcaOptio
 }
 
 json fit_params(const CpcaOptions& opt) {
-  return {{"basis", "cpca"},
+  return {{"basis", basis_name(Basis::Cpca)},
           {"clusters", opt.clusters},
           {"terms", opt.terms},
           {"reduce", opt.reduce},
@@ -441,7 +441,7 @@ FitInfo write_fit(const FitResult& f, const std::string& out_dir, FitInfo fi,
             float(double(f.F[size_t(c)](Eigen::Index(l), j)) / std::sqrt(grid.weights[l]));
       }
 
-  fi.basis = "cpca";
+  fi.basis = Basis::Cpca;
   fi.tool = tool;
   fi.clusters = C;
   fi.terms = t;
@@ -480,7 +480,7 @@ FitInfo write_fit(const FitResult& f, const std::string& out_dir, FitInfo fi,
   for (Image* img : {&px, &bases}) {
     img->meta["bake_hash"] = bake.bake_hash;
     for (const auto& [key, value] : source.items()) img->meta[key] = value;
-    img->meta["basis"] = "cpca";
+    img->meta["basis"] = basis_name(Basis::Cpca);
     img->meta["clusters"] = C;
     img->meta["terms"] = t;
     img->meta["provenance"] = provenance_json(tool);

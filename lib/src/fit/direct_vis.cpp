@@ -265,7 +265,7 @@ FitInfo fit_vis(const std::string& bake_dir, const std::string& out_dir, const V
   carry_pointlight(bake_dir, out_dir);
 
   FitInfo fi;
-  fi.basis = "vis";
+  fi.basis = Basis::Vis;
   fi.tool = tool;
   fi.clusters = fi_ind.clusters;
   fi.terms = fi_ind.terms;
@@ -279,7 +279,7 @@ FitInfo fit_vis(const std::string& bake_dir, const std::string& out_dir, const V
   fi.width = bake.pano.width;
   fi.height = bake.pano.height;
   fi.eye = bake.eye;
-  fi.params = {{"basis", "vis"},
+  fi.params = {{"basis", basis_name(Basis::Vis)},
                {"vis_grid", vg.spec()},
                {"indirect_grid", bounces ? json(fi.vis_indirect_grid) : json(nullptr)},
                {"indirect", bounces ? json(fi_ind.params) : json(nullptr)},

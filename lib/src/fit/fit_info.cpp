@@ -89,8 +89,8 @@ FitGridInfo fit_grid_from_json(const json& g, const std::string& file) {
   return gi;
 }
 
-json fit_grid_json(const FitGridInfo& g, const std::string& basis) {
-  if (basis == "cpca" || basis == "vis")
+json fit_grid_json(const FitGridInfo& g, Basis basis) {
+  if (basis == Basis::Cpca || basis == Basis::Vis)
     return {{"spec", g.spec},
             {"count", g.count},
             {"n_theta", g.n_theta},
@@ -157,7 +157,7 @@ json cpca_to_json(const FitInfo& f) {
   json j;
   j["format"] = "panorelight-fit";
   j["provenance"] = provenance_json(f.tool);
-  j["basis"] = "cpca";
+  j["basis"] = basis_name(Basis::Cpca);
   j["clusters"] = f.clusters;
   j["terms"] = f.terms;
   j["functions_per_cluster"] = f.terms + 1;
@@ -188,7 +188,7 @@ json vis_to_json(const FitInfo& f) {
   json j;
   j["format"] = "panorelight-fit";
   j["provenance"] = provenance_json(f.tool);
-  j["basis"] = "vis";
+  j["basis"] = basis_name(Basis::Vis);
   if (f.clusters > 0) j["clusters"] = f.clusters, j["terms"] = f.terms;
   if (f.grid) j["grid"] = fit_grid_json(*f.grid, f.basis);
   // No indirect model (a bake without bounces): indirect and indirect_grid null, no counts.
@@ -214,7 +214,7 @@ std::pair<int, int> read_size_array(const json& j, const char* key, const std::s
 }
 
 std::string FitInfo::method_spec() const {
-  if (basis != "sh") return basis;
+  if (basis != Basis::Sh) return basis_name(basis);
   if (sh.method != "ridge") return sh.method;
   FitOptions o;
   o.method = FitMethod::Ridge;
@@ -223,20 +223,18 @@ std::string FitInfo::method_spec() const {
 }
 
 std::optional<double> FitInfo::residual_rms_relative() const {
-  if (basis == "cpca") return cpca.residual_rms_relative;
-  if (basis == "vis") return std::nullopt;
+  if (basis == Basis::Cpca) return cpca.residual_rms_relative;
+  if (basis == Basis::Vis) return std::nullopt;
   return sh.residual_rms_relative;
 }
 
 FitInfo fit_info_from_json(const json& j, const std::string& file) {
   if (!j.is_object()) throw_input(file, "not a JSON object");
   FitInfo f;
-  f.basis = optional_string(j, "basis", file).value_or("sh");
-  if (f.basis != "sh" && f.basis != "cpca" && f.basis != "vis")
-    throw_input(file, "unknown basis '{}' (this reader knows sh, cpca and vis)", f.basis);
-  if (f.basis == "cpca" || (f.basis == "vis" && !j.value("indirect", json()).is_null()))
+  f.basis = parse_basis(optional_string(j, "basis", file).value_or("sh"), file);
+  if (f.basis == Basis::Cpca || (f.basis == Basis::Vis && !j.value("indirect", json()).is_null()))
     read_cpca_counts(j, file, f);
-  else if (f.basis == "sh")
+  else if (f.basis == Basis::Sh)
     read_sh_count(j, file, f);
   f.bake_hash = require_string(j, "bake_hash", file);
   try {
@@ -245,9 +243,9 @@ FitInfo fit_info_from_json(const json& j, const std::string& file) {
     throw_input(file, "{}", e.what());
   }
   read_grid(j, file, f);
-  if ((f.basis == "cpca" || f.basis == "vis") && (!f.grid || f.grid->spec.empty()))
-    throw_input(file, "'grid.spec' missing (the {} grid)", f.basis);
-  if (f.basis == "vis" && f.clusters > 0)
+  if ((f.basis == Basis::Cpca || f.basis == Basis::Vis) && (!f.grid || f.grid->spec.empty()))
+    throw_input(file, "'grid.spec' missing (the {} grid)", basis_name(f.basis));
+  if (f.basis == Basis::Vis && f.clusters > 0)
     f.vis_indirect_grid = require_string(j, "indirect_grid", file);
   std::tie(f.width, f.height) = read_size_array(j, "size", file);
   f.scene_hash = optional_string(j, "scene_hash", file).value_or("");
@@ -260,9 +258,9 @@ FitInfo fit_info_from_json(const json& j, const std::string& file) {
     f.files.emplace_back(role, name.get<std::string>());
   }
   f.tool = optional_string(optional_object(j, "provenance", file), "tool", file).value_or("");
-  if (f.basis == "cpca")
+  if (f.basis == Basis::Cpca)
     read_cpca(j, file, f);
-  else if (f.basis == "sh")
+  else if (f.basis == Basis::Sh)
     read_sh(j, file, f);
   return f;
 }
@@ -272,15 +270,15 @@ FitInfo read_fit_info(const std::string& dir) {
   return fit_info_from_json(read_json_file(file), file);
 }
 
-json fit_conventions_json(const std::string& basis) {
+json fit_conventions_json(Basis basis) {
   json c = conventions_json();
-  if (basis == "cpca")
+  if (basis == Basis::Cpca)
     c["cpca"] =
         "T_p(L) = a(p) (sum_j w_j(p) B_{c(p),j}(L) + B_{c(p),t}(L)); B between grid lights by "
         "grid_interp.hpp: bilinear in (phi, theta) on lat-long grids, planar barycentric on "
         "Fibonacci and Gauss grids; bases.exr rows [(c*(t+1)+j)*n_theta, +n_theta), n_phi "
         "columns on lat-long grids, one row of the N grid lights per function on others";
-  if (basis == "vis")
+  if (basis == Basis::Vis)
     c["vis"] =
         "T_p(L) = brdf_cos(p, L) V(p, L) + cpca_indirect_p(L); V = sum over the grid taps "
         "(grid_interp.hpp) of the bake's lit bits at the grid lights; direct.bin bit l of pixel "
@@ -289,8 +287,8 @@ json fit_conventions_json(const std::string& basis) {
 }
 
 json fit_info_to_json(const FitInfo& f) {
-  if (f.basis == "vis") return vis_to_json(f);
-  return f.basis == "cpca" ? cpca_to_json(f) : sh_to_json(f);
+  if (f.basis == Basis::Vis) return vis_to_json(f);
+  return f.basis == Basis::Cpca ? cpca_to_json(f) : sh_to_json(f);
 }
 
 void write_fit_info(const std::string& dir, const FitInfo& f) {

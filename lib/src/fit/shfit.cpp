@@ -439,7 +439,7 @@ FitInfo fit_tile_store(const std::string& tiles_dir, const std::string& out_dir,
   double wsum = 0;
   for (double v : grid.weights) wsum += v;
   FitInfo fi;
-  fi.basis = "sh";
+  fi.basis = Basis::Sh;
   fi.tool = tool;
   fi.k = k;
   fi.sh = sh_stats(P, opt, r, ill, wsum);

@@ -58,7 +58,7 @@ ShMaps load_fit_shmaps(const std::string& dir) {
   const std::string maps_path = (fs::path(dir) / "shmaps.exr").string();
   const std::string emissive_path = (fs::path(dir) / "emissive.exr").string();
   const FitInfo fi = read_fit_info(dir);
-  if (fi.basis != "sh") throw_input(fit_json, "a {} fit, not SH maps", fi.basis);
+  if (fi.basis != Basis::Sh) throw_input(fit_json, "a {} fit, not SH maps", basis_name(fi.basis));
   ShMaps m;
   m.source = "fit";
   m.k = fi.k;

@@ -25,28 +25,30 @@ namespace pano::gl {
 namespace fs = std::filesystem;
 
 int GlviewData::width() const {
-  return basis == "vis" ? vis.width() : basis == "cpca" ? cpca.width : maps.width;
+  return basis == Basis::Vis ? vis.width() : basis == Basis::Cpca ? cpca.width : maps.width;
 }
 int GlviewData::height() const {
-  return basis == "vis" ? vis.height() : basis == "cpca" ? cpca.height : maps.height;
+  return basis == Basis::Vis ? vis.height() : basis == Basis::Cpca ? cpca.height : maps.height;
 }
 int GlviewData::k() const {
-  if (basis == "vis") return vis.indirect ? vis.indirect->terms : 0;
-  return basis == "cpca" ? cpca.terms : maps.k;
+  if (basis == Basis::Vis) return vis.indirect ? vis.indirect->terms : 0;
+  return basis == Basis::Cpca ? cpca.terms : maps.k;
 }
 const std::string& GlviewData::source() const {
-  return basis == "vis" ? vis.source : basis == "cpca" ? cpca.source : maps.source;
+  return basis == Basis::Vis ? vis.source : basis == Basis::Cpca ? cpca.source : maps.source;
 }
 const std::string& GlviewData::bake_hash() const {
-  return basis == "vis" ? vis.direct.bake_hash : basis == "cpca" ? cpca.bake_hash : maps.bake_hash;
+  return basis == Basis::Vis    ? vis.direct.bake_hash
+         : basis == Basis::Cpca ? cpca.bake_hash
+                                : maps.bake_hash;
 }
 
 RelightInputs GlviewData::inputs() const {
   RelightInputs in;
-  if (basis == "vis") {
+  if (basis == Basis::Vis) {
     in.vis = &vis;
     in.cpca_options = cpca_options;
-  } else if (basis == "cpca") {
+  } else if (basis == Basis::Cpca) {
     in.cpca = &cpca;
     in.cpca_options = cpca_options;
   } else {
@@ -69,11 +71,11 @@ GlviewData load_glview_data(const GlviewOptions& o, bool need_seed) {
   if (!fs::is_directory(o.maps_dir, ec))
     throw_io(o.maps_dir, "no such folder (want OUT/pack or OUT/fit)");
   d.basis = model_basis(o.maps_dir);
-  if (d.basis == "vis") {
+  if (d.basis == Basis::Vis) {
     d.vis = load_vis(o.maps_dir);
     d.cpca_options = o.cpca;
     need_seed = false;
-  } else if (d.basis == "cpca") {
+  } else if (d.basis == Basis::Cpca) {
     d.cpca = load_cpca_model(o.maps_dir);
     d.cpca_options = o.cpca;
     need_seed = false;
@@ -153,7 +155,7 @@ void write_screenshot(const std::string& path, Image frame, const GlviewOptions&
             {{"path", render_path_name(o.path)},
              {"light", d.lights.empty() ? json{{"type", "environment"}, {"file", o.env_file}}
                                         : lights_to_json({d.lights.front()})["lights"][0]},
-             {"basis", d.basis},
+             {"basis", basis_name(d.basis)},
              {"k", d.k()}}},
            {"inputs",
             {{"maps", o.maps_dir},
@@ -207,9 +209,9 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
                     point_model_name(gl_model));
     }
   }
-  if (d.basis != "sh" && o.path == RenderPath::Seed)
+  if (d.basis != Basis::Sh && o.path == RenderPath::Seed)
     throw_usage("--path seed relights SH maps only; {} holds a {} model (use --path modern)",
-                o.maps_dir, d.basis);
+                o.maps_dir, basis_name(d.basis));
   HeadlessContext ctx;
   Relighter r(d.inputs());
   const std::string renderer = gl_description();
@@ -222,10 +224,17 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
   const bool frames = !o.verify_dir.empty() || !o.screenshot.empty() || !o.bench;
   // One --bench line: {"bench": "glview", basis, path, light, size, k, frames, timings, renderer}.
   auto bench_line = [&](const std::string& path, const std::string& light, int n, double spf) {
-    return json{{"bench", "glview"}, {"basis", r.basis()},  {"path", path},
-                {"light", light},    {"width", r.width()},  {"height", r.height()},
-                {"k", r.k()},        {"frames", n},         {"ms_per_frame", spf * 1e3},
-                {"fps", 1.0 / spf},  {"renderer", renderer}};
+    return json{{"bench", "glview"},
+                {"basis", basis_name(r.basis())},
+                {"path", path},
+                {"light", light},
+                {"width", r.width()},
+                {"height", r.height()},
+                {"k", r.k()},
+                {"frames", n},
+                {"ms_per_frame", spf * 1e3},
+                {"fps", 1.0 / spf},
+                {"renderer", renderer}};
   };
   // Compares frame `i` with `ref_file` at tolerance tol(peak of the reference).
   // `nearfield`: a near-field point light's frame, checked by nearfield_frame_check (verify.hpp)

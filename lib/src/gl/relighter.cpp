@@ -286,8 +286,8 @@ int Relighter::height() const {
 int Relighter::k() const {
   return impl_->k;
 }
-std::string Relighter::basis() const {
-  return impl_->vis ? "vis" : impl_->cpca ? "cpca" : "sh";
+Basis Relighter::basis() const {
+  return impl_->vis ? Basis::Vis : impl_->cpca ? Basis::Cpca : Basis::Sh;
 }
 CpcaPass* Relighter::cpca() const {
   return impl_->cpca.get();

@@ -37,8 +37,8 @@ SeedMaps seed_maps_from_float(const ShMaps& maps) {
 
 SeedMaps load_seed_maps(const PackInfo& info, const std::string& dir) {
   const std::string jf = (fs::path(dir) / "pack.json").string();
-  if (info.basis != "sh")
-    throw_input(jf, "the seed path relights SH maps, this pack is {}", info.basis);
+  if (info.basis != Basis::Sh)
+    throw_input(jf, "the seed path relights SH maps, this pack is {}", basis_name(info.basis));
   if (info.format != "u8")
     throw_input(jf,
                 "the seed path needs u8 maps (pano-pack --format u8), this pack is {} ({}); "

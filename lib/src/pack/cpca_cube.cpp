@@ -53,7 +53,7 @@ Image cube_of(const CpcaModel& m, uint32_t c, int s, const std::vector<GridTaps>
 json cube_meta(const CpcaModel& m, int s, const std::string& model_dir, const std::string& tool) {
   return json{{"provenance", provenance_json(tool)},
               {"conventions", conventions_json()},
-              {"basis", "cpca"},
+              {"basis", basis_name(Basis::Cpca)},
               {"model", model_dir},
               {"clusters", m.clusters},
               {"terms", m.terms},

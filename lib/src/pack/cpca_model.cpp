@@ -24,14 +24,14 @@ namespace {
 // Shared by the fit and pack readers: the model's identity from fit.json / pack.json (whose
 // structs have checked the counts, mapping and size).
 struct Header {
-  std::string basis;
+  Basis basis = Basis::Sh;
   int clusters = 0, terms = 0, width = 0, height = 0;
   Mapping mapping = Mapping::Equirect;
   std::string bake_hash, grid;
 };
 
 void read_header(const Header& h, const std::string& file, CpcaModel& m) {
-  if (h.basis != "cpca") throw_input(file, "not a cpca model ('basis' is not \"cpca\")");
+  if (h.basis != Basis::Cpca) throw_input(file, "not a cpca model ('basis' is not \"cpca\")");
   m.clusters = h.clusters;
   m.terms = h.terms;
   m.bake_hash = h.bake_hash;
@@ -360,12 +360,12 @@ PackInfo pack_cpca(const std::string& fit_dir, const std::string& out_dir,
   make_dirs(out_dir);
   check_writable_dir(out_dir);
   json meta = {{"bake_hash", m.bake_hash},
-               {"basis", "cpca"},
+               {"basis", basis_name(Basis::Cpca)},
                {"format", format},
                {"clusters", m.clusters},
                {"terms", m.terms},
                {"provenance", provenance_json(tool)},
-               {"conventions", fit_conventions_json("cpca")}};
+               {"conventions", fit_conventions_json(Basis::Cpca)}};
   PackInfo info = pack_info_of_fit(fit_dir, fit, format, tool);
   info.clusters = m.clusters;
   info.terms = m.terms;

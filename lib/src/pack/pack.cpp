@@ -429,7 +429,7 @@ PackInfo pack_shmaps(const std::string& fit_dir, const std::string& out_dir, con
 ShMaps load_packed_shmaps(const std::string& dir) {
   const std::string jpath = path_join(dir, "pack.json");
   const PackInfo info = read_pack_info(dir);
-  if (info.basis != "sh") throw_input(jpath, "a {} pack, not SH maps", info.basis);
+  if (info.basis != Basis::Sh) throw_input(jpath, "a {} pack, not SH maps", basis_name(info.basis));
   const PackFormat f = parse_pack_format(info.format);
   const int k = info.k, W = info.width, H = info.height;
   if (sh_band_for_count(k) < 0) throw_input(jpath, "k = {} is not a square 1..64", k);

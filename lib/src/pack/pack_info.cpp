@@ -24,7 +24,7 @@ uint32_t format_levels(const std::string& format) {
 }
 
 bool has_counts(const PackInfo& p) {
-  return p.basis == "cpca" || (p.basis == "vis" && !p.indirect.empty());
+  return p.basis == Basis::Cpca || (p.basis == Basis::Vis && !p.indirect.empty());
 }
 
 // ---- reading ---------------------------------------------------------------------------------
@@ -41,17 +41,15 @@ void read_size(const json& j, const std::string& file, PackInfo& p) {
 }
 
 void read_identity(const json& j, const std::string& file, PackInfo& p) {
-  p.basis = optional_string(j, "basis", file).value_or("sh");
-  if (p.basis != "sh" && p.basis != "cpca" && p.basis != "vis")
-    throw_input(file, "unknown basis '{}' (this reader knows sh, cpca and vis)", p.basis);
+  p.basis = parse_basis(optional_string(j, "basis", file).value_or("sh"), file);
   p.format = require_string(j, "format", file);
   if (p.format != "u8" && p.format != "u16" && p.format != "half")
     throw_input(file, "unknown format '{}' (u8, u16, half)", p.format);
-  if (p.basis == "vis") {
+  if (p.basis == Basis::Vis) {
     p.indirect = optional_string(j, "indirect", file).value_or("");
     p.indirect_grid = optional_string(j, "indirect_grid", file).value_or("");
   }
-  if (p.basis == "sh") {
+  if (p.basis == Basis::Sh) {
     p.k = require_int(j, "k", file);
     if (sh_band_for_count(p.k) < 0) throw_input(file, "k = {} is not a square 1..64", p.k);
   } else {
@@ -64,7 +62,8 @@ void read_identity(const json& j, const std::string& file, PackInfo& p) {
       if (p.terms < 1 || p.terms > 64) throw_input(file, "terms = {} out of range 1..64", p.terms);
     }
     p.grid = fit_grid_from_json(require(j, "grid", file), file);
-    if (p.grid->spec.empty()) throw_input(file, "'grid.spec' missing (the {} grid)", p.basis);
+    if (p.grid->spec.empty())
+      throw_input(file, "'grid.spec' missing (the {} grid)", basis_name(p.basis));
   }
   read_size(j, file, p);
   try {
@@ -192,7 +191,7 @@ void read_checks(const json& j, const std::string& file, PackInfo& p) {
 void describe_format(const PackInfo& p, json& j) {
   const bool half = p.format == "half";
   const uint32_t Q = format_levels(p.format);
-  if (p.basis == "sh") {
+  if (p.basis == Basis::Sh) {
     const std::string q = std::to_string(Q);
     j["encode"] =
         half ? std::string("h = half(c) (round to nearest even)")
@@ -203,7 +202,7 @@ void describe_format(const PackInfo& p, json& j) {
                        ? "cNN.png per coefficient i = NN, R G B = colour channels"
                        : "scalar map s = 3i + c in pNN.png, NN = s / 4, channel s % 4 (RGBA; "
                          "unassociated, A is data)";
-  } else if (p.basis == "cpca" && half) {
+  } else if (p.basis == Basis::Cpca && half) {
     j["decode"] = "values as stored (half); a' = a, coefficients w, functions B";
   }
 }
@@ -272,8 +271,8 @@ PackInfo pack_info_from_json(const json& j, const std::string& file) {
   if (!j.is_object()) throw_input(file, "not a JSON object");
   PackInfo p;
   read_identity(j, file, p);
-  if (p.basis == "sh") read_maps(j, file, p);
-  if (p.basis == "cpca" && p.format != "half") read_cpca_codes(j, file, p);
+  if (p.basis == Basis::Sh) read_maps(j, file, p);
+  if (p.basis == Basis::Cpca && p.format != "half") read_cpca_codes(j, file, p);
   read_files(j, file, p);
   read_fit(j, file, p);
   read_checks(j, file, p);
@@ -293,7 +292,7 @@ PackInfo pack_info_of_fit(const std::string& fit_dir, const FitInfo& fit, const 
   p.format = format;
   p.basis = fit.basis;
   p.k = fit.k;
-  if (fit.basis != "sh") p.grid = fit.grid;
+  if (fit.basis != Basis::Sh) p.grid = fit.grid;
   p.width = fit.width;
   p.height = fit.height;
   p.mapping = fit.mapping;
@@ -307,8 +306,8 @@ PackInfo pack_info_of_fit(const std::string& fit_dir, const FitInfo& fit, const 
 json pack_info_to_json(const PackInfo& p) {
   json j;
   j["format"] = p.format;
-  j["basis"] = p.basis;
-  if (p.basis == "sh") {
+  j["basis"] = basis_name(p.basis);
+  if (p.basis == Basis::Sh) {
     j["k"] = p.k;
     j["band"] = sh_band_for_count(p.k);
   }
@@ -316,16 +315,16 @@ json pack_info_to_json(const PackInfo& p) {
     j["clusters"] = p.clusters;
     j["terms"] = p.terms;
   }
-  if (p.basis == "cpca") j["functions_per_cluster"] = p.terms + 1;
+  if (p.basis == Basis::Cpca) j["functions_per_cluster"] = p.terms + 1;
   if (p.grid) j["grid"] = fit_grid_json(*p.grid, p.basis);
-  if (p.basis == "vis") {
+  if (p.basis == Basis::Vis) {
     j["indirect"] = p.indirect.empty() ? json(nullptr) : json(p.indirect);
     j["indirect_grid"] = p.indirect_grid.empty() ? json(nullptr) : json(p.indirect_grid);
   }
   j["size"] = {p.width, p.height};
   j["mapping"] = mapping_name(p.mapping);
   j["bake_hash"] = p.bake_hash;
-  if (p.basis == "sh") {
+  if (p.basis == Basis::Sh) {
     j["layout"] = p.layout;
     j["scale_bias"] = p.scale_bias;
   }
@@ -334,7 +333,7 @@ json pack_info_to_json(const PackInfo& p) {
   for (const PackSourceFile& f : p.fit_files)
     fit_files.push_back({{"name", f.name}, {"hash", f.hash}});
   j["fit"] = {{"dir", p.fit_dir}, {"fit_json_hash", p.fit_json_hash}, {"files", fit_files}};
-  if (p.basis == "sh") j["maps"] = maps_json(p);
+  if (p.basis == Basis::Sh) j["maps"] = maps_json(p);
   if (p.cpca_codes) cpca_codes_json(p, j);
   j["files"] = file_list_json(p.files);
   j["size_on_disk"] = p.size_on_disk;

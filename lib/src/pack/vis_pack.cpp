@@ -20,7 +20,7 @@ namespace pano {
 PackInfo pack_vis(const std::string& fit_dir, const std::string& out_dir, const std::string& format,
                   int png_level, const std::string& tool) {
   const FitInfo fit = read_fit_info(fit_dir);
-  if (fit.basis != "vis") throw_input(path_join(fit_dir, "fit.json"), "not a vis fit");
+  if (fit.basis != Basis::Vis) throw_input(path_join(fit_dir, "fit.json"), "not a vis fit");
   const std::string dsrc = path_join(fit_dir, kDirectVisFile);
   const DirectVisibility d = read_direct_visibility(dsrc);  // checked before anything is written
   if (d.bake_hash != fit.bake_hash)

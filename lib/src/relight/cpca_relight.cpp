@@ -46,7 +46,7 @@ class CpcaRelightModel : public RelightModel {
     source = m_.source;
     block_arrays();
   }
-  std::string basis() const override { return "cpca"; }
+  Basis basis() const override { return Basis::Cpca; }
   std::string describe() const override {
     return fmt::format("cpca {} clusters x {} terms ({})", m_.clusters, m_.terms, m_.grid.spec());
   }

@@ -24,7 +24,7 @@ class ShRelightModel : public RelightModel {
     bake_hash = maps.bake_hash;
     source = maps.source;
   }
-  std::string basis() const override { return "sh"; }
+  Basis basis() const override { return Basis::Sh; }
   std::string describe() const override { return fmt::format("sh k = {}", k_); }
   uint64_t memory_bytes() const override { return blocked_.bytes(); }
   void add_directional(const Light& light, RelightAccum& acc) const override {
@@ -51,10 +51,10 @@ class ShRelightModel : public RelightModel {
 
 }  // namespace
 
-std::string model_basis(const std::string& dir) {
+Basis model_basis(const std::string& dir) {
   std::error_code ec;
   if (!fs::exists(fs::path(dir) / "pack.json", ec) && !fs::exists(fs::path(dir) / "fit.json", ec))
-    return "sh";  // neither: the SH readers report what is missing, as they always have
+    return Basis::Sh;  // neither: the SH readers report what is missing, as they always have
   return read_model_info(dir).basis();
 }
 
@@ -64,10 +64,10 @@ std::unique_ptr<RelightModel> make_model(ShMaps maps) {
 
 std::unique_ptr<RelightModel> load_model(const std::string& dir) {
   std::unique_ptr<RelightModel> m;
-  const std::string basis = model_basis(dir);
-  if (basis == "cpca") {
+  const Basis basis = model_basis(dir);
+  if (basis == Basis::Cpca) {
     m = make_model(load_cpca_model(dir));
-  } else if (basis == "vis") {
+  } else if (basis == Basis::Vis) {
     m = load_vis_model(dir);
   } else {
     m = make_model(load_shmaps(dir));

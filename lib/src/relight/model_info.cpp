@@ -12,8 +12,8 @@ namespace fs = std::filesystem;
 
 namespace pano {
 
-std::string ModelInfo::basis() const {
-  return pack ? pack->basis : fit ? fit->basis : "sh";
+Basis ModelInfo::basis() const {
+  return pack ? pack->basis : fit ? fit->basis : Basis::Sh;
 }
 
 int ModelInfo::k() const {
@@ -33,13 +33,13 @@ std::string ModelInfo::format() const {
 }
 
 std::string ModelInfo::label() const {
-  if (basis() == "cpca") return fmt::format("cpca {}x{} {}", clusters(), terms(), format());
-  if (basis() == "vis") {
+  if (basis() == Basis::Cpca) return fmt::format("cpca {}x{} {}", clusters(), terms(), format());
+  if (basis() == Basis::Vis) {
     const std::string grid = pack ? pack->grid_spec() : fit->grid->spec;
     if (clusters() == 0) return fmt::format("vis {} {}", grid, format());
     return fmt::format("vis {} + cpca {}x{} {}", grid, clusters(), terms(), format());
   }
-  return fmt::format("{} k={} {}", basis(), k(), format());
+  return fmt::format("{} k={} {}", basis_name(basis()), k(), format());
 }
 
 uint64_t ModelInfo::bytes(const std::string& dir) const {

@@ -155,13 +155,13 @@ Inputs load_inputs(const RelightJob& job) {
 
 // The SH model's k (coefficients per channel); 0 for other bases.
 int sh_terms(const RelightModel& maps) {
-  return maps.basis() == "sh" ? maps.info.k() : 0;
+  return maps.basis() == Basis::Sh ? maps.info.k() : 0;
 }
 
 // --max-memory: refuses the run before any output when its estimate is above the cap.
 void check_relight_memory(const RelightJob& job, const Inputs& in) {
   const RelightModel& maps = *in.model;
-  const bool sh = maps.basis() == "sh";
+  const bool sh = maps.basis() == Basis::Sh;
   const int k = sh_terms(maps);
   check_max_memory(
       job.maps_dir,
@@ -183,10 +183,10 @@ json relight_params(const RelightJob& job, const Inputs& in) {
                  {"clamp", job.clamp},
                  {"mode", job.sum ? "sum" : "each"},
                  {"view", job.view},
-                 {"basis", maps.basis()},
+                 {"basis", basis_name(maps.basis())},
                  {"model", maps.describe()},
                  {"maps_source", maps.source}};
-  if (maps.basis() == "sh") params["k"] = sh_terms(maps);
+  if (maps.basis() == Basis::Sh) params["k"] = sh_terms(maps);
   params["point_model"] = in.nearfield_points ? in.nearfield->describe()
                                               : json("seed (the tile at L = S - P x falloff)");
   params["directional_model"] = in.nearfield_directional ? in.nearfield->describe() : json("basis");
@@ -416,7 +416,7 @@ RelightInfo read_relight_info(const std::string& dir) {
   RelightInfo r;
   r.params = optional_object(j, "params", file);
   r.bake_hash = optional_string(j, "bake_hash", file).value_or("");
-  r.basis = optional_string(r.params, "basis", file).value_or("sh");
+  r.basis = parse_basis(optional_string(r.params, "basis", file).value_or("sh"), file);
   // params.point_model: the near-field model's describe() object, or the seed's sentence.
   const json* pm = optional_field(r.params, "point_model");
   r.point_model =

@@ -75,7 +75,7 @@ class VisRelightModel : public RelightModel {
     build_planes();
     d_.bits = {}, d_.hit = {}, d_.n = {}, d_.ng = {}, d_.v = {}, d_.brdf = {};
   }
-  std::string basis() const override { return "vis"; }
+  Basis basis() const override { return Basis::Vis; }
   const PanoramaSpec& direct_pano() const { return d_.pano; }
   size_t direct_count() const { return pixels_; }
   std::string describe() const override {
@@ -350,7 +350,7 @@ std::unique_ptr<RelightModel> make_model(DirectVisibility direct,
 VisModel load_vis(const std::string& dir) {
   const ModelInfo info = read_model_info(dir);
   const std::string side = path_join(dir, info.is_pack() ? "pack.json" : "fit.json");
-  if (info.basis() != "vis") throw_input(side, "not a vis model");
+  if (info.basis() != Basis::Vis) throw_input(side, "not a vis model");
   // Every file the sidecar lists is there (and, in a pack, has its recorded hash); indirect/'s
   // are checked by its own loader against its own pack.json, so not hashed twice here.
   if (info.is_pack()) {

@@ -15,8 +15,8 @@ json eval_to_json(const MapsEval& e) {
   json j;
   j["dir"] = e.label;
   j["label"] = e.name;
-  j["basis"] = e.basis;
-  if (e.basis == "cpca") {
+  j["basis"] = basis_name(e.basis);
+  if (e.basis == Basis::Cpca) {
     j["clusters"] = e.clusters;
     j["terms"] = e.terms;
   }
@@ -51,7 +51,7 @@ json eval_to_json(const MapsEval& e) {
     j["srgb_psnr_environment_mean_db"] = num_or_null(e.srgb_psnr_env);
     j["rel_rmse_environment_mean"] = num_or_null(e.rel_rmse_env);
   }
-  if (e.info.fit && e.info.fit->basis == "sh") {  // the SH fit's conditioning (fit.json)
+  if (e.info.fit && e.info.fit->basis == Basis::Sh) {  // the SH fit's conditioning (fit.json)
     j["condition_number"] = num_or_null(sh_condition(e, false));
     j["fit_condition_number"] = num_or_null(sh_condition(e, true));
     j["loo_rms_relative"] = num_or_null(e.info.fit->sh.loo_rms_relative.value_or(kNaN));
@@ -202,7 +202,8 @@ bool candidate_pack(const OutData& d, const MapsEval& e) {
 int reference_pack(const OutData& d) {
   for (size_t i = 0; i < d.evals.size(); ++i) {
     const MapsEval& e = d.evals[i];
-    if (e.kind == "pack" && e.basis == "sh" && e.k == 16 && e.format == "u8" && on_main_grid(d, e))
+    if (e.kind == "pack" && e.basis == Basis::Sh && e.k == 16 && e.format == "u8" &&
+        on_main_grid(d, e))
       return int(i);
   }
   return d.main_pack;
@@ -261,11 +262,11 @@ Recommendation recommend(const OutData& d, const Budget& b) {
     r.grid = d.evals[r.eval].grid;
     r.grid_lights = d.evals[r.eval].grid_lights;
   }
-  if (r.met && d.evals[r.eval].basis == "sh") {
+  if (r.met && d.evals[r.eval].basis == Basis::Sh) {
     const int k = d.evals[r.eval].k;
     for (const GridEval& g : d.grids)
       for (const MapsEval& f : g.fits)
-        if (f.basis == "sh" && f.k == k &&
+        if (f.basis == Basis::Sh && f.k == k &&
             meets_budget(b.metric, metric_value(f, b.metric), b.value) && f.grid_lights > 0 &&
             f.grid_lights < r.grid_lights) {
           r.grid = g.spec;
@@ -332,8 +333,8 @@ json recommendation_json(const OutData& d, const Budget& b, const Recommendation
   const MapsEval& e = d.evals[r.chosen];
   j["folder"] = e.dir;
   j["label"] = e.name;
-  j["basis"] = e.basis;
-  if (e.basis == "cpca") {
+  j["basis"] = basis_name(e.basis);
+  if (e.basis == Basis::Cpca) {
     j["clusters"] = e.clusters;
     j["terms"] = e.terms;
   } else {
@@ -387,7 +388,7 @@ AdaptiveK adaptive_k(const OutData& d, const Budget& b) {
   a.method = method;
   std::vector<const MapsEval*> fits;
   for (const MapsEval& e : d.evals)
-    if (e.kind == "fit" && e.basis == "sh" && e.method == method && !e.tile_nmse.empty() &&
+    if (e.kind == "fit" && e.basis == Basis::Sh && e.method == method && !e.tile_nmse.empty() &&
         (e.grid.empty() || e.grid == d.grid)) {
       bool dup = false;
       for (const MapsEval* f : fits) dup = dup || f->k == e.k;

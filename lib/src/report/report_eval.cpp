@@ -126,7 +126,7 @@ std::vector<double> band_rms(const ShMaps& maps) {
 }  // namespace
 
 double sh_condition(const MapsEval& e, bool with_lambda) {
-  if (!e.info.fit || e.info.fit->basis != "sh") return kNaN;
+  if (!e.info.fit || e.info.fit->basis != Basis::Sh) return kNaN;
   const ShFitStats& s = e.info.fit->sh;
   return (with_lambda ? s.fit_condition_number : s.condition_number).value_or(kNaN);
 }
@@ -135,7 +135,7 @@ std::unique_ptr<RelightModel> load_eval_model(const std::string& dir, MapsEval& 
   e.dir = dir;
   e.basis = model_basis(dir);
   std::unique_ptr<RelightModel> model;
-  if (e.basis == "sh") {
+  if (e.basis == Basis::Sh) {
     ShMaps maps = load_shmaps(dir);
     e.band_rms = band_rms(maps);
     model = make_model(std::move(maps));
@@ -151,7 +151,7 @@ std::unique_ptr<RelightModel> load_eval_model(const std::string& dir, MapsEval& 
   e.k = e.info.k();
   e.clusters = e.info.clusters();
   e.terms = e.info.terms();
-  if (e.basis != "sh") e.method = e.basis;
+  if (e.basis != Basis::Sh) e.method = basis_name(e.basis);
   return model;
 }
 

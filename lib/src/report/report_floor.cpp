@@ -101,7 +101,7 @@ json floor_limit_json(const OutData& d, const Budget& b) {
       kGridLimitDb, kFlatGainDb);
   std::map<std::string, std::vector<const MapsEval*>> by_method;
   for (const MapsEval& e : d.evals)
-    if (e.kind == "fit" && e.basis == "sh" && (e.grid.empty() || e.grid == d.grid) &&
+    if (e.kind == "fit" && e.basis == Basis::Sh && (e.grid.empty() || e.grid == d.grid) &&
         std::isfinite(metric_value(e, m)))
       by_method[e.method].push_back(&e);
   json ms = json::array();
@@ -181,7 +181,7 @@ json floor_limit_json(const OutData& d, const Budget& b) {
     const double gain = prev ? val - metric_value(*prev, m) : kNaN;
     double best_sh = kNaN;
     for (const MapsEval& e : d.evals)
-      if (e.basis == "sh" && (e.grid.empty() || e.grid == d.grid) &&
+      if (e.basis == Basis::Sh && (e.grid.empty() || e.grid == d.grid) &&
           std::isfinite(metric_value(e, m)) && !(metric_value(e, m) <= best_sh))
         best_sh = metric_value(e, m);
     std::string limit, t;
@@ -197,7 +197,7 @@ json floor_limit_json(const OutData& d, const Budget& b) {
       t = fmt::format(
           "{} is {:.1f} dB below the grid's floor and the step from {} gains {:.1f} dB: the "
           "model's size (k, clusters or terms) is the limit; a larger {} model helps.",
-          who, gap, prev->name, gain, best->basis);
+          who, gap, prev->name, gain, basis_name(best->basis));
     } else {
       limit = "basis";
       t = fmt::format(
@@ -207,11 +207,11 @@ json floor_limit_json(const OutData& d, const Budget& b) {
           prev ? fmt::format(" and the step from {} gains only {:.1f} dB", prev->name, gain)
                : std::string(" (no smaller model of its basis to tell k from the basis)"));
     }
-    if (best->basis != "sh" && std::isfinite(best_sh))
+    if (best->basis != Basis::Sh && std::isfinite(best_sh))
       t += fmt::format(" It is {:.1f} dB above the best SH model.", val - best_sh);
     j["best_model"] = {{"dir", best->label},
                        {"label", best->name},
-                       {"basis", best->basis},
+                       {"basis", basis_name(best->basis)},
                        {"bytes", best->bytes},
                        {"value", num_or_null(val)},
                        {"below_floor_db", num_or_null(gap)},
@@ -292,7 +292,7 @@ void section_floor(ReportCtx& c, const OutData& d, json& sj) {
     e["best_fit"] =
         b ? json{{"dir", b->label},
                  {"label", b->name},
-                 {"basis", b->basis},
+                 {"basis", basis_name(b->basis)},
                  {"method", b->method},
                  {"k", b->k},
                  {"srgb_psnr", num_or_null(b->srgb_psnr_dir)},

@@ -111,7 +111,7 @@ void section_k(ReportCtx& c, const OutData& d, json& sj) {
   c.h += "<h3>1. Held-out error against k, per fit method</h3>\n";
   std::map<std::string, Series> by_method;
   for (const MapsEval& e : d.evals) {
-    if (e.kind != "fit" || e.basis != "sh" || (!e.grid.empty() && e.grid != d.grid) ||
+    if (e.kind != "fit" || e.basis != Basis::Sh || (!e.grid.empty() && e.grid != d.grid) ||
         !std::isfinite(e.psnr_dir))
       continue;
     Series& s = by_method[e.method];
@@ -228,9 +228,10 @@ std::string floor_what(Metric m) {
 
 // A point's label on the charts: "k16", "256x4".
 std::string short_size(const MapsEval& e) {
-  if (e.basis == "vis")
+  if (e.basis == Basis::Vis)
     return e.clusters > 0 ? fmt::format("vis {}x{}", e.clusters, e.terms) : "vis";
-  return e.basis == "cpca" ? fmt::format("{}x{}", e.clusters, e.terms) : fmt::format("k{}", e.k);
+  return e.basis == Basis::Cpca ? fmt::format("{}x{}", e.clusters, e.terms)
+                                : fmt::format("k{}", e.k);
 }
 
 }  // namespace
@@ -256,11 +257,11 @@ void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
     jc.push_back({{"dir", e.label},
                   {"folder", e.dir},
                   {"label", e.name},
-                  {"basis", e.basis},
+                  {"basis", basis_name(e.basis)},
                   {"kind", e.kind},
                   {"format", e.format},
                   {"grid", grid},
-                  {"k", e.basis == "sh" ? json(e.k) : json(nullptr)},
+                  {"k", e.basis == Basis::Sh ? json(e.k) : json(nullptr)},
                   {"clusters", e.clusters > 0 ? json(e.clusters) : json(nullptr)},
                   {"terms", e.clusters > 0 ? json(e.terms) : json(nullptr)},
                   {"bytes", e.bytes},
@@ -273,10 +274,11 @@ void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
                   {"srgb_psnr_environment_mean_db", num_or_null(e.srgb_psnr_env)},
                   {"rel_rmse_environment_mean", num_or_null(e.rel_rmse_env)},
                   {"cpu_fps", num_or_null(e.fps)}});
-    if (e.kind == "fit" && e.basis == "sh" && d.main_fit >= 0 &&
+    if (e.kind == "fit" && e.basis == Basis::Sh && d.main_fit >= 0 &&
         e.method != d.evals[d.main_fit].method)
       continue;
-    const std::string f = e.basis + " " + (e.kind == "pack" ? e.format : "float (fit)") +
+    const std::string f = basis_name(e.basis) + " " +
+                          (e.kind == "pack" ? e.format : "float (fit)") +
                           (main_grid ? "" : " " + grid);
     if (!main_grid && std::find(rd_grids.begin(), rd_grids.end(), grid) == rd_grids.end())
       rd_grids.push_back(grid);
@@ -289,7 +291,7 @@ void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
     s.rows.push_back({double(e.bytes) / 1e6, metric_value(e, m), e.fps});
     s.labels.push_back(id);
     jr.push_back({{"format", e.kind == "pack" ? e.format : "float32 EXR (fit)"},
-                  {"basis", e.basis},
+                  {"basis", basis_name(e.basis)},
                   {"label", e.name},
                   {"grid", grid},
                   {"k", e.k},

@@ -60,7 +60,7 @@ std::string flat_psnr_note(const OutData& d) {
   double pmin = INFINITY, pmax = -INFINITY, smin = INFINITY, smax = -INFINITY;
   int n = 0;
   for (const MapsEval& e : d.evals)
-    if (e.kind == "fit" && e.basis == "sh" && std::isfinite(e.psnr_dir) &&
+    if (e.kind == "fit" && e.basis == Basis::Sh && std::isfinite(e.psnr_dir) &&
         (e.grid.empty() || e.grid == d.grid)) {
       pmin = std::min(pmin, e.psnr_dir);
       pmax = std::max(pmax, e.psnr_dir);

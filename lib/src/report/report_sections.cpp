@@ -273,7 +273,7 @@ void ringing_chart(ReportCtx& c, const OutData& d) {
   Series mn;
   mn.title = "min relit value (directional)";
   for (const MapsEval& e : d.evals)
-    if (e.kind == "fit" && e.basis == "sh" && (e.grid.empty() || e.grid == d.grid) &&
+    if (e.kind == "fit" && e.basis == Basis::Sh && (e.grid.empty() || e.grid == d.grid) &&
         std::isfinite(e.min_value) && d.main_fit >= 0 && e.method == d.evals[d.main_fit].method) {
       bool dup = false;
       for (auto& r : mn.rows) dup = dup || int(r[0]) == e.k;
@@ -364,7 +364,7 @@ json quantisation_table(ReportCtx& c, const OutData& d) {
                          fmt_num(e.psnr_dir), fmt_num(fpsnr));
     jq.push_back({{"format", e.format},
                   {"k", e.k},
-                  {"basis", e.basis},
+                  {"basis", basis_name(e.basis)},
                   {"label", e.name},
                   {"quantisation_rms", qe},
                   {"psnr_db", num_or_null(e.psnr_dir)},
@@ -430,7 +430,7 @@ void section_recommend(ReportCtx& c, const OutData& d, json& sj) {
   };
   if (r.chosen >= 0) {
     const MapsEval& e = d.evals[r.chosen];
-    const std::string grid = r.met && e.basis == "sh"
+    const std::string grid = r.met && e.basis == Basis::Sh
                                  ? fmt::format("grid {} ({} lights)", r.grid, r.grid_lights)
                                  : fmt::format("grid {}", e.grid.empty() ? d.grid : e.grid);
     c.h += fmt::format(

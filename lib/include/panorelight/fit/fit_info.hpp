@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "panorelight/fit/basis.hpp"
 #include "panorelight/math/panorama.hpp"
 
 namespace pano {
@@ -62,7 +63,7 @@ struct CpcaFitStats {
 };
 
 struct FitInfo {
-  std::string basis = "sh";     // "sh", "cpca" or "vis" (direct_vis.hpp)
+  Basis basis = Basis::Sh;      // basis.hpp
   int k = 0;                    // sh
   int clusters = 0, terms = 0;  // cpca: t terms, t + 1 functions per cluster
   std::string bake_hash, scene_hash, tiles_hash;
@@ -97,11 +98,11 @@ FitInfo read_fit_info(const std::string& dir);
 nlohmann::ordered_json fit_info_to_json(const FitInfo& f);
 // The conventions a fit of `basis` stamps into fit.json and its images: conventions_json(),
 // and for cpca the model's formula ("cpca").
-nlohmann::ordered_json fit_conventions_json(const std::string& basis);
+nlohmann::ordered_json fit_conventions_json(Basis basis);
 // fit.json's "grid" object as a fit of `basis` writes it (and its packs copy it): cpca and vis
 // {spec, count, n_theta, n_phi, hemisphere}, sh {spec, count, hemisphere, exact_band,
 // weights_sum}.
-nlohmann::ordered_json fit_grid_json(const FitGridInfo& g, const std::string& basis);
+nlohmann::ordered_json fit_grid_json(const FitGridInfo& g, Basis basis);
 // Parses a "grid" object (every key optional; `file` names it in errors).
 FitGridInfo fit_grid_from_json(const nlohmann::ordered_json& g, const std::string& file);
 // Writes DIR/fit.json atomically (write it last: it marks the fit complete).

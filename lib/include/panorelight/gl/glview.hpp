@@ -75,10 +75,10 @@ struct GlviewOptions {
 
 // Everything pano-glview loads from disk, CPU side.
 struct GlviewData {
-  std::string basis;  // "sh", "cpca" or "vis"
-  ShMaps maps;        // sh
-  CpcaModel cpca;     // cpca
-  VisModel vis;       // vis
+  Basis basis = Basis::Sh;
+  ShMaps maps;     // sh
+  CpcaModel cpca;  // cpca
+  VisModel vis;    // vis
   CpcaGlOptions cpca_options;
   Image points;  // empty when the folder has no points.exr
   bool has_points = false;

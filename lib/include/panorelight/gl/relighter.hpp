@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "panorelight/fit/basis.hpp"
 #include "panorelight/fit/shmap.hpp"
 #include "panorelight/gl/cpca_gl.hpp"
 #include "panorelight/gl/glutil.hpp"
@@ -75,8 +76,8 @@ class Relighter {
 
   int width() const;
   int height() const;
-  int k() const;                   // SH: k; CPCA: terms per pixel; vis: the indirect's terms (or 0)
-  std::string basis() const;       // "sh", "cpca" or "vis"
+  int k() const;  // SH: k; CPCA: terms per pixel; vis: the indirect's terms (or 0)
+  Basis basis() const;
   CpcaPass* cpca() const;          // the CPCA pass, null for SH and vis
   VisPass* vis() const;            // the vis model's direct pass, null for SH and CPCA
   CpcaPass* vis_indirect() const;  // the vis model's indirect pass, null without one

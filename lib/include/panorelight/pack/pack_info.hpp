@@ -95,7 +95,7 @@ struct PackCpcaCodes {
 
 struct PackInfo {
   std::string format;  // "u8", "u16", "half"
-  std::string basis = "sh";
+  Basis basis = Basis::Sh;
   int k = 0;                            // sh
   int clusters = 0, terms = 0;          // cpca; vis with an indirect model
   std::optional<FitGridInfo> grid;      // cpca, vis

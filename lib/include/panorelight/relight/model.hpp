@@ -32,7 +32,7 @@ struct VisModel;
 class RelightModel {
  public:
   virtual ~RelightModel() = default;
-  virtual std::string basis() const = 0;  // "sh", "cpca"
+  virtual Basis basis() const = 0;
   // One line for reports: "sh k = 16", "cpca 256 clusters x 8 terms".
   virtual std::string describe() const = 0;
   virtual void add_directional(const Light& light, RelightAccum& acc) const = 0;
@@ -52,9 +52,9 @@ class RelightModel {
   ModelInfo info;      // its fit.json or pack.json (load_model; empty for in-memory models)
 };
 
-// The basis recorded in OUT/pack/pack.json or OUT/fit/fit.json ("sh" when it names none, or
+// The basis recorded in OUT/pack/pack.json or OUT/fit/fit.json (Sh when it names none, or
 // when neither file exists: the SH readers then report what is missing).
-std::string model_basis(const std::string& dir);
+Basis model_basis(const std::string& dir);
 // Loads OUT/fit or OUT/pack of any basis. Throws Error BadInput/IO naming the file.
 std::unique_ptr<RelightModel> load_model(const std::string& dir);
 std::unique_ptr<RelightModel> make_model(ShMaps maps);

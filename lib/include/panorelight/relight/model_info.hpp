@@ -21,7 +21,7 @@ struct ModelInfo {
   std::optional<PackInfo> pack;  // a pack folder
 
   bool is_pack() const { return pack.has_value(); }
-  std::string basis() const;   // "sh", "cpca"
+  Basis basis() const;
   int k() const;               // sh; 0 for other bases
   int clusters() const;        // cpca; 0 otherwise
   int terms() const;           // cpca; 0 otherwise

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <string>
 
+#include "panorelight/fit/basis.hpp"
 #include "panorelight/relight/point_model.hpp"
 
 namespace pano {
@@ -58,7 +59,8 @@ struct RelightResult {
 // Written by run_relight (RelightResult::summary: provenance, conventions, params, inputs,
 // bake_hash, outputs, compare).
 struct RelightInfo {
-  std::string bake_hash, basis;
+  std::string bake_hash;
+  Basis basis = Basis::Sh;
   PointModel point_model = PointModel::Seed;  // Nearfield (pointlight.hpp) or Seed
   nlohmann::ordered_json params = nlohmann::ordered_json::object();
 };

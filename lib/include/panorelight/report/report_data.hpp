@@ -74,11 +74,11 @@ HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_fil
 
 // One model folder (any basis) evaluated against held-out truth.
 struct MapsEval {
-  std::string dir, label;    // label: path relative to its OUT
-  std::string name;          // ModelInfo::label (model_info.hpp): "sh k=16 u8", "cpca 1024x2 u8"
-  std::string basis = "sh";  // ModelInfo::basis
-  std::string kind;          // "fit" | "pack"
-  std::string scope;         // "main" | "sweep" | "grid" (OUT/sweep/grid-*/fit-* and pack-*)
+  std::string dir, label;   // label: path relative to its OUT
+  std::string name;         // ModelInfo::label (model_info.hpp): "sh k=16 u8", "cpca 1024x2 u8"
+  Basis basis = Basis::Sh;  // ModelInfo::basis
+  std::string kind;         // "fit" | "pack"
+  std::string scope;        // "main" | "sweep" | "grid" (OUT/sweep/grid-*/fit-* and pack-*)
   std::string method, format = "float", grid;  // method: the SH fit method ("cpca" for CPCA)
   int k = 0;                                   // SH coefficients (0 for other bases)
   int clusters = 0, terms = 0;                 // CPCA
