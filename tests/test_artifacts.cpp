@@ -301,7 +301,7 @@ TEST(PackInfo, ReadsOldSchemaShAndCpcaPacks) {
 namespace {
 
 // The identity of a pack of a fit in `fit_dir`, as pack_info_of_fit records it.
-PackInfo pack_base(Basis basis, const std::string& format, const std::string& fit_dir) {
+PackInfo pack_base(Basis basis, PackFormat format, const std::string& fit_dir) {
   PackInfo p;
   p.tool = "test";
   p.format = format;
@@ -314,34 +314,35 @@ PackInfo pack_base(Basis basis, const std::string& format, const std::string& fi
   return p;
 }
 
-PackInfo sh_pack(const std::string& format) {
+PackInfo sh_pack(PackFormat format) {
   PackInfo p = pack_base(Basis::Sh, format, "out/fit");
   p.k = 1;
   p.mapping = Mapping::Cylindrical;
-  p.layout = format == "half" ? "exr" : "rgba";
-  p.scale_bias = format == "half" ? "none" : "global";
+  p.layout = format == PackFormat::Half ? "exr" : "rgba";
+  p.scale_bias = format == PackFormat::Half ? "none" : "global";
   p.fit_files = {{"shmaps.exr", "hs"}};
   for (int c = 0; c < 3; ++c)
-    p.maps.push_back({0, std::string(1, "RGB"[c]), format == "half" ? "shmaps.exr" : "p00.png", c,
-                      0.1f * (c + 1), -0.5 + c, 1e-3 * c, 2e-3, format == "half" ? 0u : 7u * c});
-  p.files = {{format == "half" ? "shmaps.exr" : "p00.png", 100, "h0"}};
+    p.maps.push_back({0, std::string(1, "RGB"[c]),
+                      format == PackFormat::Half ? "shmaps.exr" : "p00.png", c, 0.1f * (c + 1),
+                      -0.5 + c, 1e-3 * c, 2e-3, format == PackFormat::Half ? 0u : 7u * c});
+  p.files = {{format == PackFormat::Half ? "shmaps.exr" : "p00.png", 100, "h0"}};
   p.size_on_disk = 100;
   p.extra_files = {{"emissive.exr", 5, "h1"}, {"points.exr", 6, "h2"}};
   p.quantisation = PackQuantisation{0.01, 0.02, 3, "SH coefficients, all maps"};
   p.relight = PackRelightCheck{64, 0.001, 0.004, 1.5, 61.5};
-  p.params = {{"format", format}, {"png_level", 9}};
+  p.params = {{"format", pack_format_name(format)}, {"png_level", 9}};
   return p;
 }
 
-PackInfo cpca_pack(const std::string& format) {
+PackInfo cpca_pack(PackFormat format) {
   PackInfo p = pack_base(Basis::Cpca, format, "sweep/fit-cpca");
   p.clusters = 2;
   p.terms = 1;
   p.grid = FitGridInfo{"latlong:4x8", 32, false, 0, 0, 4, 8};
   p.fit_files = {{"cpca.exr", "hc"}, {"bases.exr", "hb"}};
-  if (format != "half")
+  if (format != PackFormat::Half)
     p.cpca_codes =
-        PackCpcaCodes{8, 2.5f, format == "u8" ? "srgb" : "linear", 4, {0.5, 0.25f, 1, 2}};
+        PackCpcaCodes{8, 2.5f, format == PackFormat::U8 ? "srgb" : "linear", 4, {0.5, 0.25f, 1, 2}};
   p.files = {{"cluster.png", 10, "h0"}, {"colour.png", 20, "h1"}};
   p.size_on_disk = 30;
   p.extra_files = {{"emissive.exr", 5, "h1"}, {"points.exr", 6, "h2"}, {"pointlight.bin", 7, "h3"}};
@@ -349,7 +350,7 @@ PackInfo cpca_pack(const std::string& format) {
 }
 
 PackInfo vis_pack(bool indirect) {
-  PackInfo p = pack_base(Basis::Vis, "u16", "sweep/fit-vis");
+  PackInfo p = pack_base(Basis::Vis, PackFormat::U16, "sweep/fit-vis");
   if (indirect) {
     p.clusters = 3;
     p.terms = 2;
@@ -371,14 +372,14 @@ PackInfo vis_pack(bool indirect) {
 // to_json(from_json(j)) == j key for key, in one schema ("size", extra_files as objects).
 TEST(PackInfo, RoundTripsKeyForKeyForEveryBasis) {
   std::vector<PackInfo> packs;
-  for (const char* f : {"u8", "u16", "half"}) {
+  for (PackFormat f : {PackFormat::U8, PackFormat::U16, PackFormat::Half}) {
     packs.push_back(sh_pack(f));
     packs.push_back(cpca_pack(f));
   }
   packs.push_back(vis_pack(true));
   packs.push_back(vis_pack(false));
   for (const PackInfo& x : packs) {
-    SCOPED_TRACE(basis_name(x.basis) + " " + x.format);
+    SCOPED_TRACE(basis_name(x.basis) + " " + pack_format_name(x.format));
     const json j = pack_info_to_json(x);
     const PackInfo r = pack_info_from_json(j, "pack.json");
     EXPECT_EQ(r.format, x.format);
@@ -416,9 +417,10 @@ TEST(PackInfo, RoundTripsKeyForKeyForEveryBasis) {
   }
   // Written files read back as written.
   const std::string d = test::temp_dir("packinfo");
-  write_pack_info(d, cpca_pack("u8"));
-  EXPECT_TRUE(read_pack_info(d) == cpca_pack("u8"));
-  EXPECT_EQ(read_json_file(d + "/pack.json").dump(), pack_info_to_json(cpca_pack("u8")).dump());
+  write_pack_info(d, cpca_pack(PackFormat::U8));
+  EXPECT_TRUE(read_pack_info(d) == cpca_pack(PackFormat::U8));
+  EXPECT_EQ(read_json_file(d + "/pack.json").dump(),
+            pack_info_to_json(cpca_pack(PackFormat::U8)).dump());
 }
 
 TEST(ModelInfo, LabelAndBytesFromTheSidecar) {
@@ -438,7 +440,7 @@ TEST(ModelInfo, LabelAndBytesFromTheSidecar) {
   ModelInfo c;
   c.pack = PackInfo{};
   c.pack->basis = Basis::Cpca;
-  c.pack->format = "u8";
+  c.pack->format = PackFormat::U8;
   c.pack->clusters = 768;
   c.pack->terms = 2;
   c.pack->size_on_disk = 99;

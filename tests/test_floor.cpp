@@ -442,7 +442,7 @@ TEST(FloorReport, ComparesShAndCpcaModels) {
   co.terms = 2;
   co.reduce = 8;
   fit_cpca(out + "/tiles", out + "/sweep/fit-other", co, "test_floor");
-  pack_cpca(out + "/sweep/fit-other", out + "/sweep/pack-other", "u8", 9, "test_floor");
+  pack_cpca(out + "/sweep/fit-other", out + "/sweep/pack-other", PackFormat::U8, 9, "test_floor");
 
   auto report = [&](double budget) {
     ReportOptions o;

@@ -279,7 +279,8 @@ TEST(ReportGrid, GridWithoutTilesHasItsFloorAndItsPacksEvaluated) {
   co.terms = 2;
   co.reduce = 8;
   pano::fit_cpca(dir + "/outside/tiles", g + "/fit-cpca-c2-t2", co, "test_report");
-  pano::pack_cpca(g + "/fit-cpca-c2-t2", g + "/pack-u8-cpca-c2-t2", "u8", 9, "test_report");
+  pano::pack_cpca(g + "/fit-cpca-c2-t2", g + "/pack-u8-cpca-c2-t2", pano::PackFormat::U8, 9,
+                  "test_report");
   bake_small(scene, sw + "/grid-fibonacci-24/bake", "fibonacci:24", lights, "");
   {  // a bake of a scene copy that is then removed
     fs::create_directories(dir + "/gone");

@@ -44,22 +44,25 @@ int main(int argc, char** argv) {
       if (sb_opt->count() > 0)
         throw pano::Error(pano::Exit::Usage, "", "--scale-bias applies to SH maps only");
       const pano::PackInfo p =
-          pano::pack_vis(o.fit_dir, o.out_dir, o.format, o.png_level, cli.tool());
+          pano::pack_vis(o.fit_dir, o.out_dir, pano::parse_pack_format(o.format, "--format"),
+                         o.png_level, cli.tool());
       cli.info(fmt::format("vis {} + cpca {} clusters x {} terms, {}: {} bytes on disk",
-                           p.grid_spec(), p.clusters, p.terms, p.format, p.size_on_disk));
+                           p.grid_spec(), p.clusters, p.terms, pano::pack_format_name(p.format),
+                           p.size_on_disk));
       return;
     }
     if (pano::model_basis(o.fit_dir) == pano::Basis::Cpca) {
       if (sb_opt->count() > 0)
         throw pano::Error(pano::Exit::Usage, "", "--scale-bias applies to SH maps only");
       const pano::PackInfo p =
-          pano::pack_cpca(o.fit_dir, o.out_dir, o.format, o.png_level, cli.tool());
+          pano::pack_cpca(o.fit_dir, o.out_dir, pano::parse_pack_format(o.format, "--format"),
+                          o.png_level, cli.tool());
       cli.info(fmt::format("cpca {} clusters x {} terms, {}: {} bytes on disk", p.clusters, p.terms,
-                           p.format, p.size_on_disk));
+                           pano::pack_format_name(p.format), p.size_on_disk));
       return;
     }
     pano::PackOptions po;
-    po.format = pano::parse_pack_format(o.format);
+    po.format = pano::parse_pack_format(o.format, "--format");
     po.scale_bias = pano::parse_pack_scale_bias(o.scale_bias);
     po.layout = pano::parse_pack_layout(o.layout);
     po.png_level = o.png_level;
@@ -68,8 +71,9 @@ int main(int argc, char** argv) {
         po.scale_bias != pano::PackScaleBias::PerMap)
       throw pano::Error(pano::Exit::Usage, "", "--scale-bias applies to u8/u16 only");
     const pano::PackInfo p = pano::pack_shmaps(o.fit_dir, o.out_dir, po, cli.tool());
-    cli.info(fmt::format("{} k={} {}x{} {} {}: {} map bytes on disk", p.format, p.k, p.width,
-                         p.height, p.layout, p.scale_bias, p.size_on_disk));
+    cli.info(fmt::format("{} k={} {}x{} {} {}: {} map bytes on disk",
+                         pano::pack_format_name(p.format), p.k, p.width, p.height, p.layout,
+                         p.scale_bias, p.size_on_disk));
     if (p.quantisation)
       cli.info(fmt::format("coefficient error: rms {:.3g}, max {:.3g}, clamped {}",
                            p.quantisation->rms_error, p.quantisation->max_error,

@@ -101,8 +101,8 @@ GlviewData load_glview_data(const GlviewOptions& o, bool need_seed) {
   if (need_seed) {
     std::optional<PackInfo> pack;
     if (fs::exists(fs::path(o.maps_dir) / "pack.json", ec)) pack = read_pack_info(o.maps_dir);
-    d.seed = pack && pack->format == "u8" ? load_seed_maps(*pack, o.maps_dir)
-                                          : seed_maps_from_float(d.maps);
+    d.seed = pack && pack->format == PackFormat::U8 ? load_seed_maps(*pack, o.maps_dir)
+                                                    : seed_maps_from_float(d.maps);
     d.cubes = o.ycube_dir.empty() ? make_seed_cubes(d.maps.k, o.cube_size, true)
                                   : load_seed_cubes(o.ycube_dir, d.maps.k);
     d.has_seed = true;

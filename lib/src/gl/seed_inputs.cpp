@@ -39,11 +39,11 @@ SeedMaps load_seed_maps(const PackInfo& info, const std::string& dir) {
   const std::string jf = (fs::path(dir) / "pack.json").string();
   if (info.basis != Basis::Sh)
     throw_input(jf, "the seed path relights SH maps, this pack is {}", basis_name(info.basis));
-  if (info.format != "u8")
+  if (info.format != PackFormat::U8)
     throw_input(jf,
                 "the seed path needs u8 maps (pano-pack --format u8), this pack is {} ({}); "
                 "use --path modern",
-                info.format, info.layout);
+                pack_format_name(info.format), info.layout);
   SeedMaps s;
   s.k = info.k;
   s.width = info.width;

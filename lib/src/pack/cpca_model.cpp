@@ -133,10 +133,6 @@ float function_decode(uint16_t q, float M, int bits) {
   return float(std::copysign(y * y, y) * M);
 }
 
-uint32_t levels_of(const std::string& format) {
-  return format == "u16" ? 65535u : 255u;
-}
-
 }  // namespace
 
 CpcaModel load_cpca_fit(const std::string& dir) {
@@ -333,11 +329,11 @@ std::vector<double> write_functions(const CpcaModel& m, const UnitCoefficients& 
 
 // u8 / u16: coefficients, cluster ids, colour and functions as PNGs; returns their decode
 // table.
-PackCpcaCodes write_integer_pack(const CpcaModel& m, const std::string& format, int png_level,
+PackCpcaCodes write_integer_pack(const CpcaModel& m, PackFormat format, int png_level,
                                  PackFiles& out) {
-  const uint32_t Q = levels_of(format);
-  const int bits = format == "u16" ? 16 : 8;
-  const bool srgb = format == "u8";
+  const uint32_t Q = pack_format_levels(format);
+  const int bits = format == PackFormat::U16 ? 16 : 8;
+  const bool srgb = format == PackFormat::U8;
   const UnitCoefficients uc = unit_coefficients(m);
   write_coefficients(m, uc, Q, bits, png_level, out);
   PackCpcaCodes codes;
@@ -349,19 +345,17 @@ PackCpcaCodes write_integer_pack(const CpcaModel& m, const std::string& format, 
 
 }  // namespace
 
-PackInfo pack_cpca(const std::string& fit_dir, const std::string& out_dir,
-                   const std::string& format, int png_level, const std::string& tool) {
-  if (format != "u8" && format != "u16" && format != "half")
-    throw_usage("--format must be u8, u16 or half (got '{}')", format);
+PackInfo pack_cpca(const std::string& fit_dir, const std::string& out_dir, PackFormat format,
+                   int png_level, const std::string& tool) {
   CpcaModel m = load_cpca_fit(fit_dir);
   const FitInfo fit = read_fit_info(fit_dir);
-  if (format == "half" && m.clusters > 2048)
+  if (format == PackFormat::Half && m.clusters > 2048)
     throw_usage("--format half holds cluster ids up to 2048 exactly ({} clusters)", m.clusters);
   make_dirs(out_dir);
   check_writable_dir(out_dir);
   json meta = {{"bake_hash", m.bake_hash},
                {"basis", basis_name(Basis::Cpca)},
-               {"format", format},
+               {"format", pack_format_name(format)},
                {"clusters", m.clusters},
                {"terms", m.terms},
                {"provenance", provenance_json(tool)},
@@ -372,7 +366,7 @@ PackInfo pack_cpca(const std::string& fit_dir, const std::string& out_dir,
   info.fit_files = {{"cpca.exr", hash_file(path_join(fit_dir, "cpca.exr"))},
                     {"bases.exr", hash_file(path_join(fit_dir, "bases.exr"))}};
   PackFiles out{out_dir};
-  if (format == "half")
+  if (format == PackFormat::Half)
     write_half_pack(m, fit_dir, meta, out);
   else
     info.cpca_codes = write_integer_pack(m, format, png_level, out);
@@ -395,8 +389,8 @@ CpcaModel load_cpca_pack(const std::string& dir) {
   read_header({info.basis, info.clusters, info.terms, info.width, info.height, info.mapping,
                info.bake_hash, info.grid_spec()},
               pj, m);
-  const std::string format = info.format;
-  m.source = "pack:" + format;
+  const PackFormat format = info.format;
+  m.source = "pack:" + pack_format_name(format);
   for (const PackFile& f : info.files) {
     const std::string path = path_join(dir, f.name);
     if (!fs::exists(path)) throw_input(pj, "lists {}, which is missing", path);
@@ -406,15 +400,15 @@ CpcaModel load_cpca_pack(const std::string& dir) {
                C = size_t(m.clusters), N = m.grid.size();
   const int W = m.width, H = m.height;
   const auto [np, nt] = cpca_function_image(m.grid);
-  if (format == "half") {
+  if (format == PackFormat::Half) {
     read_pixels(path_join(dir, "cpca.exr"), m);
     const std::string bp = path_join(dir, "bases.exr");
     Image b = read_image(bp);
     check_basis_image(b, m, bp);
     set_basis(b.data, m);
-  } else if (format == "u8" || format == "u16") {
-    const uint32_t Q = levels_of(format);
-    const int bits = format == "u16" ? 16 : 8;
+  } else {
+    const uint32_t Q = pack_format_levels(format);
+    const int bits = format == PackFormat::U16 ? 16 : 8;
     const PackCpcaCodes& codes = *info.cpca_codes;  // read for every u8/u16 cpca pack
     const int cbits = codes.cluster_bits;
     std::vector<uint16_t> cid = read_png_raw(path_join(dir, "cluster.png"), W, H, 1, cbits);
@@ -458,8 +452,6 @@ CpcaModel load_cpca_pack(const std::string& dir) {
         }
     }
     set_basis(img, m);
-  } else {
-    throw_input(pj, "unknown cpca pack format '{}' (u8, u16, half)", format);
   }
   (void)N;
   m.emissive = read_emissive(path_join(dir, "emissive.exr"), m.width, m.height);

@@ -30,10 +30,6 @@ namespace {
 
 constexpr const char* kRGBA = "RGBA";
 
-uint32_t levels(PackFormat f) {
-  return f == PackFormat::U16 ? 65535u : 255u;
-}
-
 std::vector<std::string> expected_channels(int k) {
   std::vector<std::string> ch;
   for (int i = 0; i < k; ++i)
@@ -110,12 +106,6 @@ std::pair<std::string, int> map_file(PackFormat f, PackLayout l, int s) {
 
 // ---- names ---------------------------------------------------------------------------------
 
-PackFormat parse_pack_format(const std::string& s) {
-  if (s == "u8") return PackFormat::U8;
-  if (s == "u16") return PackFormat::U16;
-  if (s == "half") return PackFormat::Half;
-  throw_usage("--format '{}': must be u8, u16 or half", s);
-}
 PackScaleBias parse_pack_scale_bias(const std::string& s) {
   if (s == "per-map") return PackScaleBias::PerMap;
   if (s == "global") return PackScaleBias::Global;
@@ -126,9 +116,6 @@ PackLayout parse_pack_layout(const std::string& s) {
   if (s == "rgb") return PackLayout::RGB;
   if (s == "rgba") return PackLayout::RGBA;
   throw_usage("--layout '{}': must be rgb or rgba", s);
-}
-std::string pack_format_name(PackFormat f) {
-  return f == PackFormat::U8 ? "u8" : f == PackFormat::U16 ? "u16" : "half";
 }
 std::string pack_scale_bias_name(PackScaleBias m) {
   return m == PackScaleBias::PerMap ? "per-map" : m == PackScaleBias::Global ? "global" : "seed";
@@ -262,7 +249,7 @@ struct Quantised {
 Quantised quantise_maps(const ShMaps& m, const PackOptions& o, const std::string& fit_dir) {
   const int ns = 3 * m.k;
   const size_t np = size_t(m.width) * m.height;
-  const uint32_t Q = levels(o.format);
+  const uint32_t Q = pack_format_levels(o.format);
   Quantised r;
   r.codes = pack_codes(m, o.format, o.scale_bias);
   r.deq.resize(m.coeffs.size());
@@ -405,8 +392,7 @@ PackInfo pack_shmaps(const std::string& fit_dir, const std::string& out_dir, con
   check_writable_dir(out_dir);
 
   const Quantised qz = quantise_maps(m, o, fit_dir);
-  PackInfo info =
-      pack_info_of_fit(fit_dir, read_fit_info(fit_dir), pack_format_name(o.format), tool);
+  PackInfo info = pack_info_of_fit(fit_dir, read_fit_info(fit_dir), o.format, tool);
   info.layout = o.format == PackFormat::Half ? "exr" : pack_layout_name(o.layout);
   info.scale_bias = o.format == PackFormat::Half ? "none" : pack_scale_bias_name(o.scale_bias);
   info.fit_files = {{"shmaps.exr", hash_file(path_join(fit_dir, "shmaps.exr"))}};
@@ -430,7 +416,7 @@ ShMaps load_packed_shmaps(const std::string& dir) {
   const std::string jpath = path_join(dir, "pack.json");
   const PackInfo info = read_pack_info(dir);
   if (info.basis != Basis::Sh) throw_input(jpath, "a {} pack, not SH maps", basis_name(info.basis));
-  const PackFormat f = parse_pack_format(info.format);
+  const PackFormat f = info.format;
   const int k = info.k, W = info.width, H = info.height;
   if (sh_band_for_count(k) < 0) throw_input(jpath, "k = {} is not a square 1..64", k);
   const int ns = 3 * k;
@@ -458,7 +444,7 @@ ShMaps load_packed_shmaps(const std::string& dir) {
       throw_input(path, "size {}x{}, pack.json says {}x{}", img.width, img.height, W, H);
     m.coeffs = shmap_coefficients(img, k, path);
   } else {
-    const uint32_t Q = levels(f);
+    const uint32_t Q = pack_format_levels(f);
     const int bits = f == PackFormat::U16 ? 16 : 8;
     const int nch = info.layout == "rgba" ? 4 : 3;
     std::string cur;

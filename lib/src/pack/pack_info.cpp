@@ -18,11 +18,6 @@ namespace fs = std::filesystem;
 namespace pano {
 namespace {
 
-// Q of an integer format: the largest code (pack.hpp).
-uint32_t format_levels(const std::string& format) {
-  return format == "u16" ? 65535u : 255u;
-}
-
 bool has_counts(const PackInfo& p) {
   return p.basis == Basis::Cpca || (p.basis == Basis::Vis && !p.indirect.empty());
 }
@@ -42,9 +37,7 @@ void read_size(const json& j, const std::string& file, PackInfo& p) {
 
 void read_identity(const json& j, const std::string& file, PackInfo& p) {
   p.basis = parse_basis(optional_string(j, "basis", file).value_or("sh"), file);
-  p.format = require_string(j, "format", file);
-  if (p.format != "u8" && p.format != "u16" && p.format != "half")
-    throw_input(file, "unknown format '{}' (u8, u16, half)", p.format);
+  p.format = parse_pack_format(require_string(j, "format", file), file);
   if (p.basis == Basis::Vis) {
     p.indirect = optional_string(j, "indirect", file).value_or("");
     p.indirect_grid = optional_string(j, "indirect_grid", file).value_or("");
@@ -189,8 +182,8 @@ void read_checks(const json& j, const std::string& file, PackInfo& p) {
 
 // The format's encoding, decoding and file packing, in words: "encode", "decode", "packing".
 void describe_format(const PackInfo& p, json& j) {
-  const bool half = p.format == "half";
-  const uint32_t Q = format_levels(p.format);
+  const bool half = p.format == PackFormat::Half;
+  const uint32_t Q = pack_format_levels(p.format);
   if (p.basis == Basis::Sh) {
     const std::string q = std::to_string(Q);
     j["encode"] =
@@ -208,8 +201,8 @@ void describe_format(const PackInfo& p, json& j) {
 }
 
 json maps_json(const PackInfo& p) {
-  const bool integer = p.format != "half";
-  const uint32_t Q = format_levels(p.format);
+  const bool integer = p.format != PackFormat::Half;
+  const uint32_t Q = pack_format_levels(p.format);
   json maps = json::array();
   for (const PackMap& m : p.maps) {
     json e{{"i", m.i},
@@ -243,7 +236,7 @@ void cpca_codes_json(const PackInfo& p, json& j) {
       "a' = colour_scale * {}(q/Q); coefficient j = q/Q from wNN.png channel j%4 (NN = j/4); "
       "function f = c*(t+1)+j: y = (q - h)/h, h = 2^(bits-1) - 1, B'_f = sign(y) y^2 M_f "
       "(function_codes[f] = M_f); relit = a' (sum_{{j<t}} coeff_j B'_j(L) + B'_t(L)); Q = {}",
-      srgb ? "srgb_to_linear" : "", format_levels(p.format));
+      srgb ? "srgb_to_linear" : "", pack_format_levels(p.format));
 }
 
 json file_list_json(const std::vector<PackFile>& files) {
@@ -267,12 +260,29 @@ json relight_json(const PackRelightCheck& r) {
 
 }  // namespace
 
+PackFormat parse_pack_format(const std::string& s, const std::string& file_or_option) {
+  if (s == "u8") return PackFormat::U8;
+  if (s == "u16") return PackFormat::U16;
+  if (s == "half") return PackFormat::Half;
+  if (file_or_option.starts_with("--"))
+    throw_usage("{} '{}': must be u8, u16 or half", file_or_option, s);
+  throw_input(file_or_option, "unknown format '{}' (u8, u16, half)", s);
+}
+
+std::string pack_format_name(PackFormat f) {
+  return f == PackFormat::U8 ? "u8" : f == PackFormat::U16 ? "u16" : "half";
+}
+
+uint32_t pack_format_levels(PackFormat f) {
+  return f == PackFormat::U16 ? 65535u : 255u;
+}
+
 PackInfo pack_info_from_json(const json& j, const std::string& file) {
   if (!j.is_object()) throw_input(file, "not a JSON object");
   PackInfo p;
   read_identity(j, file, p);
   if (p.basis == Basis::Sh) read_maps(j, file, p);
-  if (p.basis == Basis::Cpca && p.format != "half") read_cpca_codes(j, file, p);
+  if (p.basis == Basis::Cpca && p.format != PackFormat::Half) read_cpca_codes(j, file, p);
   read_files(j, file, p);
   read_fit(j, file, p);
   read_checks(j, file, p);
@@ -286,7 +296,7 @@ PackInfo read_pack_info(const std::string& dir) {
   return pack_info_from_json(read_json_file(file), file);
 }
 
-PackInfo pack_info_of_fit(const std::string& fit_dir, const FitInfo& fit, const std::string& format,
+PackInfo pack_info_of_fit(const std::string& fit_dir, const FitInfo& fit, PackFormat format,
                           const std::string& tool) {
   PackInfo p;
   p.format = format;
@@ -305,7 +315,7 @@ PackInfo pack_info_of_fit(const std::string& fit_dir, const FitInfo& fit, const 
 
 json pack_info_to_json(const PackInfo& p) {
   json j;
-  j["format"] = p.format;
+  j["format"] = pack_format_name(p.format);
   j["basis"] = basis_name(p.basis);
   if (p.basis == Basis::Sh) {
     j["k"] = p.k;

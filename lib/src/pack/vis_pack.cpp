@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 namespace pano {
 
-PackInfo pack_vis(const std::string& fit_dir, const std::string& out_dir, const std::string& format,
+PackInfo pack_vis(const std::string& fit_dir, const std::string& out_dir, PackFormat format,
                   int png_level, const std::string& tool) {
   const FitInfo fit = read_fit_info(fit_dir);
   if (fit.basis != Basis::Vis) throw_input(path_join(fit_dir, "fit.json"), "not a vis fit");
@@ -28,8 +28,6 @@ PackInfo pack_vis(const std::string& fit_dir, const std::string& out_dir, const 
   make_dirs(out_dir);
   check_writable_dir(out_dir);
   fs::remove(fs::path(out_dir) / "pack.json");
-  if (format != "u8" && format != "u16" && format != "half")
-    throw_usage("--format must be u8, u16 or half (got '{}')", format);
   fs::remove_all(path_join(out_dir, kVisIndirectDir));
   const bool indirect = fit.clusters > 0;
   const PackInfo ind = indirect
@@ -37,7 +35,7 @@ PackInfo pack_vis(const std::string& fit_dir, const std::string& out_dir, const 
                                        path_join(out_dir, kVisIndirectDir), format, png_level, tool)
                            : PackInfo{};
   // u8: the surface quantised (normals oct16, base colour sRGB 8-bit); u16, half: the fit's.
-  if (format == "u8")
+  if (format == PackFormat::U8)
     write_direct_visibility(path_join(out_dir, kDirectVisFile), d, tool, true);
   else
     link_or_copy_atomic(dsrc, path_join(out_dir, kDirectVisFile), "a pack carries it");

@@ -29,7 +29,7 @@ int ModelInfo::terms() const {
 }
 
 std::string ModelInfo::format() const {
-  return pack ? pack->format : "float";
+  return pack ? pack_format_name(pack->format) : "float";
 }
 
 std::string ModelInfo::label() const {

@@ -389,7 +389,7 @@ VisModel load_vis(const std::string& dir) {
   m.pano.width = w;
   m.pano.height = h;
   m.emissive = read_emissive(path_join(dir, "emissive.exr"), w, h);
-  m.source = info.is_pack() ? "pack:" + info.pack->format : "fit";
+  m.source = info.is_pack() ? "pack:" + pack_format_name(info.pack->format) : "fit";
   return m;
 }
 

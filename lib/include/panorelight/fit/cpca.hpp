@@ -192,9 +192,9 @@ CpcaModel load_cpca_pack(const std::string& pack_dir);
 // A cpca pack when the folder has pack.json, else a cpca fit.
 CpcaModel load_cpca_model(const std::string& dir);
 
-// Packs a cpca fit into OUT/pack (format "u8", "u16" or "half"; PNG zlib `png_level`).
+// Packs a cpca fit into OUT/pack (u8, u16 or half; PNG zlib `png_level`).
 // Returns what it wrote to pack.json (written last).
-PackInfo pack_cpca(const std::string& fit_dir, const std::string& out_dir,
-                   const std::string& format, int png_level, const std::string& tool);
+PackInfo pack_cpca(const std::string& fit_dir, const std::string& out_dir, PackFormat format,
+                   int png_level, const std::string& tool);
 
 }  // namespace pano

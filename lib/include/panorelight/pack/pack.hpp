@@ -51,14 +51,11 @@
 
 namespace pano {
 
-enum class PackFormat { U8, U16, Half };
 enum class PackScaleBias { PerMap, Global, Seed };
 enum class PackLayout { RGB, RGBA };
 
-PackFormat parse_pack_format(const std::string& s);         // "u8" | "u16" | "half"; Error Usage
 PackScaleBias parse_pack_scale_bias(const std::string& s);  // "per-map" | "global" | "seed"
 PackLayout parse_pack_layout(const std::string& s);         // "rgb" | "rgba"
-std::string pack_format_name(PackFormat f);
 std::string pack_scale_bias_name(PackScaleBias m);
 std::string pack_layout_name(PackLayout l);
 

@@ -93,8 +93,16 @@ struct PackCpcaCodes {
   bool operator==(const PackCpcaCodes&) const = default;
 };
 
+// A pack's format: u8 and u16 (PNG codes q = 0..Q, Q = pack_format_levels) or half (EXR).
+enum class PackFormat { U8, U16, Half };
+// "u8" | "u16" | "half". Throws Error Usage when `file_or_option` is an option ("--format"),
+// else Error BadInput naming the file.
+PackFormat parse_pack_format(const std::string& s, const std::string& file_or_option);
+std::string pack_format_name(PackFormat f);
+uint32_t pack_format_levels(PackFormat f);  // Q of an integer format: 255 (u8), 65535 (u16)
+
 struct PackInfo {
-  std::string format;  // "u8", "u16", "half"
+  PackFormat format = PackFormat::U8;
   Basis basis = Basis::Sh;
   int k = 0;                            // sh
   int clusters = 0, terms = 0;          // cpca; vis with an indirect model
@@ -124,7 +132,7 @@ struct PackInfo {
 // A pack of the fit in `fit_dir` (its fit.json `fit`) in `format`: the identity every packer
 // records (basis, the grid of a cpca or vis fit, size, mapping, bake_hash, the fit's folder and
 // fit.json hash, the tool); the packer adds its files and codes.
-PackInfo pack_info_of_fit(const std::string& fit_dir, const FitInfo& fit, const std::string& format,
+PackInfo pack_info_of_fit(const std::string& fit_dir, const FitInfo& fit, PackFormat format,
                           const std::string& tool);
 
 // Parses pack.json's content (`file` names it in errors); reads older packs' keys too.

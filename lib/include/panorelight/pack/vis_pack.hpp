@@ -10,7 +10,7 @@
 namespace pano {
 
 // Checks direct.bin (its bake) before anything is written. Throws Error.
-PackInfo pack_vis(const std::string& fit_dir, const std::string& out_dir, const std::string& format,
+PackInfo pack_vis(const std::string& fit_dir, const std::string& out_dir, PackFormat format,
                   int png_level, const std::string& tool);
 
 }  // namespace pano
