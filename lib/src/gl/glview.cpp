@@ -25,28 +25,30 @@ namespace pano::gl {
 namespace fs = std::filesystem;
 
 int GlviewData::width() const {
-  return basis == "vis" ? vis.width() : basis == "cpca" ? cpca.width : maps.width;
+  return basis == Basis::Vis ? vis.width() : basis == Basis::Cpca ? cpca.width : maps.width;
 }
 int GlviewData::height() const {
-  return basis == "vis" ? vis.height() : basis == "cpca" ? cpca.height : maps.height;
+  return basis == Basis::Vis ? vis.height() : basis == Basis::Cpca ? cpca.height : maps.height;
 }
 int GlviewData::k() const {
-  if (basis == "vis") return vis.indirect ? vis.indirect->terms : 0;
-  return basis == "cpca" ? cpca.terms : maps.k;
+  if (basis == Basis::Vis) return vis.indirect ? vis.indirect->terms : 0;
+  return basis == Basis::Cpca ? cpca.terms : maps.k;
 }
 const std::string& GlviewData::source() const {
-  return basis == "vis" ? vis.source : basis == "cpca" ? cpca.source : maps.source;
+  return basis == Basis::Vis ? vis.source : basis == Basis::Cpca ? cpca.source : maps.source;
 }
 const std::string& GlviewData::bake_hash() const {
-  return basis == "vis" ? vis.direct.bake_hash : basis == "cpca" ? cpca.bake_hash : maps.bake_hash;
+  return basis == Basis::Vis    ? vis.direct.bake_hash
+         : basis == Basis::Cpca ? cpca.bake_hash
+                                : maps.bake_hash;
 }
 
 RelightInputs GlviewData::inputs() const {
   RelightInputs in;
-  if (basis == "vis") {
+  if (basis == Basis::Vis) {
     in.vis = &vis;
     in.cpca_options = cpca_options;
-  } else if (basis == "cpca") {
+  } else if (basis == Basis::Cpca) {
     in.cpca = &cpca;
     in.cpca_options = cpca_options;
   } else {
@@ -69,11 +71,11 @@ GlviewData load_glview_data(const GlviewOptions& o, bool need_seed) {
   if (!fs::is_directory(o.maps_dir, ec))
     throw_io(o.maps_dir, "no such folder (want OUT/pack or OUT/fit)");
   d.basis = model_basis(o.maps_dir);
-  if (d.basis == "vis") {
+  if (d.basis == Basis::Vis) {
     d.vis = load_vis(o.maps_dir);
     d.cpca_options = o.cpca;
     need_seed = false;
-  } else if (d.basis == "cpca") {
+  } else if (d.basis == Basis::Cpca) {
     d.cpca = load_cpca_model(o.maps_dir);
     d.cpca_options = o.cpca;
     need_seed = false;
@@ -87,7 +89,7 @@ GlviewData load_glview_data(const GlviewOptions& o, bool need_seed) {
   }
   bool point_lights = o.bench;
   for (const Light& l : d.lights) point_lights |= l.type == LightType::Point;
-  if (o.path == RenderPath::Seed && o.point_model == "nearfield")
+  if (o.path == RenderPath::Seed && o.point_model == PointModel::Nearfield)
     throw_usage("--point-model nearfield relights on the modern path (--path seed is the seed's)");
   if (o.path == RenderPath::Modern)
     if (auto m = load_point_model(o.maps_dir, o.point_model, point_lights, d.bake_hash(), d.width(),
@@ -99,8 +101,8 @@ GlviewData load_glview_data(const GlviewOptions& o, bool need_seed) {
   if (need_seed) {
     std::optional<PackInfo> pack;
     if (fs::exists(fs::path(o.maps_dir) / "pack.json", ec)) pack = read_pack_info(o.maps_dir);
-    d.seed = pack && pack->format == "u8" ? load_seed_maps(*pack, o.maps_dir)
-                                          : seed_maps_from_float(d.maps);
+    d.seed = pack && pack->format == PackFormat::U8 ? load_seed_maps(*pack, o.maps_dir)
+                                                    : seed_maps_from_float(d.maps);
     d.cubes = o.ycube_dir.empty() ? make_seed_cubes(d.maps.k, o.cube_size, true)
                                   : load_seed_cubes(o.ycube_dir, d.maps.k);
     d.has_seed = true;
@@ -153,7 +155,7 @@ void write_screenshot(const std::string& path, Image frame, const GlviewOptions&
             {{"path", render_path_name(o.path)},
              {"light", d.lights.empty() ? json{{"type", "environment"}, {"file", o.env_file}}
                                         : lights_to_json({d.lights.front()})["lights"][0]},
-             {"basis", d.basis},
+             {"basis", basis_name(d.basis)},
              {"k", d.k()}}},
            {"inputs",
             {{"maps", o.maps_dir},
@@ -190,24 +192,26 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
     const std::string rj = path_join(o.verify_dir, "relight.json");
     bool points = false;
     for (const Light& L : d.lights) points |= L.type != LightType::Directional;
-    const std::string gl_model = o.path == RenderPath::Modern && d.nearfield ? "nearfield" : "seed";
+    const PointModel gl_model =
+        o.path == RenderPath::Modern && d.nearfield ? PointModel::Nearfield : PointModel::Seed;
     std::error_code ec;
     if (points && fs::exists(rj, ec)) {
-      const std::string ref_model = read_relight_info(o.verify_dir).point_model;
+      const PointModel ref_model = read_relight_info(o.verify_dir).point_model;
       if (ref_model != gl_model)
         throw_input(rj,
                     "relights point lights with the {} model, these GL frames with the {} "
                     "model ({} path{}): verify against pano-relight --point-model {}",
-                    ref_model, gl_model, render_path_name(o.path),
-                    gl_model == "seed" && o.path == RenderPath::Modern
+                    point_model_name(ref_model), point_model_name(gl_model),
+                    render_path_name(o.path),
+                    gl_model == PointModel::Seed && o.path == RenderPath::Modern
                         ? fmt::format(", no {} in {}", kPointLightFile, o.maps_dir)
                         : std::string(),
-                    gl_model);
+                    point_model_name(gl_model));
     }
   }
-  if (d.basis != "sh" && o.path == RenderPath::Seed)
+  if (d.basis != Basis::Sh && o.path == RenderPath::Seed)
     throw_usage("--path seed relights SH maps only; {} holds a {} model (use --path modern)",
-                o.maps_dir, d.basis);
+                o.maps_dir, basis_name(d.basis));
   HeadlessContext ctx;
   Relighter r(d.inputs());
   const std::string renderer = gl_description();
@@ -220,10 +224,17 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
   const bool frames = !o.verify_dir.empty() || !o.screenshot.empty() || !o.bench;
   // One --bench line: {"bench": "glview", basis, path, light, size, k, frames, timings, renderer}.
   auto bench_line = [&](const std::string& path, const std::string& light, int n, double spf) {
-    return json{{"bench", "glview"}, {"basis", r.basis()},  {"path", path},
-                {"light", light},    {"width", r.width()},  {"height", r.height()},
-                {"k", r.k()},        {"frames", n},         {"ms_per_frame", spf * 1e3},
-                {"fps", 1.0 / spf},  {"renderer", renderer}};
+    return json{{"bench", "glview"},
+                {"basis", basis_name(r.basis())},
+                {"path", path},
+                {"light", light},
+                {"width", r.width()},
+                {"height", r.height()},
+                {"k", r.k()},
+                {"frames", n},
+                {"ms_per_frame", spf * 1e3},
+                {"fps", 1.0 / spf},
+                {"renderer", renderer}};
   };
   // Compares frame `i` with `ref_file` at tolerance tol(peak of the reference).
   // `nearfield`: a near-field point light's frame, checked by nearfield_frame_check (verify.hpp)
@@ -277,7 +288,7 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
   const Image* pts = d.has_points ? &d.points : nullptr;
   // The tolerance of light L's frame at reference peak `peak` (verify.hpp).
   auto light_tolerance = [&](const Light& L, double peak) {
-    if (L.type == LightType::Point && r.point_model(o.path) == "nearfield")
+    if (L.type == LightType::Point && r.point_model(o.path) == PointModel::Nearfield)
       return frame_tolerance(RenderPath::Modern, L, peak, nullptr, nullptr, nullptr);
     if (r.vis_indirect())  // the direct part needs no more than the modern bound
       return cpca_frame_tolerance(*d.vis.indirect, L, peak, r.vis_indirect()->filters(L), pts);
@@ -297,7 +308,7 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
     if (!env_w.empty()) line["env"] = o.env_file;
     bool nf = false;
     for (const Light& L : d.lights)
-      nf |= L.type == LightType::Point && r.point_model(o.path) == "nearfield";
+      nf |= L.type == LightType::Point && r.point_model(o.path) == PointModel::Nearfield;
     if (!o.verify_dir.empty())
       verify(
           line, frame, 0, path_join(o.verify_dir, "sum.exr"),
@@ -320,7 +331,7 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
               {"light", type_name(L.type)},
               {"peak", image_peak(frame)}};
     if (!o.verify_dir.empty()) {
-      const bool nf = L.type == LightType::Point && r.point_model(o.path) == "nearfield";
+      const bool nf = L.type == LightType::Point && r.point_model(o.path) == PointModel::Nearfield;
       verify(
           line, frame, i, verify_reference_path(o.verify_dir, i),
           [&](double peak) { return light_tolerance(L, peak); }, nf);
@@ -374,7 +385,7 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
           double spf = r.time_frames(p, L, n);
           json b = bench_line(render_path_name(p), type_name(t), n, spf);
           if (t == LightType::Point) {
-            b["point_model"] = r.point_model(p);
+            b["point_model"] = point_model_name(r.point_model(p));
             if (p == RenderPath::Modern && r.nearfield())
               b["nearfield"] = {{"model", r.nearfield()->describe()},
                                 {"gpu_bytes", r.nearfield()->buffer_bytes()}};

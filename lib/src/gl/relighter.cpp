@@ -286,8 +286,8 @@ int Relighter::height() const {
 int Relighter::k() const {
   return impl_->k;
 }
-std::string Relighter::basis() const {
-  return impl_->vis ? "vis" : impl_->cpca ? "cpca" : "sh";
+Basis Relighter::basis() const {
+  return impl_->vis ? Basis::Vis : impl_->cpca ? Basis::Cpca : Basis::Sh;
 }
 CpcaPass* Relighter::cpca() const {
   return impl_->cpca.get();
@@ -304,8 +304,8 @@ bool Relighter::has_path(RenderPath p) const {
 bool Relighter::has_points() const {
   return bool(impl_->points);
 }
-std::string Relighter::point_model(RenderPath path) const {
-  return path == RenderPath::Modern && impl_->nearfield ? "nearfield" : "seed";
+PointModel Relighter::point_model(RenderPath path) const {
+  return path == RenderPath::Modern && impl_->nearfield ? PointModel::Nearfield : PointModel::Seed;
 }
 NearFieldPass* Relighter::nearfield() const {
   return impl_->nearfield.get();

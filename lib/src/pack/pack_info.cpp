@@ -18,13 +18,8 @@ namespace fs = std::filesystem;
 namespace pano {
 namespace {
 
-// Q of an integer format: the largest code (pack.hpp).
-uint32_t format_levels(const std::string& format) {
-  return format == "u16" ? 65535u : 255u;
-}
-
 bool has_counts(const PackInfo& p) {
-  return p.basis == "cpca" || (p.basis == "vis" && !p.indirect.empty());
+  return p.basis == Basis::Cpca || (p.basis == Basis::Vis && !p.indirect.empty());
 }
 
 // ---- reading ---------------------------------------------------------------------------------
@@ -41,17 +36,13 @@ void read_size(const json& j, const std::string& file, PackInfo& p) {
 }
 
 void read_identity(const json& j, const std::string& file, PackInfo& p) {
-  p.basis = optional_string(j, "basis", file).value_or("sh");
-  if (p.basis != "sh" && p.basis != "cpca" && p.basis != "vis")
-    throw_input(file, "unknown basis '{}' (this reader knows sh, cpca and vis)", p.basis);
-  p.format = require_string(j, "format", file);
-  if (p.format != "u8" && p.format != "u16" && p.format != "half")
-    throw_input(file, "unknown format '{}' (u8, u16, half)", p.format);
-  if (p.basis == "vis") {
+  p.basis = parse_basis(optional_string(j, "basis", file).value_or("sh"), file);
+  p.format = parse_pack_format(require_string(j, "format", file), file);
+  if (p.basis == Basis::Vis) {
     p.indirect = optional_string(j, "indirect", file).value_or("");
     p.indirect_grid = optional_string(j, "indirect_grid", file).value_or("");
   }
-  if (p.basis == "sh") {
+  if (p.basis == Basis::Sh) {
     p.k = require_int(j, "k", file);
     if (sh_band_for_count(p.k) < 0) throw_input(file, "k = {} is not a square 1..64", p.k);
   } else {
@@ -64,7 +55,8 @@ void read_identity(const json& j, const std::string& file, PackInfo& p) {
       if (p.terms < 1 || p.terms > 64) throw_input(file, "terms = {} out of range 1..64", p.terms);
     }
     p.grid = fit_grid_from_json(require(j, "grid", file), file);
-    if (p.grid->spec.empty()) throw_input(file, "'grid.spec' missing (the {} grid)", p.basis);
+    if (p.grid->spec.empty())
+      throw_input(file, "'grid.spec' missing (the {} grid)", basis_name(p.basis));
   }
   read_size(j, file, p);
   try {
@@ -190,9 +182,9 @@ void read_checks(const json& j, const std::string& file, PackInfo& p) {
 
 // The format's encoding, decoding and file packing, in words: "encode", "decode", "packing".
 void describe_format(const PackInfo& p, json& j) {
-  const bool half = p.format == "half";
-  const uint32_t Q = format_levels(p.format);
-  if (p.basis == "sh") {
+  const bool half = p.format == PackFormat::Half;
+  const uint32_t Q = pack_format_levels(p.format);
+  if (p.basis == Basis::Sh) {
     const std::string q = std::to_string(Q);
     j["encode"] =
         half ? std::string("h = half(c) (round to nearest even)")
@@ -203,14 +195,14 @@ void describe_format(const PackInfo& p, json& j) {
                        ? "cNN.png per coefficient i = NN, R G B = colour channels"
                        : "scalar map s = 3i + c in pNN.png, NN = s / 4, channel s % 4 (RGBA; "
                          "unassociated, A is data)";
-  } else if (p.basis == "cpca" && half) {
+  } else if (p.basis == Basis::Cpca && half) {
     j["decode"] = "values as stored (half); a' = a, coefficients w, functions B";
   }
 }
 
 json maps_json(const PackInfo& p) {
-  const bool integer = p.format != "half";
-  const uint32_t Q = format_levels(p.format);
+  const bool integer = p.format != PackFormat::Half;
+  const uint32_t Q = pack_format_levels(p.format);
   json maps = json::array();
   for (const PackMap& m : p.maps) {
     json e{{"i", m.i},
@@ -244,7 +236,7 @@ void cpca_codes_json(const PackInfo& p, json& j) {
       "a' = colour_scale * {}(q/Q); coefficient j = q/Q from wNN.png channel j%4 (NN = j/4); "
       "function f = c*(t+1)+j: y = (q - h)/h, h = 2^(bits-1) - 1, B'_f = sign(y) y^2 M_f "
       "(function_codes[f] = M_f); relit = a' (sum_{{j<t}} coeff_j B'_j(L) + B'_t(L)); Q = {}",
-      srgb ? "srgb_to_linear" : "", format_levels(p.format));
+      srgb ? "srgb_to_linear" : "", pack_format_levels(p.format));
 }
 
 json file_list_json(const std::vector<PackFile>& files) {
@@ -268,12 +260,29 @@ json relight_json(const PackRelightCheck& r) {
 
 }  // namespace
 
+PackFormat parse_pack_format(const std::string& s, const std::string& file_or_option) {
+  if (s == "u8") return PackFormat::U8;
+  if (s == "u16") return PackFormat::U16;
+  if (s == "half") return PackFormat::Half;
+  if (file_or_option.starts_with("--"))
+    throw_usage("{} '{}': must be u8, u16 or half", file_or_option, s);
+  throw_input(file_or_option, "unknown format '{}' (u8, u16, half)", s);
+}
+
+std::string pack_format_name(PackFormat f) {
+  return f == PackFormat::U8 ? "u8" : f == PackFormat::U16 ? "u16" : "half";
+}
+
+uint32_t pack_format_levels(PackFormat f) {
+  return f == PackFormat::U16 ? 65535u : 255u;
+}
+
 PackInfo pack_info_from_json(const json& j, const std::string& file) {
   if (!j.is_object()) throw_input(file, "not a JSON object");
   PackInfo p;
   read_identity(j, file, p);
-  if (p.basis == "sh") read_maps(j, file, p);
-  if (p.basis == "cpca" && p.format != "half") read_cpca_codes(j, file, p);
+  if (p.basis == Basis::Sh) read_maps(j, file, p);
+  if (p.basis == Basis::Cpca && p.format != PackFormat::Half) read_cpca_codes(j, file, p);
   read_files(j, file, p);
   read_fit(j, file, p);
   read_checks(j, file, p);
@@ -287,13 +296,13 @@ PackInfo read_pack_info(const std::string& dir) {
   return pack_info_from_json(read_json_file(file), file);
 }
 
-PackInfo pack_info_of_fit(const std::string& fit_dir, const FitInfo& fit, const std::string& format,
+PackInfo pack_info_of_fit(const std::string& fit_dir, const FitInfo& fit, PackFormat format,
                           const std::string& tool) {
   PackInfo p;
   p.format = format;
   p.basis = fit.basis;
   p.k = fit.k;
-  if (fit.basis != "sh") p.grid = fit.grid;
+  if (fit.basis != Basis::Sh) p.grid = fit.grid;
   p.width = fit.width;
   p.height = fit.height;
   p.mapping = fit.mapping;
@@ -306,9 +315,9 @@ PackInfo pack_info_of_fit(const std::string& fit_dir, const FitInfo& fit, const 
 
 json pack_info_to_json(const PackInfo& p) {
   json j;
-  j["format"] = p.format;
-  j["basis"] = p.basis;
-  if (p.basis == "sh") {
+  j["format"] = pack_format_name(p.format);
+  j["basis"] = basis_name(p.basis);
+  if (p.basis == Basis::Sh) {
     j["k"] = p.k;
     j["band"] = sh_band_for_count(p.k);
   }
@@ -316,16 +325,16 @@ json pack_info_to_json(const PackInfo& p) {
     j["clusters"] = p.clusters;
     j["terms"] = p.terms;
   }
-  if (p.basis == "cpca") j["functions_per_cluster"] = p.terms + 1;
+  if (p.basis == Basis::Cpca) j["functions_per_cluster"] = p.terms + 1;
   if (p.grid) j["grid"] = fit_grid_json(*p.grid, p.basis);
-  if (p.basis == "vis") {
+  if (p.basis == Basis::Vis) {
     j["indirect"] = p.indirect.empty() ? json(nullptr) : json(p.indirect);
     j["indirect_grid"] = p.indirect_grid.empty() ? json(nullptr) : json(p.indirect_grid);
   }
   j["size"] = {p.width, p.height};
   j["mapping"] = mapping_name(p.mapping);
   j["bake_hash"] = p.bake_hash;
-  if (p.basis == "sh") {
+  if (p.basis == Basis::Sh) {
     j["layout"] = p.layout;
     j["scale_bias"] = p.scale_bias;
   }
@@ -334,7 +343,7 @@ json pack_info_to_json(const PackInfo& p) {
   for (const PackSourceFile& f : p.fit_files)
     fit_files.push_back({{"name", f.name}, {"hash", f.hash}});
   j["fit"] = {{"dir", p.fit_dir}, {"fit_json_hash", p.fit_json_hash}, {"files", fit_files}};
-  if (p.basis == "sh") j["maps"] = maps_json(p);
+  if (p.basis == Basis::Sh) j["maps"] = maps_json(p);
   if (p.cpca_codes) cpca_codes_json(p, j);
   j["files"] = file_list_json(p.files);
   j["size_on_disk"] = p.size_on_disk;

@@ -12,8 +12,8 @@ namespace fs = std::filesystem;
 
 namespace pano {
 
-std::string ModelInfo::basis() const {
-  return pack ? pack->basis : fit ? fit->basis : "sh";
+Basis ModelInfo::basis() const {
+  return pack ? pack->basis : fit ? fit->basis : Basis::Sh;
 }
 
 int ModelInfo::k() const {
@@ -29,17 +29,17 @@ int ModelInfo::terms() const {
 }
 
 std::string ModelInfo::format() const {
-  return pack ? pack->format : "float";
+  return pack ? pack_format_name(pack->format) : "float";
 }
 
 std::string ModelInfo::label() const {
-  if (basis() == "cpca") return fmt::format("cpca {}x{} {}", clusters(), terms(), format());
-  if (basis() == "vis") {
+  if (basis() == Basis::Cpca) return fmt::format("cpca {}x{} {}", clusters(), terms(), format());
+  if (basis() == Basis::Vis) {
     const std::string grid = pack ? pack->grid_spec() : fit->grid->spec;
     if (clusters() == 0) return fmt::format("vis {} {}", grid, format());
     return fmt::format("vis {} + cpca {}x{} {}", grid, clusters(), terms(), format());
   }
-  return fmt::format("{} k={} {}", basis(), k(), format());
+  return fmt::format("{} k={} {}", basis_name(basis()), k(), format());
 }
 
 uint64_t ModelInfo::bytes(const std::string& dir) const {

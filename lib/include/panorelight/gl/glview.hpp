@@ -68,17 +68,17 @@ struct GlviewOptions {
   int cube_size = 64;    // generated cube-map face size
   bool window = false;   // interactive window (needs a display)
   CpcaGlOptions cpca;    // CPCA models: directional variant, function layout
-  // Point and spot lights on the modern path, as pano-relight --point-model: "auto" (the
-  // near-field model when the folder has pointlight.bin), "nearfield" or "seed".
-  std::string point_model = "auto";
+  // Point and spot lights on the modern path, as pano-relight --point-model: Auto (the
+  // near-field model when the folder has pointlight.bin), Nearfield or Seed.
+  PointModel point_model = PointModel::Auto;
 };
 
 // Everything pano-glview loads from disk, CPU side.
 struct GlviewData {
-  std::string basis;  // "sh", "cpca" or "vis"
-  ShMaps maps;        // sh
-  CpcaModel cpca;     // cpca
-  VisModel vis;       // vis
+  Basis basis = Basis::Sh;
+  ShMaps maps;     // sh
+  CpcaModel cpca;  // cpca
+  VisModel vis;    // vis
   CpcaGlOptions cpca_options;
   Image points;  // empty when the folder has no points.exr
   bool has_points = false;
