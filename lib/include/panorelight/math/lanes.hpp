@@ -17,6 +17,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "panorelight/math/lanes_x8.hpp"
+
 // Kernels (shade/*.hpp) are inlined into their loops: out of line, their 8-lane results would
 // go through memory on every call.
 #define PANO_KERNEL __attribute__((always_inline)) inline
@@ -130,11 +132,9 @@ inline unsigned bits_of(M8 m) {
 inline unsigned bits_of(bool m) {
   return m ? 1u : 0u;
 }
-// The lanes whose bit is set in the low 8 bits of `bits`.
+// The lanes whose bit is set in the low 8 bits of `bits` (lanes_x8.hpp's lanes_of_bits).
 inline M8 mask_of_bits(unsigned bits) {
-  const __m256i lane_bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
-  return {_mm256_castsi256_ps(
-      _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(int(bits)), lane_bit), lane_bit))};
+  return {_mm256_castsi256_ps(lanes_of_bits(bits))};
 }
 
 template <class T>
@@ -151,6 +151,11 @@ struct LaneTraits<F8> {
 };
 template <class T>
 using Mask = typename LaneTraits<T>::Mask;
+// Every lane true.
+template <class T>
+inline Mask<T> all_lanes() {
+  return T(0.0f) == T(0.0f);
+}
 
 // A 3-vector of lanes: Vec3<float> is glm::vec3 itself (the float code is glm code, with glm's
 // operations and the FMAs GCC forms of them), Vec3<F8> is Lanes3<F8>, glm's component-wise

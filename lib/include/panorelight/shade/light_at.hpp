@@ -72,7 +72,7 @@ template <class T>
 PANO_KERNEL LightAt<T> light_at_lanes(const LightFrame& f, const Vec3<T>& x, float min_dist) {
   if (f.directional)
     return {Vec3<T>(f.dir), T(std::numeric_limits<float>::infinity()), T(f.intensity),
-            T(0.0f) == T(0.0f)};
+            all_lanes<T>()};
   const Vec3<T> to = Vec3<T>(f.pos) - x;
   const T d = sqrt(dot(to, to));
   return {to / d, d, detail::scale_lanes(f, to, d), d > T(min_dist)};
