@@ -104,11 +104,11 @@ void check_grid(const std::string& spec) {
   }
   const PointMap pts = block_points(img, "test");
 
-  std::vector<Light> lights(4);
+  std::vector<Light> lights(5);
   lights[0].direction = glm::normalize(glm::dvec3(0.2, 0.9, -0.3));
   lights[0].color = {1.0, 0.5, 0.25};
   lights[0].intensity = 3;
-  for (int i = 1; i < 4; ++i) {
+  for (int i = 1; i < 5; ++i) {
     lights[i].type = LightType::Point;
     lights[i].position = S;
     lights[i].color = {0.5, 1.0, 2.0};
@@ -119,6 +119,9 @@ void check_grid(const std::string& spec) {
   lights[3].range = 3.0;
   lights[3].cone.axis = glm::normalize(glm::dvec3(0.0, -1.0, 0.3));
   lights[3].cone.inner = 0.3, lights[3].cone.outer = 0.9;
+  lights[4].rect = true;  // a 0.6 x 0.4 rect facing −y (lights.hpp)
+  lights[4].rect_u = {0.6, 0.0, 0.0};
+  lights[4].rect_v = {0.0, 0.0, 0.4};
 
   for (size_t li = 0; li < lights.size(); ++li) {
     SCOPED_TRACE(li);

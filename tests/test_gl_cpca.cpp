@@ -78,6 +78,11 @@ std::vector<Light> point_lights() {
   ls[2].cone.inner = 0.2;
   ls[2].cone.outer = 0.9;
   ls[2].range = 3.0;
+  Light rect = ls[0];  // a 0.5 x 0.3 rect facing −y (lights.hpp)
+  rect.rect = true;
+  rect.rect_u = {0.5, 0.0, 0.0};
+  rect.rect_v = {0.0, 0.0, 0.3};
+  ls.push_back(rect);
   return ls;
 }
 

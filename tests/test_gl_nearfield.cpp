@@ -44,6 +44,11 @@ std::vector<Light> lights() {
   ls[2].range = 5;
   ls[3].position = {1.9, 1.0, 0.0};  // 10 cm from a wall
   ls[3].intensity = 2;
+  Light rect = ls[0];  // a 0.4 x 0.4 rect over the slab facing down (lights.hpp)
+  rect.rect = true;
+  rect.rect_u = {0.4, 0.0, 0.0};
+  rect.rect_v = {0.0, 0.0, 0.4};
+  ls.push_back(rect);
   return ls;
 }
 

@@ -53,6 +53,11 @@ std::vector<Light> test_lights() {
   spot.cone.outer = 0.9;
   spot.range = 3.0;
   ls.push_back(spot);
+  Light rect = ls[2];  // a 0.5 x 0.3 rect facing the origin's side, −y (lights.hpp)
+  rect.rect = true;
+  rect.rect_u = {0.5, 0.0, 0.0};
+  rect.rect_v = {0.0, 0.0, 0.3};
+  ls.push_back(rect);
   return ls;
 }
 

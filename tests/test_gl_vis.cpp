@@ -29,7 +29,9 @@ std::string vis_attic(const std::string& name, const std::string& grid, int boun
     {"type": "directional", "direction": [0.3, 0.8, 0.5], "color": [1, 0.9, 0.8], "intensity": 2},
     {"type": "directional", "direction": [-0.5, 0.6, -0.2]},
     {"type": "point", "position": [0.2, 1.2, 0.3], "intensity": 3},
-    {"type": "point", "position": [0.5, 2.0, 0.0], "intensity": 5, "color": [1, 0.5, 0.5]}
+    {"type": "point", "position": [0.5, 2.0, 0.0], "intensity": 5, "color": [1, 0.5, 0.5]},
+    {"type": "rect", "position": [0.5, 2.0, 0.0], "u": [0.5, 0, 0], "v": [0, 0, 0.3],
+     "intensity": 5}
   ]})";
   return d;
 }
@@ -69,7 +71,7 @@ TEST(GlVis, VerifyFitAndPacksEveryLightType) {
           "pano-glview",
           {dir, "--lights", lights, "--env", env, "--point-model", pm, "--verify", ref});
       EXPECT_EQ(r.exit_code, 0) << dir << " " << pm << "\n" << r.err << r.out;
-      EXPECT_EQ(lines(r.out), 5u) << r.out;  // 4 lights and the environment
+      EXPECT_EQ(lines(r.out), 6u) << r.out;  // 5 lights and the environment
       EXPECT_EQ(r.out.find("\"ok\":false"), std::string::npos) << r.out;
       EXPECT_NE(r.out.find("\"light\":\"environment\""), std::string::npos) << r.out;
     }
@@ -106,7 +108,7 @@ TEST(GlVis, NoBouncesAndPointGrids) {
         test::run_tool("pano-glview", {d + "/fit", "--lights", d + "/lights.json", "--point-model",
                                        "seed", "--verify", d + "/ref"});
     EXPECT_EQ(r.exit_code, 0) << r.err << r.out;
-    EXPECT_EQ(lines(r.out), 4u) << r.out;
+    EXPECT_EQ(lines(r.out), 5u) << r.out;
   }
   // A fibonacci visibility grid: directional frames verify (the taps come from the CPU); point
   // lights under the seed's model (per-pixel taps) are refused, exit 2 naming the model.

@@ -108,13 +108,23 @@ Light the_light() {
   return l;
 }
 
+// A 0.4 x 0.3 rect light at the point light's place, facing down (lights.hpp): its visibility
+// is the point light's (taken toward its centre), its scale the rectangle's.
+Light the_rect() {
+  Light l = the_light();
+  l.rect = true;
+  l.rect_u = {0.4, 0.0, 0.0};
+  l.rect_v = {0.0, 0.0, 0.3};
+  return l;
+}
+
 // Bakes the box (direct light, the light as held-out) into dir/bake once per process.
 std::string baked() {
   static std::string dir;
   if (!dir.empty()) return dir;
   dir = temp_dir("pointlight-disc");
   fs::create_directories(dir);
-  std::ofstream(dir + "/lights.json") << lights_to_json({the_light()}).dump();
+  std::ofstream(dir + "/lights.json") << lights_to_json({the_light(), the_rect()}).dump();
   BakeOptions o = disc_bake_options();
   o.lights = {dir + "/lights.json"};
   Progress p;
@@ -124,15 +134,18 @@ std::string baked() {
 
 }  // namespace
 
-TEST(PointLight, DiscOverFloorMatchesCentralProjectionAndInverseSquare) {
+namespace {
+
+// The disc's umbra and the lit floor ρ·cosθ·scale_toward under held-out light `heldout`.
+void check_disc_floor(const Light& light, size_t heldout) {
   const std::string dir = baked();
   PointLightRelighter nf(read_pointlight(dir + "/bake/pointlight.bin"));
   const PointLightMaps& m = nf.maps();
   const int W = m.width, H = m.height;
   RelightAccum acc(W, H);
-  nf.add(the_light(), acc);
+  nf.add(light, acc);
   const Image relit = acc.to_image({}, false);
-  const Image truth = read_image(dir + "/bake/" + heldout_name(0));
+  const Image truth = read_image(dir + "/bake/" + heldout_name(heldout));
 
   // The closed form on floor pixels: umbra flag and value.
   std::vector<int8_t> umbra(m.count(), -1);  // -1: not floor
@@ -153,7 +166,7 @@ TEST(PointLight, DiscOverFloorMatchesCentralProjectionAndInverseSquare) {
     const double de = glm::length(X - E);
     const double fp_disc = de * 2 * 3.14159265358979323846 / W / std::max(0.2, (E.y - X.y) / de);
     occluder_band[p] = std::fabs(edge) < fp_disc;
-    want[p] = umbra[p] ? 0.0 : kRho * kIntensity * (to.y / d) / (d * d);
+    want[p] = umbra[p] ? 0.0 : kRho * (to.y / d) * light.scale_toward(to, d);
   }
   size_t lit = 0, dark = 0, band = 0, bad_lit = 0, bad_dark = 0, truth_bad = 0;
   double worst = 0;
@@ -187,8 +200,8 @@ TEST(PointLight, DiscOverFloorMatchesCentralProjectionAndInverseSquare) {
       }
     }
   std::printf(
-      "disc box: %zu lit floor pixels (worst rel. error %.2e), %zu umbra, %zu in the band\n", lit,
-      worst, dark, band);
+      "disc box, %s: %zu lit floor pixels (worst rel. error %.2e), %zu umbra, %zu in the band\n",
+      light.rect ? "rect" : "point", lit, worst, dark, band);
   ASSERT_GT(lit, 5000u);
   ASSERT_GT(dark, 1000u);  // the umbra is in view
   EXPECT_EQ(truth_bad, 0u) << "the bake itself departs from the closed form";
@@ -196,6 +209,18 @@ TEST(PointLight, DiscOverFloorMatchesCentralProjectionAndInverseSquare) {
   EXPECT_EQ(bad_lit, 0u) << "lit floor pixels off the closed form (worst " << worst << ")";
   // The band is a pixel or two: well below the umbra's own size.
   EXPECT_LT(band, dark);
+}
+
+}  // namespace
+
+TEST(PointLight, DiscOverFloorMatchesCentralProjectionAndInverseSquare) {
+  check_disc_floor(the_light(), 0);
+}
+
+// The rect light through the same relighter and bake: the umbra of its centre, the lit floor
+// scaled by the rectangle's factor (test_rect_light.cpp holds that to closed forms).
+TEST(PointLight, RectLightOverDiscMatchesItsFactor) {
+  check_disc_floor(the_rect(), 1);
 }
 
 TEST(PointLight, EveryValueIsFiniteForALightOnASurface) {

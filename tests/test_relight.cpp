@@ -126,9 +126,11 @@ TEST(Relight, PointLightSphereMatchesClosedForm) {
     ShMaps maps = test::sphere_maps(s, k);
     for (size_t p = 0; p < maps.emissive.size() / 3; ++p) maps.emissive[p * 3 + 1] = 0.25f;
     // shape 0: plain; 1: KHR_lights_punctual spot cone aimed at the sphere's centre, cutting
-    // through it; 2: range window shorter than the farthest pixel (lights.hpp).
-    for (int shape = 0; shape < 3; ++shape)
+    // through it; 2: range window shorter than the farthest pixel; 3: a 0.8 x 0.5 rect facing
+    // the sphere's centre (lights.hpp; its falloff is its own: once).
+    for (int shape = 0; shape < 4; ++shape)
       for (Falloff f : {Falloff::InverseSquare, Falloff::Inverse, Falloff::None}) {
+        if (shape == 3 && f != Falloff::InverseSquare) continue;
         for (glm::dvec3 S : {glm::dvec3(0.5, 1.0, 4.0), glm::dvec3(0.5, -0.25, -3.0)}) {
           Light l;
           l.type = LightType::Point;
@@ -143,6 +145,14 @@ TEST(Relight, PointLightSphereMatchesClosedForm) {
             l.cone.outer = 0.15;
           }
           if (shape == 2) l.range = glm::length(S) + 0.3;
+          if (shape == 3) {  // u × v along −S: it faces the sphere
+            l.rect = true;
+            const glm::dvec3 n = glm::normalize(-S);
+            const glm::dvec3 a = glm::normalize(glm::cross(n, glm::dvec3(1, 0, 0)));
+            l.rect_u = 0.8 * a;
+            l.rect_v = 0.5 * glm::cross(n, a);
+            EXPECT_GT(glm::dot(glm::cross(l.rect_u, l.rect_v), n), 0.0);
+          }
           Image img = relight_one(maps, l, &pm);
           for (size_t p = 0; p < img.npixels(); ++p) {
             const float* P = &pts.data[p * 4];

@@ -515,7 +515,7 @@ TEST(EnvBakeCli, BadEnvironmentListsExit2) {
       {"key", R"({"lights": [{"type": "sky", "sun": [0, 1, 0], "turbidty": 3}]})",
        "unknown key 'turbidty'"},
       {"type", R"({"lights": [{"type": "area"}]})",
-       "(directional, point, spot, environment or sky)"},
+       "(directional, point, spot, rect, environment or sky)"},
   };
   for (const Case& c : cases) {
     const std::string lj = dir + "/" + c.name + ".json";

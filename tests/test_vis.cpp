@@ -17,6 +17,7 @@
 #include "panorelight/core/metadata.hpp"
 #include "panorelight/io/image.hpp"
 #include "panorelight/math/lightgrid.hpp"
+#include "panorelight/math/lights.hpp"
 #include "panorelight/relight/model.hpp"
 #include "testutil.hpp"
 
@@ -136,10 +137,15 @@ TEST(Vis, LambertianSphereMatchesClosedForm) {
 // below 1e-5 for the fit, measured 5.1e-8); a uniform white environment of radiance 1:
 // (1/π)∫ a max(0, N·ω) dω = a, to the quadrature of the 16x32 grid (within 1.5%, measured 0.82%
 // at the worst pixel).
-TEST(Vis, PointAndEnvironmentLightsMatchClosedForms) {
+TEST(Vis, PointRectAndEnvironmentLightsMatchClosedForms) {
   const std::string d = sphere();
-  write_text(d + "/point.json",
-             R"({"lights": [{"type": "point", "position": [0.5, 1.5, 3.0], "intensity": 9}]})");
+  // A point light, and a 0.6 x 0.4 rect light at the same place facing the sphere (lights.hpp).
+  const std::string list = R"({"lights": [
+      {"type": "point", "position": [0.5, 1.5, 3.0], "intensity": 9},
+      {"type": "rect", "position": [0.5, 1.5, 3.0], "u": [0.6, 0, 0], "v": [0, -0.4, 0.2],
+       "intensity": 9}]})";
+  write_text(d + "/point.json", list);
+  const std::vector<Light> lights = parse_lights(nlohmann::ordered_json::parse(list), "point.json");
   ASSERT_TRUE(tool_ok("pano-relight", {d + "/fit", "--lights", d + "/point.json", "-o",
                                        d + "/rel-point", "--point-model", "seed", "-q"}));
   {
@@ -151,31 +157,35 @@ TEST(Vis, PointAndEnvironmentLightsMatchClosedForms) {
       tool_ok("pano-relight", {d + "/fit", "--env", d + "/white.exr", "-o", d + "/rel-env", "-q"}));
   const Image pts = read_image(d + "/bake/points.exr"), nrm = read_image(d + "/bake/normals.exr"),
               alb = read_image(d + "/bake/albedo.exr");
-  const Image pl = read_image(d + "/rel-point/0000.exr");
   const Image en = read_image(d + "/rel-env/env.exr");
-  const glm::dvec3 S(0.5, 1.5, 3.0);
-  double e2 = 0, t2 = 0, worst_env = 0;
   const int ia = pts.channel_index("A"),
             ip[3] = {pts.channel_index("P.X"), pts.channel_index("P.Y"), pts.channel_index("P.Z")},
             in[3] = {nrm.channel_index("N.X"), nrm.channel_index("N.Y"), nrm.channel_index("N.Z")};
-  for (int y = 0; y < pts.height; ++y)
-    for (int x = 0; x < pts.width; ++x) {
-      if (pts.px(x, y)[ia] != 1.0f) continue;
-      const glm::dvec3 P(pts.px(x, y)[ip[0]], pts.px(x, y)[ip[1]], pts.px(x, y)[ip[2]]);
-      const glm::dvec3 N(nrm.px(x, y)[in[0]], nrm.px(x, y)[in[1]], nrm.px(x, y)[in[2]]);
-      const double r2 = glm::dot(S - P, S - P);
-      const double c = std::max(0.0, glm::dot(N, glm::normalize(S - P))) * 9.0 / r2;
-      for (int ch = 0; ch < 3; ++ch) {
-        const double a = alb.px(x, y)[ch], v = pl.px(x, y)[ch];
-        e2 += (v - a * c) * (v - a * c);
-        t2 += a * c * a * c;
-        worst_env = std::max(worst_env, std::abs(en.px(x, y)[ch] / a - 1.0));
+  for (size_t li = 0; li < lights.size(); ++li) {
+    const Light& L = lights[li];
+    const Image pl = read_image(d + "/rel-point/000" + std::to_string(li) + ".exr");
+    double e2 = 0, t2 = 0, worst_env = 0;
+    for (int y = 0; y < pts.height; ++y)
+      for (int x = 0; x < pts.width; ++x) {
+        if (pts.px(x, y)[ia] != 1.0f) continue;
+        const glm::dvec3 P(pts.px(x, y)[ip[0]], pts.px(x, y)[ip[1]], pts.px(x, y)[ip[2]]);
+        const glm::dvec3 N(nrm.px(x, y)[in[0]], nrm.px(x, y)[in[1]], nrm.px(x, y)[in[2]]);
+        const glm::dvec3 to = L.position - P;
+        const double c =
+            std::max(0.0, glm::dot(N, glm::normalize(to))) * L.scale_toward(to, glm::length(to));
+        for (int ch = 0; ch < 3; ++ch) {
+          const double a = alb.px(x, y)[ch], v = pl.px(x, y)[ch];
+          e2 += (v - a * c) * (v - a * c);
+          t2 += a * c * a * c;
+          worst_env = std::max(worst_env, std::abs(en.px(x, y)[ch] / a - 1.0));
+        }
       }
-    }
-  std::printf("sphere: point light relative RMS %.2e; uniform environment worst %.4f\n",
-              std::sqrt(e2 / t2), worst_env);
-  EXPECT_LT(std::sqrt(e2 / t2), 1e-5);
-  EXPECT_LT(worst_env, 0.015);
+    std::printf("sphere: %s light relative RMS %.2e; uniform environment worst %.4f\n",
+                L.rect ? "rect" : "point", std::sqrt(e2 / t2), worst_env);
+    EXPECT_GT(t2, 0.0);
+    EXPECT_LT(std::sqrt(e2 / t2), 1e-5);
+    EXPECT_LT(worst_env, 0.015);
+  }
 }
 
 // Hard shadows (test_cpca.cpp's scene and suns): vis u8 must beat SH k = 16 u8 by ≥ 4 dB mean

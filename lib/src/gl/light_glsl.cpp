@@ -15,10 +15,31 @@ uniform int uSpot;
 uniform vec3 uSpotAxis;
 uniform float uSpotScale;
 uniform float uSpotOffset;
+uniform int uRect;
+uniform vec3 uRectU;
+uniform vec3 uRectV;
+// Light::scale_toward's rectangle (lights.hpp): L·W, W = ½ Σ θ_k Γ_k over its edges seen from
+// P = S − to; 0 where P is not in front of it.
+float rect_factor(vec3 to, float d) {
+  if (!(dot(cross(uRectU, uRectV), to) < 0.0)) return 0.0;
+  vec3 p[4];
+  p[0] = to - 0.5 * uRectU - 0.5 * uRectV;
+  p[1] = to + 0.5 * uRectU - 0.5 * uRectV;
+  p[2] = to + 0.5 * uRectU + 0.5 * uRectV;
+  p[3] = to - 0.5 * uRectU + 0.5 * uRectV;
+  vec3 w = vec3(0.0);
+  for (int k = 0; k < 4; ++k) {
+    vec3 c = cross(p[(k + 1) % 4], p[k]);
+    float s = length(c);
+    if (s > 0.0) w += (atan(s, dot(p[k], p[(k + 1) % 4])) / s) * c;
+  }
+  return max(0.0, 0.5 * dot(w, to) / d);
+}
 float falloff(float d, int kind, vec3 L) {
   float s = 1.0;
-  if (kind == 0) s = 1.0 / (d * d);
-  if (kind == 1) s = 1.0 / d;
+  if (uRect != 0) s = rect_factor(L * d, d);
+  else if (kind == 0) s = 1.0 / (d * d);
+  else if (kind == 1) s = 1.0 / d;
   if (uRange > 0.0) {
     float r = d / uRange;
     float w = clamp(1.0 - r * r * r * r, 0.0, 1.0);
@@ -69,6 +90,11 @@ void set_light_uniforms(GLuint prog, const Light& light) {
                      float(light.cone.axis.z));
   glProgramUniform1f(prog, loc("uSpotScale"), float(light.cone.angle_scale()));
   glProgramUniform1f(prog, loc("uSpotOffset"), float(light.cone.angle_offset()));
+  glProgramUniform1i(prog, loc("uRect"), light.rect ? 1 : 0);
+  glProgramUniform3f(prog, loc("uRectU"), float(light.rect_u.x), float(light.rect_u.y),
+                     float(light.rect_u.z));
+  glProgramUniform3f(prog, loc("uRectV"), float(light.rect_v.x), float(light.rect_v.y),
+                     float(light.rect_v.z));
 }
 
 }  // namespace pano::gl

@@ -140,10 +140,10 @@ LightList parse_light_list(const json& j, const std::string& file) {
         std::string what = err.what();
         const std::string p = "light 0:";
         if (what.rfind(p, 0) == 0) what = fmt::format("light {}:", i) + what.substr(p.size());
-        if (what.find("(directional, point or spot)") != std::string::npos)
-          what.replace(what.find("(directional, point or spot)"),
-                       std::string("(directional, point or spot)").size(),
-                       "(directional, point, spot, environment or sky)");
+        const std::string types = "(directional, point, spot or rect)";
+        if (what.find(types) != std::string::npos)
+          what.replace(what.find(types), types.size(),
+                       "(directional, point, spot, rect, environment or sky)");
         throw Error(err.code(), err.file(), what);
       }
     }

@@ -24,6 +24,36 @@ double SpotCone::attenuation(double cd) const {
   return a * a;
 }
 
+namespace {
+
+double range_window(double d, double range) {
+  if (!(range > 0)) return 1.0;
+  double r = d / range, w = std::clamp(1.0 - r * r * r * r, 0.0, 1.0);
+  return w * w;
+}
+
+}  // namespace
+
+double rect_factor(const glm::dvec3& u, const glm::dvec3& v, const glm::dvec3& to_light, double d) {
+  if (!(glm::dot(glm::cross(u, v), to_light) < 0)) return 0.0;  // P behind or in its plane
+  // Corners relative to P, counter-clockwise about n = u × v; seen from the front each edge
+  // (a, b) adds θ·(b × a)/|b × a|, θ = the angle between a and b (atan2: exact for small θ).
+  const glm::dvec3 p[4] = {to_light - 0.5 * u - 0.5 * v, to_light + 0.5 * u - 0.5 * v,
+                           to_light + 0.5 * u + 0.5 * v, to_light - 0.5 * u + 0.5 * v};
+  glm::dvec3 w(0.0);
+  for (int k = 0; k < 4; ++k) {
+    const glm::dvec3 c = glm::cross(p[(k + 1) % 4], p[k]);
+    const double s = glm::length(c);
+    if (s > 0) w += (std::atan2(s, glm::dot(p[k], p[(k + 1) % 4])) / s) * c;
+  }
+  return std::max(0.0, 0.5 * glm::dot(w, to_light) / d);
+}
+
+bool Light::plain_point() const {
+  return type == LightType::Point && falloff == Falloff::InverseSquare && !(range > 0) && !spot &&
+         !rect;
+}
+
 double Light::scale_at(double d) const {
   if (type == LightType::Directional) return intensity;
   double s = intensity;
@@ -37,14 +67,13 @@ double Light::scale_at(double d) const {
     case Falloff::None:
       break;
   }
-  if (range > 0) {
-    double r = d / range, w = std::clamp(1.0 - r * r * r * r, 0.0, 1.0);
-    s *= w * w;
-  }
-  return s;
+  return s * range_window(d, range);
 }
 
 double Light::scale_toward(const glm::dvec3& to_light, double d) const {
+  if (type == LightType::Point && rect)
+    return d > 0 ? intensity * rect_factor(rect_u, rect_v, to_light, d) * range_window(d, range)
+                 : 0.0;
   double s = scale_at(d);
   if (type == LightType::Point && spot && d > 0)
     s *= cone.attenuation(-glm::dot(cone.axis, to_light) / d);
@@ -68,8 +97,9 @@ bool same_light(const Light& x, const Light& y, double rel) {
     return false;
   if (x.type == LightType::Directional) return near3(x.direction, y.direction, rel);
   if (!near3(x.position, y.position, rel) || x.falloff != y.falloff ||
-      !near_equal(x.range, y.range, rel) || x.spot != y.spot)
+      !near_equal(x.range, y.range, rel) || x.spot != y.spot || x.rect != y.rect)
     return false;
+  if (x.rect && (!near3(x.rect_u, y.rect_u, rel) || !near3(x.rect_v, y.rect_v, rel))) return false;
   return !x.spot ||
          (near3(x.cone.axis, y.cone.axis, rel) && near_equal(x.cone.inner, y.cone.inner, rel) &&
           near_equal(x.cone.outer, y.cone.outer, rel));
@@ -138,10 +168,23 @@ std::vector<Light> parse_lights(const json& j, const std::string& file) {
       double n = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
       if (!(n > 1e-12)) throw_input(file, "light {}: zero-length 'direction'", i);
       L.direction = d / n;
-    } else if (type == "point" || type == "spot") {
+    } else if (type == "point" || type == "spot" || type == "rect") {
       L.type = LightType::Point;
       if (!l.contains("position")) throw_input(file, "light {}: missing 'position'", i);
       L.position = vec3_field(l, "position", i, file);
+      if (type == "rect") {
+        L.rect = true;
+        for (const char* key : {"u", "v"})
+          if (!l.contains(key)) throw_input(file, "light {}: missing '{}' (a rect's edge)", i, key);
+        L.rect_u = vec3_field(l, "u", i, file);
+        L.rect_v = vec3_field(l, "v", i, file);
+        const double area = glm::length(glm::cross(L.rect_u, L.rect_v));
+        if (!(area >
+              1e-12 * std::max(1.0, glm::dot(L.rect_u, L.rect_u) + glm::dot(L.rect_v, L.rect_v))))
+          throw_input(file, "light {}: rect edges 'u' and 'v' span no area", i);
+        if (l.contains("falloff"))
+          throw_input(file, "light {}: a rect has no 'falloff' (its own is the rectangle's)", i);
+      }
       if (type == "spot") {
         L.spot = true;
         if (!l.contains("spot_direction"))
@@ -173,8 +216,8 @@ std::vector<Light> parse_lights(const json& j, const std::string& file) {
           throw_input(file, "light {}: unknown falloff '{}' (inverse-square, inverse, none)", i, f);
       }
     } else {
-      throw_input(file, "light {}: unknown or missing type '{}' (directional, point or spot)", i,
-                  type);
+      throw_input(file, "light {}: unknown or missing type '{}' (directional, point, spot or rect)",
+                  i, type);
     }
     if (l.contains("color")) {
       L.color = vec3_field(l, "color", i, file);
@@ -206,9 +249,14 @@ json lights_to_json(const std::vector<Light>& lights) {
       l["type"] = "directional";
       l["direction"] = {L.direction.x, L.direction.y, L.direction.z};
     } else {
-      l["type"] = L.spot ? "spot" : "point";
+      l["type"] = L.rect ? "rect" : L.spot ? "spot" : "point";
       l["position"] = {L.position.x, L.position.y, L.position.z};
-      l["falloff"] = falloff_name(L.falloff);
+      if (L.rect) {
+        l["u"] = {L.rect_u.x, L.rect_u.y, L.rect_u.z};
+        l["v"] = {L.rect_v.x, L.rect_v.y, L.rect_v.z};
+      } else {
+        l["falloff"] = falloff_name(L.falloff);
+      }
       if (L.range > 0) l["range"] = L.range;
       if (L.spot) {
         l["spot_direction"] = {L.cone.axis.x, L.cone.axis.y, L.cone.axis.z};

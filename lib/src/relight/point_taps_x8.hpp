@@ -41,7 +41,7 @@ class PointTaps8 {
         np_(grid.n_phi),
         nt_(grid.n_theta),
         hemi_(grid.kind == GridKind::HemiLatLong),
-        plain_(!light.spot && light.range == 0.0 && light.falloff == Falloff::InverseSquare) {}
+        plain_(light.plain_point()) {}
 
   __m256 x, y, z, r2;  // S − P and its squared length
   __m256 ok, scale;

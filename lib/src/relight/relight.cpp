@@ -9,7 +9,9 @@
 
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/parallel.hpp"
+#include "panorelight/math/lanes.hpp"
 #include "panorelight/math/sh.hpp"
+#include "panorelight/shade/light_at.hpp"
 
 namespace pano {
 namespace {
@@ -214,82 +216,32 @@ void relight_point(const BlockedShMaps& maps, const PointMap& points, const Ligh
     throw std::invalid_argument("relight: point map size mismatch");
   const int k = maps.k;
   const size_t stride = size_t(k) * 3 * kLanes;
-  const __m256 sx = _mm256_set1_ps(float(light.position.x)),
-               sy = _mm256_set1_ps(float(light.position.y)),
-               sz = _mm256_set1_ps(float(light.position.z));
-  const __m256 col[3] = {_mm256_set1_ps(float(light.color.x * light.intensity)),
-                         _mm256_set1_ps(float(light.color.y * light.intensity)),
-                         _mm256_set1_ps(float(light.color.z * light.intensity))};
-  const Falloff falloff = light.falloff;
-  const bool range = light.range > 0, spot = light.spot;
-  const __m256 inv_range = _mm256_set1_ps(range ? float(1.0 / light.range) : 0.0f);
-  const __m256 ax = _mm256_set1_ps(float(light.cone.axis.x)),
-               ay = _mm256_set1_ps(float(light.cone.axis.y)),
-               az = _mm256_set1_ps(float(light.cone.axis.z));
-  const __m256 cone_scale = _mm256_set1_ps(float(light.cone.angle_scale())),
-               cone_offset = _mm256_set1_ps(float(light.cone.angle_offset()));
+  const LightFrame frame(light);  // shade/light_at.hpp: direction, falloff, range, cone, rect
+  const F8 col[3] = {F8(float(light.color.x)), F8(float(light.color.y)), F8(float(light.color.z))};
   parallel_blocks(maps.blocks, kGrainBlocks, [&](size_t b0, size_t b1) {
-    alignas(32) float dx[kLanes], dy[kLanes], dz[kLanes];
     alignas(32) float y[kMaxCoeffs * kLanes];
-    const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
-    const __m256 min_d = _mm256_set1_ps(1e-6f), half = _mm256_set1_ps(0.5f);
+    alignas(32) float dir[3][kLanes];
     for (size_t b = b0; b < b1; ++b) {
       const float* pp = &points.data[b * 4 * kLanes];
-      __m256 lx = _mm256_sub_ps(sx, _mm256_loadu_ps(pp));
-      __m256 ly = _mm256_sub_ps(sy, _mm256_loadu_ps(pp + 8));
-      __m256 lz = _mm256_sub_ps(sz, _mm256_loadu_ps(pp + 16));
-      __m256 hit = _mm256_cmp_ps(_mm256_loadu_ps(pp + 24), half, _CMP_GT_OQ);
-      __m256 d2 = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(lx, lx), _mm256_mul_ps(ly, ly)),
-                                _mm256_mul_ps(lz, lz));
-      __m256 d = _mm256_sqrt_ps(d2);
-      __m256 ok = _mm256_and_ps(hit, _mm256_cmp_ps(d, min_d, _CMP_GT_OQ));
-      if (_mm256_movemask_ps(ok) == 0) continue;  // nothing lit in this block: adds 0
-      __m256 inv = _mm256_div_ps(one, _mm256_blendv_ps(one, d, ok));
-      // Invalid lanes get direction +Z (finite Y) and scale 0.
-      _mm256_store_ps(dx, _mm256_blendv_ps(zero, _mm256_mul_ps(lx, inv), ok));
-      _mm256_store_ps(dy, _mm256_blendv_ps(zero, _mm256_mul_ps(ly, inv), ok));
-      _mm256_store_ps(dz, _mm256_blendv_ps(one, _mm256_mul_ps(lz, inv), ok));
-      __m256 scale;
-      switch (falloff) {
-        case Falloff::InverseSquare:
-          scale = _mm256_mul_ps(inv, inv);
-          break;
-        case Falloff::Inverse:
-          scale = inv;
-          break;
-        default:
-          scale = one;
-          break;
-      }
-      if (range) {  // KHR_lights_punctual's window (lights.hpp)
-        __m256 r = _mm256_mul_ps(d, inv_range);
-        r = _mm256_mul_ps(r, r);
-        __m256 w = _mm256_max_ps(zero, _mm256_sub_ps(one, _mm256_mul_ps(r, r)));
-        scale = _mm256_mul_ps(scale, _mm256_mul_ps(w, w));
-      }
-      if (spot) {  // cd = axis·(P − S)/|P − S| = −axis·L̂
-        __m256 cd = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(ax, _mm256_load_ps(dx)),
-                                                _mm256_mul_ps(ay, _mm256_load_ps(dy))),
-                                  _mm256_mul_ps(az, _mm256_load_ps(dz)));
-        __m256 a = _mm256_fmadd_ps(_mm256_sub_ps(zero, cd), cone_scale, cone_offset);
-        a = _mm256_min_ps(one, _mm256_max_ps(zero, a));
-        scale = _mm256_mul_ps(scale, _mm256_mul_ps(a, a));
-      }
-      scale = _mm256_and_ps(scale, ok);
-      sh_eval_fast8(dx, dy, dz, k, y);
+      const Lanes3<F8> P{F8::load(pp), F8::load(pp + 8), F8::load(pp + 16)};
+      const LightAt<F8> a = light_at(frame, P, 1e-6f);
+      const M8 ok = a.ok & (F8::load(pp + 24) > F8(0.5f));
+      if (none(ok)) continue;  // nothing lit in this block: adds 0
+      // Unlit lanes get direction +Z (finite Y) and scale 0.
+      store3(select(ok, a.l, Lanes3<F8>{F8(0.0f), F8(0.0f), F8(1.0f)}), dir);
+      const F8 scale = keep(ok, a.scale);
+      sh_eval_fast8(dir[0], dir[1], dir[2], k, y);
       const float* src = &maps.data[b * stride];
-      __m256 r = zero, g = zero, c = zero;
+      __m256 out[3] = {_mm256_setzero_ps(), _mm256_setzero_ps(), _mm256_setzero_ps()};
       for (int i = 0; i < k; ++i, src += 3 * kLanes) {
         __m256 yi = _mm256_load_ps(y + i * kLanes);
-        r = _mm256_fmadd_ps(_mm256_loadu_ps(src), yi, r);
-        g = _mm256_fmadd_ps(_mm256_loadu_ps(src + 8), yi, g);
-        c = _mm256_fmadd_ps(_mm256_loadu_ps(src + 16), yi, c);
+        for (int ch = 0; ch < 3; ++ch)
+          out[ch] = _mm256_fmadd_ps(_mm256_loadu_ps(src + ch * 8), yi, out[ch]);
       }
       float* dst = &acc.v[b * 3 * kLanes];
-      __m256 out[3] = {r, g, c};
       for (int ch = 0; ch < 3; ++ch) {
-        __m256 v = _mm256_mul_ps(out[ch], _mm256_mul_ps(scale, col[ch]));
-        _mm256_storeu_ps(dst + ch * 8, _mm256_add_ps(_mm256_loadu_ps(dst + ch * 8), v));
+        const F8 v = F8(out[ch]) * (scale * col[ch]);
+        _mm256_storeu_ps(dst + ch * 8, _mm256_add_ps(_mm256_loadu_ps(dst + ch * 8), v.v));
       }
     }
   });

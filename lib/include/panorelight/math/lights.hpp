@@ -18,6 +18,17 @@
 // clamp(1 − (|S−P|/range)⁴, 0, 1)² on top of the falloff; 0 (the default) = infinite.
 // A spot's "type" stays LightType::Point with `spot` set: everything a point light does
 // (tiles looked up along L per pixel) holds, times the cone.
+//
+// Rectangular area lights ("type": "rect", "position" = its centre S, "u" and "v" = its full
+// edge vectors, a parallelogram when they are not perpendicular) emit from the side u × v
+// faces, as a Lambertian emitter. They are point lights at S (L, the visibility and the tiles
+// taken toward the centre) whose scale is the rectangle's own: with W = ∫ ω dω over the solid
+// angle the rectangle subtends at P (Lambert's polygon formula, W = ½ Σ θ_k Γ_k over its
+// edges), scale = intensity · L·W · window, 0 where P is not in front of it. Far from it this is
+// a point light of intensity · area · cos θ_e / d² (θ_e from the emitter's normal); up close it
+// stays finite (|W| ≤ π). L·W is the exact irradiance (over π) of a receiver facing the centre;
+// at other normals N the error of (N·L)(L·W) against N·W is second order in size/d. `falloff`
+// does not apply (a rect has its own); `range` does.
 #pragma once
 #include <glm/vec3.hpp>
 #include <nlohmann/json.hpp>
@@ -50,17 +61,28 @@ struct Light {
   double range = 0.0;  // point: > 0 = KHR_lights_punctual's window; 0 = infinite
   bool spot = false;   // point light limited to `cone`
   SpotCone cone;
+  bool rect = false;           // a rectangular area light (above) centred at `position`
+  glm::dvec3 rect_u{1, 0, 0};  // its full edge vectors; it emits toward rect_u × rect_v
+  glm::dvec3 rect_v{0, 1, 0};
+  // A point light with plain inverse-square falloff: no range, cone or rectangle (the
+  // relighters' float fast path: scale = intensity / d²).
+  bool plain_point() const;
   // Radiometric scale for a point light at distance d (falloff·window·intensity, no cone);
   // 1·intensity for directional lights.
   double scale_at(double distance) const;
-  // The full scale of a point or spot light at a surface point P, given
-  // to_light = S − P (not normalised) and d = |S − P|: scale_at(d) times the cone.
+  // The full scale of a point, spot or rect light at a surface point P, given
+  // to_light = S − P (not normalised) and d = |S − P|: scale_at(d) times the cone, or the
+  // rectangle's intensity · L·W · window.
   double scale_toward(const glm::dvec3& to_light, double d) const;
 };
 
 // Same type, geometry, colour, intensity, falloff, range and cone (numbers to `rel`
 // relative, at least `rel` absolute).
 bool same_light(const Light& a, const Light& b, double rel = 1e-6);
+
+// L·W for a rectangle with edge vectors u, v centred at P + to_light (above), d = |to_light|;
+// 0 where P is not in front of it (n·(P − S) ≤ 0, n = u × v).
+double rect_factor(const glm::dvec3& u, const glm::dvec3& v, const glm::dvec3& to_light, double d);
 
 // Throws Error BadInput "<what>: spot cone angles ..." naming `file` unless
 // 0 ≤ inner < outer ≤ π/2.

@@ -3,7 +3,7 @@
 // window, spot cone, intensity: math/lights.hpp) and the facing tests of direct light.
 //
 //   directional: L = the light's direction, distance ∞, scale = intensity
-//   point, spot: to = S − x, d = |to|, L = to/d, scale = Light::scale_toward(to, d)
+//   point, spot, rect: to = S − x, d = |to|, L = to/d, scale = Light::scale_toward(to, d)
 //                (the plain inverse-square light in float: intensity/(d·d); the others per lane
 //                in double, as Light states them); 0 lanes where d ≤ min_dist
 //   lit only where N·L > 0, N_g·L > 0 and scale > 0 (the bake's tests: a surface facing away
@@ -28,14 +28,14 @@ namespace pano {
 struct LightFrame {
   const Light* light;
   bool directional;
-  bool plain;        // a point light with inverse-square falloff, no range, no cone
+  bool plain;        // Light::plain_point(): inverse-square, no range, cone or rectangle
   glm::vec3 dir{0};  // directional: unit, toward the light
   glm::vec3 pos{0};  // point: S
   float intensity;
   explicit LightFrame(const Light& l)
       : light(&l),
         directional(l.type == LightType::Directional),
-        plain(!directional && l.falloff == Falloff::InverseSquare && !(l.range > 0) && !l.spot),
+        plain(l.plain_point()),
         dir(directional ? glm::vec3(glm::normalize(l.direction)) : glm::vec3(0)),
         pos(l.position),
         intensity(float(l.intensity)) {}
