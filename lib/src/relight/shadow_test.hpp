@@ -8,9 +8,31 @@
 #include <glm/geometric.hpp>
 
 #include "nearfield_cube.hpp"
+#include "panorelight/math/lanes.hpp"
 #include "panorelight/math/lanes_x8.hpp"
 
 namespace pano::nearfield {
+
+// The shadow test's arithmetic, one body over the lane type (math/lanes.hpp) for the scalar
+// and the 8-wide tests below: an occluder point y over a receiver at x (geometric normal ng,
+// at `dist` from the light) whose texel holds `depth` leaves the receiver lit where y lies in
+// its tangent plane (2% of their distance plus slack and extra: a plane does not shadow
+// itself) or is no nearer than dist less 1e-3·dist + slack + extra.
+template <class T>
+PANO_KERNEL Mask<T> occluder_leaves_lit(const Vec3<T>& x, const Vec3<T>& ng, const Vec3<T>& y,
+                                        T depth, T dist, T slack, T extra) {
+  const Vec3<T> xy = y - x;
+  const Mask<T> tangent = abs(dot(ng, xy)) <= T(0.02f) * sqrt(dot(xy, xy)) + slack + extra;
+  return tangent | (depth >= dist * T(1.0f - 1e-3f) - slack - extra);
+}
+
+// The slack of a receiver at x: two of its own pixel footprints seen from the eye e, a
+// panorama W pixels around (the shadow map samples the occluders at the panorama's pixels).
+template <class T>
+PANO_KERNEL T footprint_slack(const Vec3<T>& x, const glm::vec3& e, int W) {
+  const Vec3<T> xe = x - Vec3<T>(e);
+  return T(2.0f) * (sqrt(dot(xe, xe)) * T(6.2831853f) / T(float(W)));
+}
 
 // Whether the entry `id` of texel t (the nearest occluder over it) leaves a receiver at x with
 // geometric normal ng, at distance dist from the light, lit: its point lies in the receiver's
@@ -41,10 +63,7 @@ inline bool entry_leaves_lit(const PointLightMaps& m, const PointLightRelighter:
   const bool sample = (q & kSampleBit) != 0;
   if (back_facing(m, c, q)) return c.texels[t].depth >= dist * (1.0f - 1e-3f);
   const glm::vec3 y = sample ? m.indirect->ls_org[q & ~kSampleBit] : m.pos[q];
-  const float extra = sample ? c.r : 0.0f;
-  const glm::vec3 xy = y - x;
-  if (std::fabs(glm::dot(ng, xy)) <= 0.02f * glm::length(xy) + slack + extra) return true;
-  return c.texels[t].depth >= dist * (1.0f - 1e-3f) - slack - extra;
+  return occluder_leaves_lit<float>(x, ng, y, c.texels[t].depth, dist, slack, sample ? c.r : 0.0f);
 }
 
 // Pixel p lit by the light at c.s (the shadow test only).
@@ -60,8 +79,8 @@ inline bool pixel_lit(const PointLightMaps& m, const PointLightRelighter::Cube& 
     dx = std::min(dx, W - dx);
     if (dx <= 2 && std::abs(py - qy) <= 2) return true;
   }
-  const float fp = glm::length(m.pos[p] - glm::vec3(m.eye)) * 6.2831853f / float(m.width);
-  return entry_leaves_lit(m, c, t, m.pos[p], m.ng[p], c.dist(m.pos[p]), 2.0f * fp);
+  return entry_leaves_lit(m, c, t, m.pos[p], m.ng[p], c.dist(m.pos[p]),
+                          footprint_slack<float>(m.pos[p], glm::vec3(m.eye), m.width));
 }
 
 // The entries (id, depth) of texels t of the lanes set in `want` (the others: kNoQuad, 0).
@@ -87,7 +106,7 @@ inline unsigned entry_leaves_lit_x8(const PointLightMaps& m, const PointLightRel
   if (_mm256_testz_si256(need, need)) return lit;
   const __m256i sbit = _mm256_set1_epi32(int(kSampleBit));
   const __m256i sample = _mm256_cmpeq_epi32(_mm256_and_si256(q, sbit), sbit);
-  __m256 xs[3], y[3], xy[3];
+  __m256 xs[3], y[3];
   for (int k = 0; k < 3; ++k) xs[k] = _mm256_sub_ps(x[k], _mm256_set1_ps(c.s[k]));
   const __m256 dist = _mm256_sqrt_ps(dot_x8(xs, xs));
   const __m256i quad_need = _mm256_andnot_si256(sample, need);
@@ -99,24 +118,11 @@ inline unsigned entry_leaves_lit_x8(const PointLightMaps& m, const PointLightRel
     y[k] = _mm256_mask_i32gather_ps(_mm256_setzero_ps(), pos + k, i3,
                                     _mm256_castsi256_ps(quad_need), 4);
     y[k] = _mm256_mask_i32gather_ps(y[k], ls + k, i3, _mm256_castsi256_ps(sample_need), 4);
-    xy[k] = _mm256_sub_ps(y[k], x[k]);
   }
-  const __m256 extra = _mm256_and_ps(_mm256_castsi256_ps(sample), _mm256_set1_ps(c.r));
-  const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7FFFFFFF));
-  const __m256 dn = _mm256_and_ps(dot_x8(ng, xy), abs_mask);
-  const __m256 tangent = _mm256_cmp_ps(
-      dn,
-      _mm256_add_ps(
-          _mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(0.02f), _mm256_sqrt_ps(dot_x8(xy, xy))),
-                        slack),
-          extra),
-      _CMP_LE_OQ);
-  const __m256 deep = _mm256_cmp_ps(
-      depth,
-      _mm256_sub_ps(_mm256_sub_ps(_mm256_mul_ps(dist, _mm256_set1_ps(1.0f - 1e-3f)), slack), extra),
-      _CMP_GE_OQ);
-  return lit | unsigned(_mm256_movemask_ps(
-                   _mm256_and_ps(_mm256_castsi256_ps(need), _mm256_or_ps(tangent, deep))));
+  const F8 extra = _mm256_and_ps(_mm256_castsi256_ps(sample), _mm256_set1_ps(c.r));
+  const M8 leaves = occluder_leaves_lit<F8>({x[0], x[1], x[2]}, {ng[0], ng[1], ng[2]},
+                                            {y[0], y[1], y[2]}, depth, dist, slack, extra);
+  return lit | (bits_of(leaves) & unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(need))));
 }
 
 // Whether the 8-wide shadow tests apply: a point light's cube (not an orthographic map), and
@@ -171,16 +177,11 @@ inline unsigned pixel_lit_x8(const PointLightMaps& m, const PointLightRelighter:
   unsigned lit = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_and_si256(lit_now, want))));
   if (_mm256_testz_si256(need, need)) return lit;
   // entry_leaves_lit for the others.
-  __m256 x[3], ng[3], xe[3];
+  __m256 x[3], ng[3];
   load_vec3x8(&m.pos[p0], x);
   load_vec3x8(&m.ng[p0], ng);
-  const glm::vec3 e(m.eye);
-  for (int k = 0; k < 3; ++k) xe[k] = _mm256_sub_ps(x[k], _mm256_set1_ps(e[k]));
-  const __m256 fp =
-      _mm256_div_ps(_mm256_mul_ps(_mm256_sqrt_ps(dot_x8(xe, xe)), _mm256_set1_ps(6.2831853f)),
-                    _mm256_set1_ps(float(W)));
-  const __m256 slack = _mm256_mul_ps(_mm256_set1_ps(2.0f), fp);
-  return lit | entry_leaves_lit_x8(m, c, q, depth, x, ng, slack, need);
+  const F8 slack = footprint_slack<F8>({x[0], x[1], x[2]}, glm::vec3(m.eye), W);
+  return lit | entry_leaves_lit_x8(m, c, q, depth, x, ng, slack.v, need);
 }
 
 }  // namespace pano::nearfield

@@ -55,6 +55,12 @@ inline M8 operator>(F8 a, F8 b) {
 inline M8 operator<(F8 a, F8 b) {
   return {_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ)};
 }
+inline M8 operator<=(F8 a, F8 b) {
+  return {_mm256_cmp_ps(a.v, b.v, _CMP_LE_OQ)};
+}
+inline M8 operator>=(F8 a, F8 b) {
+  return {_mm256_cmp_ps(a.v, b.v, _CMP_GE_OQ)};
+}
 inline M8 operator==(F8 a, F8 b) {
   return {_mm256_cmp_ps(a.v, b.v, _CMP_EQ_OQ)};
 }
