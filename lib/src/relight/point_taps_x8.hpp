@@ -1,8 +1,8 @@
 // panorelight — a point light seen from 8 pixels at once, for the relighters that look a ring
-// grid up per pixel (cpca_relight.cpp, vis_relight.cpp): per lane the vector S − P, the light's
-// scale (Light::scale_toward) and grid_interp.hpp's ring taps of that direction, in float (AVX2;
-// atan2 from simd_atan.hpp). Lanes not shaded (miss pixels, |S − P|² ≤ 1e−12, scale 0) are 0 in
-// `ok`; their taps are valid indices.
+// grid up per pixel (cpca_relight.cpp, vis_relight.cpp): per lane the light as light_at<F8>
+// gives it (shade/light_at.hpp: L, distance, scale) and grid_interp.hpp's ring taps of the
+// direction S − P, in float (AVX2; atan2 from simd_atan.hpp). Lanes not shaded (miss pixels,
+// |S − P| ≤ 1e−6, scale 0) are 0 in `ok`; their taps are valid indices.
 #pragma once
 #include <immintrin.h>
 
@@ -12,9 +12,11 @@
 
 #include <glm/geometric.hpp>
 
+#include "panorelight/math/lanes.hpp"
 #include "panorelight/math/lightgrid.hpp"
 #include "panorelight/math/lights.hpp"
 #include "panorelight/math/simd_atan.hpp"
+#include "panorelight/shade/light_at.hpp"
 
 namespace pano {
 
@@ -36,53 +38,39 @@ inline bool point_toward(const float* block, size_t lane, const Light& light, gl
 class PointTaps8 {
  public:
   PointTaps8(const LightGrid& grid, const Light& light)
-      : light_(light),
-        S_(light.position),
+      : frame_(light),
         np_(grid.n_phi),
         nt_(grid.n_theta),
-        hemi_(grid.kind == GridKind::HemiLatLong),
-        plain_(light.plain_point()) {}
+        hemi_(grid.kind == GridKind::HemiLatLong) {}
 
-  __m256 x, y, z, r2;  // S − P and its squared length
-  __m256 ok, scale;
-  __m256i tap[4];  // light indices j·n_φ + i: (i0, j0), (i1, j0), (i0, j1), (i1, j1)
-  __m256 w[4];     // their bilinear weights
+  LightAt<F8> a;     // shade/light_at.hpp: L, |S − P|, the light's scale
+  Lanes3<F8> to;     // S − P
+  __m256 ok, scale;  // shaded lanes (a.ok, hit, scale ≠ 0); a.scale there, else 0
+  __m256i tap[4];    // light indices j·n_φ + i: (i0, j0), (i1, j0), (i0, j1), (i1, j1)
+  __m256 w[4];       // their bilinear weights
 
   // Lane l of `d` (PointMap block: P.X ×8, P.Y ×8, P.Z ×8, A ×8). False when no lane is shaded
   // (the other members then unset).
   bool at(const float* d) {
     const __m256 half = _mm256_set1_ps(0.5f), zero = _mm256_setzero_ps(),
                  one = _mm256_set1_ps(1.0f);
-    x = _mm256_sub_ps(_mm256_set1_ps(S_.x), _mm256_loadu_ps(d));
-    y = _mm256_sub_ps(_mm256_set1_ps(S_.y), _mm256_loadu_ps(d + 8));
-    z = _mm256_sub_ps(_mm256_set1_ps(S_.z), _mm256_loadu_ps(d + 16));
-    const __m256 rxy2 = _mm256_add_ps(_mm256_mul_ps(x, x), _mm256_mul_ps(y, y));
-    r2 = _mm256_add_ps(rxy2, _mm256_mul_ps(z, z));
-    ok = _mm256_and_ps(_mm256_cmp_ps(_mm256_loadu_ps(d + 24), half, _CMP_GT_OQ),
-                       _mm256_cmp_ps(r2, _mm256_set1_ps(1e-12f), _CMP_GT_OQ));
+    const Lanes3<F8> P{F8::load(d), F8::load(d + 8), F8::load(d + 16)};
+    a = light_at(frame_, P, 1e-6f);
+    to = Lanes3<F8>(frame_.pos) - P;
+    ok = _mm256_and_ps(_mm256_cmp_ps(_mm256_loadu_ps(d + 24), half, _CMP_GT_OQ), a.ok.v);
     if (_mm256_testz_ps(ok, ok)) return false;
-    __m256 th;
-    if (plain_ && !hemi_) {
-      scale = _mm256_div_ps(_mm256_set1_ps(float(light_.intensity)), r2);
-      th = atan2_8(_mm256_sqrt_ps(rxy2), z);
-    } else {
-      alignas(32) float xs[8], ys[8], zs[8], r2s[8], sc[8], ths[8];
-      _mm256_store_ps(xs, x), _mm256_store_ps(ys, y), _mm256_store_ps(zs, z);
-      _mm256_store_ps(r2s, r2);
-      _mm256_store_ps(ths, atan2_8(_mm256_sqrt_ps(rxy2), z));
-      for (size_t l = 0; l < 8; ++l) {
-        const float r = std::sqrt(r2s[l]);
-        sc[l] = !(r2s[l] > 1e-12f) ? 0.0f
-                : plain_           ? float(light_.intensity) / r2s[l]
-                                   : float(light_.scale_toward(glm::dvec3(xs[l], ys[l], zs[l]),
-                                                               std::sqrt(double(r2s[l]))));
-        if (hemi_ && r2s[l] > 1e-12f)
-          ths[l] = std::acos(std::clamp(2.0f * zs[l] / r - 1.0f, -1.0f, 1.0f));
-      }
-      scale = _mm256_load_ps(sc);
+    const __m256 x = to.x.v, y = to.y.v, z = to.z.v;
+    const __m256 rxy2 = _mm256_add_ps(_mm256_mul_ps(x, x), _mm256_mul_ps(y, y));
+    __m256 th = atan2_8(_mm256_sqrt_ps(rxy2), z);
+    if (hemi_) {  // θ' = acos(2·cos θ − 1) (lightgrid.hpp)
+      alignas(32) float zs[8], ds[8], ths[8];
+      _mm256_store_ps(zs, z), _mm256_store_ps(ds, a.dist.v), _mm256_store_ps(ths, th);
+      for (size_t l = 0; l < 8; ++l)
+        if (ds[l] > 1e-6f) ths[l] = std::acos(std::clamp(2.0f * zs[l] / ds[l] - 1.0f, -1.0f, 1.0f));
       th = _mm256_load_ps(ths);
     }
-    ok = _mm256_and_ps(ok, _mm256_cmp_ps(scale, zero, _CMP_NEQ_UQ));
+    ok = _mm256_and_ps(ok, _mm256_cmp_ps(a.scale.v, zero, _CMP_NEQ_UQ));
+    scale = _mm256_and_ps(ok, a.scale.v);
     const float pi = std::numbers::pi_v<float>;
     const __m256 su = _mm256_set1_ps(float(np_) / (2.0f * pi)),
                  sv = _mm256_set1_ps(float(nt_) / pi), vmax = _mm256_set1_ps(float(nt_ - 1));
@@ -114,10 +102,9 @@ class PointTaps8 {
   }
 
  private:
-  const Light& light_;
-  glm::vec3 S_;
+  LightFrame frame_;
   int np_, nt_;
-  bool hemi_, plain_;
+  bool hemi_;
 };
 
 }  // namespace pano

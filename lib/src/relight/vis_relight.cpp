@@ -137,8 +137,7 @@ class VisRelightModel : public RelightModel {
       for (size_t b = b0; b < b1; ++b) {
         const VisBlock& blk = blocks_[b];
         if (!blk.hit || !pt.at(&pts.data[b * 4 * kL])) continue;
-        const F8 r = sqrt(F8(pt.r2));
-        const Vec3<F8> u = Vec3<F8>(F8(pt.x), F8(pt.y), F8(pt.z)) / r;
+        const Vec3<F8>& u = pt.a.l;
         const Vec3<F8> n = load3(blk.s.n), ng = load3(blk.ng);
         const M8 front = M8{pt.ok} & mask_of_bits(unsigned(blk.hit)) & (dot(ng, u) > F8(0.0f));
         if (none(front)) continue;
