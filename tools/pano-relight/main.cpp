@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
                  "or seed (the tile at L = S - P times the falloff)")
       ->check(CLI::IsMember({"auto", "nearfield", "seed"}))
       ->capture_default_str();
-  app.add_option("--directional-model", job.directional_model,
+  std::string directional_model = "basis";
+  app.add_option("--directional-model", directional_model,
                  "Directional lights: basis (the folder's SH or CPCA model) or nearfield "
                  "(pointlight.bin: BRDF, an orthographic shadow map from the panorama surface, the "
                  "bake's bounces)")
@@ -51,6 +52,7 @@ int main(int argc, char** argv) {
                  "exceeds this: none, or bytes with K/M/G suffixes (binary)");
   return cli.run(argc, argv, [&] {
     job.point_model = pano::parse_point_model(point_model);
+    job.directional_model = pano::parse_directional_model(directional_model);
     job.max_memory = pano::parse_max_memory(max_memory);
     job.progress = cli.progress();
     pano::run_relight(job);

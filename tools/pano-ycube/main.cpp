@@ -45,12 +45,7 @@ int main(int argc, char** argv) {
     pano::YcubeOptions yo;
     yo.k = o.k;
     yo.size = o.size;
-    if (o.format == "float")
-      yo.format = pano::YcubeFormat::Float;
-    else if (o.format == "u8")
-      yo.format = pano::YcubeFormat::U8;
-    else
-      throw pano::Error(pano::Exit::Usage, "", "--format '" + o.format + "': must be float or u8");
+    yo.format = pano::parse_ycube_format(o.format, "--format");
     const pano::YcubeInfo y = pano::write_ycube(o.out_dir, yo, cli.tool());
     cli.info(fmt::format("{} cube-maps {}x{} ({}) in {}: {} bytes", o.k, o.size, 6 * o.size,
                          o.format, o.out_dir, y.size_on_disk));

@@ -147,7 +147,7 @@ SeedCubes load_seed_cubes(const std::string& dir, int k) {
   const std::string jf = (fs::path(dir) / "ycube.json").string();
   const YcubeInfo cubes = read_ycube_info(dir);
   const int jk = cubes.options.k, n = cubes.options.size;
-  const std::string format = cubes.options.format == YcubeFormat::U8 ? "u8" : "float";
+  const std::string format = ycube_format_name(cubes.options.format);
   if (jk < k) throw_input(jf, "holds k = {} basis cube-maps, the SH maps need {}", jk, k);
   if (cubes.maps.size() < size_t(k)) throw_input(jf, "'maps' lists fewer than {}", k);
   SeedCubes s;

@@ -27,17 +27,27 @@ std::vector<double> ycube_values(int k, int s) {
 }
 
 json ycube_meta(const YcubeOptions& o, const std::string& tool) {
-  return json{
-      {"provenance", provenance_json(tool)},
-      {"conventions", conventions_json()},
-      {"params",
-       {{"k", o.k}, {"size", o.size}, {"format", o.format == YcubeFormat::Float ? "float" : "u8"}}},
-      {"layout",
-       "OpenEXR envmap cube: s x 6s, faces +X,-X,+Y,-Y,+Z,-Z top to bottom; "
-       "texel i at 2i/(s-1)-1 (ImfEnvmap CubeMap::direction)"}};
+  return json{{"provenance", provenance_json(tool)},
+              {"conventions", conventions_json()},
+              {"params", {{"k", o.k}, {"size", o.size}, {"format", ycube_format_name(o.format)}}},
+              {"layout",
+               "OpenEXR envmap cube: s x 6s, faces +X,-X,+Y,-Y,+Z,-Z top to bottom; "
+               "texel i at 2i/(s-1)-1 (ImfEnvmap CubeMap::direction)"}};
 }
 
 }  // namespace
+
+YcubeFormat parse_ycube_format(const std::string& s, const std::string& file_or_option) {
+  if (s == "float") return YcubeFormat::Float;
+  if (s == "u8") return YcubeFormat::U8;
+  if (file_or_option.starts_with("--"))
+    throw_usage("{} {}: expected float or u8", file_or_option, s);
+  throw_input(file_or_option, "unknown format '{}' (this reader knows float and u8)", s);
+}
+
+std::string ycube_format_name(YcubeFormat f) {
+  return f == YcubeFormat::Float ? "float" : "u8";
+}
 
 Image make_ycube(int i, int s) {
   if (i < 0 || i >= kMaxCoeffs) throw_usage("SH index {} out of range 0..{}", i, kMaxCoeffs - 1);
@@ -120,7 +130,7 @@ json ycube_info_to_json(const YcubeInfo& y) {
   j["k"] = o.k;
   j["size"] = o.size;
   j["image_size"] = {o.size, 6 * o.size};
-  j["format"] = u8 ? "u8" : "float";
+  j["format"] = ycube_format_name(o.format);
   j["envmap"] =
       u8 ? "cube layout (PNG carries no envmap attribute)" : "cube (EXR header attribute envmap)";
   j["texel"] = "Y_i(normalize(CubeMap::direction(face, (a, b)))), sh.hpp conventions";
@@ -139,8 +149,7 @@ YcubeInfo read_ycube_info(const std::string& dir) {
   y.options.k = require_int(j, "k", jf);
   y.options.size = require_int(j, "size", jf);
   const std::string format = require_string(j, "format", jf);
-  if (format != "u8" && format != "float") throw_input(jf, "unknown format '{}'", format);
-  y.options.format = format == "u8" ? YcubeFormat::U8 : YcubeFormat::Float;
+  y.options.format = parse_ycube_format(format, jf);
   if (y.options.size < 2 || y.options.size > 4096) throw_input(jf, "bad size {}", y.options.size);
   const json& maps = require(j, "maps", jf);
   if (!maps.is_array()) throw_input(jf, "'maps' is not an array");

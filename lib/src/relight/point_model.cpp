@@ -19,6 +19,16 @@ std::string point_model_name(PointModel m) {
   return m == PointModel::Auto ? "auto" : m == PointModel::Nearfield ? "nearfield" : "seed";
 }
 
+DirectionalModel parse_directional_model(const std::string& s) {
+  if (s == "basis") return DirectionalModel::Basis;
+  if (s == "nearfield") return DirectionalModel::Nearfield;
+  throw_usage("--directional-model {}: expected basis or nearfield", s);
+}
+
+std::string directional_model_name(DirectionalModel m) {
+  return m == DirectionalModel::Basis ? "basis" : "nearfield";
+}
+
 std::optional<PointLightMaps> load_point_model(const std::string& dir, PointModel point_model,
                                                bool point_lights, const std::string& bake_hash,
                                                int width, int height) {

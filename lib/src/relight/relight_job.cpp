@@ -137,9 +137,7 @@ Inputs load_inputs(const RelightJob& job) {
     in.hashes["points"] = hash_file(in.points_path);
   }
   // The point-light model.
-  if (job.directional_model != "basis" && job.directional_model != "nearfield")
-    throw_usage("--directional-model {}: expected basis or nearfield", job.directional_model);
-  in.nearfield_directional = job.directional_model == "nearfield";
+  in.nearfield_directional = job.directional_model == DirectionalModel::Nearfield;
   auto m = load_point_model(job.maps_dir, job.point_model, need_points, model.bake_hash,
                             model.width, model.height);
   in.nearfield_points = m.has_value();

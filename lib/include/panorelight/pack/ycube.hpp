@@ -15,7 +15,13 @@ namespace pano {
 // at exr_cube_pixel_direction and stored as float.
 Image make_ycube(int i, int s);
 
+// The cube-maps' texels: float (OpenEXR) or u8 (PNG, a scale and bias per map). Named "float"
+// and "u8" in ycube.json and on the command line (pano-ycube --format).
 enum class YcubeFormat { Float, U8 };
+// "float" | "u8". Throws Error Usage when `file_or_option` is an option ("--format"), else
+// Error BadInput naming the file.
+YcubeFormat parse_ycube_format(const std::string& s, const std::string& file_or_option);
+std::string ycube_format_name(YcubeFormat f);
 struct YcubeOptions {
   int k = 16;
   int size = 64;

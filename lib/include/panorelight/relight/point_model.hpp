@@ -12,4 +12,12 @@ enum class PointModel { Auto, Nearfield, Seed };
 PointModel parse_point_model(const std::string& s);  // throws Error Usage naming --point-model
 std::string point_model_name(PointModel m);
 
+// The model a relight uses for directional lights: Basis, the folder's SH, cpca or vis model;
+// Nearfield, pointlight.bin's (an orthographic shadow map). "basis" and "nearfield" on the
+// command line (--directional-model).
+enum class DirectionalModel { Basis, Nearfield };
+// Throws Error Usage naming --directional-model.
+DirectionalModel parse_directional_model(const std::string& s);
+std::string directional_model_name(DirectionalModel m);
+
 }  // namespace pano

@@ -39,7 +39,7 @@ struct RelightJob {
   // Directional lights: "basis" (the model's own, the default) or "nearfield" (pointlight.bin's
   // BRDF x an orthographic shadow map from the panorama surface + the bake's bounces,
   // pointlight.hpp; measured against the bases in the README, not yet the default).
-  std::string directional_model = "basis";
+  DirectionalModel directional_model = DirectionalModel::Basis;
   std::string env_file;     // "" = no environment
   std::string compare_dir;  // "" = no comparison
   std::string view;         // "" = no perspective view; else "yaw,pitch,fov,WxH"
