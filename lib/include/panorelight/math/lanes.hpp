@@ -113,6 +113,13 @@ inline F8 max_std(F8 a, F8 b) {
 inline float max_std(float a, float b) {
   return a < b ? b : a;
 }
+// std::min's rule, b < a ? b : a.
+inline F8 min_std(F8 a, F8 b) {
+  return {_mm256_blendv_ps(a.v, b.v, _mm256_cmp_ps(b.v, a.v, _CMP_LT_OQ))};
+}
+inline float min_std(float a, float b) {
+  return b < a ? b : a;
+}
 inline bool any(M8 m) {
   return !_mm256_testz_ps(m.v, m.v);
 }

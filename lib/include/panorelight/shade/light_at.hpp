@@ -4,8 +4,8 @@
 //
 //   directional: L = the light's direction, distance ∞, scale = intensity
 //   point, spot, rect: to = S − x, d = |to|, L = to/d, scale = Light::scale_toward(to, d)
-//                (the plain inverse-square light in float: intensity/(d·d); the others per lane
-//                in double, as Light states them); 0 lanes where d ≤ min_dist
+//                in float (scale_toward<T> below; a rect's factor per lane in double);
+//                0 lanes where d ≤ min_dist
 //   lit only where N·L > 0, N_g·L > 0 and scale > 0 (the bake's tests: a surface facing away
 //   from the light, by its shading or its geometric normal, gets no direct light)
 //
@@ -32,18 +32,25 @@ struct LightFrame {
   glm::vec3 dir{0};  // directional: unit, toward the light
   glm::vec3 pos{0};  // point: S
   float intensity;
+  Falloff falloff;
+  float inv_range;  // 1/range, 0 for none
+  bool spot, rect;
+  glm::vec3 axis;  // spot: the way it shines
+  float cone_scale, cone_offset;
   explicit LightFrame(const Light& l)
       : light(&l),
         directional(l.type == LightType::Directional),
         plain(l.plain_point()),
         dir(directional ? glm::vec3(glm::normalize(l.direction)) : glm::vec3(0)),
         pos(l.position),
-        intensity(float(l.intensity)) {}
-  // The scale of a receiver at to = S − x, d = |to| (point and spot lights).
-  float scale_toward(const glm::vec3& to, float d) const {
-    if (plain) return intensity / (d * d);
-    return float(light->scale_toward(glm::dvec3(to), double(d)));
-  }
+        intensity(float(l.intensity)),
+        falloff(l.falloff),
+        inv_range(l.range > 0 ? float(1.0 / l.range) : 0.0f),
+        spot(!directional && l.spot),
+        rect(!directional && l.rect),
+        axis(l.cone.axis),
+        cone_scale(float(l.cone.angle_scale())),
+        cone_offset(float(l.cone.angle_offset())) {}
 };
 
 template <class T>
@@ -55,17 +62,40 @@ struct LightAt {
 };
 
 namespace detail {
-inline float scale_lanes(const LightFrame& f, const glm::vec3& to, float d) {
-  return f.scale_toward(to, d);
+// A rect's scale (Light::scale_toward, in double: Lambert's formula), lane by lane.
+inline float rect_scale(const LightFrame& f, const glm::vec3& to, float d) {
+  return float(f.light->scale_toward(glm::dvec3(to), double(d)));
 }
-inline F8 scale_lanes(const LightFrame& f, const Vec3<F8>& to, F8 d) {
-  if (f.plain) return F8(f.intensity) / (d * d);
+inline F8 rect_scale(const LightFrame& f, const Vec3<F8>& to, F8 d) {
   alignas(32) float x[8], y[8], z[8], dd[8], s[8];
   to.x.store(x), to.y.store(y), to.z.store(z), d.store(dd);
-  for (int i = 0; i < 8; ++i) s[i] = f.scale_toward(glm::vec3(x[i], y[i], z[i]), dd[i]);
+  for (int i = 0; i < 8; ++i) s[i] = rect_scale(f, glm::vec3(x[i], y[i], z[i]), dd[i]);
   return F8::load(s);
 }
 }  // namespace detail
+
+// Light::scale_toward in float for receivers at to = S − x, d = |to| (point, spot and rect
+// lights): the falloff, KHR_lights_punctual's range window and spot cone as lights.hpp states
+// them; a rect's factor in double.
+template <class T>
+PANO_KERNEL T scale_toward(const LightFrame& f, const Vec3<T>& to, T d) {
+  if (f.plain) return T(f.intensity) / (d * d);
+  if (f.rect) return detail::rect_scale(f, to, d);
+  T s = f.falloff == Falloff::InverseSquare ? T(f.intensity) / (d * d)
+        : f.falloff == Falloff::Inverse     ? T(f.intensity) / d
+                                            : T(f.intensity);
+  if (f.inv_range > 0.0f) {
+    const T r = d * T(f.inv_range), r2 = r * r;
+    const T w = max_std(T(0.0f), T(1.0f) - r2 * r2);
+    s = s * (w * w);
+  }
+  if (f.spot) {  // cd = axis·(x − S)/|x − S|
+    const T cd = T(0.0f) - dot(Vec3<T>(f.axis), to) / d;
+    const T a = min_std(T(1.0f), max_std(T(0.0f), cd * T(f.cone_scale) + T(f.cone_offset)));
+    s = s * (a * a);
+  }
+  return s;
+}
 
 // The light at receivers x (their shadow-ray origins).
 template <class T>
@@ -75,7 +105,7 @@ PANO_KERNEL LightAt<T> light_at_lanes(const LightFrame& f, const Vec3<T>& x, flo
             all_lanes<T>()};
   const Vec3<T> to = Vec3<T>(f.pos) - x;
   const T d = sqrt(dot(to, to));
-  return {to / d, d, detail::scale_lanes(f, to, d), d > T(min_dist)};
+  return {to / d, d, scale_toward<T>(f, to, d), d > T(min_dist)};
 }
 inline LightAt<float> light_at(const LightFrame& f, const glm::vec3& x, float min_dist) {
   return light_at_lanes<float>(f, x, min_dist);
