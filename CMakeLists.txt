@@ -47,6 +47,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)  # PNG container checks in the glTF texture loader
 find_package(zstd 1.4 REQUIRED)  # the arrays of blob.hpp files (pointlight.bin)
 find_package(Qhull 8 REQUIRED)  # convex hulls of point light grids (grid_interp.cpp)
+find_package(meshoptimizer 0.18 REQUIRED)  # the occluder proxy's simplifier and codecs
 
 # ---- warnings and flags: one interface target ---------------------------------------------
 # Precise floating point everywhere (no -ffast-math): the bake, fit and metrics are

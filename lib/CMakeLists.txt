@@ -16,7 +16,8 @@ target_compile_definitions(panorelight PUBLIC PANO_VERSION="${PROJECT_VERSION}"
 target_link_libraries(panorelight
   PUBLIC glm::glm nlohmann_json::nlohmann_json fmt::fmt Threads::Threads pano_flags
   PRIVATE pano_warnings embree TBB::tbb OpenImageIO::OpenImageIO OpenEXR::OpenEXR
-          TinyGLTF::TinyGLTF Eigen3::Eigen ZLIB::ZLIB zstd::libzstd_shared Qhull::qhull_r)
+          TinyGLTF::TinyGLTF Eigen3::Eigen ZLIB::ZLIB zstd::libzstd_shared Qhull::qhull_r
+          meshoptimizer::meshoptimizer)
 
 if(PANO_BUILD_GL AND PANO_GL_SOURCES)
   find_package(PkgConfig REQUIRED)

@@ -9,8 +9,8 @@ SECS="${1:-60}"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O0 -gline-tables-only -DNDEBUG" \
   -DPANO_FUZZ=ON -DPANO_BUILD_TESTS=OFF -DPANO_BUILD_BENCH=OFF -DPANO_BUILD_GL=OFF
-cmake --build build-fuzz -j"$(nproc)" --target fuzz_lights fuzz_spec fuzz_gltf fuzz_artifacts
-for t in lights spec gltf artifacts; do
+cmake --build build-fuzz -j"$(nproc)" --target fuzz_lights fuzz_spec fuzz_gltf fuzz_artifacts fuzz_occluders
+for t in lights spec gltf artifacts occluders; do
   # A missing seed corpus is an error, not an empty run.
   if [ ! -d fuzz/corpus/$t ]; then echo "fuzz.sh: error: fuzz/corpus/$t: no seed corpus" >&2; exit 1; fi
   mkdir -p build-fuzz/corpus-$t

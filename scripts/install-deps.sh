@@ -12,7 +12,7 @@ $SUDO apt-get install -y --no-install-recommends \
   libopenimageio-dev openimageio-tools libopenexr-dev \
   libtinygltf-dev libstb-dev nlohmann-json3-dev libglm-dev libcli11-dev libfmt-dev libeigen3-dev \
   libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev libgbm1 \
-  zlib1g-dev libzstd-dev libqhull-dev \
+  zlib1g-dev libzstd-dev libqhull-dev libmeshoptimizer-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
   assimp-testmodels gnuplot-nox chromium \
   blender python3-numpy \

@@ -28,7 +28,7 @@ target_compile_definitions(pano_testutil PUBLIC
 set(PANO_UNIT_TESTS test_bake_analytic test_cpca_relight test_envmap test_floor test_gl_es
   test_gl_nearfield test_gl_relight test_gl_sh
   test_blob test_grid_interp test_image test_lightgrid test_metrics test_pointlight test_raytrace
-  test_enums test_rect_light test_relight
+  test_enums test_occluders test_rect_light test_relight
   test_relight_view test_scene test_scene_bad test_scene_models test_sh test_shading test_shfit
   test_tiles)
 set(PANO_GOLDEN_TESTS test_golden)

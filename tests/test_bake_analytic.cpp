@@ -317,7 +317,7 @@ TEST(BakeAnalytic, SameBytesAtOneAndTwoThreads) {
     EXPECT_EQ(slurp(e.path().string()), slurp(out + "/t2/" + rel)) << rel;
     ++files;
   }
-  EXPECT_EQ(files, 7u + 24u);  // manifest + 5 maps + pointlight.bin + 24 refs
+  EXPECT_EQ(files, 8u + 24u);  // manifest + 5 maps + pointlight.bin + occluders.bin + 24 refs
 }
 
 TEST(BakeAnalytic, AlphaMaskedQuadLetsLightThrough) {

@@ -32,6 +32,7 @@ struct Options {
   std::string tiles, tile = "16x16";
   bool no_ref = false;
   std::string max_memory = "none";
+  double proxy_error = 0.005;
 };
 
 }  // namespace
@@ -67,6 +68,11 @@ int main(int argc, char** argv) {
                  "Diffuse interreflections after the first hit, for every grid, held-out and "
                  "environment light (0: direct light only; gi.hpp)")
       ->check(CLI::Range(0, 16));
+  app.add_option("--proxy-error", o.proxy_error,
+                 "The occluder proxy's simplification bound in metres (occluders.bin: the "
+                 "scene's shadow casters for relighting; 0 keeps every triangle)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--gi-seed", o.gi.seed, "Seed of the global-illumination rays (noise checks)");
   app.add_option("--gi-cache", o.gi.cache_points, "Target number of surface cache points")
       ->check(CLI::Range(size_t(16), size_t(1) << 24));
@@ -113,6 +119,7 @@ int main(int argc, char** argv) {
                                      : pano::Orient::Default;
     b.lights = o.lights;
     b.gi = o.gi;
+    b.proxy_error_m = o.proxy_error;
     b.light_units =
         o.light_units == "unitless" ? pano::LightUnits::Unitless : pano::LightUnits::Photometric;
     b.write_ref = !o.no_ref;

@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "panorelight/bake/bake_env.hpp"
+#include "panorelight/bake/occluders.hpp"
 #include "panorelight/bake/pointlight_file.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
@@ -192,6 +193,10 @@ BakeManifest plan_manifest(const Scene& scene, const std::string& scene_file, co
   if (o.gi.bounces < 0 || o.gi.bounces > 16)
     throw_usage("--bounces {} out of range (0..16)", o.gi.bounces);
   if (o.gi.bounces > 0) m.params["gi"] = o.gi.to_json();
+  if (!(o.proxy_error_m >= 0.0) || !std::isfinite(o.proxy_error_m))
+    throw_usage("--proxy-error {}: must be a finite number of metres ≥ 0", o.proxy_error_m);
+  m.params["occluder_proxy"] = {{"error_m", o.proxy_error_m},
+                                {"simplifier", "meshoptimizer meshopt_simplify"}};
   if (std::count(o.lights.begin(), o.lights.end(), "scene") > 0)
     m.params["khr_light_units"] =
         o.light_units == LightUnits::Photometric ? "photometric (683 lm/W)" : "unitless";
@@ -372,6 +377,13 @@ BakeResult bake_scene(const Scene& scene, const std::string& scene_file, const s
     pm["conventions"] = conventions_json();
     write_pointlight(path(kPointLightFile),
                      make_pointlight_maps(d, baker.indirect(), baker.tracer(), m.bake_hash), pm);
+  }
+  // The occluder proxy: the geometry that casts the panorama's shadows (occluders.hpp).
+  {
+    json om;
+    om["provenance"] = provenance_json(tool);
+    om["conventions"] = conventions_json();
+    write_occluders(path(kOccludersFile), build_occluders(scene, o.proxy_error_m, m.bake_hash), om);
   }
 
   // Per-light panoramas: lights in parallel (each written as soon as it is shaded), pixels

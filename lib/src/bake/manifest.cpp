@@ -93,6 +93,7 @@ nlohmann::ordered_json manifest_to_json(const BakeManifest& m, const std::string
                 {"albedo", "albedo.exr"},
                 {"emissive", "emissive.exr"},
                 {"pointlight", "pointlight.bin (pointlight.hpp)"},
+                {"occluders", "occluders.bin (occluders.hpp)"},
                 {"ref", "ref/NNNN.exr (grid light index)"},
                 {"heldout", "heldout/NNNN.exr + heldout/heldout.json"}};
   j["params"] = m.params;

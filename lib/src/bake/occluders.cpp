@@ -1,0 +1,158 @@
+// The occluder proxy from a loaded scene (bake/occluders.hpp): the opaque triangles welded and
+// simplified by meshoptimizer, the alpha-masked ones kept with their UVs, alphas and masks.
+#include "panorelight/bake/occluders.hpp"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <meshoptimizer.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace pano {
+
+namespace {
+
+// Positions are welded on a grid of kWeldCell metres: corners a scene computes twice for two
+// faces (o + e_u of one quad, o' of the next) differ in their last bits, and unwelded they
+// are borders the simplifier cannot collapse.
+constexpr double kWeldCell = 1e-5;
+
+glm::vec3 snap(const glm::vec3& p) {
+  auto s = [](float x) { return float(std::nearbyint(double(x) / kWeldCell) * kWeldCell); };
+  return {s(p.x), s(p.y), s(p.z)};
+}
+
+// The opaque triangles' corners as an indexed mesh, welded by their snapped positions
+// (meshopt_generateVertexRemap compares the vertices' bytes).
+void weld_positions(const Scene& s, const std::vector<uint32_t>& corners,
+                    std::vector<glm::vec3>& pos, std::vector<uint32_t>& idx) {
+  std::vector<glm::vec3> flat(corners.size());
+  for (size_t i = 0; i < corners.size(); ++i) flat[i] = snap(s.positions[corners[i]]);
+  std::vector<uint32_t> remap(flat.size());
+  const size_t n = meshopt_generateVertexRemap(remap.data(), nullptr, flat.size(), flat.data(),
+                                               flat.size(), sizeof(glm::vec3));
+  pos.resize(n);
+  idx.resize(flat.size());
+  meshopt_remapVertexBuffer(pos.data(), flat.data(), flat.size(), sizeof(glm::vec3), remap.data());
+  meshopt_remapIndexBuffer(idx.data(), nullptr, flat.size(), remap.data());
+}
+
+// The alpha channel of a 4-channel texture, reduced to at most kMaxMaskSize a side (OIIO's
+// resize with a box filter: area averages, no ringing across the cutoff), then quantised to u8
+// and back (the values the file holds).
+Texture reduce_mask(const Texture& t) {
+  Texture m;
+  m.channels = 1;
+  m.wrap_s = t.wrap_s, m.wrap_t = t.wrap_t, m.nearest = t.nearest;
+  std::vector<float> alpha(size_t(t.width) * size_t(t.height));
+  for (size_t i = 0; i < alpha.size(); ++i) alpha[i] = t.data[i * 4 + 3];
+  const int big = std::max(t.width, t.height);
+  if (big <= kMaxMaskSize) {
+    m.width = t.width, m.height = t.height;
+    m.data = std::move(alpha);
+  } else {
+    m.width = std::max(1, int(std::lround(double(t.width) * kMaxMaskSize / big)));
+    m.height = std::max(1, int(std::lround(double(t.height) * kMaxMaskSize / big)));
+    const OIIO::ImageBuf src(OIIO::ImageSpec(t.width, t.height, 1, OIIO::TypeDesc::FLOAT),
+                             alpha.data());
+    const OIIO::ImageBuf dst =
+        OIIO::ImageBufAlgo::resize(src, "box", 0, OIIO::ROI(0, m.width, 0, m.height, 0, 1, 0, 1));
+    m.data.resize(size_t(m.width) * size_t(m.height));
+    dst.get_pixels(OIIO::ROI(0, m.width, 0, m.height, 0, 1, 0, 1), OIIO::TypeDesc::FLOAT,
+                   m.data.data());
+  }
+  for (float& a : m.data) a = float(std::lround(std::clamp(a, 0.0f, 1.0f) * 255.0f)) / 255.0f;
+  return m;
+}
+
+}  // namespace
+
+float OccluderProxy::masked_alpha(size_t t, float u, float v) const {
+  const MaskedVertex& a = masked_vertices[masked_indices[t * 3]];
+  const MaskedVertex& b = masked_vertices[masked_indices[t * 3 + 1]];
+  const MaskedVertex& c = masked_vertices[masked_indices[t * 3 + 2]];
+  const float w = 1.0f - u - v;
+  float alpha = a.alpha * w + b.alpha * u + c.alpha * v;
+  const int32_t m = masked_materials[masked_material[t]].mask;
+  if (m >= 0) alpha *= masks[size_t(m)].sample(a.uv * w + b.uv * u + c.uv * v).x;
+  return alpha;
+}
+
+OccluderProxy build_occluders(const Scene& s, double target_error_m, const std::string& bake_hash) {
+  OccluderProxy p;
+  p.bake_hash = bake_hash;
+  p.target_error_m = target_error_m;
+  p.source_triangles = s.triangles.size();
+
+  std::vector<uint32_t> opaque;
+  std::vector<MaskedVertex> corners;
+  std::map<uint32_t, uint32_t> material_of;  // scene material → masked material
+  std::map<int, int32_t> mask_of;            // scene texture → mask
+  for (size_t t = 0; t < s.triangles.size(); ++t) {
+    const glm::uvec3& tri = s.triangles[t];
+    const uint32_t mi = s.triangle_material[t];
+    const Material& m = s.materials[mi];
+    if (m.alpha_mode != AlphaMode::Mask) {
+      opaque.insert(opaque.end(), {tri.x, tri.y, tri.z});
+      continue;
+    }
+    auto [it, fresh] = material_of.try_emplace(mi, uint32_t(p.masked_materials.size()));
+    if (fresh) {
+      MaskedMaterial mm;
+      mm.cutoff = m.alpha_cutoff;
+      const int ti = m.base_color_texture.texture;
+      if (ti >= 0 && size_t(ti) < s.textures.size() && s.textures[size_t(ti)].channels == 4) {
+        auto [mt, new_mask] = mask_of.try_emplace(ti, int32_t(p.masks.size()));
+        if (new_mask) p.masks.push_back(reduce_mask(s.textures[size_t(ti)]));
+        mm.mask = mt->second;
+      }
+      p.masked_materials.push_back(mm);
+    }
+    p.masked_material.push_back(it->second);
+    const TextureRef& r = m.base_color_texture;
+    for (uint32_t v : {tri.x, tri.y, tri.z}) {
+      MaskedVertex c;
+      c.p = s.positions[v];
+      const std::vector<glm::vec2>& uv = r.texcoord == 1 ? s.uv1 : s.uv0;
+      c.uv = r.apply(v < uv.size() ? uv[v] : glm::vec2(0.0f));
+      c.alpha = m.base_color_factor.w * (v < s.colors.size() ? s.colors[v].w : 1.0f);
+      corners.push_back(c);
+    }
+  }
+
+  // Opaque: weld, simplify to the error bound, compact.
+  std::vector<glm::vec3> pos;
+  std::vector<uint32_t> idx;
+  weld_positions(s, opaque, pos, idx);
+  if (!idx.empty()) {
+    p.simplify_scale = meshopt_simplifyScale(&pos[0].x, pos.size(), sizeof(glm::vec3));
+    const float rel = p.simplify_scale > 0 ? float(target_error_m / p.simplify_scale) : 0.0f;
+    std::vector<uint32_t> out(idx.size());
+    float reached = 0;
+    out.resize(meshopt_simplify(out.data(), idx.data(), idx.size(), &pos[0].x, pos.size(),
+                                sizeof(glm::vec3), 0, rel, 0, &reached));
+    p.error_m = double(reached) * p.simplify_scale;
+    p.positions.resize(pos.size());
+    p.positions.resize(meshopt_optimizeVertexFetch(p.positions.data(), out.data(), out.size(),
+                                                   pos.data(), pos.size(), sizeof(glm::vec3)));
+    p.indices = std::move(out);
+  }
+
+  // Masked: weld by (position, UV, alpha).
+  if (!corners.empty()) {
+    std::vector<uint32_t> remap(corners.size());
+    const size_t n =
+        meshopt_generateVertexRemap(remap.data(), nullptr, corners.size(), corners.data(),
+                                    corners.size(), sizeof(MaskedVertex));
+    p.masked_vertices.resize(n);
+    p.masked_indices.resize(corners.size());
+    meshopt_remapVertexBuffer(p.masked_vertices.data(), corners.data(), corners.size(),
+                              sizeof(MaskedVertex), remap.data());
+    meshopt_remapIndexBuffer(p.masked_indices.data(), nullptr, corners.size(), remap.data());
+  }
+  return p;
+}
+
+}  // namespace pano
