@@ -177,7 +177,7 @@ TEST(BakeCli, RealModelAndThreadDeterminism) {
     EXPECT_EQ(slurp(e.path().string()), slurp(dir + "/t2/" + rel)) << rel;
     ++files;
   }
-  EXPECT_EQ(files, 7u + 32u);  // 6 maps + pointlight.bin, 32 references
+  EXPECT_EQ(files, 8u + 32u);  // 6 maps + pointlight.bin + occluders.bin, 32 references
 }
 
 TEST(BakeCli, FusedTileStoreEqualsRebin) {
