@@ -33,7 +33,8 @@ set(PANO_UNIT_TESTS test_bake_analytic test_cpca_relight test_envmap test_floor 
   test_tiles)
 set(PANO_GOLDEN_TESTS test_golden)
 set(PANO_SLOW_TESTS test_bake_cli test_bake_gi test_blender test_cpca test_cpca_stream test_cycles
-  test_faults test_make test_relight_attic test_relight_cli test_report test_scenegen
+  test_faults test_make test_occluders_scenes test_relight_attic test_relight_cli test_report
+  test_scenegen
   test_shfit_chain)
 set(PANO_NO_SANITIZE_TESTS test_blender test_cycles)
 

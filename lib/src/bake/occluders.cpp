@@ -80,6 +80,48 @@ float OccluderProxy::masked_alpha(size_t t, float u, float v) const {
   return alpha;
 }
 
+Scene occluder_scene(const OccluderProxy& p) {
+  Scene s;
+  Material opaque;
+  opaque.double_sided = true;
+  s.materials.push_back(opaque);
+  for (const Texture& m : p.masks) {
+    Texture t = m;
+    t.channels = 4;
+    t.data.assign(m.data.size() * 4, 1.0f);
+    for (size_t i = 0; i < m.data.size(); ++i) t.data[i * 4 + 3] = m.data[i];
+    s.textures.push_back(std::move(t));
+  }
+  for (const MaskedMaterial& mm : p.masked_materials) {
+    Material m;
+    m.double_sided = true;
+    m.alpha_mode = AlphaMode::Mask;
+    m.alpha_cutoff = mm.cutoff;
+    m.base_color_texture.texture = mm.mask;
+    s.materials.push_back(m);
+  }
+  const size_t nv = p.positions.size();
+  s.positions = p.positions;
+  s.uv0.assign(nv, glm::vec2(0.0f));
+  s.colors.assign(nv, glm::vec4(1.0f));
+  for (const MaskedVertex& v : p.masked_vertices) {
+    s.positions.push_back(v.p);
+    s.uv0.push_back(v.uv);
+    s.colors.push_back({1.0f, 1.0f, 1.0f, v.alpha});
+  }
+  for (size_t t = 0; t < p.triangles(); ++t) {
+    s.triangles.push_back({p.indices[t * 3], p.indices[t * 3 + 1], p.indices[t * 3 + 2]});
+    s.triangle_material.push_back(0);
+  }
+  const uint32_t o = uint32_t(nv);
+  for (size_t t = 0; t < p.masked_triangles(); ++t) {
+    s.triangles.push_back({o + p.masked_indices[t * 3], o + p.masked_indices[t * 3 + 1],
+                           o + p.masked_indices[t * 3 + 2]});
+    s.triangle_material.push_back(1 + p.masked_material[t]);
+  }
+  return s;
+}
+
 OccluderProxy build_occluders(const Scene& s, double target_error_m, const std::string& bake_hash) {
   OccluderProxy p;
   p.bake_hash = bake_hash;

@@ -78,6 +78,13 @@ struct OccluderProxy {
   }
 };
 
+// The proxy as a Scene for RayTracer (raytrace.hpp), whose shadow rays then see what the bake's
+// see of the proxy: material 0 opaque double-sided (the opaque triangles, first), materials
+// 1.. the masked ones (MASK, their cutoff, double-sided; the mask as a 4-channel texture whose
+// alpha it is, COLOR_0.a the vertex alpha). Triangle t of the proxy's masked list is triangle
+// triangles() + t of the scene.
+Scene occluder_scene(const OccluderProxy& p);
+
 // `target_error_m` ≥ 0: the simplifier's deviation bound in metres (0: weld only).
 OccluderProxy build_occluders(const Scene& scene, double target_error_m,
                               const std::string& bake_hash);
