@@ -104,6 +104,13 @@ double distance_to(const OccluderProxy& p, const glm::dvec3& x) {
   return best;
 }
 
+// p written to <a fresh temp dir named `name`>/occluders.bin; returns that path.
+std::string written(const OccluderProxy& p, const std::string& name) {
+  const std::string path = temp_dir(name) + "/occluders.bin";
+  write_occluders(path, p, {});
+  return path;
+}
+
 void expect_refused(const std::string& path, const std::string& what,
                     const std::string& hash = "") {
   try {
@@ -188,11 +195,8 @@ TEST(Occluders, MaskedTrianglesKeepTheBakesAlpha) {
 TEST(Occluders, FileRoundTripsValueForValue) {
   const Scene s = masked_quad(300, 200);
   const OccluderProxy p = build_occluders(s, 0.005, "0123456789abcdef");
-  const std::string dir = temp_dir("occluders-rt");
-  fs::create_directories(dir);
-  const std::string path = dir + "/occluders.bin";
-  const uint64_t bytes = write_occluders(path, p, {});
-  EXPECT_EQ(bytes, fs::file_size(path));
+  const std::string path = written(p, "occluders-rt");
+  EXPECT_EQ(write_occluders(path, p, {}), fs::file_size(path));  // the bytes it reports
   const OccluderProxy q = read_occluders(path, "0123456789abcdef");
   EXPECT_EQ(q.positions, p.positions);
   // meshopt's index codec keeps the triangles' order and winding but may rotate their corners.
@@ -226,10 +230,8 @@ TEST(Occluders, FileRoundTripsValueForValue) {
 TEST(Occluders, BadFilesAreRefused) {
   const Scene s = masked_quad(64, 32);
   const OccluderProxy good = build_occluders(s, 0.005, "0123456789abcdef");
-  const std::string dir = temp_dir("occluders-bad");
-  fs::create_directories(dir);
-  const std::string path = dir + "/occluders.bin";
-  write_occluders(path, good, {});
+  const std::string path = written(good, "occluders-bad");
+  const std::string dir = fs::path(path).parent_path().string();
   std::string bytes;
   {
     std::ifstream f(path, std::ios::binary);

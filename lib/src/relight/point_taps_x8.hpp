@@ -43,8 +43,7 @@ class PointTaps8 {
         nt_(grid.n_theta),
         hemi_(grid.kind == GridKind::HemiLatLong) {}
 
-  LightAt<F8> a;     // shade/light_at.hpp: L, |S − P|, the light's scale
-  Lanes3<F8> to;     // S − P
+  LightAt<F8> a;     // shade/light_at.hpp: L, S − P, |S − P|, the light's scale
   __m256 ok, scale;  // shaded lanes (a.ok, hit, scale ≠ 0); a.scale there, else 0
   __m256i tap[4];    // light indices j·n_φ + i: (i0, j0), (i1, j0), (i0, j1), (i1, j1)
   __m256 w[4];       // their bilinear weights
@@ -56,10 +55,9 @@ class PointTaps8 {
                  one = _mm256_set1_ps(1.0f);
     const Lanes3<F8> P{F8::load(d), F8::load(d + 8), F8::load(d + 16)};
     a = light_at(frame_, P, 1e-6f);
-    to = Lanes3<F8>(frame_.pos) - P;
     ok = _mm256_and_ps(_mm256_cmp_ps(_mm256_loadu_ps(d + 24), half, _CMP_GT_OQ), a.ok.v);
     if (_mm256_testz_ps(ok, ok)) return false;
-    const __m256 x = to.x.v, y = to.y.v, z = to.z.v;
+    const __m256 x = a.to.x.v, y = a.to.y.v, z = a.to.z.v;
     const __m256 rxy2 = _mm256_add_ps(_mm256_mul_ps(x, x), _mm256_mul_ps(y, y));
     __m256 th = atan2_8(_mm256_sqrt_ps(rxy2), z);
     if (hemi_) {  // θ' = acos(2·cos θ − 1) (lightgrid.hpp)

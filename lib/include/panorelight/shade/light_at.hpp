@@ -56,6 +56,7 @@ struct LightFrame {
 template <class T>
 struct LightAt {
   Vec3<T> l;   // unit, toward the light
+  Vec3<T> to;  // S − x (the light's direction for a directional light)
   T dist;      // |S − x| (∞ for a directional light)
   T scale;     // falloff · window · cone · intensity (intensity for a directional light)
   Mask<T> ok;  // d > min_dist (always for a directional light)
@@ -101,11 +102,11 @@ PANO_KERNEL T scale_toward(const LightFrame& f, const Vec3<T>& to, T d) {
 template <class T>
 PANO_KERNEL LightAt<T> light_at_lanes(const LightFrame& f, const Vec3<T>& x, float min_dist) {
   if (f.directional)
-    return {Vec3<T>(f.dir), T(std::numeric_limits<float>::infinity()), T(f.intensity),
-            all_lanes<T>()};
+    return {Vec3<T>(f.dir), Vec3<T>(f.dir), T(std::numeric_limits<float>::infinity()),
+            T(f.intensity), all_lanes<T>()};
   const Vec3<T> to = Vec3<T>(f.pos) - x;
   const T d = sqrt(dot(to, to));
-  return {to / d, d, scale_toward<T>(f, to, d), d > T(min_dist)};
+  return {to / d, to, d, scale_toward<T>(f, to, d), d > T(min_dist)};
 }
 inline LightAt<float> light_at(const LightFrame& f, const glm::vec3& x, float min_dist) {
   return light_at_lanes<float>(f, x, min_dist);
