@@ -29,7 +29,7 @@ void expect_refused(F parse, Exit code, const std::string& names) {
 }  // namespace
 
 TEST(Enums, NamesRoundTripAndUnknownNamesAreRefused) {
-  for (Basis b : {Basis::Sh, Basis::Cpca, Basis::Vis})
+  for (Basis b : {Basis::Sh, Basis::Cpca, Basis::Vis, Basis::Traced})
     EXPECT_EQ(parse_basis(basis_name(b), "--basis"), b);
   expect_refused([] { parse_basis("pca", "--basis"); }, Exit::Usage, "--basis pca");
   expect_refused([] { parse_basis("pca", "fit.json"); }, Exit::BadInput, "'pca'");

@@ -78,12 +78,15 @@ void fit_cpca(const pano::Cli& cli, const Options& o) {
     cli.info(fmt::format("stream: cluster grid {:.2f} s, dense pass {:.2f} s (rendering {:.2f} s)",
                          f.seconds_cluster, f.seconds_dense, f.seconds_dense_render));
 }
-void fit_vis(const pano::Cli& cli, const Options& o) {
+void fit_vis(const pano::Cli& cli, const Options& o, bool traced) {
+  const std::string name = traced ? "traced" : "vis";
   if (!is_bake(o.tiles))
     pano::throw_input(o.tiles,
-                      "not a bake folder: --basis vis replays the bake (give pano-bake's output "
-                      "folder, with or without tiles)");
+                      "not a bake folder: --basis {} replays the bake (give pano-bake's output "
+                      "folder, with or without tiles)",
+                      name);
   pano::VisOptions vo;
+  vo.traced = traced;
   vo.indirect_grid = o.indirect_grid;
   vo.vis_grid = o.vis_grid;
   pano::CpcaOptions co = o.cpca;
@@ -92,29 +95,28 @@ void fit_vis(const pano::Cli& cli, const Options& o) {
   vo.indirect = co;
   pano::Progress bar("fit", 0, cli.progress() && pano::Progress::stderr_is_tty());
   const pano::FitInfo f = pano::fit_vis(o.tiles, o.out, vo, cli.tool(), &bar);
+  const std::string direct = traced ? std::string("traced against the occluder proxy")
+                                    : fmt::format("direct visibility on {}", f.grid->spec);
   if (f.clusters == 0)
-    cli.info(
-        fmt::format("vis: direct visibility on {}, no indirect light (the bake has no "
-                    "bounces), {:.2f} s",
-                    f.grid->spec, f.seconds));
+    cli.info(fmt::format("{}: {}, no indirect light (the bake has no bounces), {:.2f} s", name,
+                         direct, f.seconds));
   else
     cli.info(fmt::format(
-        "vis: direct visibility on {}, indirect cpca {} clusters x {} terms on "
-        "{}, {:.2f} s (indirect {:.2f} s)",
-        f.grid->spec, f.clusters, f.terms, f.vis_indirect_grid, f.seconds, f.seconds_cluster));
+        "{}: {}, indirect cpca {} clusters x {} terms on {}, {:.2f} s (indirect {:.2f} s)", name,
+        direct, f.clusters, f.terms, f.vis_indirect_grid, f.seconds, f.seconds_cluster));
 }
 }  // namespace
 
 int main(int argc, char** argv) {
   pano::Cli cli(PANO_FIT_TOOL,
-                "Fit a basis (SH, clustered PCA or vis) to a tile store or a bake "
+                "Fit a basis (SH, clustered PCA, vis or traced) to a tile store or a bake "
                 "(OUT/tiles -> OUT/fit)");
   Options o;
   cli.app
       .add_option("tiles", o.tiles,
                   "Tile store folder (pano-rebin's output), or, for --basis cpca, a bake folder "
                   "without tiles (dense grids): the bake is replayed and streamed through the "
-                  "fit; --basis vis always takes the bake folder")
+                  "fit; --basis vis and traced always take the bake folder")
       ->required();
   cli.app
       .add_option("-o,--output", o.out,
@@ -127,8 +129,11 @@ int main(int argc, char** argv) {
                                    "coefficients; per cluster --terms+1 functions over light "
                                    "directions); vis: the direct light from per-pixel "
                                    "visibility of the grid lights and the BRDF, the bounces "
-                                   "as cpca (from a bake folder)");
-  basis->check(CLI::IsMember({"sh", "cpca", "vis"}));
+                                   "as cpca (from a bake folder); traced: vis's surface with "
+                                   "its shadows traced at relight time against the bake's "
+                                   "occluder proxy (occluders.bin), the bounces as cpca (from "
+                                   "a bake folder)");
+  basis->check(CLI::IsMember({"sh", "cpca", "vis", "traced"}));
   cli.app.add_option("-k", o.k, "sh: number of SH coefficients, a square (L+1)^2 from 1 to 64");
   cli.app.add_option("--method", o.method,
                      "sh: auto | quadrature | lsq | ridge:LAMBDA (auto: lsq, or ridge:0.01 on "
@@ -166,8 +171,8 @@ int main(int argc, char** argv) {
     const pano::Basis fit_basis = pano::parse_basis(o.basis, "--basis");
     if (fit_basis == pano::Basis::Sh)
       fit_sh(cli, oo);
-    else if (fit_basis == pano::Basis::Vis)
-      fit_vis(cli, oo);
+    else if (pano::surface_basis(fit_basis))
+      fit_vis(cli, oo, fit_basis == pano::Basis::Traced);
     else
       fit_cpca(cli, oo);
   });

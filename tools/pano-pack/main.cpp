@@ -40,15 +40,15 @@ int main(int argc, char** argv) {
                   "Off-grid directions of the relight error check")
       ->check(CLI::Range(1, 4096));
   return cli.run(argc, argv, [&] {
-    if (pano::model_basis(o.fit_dir) == pano::Basis::Vis) {
+    if (pano::surface_basis(pano::model_basis(o.fit_dir))) {
       if (sb_opt->count() > 0)
         throw pano::Error(pano::Exit::Usage, "", "--scale-bias applies to SH maps only");
       const pano::PackInfo p =
           pano::pack_vis(o.fit_dir, o.out_dir, pano::parse_pack_format(o.format, "--format"),
                          o.png_level, cli.tool());
-      cli.info(fmt::format("vis {} + cpca {} clusters x {} terms, {}: {} bytes on disk",
-                           p.grid_spec(), p.clusters, p.terms, pano::pack_format_name(p.format),
-                           p.size_on_disk));
+      const std::string direct = p.basis == pano::Basis::Traced ? "traced" : "vis " + p.grid_spec();
+      cli.info(fmt::format("{} + cpca {} clusters x {} terms, {}: {} bytes on disk", direct,
+                           p.clusters, p.terms, pano::pack_format_name(p.format), p.size_on_disk));
       return;
     }
     if (pano::model_basis(o.fit_dir) == pano::Basis::Cpca) {

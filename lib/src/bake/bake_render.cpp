@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "panorelight/bake/bake.hpp"
+#include "panorelight/bake/ray_origin.hpp"
 #include "panorelight/core/parallel.hpp"
 #include "panorelight/shade/light_at.hpp"
 
@@ -41,16 +42,15 @@ Baker::Baker(const Scene& scene, const PanoramaSpec& pano, const glm::dvec3& eye
       if (!h.valid() || !std::isfinite(h.t)) continue;
       glm::vec3 view = -glm::vec3(dir);
       SurfacePoint sp = eval_surface(scene, h, view);
-      glm::dvec3 p = eye + double(h.t) * dir;
-      float eps = 1e-4f * std::max(h.t, 0.01f * diag);
+      const RayStart rs = ray_start(eye, dir, h.t, sp.ng, diag);
       d.hit[i] = 1;
       d.depth[i] = h.t;
-      d.px[i] = float(p.x);
-      d.py[i] = float(p.y);
-      d.pz[i] = float(p.z);
-      d.ox[i] = float(p.x + double(eps) * sp.ng.x);
-      d.oy[i] = float(p.y + double(eps) * sp.ng.y);
-      d.oz[i] = float(p.z + double(eps) * sp.ng.z);
+      d.px[i] = rs.p.x;
+      d.py[i] = rs.p.y;
+      d.pz[i] = rs.p.z;
+      d.ox[i] = rs.o.x;
+      d.oy[i] = rs.o.y;
+      d.oz[i] = rs.o.z;
       d.nx[i] = sp.n.x;
       d.ny[i] = sp.n.y;
       d.nz[i] = sp.n.z;

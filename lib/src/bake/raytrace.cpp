@@ -231,4 +231,14 @@ void RayTracer::occluded16(RayPacket16& p) const {
   rtcOccluded16(p.valid, impl_->scene, &ctx, reinterpret_cast<RTCRay16*>(&p));
 }
 
+static_assert(offsetof(RayPacket8, tfar) == offsetof(RTCRay8, tfar));
+static_assert(offsetof(RayPacket8, flags) == offsetof(RTCRay8, flags));
+
+void RayTracer::occluded8(RayPacket8& p) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcOccluded8(p.valid, impl_->scene, &ctx, reinterpret_cast<RTCRay8*>(&p));
+}
+
 }  // namespace pano

@@ -7,10 +7,12 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "panorelight/bake/bake.hpp"
 #include "panorelight/bake/bake_replay.hpp"
 #include "panorelight/bake/manifest.hpp"
+#include "panorelight/bake/occluders.hpp"
 #include "panorelight/bake/pointlight_file.hpp"
 #include "panorelight/core/blob.hpp"
 #include "panorelight/core/error.hpp"
@@ -70,19 +72,14 @@ std::vector<glm::vec3> view_directions(const PanoramaSpec& pano, const std::vect
   return v;
 }
 
-}  // namespace
-
-DirectVisibility trace_direct_visibility(const Baker& baker, const LightGrid& grid,
-                                         const std::string& bake_hash, Progress* bar) {
-  const PrimaryData& d = baker.primary();
+// The surface of the primary pass (hit, normals, BRDF, view directions); no grid.
+DirectVisibility surface_of(const PrimaryData& d, const std::string& bake_hash) {
   DirectVisibility v;
   v.width = d.pano.width;
   v.height = d.pano.height;
   v.bake_hash = bake_hash;
   v.pano = d.pano;
-  v.grid = grid;
-  const size_t P = d.count, N = grid.size(), B = (N + 7) / 8;
-  v.bytes_per_pixel = B;
+  const size_t P = d.count;
   v.hit = d.hit;
   v.brdf = d.brdf;
   v.n.assign(P, glm::vec3(0.0f));
@@ -93,6 +90,27 @@ DirectVisibility trace_direct_visibility(const Baker& baker, const LightGrid& gr
     v.ng[p] = {d.gx[p], d.gy[p], d.gz[p]};
   }
   v.v = view_directions(v.pano, v.hit);
+  return v;
+}
+
+}  // namespace
+
+DirectVisibility direct_surface(const Baker& baker, const std::string& bake_hash) {
+  DirectVisibility v = surface_of(baker.primary(), bake_hash);
+  v.traced = true;
+  v.depth = baker.primary().depth;
+  v.eye = baker.primary().eye;
+  v.diagonal = float(baker.tracer().diagonal());
+  return v;
+}
+
+DirectVisibility trace_direct_visibility(const Baker& baker, const LightGrid& grid,
+                                         const std::string& bake_hash, Progress* bar) {
+  const PrimaryData& d = baker.primary();
+  DirectVisibility v = surface_of(d, bake_hash);
+  v.grid = grid;
+  const size_t P = d.count, N = grid.size(), B = (N + 7) / 8;
+  v.bytes_per_pixel = B;
   v.bits.assign(P * B, 0);
   if (bar) bar->set_total((P + kBlock - 1) / kBlock, "pixel blocks");
   // Each block of pixels under every light in turn (the packets of one light are coherent);
@@ -147,7 +165,10 @@ uint64_t write_direct_visibility(const std::string& path, const DirectVisibility
   w.add("brdf.alpha2", a2);
   // Most of a dense grid's bytes: zstd level 9 (attic, latlong:64x128: 5.21 MB at level 3 in
   // 0.34 s, 4.17 MB at 9 in 1.5 s, 4.06 MB at 15 in 7.4 s, one thread).
-  w.add("bits", d.bits, 9);
+  if (d.traced)
+    w.add("depth", d.depth);
+  else
+    w.add("bits", d.bits, 9);
   nlohmann::ordered_json meta = {
       {"format", "panorelight-direct-visibility"},
       {"provenance", provenance_json(tool)},
@@ -156,11 +177,21 @@ uint64_t write_direct_visibility(const std::string& path, const DirectVisibility
       {"height", d.height},
       {"mapping", mapping_name(d.pano.mapping)},
       {"orientation", orientation_to_json(d.pano.orientation)},
-      {"grid", d.grid.spec()},
-      {"quantised", quantised ? "normals oct16, base colour sRGB 8-bit" : "none (float)"},
-      {"bits",
-       "pixel-major, ceil(N/8) bytes per pixel; light l of pixel p: bit l%8 of byte "
-       "p*ceil(N/8) + l/8; 1 = lit in the bake (N.L > 0, Ng.L > 0, shadow ray free)"}};
+      {"grid", d.traced ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(d.grid.spec())},
+      {"quantised", quantised ? "normals oct16, base colour sRGB 8-bit" : "none (float)"}};
+  if (d.traced) {
+    meta["visibility"] =
+        "traced at relight time against occluders.bin from the bake's shadow-ray origin "
+        "(bake/ray_origin.hpp): P = E + depth*V (double), o = P + 1e-4*max(depth, "
+        "0.01*diagonal)*Ng";
+    meta["eye"] = {d.eye.x, d.eye.y, d.eye.z};
+    meta["diagonal"] = d.diagonal;
+    meta["depth"] = "f32 per pixel: the eye ray's distance |P - E| (+inf on a miss)";
+  } else {
+    meta["bits"] =
+        "pixel-major, ceil(N/8) bytes per pixel; light l of pixel p: bit l%8 of byte "
+        "p*ceil(N/8) + l/8; 1 = lit in the bake (N.L > 0, Ng.L > 0, shadow ray free)";
+  }
   return w.write(path, kMagic, meta);
 }
 
@@ -173,11 +204,21 @@ DirectVisibility read_direct_visibility(const std::string& path) {
     d.width = meta.at("width").get<int>();
     d.height = meta.at("height").get<int>();
     d.bake_hash = meta.at("bake_hash").get<std::string>();
-    spec = meta.at("grid").get<std::string>();
+    d.traced = meta.at("grid").is_null();
+    if (d.traced) {
+      const auto& e = meta.at("eye");
+      if (!e.is_array() || e.size() != 3) throw_input(path, "meta 'eye' is not [x, y, z]");
+      d.eye = {e[0].get<double>(), e[1].get<double>(), e[2].get<double>()};
+      d.diagonal = meta.at("diagonal").get<float>();
+    } else {
+      spec = meta.at("grid").get<std::string>();
+    }
     d.pano.mapping = parse_mapping(meta.at("mapping").get<std::string>());
     d.pano.orientation = orientation_from_json(meta.at("orientation"), path);
   } catch (const nlohmann::json::exception& ex) {
-    throw_input(path, "meta lacks width, height, bake_hash, mapping, orientation or grid ({})",
+    throw_input(path,
+                "meta lacks width, height, bake_hash, mapping, orientation, grid or (traced) eye "
+                "and diagonal ({})",
                 ex.what());
   } catch (const Error& e) {
     if (e.code() != Exit::Usage) throw;
@@ -187,10 +228,16 @@ DirectVisibility read_direct_visibility(const std::string& path) {
     throw_input(path, "orientation: {}", r);
   if (d.width <= 0 || d.height <= 0 || int64_t(d.width) * d.height > (int64_t(1) << 30))
     throw_input(path, "size {}x{} out of range", d.width, d.height);
-  try {
-    d.grid = make_grid(spec);
-  } catch (const Error& e) {
-    throw_input(path, "grid: {}", e.what());
+  if (d.traced) {
+    if (!std::isfinite(d.eye.x) || !std::isfinite(d.eye.y) || !std::isfinite(d.eye.z) ||
+        !(d.diagonal > 0.0f) || !std::isfinite(d.diagonal))
+      throw_input(path, "eye or diagonal not finite (diagonal > 0)");
+  } else {
+    try {
+      d.grid = make_grid(spec);
+    } catch (const Error& e) {
+      throw_input(path, "grid: {}", e.what());
+    }
   }
   const size_t P = d.count();
   d.bytes_per_pixel = (d.grid.size() + 7) / 8;
@@ -225,7 +272,16 @@ DirectVisibility read_direct_visibility(const std::string& path) {
       throw_input(path, "pixel {}: BRDF parameters out of range", i);
     d.brdf[i] = {base[i], f0[i], spec_w[i], metal[i], a2[i]};
   }
-  d.bits = b.u8("bits", P * d.bytes_per_pixel);
+  if (!d.traced) {
+    d.bits = b.u8("bits", P * d.bytes_per_pixel);
+    return d;
+  }
+  d.depth = b.f32("depth", P);
+  for (size_t i = 0; i < P; ++i)
+    if (d.hit[i] ? !(d.depth[i] > 0.0f) || !std::isfinite(d.depth[i])
+                 : d.depth[i] != std::numeric_limits<float>::infinity())
+      throw_input(path, "pixel {}: depth {} (a hit needs a finite t > 0, a miss +inf)", i,
+                  d.depth[i]);
   return d;
 }
 
@@ -234,10 +290,24 @@ FitInfo fit_vis(const std::string& bake_dir, const std::string& out_dir, const V
   const auto t0 = std::chrono::steady_clock::now();
   const BakeManifest bake = read_manifest(bake_dir);
   LightGrid vg;
+  if (opt.traced && !opt.vis_grid.empty())
+    throw_usage("--vis-grid applies to the vis basis only (traced traces the occluder proxy)");
   try {
     vg = opt.vis_grid.empty() ? bake.grid : make_grid(opt.vis_grid);
   } catch (const Error& e) {
     throw_usage("--vis-grid: {}", e.what());
+  }
+  const Basis basis = opt.traced ? Basis::Traced : Basis::Vis;
+  // The traced basis needs the bake's occluder proxy: checked before anything is written.
+  const std::string occ_src = path_join(bake_dir, kOccludersFile);
+  json proxy = nullptr;
+  if (opt.traced) {
+    const OccluderProxy op = read_occluders(occ_src, bake.bake_hash);
+    proxy = {{"file", kOccludersFile},
+             {"triangles", op.triangles()},
+             {"masked_triangles", op.masked_triangles()},
+             {"source_triangles", op.source_triangles},
+             {"error_m", op.error_m}};
   }
   make_dirs(out_dir);
   check_writable_dir(out_dir);
@@ -256,22 +326,28 @@ FitInfo fit_vis(const std::string& bake_dir, const std::string& out_dir, const V
     co.indirect_only = true;
     fi_ind = fit_cpca_stream(bake_dir, ind, co, tool, bar, &rp);
   }
-  // 2. The visibility of the visibility grid (the lit test: the render part plays no role).
-  const DirectVisibility d = trace_direct_visibility(*rp.baker, vg, bake.bake_hash, bar);
+  // 2. The visibility of the visibility grid (the lit test: the render part plays no role), or
+  //    (traced) the surface only, and the proxy its relighters trace.
+  const DirectVisibility d = opt.traced
+                                 ? direct_surface(*rp.baker, bake.bake_hash)
+                                 : trace_direct_visibility(*rp.baker, vg, bake.bake_hash, bar);
   write_direct_visibility(path_join(out_dir, kDirectVisFile), d, tool);
+  if (opt.traced)
+    copy_file_atomic(occ_src, path_join(out_dir, kOccludersFile), "the traced basis traces it");
   for (const char* name : {"emissive.exr", "points.exr"})
     copy_file_atomic(path_join(bake_dir, name), path_join(out_dir, name),
                      "needed to make the fit self-contained");
   carry_pointlight(bake_dir, out_dir);
 
   FitInfo fi;
-  fi.basis = Basis::Vis;
+  fi.basis = basis;
   fi.tool = tool;
   fi.clusters = fi_ind.clusters;
   fi.terms = fi_ind.terms;
-  const LightGrid& g = vg;
-  const auto [np, nt] = cpca_function_image(g);
-  fi.grid = FitGridInfo{g.spec(), g.size(), g.hemisphere(), 0, 0.0, nt, np};
+  if (!opt.traced) {
+    const auto [np, nt] = cpca_function_image(vg);
+    fi.grid = FitGridInfo{vg.spec(), vg.size(), vg.hemisphere(), 0, 0.0, nt, np};
+  }
   fi.vis_indirect_grid = bounces ? fi_ind.grid->spec : "";
   fi.bake_hash = bake.bake_hash;
   fi.scene_hash = bake.scene_hash;
@@ -279,12 +355,14 @@ FitInfo fit_vis(const std::string& bake_dir, const std::string& out_dir, const V
   fi.width = bake.pano.width;
   fi.height = bake.pano.height;
   fi.eye = bake.eye;
-  fi.params = {{"basis", basis_name(Basis::Vis)},
-               {"vis_grid", vg.spec()},
+  fi.params = {{"basis", basis_name(basis)},
+               {"vis_grid", opt.traced ? json(nullptr) : json(vg.spec())},
+               {"occluders", proxy},
                {"indirect_grid", bounces ? json(fi.vis_indirect_grid) : json(nullptr)},
                {"indirect", bounces ? json(fi_ind.params) : json(nullptr)},
                {"bake", bake_dir}};
   fi.files = {{"direct", kDirectVisFile}};
+  if (opt.traced) fi.files.emplace_back("occluders", kOccludersFile);
   if (bounces) {
     fi.files.emplace_back("indirect_pixels", std::string(kVisIndirectDir) + "/cpca.exr");
     fi.files.emplace_back("indirect_bases", std::string(kVisIndirectDir) + "/bases.exr");

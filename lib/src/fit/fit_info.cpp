@@ -90,7 +90,7 @@ FitGridInfo fit_grid_from_json(const json& g, const std::string& file) {
 }
 
 json fit_grid_json(const FitGridInfo& g, Basis basis) {
-  if (basis == Basis::Cpca || basis == Basis::Vis)
+  if (basis == Basis::Cpca || surface_basis(basis))
     return {{"spec", g.spec},
             {"count", g.count},
             {"n_theta", g.n_theta},
@@ -183,12 +183,13 @@ json cpca_to_json(const FitInfo& f) {
   return j;
 }
 
-// The vis basis (direct_vis.hpp): the indirect model's counts, the visibility grid.
+// The vis and traced bases (direct_vis.hpp): the indirect model's counts, the visibility grid
+// (vis only).
 json vis_to_json(const FitInfo& f) {
   json j;
   j["format"] = "panorelight-fit";
   j["provenance"] = provenance_json(f.tool);
-  j["basis"] = basis_name(Basis::Vis);
+  j["basis"] = basis_name(f.basis);
   if (f.clusters > 0) j["clusters"] = f.clusters, j["terms"] = f.terms;
   if (f.grid) j["grid"] = fit_grid_json(*f.grid, f.basis);
   // No indirect model (a bake without bounces): indirect and indirect_grid null, no counts.
@@ -224,7 +225,7 @@ std::string FitInfo::method_spec() const {
 
 std::optional<double> FitInfo::residual_rms_relative() const {
   if (basis == Basis::Cpca) return cpca.residual_rms_relative;
-  if (basis == Basis::Vis) return std::nullopt;
+  if (surface_basis(basis)) return std::nullopt;
   return sh.residual_rms_relative;
 }
 
@@ -232,7 +233,7 @@ FitInfo fit_info_from_json(const json& j, const std::string& file) {
   if (!j.is_object()) throw_input(file, "not a JSON object");
   FitInfo f;
   f.basis = parse_basis(optional_string(j, "basis", file).value_or("sh"), file);
-  if (f.basis == Basis::Cpca || (f.basis == Basis::Vis && !j.value("indirect", json()).is_null()))
+  if (f.basis == Basis::Cpca || (surface_basis(f.basis) && !j.value("indirect", json()).is_null()))
     read_cpca_counts(j, file, f);
   else if (f.basis == Basis::Sh)
     read_sh_count(j, file, f);
@@ -245,7 +246,7 @@ FitInfo fit_info_from_json(const json& j, const std::string& file) {
   read_grid(j, file, f);
   if ((f.basis == Basis::Cpca || f.basis == Basis::Vis) && (!f.grid || f.grid->spec.empty()))
     throw_input(file, "'grid.spec' missing (the {} grid)", basis_name(f.basis));
-  if (f.basis == Basis::Vis && f.clusters > 0)
+  if (surface_basis(f.basis) && f.clusters > 0)
     f.vis_indirect_grid = require_string(j, "indirect_grid", file);
   std::tie(f.width, f.height) = read_size_array(j, "size", file);
   f.scene_hash = optional_string(j, "scene_hash", file).value_or("");
@@ -283,11 +284,17 @@ json fit_conventions_json(Basis basis) {
         "T_p(L) = brdf_cos(p, L) V(p, L) + cpca_indirect_p(L); V = sum over the grid taps "
         "(grid_interp.hpp) of the bake's lit bits at the grid lights; direct.bin bit l of pixel "
         "p: byte p*ceil(N/8) + l/8, bit l%8; indirect/: the cpca model of the bounces only";
+  if (basis == Basis::Traced)
+    c["traced"] =
+        "T_p(L) = brdf_cos(p, L) V(p, L) + cpca_indirect_p(L); V = 1 when the shadow ray from "
+        "the bake's origin (P = E + depth*V, offset 1e-4*max(depth, 0.01*diagonal) along Ng) "
+        "toward L misses occluders.bin (alpha-masked triangles tested as the bake's), else 0; "
+        "indirect/: the cpca model of the bounces only";
   return c;
 }
 
 json fit_info_to_json(const FitInfo& f) {
-  if (f.basis == Basis::Vis) return vis_to_json(f);
+  if (surface_basis(f.basis)) return vis_to_json(f);
   return f.basis == Basis::Cpca ? cpca_to_json(f) : sh_to_json(f);
 }
 

@@ -19,7 +19,7 @@ namespace pano {
 namespace {
 
 bool has_counts(const PackInfo& p) {
-  return p.basis == Basis::Cpca || (p.basis == Basis::Vis && !p.indirect.empty());
+  return p.basis == Basis::Cpca || (surface_basis(p.basis) && !p.indirect.empty());
 }
 
 // ---- reading ---------------------------------------------------------------------------------
@@ -38,7 +38,7 @@ void read_size(const json& j, const std::string& file, PackInfo& p) {
 void read_identity(const json& j, const std::string& file, PackInfo& p) {
   p.basis = parse_basis(optional_string(j, "basis", file).value_or("sh"), file);
   p.format = parse_pack_format(require_string(j, "format", file), file);
-  if (p.basis == Basis::Vis) {
+  if (surface_basis(p.basis)) {
     p.indirect = optional_string(j, "indirect", file).value_or("");
     p.indirect_grid = optional_string(j, "indirect_grid", file).value_or("");
   }
@@ -54,9 +54,12 @@ void read_identity(const json& j, const std::string& file, PackInfo& p) {
         throw_input(file, "clusters = {} out of range 1..65535", p.clusters);
       if (p.terms < 1 || p.terms > 64) throw_input(file, "terms = {} out of range 1..64", p.terms);
     }
-    p.grid = fit_grid_from_json(require(j, "grid", file), file);
-    if (p.grid->spec.empty())
-      throw_input(file, "'grid.spec' missing (the {} grid)", basis_name(p.basis));
+    // The traced basis has no grid (its visibility is traced, not sampled).
+    if (p.basis != Basis::Traced) {
+      p.grid = fit_grid_from_json(require(j, "grid", file), file);
+      if (p.grid->spec.empty())
+        throw_input(file, "'grid.spec' missing (the {} grid)", basis_name(p.basis));
+    }
   }
   read_size(j, file, p);
   try {
@@ -327,7 +330,7 @@ json pack_info_to_json(const PackInfo& p) {
   }
   if (p.basis == Basis::Cpca) j["functions_per_cluster"] = p.terms + 1;
   if (p.grid) j["grid"] = fit_grid_json(*p.grid, p.basis);
-  if (p.basis == Basis::Vis) {
+  if (surface_basis(p.basis)) {
     j["indirect"] = p.indirect.empty() ? json(nullptr) : json(p.indirect);
     j["indirect_grid"] = p.indirect_grid.empty() ? json(nullptr) : json(p.indirect_grid);
   }

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "panorelight/bake/occluders.hpp"
 #include "panorelight/bake/pointlight_file.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
@@ -20,11 +21,15 @@ namespace pano {
 PackInfo pack_vis(const std::string& fit_dir, const std::string& out_dir, PackFormat format,
                   int png_level, const std::string& tool) {
   const FitInfo fit = read_fit_info(fit_dir);
-  if (fit.basis != Basis::Vis) throw_input(path_join(fit_dir, "fit.json"), "not a vis fit");
+  if (!surface_basis(fit.basis))
+    throw_input(path_join(fit_dir, "fit.json"), "not a vis or traced fit");
   const std::string dsrc = path_join(fit_dir, kDirectVisFile);
   const DirectVisibility d = read_direct_visibility(dsrc);  // checked before anything is written
   if (d.bake_hash != fit.bake_hash)
     throw_input(dsrc, "from bake {}, the fit is from bake {}", d.bake_hash, fit.bake_hash);
+  // The traced basis's proxy, checked against the fit's bake before anything is written.
+  const std::string osrc = path_join(fit_dir, kOccludersFile);
+  if (fit.basis == Basis::Traced) read_occluders(osrc, fit.bake_hash);
   make_dirs(out_dir);
   check_writable_dir(out_dir);
   fs::remove(fs::path(out_dir) / "pack.json");
@@ -48,6 +53,11 @@ PackInfo pack_vis(const std::string& fit_dir, const std::string& out_dir, PackFo
   }
   const std::string dpath = path_join(out_dir, kDirectVisFile);
   info.files.push_back({kDirectVisFile, fs::file_size(dpath), hash_file(dpath)});
+  if (fit.basis == Basis::Traced) {  // lossless in every format: it is geometry
+    const std::string opath = path_join(out_dir, kOccludersFile);
+    link_or_copy_atomic(osrc, opath, "a traced pack carries it");
+    info.files.push_back({kOccludersFile, fs::file_size(opath), hash_file(opath)});
+  }
   for (const PackFile& f : ind.files)
     info.files.push_back({std::string(kVisIndirectDir) + "/" + f.name, f.bytes, f.hash});
   for (const PackFile& f : info.files) info.size_on_disk += f.bytes;

@@ -67,7 +67,7 @@ std::unique_ptr<RelightModel> load_model(const std::string& dir) {
   const Basis basis = model_basis(dir);
   if (basis == Basis::Cpca) {
     m = make_model(load_cpca_model(dir));
-  } else if (basis == Basis::Vis) {
+  } else if (surface_basis(basis)) {
     m = load_vis_model(dir);
   } else {
     m = make_model(load_shmaps(dir));

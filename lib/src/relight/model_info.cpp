@@ -34,6 +34,10 @@ std::string ModelInfo::format() const {
 
 std::string ModelInfo::label() const {
   if (basis() == Basis::Cpca) return fmt::format("cpca {}x{} {}", clusters(), terms(), format());
+  if (basis() == Basis::Traced) {
+    if (clusters() == 0) return fmt::format("traced {}", format());
+    return fmt::format("traced + cpca {}x{} {}", clusters(), terms(), format());
+  }
   if (basis() == Basis::Vis) {
     const std::string grid = pack ? pack->grid_spec() : fit->grid->spec;
     if (clusters() == 0) return fmt::format("vis {} {}", grid, format());

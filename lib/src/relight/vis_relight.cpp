@@ -1,7 +1,8 @@
-// CPU relighting of a vis model (direct_vis.hpp, model.hpp): the direct light from the pixel's
-// BRDF and its interpolated visibility, plus the indirect cpca model's relight. Every pixel's
-// value depends on that pixel only and is summed in a fixed order: the same bytes at any thread
-// count.
+// CPU relighting of a vis or traced model (direct_vis.hpp, model.hpp): the direct light from the
+// pixel's BRDF and its visibility — the grid's bits interpolated (vis) or a shadow ray traced
+// against the occluder proxy (traced: relight/proxy_shadows.hpp) — plus the indirect cpca model's
+// relight. Every pixel's value depends on that pixel only and is summed in a fixed order: the same
+// bytes at any thread count.
 #include <fmt/format.h>
 
 #include <immintrin.h>
@@ -11,6 +12,8 @@
 #include <filesystem>
 #include <numbers>
 
+#include "panorelight/bake/occluders.hpp"
+#include "panorelight/bake/ray_origin.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
 #include "panorelight/core/hash.hpp"
@@ -21,8 +24,10 @@
 #include "panorelight/math/lanes_x8.hpp"
 #include "panorelight/relight/model.hpp"
 #include "panorelight/relight/model_info.hpp"
+#include "panorelight/relight/proxy_shadows.hpp"
 #include "panorelight/relight/vis_model.hpp"
 #include "panorelight/shade/brdf.hpp"
+#include "panorelight/shade/light_at.hpp"
 #include "panorelight/shade/visibility.hpp"
 #include "point_taps_x8.hpp"
 
@@ -42,6 +47,19 @@ struct VisBlock {
   uint32_t hit = 0;  // bit `lane`
 };
 
+// The traced basis's eight pixels: their surface points P and the bake's shadow-ray origins.
+struct TracedBlock {
+  alignas(32) float p[3][8], o[3][8];
+};
+
+// The grid a traced model splats environments onto (its lights' visibility traced): the bake's
+// default grid, whose floor the vis basis's environments are held to as well.
+constexpr const char* kTracedEnvGrid = "latlong:16x32";
+
+LightGrid model_grid(const DirectVisibility& d) {
+  return d.traced ? make_grid(kTracedEnvGrid) : d.grid;
+}
+
 // 8x8 bit transpose: byte i, bit j of x → byte j, bit i.
 uint64_t transpose8(uint64_t x) {
   uint64_t t = (x ^ (x >> 7)) & 0x00AA00AA00AA00AAull;
@@ -60,9 +78,17 @@ class VisRelightModel : public RelightModel {
   // byte b holds the bits of block b's 8 pixels), so a directional frame reads one byte per tap
   // and block, in order, instead of a 64-byte line of each pixel's ⌈N/8⌉-byte row (relight.vis:
   // 223 → see README fps). The pixel-major arrays are freed.
-  VisRelightModel(DirectVisibility d, std::unique_ptr<RelightModel> indirect)
-      : d_(std::move(d)), interp_(d_.grid), ind_(std::move(indirect)) {
-    for (const glm::dvec3& l : d_.grid.dirs) {
+  // A traced model (d.traced) needs `proxy`, a vis model none.
+  VisRelightModel(DirectVisibility d, std::unique_ptr<RelightModel> indirect,
+                  std::unique_ptr<ProxyShadows> proxy = nullptr)
+      : d_(std::move(d)),
+        grid_(model_grid(d_)),
+        interp_(grid_),
+        ind_(std::move(indirect)),
+        proxy_(std::move(proxy)) {
+    if (d_.traced != bool(proxy_))
+      throw std::invalid_argument("vis relight: a traced model needs its proxy, vis none");
+    for (const glm::dvec3& l : grid_.dirs) {
       dirs_.push_back(glm::vec3(l));
       dx_.push_back(dirs_.back().x), dy_.push_back(dirs_.back().y), dz_.push_back(dirs_.back().z);
     }
@@ -72,24 +98,38 @@ class VisRelightModel : public RelightModel {
     pixels_ = d_.count();
     nblocks_ = (pixels_ + kL - 1) / kL;
     build_blocks();
-    build_planes();
-    d_.bits = {}, d_.hit = {}, d_.n = {}, d_.ng = {}, d_.v = {}, d_.brdf = {};
+    if (d_.traced)
+      build_traced();
+    else
+      build_planes();
+    d_.bits = {}, d_.hit = {}, d_.n = {}, d_.ng = {}, d_.v = {}, d_.brdf = {}, d_.depth = {};
   }
-  Basis basis() const override { return Basis::Vis; }
+  Basis basis() const override { return d_.traced ? Basis::Traced : Basis::Vis; }
   const PanoramaSpec& direct_pano() const { return d_.pano; }
   size_t direct_count() const { return pixels_; }
   std::string describe() const override {
-    return fmt::format("vis: direct visibility on {} + indirect {}", d_.grid.spec(),
-                       ind_ ? ind_->describe() : std::string("none (no bounces)"));
+    const std::string ind = ind_ ? ind_->describe() : std::string("none (no bounces)");
+    if (proxy_)
+      return fmt::format(
+          "traced: direct light traced against the occluder proxy ({} + {} masked triangles, "
+          "{:.3g} mm) + indirect {}",
+          proxy_->triangles(), proxy_->masked_triangles(), proxy_->error_m() * 1e3, ind);
+    return fmt::format("vis: direct visibility on {} + indirect {}", d_.grid.spec(), ind);
   }
   uint64_t memory_bytes() const override {
-    return planes_size_ + blocks_.size() * sizeof(VisBlock) + (ind_ ? ind_->memory_bytes() : 0);
+    return planes_size_ + blocks_.size() * sizeof(VisBlock) + traced_.size() * sizeof(TracedBlock) +
+           (proxy_ ? proxy_->memory_bytes() : 0) + (ind_ ? ind_->memory_bytes() : 0);
   }
 
   // 8 pixels at a time: the taps' bits from the planes (the same taps for every pixel), then
   // grid_visibility and brdf_cos over F8 lanes, the per-pixel code's operations in its order.
   void add_directional(const Light& light, RelightAccum& acc) const override {
     check_size(acc);
+    if (proxy_) {
+      add_traced(light, acc);
+      if (ind_) ind_->add_directional(light, acc);
+      return;
+    }
     const GridTaps tp = interp_.taps(light.direction);
     const Vec3<F8> L(glm::vec3(light.direction)), col(glm::vec3(light.color * light.intensity));
     GridTap<F8> taps[4];
@@ -124,6 +164,11 @@ class VisRelightModel : public RelightModel {
   void add_point(const PointMap& pts, const Light& light, RelightAccum& acc) const override {
     if (pts.width != width || pts.height != height)
       throw std::invalid_argument("vis relight: point map size differs from the model's");
+    if (proxy_) {
+      add_traced(light, acc);
+      if (ind_) ind_->add_point(pts, light, acc);
+      return;
+    }
     if (!interp_.bilinear()) {
       add_point_taps(pts, light, acc);
       if (ind_) ind_->add_point(pts, light, acc);
@@ -168,8 +213,8 @@ class VisRelightModel : public RelightModel {
 
   nlohmann::ordered_json add_environment(const EnvImage& env, double intensity,
                                          RelightAccum& acc) const override {
-    const std::vector<double> e = env_grid_splat(d_.grid, env);
-    const size_t N = d_.grid.size();
+    const std::vector<double> e = env_grid_splat(grid_, env);
+    const size_t N = grid_.size();
     std::vector<glm::vec3> el(N);
     const double s = intensity / std::numbers::pi;
     double total[3] = {0, 0, 0};
@@ -178,6 +223,17 @@ class VisRelightModel : public RelightModel {
       for (int c = 0; c < 3; ++c) total[c] += e[l * 3 + size_t(c)];
     }
     check_size(acc);
+    if (proxy_) {
+      add_traced_environment(el, acc);
+      nlohmann::ordered_json j = ind_ ? ind_->add_environment(env, intensity, acc) : nullptr;
+      return {{"direct",
+               {{"projection",
+                 fmt::format("radiance splatted onto {}'s lights, each traced against the "
+                             "occluder proxy",
+                             grid_.spec())},
+                {"irradiance_integral", {total[0], total[1], total[2]}}}},
+              {"indirect", j}};
+    }
     // Per block, the lights in ascending order: each pixel's sum in the order of its lit lights.
     parallel_blocks(nb(), kGrain / kL, [&](size_t b0, size_t b1) {
       for (size_t b = b0; b < b1; ++b) {
@@ -218,6 +274,61 @@ class VisRelightModel : public RelightModel {
   }
   bool lit(size_t p, size_t l) const { return (planes_[l * nb() + p / kL] >> (p % kL)) & 1u; }
 
+  // Direct light traced against the proxy, 8 pixels at a time, for every light type alike:
+  // light_at<F8> at the pixels' P, the bake's facing tests, one shadow packet from the bake's
+  // origins (a point light's ray ends 1e-4·|S − P| short of it, as the bake's), brdf_cos.
+  void add_traced(const Light& light, RelightAccum& acc) const {
+    check_size(acc);
+    const LightFrame frame(light);
+    const Vec3<F8> col(glm::vec3(light.color));
+    const F8 far = frame.directional ? F8(std::numeric_limits<float>::infinity()) : F8(0.0f);
+    const F8 shorten = frame.directional ? F8(0.0f) : F8(1.0f - 1e-4f);
+    parallel_blocks(nb(), kGrain / kL, [&](size_t b0, size_t b1) {
+      for (size_t b = b0; b < b1; ++b) {
+        const VisBlock& blk = blocks_[b];
+        if (!blk.hit) continue;
+        const TracedBlock& tb = traced_[b];
+        const LightAt<F8> a = light_at(frame, load3(tb.p), 1e-6f);
+        const M8 on = mask_of_bits(blk.hit) & facing(a, load3(blk.s.n), load3(blk.ng));
+        if (none(on)) continue;
+        const F8 tfar = frame.directional ? far : a.dist * shorten;
+        const M8 lit = proxy_->lit(on, load3(tb.o), a.l, tfar);
+        if (none(lit)) continue;
+        const Vec3<F8> c = brdf_cos(blk.s, a.l);
+        const F8 sc = a.scale;
+        add_lanes(acc, b, lit, {c.x * sc * col.x, c.y * sc * col.y, c.z * sc * col.z});
+      }
+    });
+  }
+
+  // An environment splatted onto grid_'s lights (el: radiance · weight / π), each light's
+  // visibility traced: per block, the lights in ascending order.
+  void add_traced_environment(const std::vector<glm::vec3>& el, RelightAccum& acc) const {
+    const F8 inf(std::numeric_limits<float>::infinity()), zero(0.0f);
+    parallel_blocks(nb(), kGrain / kL, [&](size_t b0, size_t b1) {
+      for (size_t b = b0; b < b1; ++b) {
+        const VisBlock& blk = blocks_[b];
+        if (!blk.hit) continue;
+        const Vec3<F8> n = load3(blk.s.n), ng = load3(blk.ng), o = load3(traced_[b].o);
+        const M8 hit = mask_of_bits(blk.hit);
+        Vec3<F8> sum(zero);
+        for (size_t l = 0; l < el.size(); ++l) {
+          if (el[l] == glm::vec3(0.0f)) continue;
+          const Vec3<F8> t(dirs_[l]);
+          const M8 on = hit & (dot(n, t) > zero) & (dot(ng, t) > zero);
+          if (none(on)) continue;
+          const M8 lit = proxy_->lit(on, o, t, inf);
+          if (none(lit)) continue;
+          const Vec3<F8> c = brdf_cos(blk.s, t);
+          sum = {select(lit, sum.x + c.x * F8(el[l].x), sum.x),
+                 select(lit, sum.y + c.y * F8(el[l].y), sum.y),
+                 select(lit, sum.z + c.z * F8(el[l].z), sum.z)};
+        }
+        add_lanes(acc, b, hit, sum);
+      }
+    });
+  }
+
   void build_blocks() {
     blocks_.assign(nb(), VisBlock{});
     const BrdfParams none{};
@@ -232,6 +343,21 @@ class VisRelightModel : public RelightModel {
     for (size_t p = pixels_; p < nb() * kL; ++p)
       blocks_[p / kL].s.set(int(p % kL), none, glm::vec3(0, 0, 1), glm::vec3(0, 0, 1),
                             glm::vec3(0.0f));
+  }
+
+  // The traced basis's P and origins (ray_origin.hpp: the bake's own, from depth, eye, N_g).
+  void build_traced() {
+    traced_.assign(nb(), TracedBlock{});
+    parallel_blocks(pixels_, kGrain, [&](size_t p0, size_t p1) {
+      for (size_t p = p0; p < p1; ++p) {
+        if (!d_.hit[p]) continue;
+        const int x = int(p % size_t(d_.width)), y = int(p / size_t(d_.width));
+        const RayStart rs =
+            ray_start(d_.eye, d_.pano.pixel_direction(x, y), d_.depth[p], d_.ng[p], d_.diagonal);
+        TracedBlock& t = traced_[p / kL];
+        for (int c = 0; c < 3; ++c) t.p[c][p % kL] = rs.p[c], t.o[c][p % kL] = rs.o[c];
+      }
+    });
   }
 
   // planes_[l·blocks + b] bit lane = light l of pixel 8b + lane, from the rows 8 pixels and 8
@@ -323,10 +449,13 @@ class VisRelightModel : public RelightModel {
   }
 
   DirectVisibility d_;  // the grid and metadata (its pixel arrays freed: blocks_ and planes_)
+  LightGrid grid_;      // the visibility grid (vis) or kTracedEnvGrid (traced)
   GridInterpolator interp_;
-  std::vector<glm::vec3> dirs_;      // the visibility grid's lights, float
+  std::vector<glm::vec3> dirs_;      // grid_'s lights, float
   std::vector<float> dx_, dy_, dz_;  // the same as arrays (the point lights' gathers)
   std::unique_ptr<RelightModel> ind_;
+  std::unique_ptr<ProxyShadows> proxy_;  // traced: the occluder proxy's shadow rays
+  std::vector<TracedBlock> traced_;      // traced: P and origins per block
   size_t pixels_ = 0, nblocks_ = 0;
   std::vector<VisBlock> blocks_;
   std::unique_ptr<uint8_t[]> planes_;
@@ -336,10 +465,13 @@ class VisRelightModel : public RelightModel {
 }  // namespace
 
 std::unique_ptr<RelightModel> make_model(DirectVisibility direct,
-                                         std::unique_ptr<RelightModel> indirect) {
+                                         std::unique_ptr<RelightModel> indirect,
+                                         const OccluderProxy* proxy) {
   if (indirect && (indirect->width != direct.width || indirect->height != direct.height))
     throw std::invalid_argument("vis model: the indirect model's size differs");
-  auto m = std::make_unique<VisRelightModel>(std::move(direct), std::move(indirect));
+  auto m =
+      std::make_unique<VisRelightModel>(std::move(direct), std::move(indirect),
+                                        proxy ? std::make_unique<ProxyShadows>(*proxy) : nullptr);
   m->pano = m->direct_pano();
   m->emissive.assign(m->direct_count() * 3, 0.0f);
   m->source = "memory";
@@ -349,7 +481,7 @@ std::unique_ptr<RelightModel> make_model(DirectVisibility direct,
 VisModel load_vis(const std::string& dir) {
   const ModelInfo info = read_model_info(dir);
   const std::string side = path_join(dir, info.is_pack() ? "pack.json" : "fit.json");
-  if (info.basis() != Basis::Vis) throw_input(side, "not a vis model");
+  if (!surface_basis(info.basis())) throw_input(side, "not a vis or traced model");
   // Every file the sidecar lists is there (and, in a pack, has its recorded hash); indirect/'s
   // are checked by its own loader against its own pack.json, so not hashed twice here.
   if (info.is_pack()) {
@@ -375,6 +507,12 @@ VisModel load_vis(const std::string& dir) {
   if (m.direct.width != w || m.direct.height != h)
     throw_input(dp, "size {}x{}, the model ({}) is {}x{}", m.direct.width, m.direct.height, side, w,
                 h);
+  const bool traced = info.basis() == Basis::Traced;
+  if (m.direct.traced != traced)
+    throw_input(dp, "{} (the model, {}, is {})",
+                m.direct.traced ? "traced (no grid)" : "has a grid", side,
+                basis_name(info.basis()));
+  if (traced) m.proxy = read_occluders(path_join(dir, kOccludersFile), bake);
   if (info.clusters() > 0) {
     const std::string ind_dir = path_join(dir, kVisIndirectDir);
     m.indirect = load_cpca_model(ind_dir);
@@ -395,7 +533,9 @@ VisModel load_vis(const std::string& dir) {
 std::unique_ptr<RelightModel> make_model(VisModel v) {
   std::unique_ptr<RelightModel> ind;
   if (v.indirect) ind = make_model(std::move(*v.indirect));
-  auto m = std::make_unique<VisRelightModel>(std::move(v.direct), std::move(ind));
+  auto m = std::make_unique<VisRelightModel>(
+      std::move(v.direct), std::move(ind),
+      v.proxy ? std::make_unique<ProxyShadows>(*v.proxy) : nullptr);
   m->pano = v.pano;
   m->emissive = std::move(v.emissive);
   m->source = v.source;

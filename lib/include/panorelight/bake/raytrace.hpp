@@ -48,6 +48,15 @@ struct alignas(64) RayPacket16 {
   int valid[16];  // −1 active, 0 inactive (Embree's convention)
 };
 
+// 8 rays, RTCRay8's layout (the relighters' 8-wide lanes: relight/proxy_shadows.hpp).
+struct alignas(32) RayPacket8 {
+  float org_x[8], org_y[8], org_z[8], tnear[8];
+  float dir_x[8], dir_y[8], dir_z[8], time[8];
+  float tfar[8];
+  unsigned mask[8], id[8], flags[8];
+  int valid[8];  // −1 active, 0 inactive
+};
+
 class RayTracer {
  public:
   // Builds the BVH. Throws Error IO when Embree fails (out of memory).
@@ -63,6 +72,7 @@ class RayTracer {
   bool occluded(const glm::vec3& o, const glm::vec3& d, float tnear, float tfar) const;
   // Coherent packet occlusion (rtcOccluded16).
   void occluded16(RayPacket16& p) const;
+  void occluded8(RayPacket8& p) const;  // rtcOccluded8, as occluded16
 
   const Scene& scene() const { return scene_; }
   // Length of the scene bounds' diagonal (≥ a tiny positive value).

@@ -37,6 +37,13 @@
 // bit l mod 8 of byte p·⌈N/8⌉ + l/8); meta: bake_hash, width, height, mapping, orientation,
 // grid (spec). The view direction is not stored: v = −(float) pixel_direction(x, y), as the
 // bake computes it. A u16 or half pack holds the fit's float arrays.
+// The traced basis (pano-fit BAKE --basis traced) keeps the same surface and no visibility: its
+// relighters trace each pixel's shadow ray against the occluder proxy (bake/occluders.hpp,
+// relight/proxy_shadows.hpp) from the bake's own origin (bake/ray_origin.hpp). Its direct.bin has
+// no grid ("grid": null) and no bits; instead "depth" (f32 per pixel: the eye ray's distance t,
+// +inf on a miss; kept float in every pack: positions are not quantised) and meta eye (double
+// x, y, z) and diagonal (the scene bounds', the bake's offset scale), from which P and the
+// origin are the bake's to the bit. Its folders carry occluders.bin, counted in its bytes.
 // A fit folder (pano-fit BAKE --basis vis): fit.json (basis "vis", the indirect model's
 // clusters and terms, grid = the visibility grid, indirect = "indirect"), direct.bin, and
 // indirect/ — a complete cpca fit folder. A pack (pano-pack FIT --format F): pack.json (basis
@@ -73,6 +80,12 @@ struct DirectVisibility {
   std::vector<glm::vec3> n, ng, v;
   std::vector<BrdfParams> brdf;
   std::vector<uint8_t> bits;
+  // The traced basis: no grid, no bits; the pixels' eye-ray distance, the eye and the scene's
+  // diagonal (ray_origin.hpp) instead.
+  bool traced = false;
+  std::vector<float> depth;  // t per pixel (+inf on a miss)
+  glm::dvec3 eye{0};
+  float diagonal = 0;
   size_t count() const { return size_t(width) * size_t(height); }
   bool lit(size_t p, size_t l) const { return (bits[p * bytes_per_pixel + l / 8] >> (l % 8)) & 1u; }
 };
@@ -81,6 +94,9 @@ struct DirectVisibility {
 // surface from the baker's primary pass. Same bytes at any thread count.
 DirectVisibility trace_direct_visibility(const Baker& baker, const LightGrid& grid,
                                          const std::string& bake_hash, Progress* bar);
+// The traced basis's direct part: the surface of the baker's primary pass and its depth, eye and
+// diagonal; no grid, no bits.
+DirectVisibility direct_surface(const Baker& baker, const std::string& bake_hash);
 // Writes direct.bin atomically (quantised: normals oct16, base colour sRGB8); returns the bytes
 // written.
 uint64_t write_direct_visibility(const std::string& path, const DirectVisibility& d,
@@ -96,15 +112,18 @@ struct VisOptions {
   // that grid's floor (attic 1024x256, baked on latlong:16x32 with its floor of 29.9 dB:
   // visibility on latlong:32x64 31.6 dB, on latlong:64x128 34.7 dB).
   std::string vis_grid;
+  // The traced basis: no visibility traced by the fit; the bake's occluders.bin carried instead.
+  bool traced = false;
   VisOptions() {
     indirect.clusters = 256;
     indirect.terms = 2;
   }
 };
 
-// pano-fit BAKE --basis vis: the bake replayed (bake_replay.hpp), its bounces fitted by the
+// pano-fit BAKE --basis vis|traced: the bake replayed (bake_replay.hpp), its bounces fitted by the
 // streamed cpca fit on opt.indirect_grid into out_dir/indirect, the visibility of opt.vis_grid
-// (default the bake's grid) traced into out_dir/direct.bin, fit.json last. Throws Error.
+// (default the bake's grid) traced into out_dir/direct.bin (traced: the surface only, and the
+// bake's occluders.bin checked and copied), fit.json last. Throws Error.
 FitInfo fit_vis(const std::string& bake_dir, const std::string& out_dir, const VisOptions& opt,
                 const std::string& tool, Progress* bar);
 

@@ -26,6 +26,7 @@ namespace pano {
 
 struct CpcaModel;
 struct DirectVisibility;
+struct OccluderProxy;
 struct ShMaps;
 struct VisModel;
 
@@ -62,8 +63,10 @@ std::unique_ptr<RelightModel> make_model(CpcaModel model);
 // A vis fit or pack (direct_vis.hpp): direct.bin and the indirect/ cpca model.
 std::unique_ptr<RelightModel> load_vis_model(const std::string& dir);
 std::unique_ptr<RelightModel> make_model(VisModel model);  // vis_model.hpp's parts
-// A vis model in memory: its direct part and the indirect model (null: none).
+// A vis or traced model in memory: its direct part, the indirect model (null: none) and, for a
+// traced one (direct.traced), its occluder proxy.
 std::unique_ptr<RelightModel> make_model(DirectVisibility direct,
-                                         std::unique_ptr<RelightModel> indirect);
+                                         std::unique_ptr<RelightModel> indirect,
+                                         const OccluderProxy* proxy = nullptr);
 
 }  // namespace pano
