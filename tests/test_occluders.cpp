@@ -136,7 +136,9 @@ TEST(Occluders, FlatFloorSimplifiesToAFewTrianglesAtNoError) {
   std::printf("floor: %zu source triangles -> %zu, error %.2e m\n", s.triangles.size(),
               p.triangles(), p.error_m);
   EXPECT_EQ(p.source_triangles, 3200u);
-  EXPECT_LE(p.triangles(), 8u);
+  // Simplified per 2 m cell with its border locked (occluders.cpp): the 4 m floor's 4 cells
+  // keep their outlines of 80 vertices, each filled by the fewest triangles, 78.
+  EXPECT_LE(p.triangles(), 4u * 78u);
   EXPECT_GE(p.triangles(), 2u);
   EXPECT_LE(p.error_m, 1e-6);
   EXPECT_EQ(p.masked_triangles(), 0u);

@@ -35,11 +35,24 @@ void check_scene(const std::string& name, const std::string& file, double max_di
   const std::string d = test::temp_dir("occluders-" + name);
   const std::string scene = d + "/" + file;
   ASSERT_TRUE(test::tool_ok("pano-scenegen", {"-q", name, "-o", scene}));
-  ASSERT_TRUE(test::tool_ok(
-      "pano-bake", {scene, "-o", d + "/bake", "--size", "256x64", "--grid", "latlong:2x4",
-                    "--camera", "viewpoint", "--mapping", "cylindrical", "--lights",
-                    std::string(PANO_SOURCE_DIR) + "/pipeline/" + name + ".lights.json", "--no-ref",
-                    "-q", "--proxy-error", getenv("PE") ? getenv("PE") : "0.005"}));
+  std::vector<std::string> bake = {
+      scene,
+      "-o",
+      d + "/bake",
+      "--size",
+      "256x64",
+      "--grid",
+      "latlong:2x4",
+      "--camera",
+      "viewpoint",
+      "--mapping",
+      "cylindrical",
+      "--lights",
+      std::string(PANO_SOURCE_DIR) + "/pipeline/" + name + ".lights.json",
+      "--no-ref",
+      "-q"};
+  if (getenv("PE")) bake.insert(bake.end(), {"--proxy-error", getenv("PE")});
+  ASSERT_TRUE(test::tool_ok("pano-bake", bake));
   const uint64_t bytes = fs::file_size(d + "/bake/" + kOccludersFile);
   const Scene full = load_scene(scene);
   const OccluderProxy proxy = read_occluders(d + "/bake/" + kOccludersFile);
@@ -94,5 +107,5 @@ TEST(OccludersScenes, AtticProxyCastsTheScenesShadows) {
 }
 
 TEST(OccludersScenes, CourtyardProxyCastsTheScenesShadows) {
-  check_scene("courtyard", "courtyard.glb", 0.01);
+  check_scene("courtyard", "courtyard.glb", 0.005);
 }

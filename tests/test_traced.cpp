@@ -19,6 +19,7 @@
 #include "panorelight/bake/bake.hpp"
 #include "panorelight/bake/occluders.hpp"
 #include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/hash.hpp"
 #include "panorelight/core/metadata.hpp"
 #include "panorelight/fit/direct_vis.hpp"
 #include "panorelight/io/image.hpp"
@@ -159,4 +160,166 @@ TEST(Traced, PoleShadowLengthIsHeightOverTanElevation) {
       checked, shadow_px, edge_flips, worst_tip);
   EXPECT_GT(shadow_px, size_t(5000));
   EXPECT_LT(double(edge_flips), 1e-3 * double(checked));
+}
+
+namespace {
+
+// Off-grid suns (between latlong:8x16's rings and azimuths), a point light, a spot and a rect
+// light over the sphere-plane scene.
+const char* kLights = R"({"lights": [
+  {"type": "directional", "direction": [0.3, 0.9, 0.2]},
+  {"type": "directional", "direction": [-0.5, 0.7, 0.4]},
+  {"type": "directional", "direction": [0.75, 0.45, 0.3]},
+  {"type": "directional", "direction": [-0.1, 0.35, -0.9]},
+  {"type": "point", "position": [1.5, 3.5, 1.0], "intensity": 12},
+  {"type": "spot", "position": [-1.0, 4.0, 0.5], "intensity": 20, "spot_direction": [0.2, -1, -0.1],
+   "inner_cone_angle": 0.3, "outer_cone_angle": 0.6},
+  {"type": "rect", "position": [0.5, 3.8, -1.0], "u": [0.8, 0, 0], "v": [0, 0, 0.6],
+   "intensity": 6}]})";
+
+// A glossy sphere over a rough plane, baked at 128x64 on latlong:8x16 without bounces (direct
+// light only), the proxy unsimplified (--proxy-error 0: the scene's triangles, welded), and its
+// traced and vis fits and packs.
+const std::string& sphere_plane() {
+  static const std::string d = [] {
+    const std::string dir = test::temp_dir("traced-sphere-plane");
+    {
+      std::ofstream f(dir + "/lights.json");
+      f << kLights;
+    }
+    EXPECT_TRUE(tool_ok("pano-scenegen", {"sphere-plane", "-o", dir + "/scene.gltf", "--plane-size",
+                                          "8", "--center", "0,1.2,0", "--roughness", "0.3",
+                                          "--metallic", "0.4", "--albedo", "0.9,0.6,0.3"}));
+    EXPECT_TRUE(tool_ok(
+        "pano-bake", {dir + "/scene.gltf", "-o", dir + "/bake", "--mapping", "equirect", "--size",
+                      "128x64", "--grid", "latlong:8x16", "--eye", "0,3.2,2.5", "--lights",
+                      dir + "/lights.json", "--no-ref", "--proxy-error", "0", "-q"}));
+    for (const char* b : {"traced", "vis"}) {
+      const std::string fit = dir + "/fit-" + b;
+      EXPECT_TRUE(tool_ok("pano-fit", {dir + "/bake", "-o", fit, "--basis", b, "-q"}));
+      for (const char* f : {"u8", "half"})
+        EXPECT_TRUE(
+            tool_ok("pano-pack", {fit, "-o", dir + "/pack-" + f + "-" + b, "--format", f, "-q"}));
+    }
+    return dir;
+  }();
+  return d;
+}
+
+// pano-relight MODEL --compare BAKE/heldout into OUT; the per-light comparisons.
+CompareInfo relight_compare(const std::string& model, const std::string& out,
+                            const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> a = {model, "-o", out, "--compare", sphere_plane() + "/bake/heldout",
+                                "-q"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  EXPECT_TRUE(tool_ok("pano-relight", a));
+  return read_compare_info(out);
+}
+
+}  // namespace
+
+// Where the proxy is the scene, a traced model relights any light as the bake renders its
+// direct light: the same origins (ray_origin.hpp), facing tests, BRDF and shadow rays. Every
+// held-out light — four suns off latlong:8x16, a point, a spot and a rect light — within float
+// rounding for the fit (relative RMS ≤ 1e-5 per light) and the half pack, and within the u8
+// pack's quantisation of the surface (normals oct16, base colour sRGB 8-bit: ≤ 1e-2). The vis
+// model of the same bake interpolates the grid's visibility between directions: its shadow
+// edges are cross-fades, ten times (measured: far more) the error.
+TEST(Traced, AnyLightIsTheBakesDirectLightWhereTheProxyIsTheScene) {
+  const std::string d = sphere_plane();
+  const json fj = read_json_file(d + "/fit-traced/fit.json");
+  EXPECT_EQ(fj["basis"], "traced");
+  EXPECT_TRUE(fj["indirect"].is_null());  // no bounces: no indirect model
+  EXPECT_FALSE(fj.contains("grid"));
+  const json pj = read_json_file(d + "/pack-u8-traced/pack.json");
+  bool listed = false;
+  for (const json& f : pj["files"]) listed |= f["name"] == "occluders.bin";
+  EXPECT_TRUE(listed) << "the pack's files (and bytes) include occluders.bin";
+  struct Case {
+    const char* model;
+    double max_rel;
+  };
+  double vis_worst = 0, traced_worst = 0;
+  for (const Case& c : {Case{"fit-traced", 1e-5}, Case{"pack-half-traced", 2e-3},
+                        Case{"pack-u8-traced", 1e-2}, Case{"fit-vis", 1e9}}) {
+    // Point lights by the model itself (no near-field model: the bake has no bounces to add).
+    const CompareInfo ci =
+        relight_compare(d + "/" + c.model, d + "/relight-" + c.model, {"--point-model", "seed"});
+    ASSERT_EQ(ci.lights.size(), 7u);
+    for (const CompareEntry& e : ci.lights) {
+      std::printf("%s light %zu: rel. RMS %.3g, max |error| %.3g\n", c.model, e.index,
+                  e.stats.rel_rmse, e.stats.max_abs_error);
+      EXPECT_LE(e.stats.rel_rmse, c.max_rel) << c.model << " light " << e.index;
+      const std::string m = c.model;
+      if (m == "fit-vis")
+        vis_worst = std::max(vis_worst, e.stats.rel_rmse);
+      else if (m == "fit-traced")
+        traced_worst = std::max(traced_worst, e.stats.rel_rmse);
+    }
+  }
+  EXPECT_GT(vis_worst, 10 * std::max(traced_worst, 1e-4));
+}
+
+// The same bytes at any thread count: each pixel's shadow ray and sum depend on that pixel only.
+TEST(Traced, SameBytesAtAnyThreadCount) {
+  const std::string d = sphere_plane();
+  for (const char* t : {"1", "2"})
+    ASSERT_TRUE(tool_ok("pano-relight",
+                        {d + "/pack-u8-traced", "-o", d + "/threads-" + t, "--lights",
+                         d + "/lights.json", "--threads", t, "--point-model", "seed", "-q"}));
+  size_t files = 0;
+  for (const auto& e : fs::directory_iterator(d + "/threads-1")) {
+    if (e.path().extension() != ".exr") continue;
+    ++files;
+    EXPECT_EQ(hash_file(e.path().string()),
+              hash_file(d + "/threads-2/" + e.path().filename().string()))
+        << e.path();
+  }
+  EXPECT_EQ(files, 7u);
+}
+
+// Bad input: refused with exit 2 (1 for options) naming the file, nothing written.
+TEST(Traced, BadProxiesAndOptionsAreRefused) {
+  const std::string d = sphere_plane(), w = test::temp_dir("traced-bad");
+  auto expect = [&](const std::vector<std::string>& args, const std::string& tool, int code,
+                    const std::string& what) {
+    const test::RunResult r = test::run_tool(tool, args);
+    EXPECT_EQ(r.exit_code, code) << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+  };
+  // --vis-grid is the vis basis's.
+  expect({d + "/bake", "-o", w + "/fit", "--basis", "traced", "--vis-grid", "latlong:8x16", "-q"},
+         "pano-fit", 1, "--vis-grid");
+  EXPECT_FALSE(fs::exists(w + "/fit/fit.json"));
+  // A bake without its proxy.
+  fs::create_directories(w + "/bake");
+  for (const auto& e : fs::directory_iterator(d + "/bake"))
+    if (e.path().filename() != "occluders.bin")
+      fs::copy(e.path(), w + "/bake/" + e.path().filename().string(), fs::copy_options::recursive);
+  expect({w + "/bake", "-o", w + "/fit", "--basis", "traced", "-q"}, "pano-fit", 3,
+         w + "/bake/occluders.bin");
+  EXPECT_FALSE(fs::exists(w + "/fit/fit.json"));
+  // A fit whose proxy is another bake's (same scene, another --proxy-error: another bake hash),
+  // or truncated.
+  ASSERT_TRUE(tool_ok("pano-bake", {d + "/scene.gltf", "-o", w + "/other", "--mapping", "equirect",
+                                    "--size", "128x64", "--grid", "latlong:8x16", "--eye",
+                                    "0,3.2,2.5", "--no-ref", "--proxy-error", "0.01", "-q"}));
+  fs::copy(d + "/fit-traced", w + "/fit-other", fs::copy_options::recursive);
+  fs::copy_file(w + "/other/occluders.bin", w + "/fit-other/occluders.bin",
+                fs::copy_options::overwrite_existing);
+  expect({w + "/fit-other", "-o", w + "/relight", "--lights", d + "/lights.json", "-q"},
+         "pano-relight", 2, w + "/fit-other/occluders.bin");
+  expect({w + "/fit-other", "-o", w + "/pack", "--format", "u8", "-q"}, "pano-pack", 2,
+         w + "/fit-other/occluders.bin");
+  fs::copy(d + "/fit-traced", w + "/fit-cut", fs::copy_options::recursive);
+  fs::resize_file(w + "/fit-cut/occluders.bin", fs::file_size(w + "/fit-cut/occluders.bin") / 2);
+  expect({w + "/fit-cut", "-o", w + "/relight", "--lights", d + "/lights.json", "-q"},
+         "pano-relight", 2, w + "/fit-cut/occluders.bin");
+  // A pack whose proxy is not the one it lists (its hash).
+  fs::copy(d + "/pack-u8-traced", w + "/pack-swapped", fs::copy_options::recursive);
+  fs::copy_file(w + "/other/occluders.bin", w + "/pack-swapped/occluders.bin",
+                fs::copy_options::overwrite_existing);
+  expect({w + "/pack-swapped", "-o", w + "/relight", "--lights", d + "/lights.json", "-q"},
+         "pano-relight", 2, w + "/pack-swapped/occluders.bin");
+  EXPECT_FALSE(fs::exists(w + "/relight/relight.json"));
 }

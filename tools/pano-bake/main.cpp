@@ -32,7 +32,7 @@ struct Options {
   std::string tiles, tile = "16x16";
   bool no_ref = false;
   std::string max_memory = "none";
-  double proxy_error = 0.005;
+  double proxy_error = 0.001;
 };
 
 }  // namespace
@@ -70,7 +70,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 16));
   app.add_option("--proxy-error", o.proxy_error,
                  "The occluder proxy's simplification bound in metres (occluders.bin: the "
-                 "scene's shadow casters for relighting; 0 keeps every triangle)")
+                 "scene's shadow casters for relighting; 0 keeps every triangle; keep it "
+                 "below the shadow rays' offset, 1e-4 of the eye distance, or receivers "
+                 "shadow themselves)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--gi-seed", o.gi.seed, "Seed of the global-illumination rays (noise checks)");

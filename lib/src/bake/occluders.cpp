@@ -7,6 +7,7 @@
 #include <meshoptimizer.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -37,6 +38,58 @@ void weld_positions(const Scene& s, const std::vector<uint32_t>& corners,
   idx.resize(flat.size());
   meshopt_remapVertexBuffer(pos.data(), flat.data(), flat.size(), sizeof(glm::vec3), remap.data());
   meshopt_remapIndexBuffer(idx.data(), nullptr, flat.size(), remap.data());
+}
+
+// meshopt_simplify scales the positions it is given into the unit cube and sums its error
+// quadrics in float, so errors much below ~1e-4 of that extent are rounded away (the courtyard,
+// 60 m, simplified whole "to 0 m": triangles 4 mm off the surface, at 5 mm: over a centimetre).
+// The triangles are therefore simplified in cells of kSimplifyCell metres (by centroid), each
+// with its own scale and its border edges locked (meshopt_SimplifyLockBorder: neighbouring
+// cells still meet, no cracks); cells in (z, y, x) order, so the same scene gives the same bytes.
+constexpr double kSimplifyCell = 2.0;
+
+std::vector<uint32_t> simplify_cells(const std::vector<glm::vec3>& pos,
+                                     const std::vector<uint32_t>& idx, double target_error_m,
+                                     OccluderProxy& p) {
+  std::map<std::array<int64_t, 3>, std::vector<uint32_t>> cells;  // key (z, y, x) → triangles
+  for (size_t t = 0; t < idx.size() / 3; ++t) {
+    const glm::dvec3 c = (glm::dvec3(pos[idx[t * 3]]) + glm::dvec3(pos[idx[t * 3 + 1]]) +
+                          glm::dvec3(pos[idx[t * 3 + 2]])) /
+                         3.0;
+    const auto cell = [](double x) { return int64_t(std::floor(x / kSimplifyCell)); };
+    cells[{cell(c.z), cell(c.y), cell(c.x)}].push_back(uint32_t(t));
+  }
+  std::vector<uint32_t> out;
+  out.reserve(idx.size());
+  std::vector<int64_t> local_of(pos.size(), -1);
+  std::vector<uint32_t> global, local, simplified;
+  std::vector<glm::vec3> lpos;
+  p.simplify_scale = 0, p.error_m = 0;
+  for (const auto& [key, tris] : cells) {
+    global.clear(), local.clear(), lpos.clear();
+    for (uint32_t t : tris)
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t g = idx[size_t(t) * 3 + size_t(k)];
+        if (local_of[g] < 0) {
+          local_of[g] = int64_t(global.size());
+          global.push_back(g);
+          lpos.push_back(pos[g]);
+        }
+        local.push_back(uint32_t(local_of[g]));
+      }
+    for (uint32_t g : global) local_of[g] = -1;
+    const double scale = meshopt_simplifyScale(&lpos[0].x, lpos.size(), sizeof(glm::vec3));
+    const float rel = scale > 0 ? float(target_error_m / scale) : 0.0f;
+    simplified.resize(local.size());
+    float reached = 0;
+    simplified.resize(meshopt_simplify(simplified.data(), local.data(), local.size(), &lpos[0].x,
+                                       lpos.size(), sizeof(glm::vec3), 0, rel,
+                                       meshopt_SimplifyLockBorder, &reached));
+    p.simplify_scale = std::max(p.simplify_scale, scale);
+    p.error_m = std::max(p.error_m, double(reached) * scale);
+    for (uint32_t i : simplified) out.push_back(global[i]);
+  }
+  return out;
 }
 
 // The alpha channel of a 4-channel texture, reduced to at most kMaxMaskSize a side (OIIO's
@@ -164,18 +217,12 @@ OccluderProxy build_occluders(const Scene& s, double target_error_m, const std::
     }
   }
 
-  // Opaque: weld, simplify to the error bound, compact.
+  // Opaque: weld, simplify cell by cell to the error bound, compact.
   std::vector<glm::vec3> pos;
   std::vector<uint32_t> idx;
   weld_positions(s, opaque, pos, idx);
   if (!idx.empty()) {
-    p.simplify_scale = meshopt_simplifyScale(&pos[0].x, pos.size(), sizeof(glm::vec3));
-    const float rel = p.simplify_scale > 0 ? float(target_error_m / p.simplify_scale) : 0.0f;
-    std::vector<uint32_t> out(idx.size());
-    float reached = 0;
-    out.resize(meshopt_simplify(out.data(), idx.data(), idx.size(), &pos[0].x, pos.size(),
-                                sizeof(glm::vec3), 0, rel, 0, &reached));
-    p.error_m = double(reached) * p.simplify_scale;
+    std::vector<uint32_t> out = simplify_cells(pos, idx, target_error_m, p);
     p.positions.resize(pos.size());
     p.positions.resize(meshopt_optimizeVertexFetch(p.positions.data(), out.data(), out.size(),
                                                    pos.data(), pos.size(), sizeof(glm::vec3)));

@@ -12,7 +12,10 @@ void add_light(const RelightModel& model, const PointMap* points, const Light& l
     return;
   }
   if (nearfield) {
-    nearfield->add(light, acc);
+    // A traced model's own direct light, the near-field model's bounces; else the near-field
+    // model's both.
+    const bool traced = model.add_direct_traced(light, acc);
+    nearfield->add(light, acc, nullptr, !traced);
     return;
   }
   if (!points) throw_usage("a point light needs the intersection map (points.exr)");

@@ -289,7 +289,8 @@ void shade_pixels(const PointLightMaps& m, const LightFrame& f, const Cube& c, s
 
 }  // namespace
 
-void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightTimes* times) const {
+void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightTimes* times,
+                              bool direct) const {
   using clock = std::chrono::steady_clock;
   auto t0 = clock::now();
   if (acc.width != m_.width || acc.height != m_.height)
@@ -321,8 +322,8 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
     // time; then the indirect light, then into the accumulator (the padding lanes of its last
     // block add 0).
     const size_t p0 = simd ? q0 + (q1 - q0) / 8 * 8 : q0;
-    if (simd) shade_pixels_x8(m_, *pixels_, f, c, q0, p0, rgb);
-    shade_pixels(m_, f, c, q0, p0, q1, rgb);
+    if (direct && simd) shade_pixels_x8(m_, *pixels_, f, c, q0, p0, rgb);
+    if (direct) shade_pixels(m_, f, c, q0, p0, q1, rgb);
     if (g) g->add_range(*gathered, q0, q1, rgb, kLanes);
     float* dst = &acc.v[b * 3 * kLanes];
     for (size_t i = 0; i < nv; ++i) dst[i] += rgb[i];

@@ -121,6 +121,12 @@ class VisRelightModel : public RelightModel {
            (proxy_ ? proxy_->memory_bytes() : 0) + (ind_ ? ind_->memory_bytes() : 0);
   }
 
+  bool add_direct_traced(const Light& light, RelightAccum& acc) const override {
+    if (!proxy_) return false;
+    add_traced(light, acc);
+    return true;
+  }
+
   // 8 pixels at a time: the taps' bits from the planes (the same taps for every pixel), then
   // grid_visibility and brdf_cos over F8 lanes, the per-pixel code's operations in its order.
   void add_directional(const Light& light, RelightAccum& acc) const override {

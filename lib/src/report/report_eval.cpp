@@ -159,29 +159,39 @@ std::vector<Image> relight_heldout(const RelightModel& model, const HeldoutSet& 
   const PointMap pm = block_points(h.points, path_join(h.bake_dir, "points.exr"));
   RelightAccum acc(model.width, model.height);
   const std::vector<Image>* near = nullptr;
+  // A traced model takes the near-field model's bounces only and adds its own direct light.
+  const bool traced = model.basis() == Basis::Traced;
   if (h.nearfield && !seed) {
-    std::call_once(h.nearfield_images->once, [&] {
+    HeldoutSet::NearFieldImages& cache = traced ? *h.nearfield_indirect : *h.nearfield_images;
+    std::call_once(cache.once, [&] {
       RelightAccum a(h.width, h.height);
       for (const HeldoutLight& l : h.lights) {
         if (l.light.type == LightType::Directional) {
-          h.nearfield_images->images.emplace_back();
+          cache.images.emplace_back();
           continue;
         }
         a.clear();
-        h.nearfield->add(l.light, a);
-        h.nearfield_images->images.push_back(a.to_image({}, false));
+        h.nearfield->add(l.light, a, nullptr, !traced);
+        cache.images.push_back(a.to_image({}, false));
       }
     });
-    near = &h.nearfield_images->images;
+    near = &cache.images;
   }
   std::vector<Image> out;
   for (size_t i = 0; i < h.lights.size(); ++i) {
     const Light& light = h.lights[i].light;
     if (near && light.type != LightType::Directional) {
-      // The cached relight plus this model's emissive, as RelightAccum::to_image adds it.
+      // The cached relight plus this model's emissive, as RelightAccum::to_image adds it (and
+      // a traced model's direct light).
       Image img = (*near)[i];
       if (model.emissive.size() == img.data.size())
         for (size_t k = 0; k < img.data.size(); ++k) img.data[k] += model.emissive[k];
+      if (traced) {
+        acc.clear();
+        model.add_direct_traced(light, acc);
+        const Image direct = acc.to_image({}, false);
+        for (size_t k = 0; k < img.data.size(); ++k) img.data[k] += direct.data[k];
+      }
       out.push_back(std::move(img));
       continue;
     }

@@ -228,8 +228,10 @@ std::string floor_what(Metric m) {
 
 // A point's label on the charts: "k16", "256x4".
 std::string short_size(const MapsEval& e) {
-  if (e.basis == Basis::Vis)
-    return e.clusters > 0 ? fmt::format("vis {}x{}", e.clusters, e.terms) : "vis";
+  if (surface_basis(e.basis)) {
+    const std::string b = basis_name(e.basis);
+    return e.clusters > 0 ? fmt::format("{} {}x{}", b, e.clusters, e.terms) : b;
+  }
   return e.basis == Basis::Cpca ? fmt::format("{}x{}", e.clusters, e.terms)
                                 : fmt::format("k{}", e.k);
 }

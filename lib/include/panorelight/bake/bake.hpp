@@ -118,7 +118,7 @@ struct BakeOptions {
   std::string tiles_dir;  // fused tile store ("" = none)
   int tile_w = 16, tile_h = 16;
   uint64_t max_memory = 0;  // --max-memory: refuse up front above it (0 = no cap; memlimit.hpp)
-  double proxy_error_m = 0.005;  // --proxy-error: the occluder proxy's bound (occluders.hpp)
+  double proxy_error_m = 0.001;  // --proxy-error: the occluder proxy's bound (occluders.hpp)
 };
 
 struct BakeResult {

@@ -5,8 +5,10 @@
 // What it holds (built by build_occluders from the loaded scene):
 //   - opaque: every triangle of a material that is not alpha-masked (OPAQUE and BLEND, which
 //     the bake's shadow rays treat as opaque), welded by position and simplified with
-//     meshoptimizer's meshopt_simplify to a target error given in metres (converted to its
-//     relative error by meshopt_simplifyScale; the error reached, in metres, is stated),
+//     meshoptimizer's meshopt_simplify to a target error given in metres, in cells of 2 m
+//     (a triangle's by its centroid) with their borders locked, each converted to its relative
+//     error by its own meshopt_simplifyScale (the simplifier's float quadrics round away errors
+//     below ~1e-4 of the extent it is given; the error reached, in metres, is stated),
 //     positions welded on a 10 µm grid first;
 //   - masked: the triangles of alpha-masked (MASK) materials as they are (meshoptimizer 0.18
 //     has no UV-aware simplifier), welded by (position, UV, alpha): their base-colour UVs
@@ -59,8 +61,9 @@ struct MaskedMaterial {
 struct OccluderProxy {
   std::string bake_hash;
   double target_error_m = 0;  // asked of the simplifier, metres
-  double error_m = 0;         // reached (meshopt's result error · simplify_scale), metres
-  double simplify_scale = 0;  // meshopt_simplifyScale of the opaque vertices
+  double error_m = 0;         // reached (meshopt's result error · its cell's scale), the most
+                              // of any cell, metres
+  double simplify_scale = 0;  // meshopt_simplifyScale of a cell's vertices, the most of any
   uint64_t source_triangles = 0;
   std::vector<glm::vec3> positions;  // opaque
   std::vector<uint32_t> indices;     // opaque, 3 per triangle

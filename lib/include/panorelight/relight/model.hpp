@@ -42,6 +42,13 @@ class RelightModel {
   // (SH: the coefficients E_ic).
   virtual nlohmann::ordered_json add_environment(const EnvImage& env, double intensity,
                                                  RelightAccum& acc) const = 0;
+  // A model whose direct light is traced (the traced basis) adds `light`'s direct light alone
+  // and returns true, so that a point light's bounces can come from the near-field model
+  // (model_util.hpp add_light); the others add nothing and return false.
+  virtual bool add_direct_traced(const Light& light, RelightAccum& acc) const {
+    (void)light, (void)acc;
+    return false;
+  }
   // Bytes the relighter holds for the model (for --max-memory).
   virtual uint64_t memory_bytes() const = 0;
 

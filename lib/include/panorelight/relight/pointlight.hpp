@@ -96,7 +96,10 @@ class PointLightRelighter {
   // the occluders' extent across L, distance from the plane through the occluder nearest the
   // light, an occluder facing away from the light (N_g·L < 0) tested without the tangent-plane
   // and neighbourhood slack; direct = π f_r (N·L) · colour · intensity.
-  void add(const Light& light, RelightAccum& acc, PointLightTimes* times = nullptr) const;
+  // direct = false: the indirect light only (a traced model's point lights: relight/model.hpp
+  // add_direct_traced gives their direct light).
+  void add(const Light& light, RelightAccum& acc, PointLightTimes* times = nullptr,
+           bool direct = true) const;
   const PointLightMaps& maps() const { return m_; }
   const ShadowOptions& options() const { return opt_; }
   uint64_t memory_bytes() const;

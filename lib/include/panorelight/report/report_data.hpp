@@ -63,6 +63,9 @@ struct HeldoutSet {
     std::vector<Image> images;
   };
   std::shared_ptr<NearFieldImages> nearfield_images = std::make_shared<NearFieldImages>();
+  // The same, its indirect light only: a traced model's point lights add their own traced
+  // direct light to it (model_util.hpp add_light).
+  std::shared_ptr<NearFieldImages> nearfield_indirect = std::make_shared<NearFieldImages>();
   int tile_w = 16, tile_h = 16;
   int tiles_x() const { return (width + tile_w - 1) / tile_w; }
   int tiles_y() const { return (height + tile_h - 1) / tile_h; }
