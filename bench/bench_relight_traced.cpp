@@ -43,8 +43,10 @@ std::string traced_fit(const Context& c, const std::string& name, const std::str
                        const std::string& size) {
   const fs::path dir = fs::path(c.work_dir) / ("traced-" + name + "-" + size);
   const std::string scene = (fs::path(c.work_dir) / name / file).string();
-  if (!fs::exists(scene))
+  if (!fs::exists(scene)) {
+    fs::create_directories(fs::path(scene).parent_path());
     run(fmt::format("'{}/pano-scenegen' -q {} -o '{}'", c.bin_dir, name, scene), scene);
+  }
   const std::string bake = (dir / "bake").string(), fit = (dir / "fit").string();
   run(fmt::format("'{}/pano-bake' '{}' -o '{}' -q --size {} --grid latlong:1x2 --bounces 0 "
                   "--no-ref",

@@ -72,7 +72,7 @@ GlviewData load_glview_data(const GlviewOptions& o, bool need_seed) {
     throw_io(o.maps_dir, "no such folder (want OUT/pack or OUT/fit)");
   d.basis = model_basis(o.maps_dir);
   if (d.basis == Basis::Traced)
-    throw_input(path_join(o.maps_dir, "pack.json"),
+    throw_input(o.maps_dir,
                 "a traced model: pano-glview has no shadow-map pass for the occluder proxy yet "
                 "(relight it with pano-relight)");
   if (d.basis == Basis::Vis) {
