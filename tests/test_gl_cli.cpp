@@ -393,16 +393,17 @@ TEST(GlCli, NearFieldPointLightsAgreeWithPanoRelight) {
 TEST(GlCli, TracedModelIsRefused) {
   const std::string d = test::temp_dir("gl-traced");
   ASSERT_TRUE(test::tool_ok("pano-scenegen", {"sphere-plane", "-o", d + "/scene.gltf"}));
-  ASSERT_TRUE(test::tool_ok("pano-bake", {d + "/scene.gltf", "-o", d + "/bake", "--mapping",
-                                          "equirect", "--size", "32x16", "--grid", "latlong:4x8",
-                                          "--eye", "0,3,2.5", "--no-ref", "-q"}));
-  ASSERT_TRUE(test::tool_ok("pano-fit", {d + "/bake", "-o", d + "/fit", "--basis", "traced", "-q"}));
+  ASSERT_TRUE(test::tool_ok(
+      "pano-bake", {d + "/scene.gltf", "-o", d + "/bake", "--mapping", "equirect", "--size",
+                    "32x16", "--grid", "latlong:4x8", "--eye", "0,3,2.5", "--no-ref", "-q"}));
+  ASSERT_TRUE(
+      test::tool_ok("pano-fit", {d + "/bake", "-o", d + "/fit", "--basis", "traced", "-q"}));
   {
     std::ofstream f(d + "/lights.json");
     f << R"({"lights": [{"type": "directional", "direction": [0.3, 0.9, 0.2]}]})";
   }
-  const auto r = test::run_tool("pano-glview", {d + "/fit", "--lights", d + "/lights.json",
-                                                "--screenshot", d + "/shot.exr"});
+  const auto r = test::run_tool(
+      "pano-glview", {d + "/fit", "--lights", d + "/lights.json", "--screenshot", d + "/shot.exr"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("traced"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(d + "/shot.exr"));

@@ -23,6 +23,8 @@
 #include "panorelight/core/metadata.hpp"
 #include "panorelight/fit/direct_vis.hpp"
 #include "panorelight/io/image.hpp"
+#include "panorelight/math/env_peaks.hpp"
+#include "panorelight/math/envmap.hpp"
 #include "panorelight/math/lights.hpp"
 #include "panorelight/relight/compare_info.hpp"
 #include "panorelight/relight/model.hpp"
@@ -322,4 +324,33 @@ TEST(Traced, BadProxiesAndOptionsAreRefused) {
   expect({w + "/pack-swapped", "-o", w + "/relight", "--lights", d + "/lights.json", "-q"},
          "pano-relight", 2, w + "/pack-swapped/occluders.bin");
   EXPECT_FALSE(fs::exists(w + "/relight/relight.json"));
+}
+
+// An environment's compact bright source (math/env_peaks.hpp) becomes a directional light whose
+// shadow the traced relighter traces: a uniform sky of radiance 0.02 plus one texel 1e5 brighter
+// (256x128 equirect) splits into exactly that texel as a light toward its centre with
+// colour · intensity = E ΔΩ / π, the rest keeping every other texel; the energy is conserved.
+TEST(Traced, EnvironmentPeaksAreDirectionalLights) {
+  EnvImage env;
+  env.layout = EnvLayout::Equirect;
+  env.image = Image(256, 128, {"R", "G", "B"});
+  for (float& v : env.image.data) v = 0.02f;
+  const int sx = 77, sy = 30;
+  float* s = env.image.px(sx, sy);
+  s[0] = 2000.0f, s[1] = 1800.0f, s[2] = 1500.0f;
+  const EnvPeaks p = split_env_peaks(env);
+  ASSERT_EQ(p.lights.size(), 1u);
+  EXPECT_EQ(p.texels, 1u);
+  const EnvPixel ep = env_pixel(env.layout, sx, sy, 256, 128);
+  const Light& l = p.lights[0];
+  EXPECT_LT(glm::length(l.direction - ep.dir), 1e-9);
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(l.intensity * l.color[c] * std::numbers::pi, s[c] * ep.solid_angle,
+                1e-6 * s[c] * ep.solid_angle);
+  for (int y = 0; y < 128; ++y)
+    for (int x = 0; x < 256; ++x)
+      EXPECT_EQ(p.rest.image.px(x, y)[0], x == sx && y == sy ? 0.0f : 0.02f);
+  // Below the ratio nothing is split.
+  s[0] = s[1] = s[2] = 0.02f * float(kEnvPeakRatio) * 0.5f;
+  EXPECT_TRUE(split_env_peaks(env).lights.empty());
 }

@@ -20,6 +20,7 @@
 #include "panorelight/core/parallel.hpp"
 #include "panorelight/fit/direct_vis.hpp"
 #include "panorelight/io/image.hpp"
+#include "panorelight/math/env_peaks.hpp"
 #include "panorelight/math/grid_interp.hpp"
 #include "panorelight/math/lanes_x8.hpp"
 #include "panorelight/relight/model.hpp"
@@ -219,7 +220,10 @@ class VisRelightModel : public RelightModel {
 
   nlohmann::ordered_json add_environment(const EnvImage& env, double intensity,
                                          RelightAccum& acc) const override {
-    const std::vector<double> e = env_grid_splat(grid_, env);
+    // Traced: the environment's compact bright sources (a sky's sun) as directional lights
+    // whose shadows are traced; the rest splatted onto grid_'s lights, each traced too.
+    const EnvPeaks peaks = proxy_ ? split_env_peaks(env) : EnvPeaks{};
+    const std::vector<double> e = env_grid_splat(grid_, proxy_ ? peaks.rest : env);
     const size_t N = grid_.size();
     std::vector<glm::vec3> el(N);
     const double s = intensity / std::numbers::pi;
@@ -231,12 +235,24 @@ class VisRelightModel : public RelightModel {
     check_size(acc);
     if (proxy_) {
       add_traced_environment(el, acc);
+      nlohmann::ordered_json suns = nlohmann::ordered_json::array();
+      for (Light l : peaks.lights) {
+        for (int c = 0; c < 3; ++c) total[c] += l.intensity * std::numbers::pi * l.color[c];
+        l.intensity *= intensity;
+        add_traced(l, acc);
+        suns.push_back({{"direction", {l.direction.x, l.direction.y, l.direction.z}},
+                        {"color", {l.color.x, l.color.y, l.color.z}},
+                        {"intensity", l.intensity}});
+      }
       nlohmann::ordered_json j = ind_ ? ind_->add_environment(env, intensity, acc) : nullptr;
       return {{"direct",
                {{"projection",
-                 fmt::format("radiance splatted onto {}'s lights, each traced against the "
-                             "occluder proxy",
-                             grid_.spec())},
+                 fmt::format("texels over {} x the mean luminance as directional lights "
+                             "(math/env_peaks.hpp), the rest splatted onto {}'s lights; each "
+                             "traced against the occluder proxy",
+                             kEnvPeakRatio, grid_.spec())},
+                {"peak_lights", suns},
+                {"peak_texels", peaks.texels},
                 {"irradiance_integral", {total[0], total[1], total[2]}}}},
               {"indirect", j}};
     }
