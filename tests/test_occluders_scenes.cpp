@@ -4,16 +4,14 @@
 // lights, to the light for point and spot lights) traced against the scene and against the
 // proxy (occluder_scene + RayTracer, Embree), on the pixels that face the light (N_g·L > 0).
 // Goal (issue "occluder proxy shadows"): at most 0.5% of hit pixels on the other side of
-// lit/shadow; the proxy at most 1 MB. Measured at the default --proxy-error (5 mm; PE=metres
-// in the environment bakes with another), printed:
+// lit/shadow; the proxy at most 1 MB. Measured at the default --proxy-error (1 mm, simplified in
+// 2 m cells; PE=metres in the environment bakes with another), printed:
 //              bound   triangles           bytes      differ: mean   worst light
-//   attic      5 mm    3,010 of 5,896      13,857        0.037%      0.273%
-//   courtyard  5 mm    243,915 of 504,264  1,000,353     0.616%      0.879%
-//              2 mm    367,598             1,187,353     0.317%      0.458%
-//              0       405,058             1,158,289     0.290%      0.421%
-// The attic meets the goal; the courtyard does not at 5 mm (and the unsimplified proxy's 0.29%
-// says part of it is not the simplification), so its check is the level reached (1% per light)
-// until it does.
+//   attic      1 mm    4,620 of 5,896      20,278        0.034%      0.260%
+//   courtyard  1 mm    435,420 of 504,264  932,662       0.005%      0.015%
+// (before the cells, simplified whole: courtyard 5 mm 1,000,353 B 0.616% / 0.879%, unsimplified
+// 0.290% / 0.421%: meshopt's float quadrics over 60 m moved the curved roofs by millimetres,
+// docs/NOTES.md). Both meet the goal.
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 

@@ -195,9 +195,9 @@ BakeManifest plan_manifest(const Scene& scene, const std::string& scene_file, co
   if (o.gi.bounces > 0) m.params["gi"] = o.gi.to_json();
   if (!(o.proxy_error_m >= 0.0) || !std::isfinite(o.proxy_error_m))
     throw_usage("--proxy-error {}: must be a finite number of metres ≥ 0", o.proxy_error_m);
-  m.params["occluder_proxy"] = {{"error_m", o.proxy_error_m},
-                                {"simplifier",
-                                 "meshoptimizer meshopt_simplify per 2 m cell, borders locked"}};
+  m.params["occluder_proxy"] = {
+      {"error_m", o.proxy_error_m},
+      {"simplifier", "meshoptimizer meshopt_simplify per 2 m cell, borders locked"}};
   if (std::count(o.lights.begin(), o.lights.end(), "scene") > 0)
     m.params["khr_light_units"] =
         o.light_units == LightUnits::Photometric ? "photometric (683 lm/W)" : "unitless";
