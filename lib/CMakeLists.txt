@@ -8,6 +8,12 @@ foreach(stage ${PANO_STAGES})
   list(APPEND PANO_LIB_SOURCES ${stage_sources})
 endforeach()
 file(GLOB PANO_GL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/gl/*.cpp)
+# The GLSL snippets (src/gl/*_glsl.cpp, glsl_version.cpp) are text and make no GL call: they are
+# in the core library, so the report writes the WebGL2 viewer's shaders from them without GL.
+file(GLOB PANO_GLSL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/gl/*_glsl.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/gl/glsl_version.cpp)
+list(REMOVE_ITEM PANO_GL_SOURCES ${PANO_GLSL_SOURCES})
+list(APPEND PANO_LIB_SOURCES ${PANO_GLSL_SOURCES})
 
 add_library(panorelight STATIC ${PANO_LIB_SOURCES})
 target_include_directories(panorelight PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

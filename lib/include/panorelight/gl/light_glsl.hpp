@@ -15,8 +15,6 @@
 //   bool faces_light(vec3 n, vec3 ng, vec3 l)
 //       the light reaches the surface's front: n·l > 0 and n_g·l > 0 (GLSL dot).
 #pragma once
-#include <epoxy/gl.h>
-
 #include "panorelight/math/lights.hpp"
 
 namespace pano::gl {
@@ -25,7 +23,8 @@ const char* light_glsl();
 int falloff_code(Falloff f);
 
 // Sets light_glsl()'s uniforms of `prog` (names a program lacks are ignored, as GL ignores
-// location −1).
-void set_light_uniforms(GLuint prog, const Light& light);
+// location −1). In panorelight_gl (light_uniforms.cpp); `prog` a GLuint. The text functions above
+// make no GL call and are in the core library, for the report's WebGL2 viewer too.
+void set_light_uniforms(unsigned int prog, const Light& light);
 
 }  // namespace pano::gl
