@@ -11,6 +11,7 @@
 #include "panorelight/relight/metrics.hpp"
 #include "panorelight/report/report_analysis.hpp"
 #include "panorelight/report/report_html.hpp"
+#include "panorelight/report/viewer.hpp"
 
 namespace fs = std::filesystem;
 
@@ -150,6 +151,8 @@ nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
   json scenes = json::array();
 
   std::string body;
+  json viewer_scenes = json::array();
+  std::vector<int> viewer_ks;
   for (size_t si = 0; si < outs.size(); ++si) {
     const OutData& d = outs[si];
     c.prefix = fmt::format("s{}-", si);
@@ -195,6 +198,7 @@ nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
       c.h += "<p class=\"nodata\">relight/compare.json does not match this report's lights.</p>";
     for (const std::string& n : d.notes) c.h += "<p class=\"nodata\">" + html_escape(n) + "</p>\n";
     sj["notes"] = d.notes;
+    const size_t viewer_at = c.h.size();
     section_k(c, d, sj);
     section_floor(c, d, sj);
     section_rd_speed(c, d, sj);
@@ -203,6 +207,13 @@ nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
     section_point_lights(c, d, sj);
     section_recommend(c, d, sj);
     section_adaptive(c, d, sj);
+    // After the sections: the viewer shows their truth images (img/).
+    json vs = write_viewer_scene(d, si, opt.out_dir);
+    c.h.insert(viewer_at, viewer_section_html(vs));
+    if (vs.contains("sh_k"))
+      for (const json& k : vs["sh_k"]) viewer_ks.push_back(k.get<int>());
+    viewer_scenes.push_back(vs);
+    sj["viewer"] = vs;
     json ev = json::array();
     for (const MapsEval& e : d.evals) ev.push_back(eval_to_json(e));
     for (const GridEval& g : d.grids)
@@ -212,6 +223,7 @@ nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
     body += c.h;
   }
   rj["scenes"] = scenes;
+  write_viewer_page(opt.out_dir, viewer_ks, viewer_scenes);
 
   std::string page =
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"

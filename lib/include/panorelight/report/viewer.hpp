@@ -1,0 +1,52 @@
+// panorelight — the report's interactive WebGL2 viewer (report/viewer.html), written by
+// pano-report beside index.html. Internal to pano-report's library files (report*.cpp).
+//
+// The page is plain WebGL2 and JavaScript (no build step, nothing from the network; opened from
+// file:// it says to serve the report folder, e.g. `python3 -m http.server -d out/attic/report`).
+// It relights the report's u8 packs in a fragment shader at full resolution: the main pack and
+// the recommended model when they are u8 SH or cpca packs, and every u8 cpca pack of the sweep.
+// Per scene i the report writes report/viewer/s<i>/:
+//   viewer.json   what the page reads (size, mapping, the models with their decode codes from
+//                 pack.json, i.e. PackInfo's fields, the held-out lights with their exposure
+//                 and truth image, the report's CPU error figures per model and light);
+//   m<j>/         model j's files, copied byte for byte from its pack folder (the page decodes
+//                 the PNGs itself, 8 or 16 bits, into integer textures: no colour conversion);
+//   emissive.f32  only when the emissive light is not zero everywhere: emissive.exr's values as
+//                 little-endian float32 R G B, row 0 at the top (the same values: lossless).
+// and once report/viewer/shaders.js: the GLSL ES 3.00 snippets the page compiles, written from
+// the same C++ functions pano-glview's passes use (gl/glsl_version.hpp header, light_glsl,
+// brdf_glsl, grid_glsl, sh_glsl per k), so the SH evaluation, the grid interpolation, the light
+// and the BRDF are not written a second time in JavaScript; and report/viewer.html and
+// report/viewer/viewer.js (lib/src/report/viewer/, embedded at build time).
+// Left out: the vis basis (its direct.bin is zstd, which a browser cannot read without a
+// library) and point lights (the near-field model pano-relight uses by default has no WebGL2
+// path). Deterministic: the same report data give the same bytes.
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace pano {
+
+struct OutData;
+
+// Writes report_dir/viewer/s<si>/ for scene `d` (clearing what an earlier run left there);
+// returns its summary for report.json ("viewer": models, bytes).
+nlohmann::ordered_json write_viewer_scene(const OutData& d, size_t si,
+                                          const std::string& report_dir);
+
+// Writes report_dir/viewer.html, viewer/viewer.js and viewer/shaders.js (SH snippets for the
+// `sh_ks` the scenes' models use) and viewer/scenes.json listing the scenes.
+void write_viewer_page(const std::string& report_dir, const std::vector<int>& sh_ks,
+                       const nlohmann::ordered_json& scenes);
+
+// The HTML paragraph index.html shows: the link and the command that serves the page, and the
+// viewer's measured frames/s when OUT/bench/viewer-fps.json exists (the browser test writes it).
+std::string viewer_section_html(const nlohmann::ordered_json& scene_summary);
+
+// The page's static assets (lib/src/report/viewer/, embedded by lib/CMakeLists.txt).
+extern const char kViewer_viewer_html[];
+extern const char kViewer_viewer_js[];
+
+}  // namespace pano

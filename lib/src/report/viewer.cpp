@@ -1,0 +1,260 @@
+// The report's WebGL2 viewer: its data folder per scene and its page (report/viewer.hpp).
+#include "panorelight/report/viewer.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <set>
+
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/gl/brdf_glsl.hpp"
+#include "panorelight/gl/glsl_version.hpp"
+#include "panorelight/gl/grid_glsl.hpp"
+#include "panorelight/gl/light_glsl.hpp"
+#include "panorelight/gl/sh_glsl.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/report/report_data.hpp"
+#include "panorelight/report/report_html.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pano {
+
+using json = nlohmann::ordered_json;
+
+namespace {
+
+// The models the page offers: u8 SH and cpca packs of the scene's panorama (main pack, the
+// recommendation, every cpca pack), in evaluation order.
+std::vector<size_t> viewer_models(const OutData& d) {
+  std::vector<size_t> r;
+  for (size_t i = 0; i < d.evals.size(); ++i) {
+    const MapsEval& e = d.evals[i];
+    if (!e.info.pack || e.info.pack->format != PackFormat::U8) continue;
+    if (e.basis != Basis::Sh && e.basis != Basis::Cpca) continue;
+    if (e.info.pack->width != d.width || e.info.pack->height != d.height) continue;
+    const bool wanted = int(i) == d.main_pack || int(i) == d.best_eval || e.basis == Basis::Cpca;
+    if (wanted) r.push_back(i);
+  }
+  return r;
+}
+
+json light_json(const Light& l) {
+  json j;
+  j["type"] = l.type == LightType::Directional ? "directional" : "point";
+  if (l.type == LightType::Directional)
+    j["direction"] = {l.direction.x, l.direction.y, l.direction.z};
+  else
+    j["position"] = {l.position.x, l.position.y, l.position.z};
+  j["color"] = {l.color.x, l.color.y, l.color.z};
+  j["intensity"] = l.intensity;
+  return j;
+}
+
+// emissive.exr's values as little-endian float32 R G B; "" when zero everywhere.
+std::string emissive_bytes(const std::vector<float>& e) {
+  if (std::all_of(e.begin(), e.end(), [](float v) { return v == 0.0f; })) return {};
+  static_assert(std::endian::native == std::endian::little, "float32 files are little-endian");
+  std::string b(e.size() * sizeof(float), '\0');
+  std::memcpy(b.data(), e.data(), b.size());
+  return b;
+}
+
+json model_json(const MapsEval& e, const std::string& id) {
+  const PackInfo& p = *e.info.pack;
+  json m;
+  m["id"] = id;
+  m["label"] = e.name;
+  m["folder"] = e.label;
+  m["basis"] = e.basis == Basis::Sh ? "sh" : "cpca";
+  m["format"] = pack_format_name(p.format);
+  m["bytes"] = e.bytes;  // every byte the model needs (ModelInfo::bytes)
+  json files = json::array();
+  uint64_t loaded = 0;
+  for (const PackFile& f : p.files) {
+    files.push_back({{"name", f.name}, {"bytes", f.bytes}, {"hash", f.hash}});
+    loaded += f.bytes;
+  }
+  m["files"] = files;
+  m["loaded_bytes"] = loaded;
+  if (e.basis == Basis::Sh) {
+    m["k"] = p.k;
+    m["layout"] = p.layout;
+    json maps = json::array();
+    for (const PackMap& pm : p.maps)
+      maps.push_back(
+          {{"file", pm.file}, {"channel", pm.channel}, {"scale", pm.scale}, {"bias", pm.bias}});
+    m["maps"] = maps;
+  } else {
+    const PackCpcaCodes& c = *p.cpca_codes;
+    m["clusters"] = p.clusters;
+    m["terms"] = p.terms;
+    m["grid"] = {{"spec", p.grid->spec},
+                 {"n_theta", p.grid->n_theta},
+                 {"n_phi", p.grid->n_phi},
+                 {"hemisphere", p.grid->hemisphere}};
+    m["cluster_bits"] = c.cluster_bits;
+    m["colour_scale"] = c.colour_scale;
+    m["colour_transfer"] = c.colour_transfer;
+    m["function_codes"] = c.function_codes;
+  }
+  json lights = json::array();
+  for (const CompareStats& s : e.lights)
+    lights.push_back({{"psnr", num_or_null(s.psnr)},
+                      {"srgb_psnr", num_or_null(s.srgb_psnr)},
+                      {"rel_rmse", num_or_null(s.rel_rmse)}});
+  m["heldout"] = lights;
+  m["cpu_fps"] = num_or_null(e.fps);
+  return m;
+}
+
+void check_viewer_model(const MapsEval& e) {
+  const PackInfo& p = *e.info.pack;
+  if (e.basis == Basis::Sh && p.layout != "rgb")
+    throw_input(e.dir, "the viewer reads SH packs of layout rgb, not {}", p.layout);
+  if (e.basis == Basis::Cpca) {
+    if (!p.cpca_codes || !p.grid) throw_input(e.dir, "cpca pack without its codes or grid");
+    if (p.grid->n_theta <= 0 || p.grid->n_phi <= 0)
+      throw_input(e.dir, "the viewer relights cpca models on lat-long grids only, not {}",
+                  p.grid->spec);
+  }
+}
+
+}  // namespace
+
+json write_viewer_scene(const OutData& d, size_t si, const std::string& report_dir) {
+  const std::string rel = fmt::format("viewer/s{}", si);
+  const std::string dir = path_join(report_dir, rel);
+  std::error_code ec;
+  fs::remove_all(dir, ec);  // the viewer's data belong to the report: no stale model survives
+  make_dirs(dir);
+  json v;
+  v["format"] = "panorelight viewer scene 1";
+  v["scene"] = d.scene;
+  v["size"] = {d.width, d.height};
+  v["mapping"] = d.mapping;
+  v["conventions"] = conventions_json();
+  v["emissive"] = nullptr;
+  json models = json::array();
+  std::string emissive;
+  std::vector<std::string> notes;
+  for (size_t i : viewer_models(d)) {
+    const MapsEval& e = d.evals[i];
+    try {
+      check_viewer_model(e);
+    } catch (const Error& err) {
+      notes.push_back(err.what());
+      continue;
+    }
+    const std::string id = fmt::format("m{}", models.size());
+    make_dirs(path_join(dir, id));
+    for (const PackFile& f : e.info.pack->files)
+      copy_file_atomic(path_join(e.dir, f.name), path_join(dir, id + "/" + f.name),
+                       "a model file the viewer loads");
+    json m = model_json(e, id);
+    m["main"] = int(i) == d.main_pack;
+    m["recommended"] = int(i) == d.best_eval;
+    const std::string eb =
+        emissive_bytes(read_emissive(path_join(e.dir, "emissive.exr"), d.width, d.height));
+    if (!eb.empty()) {
+      if (emissive.empty()) {
+        emissive = eb;
+        write_file_atomic(path_join(dir, "emissive.f32"), eb);
+      } else if (eb != emissive) {
+        throw_input(e.dir, "emissive.exr differs from the scene's other models'");
+      }
+    }
+    models.push_back(m);
+  }
+  if (!emissive.empty())
+    v["emissive"] = {
+        {"file", "emissive.f32"},
+        {"encoding", "emissive.exr's values as little-endian float32 R G B, row 0 at the top"}};
+  v["models"] = models;
+  json lights = json::array();
+  for (size_t i = 0; i < d.heldout.lights.size(); ++i) {
+    json l = light_json(d.heldout.lights[i].light);
+    l["name"] = d.heldout.lights[i].name;
+    l["exposure"] = 0.9 / p99_max_channel(d.heldout.truth[i], d.heldout.mask);
+    const std::string kind = d.heldout.lights[i].directional() ? "light" : "point";
+    const std::string truth = fmt::format("img/s{}-{}{:02d}-truth.png", si, kind, i);
+    l["truth"] = fs::exists(path_join(report_dir, truth)) ? json("../../" + truth) : json(nullptr);
+    lights.push_back(l);
+  }
+  v["lights"] = lights;
+  const std::string fps = path_join(d.out, "bench/viewer-fps.json");
+  v["fps"] = fs::exists(fps) ? json(read_json_file(fps)) : json(nullptr);
+  v["notes"] = notes;
+  write_json_file(path_join(dir, "viewer.json"), v);
+
+  json s;
+  s["dir"] = rel;
+  s["scene"] = d.scene;
+  json ms = json::array();
+  for (const json& m : models)
+    ms.push_back({{"label", m["label"]}, {"bytes", m["bytes"]}, {"basis", m["basis"]}});
+  s["models"] = ms;
+  s["fps"] = v["fps"];
+  s["notes"] = notes;
+  if (!models.empty())
+    for (const json& m : models)
+      if (m["basis"] == "sh") s["sh_k"].push_back(m["k"]);
+  return s;
+}
+
+void write_viewer_page(const std::string& report_dir, const std::vector<int>& sh_ks,
+                       const json& scenes) {
+  const std::string vdir = path_join(report_dir, "viewer");
+  make_dirs(vdir);
+  json glsl;
+  glsl["header"] = gl::glsl_header(gl::GlslVersion::Es300);
+  glsl["light"] = gl::light_glsl();
+  glsl["brdf"] = gl::brdf_glsl();
+  glsl["grid"] = gl::grid_glsl();
+  glsl["sh"] = json::object();
+  for (int k : std::set<int>(sh_ks.begin(), sh_ks.end()))
+    glsl["sh"][std::to_string(k)] = gl::sh_glsl(k);
+  write_file_atomic(path_join(vdir, "shaders.js"),
+                    "// Written by pano-report from the C++ GLSL snippets (gl/*_glsl.hpp): GLSL ES "
+                    "3.00.\nconst PANO_GLSL = " +
+                        glsl.dump(1) + ";\n");
+  write_file_atomic(path_join(vdir, "scenes.js"),
+                    "// Written by pano-report: the scenes of this report.\nconst PANO_SCENES = " +
+                        scenes.dump(1) + ";\n");
+  write_file_atomic(path_join(vdir, "viewer.js"), kViewer_viewer_js);
+  write_file_atomic(path_join(report_dir, "viewer.html"), kViewer_viewer_html);
+}
+
+std::string viewer_section_html(const json& s) {
+  std::string h =
+      "<h3>Interactive viewer</h3>\n<p><a href=\"viewer.html?scene=" +
+      s["dir"].get<std::string>().substr(std::string("viewer/s").size()) +
+      "\">viewer.html</a>: drag the sun over the panorama, look around, switch models, compare "
+      "with the held-out truth (WebGL2). Browsers do not let a page opened from file:// load its "
+      "textures: serve this folder, e.g. <code>python3 -m http.server -d out/attic/report</code>, "
+      "and open <code>http://localhost:8000/viewer.html</code>.</p>\n";
+  if (s["models"].empty())
+    return h + "<p class=\"nodata\">No u8 SH or cpca pack to show in the viewer.</p>\n";
+  h += "<table><tr><th>model</th><th>bytes on disk</th><th>viewer frames/s</th></tr>\n";
+  for (const json& m : s["models"]) {
+    std::string fps = "– (run the browser test: ctest -L browser)";
+    if (s["fps"].is_object() && s["fps"].contains("models"))
+      for (const json& f : s["fps"]["models"])
+        if (f.value("label", "") == m["label"].get<std::string>() && f["fps"].is_number())
+          fps = fmt::format("{:.1f} at {}x{} ({})", f["fps"].get<double>(), f.value("width", 0),
+                            f.value("height", 0), s["fps"].value("device", std::string()));
+    h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                     html_escape(m["label"].get<std::string>()), m["bytes"].get<uint64_t>(),
+                     html_escape(fps));
+  }
+  h += "</table>\n";
+  for (const json& n : s["notes"])
+    h += "<p class=\"nodata\">viewer: " + html_escape(n.get<std::string>()) + "</p>\n";
+  return h;
+}
+
+}  // namespace pano

@@ -1,0 +1,587 @@
+// panorelight viewer (report/viewer.hpp): relights the report's u8 packs in a WebGL2 fragment
+// shader at full resolution. Plain JavaScript, no build step, nothing from the network.
+// The GLSL snippets (SH, grid taps, light) come from PANO_GLSL (viewer/shaders.js, written by
+// pano-report from the C++ snippet functions pano-glview uses). The model files are decoded
+// here as stored (PNG: inflate and unfilter, 8 or 16 bits, no colour conversion) and uploaded as
+// integer textures; the shaders decode them exactly as the CPU relighters do:
+//   SH u8:   C_i = bias + scale · (q / 255) per map; I = Σ_i C_i Y_i(L) · colour · intensity
+//   cpca u8: B'_f(l) = sign(y) y² M_f, y = (q − 127) / 127 (bases.png, in its byte order);
+//            b_j = Σ_taps w B'_{c·(t+1)+j}; s = b_t + Σ_j (q_j / 255) b_j;
+//            I = colour_scale · sRGB⁻¹(colour) · s · colour · intensity
+// then + emissive, × exposure, clamped sRGB encoding (as pano-relight's PNG previews).
+// A small API for tests and scripts: window.pano (ready, set, setModel, render, readPixels,
+// benchmark, errors).
+'use strict';
+(function () {
+  const $ = (id) => document.getElementById(id);
+  const msg = (t) => { $('msg').textContent = t; };
+  const errors = [];
+  const api = { errors };
+  window.pano = api;
+  window.addEventListener('error', (e) => errors.push(String(e.message)));
+  window.addEventListener('unhandledrejection', (e) => errors.push(String(e.reason)));
+
+  if (location.protocol === 'file:') {
+    msg('This page was opened from file://, where browsers do not let it load its model ' +
+        'textures. Serve the report folder and open it over http, e.g.\n' +
+        '  python3 -m http.server -d out/attic/report\n' +
+        'then open http://localhost:8000/viewer.html');
+    api.ready = Promise.reject(new Error('opened from file://'));
+    api.ready.catch(() => {});
+    return;
+  }
+
+  // ---- PNG decoding (8/16-bit grey, RGB, RGBA; not interlaced), values as stored -------------
+  async function decodePng(buf, name) {
+    const u8 = new Uint8Array(buf), dv = new DataView(buf);
+    const sig = [137, 80, 78, 71, 13, 10, 26, 10];
+    for (let i = 0; i < 8; ++i) if (u8[i] !== sig[i]) throw new Error(name + ': not a PNG');
+    let off = 8, w = 0, h = 0, bits = 0, type = -1;
+    const idat = [];
+    while (off + 8 <= u8.length) {
+      const len = dv.getUint32(off);
+      const t = String.fromCharCode(u8[off + 4], u8[off + 5], u8[off + 6], u8[off + 7]);
+      if (t === 'IHDR') {
+        w = dv.getUint32(off + 8); h = dv.getUint32(off + 12);
+        bits = u8[off + 16]; type = u8[off + 17];
+        if (u8[off + 20] !== 0) throw new Error(name + ': interlaced PNG');
+      } else if (t === 'IDAT') {
+        idat.push(u8.subarray(off + 8, off + 8 + len));
+      } else if (t === 'IEND') {
+        break;
+      }
+      off += 12 + len;
+    }
+    const nch = { 0: 1, 2: 3, 4: 2, 6: 4 }[type];
+    if (!nch || (bits !== 8 && bits !== 16)) throw new Error(name + ': PNG type ' + type + '/' + bits);
+    const stream = new Blob(idat).stream().pipeThrough(new DecompressionStream('deflate'));
+    const raw = new Uint8Array(await new Response(stream).arrayBuffer());
+    const bpp = nch * bits / 8, stride = w * bpp;
+    if (raw.length < h * (stride + 1)) throw new Error(name + ': truncated PNG data');
+    const out = new Uint8Array(h * stride);
+    for (let y = 0; y < h; ++y) {
+      const f = raw[y * (stride + 1)], src = y * (stride + 1) + 1, dst = y * stride;
+      for (let x = 0; x < stride; ++x) {
+        const a = x >= bpp ? out[dst + x - bpp] : 0;
+        const b = y > 0 ? out[dst - stride + x] : 0;
+        const c = x >= bpp && y > 0 ? out[dst - stride + x - bpp] : 0;
+        let p = raw[src + x];
+        if (f === 1) p += a;
+        else if (f === 2) p += b;
+        else if (f === 3) p += (a + b) >> 1;
+        else if (f === 4) {
+          const pa = Math.abs(b - c), pb = Math.abs(a - c), pc = Math.abs(a + b - 2 * c);
+          p += pa <= pb && pa <= pc ? a : (pb <= pc ? b : c);
+        } else if (f !== 0) throw new Error(name + ': PNG filter ' + f);
+        out[dst + x] = p & 255;
+      }
+    }
+    let data = out;
+    if (bits === 16) {
+      data = new Uint16Array(w * h * nch);
+      for (let i = 0; i < data.length; ++i) data[i] = (out[2 * i] << 8) | out[2 * i + 1];
+    }
+    return { width: w, height: h, channels: nch, bits, data };
+  }
+
+  async function fetchBytes(url) {
+    const r = await fetch(url);
+    if (!r.ok) throw new Error(url + ': HTTP ' + r.status);
+    return r.arrayBuffer();
+  }
+
+  // ---- GL helpers -------------------------------------------------------------------------------
+  const canvas = $('c');
+  const gl = canvas.getContext('webgl2', { antialias: false, preserveDrawingBuffer: false });
+  if (!gl) {
+    msg('This browser has no WebGL2.');
+    api.ready = Promise.reject(new Error('no WebGL2'));
+    return;
+  }
+  if (!gl.getExtension('EXT_color_buffer_float')) errors.push('EXT_color_buffer_float missing');
+
+  const VS = PANO_GLSL.header + 'void main() { vec2 p = vec2(float((gl_VertexID << 1) & 2), ' +
+    'float(gl_VertexID & 2)); gl_Position = vec4(2.0 * p - 1.0, 0.0, 1.0); }\n';
+
+  function program(fs, what) {
+    const mk = (type, src) => {
+      const s = gl.createShader(type);
+      gl.shaderSource(s, src);
+      gl.compileShader(s);
+      if (!gl.getShaderParameter(s, gl.COMPILE_STATUS))
+        throw new Error(what + ': ' + gl.getShaderInfoLog(s));
+      return s;
+    };
+    const p = gl.createProgram();
+    gl.attachShader(p, mk(gl.VERTEX_SHADER, VS));
+    gl.attachShader(p, mk(gl.FRAGMENT_SHADER, fs));
+    gl.linkProgram(p);
+    if (!gl.getProgramParameter(p, gl.LINK_STATUS)) throw new Error(what + ': ' + gl.getProgramInfoLog(p));
+    const loc = {};
+    p.u = (n) => (n in loc ? loc[n] : (loc[n] = gl.getUniformLocation(p, n)));
+    return p;
+  }
+
+  function texture(target, setup) {
+    const t = gl.createTexture();
+    gl.bindTexture(target, t);
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
+    setup();
+    gl.texParameteri(target, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+    gl.texParameteri(target, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+    gl.texParameteri(target, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
+    gl.texParameteri(target, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
+    return t;
+  }
+  const tex2d = (ifmt, w, h, fmt, type, data) =>
+    texture(gl.TEXTURE_2D, () => gl.texImage2D(gl.TEXTURE_2D, 0, ifmt, w, h, 0, fmt, type, data));
+  // A 1-D array of values as a 2-D texture of rows of `tw` (the values in their order).
+  const TW = 4096;
+  function linearTex(values, ifmt, fmt, type, Ctor) {
+    const w = Math.min(TW, values.length), h = Math.ceil(values.length / w);
+    const padded = new Ctor(w * h);
+    padded.set(values);
+    return { tex: tex2d(ifmt, w, h, fmt, type, padded), w };
+  }
+  function bind(prog, unit, name, target, tex) {
+    gl.activeTexture(gl.TEXTURE0 + unit);
+    gl.bindTexture(target, tex);
+    gl.uniform1i(prog.u(name), unit);
+  }
+
+  // ---- shaders ----------------------------------------------------------------------------------
+  // Pixel p of the panorama (row 0 at the top) is texel (p.x, H − 1 − p.y) of the relit target,
+  // which the flat view shows upright.
+  const common = 'uniform int uH;\nuniform bool uHasEmissive;\nuniform highp sampler2D uEmissive;\n' +
+    'uniform vec3 uDir;\nuniform vec3 uLC;\nout vec4 oColor;\n' +
+    'ivec2 pano_pixel() { ivec2 f = ivec2(gl_FragCoord.xy); return ivec2(f.x, uH - 1 - f.y); }\n' +
+    'vec3 emissive(ivec2 p) { return uHasEmissive ? texelFetch(uEmissive, p, 0).rgb : vec3(0.0); }\n';
+
+  function shProgram(m) {
+    const fs = PANO_GLSL.header + PANO_GLSL.sh[String(m.k)] + common +
+      'uniform highp usampler2DArray uMaps;\nuniform vec3 uScale[SH_K];\nuniform vec3 uBias[SH_K];\n' +
+      'void main() {\n  ivec2 p = pano_pixel();\n  float Y[SH_K];\n  sh_eval(uDir, Y);\n' +
+      '  vec3 v = vec3(0.0);\n  for (int i = 0; i < SH_K; ++i) {\n' +
+      '    vec3 q = vec3(texelFetch(uMaps, ivec3(p, i), 0).rgb);\n' +
+      '    v += (uBias[i] + uScale[i] * (q / 255.0)) * (Y[i] * uLC);\n  }\n' +
+      '  oColor = vec4(v + emissive(p), 1.0);\n}\n';
+    return program(fs, m.label);
+  }
+
+  function cpcaProgram(m, basesW, codesW) {
+    const T = m.terms, g = m.grid;
+    const consts = `const int T = ${T};\nconst int F = ${T + 1};\nconst int NPHI = ${g.n_phi};\n` +
+      `const int NTHETA = ${g.n_theta};\nconst int N = ${g.n_phi * g.n_theta};\n` +
+      `const bool HEMI = ${g.hemisphere ? 'true' : 'false'};\nconst int BW = ${basesW};\n` +
+      `const int CW = ${codesW};\n`;
+    const fs = PANO_GLSL.header + consts + PANO_GLSL.grid + common +
+      'uniform highp usampler2D uCluster;\nuniform highp usampler2DArray uW;\n' +
+      'uniform highp sampler2D uColour;\nuniform highp usampler2D uBases;\n' +
+      'uniform highp sampler2D uCodes;\nuniform float uColourScale;\n' +
+      'float basis(int f, int l) {\n  int i = f * N + l;\n' +
+      '  float q = float(texelFetch(uBases, ivec2(i % BW, i / BW), 0).r);\n' +
+      '  float M = texelFetch(uCodes, ivec2(f % CW, f / CW), 0).r;\n' +
+      '  float y = (q - 127.0) / 127.0;\n  return y * abs(y) * M;\n}\n' +
+      'void main() {\n  ivec2 p = pano_pixel();\n  int c = int(texelFetch(uCluster, p, 0).r);\n' +
+      '  uvec4 idx;\n  vec4 w;\n  ring_taps(uDir, HEMI, NPHI, NTHETA, idx, w);\n' +
+      '  float b[F];\n  for (int j = 0; j < F; ++j) {\n    b[j] = 0.0;\n' +
+      '    for (int k = 0; k < 4; ++k)\n      if (w[k] != 0.0) b[j] += w[k] * basis(c * F + j, int(idx[k]));\n  }\n' +
+      '  float s = b[T];\n  for (int j = 0; j < T; ++j)\n' +
+      '    s += (float(texelFetch(uW, ivec3(p, j / 4), 0)[j % 4]) / 255.0) * b[j];\n' +
+      '  vec3 a = uColourScale * texelFetch(uColour, p, 0).rgb;\n' +
+      '  oColor = vec4(a * s * uLC + emissive(p), 1.0);\n}\n';
+    return program(fs, m.label);
+  }
+
+  // The display: the relit radiance (flat: as stored; look: a perspective view through the
+  // panorama's mapping), the truth or their difference, × exposure, sRGB-encoded.
+  const displayFs = PANO_GLSL.header +
+    'uniform highp sampler2D uRelit;\nuniform highp sampler2D uTruth;\nuniform bool uHasTruth;\n' +
+    'uniform int uShow;\nuniform float uExposure;\nuniform float uTruthExposure;\nuniform int uLook;\n' +
+    'uniform int uMapping;\nuniform vec2 uSize;\nuniform vec3 uFwd;\nuniform vec3 uRight;\nuniform vec3 uUp;\n' +
+    'uniform vec2 uTan;\nuniform vec2 uCanvas;\nout vec4 oColor;\n' +
+    'float srgb(float v) { if (!(v > 0.0)) return 0.0; if (v <= 0.0031308) return 12.92 * v;\n' +
+    '  return 1.055 * pow(v, 1.0 / 2.4) - 0.055; }\n' +
+    'vec3 texel(highp sampler2D s, ivec2 t) { return texelFetch(s, t, 0).rgb; }\n' +
+    'vec3 at(highp sampler2D s, vec2 xy) {  // bilinear, pixel centres at +0.5, x wraps\n' +
+    '  vec2 f = xy - 0.5; vec2 i0 = floor(f); vec2 a = f - i0; int W = int(uSize.x), H = int(uSize.y);\n' +
+    '  int x0 = int(i0.x), y0 = int(i0.y); int x1 = x0 + 1, y1 = min(y0 + 1, H - 1); y0 = max(y0, 0);\n' +
+    '  x0 = (x0 % W + W) % W; x1 = (x1 % W + W) % W;\n' +
+    '  return mix(mix(texel(s, ivec2(x0, y0)), texel(s, ivec2(x1, y0)), a.x),\n' +
+    '             mix(texel(s, ivec2(x0, y1)), texel(s, ivec2(x1, y1)), a.x), a.y); }\n' +
+    'void main() {\n  vec2 g = gl_FragCoord.xy;  // GL texel space: y up, the panorama upright\n' +
+    '  if (uLook == 1) {\n' +
+    '    vec2 n = 2.0 * gl_FragCoord.xy / uCanvas - 1.0;\n' +
+    '    vec3 d = normalize(uFwd + n.x * uTan.x * uRight + n.y * uTan.y * uUp);\n' +
+    '    float phi = atan(d.x, -d.z);\n    float py;\n' +
+    '    if (uMapping == 1) py = uSize.y * 0.5 - d.y / length(d.xz) * uSize.x / (2.0 * 3.14159265358979);\n' +
+    '    else py = (1.5707963267949 - asin(clamp(d.y, -1.0, 1.0))) * uSize.y / 3.14159265358979;\n' +
+    '    if (py < 0.0 || py > uSize.y) { oColor = vec4(0.12, 0.12, 0.12, 1.0); return; }\n' +
+    '    g = vec2((phi + 3.14159265358979) * uSize.x / (2.0 * 3.14159265358979), uSize.y - py);\n' +
+    '  }\n' +
+    '  vec3 r = uLook == 1 ? at(uRelit, g) : texel(uRelit, ivec2(g));\n' +
+    '  vec3 t = uHasTruth ? (uLook == 1 ? at(uTruth, g) : texel(uTruth, ivec2(g))) / uTruthExposure : vec3(0.0);\n' +
+    '  vec3 v = uShow == 0 ? r : (uShow == 1 ? t : 4.0 * abs(r - t));\n' +
+    '  v *= uExposure;\n' +
+    '  oColor = vec4(clamp(srgb(v.r), 0.0, 1.0), clamp(srgb(v.g), 0.0, 1.0), clamp(srgb(v.b), 0.0, 1.0), 1.0);\n}\n';
+
+  // ---- state --------------------------------------------------------------------------------------
+  const params = new URLSearchParams(location.search);
+  const scenes = PANO_SCENES;
+  const st = {
+    scene: null, sceneIndex: Math.min(Number(params.get('scene') || 0), scenes.length - 1),
+    model: null, view: 'flat', show: 'relit', exposure: 1, light: null, heldout: -1,
+    yaw: 0, pitch: 0, fov: 75, running: true,
+  };
+  const models = {};  // id → {prog, draw}
+  let relitTex = null, relitFb = null, emissiveTex = null, noEmissive = null, truthTex = null, truthFor = -1;
+  let display = null, W = 0, H = 0;
+
+  function sunDir(phi, e) {
+    return [Math.sin(phi) * Math.cos(e), Math.sin(e), -Math.cos(phi) * Math.cos(e)];
+  }
+  const norm = (v) => { const l = Math.hypot(v[0], v[1], v[2]); return v.map((x) => x / l); };
+
+  async function loadModel(m) {
+    if (models[m.id]) return models[m.id];
+    const base = st.scene.base + m.id + '/';
+    const png = async (name) => decodePng(await fetchBytes(base + name), base + name);
+    const rec = {};
+    if (m.basis === 'sh') {
+      const files = [...new Set(m.maps.map((x) => x.file))];
+      const imgs = {};
+      for (const f of files) imgs[f] = await png(f);
+      const k = m.k, data = new Uint8Array(W * H * 3 * k);
+      const scale = new Float32Array(3 * k), bias = new Float32Array(3 * k);
+      m.maps.forEach((mp, s) => {
+        const img = imgs[mp.file], i = Math.floor(s / 3), c = s % 3;
+        if (img.width !== W || img.height !== H || img.bits !== 8) throw new Error(mp.file + ': not a ' + W + 'x' + H + ' u8 map');
+        scale[s] = mp.scale; bias[s] = mp.bias;
+        const n = W * H, nc = img.channels;
+        for (let p = 0; p < n; ++p) data[(i * n + p) * 3 + c] = img.data[p * nc + mp.channel];
+      });
+      rec.maps = texture(gl.TEXTURE_2D_ARRAY, () =>
+        gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.RGB8UI, W, H, k, 0, gl.RGB_INTEGER, gl.UNSIGNED_BYTE, data));
+      rec.prog = shProgram(m);
+      rec.draw = (p) => {
+        bind(p, 0, 'uMaps', gl.TEXTURE_2D_ARRAY, rec.maps);
+        gl.uniform3fv(p.u('uScale'), scale);
+        gl.uniform3fv(p.u('uBias'), bias);
+      };
+    } else {
+      const cl = await png('cluster.png'), col = await png('colour.png'), bases = await png('bases.png');
+      if (m.colour_transfer !== 'srgb') throw new Error(m.label + ': colour transfer ' + m.colour_transfer);
+      const nw = Math.ceil(m.terms / 4), wdata = new Uint8Array(W * H * 4 * nw);
+      for (let i = 0; i < nw; ++i) {
+        const w = await png('w' + String(i).padStart(2, '0') + '.png');
+        wdata.set(w.data, i * W * H * 4);
+      }
+      const ids = new Uint16Array(cl.data);
+      rec.cluster = tex2d(gl.R16UI, W, H, gl.RED_INTEGER, gl.UNSIGNED_SHORT, ids);
+      rec.colour = tex2d(gl.SRGB8, W, H, gl.RGB, gl.UNSIGNED_BYTE, col.data);
+      rec.w = texture(gl.TEXTURE_2D_ARRAY, () =>
+        gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.RGBA8UI, W, H, nw, 0, gl.RGBA_INTEGER, gl.UNSIGNED_BYTE, wdata));
+      const b = linearTex(bases.data, gl.R8UI, gl.RED_INTEGER, gl.UNSIGNED_BYTE, Uint8Array);
+      const c = linearTex(m.function_codes, gl.R32F, gl.RED, gl.FLOAT, Float32Array);
+      rec.bases = b.tex; rec.codes = c.tex;
+      rec.prog = cpcaProgram(m, b.w, c.w);
+      rec.draw = (p) => {
+        bind(p, 0, 'uCluster', gl.TEXTURE_2D, rec.cluster);
+        bind(p, 1, 'uW', gl.TEXTURE_2D_ARRAY, rec.w);
+        bind(p, 2, 'uColour', gl.TEXTURE_2D, rec.colour);
+        bind(p, 3, 'uBases', gl.TEXTURE_2D, rec.bases);
+        bind(p, 4, 'uCodes', gl.TEXTURE_2D, rec.codes);
+        gl.uniform1f(p.u('uColourScale'), m.colour_scale);
+      };
+    }
+    models[m.id] = rec;
+    return rec;
+  }
+
+  async function loadScene(i) {
+    const s = scenes[i];
+    const base = s.dir + '/';
+    const r = await fetch(base + 'viewer.json');
+    if (!r.ok) throw new Error(base + 'viewer.json: HTTP ' + r.status);
+    const v = await r.json();
+    v.base = base;
+    st.scene = v; st.sceneIndex = i;
+    [W, H] = v.size;
+    canvas.width = W; canvas.height = H;
+    for (const k in models) delete models[k];
+    relitTex = tex2d(gl.RGBA32F, W, H, gl.RGBA, gl.FLOAT, null);
+    relitFb = gl.createFramebuffer();
+    gl.bindFramebuffer(gl.FRAMEBUFFER, relitFb);
+    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, relitTex, 0);
+    if (gl.checkFramebufferStatus(gl.FRAMEBUFFER) !== gl.FRAMEBUFFER_COMPLETE) throw new Error('float target incomplete');
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    emissiveTex = null;
+    // Every sampler has a texture of its type: a zero float texel when the light has no emissive.
+    if (!noEmissive) noEmissive = tex2d(gl.RGB32F, 1, 1, gl.RGB, gl.FLOAT, new Float32Array(3));
+    if (v.emissive) {
+      const e = new Float32Array(await fetchBytes(base + v.emissive.file));
+      if (e.length !== W * H * 3) throw new Error(v.emissive.file + ': size');
+      emissiveTex = tex2d(gl.RGB32F, W, H, gl.RGB, gl.FLOAT, e);
+    }
+    truthTex = null; truthFor = -1;
+    if (!display) display = program(displayFs, 'display');
+    fillControls();
+    if (!v.models.length) throw new Error('this scene has no u8 SH or cpca pack to show');
+    const first = v.models.find((m) => m.recommended) || v.models[0];
+    await setModel(first.id);
+    const l0 = v.lights.findIndex((l) => l.type === 'directional');
+    if (l0 >= 0) await setHeldout(l0); else setSun(0, 0.5);
+  }
+
+  async function setModel(id) {
+    const m = st.scene.models.find((x) => x.id === id);
+    if (!m) throw new Error('no model ' + id);
+    msg('loading ' + m.label + ' …');
+    await loadModel(m);
+    st.model = m;
+    $('model').value = id;
+    msg('');
+    updateInfo();
+  }
+
+  async function setHeldout(i) {
+    const l = st.scene.lights[i];
+    st.heldout = i;
+    st.light = { direction: norm(l.direction), color: l.color, intensity: l.intensity };
+    setExposure(l.exposure);
+    if (l.truth && truthFor !== i) {
+      const img = await decodePng(await fetchBytes(st.scene.base + l.truth), l.truth);
+      // The truth PNG is sRGB at the light's exposure, row 0 at the top: flip into GL rows.
+      if (img.width !== W || img.height !== H || img.channels !== 3 || img.bits !== 8)
+        throw new Error(l.truth + ': not a ' + W + 'x' + H + ' RGB u8 image');
+      const rows = new Uint8Array(W * H * 3), row = W * 3;
+      for (let y = 0; y < H; ++y) rows.set(img.data.subarray(y * row, (y + 1) * row), (H - 1 - y) * row);
+      truthTex = tex2d(gl.SRGB8, W, H, gl.RGB, gl.UNSIGNED_BYTE, rows);
+      truthFor = i;
+    }
+    updateLights();
+  }
+
+  function setSun(phi, e) {
+    st.light = { direction: sunDir(phi, e), color: [1, 1, 1], intensity: 1 };
+    st.heldout = -1;
+    updateLights();
+  }
+  function setExposure(e) {
+    st.exposure = e;
+    $('exposure').value = Math.log2(e);
+    $('exposureValue').textContent = '×' + e.toPrecision(3);
+  }
+
+  // ---- drawing ------------------------------------------------------------------------------------
+  function render() {
+    const m = st.model, rec = models[m.id], p = rec.prog, L = st.light;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, relitFb);
+    gl.viewport(0, 0, W, H);
+    gl.useProgram(p);
+    rec.draw(p);
+    gl.uniform1i(p.u('uH'), H);
+    gl.uniform3fv(p.u('uDir'), L.direction);
+    gl.uniform3f(p.u('uLC'), L.color[0] * L.intensity, L.color[1] * L.intensity, L.color[2] * L.intensity);
+    gl.uniform1i(p.u('uHasEmissive'), emissiveTex ? 1 : 0);
+    bind(p, 7, 'uEmissive', gl.TEXTURE_2D, emissiveTex || noEmissive);
+    gl.drawArrays(gl.TRIANGLES, 0, 3);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    gl.viewport(0, 0, canvas.width, canvas.height);
+    const d = display;
+    gl.useProgram(d);
+    bind(d, 0, 'uRelit', gl.TEXTURE_2D, relitTex);
+    const truth = st.heldout >= 0 && truthFor === st.heldout && truthTex;
+    if (truth) bind(d, 1, 'uTruth', gl.TEXTURE_2D, truthTex);
+    else bind(d, 1, 'uTruth', gl.TEXTURE_2D, relitTex);
+    gl.uniform1i(d.u('uHasTruth'), truth ? 1 : 0);
+    gl.uniform1f(d.u('uTruthExposure'), truth ? st.scene.lights[st.heldout].exposure : 1);
+    gl.uniform1i(d.u('uShow'), { relit: 0, truth: 1, error: 2 }[st.show]);
+    gl.uniform1f(d.u('uExposure'), st.exposure);
+    gl.uniform1i(d.u('uLook'), st.view === 'look' ? 1 : 0);
+    gl.uniform1i(d.u('uMapping'), st.scene.mapping === 'cylindrical' ? 1 : 0);
+    gl.uniform2f(d.u('uSize'), W, H);
+    gl.uniform2f(d.u('uCanvas'), canvas.width, canvas.height);
+    const cy = Math.cos(st.yaw), sy = Math.sin(st.yaw), cp = Math.cos(st.pitch), sp = Math.sin(st.pitch);
+    gl.uniform3f(d.u('uFwd'), sy * cp, sp, -cy * cp);
+    gl.uniform3f(d.u('uRight'), cy, 0, sy);
+    gl.uniform3f(d.u('uUp'), -sy * sp, cp, cy * sp);
+    const ty = Math.tan(st.fov * Math.PI / 360);
+    gl.uniform2f(d.u('uTan'), ty * canvas.width / canvas.height, ty);
+    gl.drawArrays(gl.TRIANGLES, 0, 3);
+    const err = gl.getError();
+    if (err !== gl.NO_ERROR) errors.push('GL error ' + err);
+  }
+
+  // The canvas as RGBA bytes, row 0 at the top (read right after drawing).
+  function readPixels() {
+    render();
+    const px = new Uint8Array(canvas.width * canvas.height * 4), out = new Uint8Array(px.length);
+    gl.readPixels(0, 0, canvas.width, canvas.height, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    const row = canvas.width * 4;
+    for (let y = 0; y < canvas.height; ++y) out.set(px.subarray((canvas.height - 1 - y) * row, (canvas.height - y) * row), y * row);
+    return out;
+  }
+
+  // Frames/s of relight + display at full resolution, each frame finished (a 1-pixel read).
+  function benchmark(seconds) {
+    const one = new Uint8Array(4);
+    render(); gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, one);
+    let frames = 0;
+    const t0 = performance.now();
+    let t = t0;
+    while (t - t0 < seconds * 1000 || frames < 3) {
+      render();
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, one);
+      ++frames;
+      t = performance.now();
+    }
+    return { frames, seconds: (t - t0) / 1000, fps: frames / ((t - t0) / 1000), width: W, height: H };
+  }
+
+  let fpsFrames = 0, fpsT0 = performance.now();
+  function loop() {
+    if (!st.running) return;
+    render();
+    ++fpsFrames;
+    const t = performance.now();
+    if (t - fpsT0 > 1000) {
+      $('fps').textContent = (fpsFrames * 1000 / (t - fpsT0)).toFixed(1) + ' fps (' + W + 'x' + H + ')';
+      fpsFrames = 0; fpsT0 = t;
+    }
+    requestAnimationFrame(loop);
+  }
+
+  // ---- controls -----------------------------------------------------------------------------------
+  const fmtBytes = (b) => (b >= 1e6 ? (b / 1e6).toFixed(2) + ' MB' : (b / 1e3).toFixed(1) + ' kB');
+  function fillControls() {
+    const sc = $('scene');
+    sc.innerHTML = '';
+    scenes.forEach((s, i) => sc.add(new Option(s.scene, i)));
+    sc.value = st.sceneIndex;
+    const ms = $('model');
+    ms.innerHTML = '';
+    for (const m of st.scene.models) {
+      const tag = m.recommended ? ' (recommended)' : (m.main ? ' (main pack)' : '');
+      ms.add(new Option(m.label + tag + ' · ' + fmtBytes(m.bytes), m.id));
+    }
+    const lb = $('lights');
+    lb.innerHTML = 'held-out lights: ';
+    st.scene.lights.forEach((l, i) => {
+      if (l.type !== 'directional') return;
+      const b = document.createElement('button');
+      b.textContent = l.name || ('light ' + i);
+      b.id = 'light' + i;
+      b.onclick = () => setHeldout(i).catch(fail);
+      lb.appendChild(b);
+    });
+    if (st.scene.notes.length) lb.append(' · ' + st.scene.notes.join('; '));
+  }
+  function updateLights() {
+    for (const b of $('lights').querySelectorAll('button')) b.classList.toggle('on', b.id === 'light' + st.heldout);
+    const d = st.light.direction;
+    const el = Math.asin(Math.max(-1, Math.min(1, d[1]))) * 180 / Math.PI;
+    const az = Math.atan2(d[0], -d[2]) * 180 / Math.PI;
+    $('sun').textContent = 'sun azimuth ' + az.toFixed(1) + '°, elevation ' + el.toFixed(1) + '°';
+    drawDome();
+    updateInfo();
+  }
+  function updateInfo() {
+    if (!st.model || !st.light) return;
+    const m = st.model;
+    $('info').textContent = m.label + ': ' + m.bytes + ' bytes on disk (the page loads ' +
+      m.loaded_bytes + ' bytes of it: ' + m.files.map((f) => f.name).join(', ') + ', as stored)';
+    let fig = 'sun set by hand: no truth to compare with (pick a held-out light)';
+    if (st.heldout >= 0) {
+      const h = m.heldout[st.heldout];
+      fig = (st.scene.lights[st.heldout].name || 'light ' + st.heldout) + ': this model against the ray-traced truth ' +
+        '(pano-report, CPU): sRGB PSNR ' + (h && h.srgb_psnr != null ? h.srgb_psnr.toFixed(2) + ' dB' : '–') +
+        ', PSNR ' + (h && h.psnr != null ? h.psnr.toFixed(2) + ' dB' : '–') +
+        ', rel. RMSE ' + (h && h.rel_rmse != null ? h.rel_rmse.toFixed(4) : '–');
+    }
+    const f = st.scene.fps && st.scene.fps.models ? st.scene.fps.models.find((x) => x.label === m.label) : null;
+    if (f) fig += ' · measured ' + f.fps.toFixed(1) + ' fps at ' + f.width + 'x' + f.height + ' (' + st.scene.fps.device + ')';
+    $('fig').textContent = fig;
+  }
+  function drawDome() {
+    const dc = $('dome'), x = dc.getContext('2d'), r = dc.width / 2 - 4;
+    x.clearRect(0, 0, dc.width, dc.height);
+    x.strokeStyle = '#555';
+    for (const e of [0, 30, 60]) { x.beginPath(); x.arc(dc.width / 2, dc.height / 2, r * (1 - e / 90), 0, 2 * Math.PI); x.stroke(); }
+    const d = st.light.direction, el = Math.asin(Math.max(-1, Math.min(1, d[1]))), az = Math.atan2(d[0], -d[2]);
+    const rr = r * (1 - Math.abs(el) / (Math.PI / 2));
+    x.fillStyle = el >= 0 ? '#fd4' : '#a64';
+    x.beginPath(); x.arc(dc.width / 2 + rr * Math.sin(az), dc.height / 2 - rr * Math.cos(az), 6, 0, 2 * Math.PI); x.fill();
+  }
+  function fail(e) { errors.push(String(e && e.message || e)); msg('error: ' + (e && e.message || e)); }
+
+  function panoAngles(px, py) {  // the view direction of panorama pixel (px, py): panorama.hpp
+    const phi = 2 * Math.PI * px / W - Math.PI;
+    if (st.scene.mapping === 'cylindrical') return [phi, Math.atan((H / 2 - py) * 2 * Math.PI / W)];
+    return [phi, Math.PI / 2 - Math.PI * py / H];
+  }
+  function canvasXY(ev) {
+    const r = canvas.getBoundingClientRect();
+    return [(ev.clientX - r.left) * canvas.width / r.width, (ev.clientY - r.top) * canvas.height / r.height];
+  }
+  let drag = null;
+  canvas.addEventListener('pointerdown', (ev) => {
+    drag = { x: ev.clientX, y: ev.clientY, yaw: st.yaw, pitch: st.pitch };
+    if (st.view === 'flat') { const [x, y] = canvasXY(ev); setSun(...panoAngles(x, y)); }
+  });
+  canvas.addEventListener('pointermove', (ev) => {
+    if (!drag) return;
+    if (st.view === 'flat') { const [x, y] = canvasXY(ev); setSun(...panoAngles(x, y)); return; }
+    const r = canvas.getBoundingClientRect(), s = st.fov * Math.PI / 180 / r.height;
+    st.yaw = drag.yaw - (ev.clientX - drag.x) * s;
+    st.pitch = Math.max(-1.5, Math.min(1.5, drag.pitch + (ev.clientY - drag.y) * s));
+  });
+  canvas.addEventListener('pointerup', () => { drag = null; });
+  canvas.addEventListener('wheel', (ev) => {
+    if (st.view !== 'look') return;
+    ev.preventDefault();
+    st.fov = Math.max(20, Math.min(120, st.fov * Math.exp(ev.deltaY * 0.001)));
+  }, { passive: false });
+  const dome = $('dome');
+  let domeDrag = false;
+  const domeSet = (ev) => {
+    const r = dome.getBoundingClientRect(), R = r.width / 2 - 4;
+    const dx = ev.clientX - r.left - r.width / 2, dy = ev.clientY - r.top - r.height / 2;
+    const rr = Math.min(1, Math.hypot(dx, dy) / R);
+    setSun(Math.atan2(dx, -dy), (1 - rr) * Math.PI / 2);
+  };
+  dome.addEventListener('pointerdown', (ev) => { domeDrag = true; domeSet(ev); });
+  dome.addEventListener('pointermove', (ev) => { if (domeDrag) domeSet(ev); });
+  dome.addEventListener('pointerup', () => { domeDrag = false; });
+  $('model').onchange = () => setModel($('model').value).catch(fail);
+  $('scene').onchange = () => loadScene(Number($('scene').value)).catch(fail);
+  $('view').onchange = () => { st.view = $('view').value; };
+  $('show').onchange = () => { st.show = $('show').value; };
+  $('exposure').oninput = () => setExposure(Math.pow(2, Number($('exposure').value)));
+
+  // ---- API and start --------------------------------------------------------------------------------
+  Object.assign(api, {
+    state: st, render, readPixels, benchmark, setModel, setHeldout, setSun, setExposure,
+    set(o) {  // {view, show, exposure, light: {direction, color, intensity}, yaw, pitch, fov}
+      if (o.view) { st.view = o.view; $('view').value = o.view; }
+      if (o.show) { st.show = o.show; $('show').value = o.show; }
+      if (o.exposure !== undefined) setExposure(o.exposure);
+      if (o.light) { st.light = { direction: norm(o.light.direction), color: o.light.color || [1, 1, 1], intensity: o.light.intensity ?? 1 }; st.heldout = o.heldout ?? -1; updateLights(); }
+      for (const k of ['yaw', 'pitch', 'fov']) if (o[k] !== undefined) st[k] = o[k];
+    },
+    pause() { st.running = false; },
+  });
+  Object.defineProperty(api, 'scene', { get: () => st.scene });
+  api.ready = loadScene(st.sceneIndex).then(() => {
+    msg('');
+    if (params.get('test')) {
+      st.running = false;
+      const s = document.createElement('script');
+      s.src = params.get('test');
+      document.body.appendChild(s);
+    } else {
+      requestAnimationFrame(loop);
+    }
+  });
+  api.ready.catch(fail);
+})();
