@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
 #include <filesystem>
 #include <set>
@@ -26,6 +27,8 @@ namespace pano {
 
 using json = nlohmann::ordered_json;
 
+static_assert(std::endian::native == std::endian::little, "the float32 files are little-endian");
+
 namespace {
 
 // The models the page offers: u8 SH and cpca packs of the scene's panorama (main pack, the
@@ -43,22 +46,42 @@ std::vector<size_t> viewer_models(const OutData& d) {
   return r;
 }
 
+// A held-out light as the page takes it; null for what the page cannot relight (spot, rect,
+// range-limited lights: the held-out lists have none).
 json light_json(const Light& l) {
   json j;
-  j["type"] = l.type == LightType::Directional ? "directional" : "point";
-  if (l.type == LightType::Directional)
+  if (l.type == LightType::Directional) {
+    j["type"] = "directional";
     j["direction"] = {l.direction.x, l.direction.y, l.direction.z};
-  else
+  } else {
+    if (l.spot || l.rect || l.range > 0) return nullptr;
+    j["type"] = "point";
     j["position"] = {l.position.x, l.position.y, l.position.z};
+    j["falloff"] = gl::falloff_code(l.falloff);  // light_glsl.hpp's uFalloff
+  }
   j["color"] = {l.color.x, l.color.y, l.color.z};
   j["intensity"] = l.intensity;
   return j;
 }
 
+// The intersection map (P.X P.Y P.Z A) as little-endian float32 RGBA: the same values.
+std::string points_bytes(const Image& pts, const std::string& bake_dir) {
+  const int ci[4] = {pts.channel_index("P.X"), pts.channel_index("P.Y"), pts.channel_index("P.Z"),
+                     pts.channel_index("A")};
+  for (int c : ci)
+    if (c < 0) throw_input(path_join(bake_dir, "points.exr"), "needs channels P.X P.Y P.Z A");
+  std::vector<float> v(pts.npixels() * 4);
+  for (size_t p = 0; p < pts.npixels(); ++p)
+    for (int c = 0; c < 4; ++c)
+      v[p * 4 + size_t(c)] = pts.data[p * size_t(pts.nch()) + size_t(ci[c])];
+  std::string b(v.size() * sizeof(float), '\0');
+  std::memcpy(b.data(), v.data(), b.size());
+  return b;
+}
+
 // emissive.exr's values as little-endian float32 R G B; "" when zero everywhere.
 std::string emissive_bytes(const std::vector<float>& e) {
   if (std::all_of(e.begin(), e.end(), [](float v) { return v == 0.0f; })) return {};
-  static_assert(std::endian::native == std::endian::little, "float32 files are little-endian");
   std::string b(e.size() * sizeof(float), '\0');
   std::memcpy(b.data(), e.data(), b.size());
   return b;
@@ -178,6 +201,12 @@ json write_viewer_scene(const OutData& d, size_t si, const std::string& report_d
   json lights = json::array();
   for (size_t i = 0; i < d.heldout.lights.size(); ++i) {
     json l = light_json(d.heldout.lights[i].light);
+    if (l.is_null()) {
+      notes.push_back(
+          fmt::format("held-out light {}: a spot, rect or ranged light (not shown)", i));
+      continue;
+    }
+    l["index"] = i;
     l["name"] = d.heldout.lights[i].name;
     l["exposure"] = 0.9 / p99_max_channel(d.heldout.truth[i], d.heldout.mask);
     const std::string kind = d.heldout.lights[i].directional() ? "light" : "point";
@@ -186,6 +215,16 @@ json write_viewer_scene(const OutData& d, size_t si, const std::string& report_d
     lights.push_back(l);
   }
   v["lights"] = lights;
+  // Point lights: the bake's intersection map and eye.
+  v["eye"] = {d.manifest["eye"][0], d.manifest["eye"][1], d.manifest["eye"][2]};
+  v["points"] = nullptr;
+  if (d.heldout.points.width == d.width && d.heldout.points.height == d.height) {
+    write_file_atomic(path_join(dir, "points.f32"),
+                      points_bytes(d.heldout.points, d.heldout.bake_dir));
+    v["points"] = {
+        {"file", "points.f32"},
+        {"encoding", "bake/points.exr's P.X P.Y P.Z A as little-endian float32, row 0 at the top"}};
+  }
   const std::string fps = path_join(d.out, "bench/viewer-fps.json");
   v["fps"] = fs::exists(fps) ? json(read_json_file(fps)) : json(nullptr);
   v["notes"] = notes;

@@ -4,11 +4,16 @@
 // pano-report from the C++ snippet functions pano-glview uses). The model files are decoded
 // here as stored (PNG: inflate and unfilter, 8 or 16 bits, no colour conversion) and uploaded as
 // integer textures; the shaders decode them exactly as the CPU relighters do:
-//   SH u8:   C_i = bias + scale · (q / 255) per map; I = Σ_i C_i Y_i(L) · colour · intensity
+//   SH u8:   C_i = bias + scale · (q / 255) per map; I = Σ_i C_i Y_i(L) · colour · intensity;
+//            a point light at S: L = S − P per pixel (P: the bake's intersection map),
+//            I = Σ_i C_i Y_i(L̂) · intensity · falloff(|L|) · colour (light_glsl's point_light_at)
 //   cpca u8: B'_f(l) = sign(y) y² M_f, y = (q − 127) / 127 (bases.png, in its byte order);
 //            b_j = Σ_taps w B'_{c·(t+1)+j}; s = b_t + Σ_j (q_j / 255) b_j;
 //            I = colour_scale · sRGB⁻¹(colour) · s · colour · intensity
-// then + emissive, × exposure, clamped sRGB encoding (as pano-relight's PNG previews).
+//            a point light: the taps at L̂ per pixel, s = Σ_taps w (b_t + Σ_j (q_j / 255) b_j),
+//            times intensity · falloff(|L|)
+// then + emissive, × exposure, clamped sRGB encoding (as pano-relight's PNG previews). These are
+// the models' own point-light paths (pano-relight --point-model seed), not the near-field model.
 // A small API for tests and scripts: window.pano (ready, set, setModel, render, readPixels,
 // benchmark, errors).
 'use strict';
@@ -152,7 +157,8 @@
   // ---- shaders ----------------------------------------------------------------------------------
   // Pixel p of the panorama (row 0 at the top) is texel (p.x, H − 1 − p.y) of the relit target,
   // which the flat view shows upright.
-  const common = 'uniform int uH;\nuniform bool uHasEmissive;\nuniform highp sampler2D uEmissive;\n' +
+  const common = PANO_GLSL.light + 'uniform int uH;\nuniform bool uHasEmissive;\n' +
+    'uniform highp sampler2D uEmissive;\nuniform highp sampler2D uPoints;\n' +
     'uniform vec3 uDir;\nuniform vec3 uLC;\nout vec4 oColor;\n' +
     'ivec2 pano_pixel() { ivec2 f = ivec2(gl_FragCoord.xy); return ivec2(f.x, uH - 1 - f.y); }\n' +
     'vec3 emissive(ivec2 p) { return uHasEmissive ? texelFetch(uEmissive, p, 0).rgb : vec3(0.0); }\n';
@@ -160,10 +166,14 @@
   function shProgram(m) {
     const fs = PANO_GLSL.header + PANO_GLSL.sh[String(m.k)] + common +
       'uniform highp usampler2DArray uMaps;\nuniform vec3 uScale[SH_K];\nuniform vec3 uBias[SH_K];\n' +
-      'void main() {\n  ivec2 p = pano_pixel();\n  float Y[SH_K];\n  sh_eval(uDir, Y);\n' +
-      '  vec3 v = vec3(0.0);\n  for (int i = 0; i < SH_K; ++i) {\n' +
-      '    vec3 q = vec3(texelFetch(uMaps, ivec3(p, i), 0).rgb);\n' +
-      '    v += (uBias[i] + uScale[i] * (q / 255.0)) * (Y[i] * uLC);\n  }\n' +
+      'vec3 coeff(ivec2 p, int i) {\n  vec3 q = vec3(texelFetch(uMaps, ivec3(p, i), 0).rgb);\n' +
+      '  return uBias[i] + uScale[i] * (q / 255.0);\n}\n' +
+      'void main() {\n  ivec2 p = pano_pixel();\n  float Y[SH_K];\n  vec3 v = vec3(0.0);\n' +
+      '  if (uPoint == 1) {\n    vec4 P = texelFetch(uPoints, p, 0);\n    vec3 l;\n    float d, s;\n' +
+      '    if (P.w > 0.5 && point_light_at(P.xyz, 1e-6, l, d, s)) {\n      sh_eval(l, Y);\n' +
+      '      for (int i = 0; i < SH_K; ++i) v += coeff(p, i) * Y[i];\n      v *= s * uColor;\n    }\n' +
+      '  } else {\n    sh_eval(uDir, Y);\n' +
+      '    for (int i = 0; i < SH_K; ++i) v += coeff(p, i) * (Y[i] * uLC);\n  }\n' +
       '  oColor = vec4(v + emissive(p), 1.0);\n}\n';
     return program(fs, m.label);
   }
@@ -182,13 +192,21 @@
       '  float q = float(texelFetch(uBases, ivec2(i % BW, i / BW), 0).r);\n' +
       '  float M = texelFetch(uCodes, ivec2(f % CW, f / CW), 0).r;\n' +
       '  float y = (q - 127.0) / 127.0;\n  return y * abs(y) * M;\n}\n' +
+      'float coeff(ivec2 p, int j) { return float(texelFetch(uW, ivec3(p, j / 4), 0)[j % 4]) / 255.0; }\n' +
       'void main() {\n  ivec2 p = pano_pixel();\n  int c = int(texelFetch(uCluster, p, 0).r);\n' +
-      '  uvec4 idx;\n  vec4 w;\n  ring_taps(uDir, HEMI, NPHI, NTHETA, idx, w);\n' +
+      '  vec3 a = uColourScale * texelFetch(uColour, p, 0).rgb;\n  uvec4 idx;\n  vec4 w;\n' +
+      '  if (uPoint == 1) {  // as cpca_relight.cpp add_point: per tap the dot, then the blend\n' +
+      '    vec4 P = texelFetch(uPoints, p, 0);\n    vec3 l;\n    float d, sc;\n' +
+      '    if (!(P.w > 0.5 && point_light_at(P.xyz, 1e-6, l, d, sc))) { oColor = vec4(emissive(p), 1.0); return; }\n' +
+      '    ring_taps(l, HEMI, NPHI, NTHETA, idx, w);\n    float s = 0.0;\n' +
+      '    for (int k = 0; k < 4; ++k) {\n      float v = basis(c * F + T, int(idx[k]));\n' +
+      '      for (int j = 0; j < T; ++j) v += coeff(p, j) * basis(c * F + j, int(idx[k]));\n' +
+      '      s += w[k] * v;\n    }\n' +
+      '    oColor = vec4(a * (s * sc) * uColor + emissive(p), 1.0);\n    return;\n  }\n' +
+      '  ring_taps(uDir, HEMI, NPHI, NTHETA, idx, w);\n' +
       '  float b[F];\n  for (int j = 0; j < F; ++j) {\n    b[j] = 0.0;\n' +
       '    for (int k = 0; k < 4; ++k)\n      if (w[k] != 0.0) b[j] += w[k] * basis(c * F + j, int(idx[k]));\n  }\n' +
-      '  float s = b[T];\n  for (int j = 0; j < T; ++j)\n' +
-      '    s += (float(texelFetch(uW, ivec3(p, j / 4), 0)[j % 4]) / 255.0) * b[j];\n' +
-      '  vec3 a = uColourScale * texelFetch(uColour, p, 0).rgb;\n' +
+      '  float s = b[T];\n  for (int j = 0; j < T; ++j) s += coeff(p, j) * b[j];\n' +
       '  oColor = vec4(a * s * uLC + emissive(p), 1.0);\n}\n';
     return program(fs, m.label);
   }
@@ -231,12 +249,18 @@
   const st = {
     scene: null, sceneIndex: Math.min(Number(params.get('scene') || 0), scenes.length - 1),
     model: null, view: 'flat', show: 'relit', exposure: 1, light: null, heldout: -1,
-    yaw: 0, pitch: 0, fov: 75, running: true,
+    yaw: 0, pitch: 0, fov: 60, running: true,  // fov: vertical, degrees
   };
   const models = {};  // id → {prog, draw}
-  let relitTex = null, relitFb = null, emissiveTex = null, noEmissive = null, truthTex = null, truthFor = -1;
+  let relitTex = null, relitFb = null, emissiveTex = null, noEmissive = null, noPoints = null;
+  let pointsTex = null, pointsData = null, truthBytes = null, truthTex = null, truthFor = -1;
   let display = null, W = 0, H = 0;
 
+  function lightOf(l) {
+    if (l.type === 'point')
+      return { type: 'point', position: l.position, color: l.color || [1, 1, 1], intensity: l.intensity ?? 1, falloff: l.falloff ?? 0 };
+    return { type: 'directional', direction: norm(l.direction), color: l.color || [1, 1, 1], intensity: l.intensity ?? 1 };
+  }
   function sunDir(phi, e) {
     return [Math.sin(phi) * Math.cos(e), Math.sin(e), -Math.cos(phi) * Math.cos(e)];
   }
@@ -318,19 +342,41 @@
     emissiveTex = null;
     // Every sampler has a texture of its type: a zero float texel when the light has no emissive.
     if (!noEmissive) noEmissive = tex2d(gl.RGB32F, 1, 1, gl.RGB, gl.FLOAT, new Float32Array(3));
+    if (!noPoints) noPoints = tex2d(gl.RGBA32F, 1, 1, gl.RGBA, gl.FLOAT, new Float32Array(4));
+    pointsTex = null; pointsData = null;
+    if (v.points) {
+      pointsData = new Float32Array(await fetchBytes(base + v.points.file));
+      if (pointsData.length !== W * H * 4) throw new Error(v.points.file + ': size');
+      pointsTex = tex2d(gl.RGBA32F, W, H, gl.RGBA, gl.FLOAT, pointsData);
+    }
     if (v.emissive) {
       const e = new Float32Array(await fetchBytes(base + v.emissive.file));
       if (e.length !== W * H * 3) throw new Error(v.emissive.file + ': size');
       emissiveTex = tex2d(gl.RGB32F, W, H, gl.RGB, gl.FLOAT, e);
     }
-    truthTex = null; truthFor = -1;
+    truthTex = null; truthFor = -1; truthBytes = null;
     if (!display) display = program(displayFs, 'display');
     fillControls();
     if (!v.models.length) throw new Error('this scene has no u8 SH or cpca pack to show');
-    const first = v.models.find((m) => m.recommended) || v.models[0];
+    const first = v.models.find((m) => m.id === params.get('model')) ||
+      v.models.find((m) => m.recommended) || v.models[0];
     await setModel(first.id);
-    const l0 = v.lights.findIndex((l) => l.type === 'directional');
-    if (l0 >= 0) await setHeldout(l0); else setSun(0, 0.5);
+    // The URL may set the light: light=N (held-out light N of heldout.json) or sun=AZ,EL (degrees).
+    const byIndex = v.lights.findIndex((l) => String(l.index) === params.get('light'));
+    const l0 = byIndex >= 0 ? byIndex : v.lights.findIndex((l) => l.type === 'directional');
+    if (params.get('sun')) {
+      const [az, el] = params.get('sun').split(',').map(Number);
+      setSun(az * Math.PI / 180, el * Math.PI / 180);
+    } else if (l0 >= 0) {
+      await setHeldout(l0);
+    } else {
+      setSun(0, 0.5);
+    }
+    // ... and the view: view=flat|look, yaw, pitch, fov (degrees), exposure, show=relit|truth|error.
+    const num = (k) => (params.get(k) === null ? undefined : Number(params.get(k)));
+    api.set({ view: params.get('view') || undefined, show: params.get('show') || undefined,
+      exposure: num('exposure'), yaw: num('yaw') === undefined ? undefined : num('yaw') * Math.PI / 180,
+      pitch: num('pitch') === undefined ? undefined : num('pitch') * Math.PI / 180, fov: num('fov') });
   }
 
   async function setModel(id) {
@@ -341,13 +387,14 @@
     st.model = m;
     $('model').value = id;
     msg('');
+    if (st.light) liveFigure();
     updateInfo();
   }
 
   async function setHeldout(i) {
     const l = st.scene.lights[i];
     st.heldout = i;
-    st.light = { direction: norm(l.direction), color: l.color, intensity: l.intensity };
+    st.light = lightOf(l);
     setExposure(l.exposure);
     if (l.truth && truthFor !== i) {
       const img = await decodePng(await fetchBytes(st.scene.base + l.truth), l.truth);
@@ -357,13 +404,28 @@
       const rows = new Uint8Array(W * H * 3), row = W * 3;
       for (let y = 0; y < H; ++y) rows.set(img.data.subarray(y * row, (y + 1) * row), (H - 1 - y) * row);
       truthTex = tex2d(gl.SRGB8, W, H, gl.RGB, gl.UNSIGNED_BYTE, rows);
+      truthBytes = img.data;
       truthFor = i;
     }
+    liveFigure();
     updateLights();
   }
 
   function setSun(phi, e) {
-    st.light = { direction: sunDir(phi, e), color: [1, 1, 1], intensity: 1 };
+    st.light = { type: 'directional', direction: sunDir(phi, e), color: [1, 1, 1], intensity: 1 };
+    st.heldout = -1;
+    updateLights();
+  }
+  // A point light 0.25 m in front of the surface seen at panorama pixel (px, py), toward the eye.
+  function placePoint(px, py) {
+    if (!pointsData) return;
+    const x = Math.min(W - 1, Math.max(0, Math.floor(px))), y = Math.min(H - 1, Math.max(0, Math.floor(py)));
+    const i = (y * W + x) * 4;
+    if (!(pointsData[i + 3] > 0.5)) return;  // nothing hit there
+    const P = [pointsData[i], pointsData[i + 1], pointsData[i + 2]], E = st.scene.eye;
+    const t = norm([E[0] - P[0], E[1] - P[1], E[2] - P[2]]);
+    st.light = { type: 'point', position: P.map((v, c) => v + 0.25 * t[c]), color: [1, 1, 1],
+      intensity: Math.pow(2, Number($('pointPower').value)), falloff: 0 };
     st.heldout = -1;
     updateLights();
   }
@@ -374,15 +436,32 @@
   }
 
   // ---- drawing ------------------------------------------------------------------------------------
+  // The flat view is the panorama's size; the look-around view 16:9 at its width.
+  function fitCanvas() {
+    const h = st.view === 'look' ? Math.round(W * 9 / 16) : H;
+    if (canvas.width !== W || canvas.height !== h) { canvas.width = W; canvas.height = h; }
+  }
   function render() {
+    fitCanvas();
     const m = st.model, rec = models[m.id], p = rec.prog, L = st.light;
     gl.bindFramebuffer(gl.FRAMEBUFFER, relitFb);
     gl.viewport(0, 0, W, H);
     gl.useProgram(p);
     rec.draw(p);
     gl.uniform1i(p.u('uH'), H);
-    gl.uniform3fv(p.u('uDir'), L.direction);
+    const point = L.type === 'point';
+    gl.uniform1i(p.u('uPoint'), point ? 1 : 0);
+    gl.uniform3fv(p.u('uDir'), point ? [0, 0, 1] : L.direction);
+    // Directional: colour · intensity in float, as the CPU relighters; point: light_glsl's.
     gl.uniform3f(p.u('uLC'), L.color[0] * L.intensity, L.color[1] * L.intensity, L.color[2] * L.intensity);
+    gl.uniform3fv(p.u('uColor'), L.color);
+    gl.uniform1f(p.u('uIntensity'), L.intensity);
+    gl.uniform3fv(p.u('uLightPos'), point ? L.position : [0, 0, 0]);
+    gl.uniform1i(p.u('uFalloff'), point ? L.falloff : 0);
+    gl.uniform1f(p.u('uRange'), 0);
+    gl.uniform1i(p.u('uSpot'), 0);
+    gl.uniform1i(p.u('uRect'), 0);
+    bind(p, 6, 'uPoints', gl.TEXTURE_2D, pointsTex || noPoints);
     gl.uniform1i(p.u('uHasEmissive'), emissiveTex ? 1 : 0);
     bind(p, 7, 'uEmissive', gl.TEXTURE_2D, emissiveTex || noEmissive);
     gl.drawArrays(gl.TRIANGLES, 0, 3);
@@ -411,6 +490,22 @@
     gl.drawArrays(gl.TRIANGLES, 0, 3);
     const err = gl.getError();
     if (err !== gl.NO_ERROR) errors.push('GL error ' + err);
+  }
+
+  // The page's relit image at held-out light st.heldout (flat, its exposure) against its truth
+  // PNG's bytes: PSNR in 8-bit sRGB units over every pixel.
+  function liveFigure() {
+    st.live = null;
+    if (st.heldout < 0 || !truthBytes || truthFor !== st.heldout) return;
+    const keep = { view: st.view, show: st.show, exposure: st.exposure };
+    Object.assign(st, { view: 'flat', show: 'relit', exposure: st.scene.lights[st.heldout].exposure });
+    const px = readPixels();
+    Object.assign(st, keep);
+    let se = 0;
+    for (let p = 0; p < W * H; ++p)
+      for (let c = 0; c < 3; ++c) { const d = px[p * 4 + c] - truthBytes[p * 3 + c]; se += d * d; }
+    const mse = se / (W * H * 3) / (255 * 255);
+    st.live = mse > 0 ? 10 * Math.log10(1 / mse) : Infinity;
   }
 
   // The canvas as RGBA bytes, row 0 at the top (read right after drawing).
@@ -468,9 +563,9 @@
     const lb = $('lights');
     lb.innerHTML = 'held-out lights: ';
     st.scene.lights.forEach((l, i) => {
-      if (l.type !== 'directional') return;
+      if (l.type === 'point' && !pointsTex) return;
       const b = document.createElement('button');
-      b.textContent = l.name || ('light ' + i);
+      b.textContent = (l.name || ('light ' + l.index)) + (l.type === 'point' ? ' (point)' : '');
       b.id = 'light' + i;
       b.onclick = () => setHeldout(i).catch(fail);
       lb.appendChild(b);
@@ -479,10 +574,15 @@
   }
   function updateLights() {
     for (const b of $('lights').querySelectorAll('button')) b.classList.toggle('on', b.id === 'light' + st.heldout);
-    const d = st.light.direction;
-    const el = Math.asin(Math.max(-1, Math.min(1, d[1]))) * 180 / Math.PI;
-    const az = Math.atan2(d[0], -d[2]) * 180 / Math.PI;
-    $('sun').textContent = 'sun azimuth ' + az.toFixed(1) + '°, elevation ' + el.toFixed(1) + '°';
+    if (st.light.type === 'point') {
+      const q = st.light.position;
+      $('sun').textContent = 'point light at (' + q.map((v) => v.toFixed(2)).join(', ') + ') m, intensity ' + st.light.intensity.toPrecision(3);
+    } else {
+      const d = st.light.direction;
+      const el = Math.asin(Math.max(-1, Math.min(1, d[1]))) * 180 / Math.PI;
+      const az = Math.atan2(d[0], -d[2]) * 180 / Math.PI;
+      $('sun').textContent = 'sun azimuth ' + az.toFixed(1) + '°, elevation ' + el.toFixed(1) + '°';
+    }
     drawDome();
     updateInfo();
   }
@@ -493,9 +593,11 @@
       m.loaded_bytes + ' bytes of it: ' + m.files.map((f) => f.name).join(', ') + ', as stored)';
     let fig = 'sun set by hand: no truth to compare with (pick a held-out light)';
     if (st.heldout >= 0) {
-      const h = m.heldout[st.heldout];
-      fig = (st.scene.lights[st.heldout].name || 'light ' + st.heldout) + ': this model against the ray-traced truth ' +
-        '(pano-report, CPU): sRGB PSNR ' + (h && h.srgb_psnr != null ? h.srgb_psnr.toFixed(2) + ' dB' : '–') +
+      const l = st.scene.lights[st.heldout], h = m.heldout[l.index];
+      fig = (l.name || 'light ' + l.index) + ': ';
+      if (st.live) fig += 'this page against the truth image (8-bit sRGB at exposure ×' + l.exposure.toPrecision(3) + '): PSNR ' + st.live.toFixed(2) + ' dB; ';
+      if (l.type === 'point') fig += 'the report relights point lights with the near-field model, this page with the model\'s own basis (pano-relight --point-model seed)';
+      else fig += 'pano-report (CPU, linear, hit pixels): sRGB PSNR ' + (h && h.srgb_psnr != null ? h.srgb_psnr.toFixed(2) + ' dB' : '–') +
         ', PSNR ' + (h && h.psnr != null ? h.psnr.toFixed(2) + ' dB' : '–') +
         ', rel. RMSE ' + (h && h.rel_rmse != null ? h.rel_rmse.toFixed(4) : '–');
     }
@@ -508,6 +610,7 @@
     x.clearRect(0, 0, dc.width, dc.height);
     x.strokeStyle = '#555';
     for (const e of [0, 30, 60]) { x.beginPath(); x.arc(dc.width / 2, dc.height / 2, r * (1 - e / 90), 0, 2 * Math.PI); x.stroke(); }
+    if (st.light.type === 'point') return;
     const d = st.light.direction, el = Math.asin(Math.max(-1, Math.min(1, d[1]))), az = Math.atan2(d[0], -d[2]);
     const rr = r * (1 - Math.abs(el) / (Math.PI / 2));
     x.fillStyle = el >= 0 ? '#fd4' : '#a64';
@@ -524,14 +627,19 @@
     const r = canvas.getBoundingClientRect();
     return [(ev.clientX - r.left) * canvas.width / r.width, (ev.clientY - r.top) * canvas.height / r.height];
   }
+  function pick(ev) {
+    const [x, y] = canvasXY(ev);
+    if ($('drag').value === 'point' || ev.shiftKey) placePoint(x, y);
+    else setSun(...panoAngles(x, y));
+  }
   let drag = null;
   canvas.addEventListener('pointerdown', (ev) => {
     drag = { x: ev.clientX, y: ev.clientY, yaw: st.yaw, pitch: st.pitch };
-    if (st.view === 'flat') { const [x, y] = canvasXY(ev); setSun(...panoAngles(x, y)); }
+    if (st.view === 'flat') pick(ev);
   });
   canvas.addEventListener('pointermove', (ev) => {
     if (!drag) return;
-    if (st.view === 'flat') { const [x, y] = canvasXY(ev); setSun(...panoAngles(x, y)); return; }
+    if (st.view === 'flat') { pick(ev); return; }
     const r = canvas.getBoundingClientRect(), s = st.fov * Math.PI / 180 / r.height;
     st.yaw = drag.yaw - (ev.clientX - drag.x) * s;
     st.pitch = Math.max(-1.5, Math.min(1.5, drag.pitch + (ev.clientY - drag.y) * s));
@@ -558,6 +666,12 @@
   $('view').onchange = () => { st.view = $('view').value; };
   $('show').onchange = () => { st.show = $('show').value; };
   $('exposure').oninput = () => setExposure(Math.pow(2, Number($('exposure').value)));
+  $('pointPower').oninput = () => {
+    if (st.light.type !== 'point') return;
+    st.light = { ...st.light, intensity: Math.pow(2, Number($('pointPower').value)) };
+    st.heldout = -1;
+    updateLights();
+  };
 
   // ---- API and start --------------------------------------------------------------------------------
   Object.assign(api, {
@@ -566,7 +680,7 @@
       if (o.view) { st.view = o.view; $('view').value = o.view; }
       if (o.show) { st.show = o.show; $('show').value = o.show; }
       if (o.exposure !== undefined) setExposure(o.exposure);
-      if (o.light) { st.light = { direction: norm(o.light.direction), color: o.light.color || [1, 1, 1], intensity: o.light.intensity ?? 1 }; st.heldout = o.heldout ?? -1; updateLights(); }
+      if (o.light) { st.light = lightOf(o.light); st.heldout = o.heldout ?? -1; updateLights(); }
       for (const k of ['yaw', 'pitch', 'fov']) if (o[k] !== undefined) st[k] = o[k];
     },
     pause() { st.running = false; },
