@@ -37,6 +37,10 @@ set(PANO_SLOW_TESTS test_bake_cli test_bake_gi test_blender test_cpca test_cpca_
   test_scenegen
   test_shfit_chain)
 set(PANO_NO_SANITIZE_TESTS test_blender test_cycles)
+#   browser      the report's WebGL2 viewer in headless Chromium (test_browser: about a minute;
+#                needs chromium, scripts/install-deps.sh; fails when it is missing); plain build
+#                only (no-sanitize: the tools it runs are tested under the sanitizers elsewhere).
+set(PANO_BROWSER_TESTS test_browser)
 
 file(GLOB PANO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${PANO_TESTS})
@@ -58,6 +62,8 @@ foreach(src ${PANO_TESTS})
     set(labels unit)
   elseif(name IN_LIST PANO_GOLDEN_TESTS)
     set(labels golden)
+  elseif(name IN_LIST PANO_BROWSER_TESTS)
+    set(labels browser no-sanitize)
   else()
     set(labels integration)
   endif()

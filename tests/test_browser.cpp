@@ -1,0 +1,248 @@
+// The report's WebGL2 viewer (report/viewer.hpp) in a real browser: headless Chromium with
+// SwiftShader's WebGL2, driven by tests/browser/viewer_harness.py (a local http.server; the page
+// loads tests/browser/viewer_test.js, which posts the canvas back). Label `browser`.
+//
+// Viewer.MatchesPanoRelightOnTheAttic: a 256x64 attic build (Makefile.assets, about 30 s); for
+// every model the page offers and every held-out light (directional, and point lights by the
+// model's own basis: pano-relight --point-model seed), the page's canvas in the flat view at
+// exposure 1 against pano-relight --preview's PNG of the same model and light: at most
+// 0.1 % of the pixels may differ by more than 1/255 in a channel. The same page with one GLSL
+// snippet perturbed (shaders.js: the SH constant Y_0, the grid taps' weights) must fail it for
+// every model. The page must log nothing to the console, and every control must change the image.
+// Viewer.FramesPerSecondAt1024x256: on make all's out/attic (skipped when it is not built), the
+// same comparison at full size, each model's frames/s (relight + display passes at 1024x256, each
+// frame finished by a 1-pixel read) into out/attic/bench/viewer-fps.json (the report shows it when
+// it is next written: pano-report reads OUT/bench/viewer-fps.json) and Chromium's screenshot of
+// the page (PANO_VIEWER_SCREENSHOT: where to write it; README's docs/viewer.png was made so).
+// PANO_VIEWER_OUT: another scene build than out/attic.
+// Chromium missing is a failure, not a skip: install it (scripts/install-deps.sh).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/io/image.hpp"
+#include "test_make_util.hpp"
+#include "testutil.hpp"
+
+namespace fs = std::filesystem;
+using namespace pano;
+
+namespace {
+
+std::string chromium() {
+  if (const char* c = std::getenv("PANO_CHROMIUM")) return c;
+  for (const char* n : {"chromium", "chromium-browser", "google-chrome"})
+    if (auto p = test::find_on_path(n)) return *p;
+  return {};
+}
+
+// Runs the harness on `report` (results into `out`); true when the page posted its summary.
+bool run_viewer(const std::string& report, const std::string& out, const std::string& query,
+                std::string& log) {
+  const std::string cmd =
+      "python3 " + test::shq(std::string(PANO_SOURCE_DIR) + "/tests/browser/viewer_harness.py") +
+      " --root " + test::shq(report) + " --out " + test::shq(out) + " --chromium " +
+      test::shq(chromium()) + " --timeout 300 --query " + test::shq(query);
+  test::ShellResult r = test::run_shell(cmd);
+  log = r.output;
+  return r.exit_code == 0 && fs::exists(out + "/done.json");
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+// The page's console, from Chromium's log: every message the page logged (none expected).
+std::vector<std::string> console_lines(const std::string& log_file) {
+  std::vector<std::string> r;
+  std::ifstream f(log_file);
+  std::string line;
+  while (std::getline(f, line))
+    if (line.find(":CONSOLE") != std::string::npos) r.push_back(line);
+  return r;
+}
+
+struct Match {
+  size_t pixels = 0, off = 0;  // off: pixels with a channel more than 1/255 away
+  int max_diff = 0;
+  double fraction() const { return pixels ? double(off) / double(pixels) : 1.0; }
+};
+
+// The page's canvas (RGBA bytes, row 0 at the top) against a PNG preview.
+Match compare_rgba(const std::string& rgba_file, const std::string& png) {
+  Match m;
+  const std::string px = slurp(rgba_file);
+  Image ref = read_image(png);
+  if (px.size() != ref.npixels() * 4) {
+    ADD_FAILURE() << rgba_file << ": " << px.size() << " bytes, the PNG is " << ref.width << "x"
+                  << ref.height;
+    m.off = m.pixels = 1;
+    return m;
+  }
+  for (size_t p = 0; p < ref.npixels(); ++p) {
+    int d = 0;
+    for (int c = 0; c < 3; ++c) {
+      const int r = int(std::lround(ref.data[p * size_t(ref.nch()) + size_t(c)] * 255.0f));
+      d = std::max(d, std::abs(int(uint8_t(px[p * 4 + size_t(c)])) - r));
+    }
+    ++m.pixels;
+    m.off += d > 1;
+    m.max_diff = std::max(m.max_diff, d);
+  }
+  return m;
+}
+
+// pano-relight --preview of each model the page offers, at the held-out lights; then the
+// page's images against them. Returns per model the worst light's fraction of pixels off.
+std::map<std::string, double> check_against_cpu(const std::string& out, const std::string& work,
+                                                const json& done, bool expect_match) {
+  std::map<std::string, double> worst;
+  for (const json& m : done["models"]) {
+    const std::string id = m["id"], folder = m["folder"];
+    const std::string rdir = work + "/relight-" + id;
+    if (!fs::exists(rdir + "/relight.json")) {
+      EXPECT_TRUE(test::tool_ok("pano-relight",
+                                {out + "/" + folder, "-o", rdir, "--compare", out + "/bake/heldout",
+                                 "--point-model", "seed", "--preview", "-q"}));
+    }
+    double w = 0;
+    int points = 0;
+    for (const json& l : m["lights"]) points += l["type"] == "point";
+    EXPECT_GE(points, 1) << id << ": no held-out point light compared";
+    EXPECT_GE(m["lights"].size() - size_t(points), 1u) << id << ": no directional light compared";
+    for (const json& l : m["lights"]) {
+      const int i = l["index"];
+      const std::string png = rdir + "/" + fmt::format("{:04d}.png", i);
+      const Match r = compare_rgba(work + "/run/" + l["file"].get<std::string>(), png);
+      w = std::max(w, r.fraction());
+      std::printf("%s %s light %d (%s): %.4f %% of %zu pixels more than 1/255 off (max %d/255)\n",
+                  id.c_str(), m["label"].get<std::string>().c_str(), i,
+                  l["type"].get<std::string>().c_str(), 100 * r.fraction(), r.pixels, r.max_diff);
+      if (expect_match) {
+        EXPECT_LE(r.fraction(), 0.001)
+            << m["label"] << " at held-out light " << i << ": " << r.off << " of " << r.pixels
+            << " pixels more than 1/255 off (max " << r.max_diff << "/255)";
+      }
+    }
+    worst[id] = w;
+  }
+  return worst;
+}
+
+// The summary's checks: no errors, no console output, every control changed the image.
+void check_page(const json& done, const std::string& run_dir, bool controls) {
+  EXPECT_TRUE(done["errors"].empty()) << "the page's errors: " << done["errors"].dump(1);
+  for (const std::string& l : console_lines(run_dir + "/chromium.log"))
+    ADD_FAILURE() << "console: " << l;
+  if (!controls) return;
+  EXPECT_GE(done["controls"].size(), 9u) << done["controls"].dump();
+  for (auto it = done["controls"].begin(); it != done["controls"].end(); ++it)
+    EXPECT_GT(it.value().get<long>(), 0)
+        << "the control '" << it.key() << "' did not change the image";
+}
+
+// Copies `report` to `dst` with shaders.js's SH constant Y_0 and grid tap weights perturbed.
+void perturbed_copy(const std::string& report, const std::string& dst) {
+  fs::remove_all(dst);
+  fs::copy(report, dst, fs::copy_options::recursive);
+  const std::string path = dst + "/viewer/shaders.js";
+  std::string s = slurp(path);
+  const std::string y0 = "Y[0] = 2.820947918e-01", taps = "w = vec4((1.0 - fu)";
+  ASSERT_NE(s.find(y0), std::string::npos) << "shaders.js: no " << y0;
+  ASSERT_NE(s.find(taps), std::string::npos) << "shaders.js: no " << taps;
+  s.replace(s.find(y0), y0.size(), "Y[0] = 2.90e-01");
+  s.replace(s.find(taps), taps.size(), "w = vec4((1.0 - 0.9 * fu)");
+  write_file_atomic(path, s);
+}
+
+}  // namespace
+
+TEST(Viewer, MatchesPanoRelightOnTheAttic) {
+  ASSERT_FALSE(chromium().empty())
+      << "Chromium is not installed (apt-get install chromium; scripts/install-deps.sh): the "
+         "browser test cannot run";
+  const std::string work = test::temp_dir("browser");
+  const std::string out = work + "/attic";
+  const std::string cmd = "make --no-print-directory -C " + test::shq(PANO_SOURCE_DIR) +
+                          " -f Makefile.assets BIN=" + test::shq(PANO_BIN_DIR) +
+                          " SCENE=scenes/attic/attic.gltf OUT=" + test::shq(out) +
+                          " SIZE=256x64 SWEEP_K=4 SMALL_VIS=0 ALL_FORMATS=u8 VERIFY=0 THREADS=2 "
+                          "FPS_SECONDS=0.02 report";
+  test::ShellResult mk = test::run_shell(cmd);
+  ASSERT_EQ(mk.exit_code, 0) << mk.output;
+  const std::string report = out + "/report";
+  ASSERT_TRUE(fs::exists(report + "/viewer.html"));
+  EXPECT_NE(slurp(report + "/index.html").find("viewer.html"), std::string::npos);
+
+  std::string log;
+  ASSERT_TRUE(run_viewer(report, work + "/run", "fps=0", log)) << log;
+  const json done = json::parse(slurp(work + "/run/done.json"));
+  ASSERT_GE(done["models"].size(), 2u) << "the page offers the SH and the cpca pack";
+  check_page(done, work + "/run", true);
+  check_against_cpu(out, work, done, true);
+
+  // A perturbed shader snippet must fail the comparison for every model.
+  perturbed_copy(report, work + "/perturbed");
+  ASSERT_TRUE(run_viewer(work + "/perturbed", work + "/run-perturbed", "fps=0&controls=0", log))
+      << log;
+  fs::rename(work + "/run", work + "/run-good");
+  fs::rename(work + "/run-perturbed", work + "/run");
+  const json bad = json::parse(slurp(work + "/run/done.json"));
+  for (const auto& [id, frac] : check_against_cpu(out, work, bad, false))
+    EXPECT_GT(frac, 0.001) << id << ": a perturbed shader still matched the CPU (" << 100 * frac
+                           << " % off): the comparison cannot fail";
+}
+
+TEST(Viewer, FramesPerSecondAt1024x256) {
+  ASSERT_FALSE(chromium().empty())
+      << "Chromium is not installed (apt-get install chromium; scripts/install-deps.sh)";
+  const char* env = std::getenv("PANO_VIEWER_OUT");
+  const std::string out = env ? env : std::string(PANO_SOURCE_DIR) + "/out/attic";
+  if (!fs::exists(out + "/report/viewer.html"))
+    GTEST_SKIP() << out << "/report/viewer.html: not built (make -f Makefile.assets all)";
+  const std::string work = test::temp_dir("browser-full");
+  std::string log;
+  ASSERT_TRUE(run_viewer(out + "/report", work + "/run", "fps=2", log)) << log;
+  const json done = json::parse(slurp(work + "/run/done.json"));
+  check_page(done, work + "/run", true);
+  check_against_cpu(out, work, done, true);
+
+  json fps;
+  fps["device"] = "headless Chromium, SwiftShader WebGL2 (CPU), " +
+                  std::to_string(std::max(1u, std::thread::hardware_concurrency())) + " cores";
+  fps["measured_by"] = "tests/test_browser.cpp Viewer.FramesPerSecondAt1024x256";
+  fps["frame"] =
+      "relight pass + display pass at the panorama's size, finished by a 1-pixel readPixels";
+  fps["models"] = done["fps"];
+  for (const json& f : done["fps"])
+    std::printf("viewer fps %s (%s bytes): %.1f at %dx%d\n", f["label"].get<std::string>().c_str(),
+                f["bytes"].dump().c_str(), f["fps"].get<double>(), f["width"].get<int>(),
+                f["height"].get<int>());
+  make_dirs(out + "/bench");
+  write_json_file(out + "/bench/viewer-fps.json", fps);
+
+  // README's screenshot: Chromium's own capture of the page (the flat view, held-out light 0).
+  const char* sp = std::getenv("PANO_VIEWER_SCREENSHOT");
+  const std::string shot = sp ? sp : work + "/viewer.png";
+  const std::string cmd =
+      "python3 " + test::shq(std::string(PANO_SOURCE_DIR) + "/tests/browser/viewer_harness.py") +
+      " --root " + test::shq(out + "/report") + " --out " + test::shq(work + "/shot") +
+      " --chromium " + test::shq(chromium()) + " --screenshot " + test::shq(shot) +
+      " --width 1000 --height 420 --timeout 120 --query " + test::shq("model=m1&light=0");
+  test::ShellResult r = test::run_shell(cmd);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(shot)) << r.output;
+  for (const std::string& l : console_lines(work + "/shot/chromium.log"))
+    ADD_FAILURE() << "console: " << l;
+}
