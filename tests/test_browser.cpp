@@ -8,7 +8,9 @@
 // exposure 1 against pano-relight --preview's PNG of the same model and light: at most
 // 0.1 % of the pixels may differ by more than 1/255 in a channel. The same page with one GLSL
 // snippet perturbed (shaders.js: the SH constant Y_0, the grid taps' weights) must fail it for
-// every model. The page must log nothing to the console, and every control must change the image.
+// every model. The page must log nothing to the console, every control must change the image, and
+// opened from file:// it must name the command that serves it. PANO_VIEWER_PERTURB=1 runs every
+// check on the perturbed page (the test then fails).
 // Viewer.FramesPerSecondAt1024x256: on make all's out/attic (skipped when it is not built), the
 // same comparison at full size, each model's frames/s (relight + display passes at 1024x256, each
 // frame finished by a 1-pixel read) into out/attic/bench/viewer-fps.json (the report shows it when
@@ -146,7 +148,7 @@ void check_page(const json& done, const std::string& run_dir, bool controls) {
   for (const std::string& l : console_lines(run_dir + "/chromium.log"))
     ADD_FAILURE() << "console: " << l;
   if (!controls) return;
-  EXPECT_GE(done["controls"].size(), 9u) << done["controls"].dump();
+  EXPECT_GE(done["controls"].size(), 12u) << done["controls"].dump();
   for (auto it = done["controls"].begin(); it != done["controls"].end(); ++it)
     EXPECT_GT(it.value().get<long>(), 0)
         << "the control '" << it.key() << "' did not change the image";
@@ -181,9 +183,24 @@ TEST(Viewer, MatchesPanoRelightOnTheAttic) {
                           "FPS_SECONDS=0.02 report";
   test::ShellResult mk = test::run_shell(cmd);
   ASSERT_EQ(mk.exit_code, 0) << mk.output;
-  const std::string report = out + "/report";
+  std::string report = out + "/report";
   ASSERT_TRUE(fs::exists(report + "/viewer.html"));
+  if (std::getenv("PANO_VIEWER_PERTURB")) {  // shows the test failing: every check on a bad shader
+    perturbed_copy(report, work + "/report-perturbed");
+    report = work + "/report-perturbed";
+  }
   EXPECT_NE(slurp(report + "/index.html").find("viewer.html"), std::string::npos);
+
+  // Opened from file:// the page says how to serve it instead of failing silently.
+  const test::ShellResult dom = test::run_shell(
+      test::shq(chromium()) +
+      " --headless --no-sandbox --use-angle=swiftshader --enable-unsafe-swiftshader "
+      "--virtual-time-budget=5000 --user-data-dir=" +
+      test::shq(work + "/profile-file") + " --dump-dom " +
+      test::shq("file://" + fs::absolute(report + "/viewer.html").string()) + " 2>/dev/null");
+  EXPECT_NE(dom.output.find("python3 -m http.server -d " + fs::absolute(report).string()),
+            std::string::npos)
+      << dom.output.substr(0, 2000);
 
   std::string log;
   ASSERT_TRUE(run_viewer(report, work + "/run", "fps=0", log)) << log;

@@ -209,7 +209,7 @@ nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
     section_adaptive(c, d, sj);
     // After the sections: the viewer shows their truth images (img/).
     json vs = write_viewer_scene(d, si, opt.out_dir);
-    c.h.insert(viewer_at, viewer_section_html(vs));
+    c.h.insert(viewer_at, viewer_section_html(vs, opt.out_dir));
     if (vs.contains("sh_k"))
       for (const json& k : vs["sh_k"]) viewer_ks.push_back(k.get<int>());
     viewer_scenes.push_back(vs);

@@ -268,14 +268,15 @@ void write_viewer_page(const std::string& report_dir, const std::vector<int>& sh
   write_file_atomic(path_join(report_dir, "viewer.html"), kViewer_viewer_html);
 }
 
-std::string viewer_section_html(const json& s) {
+std::string viewer_section_html(const json& s, const std::string& report_dir) {
   std::string h =
       "<h3>Interactive viewer</h3>\n<p><a href=\"viewer.html?scene=" +
       s["dir"].get<std::string>().substr(std::string("viewer/s").size()) +
       "\">viewer.html</a>: drag the sun over the panorama, look around, switch models, compare "
       "with the held-out truth (WebGL2). Browsers do not let a page opened from file:// load its "
-      "textures: serve this folder, e.g. <code>python3 -m http.server -d out/attic/report</code>, "
-      "and open <code>http://localhost:8000/viewer.html</code>.</p>\n";
+      "textures: serve this folder, <code>python3 -m http.server -d " +
+      html_escape(report_dir) +
+      "</code>, and open <code>http://localhost:8000/viewer.html</code>.</p>\n";
   if (s["models"].empty())
     return h + "<p class=\"nodata\">No u8 SH or cpca pack to show in the viewer.</p>\n";
   h += "<table><tr><th>model</th><th>bytes on disk</th><th>viewer frames/s</th></tr>\n";

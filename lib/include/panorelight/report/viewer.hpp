@@ -12,15 +12,19 @@
 //   m<j>/         model j's files, copied byte for byte from its pack folder (the page decodes
 //                 the PNGs itself, 8 or 16 bits, into integer textures: no colour conversion);
 //   emissive.f32  only when the emissive light is not zero everywhere: emissive.exr's values as
-//                 little-endian float32 R G B, row 0 at the top (the same values: lossless).
+//                 little-endian float32 R G B, row 0 at the top (the same values: lossless);
+//   points.f32    bake/points.exr's P.X P.Y P.Z A as little-endian float32 (the same values), for
+//                 point lights.
 // and once report/viewer/shaders.js: the GLSL ES 3.00 snippets the page compiles, written from
 // the same C++ functions pano-glview's passes use (gl/glsl_version.hpp header, light_glsl,
 // brdf_glsl, grid_glsl, sh_glsl per k), so the SH evaluation, the grid interpolation, the light
 // and the BRDF are not written a second time in JavaScript; and report/viewer.html and
 // report/viewer/viewer.js (lib/src/report/viewer/, embedded at build time).
-// Left out: the vis basis (its direct.bin is zstd, which a browser cannot read without a
-// library) and point lights (the near-field model pano-relight uses by default has no WebGL2
-// path). Deterministic: the same report data give the same bytes.
+// Point lights are relit by each model's own basis (pano-relight --point-model seed: SH at L̂ per
+// pixel, cpca's grid taps at L̂), not by the near-field model pano-relight uses by default (no
+// WebGL2 path). Left out: the vis basis (its direct.bin is zstd, which a browser cannot read
+// without a library), spot, rect and ranged held-out lights, environments and skies.
+// Deterministic: the same report data give the same bytes.
 #pragma once
 #include <nlohmann/json.hpp>
 
@@ -41,9 +45,11 @@ nlohmann::ordered_json write_viewer_scene(const OutData& d, size_t si,
 void write_viewer_page(const std::string& report_dir, const std::vector<int>& sh_ks,
                        const nlohmann::ordered_json& scenes);
 
-// The HTML paragraph index.html shows: the link and the command that serves the page, and the
-// viewer's measured frames/s when OUT/bench/viewer-fps.json exists (the browser test writes it).
-std::string viewer_section_html(const nlohmann::ordered_json& scene_summary);
+// The HTML paragraph index.html shows: the link and the command that serves `report_dir`, each
+// model's bytes and the viewer's measured frames/s when OUT/bench/viewer-fps.json exists (the
+// browser test writes it).
+std::string viewer_section_html(const nlohmann::ordered_json& scene_summary,
+                                const std::string& report_dir);
 
 // The page's static assets (lib/src/report/viewer/, embedded by lib/CMakeLists.txt).
 extern const char kViewer_viewer_html[];

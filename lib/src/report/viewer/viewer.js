@@ -27,9 +27,10 @@
   window.addEventListener('unhandledrejection', (e) => errors.push(String(e.reason)));
 
   if (location.protocol === 'file:') {
+    const dir = decodeURIComponent(location.pathname.replace(/\/[^/]*$/, '')) || '.';
     msg('This page was opened from file://, where browsers do not let it load its model ' +
-        'textures. Serve the report folder and open it over http, e.g.\n' +
-        '  python3 -m http.server -d out/attic/report\n' +
+        'textures. Serve the report folder and open it over http:\n' +
+        '  python3 -m http.server -d ' + dir + '\n' +
         'then open http://localhost:8000/viewer.html');
     api.ready = Promise.reject(new Error('opened from file://'));
     api.ready.catch(() => {});
