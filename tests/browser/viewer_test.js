@@ -82,6 +82,13 @@
       await check('look: drag to turn', () => {
         pointer($('c'), 'pointerdown', 0.5, 0.5); pointer($('c'), 'pointermove', 0.6, 0.55); pointer($('c'), 'pointerup', 0.6, 0.55);
       });
+      if (PANO_SCENES.length > 1) {
+        await check('scene switch', async () => {
+          const want = (P.state.sceneIndex + 1) % PANO_SCENES.length;
+          $('scene').value = want; fire($('scene'), 'change');
+          await P.loading;
+        });
+      }
       await check('look: wheel to zoom', () => {
         const r = $('c').getBoundingClientRect();
         $('c').dispatchEvent(new WheelEvent('wheel', { bubbles: true, cancelable: true, deltaY: 300, clientX: r.left + r.width / 2, clientY: r.top + r.height / 2 }));

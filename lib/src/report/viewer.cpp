@@ -130,8 +130,7 @@ json model_json(const MapsEval& e, const std::string& id) {
     lights.push_back({{"psnr", num_or_null(s.psnr)},
                       {"srgb_psnr", num_or_null(s.srgb_psnr)},
                       {"rel_rmse", num_or_null(s.rel_rmse)}});
-  m["heldout"] = lights;
-  m["cpu_fps"] = num_or_null(e.fps);
+  m["heldout"] = lights;  // no timings: the same report data give the same viewer bytes
   return m;
 }
 

@@ -663,7 +663,7 @@
   dome.addEventListener('pointermove', (ev) => { if (domeDrag) domeSet(ev); });
   dome.addEventListener('pointerup', () => { domeDrag = false; });
   $('model').onchange = () => setModel($('model').value).catch(fail);
-  $('scene').onchange = () => loadScene(Number($('scene').value)).catch(fail);
+  $('scene').onchange = () => { api.loading = loadScene(Number($('scene').value)).catch(fail); };
   $('view').onchange = () => { st.view = $('view').value; };
   $('show').onchange = () => { st.show = $('show').value; };
   $('exposure').oninput = () => setExposure(Math.pow(2, Number($('exposure').value)));
