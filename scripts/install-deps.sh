@@ -1,6 +1,8 @@
 #!/bin/sh
 # Installs every Debian 12 package that panorelight's build, tests and benchmarks need.
-# Run as root (or through sudo) on a fresh Debian 12 machine.
+# Run as root (or through sudo) on a fresh Debian 12 machine. chromium and python3 (standard
+# library only): the report's page and its WebGL2 viewer in headless Chromium (test_report,
+# test_browser).
 set -eu
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
@@ -15,7 +17,7 @@ $SUDO apt-get install -y --no-install-recommends \
   zlib1g-dev libzstd-dev libqhull-dev libmeshoptimizer-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
   assimp-testmodels gnuplot-nox chromium \
-  blender python3-numpy \
+  blender python3 python3-numpy \
   clang clang-format libclang-rt-14-dev
 # The Khronos glTF-Validator for tests/test_gltf_validator.cpp (pinned by its package-lock.json).
 command -v npm > /dev/null || $SUDO apt-get install -y --no-install-recommends nodejs npm
