@@ -8,7 +8,9 @@
 // exposure 1 against pano-relight --preview's PNG of the same model and light: at most
 // 0.1 % of the pixels may differ by more than 1/255 in a channel. The same page with one GLSL
 // snippet perturbed (shaders.js: the SH constant Y_0, the grid taps' weights) must fail it for
-// every model. The page must log nothing to the console, every control must change the image, and
+// every model. The truth view at a held-out light's exposure must give back the report's truth
+// PNG, and the look-around view looking level at a bright column must see that column of the
+// flat view. The page must log nothing to the console, every control must change the image, and
 // opened from file:// it must name the command that serves it. PANO_VIEWER_PERTURB=1 runs every
 // check on the perturbed page (the test then fails).
 // Viewer.FramesPerSecondAt1024x256: on make all's out/attic (skipped when it is not built), the
@@ -154,6 +156,21 @@ void check_page(const json& done, const std::string& run_dir, bool controls) {
         << "the control '" << it.key() << "' did not change the image";
 }
 
+// The truth view gives back the report's truth PNG; the look-around view's centre is the
+// panorama's centre.
+void check_views(const json& done, const std::string& report, const std::string& run_dir) {
+  ASSERT_TRUE(done.contains("truth")) << done.dump().substr(0, 400);
+  const Match t = compare_rgba(run_dir + "/truth.rgba",
+                               report + "/" + done["truth"]["file"].get<std::string>());
+  EXPECT_LE(t.fraction(), 0.001) << "the truth view differs from " << done["truth"]["file"]
+                                 << " on " << t.off << " pixels (max " << t.max_diff << "/255)";
+  std::printf("truth view: %.4f %% of pixels more than 1/255 off (max %d/255)\n",
+              100 * t.fraction(), t.max_diff);
+  const json& c = done["look_centre"];
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(c["look"][k].get<double>(), c["flat"][k].get<double>(), 2.0) << c.dump();
+}
+
 // Copies `report` to `dst` with shaders.js's SH constant Y_0 and grid tap weights perturbed.
 void perturbed_copy(const std::string& report, const std::string& dst) {
   fs::remove_all(dst);
@@ -208,6 +225,7 @@ TEST(Viewer, MatchesPanoRelightOnTheAttic) {
   ASSERT_GE(done["models"].size(), 2u) << "the page offers the SH and the cpca pack";
   check_page(done, work + "/run", true);
   check_against_cpu(out, work, done, true);
+  check_views(done, report, work + "/run");
 
   // A perturbed shader snippet must fail the comparison for every model.
   perturbed_copy(report, work + "/perturbed");
@@ -234,6 +252,7 @@ TEST(Viewer, FramesPerSecondAt1024x256) {
   const json done = json::parse(slurp(work + "/run/done.json"));
   check_page(done, work + "/run", true);
   check_against_cpu(out, work, done, true);
+  check_views(done, out + "/report", work + "/run");
 
   json fps;
   fps["device"] = "headless Chromium, SwiftShader WebGL2 (CPU), " +

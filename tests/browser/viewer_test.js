@@ -33,6 +33,36 @@
       if (secs > 0) summary.fps.push({ id: m.id, label: m.label, bytes: m.bytes, ...P.benchmark(secs) });
       summary.models.push(entry);
     }
+    // The truth view at the light's own exposure gives back its truth PNG (an sRGB texture decoded
+    // and encoded again), and the look-around view's centre at yaw = pitch = 0 is the panorama's
+    // centre (direction −Z): both posted for the C++ side to compare.
+    {
+      const l = sc.lights.find((x) => x.type === 'directional' && x.truth);
+      await P.setHeldout(sc.lights.indexOf(l));
+      P.set({ view: 'flat', show: 'truth', exposure: l.exposure });
+      await post('/__result__/truth.rgba', P.readPixels());
+      summary.truth = { index: l.index, file: l.truth.replace(/^(\.\.\/)+/, '') };
+      P.set({ view: 'flat', show: 'relit', exposure: l.exposure });
+      const flat = P.readPixels();
+      // Looking level at yaw φ_x sees column x between the two middle rows: pick a bright,
+      // smooth column so the check can fail.
+      const W = sc.size[0], H = sc.size[1], px = (x, y, k) => flat[(y * W + x) * 4 + k];
+      let best = 0, score = -1e9;
+      for (let x = 0; x < W; ++x) {
+        let a = 0, b = 0, d = 0;
+        for (let k = 0; k < 3; ++k) { a += px(x, H / 2 - 1, k); b += px(x, H / 2, k); d += Math.abs(px(x, H / 2 - 1, k) - px(x, H / 2, k)); }
+        if (Math.min(a, b) - 8 * d > score) { score = Math.min(a, b) - 8 * d; best = x; }
+      }
+      const yaw = 2 * Math.PI * (best + 0.5) / W - Math.PI;
+      P.set({ view: 'look', yaw, pitch: 0, fov: 0.5 });
+      const look = P.readPixels(), cw = P.state.look_w, ch = P.state.look_h;
+      // The canvas centre lies between pixels (cw/2 − 1, cw/2) and rows (ch/2 − 1, ch/2).
+      const c = [0, 1, 2].map((k) => (look[((ch / 2 - 1) * cw + cw / 2 - 1) * 4 + k] + look[((ch / 2 - 1) * cw + cw / 2) * 4 + k] +
+        look[((ch / 2) * cw + cw / 2 - 1) * 4 + k] + look[((ch / 2) * cw + cw / 2) * 4 + k]) / 4);
+      const f = [0, 1, 2].map((k) => (px(best, H / 2 - 1, k) + px(best, H / 2, k)) / 2);
+      summary.look_centre = { column: best, look: c, flat: f };
+      P.set({ view: 'flat', yaw: 0, pitch: 0, fov: 60, exposure: 1 });
+    }
     if (q.get('controls') !== '0') {
       // Every control changes the image: the canvas before and after each, bytes that differ.
       const diff = (a, b) => { let n = 0; for (let i = 0; i < a.length; ++i) n += a[i] !== b[i]; return n; };

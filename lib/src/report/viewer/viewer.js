@@ -441,6 +441,7 @@
   function fitCanvas() {
     const h = st.view === 'look' ? Math.round(W * 9 / 16) : H;
     if (canvas.width !== W || canvas.height !== h) { canvas.width = W; canvas.height = h; }
+    st.look_w = W; st.look_h = h;
   }
   function render() {
     fitCanvas();
