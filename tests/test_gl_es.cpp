@@ -66,6 +66,15 @@ std::vector<Use> snippet_uses() {
   u.push_back({"grid", gl::grid_glsl(),
                "  uvec4 idx;\n  vec4 w;\n  ring_taps(normalize(uA), uA.x > 0.0, 32, 16, idx, w);\n",
                "vec4(ring_st(normalize(uB), true), w.x * float(idx.y), w.w)"});
+  // grid_visibility over the pass's own lit_bit and grid_dir (here: stubs).
+  u.push_back(
+      {"grid visibility",
+       "bool lit_bit(ivec2 p, uint l) { return ((uint(p.x) >> (l & 31u)) & 1u) != 0u; }\n"
+       "vec3 grid_dir(uint l) { return l == 0u ? vec3(0.0, 0.0, 1.0) : vec3(0.0, 1.0, 0.0); }\n" +
+           std::string(gl::grid_visibility_glsl()),
+       "  float v = grid_visibility(ivec2(gl_FragCoord.xy), uA, uB, uC, uvec4(0u, 1u, 2u, "
+       "3u), vec4(0.25));\n",
+       "vec4(v, 0.0, 0.0, 1.0)"});
   for (int k = 1; k <= kMaxCoeffs; ++k) {
     const int L = int(std::lround(std::sqrt(double(k))));
     if (L * L != k) continue;

@@ -3,19 +3,13 @@
 
 namespace pano::gl {
 
-const char* vis_grid_glsl() {
+const char* grid_visibility_glsl() {
   return R"(
-layout(binding = 1) uniform usampler2DArray uBits;
-layout(std430, binding = 0) readonly buffer Dirs { vec4 uDir[]; };
-bool lit_bit(ivec2 p, uint l) {
-  uvec4 t = texelFetch(uBits, ivec3(p, int(l >> 7u)), 0);
-  return ((t[(l >> 5u) & 3u] >> (l & 31u)) & 1u) != 0u;
-}
 float grid_visibility(ivec2 p, vec3 n, vec3 ng, vec3 L, uvec4 idx, vec4 w) {
   if (!(ng.x * L.x + ng.y * L.y + ng.z * L.z > 0.0)) return 0.0;
   float lit = 0.0, facing = 0.0;
   for (int k = 0; k < 4; ++k) {
-    vec3 t = uDir[idx[k]].xyz;
+    vec3 t = grid_dir(idx[k]);
     bool f = w[k] != 0.0 && n.x * t.x + n.y * t.y + n.z * t.z > 0.0 &&
              ng.x * t.x + ng.y * t.y + ng.z * t.z > 0.0;
     bool on = f && lit_bit(p, idx[k]);
@@ -26,6 +20,18 @@ float grid_visibility(ivec2 p, vec3 n, vec3 ng, vec3 L, uvec4 idx, vec4 w) {
   return lit / facing;
 }
 )";
+}
+
+std::string vis_grid_glsl() {
+  return R"(
+layout(binding = 1) uniform usampler2DArray uBits;
+layout(std430, binding = 0) readonly buffer Dirs { vec4 uDir[]; };
+bool lit_bit(ivec2 p, uint l) {
+  uvec4 t = texelFetch(uBits, ivec3(p, int(l >> 7u)), 0);
+  return ((t[(l >> 5u) & 3u] >> (l & 31u)) & 1u) != 0u;
+}
+vec3 grid_dir(uint l) { return uDir[l].xyz; }
+)" + std::string(grid_visibility_glsl());
 }
 
 const char* shadow_cube_glsl() {
