@@ -193,11 +193,12 @@ TEST(Viewer, MatchesPanoRelightOnTheAttic) {
          "browser test cannot run";
   const std::string work = test::temp_dir("browser");
   const std::string out = work + "/attic";
-  const std::string cmd = "make --no-print-directory -C " + test::shq(PANO_SOURCE_DIR) +
-                          " -f Makefile.assets BIN=" + test::shq(PANO_BIN_DIR) +
-                          " SCENE=scenes/attic/attic.gltf OUT=" + test::shq(out) +
-                          " SIZE=256x64 SWEEP_K=4 SMALL_VIS=0 ALL_FORMATS=u8 VERIFY=0 THREADS=2 "
-                          "FPS_SECONDS=0.02 report";
+  const std::string cmd =
+      "make --no-print-directory -C " + test::shq(PANO_SOURCE_DIR) +
+      " -f Makefile.assets BIN=" + test::shq(PANO_BIN_DIR) +
+      " SCENE=scenes/attic/attic.gltf OUT=" + test::shq(out) +
+      " SIZE=256x64 SWEEP_K=4 SMALL_VIS=1 VIS_GRIDS=latlong:16x32 ALL_FORMATS=u8"
+      " VERIFY=0 THREADS=2 FPS_SECONDS=0.02 report";
   test::ShellResult mk = test::run_shell(cmd);
   ASSERT_EQ(mk.exit_code, 0) << mk.output;
   std::string report = out + "/report";
@@ -222,7 +223,7 @@ TEST(Viewer, MatchesPanoRelightOnTheAttic) {
   std::string log;
   ASSERT_TRUE(run_viewer(report, work + "/run", "fps=0", log)) << log;
   const json done = json::parse(slurp(work + "/run/done.json"));
-  ASSERT_GE(done["models"].size(), 2u) << "the page offers the SH and the cpca pack";
+  ASSERT_GE(done["models"].size(), 3u) << "the page offers the SH, the cpca and the vis pack";
   check_page(done, work + "/run", true);
   check_against_cpu(out, work, done, true);
   check_views(done, report, work + "/run");
@@ -268,14 +269,15 @@ TEST(Viewer, FramesPerSecondAt1024x256) {
   make_dirs(out + "/bench");
   write_json_file(out + "/bench/viewer-fps.json", fps);
 
-  // README's screenshot: Chromium's own capture of the page (the flat view, held-out light 0).
+  // README's screenshot: Chromium's own capture of the page (the recommended model, flat view,
+  // held-out light 0).
   const char* sp = std::getenv("PANO_VIEWER_SCREENSHOT");
   const std::string shot = sp ? sp : work + "/viewer.png";
   const std::string cmd =
       "python3 " + test::shq(std::string(PANO_SOURCE_DIR) + "/tests/browser/viewer_harness.py") +
       " --root " + test::shq(out + "/report") + " --out " + test::shq(work + "/shot") +
       " --chromium " + test::shq(chromium()) + " --screenshot " + test::shq(shot) +
-      " --width 1000 --height 420 --timeout 120 --query " + test::shq("model=m1&light=0");
+      " --width 1000 --height 420 --timeout 120 --query " + test::shq("light=0");
   test::ShellResult r = test::run_shell(cmd);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(shot)) << r.output;

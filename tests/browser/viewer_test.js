@@ -34,9 +34,10 @@
       summary.models.push(entry);
     }
     // The truth view at the light's own exposure gives back its truth PNG (an sRGB texture decoded
-    // and encoded again), and the look-around view's centre at yaw = pitch = 0 is the panorama's
-    // centre (direction −Z): both posted for the C++ side to compare.
+    // and encoded again), and the look-around view looking level at the flat view's column x sees
+    // that column: both for the C++ side to compare (the first model).
     {
+      await P.setModel(sc.models[0].id);
       const l = sc.lights.find((x) => x.type === 'directional' && x.truth);
       await P.setHeldout(sc.lights.indexOf(l));
       P.set({ view: 'flat', show: 'truth', exposure: l.exposure });
@@ -57,9 +58,12 @@
       P.set({ view: 'look', yaw, pitch: 0, fov: 0.5 });
       const look = P.readPixels(), cw = P.state.look_w, ch = P.state.look_h;
       // The canvas centre lies between pixels (cw/2 − 1, cw/2) and rows (ch/2 − 1, ch/2).
-      const c = [0, 1, 2].map((k) => (look[((ch / 2 - 1) * cw + cw / 2 - 1) * 4 + k] + look[((ch / 2 - 1) * cw + cw / 2) * 4 + k] +
-        look[((ch / 2) * cw + cw / 2 - 1) * 4 + k] + look[((ch / 2) * cw + cw / 2) * 4 + k]) / 4);
-      const f = [0, 1, 2].map((k) => (px(best, H / 2 - 1, k) + px(best, H / 2, k)) / 2);
+      // The look view blends the two rows' linear values before encoding them.
+      const lin = (q) => { const v = q / 255; return v <= 0.04045 ? v / 12.92 : Math.pow((v + 0.055) / 1.055, 2.4); };
+      const enc = (v) => 255 * (v <= 0.0031308 ? 12.92 * v : 1.055 * Math.pow(v, 1 / 2.4) - 0.055);
+      const c = [0, 1, 2].map((k) => enc((lin(look[((ch / 2 - 1) * cw + cw / 2 - 1) * 4 + k]) + lin(look[((ch / 2 - 1) * cw + cw / 2) * 4 + k]) +
+        lin(look[((ch / 2) * cw + cw / 2 - 1) * 4 + k]) + lin(look[((ch / 2) * cw + cw / 2) * 4 + k])) / 4));
+      const f = [0, 1, 2].map((k) => enc((lin(px(best, H / 2 - 1, k)) + lin(px(best, H / 2, k))) / 2));
       summary.look_centre = { column: best, look: c, flat: f };
       P.set({ view: 'flat', yaw: 0, pitch: 0, fov: 60, exposure: 1 });
     }

@@ -12,12 +12,15 @@
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
 #include "panorelight/core/metadata.hpp"
+#include "panorelight/fit/direct_vis.hpp"
 #include "panorelight/gl/brdf_glsl.hpp"
 #include "panorelight/gl/glsl_version.hpp"
 #include "panorelight/gl/grid_glsl.hpp"
 #include "panorelight/gl/light_glsl.hpp"
 #include "panorelight/gl/sh_glsl.hpp"
+#include "panorelight/gl/visibility_glsl.hpp"
 #include "panorelight/io/image.hpp"
+#include "panorelight/pack/pack.hpp"
 #include "panorelight/report/report_data.hpp"
 #include "panorelight/report/report_html.hpp"
 
@@ -31,16 +34,15 @@ static_assert(std::endian::native == std::endian::little, "the float32 files are
 
 namespace {
 
-// The models the page offers: u8 SH and cpca packs of the scene's panorama (main pack, the
-// recommendation, every cpca pack), in evaluation order.
+// The models the page offers: u8 SH, cpca and vis packs of the scene's panorama (main pack, the
+// recommendation, every cpca and vis pack), in evaluation order.
 std::vector<size_t> viewer_models(const OutData& d) {
   std::vector<size_t> r;
   for (size_t i = 0; i < d.evals.size(); ++i) {
     const MapsEval& e = d.evals[i];
     if (!e.info.pack || e.info.pack->format != PackFormat::U8) continue;
-    if (e.basis != Basis::Sh && e.basis != Basis::Cpca) continue;
     if (e.info.pack->width != d.width || e.info.pack->height != d.height) continue;
-    const bool wanted = int(i) == d.main_pack || int(i) == d.best_eval || e.basis == Basis::Cpca;
+    const bool wanted = int(i) == d.main_pack || int(i) == d.best_eval || e.basis != Basis::Sh;
     if (wanted) r.push_back(i);
   }
   return r;
@@ -48,6 +50,11 @@ std::vector<size_t> viewer_models(const OutData& d) {
 
 // A held-out light as the page takes it; null for what the page cannot relight (spot, rect,
 // range-limited lights: the held-out lists have none).
+json grid_json(const FitGridInfo& g) {
+  return {
+      {"spec", g.spec}, {"n_theta", g.n_theta}, {"n_phi", g.n_phi}, {"hemisphere", g.hemisphere}};
+}
+
 json light_json(const Light& l) {
   json j;
   if (l.type == LightType::Directional) {
@@ -87,44 +94,126 @@ std::string emissive_bytes(const std::vector<float>& e) {
   return b;
 }
 
-json model_json(const MapsEval& e, const std::string& id) {
-  const PackInfo& p = *e.info.pack;
+// The page's decode of an SH or cpca pack: its files (as the page loads them, under `prefix`)
+// and pack.json's codes.
+json codes_json(const PackInfo& p, const std::string& prefix) {
   json m;
-  m["id"] = id;
-  m["label"] = e.name;
-  m["folder"] = e.label;
-  m["basis"] = e.basis == Basis::Sh ? "sh" : "cpca";
-  m["format"] = pack_format_name(p.format);
-  m["bytes"] = e.bytes;  // every byte the model needs (ModelInfo::bytes)
+  m["basis"] = p.basis == Basis::Sh ? "sh" : "cpca";
   json files = json::array();
   uint64_t loaded = 0;
   for (const PackFile& f : p.files) {
-    files.push_back({{"name", f.name}, {"bytes", f.bytes}, {"hash", f.hash}});
+    files.push_back({{"name", prefix + f.name}, {"bytes", f.bytes}, {"hash", f.hash}});
     loaded += f.bytes;
   }
   m["files"] = files;
   m["loaded_bytes"] = loaded;
-  if (e.basis == Basis::Sh) {
+  if (p.basis == Basis::Sh) {
     m["k"] = p.k;
     m["layout"] = p.layout;
     json maps = json::array();
     for (const PackMap& pm : p.maps)
-      maps.push_back(
-          {{"file", pm.file}, {"channel", pm.channel}, {"scale", pm.scale}, {"bias", pm.bias}});
+      maps.push_back({{"file", prefix + pm.file},
+                      {"channel", pm.channel},
+                      {"scale", pm.scale},
+                      {"bias", pm.bias}});
     m["maps"] = maps;
   } else {
     const PackCpcaCodes& c = *p.cpca_codes;
     m["clusters"] = p.clusters;
     m["terms"] = p.terms;
-    m["grid"] = {{"spec", p.grid->spec},
-                 {"n_theta", p.grid->n_theta},
-                 {"n_phi", p.grid->n_phi},
-                 {"hemisphere", p.grid->hemisphere}};
+    m["grid"] = grid_json(*p.grid);
     m["cluster_bits"] = c.cluster_bits;
     m["colour_scale"] = c.colour_scale;
     m["colour_transfer"] = c.colour_transfer;
     m["function_codes"] = c.function_codes;
   }
+  return m;
+}
+
+// A byte string as an 8-bit grey PNG `kRowBytes` wide (the last row padded with zeros): the same
+// bytes, zlib-compressed, which the page inflates back.
+constexpr int kRowBytes = 4096;
+void write_bytes_png(const std::string& path, const uint8_t* b, size_t n) {
+  const size_t rows = std::max<size_t>(1, (n + kRowBytes - 1) / kRowBytes);
+  std::vector<uint16_t> q(rows * kRowBytes, 0);
+  std::copy(b, b + n, q.begin());
+  write_png_raw(path, kRowBytes, int(rows), 1, 8, q, 6);
+}
+
+// A vis pack: direct.bin's per-pixel surface and visibility bits written as PNGs of their
+// bytes (direct.bin is zstd, which a browser cannot inflate): the values the CPU relights with.
+// The indirect cpca pack's files are copied as they are.
+json vis_json(const MapsEval& e, const std::string& dir) {
+  const PackInfo& p = *e.info.pack;
+  const std::string dpath = path_join(e.dir, kDirectVisFile);
+  const DirectVisibility dv = read_direct_visibility(dpath);
+  if (!p.grid || p.grid->n_theta <= 0 || p.grid->n_phi <= 0)
+    throw_input(e.dir, "the viewer relights vis models on lat-long grids only");
+  const size_t P = dv.count();
+  if (dv.hit.size() != P || dv.n.size() != P || dv.ng.size() != P || dv.v.size() != P ||
+      dv.brdf.size() != P || dv.bits.size() != P * dv.bytes_per_pixel)
+    throw_input(dpath, "inconsistent vis model");
+  // Per pixel 5 × 4 floats, as gl/vis_gl.cpp's surface layers: n hit, n_g specular, v metallic,
+  // base colour α², f0 0.
+  std::vector<float> surf(P * 20, 0.0f);
+  for (size_t i = 0; i < P; ++i) {
+    const BrdfParams& b = dv.brdf[i];
+    const glm::vec3 a[5] = {dv.n[i], dv.ng[i], dv.v[i], b.base_color, b.f0};
+    const float w[5] = {dv.hit[i] ? 1.0f : 0.0f, b.specular, b.metallic, b.alpha2, 0.0f};
+    for (size_t k = 0; k < 5; ++k) {
+      float* r = &surf[i * 20 + k * 4];
+      r[0] = a[k].x, r[1] = a[k].y, r[2] = a[k].z, r[3] = w[k];
+    }
+  }
+  write_bytes_png(path_join(dir, "direct-surface.png"),
+                  reinterpret_cast<const uint8_t*>(surf.data()), surf.size() * sizeof(float));
+  write_bytes_png(path_join(dir, "direct-bits.png"), dv.bits.data(), dv.bits.size());
+  json m;
+  m["basis"] = "vis";
+  m["grid"] = grid_json(*p.grid);
+  m["bytes_per_pixel"] = dv.bytes_per_pixel;
+  json dirs = json::array();
+  for (const glm::dvec3& l : dv.grid.dirs) {  // the CPU's float directions
+    const glm::vec3 f(l);
+    dirs.push_back(f.x), dirs.push_back(f.y), dirs.push_back(f.z);
+  }
+  m["dirs"] = dirs;
+  m["direct"] = {
+      {"surface", "direct-surface.png"},
+      {"bits", "direct-bits.png"},
+      {"row_bytes", kRowBytes},
+      {"encoding",
+       "8-bit grey PNGs of bytes, 4096 a row: direct.bin's visibility bits as stored (pixel-major, "
+       "bytes_per_pixel a pixel) and its surface as little-endian float32, 20 a pixel (n, hit, "
+       "n_g, specular, v, metallic, base colour, alpha2, f0, 0): the values the CPU relights "
+       "with"}};
+  uint64_t loaded = fs::file_size(path_join(dir, "direct-surface.png")) +
+                    fs::file_size(path_join(dir, "direct-bits.png"));
+  json files = json::array({{{"name", "direct-surface.png"}}, {{"name", "direct-bits.png"}}});
+  m["indirect"] = nullptr;
+  if (!p.indirect.empty()) {
+    const PackInfo ind = read_pack_info(path_join(e.dir, p.indirect));
+    if (ind.basis != Basis::Cpca || ind.format != PackFormat::U8 || !ind.cpca_codes || !ind.grid)
+      throw_input(path_join(e.dir, p.indirect), "the viewer reads u8 cpca indirect models");
+    json in = codes_json(ind, p.indirect + "/");
+    for (const json& f : in["files"]) files.push_back(f);
+    loaded += in["loaded_bytes"].get<uint64_t>();
+    m["indirect"] = in;
+  }
+  m["files"] = files;
+  m["loaded_bytes"] = loaded;
+  return m;
+}
+
+json model_json(const MapsEval& e, const std::string& id, const std::string& dir) {
+  const PackInfo& p = *e.info.pack;
+  json m;
+  m["id"] = id;
+  m["label"] = e.name;
+  m["folder"] = e.label;
+  m["format"] = pack_format_name(p.format);
+  m["bytes"] = e.bytes;  // every byte the model needs (ModelInfo::bytes)
+  m.update(e.basis == Basis::Vis ? vis_json(e, dir) : codes_json(p, ""));
   json lights = json::array();
   for (const CompareStats& s : e.lights)
     lights.push_back({{"psnr", num_or_null(s.psnr)},
@@ -136,6 +225,7 @@ json model_json(const MapsEval& e, const std::string& id) {
 
 void check_viewer_model(const MapsEval& e) {
   const PackInfo& p = *e.info.pack;
+  if (e.basis == Basis::Vis) return;  // vis_json checks its files
   if (e.basis == Basis::Sh && p.layout != "rgb")
     throw_input(e.dir, "the viewer reads SH packs of layout rgb, not {}", p.layout);
   if (e.basis == Basis::Cpca) {
@@ -173,11 +263,23 @@ json write_viewer_scene(const OutData& d, size_t si, const std::string& report_d
       continue;
     }
     const std::string id = fmt::format("m{}", models.size());
-    make_dirs(path_join(dir, id));
-    for (const PackFile& f : e.info.pack->files)
-      copy_file_atomic(path_join(e.dir, f.name), path_join(dir, id + "/" + f.name),
+    const std::string mdir = path_join(dir, id);
+    make_dirs(mdir);
+    json m;
+    try {
+      m = model_json(e, id, mdir);
+    } catch (const Error& err) {
+      notes.push_back(fmt::format("{}: not in the viewer: {}", e.label, err.what()));
+      fs::remove_all(mdir, ec);
+      continue;
+    }
+    for (const json& f : m["files"]) {
+      if (!f.contains("hash")) continue;  // written by vis_json, not copied
+      const std::string name = f["name"];
+      make_dirs(fs::path(path_join(mdir, name)).parent_path().string());
+      copy_file_atomic(path_join(e.dir, name), path_join(mdir, name),
                        "a model file the viewer loads");
-    json m = model_json(e, id);
+    }
     m["main"] = int(i) == d.main_pack;
     m["recommended"] = int(i) == d.best_eval;
     const std::string eb =
@@ -253,6 +355,7 @@ void write_viewer_page(const std::string& report_dir, const std::vector<int>& sh
   glsl["light"] = gl::light_glsl();
   glsl["brdf"] = gl::brdf_glsl();
   glsl["grid"] = gl::grid_glsl();
+  glsl["visibility"] = gl::grid_visibility_glsl();
   glsl["sh"] = json::object();
   for (int k : std::set<int>(sh_ks.begin(), sh_ks.end()))
     glsl["sh"][std::to_string(k)] = gl::sh_glsl(k);

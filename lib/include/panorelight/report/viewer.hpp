@@ -4,26 +4,30 @@
 // The page is plain WebGL2 and JavaScript (no build step, nothing from the network; opened from
 // file:// it says to serve the report folder, e.g. `python3 -m http.server -d out/attic/report`).
 // It relights the report's u8 packs in a fragment shader at full resolution: the main pack and
-// the recommended model when they are u8 SH or cpca packs, and every u8 cpca pack of the sweep.
+// the recommended model when they are u8 packs, and every u8 cpca and vis pack of the sweep.
 // Per scene i the report writes report/viewer/s<i>/:
 //   viewer.json   what the page reads (size, mapping, the models with their decode codes from
 //                 pack.json, i.e. PackInfo's fields, the held-out lights with their exposure
 //                 and truth image, the report's CPU error figures per model and light);
 //   m<j>/         model j's files, copied byte for byte from its pack folder (the page decodes
 //                 the PNGs itself, 8 or 16 bits, into integer textures: no colour conversion);
+//                 a vis pack's direct.bin (zstd, which a browser cannot inflate without a
+//                 library) as direct-bits.png and direct-surface.png, 8-bit grey PNGs of the
+//                 bytes of its values (the visibility bits as stored; the surface the CPU
+//                 relights with as float32), its indirect/ cpca pack copied;
 //   emissive.f32  only when the emissive light is not zero everywhere: emissive.exr's values as
 //                 little-endian float32 R G B, row 0 at the top (the same values: lossless);
 //   points.f32    bake/points.exr's P.X P.Y P.Z A as little-endian float32 (the same values), for
 //                 point lights.
 // and once report/viewer/shaders.js: the GLSL ES 3.00 snippets the page compiles, written from
 // the same C++ functions pano-glview's passes use (gl/glsl_version.hpp header, light_glsl,
-// brdf_glsl, grid_glsl, sh_glsl per k), so the SH evaluation, the grid interpolation, the light
-// and the BRDF are not written a second time in JavaScript; and report/viewer.html and
+// brdf_glsl, grid_glsl, sh_glsl per k, grid_visibility_glsl), so the SH evaluation, the grid
+// interpolation, the light, the BRDF and the grid visibility are not written again; and
+// report/viewer.html and
 // report/viewer/viewer.js (lib/src/report/viewer/, embedded at build time).
 // Point lights are relit by each model's own basis (pano-relight --point-model seed: SH at L̂ per
 // pixel, cpca's grid taps at L̂), not by the near-field model pano-relight uses by default (no
-// WebGL2 path). Left out: the vis basis (its direct.bin is zstd, which a browser cannot read
-// without a library), spot, rect and ranged held-out lights, environments and skies.
+// WebGL2 path). Left out: spot, rect and ranged held-out lights, environments and skies.
 // Deterministic: the same report data give the same bytes.
 #pragma once
 #include <nlohmann/json.hpp>

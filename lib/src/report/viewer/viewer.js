@@ -12,6 +12,9 @@
 //            I = colour_scale · sRGB⁻¹(colour) · s · colour · intensity
 //            a point light: the taps at L̂ per pixel, s = Σ_taps w (b_t + Σ_j (q_j / 255) b_j),
 //            times intensity · falloff(|L|)
+//   vis u8:  brdf_cos_of(surface, L) · V(p, L) · colour · intensity (grid_visibility over the
+//            grid's taps and the pixel's lit bits, as gl/vis_gl.cpp) + the indirect cpca pack;
+//            direct.bin (zstd) comes as PNGs of its values' bytes (report/viewer.hpp)
 // then + emissive, × exposure, clamped sRGB encoding (as pano-relight's PNG previews). These are
 // the models' own point-light paths (pano-relight --point-model seed), not the near-field model.
 // A small API for tests and scripts: window.pano (ready, set, setModel, render, readPixels,
@@ -179,36 +182,73 @@
     return program(fs, m.label);
   }
 
-  function cpcaProgram(m, basesW, codesW) {
+  // A cpca model's relight as `vec3 cpca_relight(ivec2 p)` (no emissive): its own constants
+  // (C_*) and textures, so the vis basis can add it as its indirect light.
+  function cpcaGlsl(m, basesW, codesW) {
     const T = m.terms, g = m.grid;
-    const consts = `const int T = ${T};\nconst int F = ${T + 1};\nconst int NPHI = ${g.n_phi};\n` +
-      `const int NTHETA = ${g.n_theta};\nconst int N = ${g.n_phi * g.n_theta};\n` +
-      `const bool HEMI = ${g.hemisphere ? 'true' : 'false'};\nconst int BW = ${basesW};\n` +
-      `const int CW = ${codesW};\n`;
-    const fs = PANO_GLSL.header + consts + PANO_GLSL.grid + common +
+    return `const int C_T = ${T};\nconst int C_F = ${T + 1};\nconst int C_NPHI = ${g.n_phi};\n` +
+      `const int C_NTHETA = ${g.n_theta};\nconst int C_N = ${g.n_phi * g.n_theta};\n` +
+      `const bool C_HEMI = ${g.hemisphere ? 'true' : 'false'};\nconst int C_BW = ${basesW};\n` +
+      `const int C_CW = ${codesW};\n` +
       'uniform highp usampler2D uCluster;\nuniform highp usampler2DArray uW;\n' +
       'uniform highp sampler2D uColour;\nuniform highp usampler2D uBases;\n' +
       'uniform highp sampler2D uCodes;\nuniform float uColourScale;\n' +
-      'float basis(int f, int l) {\n  int i = f * N + l;\n' +
-      '  float q = float(texelFetch(uBases, ivec2(i % BW, i / BW), 0).r);\n' +
-      '  float M = texelFetch(uCodes, ivec2(f % CW, f / CW), 0).r;\n' +
+      'float basis(int f, int l) {\n  int i = f * C_N + l;\n' +
+      '  float q = float(texelFetch(uBases, ivec2(i % C_BW, i / C_BW), 0).r);\n' +
+      '  float M = texelFetch(uCodes, ivec2(f % C_CW, f / C_CW), 0).r;\n' +
       '  float y = (q - 127.0) / 127.0;\n  return y * abs(y) * M;\n}\n' +
       'float coeff(ivec2 p, int j) { return float(texelFetch(uW, ivec3(p, j / 4), 0)[j % 4]) / 255.0; }\n' +
-      'void main() {\n  ivec2 p = pano_pixel();\n  int c = int(texelFetch(uCluster, p, 0).r);\n' +
+      'vec3 cpca_relight(ivec2 p) {\n  int c = int(texelFetch(uCluster, p, 0).r);\n' +
       '  vec3 a = uColourScale * texelFetch(uColour, p, 0).rgb;\n  uvec4 idx;\n  vec4 w;\n' +
       '  if (uPoint == 1) {  // as cpca_relight.cpp add_point: per tap the dot, then the blend\n' +
       '    vec4 P = texelFetch(uPoints, p, 0);\n    vec3 l;\n    float d, sc;\n' +
-      '    if (!(P.w > 0.5 && point_light_at(P.xyz, 1e-6, l, d, sc))) { oColor = vec4(emissive(p), 1.0); return; }\n' +
-      '    ring_taps(l, HEMI, NPHI, NTHETA, idx, w);\n    float s = 0.0;\n' +
-      '    for (int k = 0; k < 4; ++k) {\n      float v = basis(c * F + T, int(idx[k]));\n' +
-      '      for (int j = 0; j < T; ++j) v += coeff(p, j) * basis(c * F + j, int(idx[k]));\n' +
+      '    if (!(P.w > 0.5 && point_light_at(P.xyz, 1e-6, l, d, sc))) return vec3(0.0);\n' +
+      '    ring_taps(l, C_HEMI, C_NPHI, C_NTHETA, idx, w);\n    float s = 0.0;\n' +
+      '    for (int k = 0; k < 4; ++k) {\n      float v = basis(c * C_F + C_T, int(idx[k]));\n' +
+      '      for (int j = 0; j < C_T; ++j) v += coeff(p, j) * basis(c * C_F + j, int(idx[k]));\n' +
       '      s += w[k] * v;\n    }\n' +
-      '    oColor = vec4(a * (s * sc) * uColor + emissive(p), 1.0);\n    return;\n  }\n' +
-      '  ring_taps(uDir, HEMI, NPHI, NTHETA, idx, w);\n' +
-      '  float b[F];\n  for (int j = 0; j < F; ++j) {\n    b[j] = 0.0;\n' +
-      '    for (int k = 0; k < 4; ++k)\n      if (w[k] != 0.0) b[j] += w[k] * basis(c * F + j, int(idx[k]));\n  }\n' +
-      '  float s = b[T];\n  for (int j = 0; j < T; ++j) s += coeff(p, j) * b[j];\n' +
-      '  oColor = vec4(a * s * uLC + emissive(p), 1.0);\n}\n';
+      '    return a * (s * sc) * uColor;\n  }\n' +
+      '  ring_taps(uDir, C_HEMI, C_NPHI, C_NTHETA, idx, w);\n' +
+      '  float b[C_F];\n  for (int j = 0; j < C_F; ++j) {\n    b[j] = 0.0;\n' +
+      '    for (int k = 0; k < 4; ++k)\n      if (w[k] != 0.0) b[j] += w[k] * basis(c * C_F + j, int(idx[k]));\n  }\n' +
+      '  float s = b[C_T];\n  for (int j = 0; j < C_T; ++j) s += coeff(p, j) * b[j];\n' +
+      '  return a * s * uLC;\n}\n';
+  }
+  const cpcaMain = 'void main() {\n  ivec2 p = pano_pixel();\n  oColor = vec4(cpca_relight(p) + emissive(p), 1.0);\n}\n';
+  function cpcaProgram(m, basesW, codesW) {
+    return program(PANO_GLSL.header + PANO_GLSL.grid + common + cpcaGlsl(m, basesW, codesW) + cpcaMain, m.label);
+  }
+
+  // The vis basis (direct_vis.hpp, as gl/vis_gl.cpp): brdf_cos · V · light from the pixel's
+  // surface and grid visibility bits (grid_visibility, shared), + the indirect cpca model.
+  function visProgram(m, ind) {
+    const g = m.grid;
+    const fs = PANO_GLSL.header + PANO_GLSL.grid + PANO_GLSL.brdf + common +
+      `const int V_NPHI = ${g.n_phi};\nconst int V_NTHETA = ${g.n_theta};\n` +
+      `const bool V_HEMI = ${g.hemisphere ? 'true' : 'false'};\nconst uint V_B = ${m.bytes_per_pixel}u;\n` +
+      `const int V_W = ${W};\nconst int V_BW = ${ind.bitsW};\nconst int V_DW = ${ind.dirsW};\n` +
+      'uniform highp sampler2DArray uSurf;\nuniform highp usampler2D uBits;\nuniform highp sampler2D uGridDirs;\n' +
+      'bool lit_bit(ivec2 p, uint l) {  // byte p·B + l/8 of direct.bin\'s bits, bit l mod 8\n' +
+      '  uint i = uint(p.y * V_W + p.x) * V_B + (l >> 3u), wi = i >> 2u;\n' +
+      '  uint t = texelFetch(uBits, ivec2(int(wi % uint(V_BW)), int(wi / uint(V_BW))), 0).r;\n' +
+      '  return ((t >> ((i & 3u) * 8u + (l & 7u))) & 1u) != 0u;\n}\n' +
+      'vec3 grid_dir(uint l) { return texelFetch(uGridDirs, ivec2(int(l % uint(V_DW)), int(l / uint(V_DW))), 0).rgb; }\n' +
+      PANO_GLSL.visibility +
+      (ind.cpca ? cpcaGlsl(m.indirect, ind.cpca.basesW, ind.cpca.codesW) : 'vec3 cpca_relight(ivec2 p) { return vec3(0.0); }\n') +
+      'vec3 vis_direct(ivec2 p) {\n  vec4 s0 = texelFetch(uSurf, ivec3(p, 0), 0);\n' +
+      '  if (!(s0.w > 0.5)) return vec3(0.0);  // a miss pixel: no direct light\n' +
+      '  vec4 s1 = texelFetch(uSurf, ivec3(p, 1), 0), s2 = texelFetch(uSurf, ivec3(p, 2), 0);\n' +
+      '  vec4 s3 = texelFetch(uSurf, ivec3(p, 3), 0), s4 = texelFetch(uSurf, ivec3(p, 4), 0);\n' +
+      '  vec3 n = s0.xyz, ng = s1.xyz, v = s2.xyz;\n  uvec4 ti;\n  vec4 tw;\n' +
+      '  if (uPoint == 0) {\n    ring_taps(uDir, V_HEMI, V_NPHI, V_NTHETA, ti, tw);\n' +
+      '    float vis = grid_visibility(p, n, ng, uDir, ti, tw);\n' +
+      '    return vis > 0.0 ? (brdf_cos_of(s3.rgb, s4.rgb, s1.w, s2.w, s3.w, n, v, uDir) * vis) * uLC : vec3(0.0);\n  }\n' +
+      '  vec4 P = texelFetch(uPoints, p, 0);\n  vec3 u;\n  float r, sc;\n' +
+      '  if (P.w > 0.5 && point_light_at(P.xyz, 1e-6, u, r, sc) && sc != 0.0) {\n' +
+      '    ring_taps(u, V_HEMI, V_NPHI, V_NTHETA, ti, tw);\n    float vis = grid_visibility(p, n, ng, u, ti, tw);\n' +
+      '    if (vis > 0.0) return brdf_cos_of(s3.rgb, s4.rgb, s1.w, s2.w, s3.w, n, v, u) * vis * uColor * sc;\n  }\n' +
+      '  return vec3(0.0);\n}\n' +
+      'void main() {\n  ivec2 p = pano_pixel();\n  oColor = vec4(vis_direct(p) + cpca_relight(p) + emissive(p), 1.0);\n}\n';
     return program(fs, m.label);
   }
 
@@ -267,6 +307,35 @@
   }
   const norm = (v) => { const l = Math.hypot(v[0], v[1], v[2]); return v.map((x) => x / l); };
 
+  // A cpca pack's textures (its files under `prefix`) and the uniforms' setter.
+  async function loadCpca(m, png, prefix) {
+    const r = {};
+    const cl = await png(prefix + 'cluster.png'), col = await png(prefix + 'colour.png');
+    const bases = await png(prefix + 'bases.png');
+    if (m.colour_transfer !== 'srgb') throw new Error('cpca colour transfer ' + m.colour_transfer);
+    const nw = Math.ceil(m.terms / 4), wdata = new Uint8Array(W * H * 4 * nw);
+    for (let i = 0; i < nw; ++i) {
+      const w = await png(prefix + 'w' + String(i).padStart(2, '0') + '.png');
+      wdata.set(w.data, i * W * H * 4);
+    }
+    r.cluster = tex2d(gl.R16UI, W, H, gl.RED_INTEGER, gl.UNSIGNED_SHORT, new Uint16Array(cl.data));
+    r.colour = tex2d(gl.SRGB8, W, H, gl.RGB, gl.UNSIGNED_BYTE, col.data);
+    r.w = texture(gl.TEXTURE_2D_ARRAY, () =>
+      gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.RGBA8UI, W, H, nw, 0, gl.RGBA_INTEGER, gl.UNSIGNED_BYTE, wdata));
+    const b = linearTex(bases.data, gl.R8UI, gl.RED_INTEGER, gl.UNSIGNED_BYTE, Uint8Array);
+    const c = linearTex(m.function_codes, gl.R32F, gl.RED, gl.FLOAT, Float32Array);
+    r.basesW = b.w; r.codesW = c.w;
+    r.draw = (p) => {
+      bind(p, 0, 'uCluster', gl.TEXTURE_2D, r.cluster);
+      bind(p, 1, 'uW', gl.TEXTURE_2D_ARRAY, r.w);
+      bind(p, 2, 'uColour', gl.TEXTURE_2D, r.colour);
+      bind(p, 3, 'uBases', gl.TEXTURE_2D, b.tex);
+      bind(p, 4, 'uCodes', gl.TEXTURE_2D, c.tex);
+      gl.uniform1f(p.u('uColourScale'), m.colour_scale);
+    };
+    return r;
+  }
+
   async function loadModel(m) {
     if (models[m.id]) return models[m.id];
     const base = st.scene.base + m.id + '/';
@@ -293,30 +362,36 @@
         gl.uniform3fv(p.u('uScale'), scale);
         gl.uniform3fv(p.u('uBias'), bias);
       };
+    } else if (m.basis === 'cpca') {
+      const c = await loadCpca(m, png, '');
+      rec.prog = cpcaProgram(m, c.basesW, c.codesW);
+      rec.draw = c.draw;
     } else {
-      const cl = await png('cluster.png'), col = await png('colour.png'), bases = await png('bases.png');
-      if (m.colour_transfer !== 'srgb') throw new Error(m.label + ': colour transfer ' + m.colour_transfer);
-      const nw = Math.ceil(m.terms / 4), wdata = new Uint8Array(W * H * 4 * nw);
-      for (let i = 0; i < nw; ++i) {
-        const w = await png('w' + String(i).padStart(2, '0') + '.png');
-        wdata.set(w.data, i * W * H * 4);
-      }
-      const ids = new Uint16Array(cl.data);
-      rec.cluster = tex2d(gl.R16UI, W, H, gl.RED_INTEGER, gl.UNSIGNED_SHORT, ids);
-      rec.colour = tex2d(gl.SRGB8, W, H, gl.RGB, gl.UNSIGNED_BYTE, col.data);
-      rec.w = texture(gl.TEXTURE_2D_ARRAY, () =>
-        gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.RGBA8UI, W, H, nw, 0, gl.RGBA_INTEGER, gl.UNSIGNED_BYTE, wdata));
-      const b = linearTex(bases.data, gl.R8UI, gl.RED_INTEGER, gl.UNSIGNED_BYTE, Uint8Array);
-      const c = linearTex(m.function_codes, gl.R32F, gl.RED, gl.FLOAT, Float32Array);
-      rec.bases = b.tex; rec.codes = c.tex;
-      rec.prog = cpcaProgram(m, b.w, c.w);
+      const bits = await png(m.direct.bits), surf = await png(m.direct.surface);
+      const P = W * H, B = m.bytes_per_pixel;
+      if (bits.data.length < P * B || surf.data.length < P * 80) throw new Error(m.label + ': direct PNGs too small');
+      // The bits as 32-bit little-endian words, 4096 a row (the bytes in their order).
+      const words = new Uint32Array(bits.data.buffer, 0, Math.floor(bits.data.length / 4));
+      const bitsW = 4096, bw = new Uint32Array(bitsW * Math.ceil(words.length / bitsW));
+      bw.set(words);
+      rec.bits = tex2d(gl.R32UI, bitsW, bw.length / bitsW, gl.RED_INTEGER, gl.UNSIGNED_INT, bw);
+      const f = new Float32Array(surf.data.buffer, 0, P * 20), layers = new Float32Array(P * 20);
+      for (let p = 0; p < P; ++p)
+        for (let k = 0; k < 5; ++k)
+          for (let c = 0; c < 4; ++c) layers[(k * P + p) * 4 + c] = f[p * 20 + k * 4 + c];
+      rec.surf = texture(gl.TEXTURE_2D_ARRAY, () =>
+        gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.RGBA32F, W, H, 5, 0, gl.RGBA, gl.FLOAT, layers));
+      const N = m.dirs.length / 3, dirsW = Math.min(N, 4096), dh = Math.ceil(N / dirsW);
+      const dirs = new Float32Array(dirsW * dh * 3);
+      dirs.set(m.dirs);
+      rec.dirs = tex2d(gl.RGB32F, dirsW, dh, gl.RGB, gl.FLOAT, dirs);
+      const ind = { bitsW, dirsW, cpca: m.indirect ? await loadCpca(m.indirect, png, 'indirect/') : null };
+      rec.prog = visProgram(m, ind);
       rec.draw = (p) => {
-        bind(p, 0, 'uCluster', gl.TEXTURE_2D, rec.cluster);
-        bind(p, 1, 'uW', gl.TEXTURE_2D_ARRAY, rec.w);
-        bind(p, 2, 'uColour', gl.TEXTURE_2D, rec.colour);
-        bind(p, 3, 'uBases', gl.TEXTURE_2D, rec.bases);
-        bind(p, 4, 'uCodes', gl.TEXTURE_2D, rec.codes);
-        gl.uniform1f(p.u('uColourScale'), m.colour_scale);
+        if (ind.cpca) ind.cpca.draw(p);
+        bind(p, 5, 'uSurf', gl.TEXTURE_2D_ARRAY, rec.surf);
+        bind(p, 8, 'uBits', gl.TEXTURE_2D, rec.bits);
+        bind(p, 9, 'uGridDirs', gl.TEXTURE_2D, rec.dirs);
       };
     }
     models[m.id] = rec;
