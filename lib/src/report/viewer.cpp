@@ -42,6 +42,8 @@ std::vector<size_t> viewer_models(const OutData& d) {
     const MapsEval& e = d.evals[i];
     if (!e.info.pack || e.info.pack->format != PackFormat::U8) continue;
     if (e.info.pack->width != d.width || e.info.pack->height != d.height) continue;
+    // The bases the page relights (a basis added later is left out until it has a path).
+    if (e.basis != Basis::Sh && e.basis != Basis::Cpca && e.basis != Basis::Vis) continue;
     const bool wanted = int(i) == d.main_pack || int(i) == d.best_eval || e.basis != Basis::Sh;
     if (wanted) r.push_back(i);
   }
