@@ -1,0 +1,404 @@
+// The report's WebGL2 viewer: its data folder per scene and its page (report/viewer.hpp).
+#include "panorelight/report/viewer.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <bit>
+#include <cstring>
+#include <filesystem>
+#include <set>
+
+#include "panorelight/core/error.hpp"
+#include "panorelight/core/fsutil.hpp"
+#include "panorelight/core/metadata.hpp"
+#include "panorelight/fit/direct_vis.hpp"
+#include "panorelight/gl/brdf_glsl.hpp"
+#include "panorelight/gl/glsl_version.hpp"
+#include "panorelight/gl/grid_glsl.hpp"
+#include "panorelight/gl/light_glsl.hpp"
+#include "panorelight/gl/sh_glsl.hpp"
+#include "panorelight/gl/visibility_glsl.hpp"
+#include "panorelight/io/image.hpp"
+#include "panorelight/pack/pack.hpp"
+#include "panorelight/report/report_data.hpp"
+#include "panorelight/report/report_html.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pano {
+
+using json = nlohmann::ordered_json;
+
+static_assert(std::endian::native == std::endian::little, "the float32 files are little-endian");
+
+namespace {
+
+// The models the page offers: u8 SH, cpca and vis packs of the scene's panorama (main pack, the
+// recommendation, every cpca and vis pack), in evaluation order.
+std::vector<size_t> viewer_models(const OutData& d) {
+  std::vector<size_t> r;
+  for (size_t i = 0; i < d.evals.size(); ++i) {
+    const MapsEval& e = d.evals[i];
+    if (!e.info.pack || e.info.pack->format != PackFormat::U8) continue;
+    if (e.info.pack->width != d.width || e.info.pack->height != d.height) continue;
+    // The bases the page relights (a basis added later is left out until it has a path).
+    if (e.basis != Basis::Sh && e.basis != Basis::Cpca && e.basis != Basis::Vis) continue;
+    const bool wanted = int(i) == d.main_pack || int(i) == d.best_eval || e.basis != Basis::Sh;
+    if (wanted) r.push_back(i);
+  }
+  return r;
+}
+
+// A held-out light as the page takes it; null for what the page cannot relight (spot, rect,
+// range-limited lights: the held-out lists have none).
+json grid_json(const FitGridInfo& g) {
+  return {
+      {"spec", g.spec}, {"n_theta", g.n_theta}, {"n_phi", g.n_phi}, {"hemisphere", g.hemisphere}};
+}
+
+json light_json(const Light& l) {
+  json j;
+  if (l.type == LightType::Directional) {
+    j["type"] = "directional";
+    j["direction"] = {l.direction.x, l.direction.y, l.direction.z};
+  } else {
+    if (l.spot || l.rect || l.range > 0) return nullptr;
+    j["type"] = "point";
+    j["position"] = {l.position.x, l.position.y, l.position.z};
+    j["falloff"] = gl::falloff_code(l.falloff);  // light_glsl.hpp's uFalloff
+  }
+  j["color"] = {l.color.x, l.color.y, l.color.z};
+  j["intensity"] = l.intensity;
+  return j;
+}
+
+// The intersection map (P.X P.Y P.Z A) as little-endian float32 RGBA: the same values.
+std::string points_bytes(const Image& pts, const std::string& bake_dir) {
+  const int ci[4] = {pts.channel_index("P.X"), pts.channel_index("P.Y"), pts.channel_index("P.Z"),
+                     pts.channel_index("A")};
+  for (int c : ci)
+    if (c < 0) throw_input(path_join(bake_dir, "points.exr"), "needs channels P.X P.Y P.Z A");
+  std::vector<float> v(pts.npixels() * 4);
+  for (size_t p = 0; p < pts.npixels(); ++p)
+    for (int c = 0; c < 4; ++c)
+      v[p * 4 + size_t(c)] = pts.data[p * size_t(pts.nch()) + size_t(ci[c])];
+  std::string b(v.size() * sizeof(float), '\0');
+  std::memcpy(b.data(), v.data(), b.size());
+  return b;
+}
+
+// emissive.exr's values as little-endian float32 R G B; "" when zero everywhere.
+std::string emissive_bytes(const std::vector<float>& e) {
+  if (std::all_of(e.begin(), e.end(), [](float v) { return v == 0.0f; })) return {};
+  std::string b(e.size() * sizeof(float), '\0');
+  std::memcpy(b.data(), e.data(), b.size());
+  return b;
+}
+
+// The page's decode of an SH or cpca pack: its files (as the page loads them, under `prefix`)
+// and pack.json's codes.
+json codes_json(const PackInfo& p, const std::string& prefix) {
+  json m;
+  m["basis"] = p.basis == Basis::Sh ? "sh" : "cpca";
+  json files = json::array();
+  uint64_t loaded = 0;
+  for (const PackFile& f : p.files) {
+    files.push_back({{"name", prefix + f.name}, {"bytes", f.bytes}, {"hash", f.hash}});
+    loaded += f.bytes;
+  }
+  m["files"] = files;
+  m["loaded_bytes"] = loaded;
+  if (p.basis == Basis::Sh) {
+    m["k"] = p.k;
+    m["layout"] = p.layout;
+    json maps = json::array();
+    for (const PackMap& pm : p.maps)
+      maps.push_back({{"file", prefix + pm.file},
+                      {"channel", pm.channel},
+                      {"scale", pm.scale},
+                      {"bias", pm.bias}});
+    m["maps"] = maps;
+  } else {
+    const PackCpcaCodes& c = *p.cpca_codes;
+    m["clusters"] = p.clusters;
+    m["terms"] = p.terms;
+    m["grid"] = grid_json(*p.grid);
+    m["cluster_bits"] = c.cluster_bits;
+    m["colour_scale"] = c.colour_scale;
+    m["colour_transfer"] = c.colour_transfer;
+    m["function_codes"] = c.function_codes;
+  }
+  return m;
+}
+
+// A byte string as an 8-bit grey PNG `kRowBytes` wide (the last row padded with zeros): the same
+// bytes, zlib-compressed, which the page inflates back.
+constexpr int kRowBytes = 4096;
+void write_bytes_png(const std::string& path, const uint8_t* b, size_t n) {
+  const size_t rows = std::max<size_t>(1, (n + kRowBytes - 1) / kRowBytes);
+  std::vector<uint16_t> q(rows * kRowBytes, 0);
+  std::copy(b, b + n, q.begin());
+  write_png_raw(path, kRowBytes, int(rows), 1, 8, q, 6);
+}
+
+// A vis pack: direct.bin's per-pixel surface and visibility bits written as PNGs of their
+// bytes (direct.bin is zstd, which a browser cannot inflate): the values the CPU relights with.
+// The indirect cpca pack's files are copied as they are.
+json vis_json(const MapsEval& e, const std::string& dir) {
+  const PackInfo& p = *e.info.pack;
+  const std::string dpath = path_join(e.dir, kDirectVisFile);
+  const DirectVisibility dv = read_direct_visibility(dpath);
+  if (!p.grid || p.grid->n_theta <= 0 || p.grid->n_phi <= 0)
+    throw_input(e.dir, "the viewer relights vis models on lat-long grids only");
+  const size_t P = dv.count();
+  if (dv.hit.size() != P || dv.n.size() != P || dv.ng.size() != P || dv.v.size() != P ||
+      dv.brdf.size() != P || dv.bits.size() != P * dv.bytes_per_pixel)
+    throw_input(dpath, "inconsistent vis model");
+  // Per pixel 5 × 4 floats, as gl/vis_gl.cpp's surface layers: n hit, n_g specular, v metallic,
+  // base colour α², f0 0.
+  std::vector<float> surf(P * 20, 0.0f);
+  for (size_t i = 0; i < P; ++i) {
+    const BrdfParams& b = dv.brdf[i];
+    const glm::vec3 a[5] = {dv.n[i], dv.ng[i], dv.v[i], b.base_color, b.f0};
+    const float w[5] = {dv.hit[i] ? 1.0f : 0.0f, b.specular, b.metallic, b.alpha2, 0.0f};
+    for (size_t k = 0; k < 5; ++k) {
+      float* r = &surf[i * 20 + k * 4];
+      r[0] = a[k].x, r[1] = a[k].y, r[2] = a[k].z, r[3] = w[k];
+    }
+  }
+  write_bytes_png(path_join(dir, "direct-surface.png"),
+                  reinterpret_cast<const uint8_t*>(surf.data()), surf.size() * sizeof(float));
+  write_bytes_png(path_join(dir, "direct-bits.png"), dv.bits.data(), dv.bits.size());
+  json m;
+  m["basis"] = "vis";
+  m["grid"] = grid_json(*p.grid);
+  m["bytes_per_pixel"] = dv.bytes_per_pixel;
+  json dirs = json::array();
+  for (const glm::dvec3& l : dv.grid.dirs) {  // the CPU's float directions
+    const glm::vec3 f(l);
+    dirs.push_back(f.x), dirs.push_back(f.y), dirs.push_back(f.z);
+  }
+  m["dirs"] = dirs;
+  m["direct"] = {
+      {"surface", "direct-surface.png"},
+      {"bits", "direct-bits.png"},
+      {"row_bytes", kRowBytes},
+      {"encoding",
+       "8-bit grey PNGs of bytes, 4096 a row: direct.bin's visibility bits as stored (pixel-major, "
+       "bytes_per_pixel a pixel) and its surface as little-endian float32, 20 a pixel (n, hit, "
+       "n_g, specular, v, metallic, base colour, alpha2, f0, 0): the values the CPU relights "
+       "with"}};
+  uint64_t loaded = fs::file_size(path_join(dir, "direct-surface.png")) +
+                    fs::file_size(path_join(dir, "direct-bits.png"));
+  json files = json::array({{{"name", "direct-surface.png"}}, {{"name", "direct-bits.png"}}});
+  m["indirect"] = nullptr;
+  if (!p.indirect.empty()) {
+    const PackInfo ind = read_pack_info(path_join(e.dir, p.indirect));
+    if (ind.basis != Basis::Cpca || ind.format != PackFormat::U8 || !ind.cpca_codes || !ind.grid)
+      throw_input(path_join(e.dir, p.indirect), "the viewer reads u8 cpca indirect models");
+    json in = codes_json(ind, p.indirect + "/");
+    for (const json& f : in["files"]) files.push_back(f);
+    loaded += in["loaded_bytes"].get<uint64_t>();
+    m["indirect"] = in;
+  }
+  m["files"] = files;
+  m["loaded_bytes"] = loaded;
+  return m;
+}
+
+json model_json(const MapsEval& e, const std::string& id, const std::string& dir) {
+  const PackInfo& p = *e.info.pack;
+  json m;
+  m["id"] = id;
+  m["label"] = e.name;
+  m["folder"] = e.label;
+  m["format"] = pack_format_name(p.format);
+  m["bytes"] = e.bytes;  // every byte the model needs (ModelInfo::bytes)
+  m.update(e.basis == Basis::Vis ? vis_json(e, dir) : codes_json(p, ""));
+  json lights = json::array();
+  for (const CompareStats& s : e.lights)
+    lights.push_back({{"psnr", num_or_null(s.psnr)},
+                      {"srgb_psnr", num_or_null(s.srgb_psnr)},
+                      {"rel_rmse", num_or_null(s.rel_rmse)}});
+  m["heldout"] = lights;  // no timings: the same report data give the same viewer bytes
+  return m;
+}
+
+void check_viewer_model(const MapsEval& e) {
+  const PackInfo& p = *e.info.pack;
+  if (e.basis == Basis::Vis) return;  // vis_json checks its files
+  if (e.basis == Basis::Sh && p.layout != "rgb")
+    throw_input(e.dir, "the viewer reads SH packs of layout rgb, not {}", p.layout);
+  if (e.basis == Basis::Cpca) {
+    if (!p.cpca_codes || !p.grid) throw_input(e.dir, "cpca pack without its codes or grid");
+    if (p.grid->n_theta <= 0 || p.grid->n_phi <= 0)
+      throw_input(e.dir, "the viewer relights cpca models on lat-long grids only, not {}",
+                  p.grid->spec);
+  }
+}
+
+}  // namespace
+
+json write_viewer_scene(const OutData& d, size_t si, const std::string& report_dir) {
+  const std::string rel = fmt::format("viewer/s{}", si);
+  const std::string dir = path_join(report_dir, rel);
+  std::error_code ec;
+  fs::remove_all(dir, ec);  // the viewer's data belong to the report: no stale model survives
+  make_dirs(dir);
+  json v;
+  v["format"] = "panorelight viewer scene 1";
+  v["scene"] = d.scene;
+  v["size"] = {d.width, d.height};
+  v["mapping"] = d.mapping;
+  v["conventions"] = conventions_json();
+  v["emissive"] = nullptr;
+  json models = json::array();
+  std::string emissive;
+  std::vector<std::string> notes;
+  for (size_t i : viewer_models(d)) {
+    const MapsEval& e = d.evals[i];
+    try {
+      check_viewer_model(e);
+    } catch (const Error& err) {
+      notes.push_back(err.what());
+      continue;
+    }
+    const std::string id = fmt::format("m{}", models.size());
+    const std::string mdir = path_join(dir, id);
+    make_dirs(mdir);
+    json m;
+    try {
+      m = model_json(e, id, mdir);
+    } catch (const Error& err) {
+      notes.push_back(fmt::format("{}: not in the viewer: {}", e.label, err.what()));
+      fs::remove_all(mdir, ec);
+      continue;
+    }
+    for (const json& f : m["files"]) {
+      if (!f.contains("hash")) continue;  // written by vis_json, not copied
+      const std::string name = f["name"];
+      make_dirs(fs::path(path_join(mdir, name)).parent_path().string());
+      copy_file_atomic(path_join(e.dir, name), path_join(mdir, name),
+                       "a model file the viewer loads");
+    }
+    m["main"] = int(i) == d.main_pack;
+    m["recommended"] = int(i) == d.best_eval;
+    const std::string eb =
+        emissive_bytes(read_emissive(path_join(e.dir, "emissive.exr"), d.width, d.height));
+    if (!eb.empty()) {
+      if (emissive.empty()) {
+        emissive = eb;
+        write_file_atomic(path_join(dir, "emissive.f32"), eb);
+      } else if (eb != emissive) {
+        throw_input(e.dir, "emissive.exr differs from the scene's other models'");
+      }
+    }
+    models.push_back(m);
+  }
+  if (!emissive.empty())
+    v["emissive"] = {
+        {"file", "emissive.f32"},
+        {"encoding", "emissive.exr's values as little-endian float32 R G B, row 0 at the top"}};
+  v["models"] = models;
+  json lights = json::array();
+  for (size_t i = 0; i < d.heldout.lights.size(); ++i) {
+    json l = light_json(d.heldout.lights[i].light);
+    if (l.is_null()) {
+      notes.push_back(
+          fmt::format("held-out light {}: a spot, rect or ranged light (not shown)", i));
+      continue;
+    }
+    l["index"] = i;
+    l["name"] = d.heldout.lights[i].name;
+    l["exposure"] = 0.9 / p99_max_channel(d.heldout.truth[i], d.heldout.mask);
+    const std::string kind = d.heldout.lights[i].directional() ? "light" : "point";
+    const std::string truth = fmt::format("img/s{}-{}{:02d}-truth.png", si, kind, i);
+    l["truth"] = fs::exists(path_join(report_dir, truth)) ? json("../../" + truth) : json(nullptr);
+    lights.push_back(l);
+  }
+  v["lights"] = lights;
+  // Point lights: the bake's intersection map and eye.
+  v["eye"] = {d.manifest["eye"][0], d.manifest["eye"][1], d.manifest["eye"][2]};
+  v["points"] = nullptr;
+  if (d.heldout.points.width == d.width && d.heldout.points.height == d.height) {
+    write_file_atomic(path_join(dir, "points.f32"),
+                      points_bytes(d.heldout.points, d.heldout.bake_dir));
+    v["points"] = {
+        {"file", "points.f32"},
+        {"encoding", "bake/points.exr's P.X P.Y P.Z A as little-endian float32, row 0 at the top"}};
+  }
+  const std::string fps = path_join(d.out, "bench/viewer-fps.json");
+  v["fps"] = fs::exists(fps) ? json(read_json_file(fps)) : json(nullptr);
+  v["notes"] = notes;
+  write_json_file(path_join(dir, "viewer.json"), v);
+
+  json s;
+  s["dir"] = rel;
+  s["scene"] = d.scene;
+  json ms = json::array();
+  for (const json& m : models)
+    ms.push_back({{"label", m["label"]}, {"bytes", m["bytes"]}, {"basis", m["basis"]}});
+  s["models"] = ms;
+  s["fps"] = v["fps"];
+  s["notes"] = notes;
+  if (!models.empty())
+    for (const json& m : models)
+      if (m["basis"] == "sh") s["sh_k"].push_back(m["k"]);
+  return s;
+}
+
+void write_viewer_page(const std::string& report_dir, const std::vector<int>& sh_ks,
+                       const json& scenes) {
+  const std::string vdir = path_join(report_dir, "viewer");
+  make_dirs(vdir);
+  json glsl;
+  glsl["header"] = gl::glsl_header(gl::GlslVersion::Es300);
+  glsl["light"] = gl::light_glsl();
+  glsl["brdf"] = gl::brdf_glsl();
+  glsl["grid"] = gl::grid_glsl();
+  glsl["visibility"] = gl::grid_visibility_glsl();
+  glsl["sh"] = json::object();
+  for (int k : std::set<int>(sh_ks.begin(), sh_ks.end()))
+    glsl["sh"][std::to_string(k)] = gl::sh_glsl(k);
+  write_file_atomic(path_join(vdir, "shaders.js"),
+                    "// Written by pano-report from the C++ GLSL snippets (gl/*_glsl.hpp): GLSL ES "
+                    "3.00.\nconst PANO_GLSL = " +
+                        glsl.dump(1) + ";\n");
+  write_file_atomic(path_join(vdir, "scenes.js"),
+                    "// Written by pano-report: the scenes of this report.\nconst PANO_SCENES = " +
+                        scenes.dump(1) + ";\n");
+  write_file_atomic(path_join(vdir, "viewer.js"), kViewer_viewer_js);
+  write_file_atomic(path_join(report_dir, "viewer.html"), kViewer_viewer_html);
+}
+
+std::string viewer_section_html(const json& s, const std::string& report_dir) {
+  std::string h =
+      "<h3>Interactive viewer</h3>\n<p><a href=\"viewer.html?scene=" +
+      s["dir"].get<std::string>().substr(std::string("viewer/s").size()) +
+      "\">viewer.html</a>: drag the sun over the panorama, look around, switch models, compare "
+      "with the held-out truth (WebGL2). Browsers do not let a page opened from file:// load its "
+      "textures: serve this folder, <code>python3 -m http.server -d " +
+      html_escape(report_dir) +
+      "</code>, and open <code>http://localhost:8000/viewer.html</code>.</p>\n";
+  if (s["models"].empty())
+    return h + "<p class=\"nodata\">No u8 SH or cpca pack to show in the viewer.</p>\n";
+  h += "<table><tr><th>model</th><th>bytes on disk</th><th>viewer frames/s</th></tr>\n";
+  for (const json& m : s["models"]) {
+    std::string fps = "– (run the browser test: ctest -L browser)";
+    if (s["fps"].is_object() && s["fps"].contains("models"))
+      for (const json& f : s["fps"]["models"])
+        if (f.value("label", "") == m["label"].get<std::string>() && f["fps"].is_number())
+          fps = fmt::format("{:.1f} at {}x{} ({})", f["fps"].get<double>(), f.value("width", 0),
+                            f.value("height", 0), s["fps"].value("device", std::string()));
+    h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                     html_escape(m["label"].get<std::string>()), m["bytes"].get<uint64_t>(),
+                     html_escape(fps));
+  }
+  h += "</table>\n";
+  for (const json& n : s["notes"])
+    h += "<p class=\"nodata\">viewer: " + html_escape(n.get<std::string>()) + "</p>\n";
+  return h;
+}
+
+}  // namespace pano
