@@ -256,7 +256,14 @@ json write_viewer_scene(const OutData& d, size_t si, const std::string& report_d
   json models = json::array();
   std::string emissive;
   std::vector<std::string> notes;
-  for (size_t i : viewer_models(d)) {
+  const std::vector<size_t> offered = viewer_models(d);
+  if (d.best_eval >= 0 &&
+      std::find(offered.begin(), offered.end(), size_t(d.best_eval)) == offered.end())
+    notes.push_back(fmt::format(
+        "the recommended model, {} ({}), has no WebGL2 path yet: not "
+        "offered here",
+        d.evals[size_t(d.best_eval)].label, basis_name(d.evals[size_t(d.best_eval)].basis)));
+  for (size_t i : offered) {
     const MapsEval& e = d.evals[i];
     try {
       check_viewer_model(e);
