@@ -14,6 +14,7 @@
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <filesystem>
@@ -93,7 +94,7 @@ std::vector<Figure> scene_figures(const Context& c, const std::string& name,
   const RayTracer tracer(ps);
   const int reps = c.quick ? 5 : 30;
   std::atomic<size_t> blocked{0};
-  const double t_raw = time_best(reps, [&] {
+  auto raw = [&] {
     blocked = 0;
     parallel_blocks(packets.size(), 512, [&](size_t b, size_t e) {
       size_t n = 0;
@@ -104,13 +105,19 @@ std::vector<Figure> scene_figures(const Context& c, const std::string& name,
       }
       blocked += n;
     });
-  });
+  };
   auto direct = make_model(d, nullptr, &proxy);
   auto full = make_model(std::move(d), make_model(random_cpca(W, H, 256, 2)), &proxy);
   RelightAccum acc(W, H);
   full->add_directional(light, acc);
-  const double t_direct = time_best(reps, [&] { direct->add_directional(light, acc); });
-  const double t_full = time_best(reps, [&] { full->add_directional(light, acc); });
+  // Ours and the raw rate alternate, one frame each, best of `reps`: this VM's speed drifts
+  // between runs by up to 2x, which separate loops would read as a ratio.
+  double t_raw = 1e30, t_direct = 1e30, t_full = 1e30;
+  for (int r = 0; r < reps; ++r) {
+    t_raw = std::min(t_raw, time_best(1, raw));
+    t_direct = std::min(t_direct, time_best(1, [&] { direct->add_directional(light, acc); }));
+    t_full = std::min(t_full, time_best(1, [&] { full->add_directional(light, acc); }));
+  }
   const std::string what =
       fmt::format("{}x{} {}, sun ({:.2f}, {:.2f}, {:.2f}); proxy {} + {} masked triangles", W, H,
                   name, L.x, L.y, L.z, proxy.triangles(), proxy.masked_triangles());
