@@ -354,3 +354,72 @@ TEST(Traced, EnvironmentPeaksAreDirectionalLights) {
   s[0] = s[1] = s[2] = 0.02f * float(kEnvPeakRatio) * 0.5f;
   EXPECT_TRUE(split_env_peaks(env).lights.empty());
 }
+
+// A plate hanging over a floor, seen by the eye from one side only, a point light on its other
+// side (the issue's "occluder whose far side the eye does not see"): the traced model's umbra on
+// the floor (the pixels whose segment to the light crosses the plate, with their 8 neighbours)
+// is relit at most 0.05 of the lit floor around it (closed form: 0 direct light; no bounces
+// here), measured: exactly 0 (the issue found 0.65 for the near-field model, whose shadow cube
+// holds only the surfaces the eye sees, on a scene of this kind).
+TEST(Traced, OneSidedOccluderCastsItsWholeUmbraUnderAPointLight) {
+  Scene s;
+  const uint32_t white = test::add_material(s, test::lambert(glm::vec3(0.8f), true));
+  test::add_quad(s, {-10, 0, -10}, {0, 0, 20}, {20, 0, 0}, white);
+  // The plate: x in [-0.6, 0.6], y in [0.4, 1.4] at z = 0, its front (+z) toward the eye.
+  test::add_quad(s, {-0.6f, 0.4f, 0.0f}, {1.2f, 0, 0}, {0, 1.0f, 0}, white);
+  PanoramaSpec pano;
+  pano.mapping = Mapping::Equirect;
+  pano.width = 512, pano.height = 256;
+  const Baker baker(s, pano, glm::dvec3(0.0, 1.6, 3.0));
+  const OccluderProxy proxy = build_occluders(s, 0.001, "plate");
+  auto m = make_model(direct_surface(baker, "plate"), nullptr, &proxy);
+  const PrimaryData& d = baker.primary();
+  Image pts(pano.width, pano.height, {"P.X", "P.Y", "P.Z", "A"});
+  for (size_t p = 0; p < d.count; ++p) {
+    float* q = &pts.data[p * 4];
+    q[0] = d.px[p], q[1] = d.py[p], q[2] = d.pz[p], q[3] = d.hit[p] ? 1.0f : 0.0f;
+  }
+  Light light;
+  light.type = LightType::Point;
+  light.position = {0.0, 1.2, -1.0};
+  light.intensity = 4;
+  RelightAccum acc(pano.width, pano.height);
+  m->add_point(block_points(pts, "points"), light, acc);
+  const Image img = acc.to_image({}, false);
+  const glm::dvec3 S = light.position;
+  auto floor_px = [&](int x, int y) {
+    const size_t p = size_t(y) * size_t(pano.width) + size_t(x);
+    return d.hit[p] && std::abs(d.py[p]) < 1e-4f;
+  };
+  auto umbra = [&](int x, int y) {  // the segment X → S crosses the plate's rectangle
+    const size_t p = size_t(y) * size_t(pano.width) + size_t(x);
+    const glm::dvec3 X(d.px[p], d.py[p], d.pz[p]);
+    const double t = (0.0 - X.z) / (S.z - X.z);
+    if (!(t > 0 && t < 1)) return false;
+    const glm::dvec3 c = X + t * (S - X);
+    return c.x > -0.6 && c.x < 0.6 && c.y > 0.4 && c.y < 1.4;
+  };
+  double in = 0, out = 0;
+  size_t n_in = 0, n_out = 0;
+  for (int y = 1; y + 1 < pano.height; ++y)
+    for (int x = 1; x + 1 < pano.width; ++x) {
+      if (!floor_px(x, y)) continue;
+      const size_t p = size_t(y) * size_t(pano.width) + size_t(x);
+      if (!(d.pz[p] > 0.0f) || d.pz[p] > 3.0f || std::abs(d.px[p]) > 2.0f) continue;
+      bool all = true, none_ = true;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const bool u = floor_px(x + dx, y + dy) && umbra(x + dx, y + dy);
+          all &= u, none_ &= !u;
+        }
+      const double v = img.px(x, y)[1];
+      if (all) in += v, ++n_in;
+      if (none_) out += v, ++n_out;
+    }
+  ASSERT_GT(n_in, 200u);
+  ASSERT_GT(n_out, 200u);
+  const double ratio = (in / double(n_in)) / (out / double(n_out));
+  std::printf("one-sided plate: umbra %zu pixels, lit floor %zu pixels; umbra / lit = %.3g\n", n_in,
+              n_out, ratio);
+  EXPECT_LE(ratio, 0.05);
+}
