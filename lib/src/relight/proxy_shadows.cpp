@@ -37,10 +37,6 @@ M8 ProxyShadows::lit(M8 active, const Vec3<F8>& o, const Vec3<F8>& l, F8 tfar) c
   return andnot(active, blocked);
 }
 
-bool ProxyShadows::lit(const glm::vec3& o, const glm::vec3& l, float tfar) const {
-  return !tracer_->occluded(o, l, 0.0f, tfar);
-}
-
 uint64_t ProxyShadows::memory_bytes() const {
   const Scene& s = *scene_;
   return s.positions.size() *

@@ -303,8 +303,7 @@ class VisRelightModel : public RelightModel {
     check_size(acc);
     const LightFrame frame(light);
     const Vec3<F8> col(glm::vec3(light.color));
-    const F8 far = frame.directional ? F8(std::numeric_limits<float>::infinity()) : F8(0.0f);
-    const F8 shorten = frame.directional ? F8(0.0f) : F8(1.0f - 1e-4f);
+    const F8 inf(std::numeric_limits<float>::infinity()), shorten(1.0f - 1e-4f);
     parallel_blocks(nb(), kGrain / kL, [&](size_t b0, size_t b1) {
       for (size_t b = b0; b < b1; ++b) {
         const VisBlock& blk = blocks_[b];
@@ -313,7 +312,7 @@ class VisRelightModel : public RelightModel {
         const LightAt<F8> a = light_at(frame, load3(tb.p), 1e-6f);
         const M8 on = mask_of_bits(blk.hit) & facing(a, load3(blk.s.n), load3(blk.ng));
         if (none(on)) continue;
-        const F8 tfar = frame.directional ? far : a.dist * shorten;
+        const F8 tfar = frame.directional ? inf : a.dist * shorten;
         const M8 lit = proxy_->lit(on, load3(tb.o), a.l, tfar);
         if (none(lit)) continue;
         const Vec3<F8> c = brdf_cos(blk.s, a.l);

@@ -11,8 +11,6 @@
 // 8 neighbouring pixels of a row toward one light). Each result depends on its ray only: the
 // same bits at any thread count.
 #pragma once
-#include <glm/vec3.hpp>
-
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -37,7 +35,6 @@ class ProxyShadows {
   // The lanes of `active` whose ray o + t·l, t ∈ [0, tfar], reaches its end unblocked (one
   // rtcOccluded8 packet); inactive lanes are false.
   M8 lit(M8 active, const Vec3<F8>& o, const Vec3<F8>& l, F8 tfar) const;
-  bool lit(const glm::vec3& o, const glm::vec3& l, float tfar) const;
 
   size_t triangles() const { return triangles_; }
   size_t masked_triangles() const { return masked_; }
