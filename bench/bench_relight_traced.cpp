@@ -9,7 +9,9 @@
 //                                pass: light, facing, packets, BRDF, accumulator) vs Embree's raw
 //                                rtcOccluded8 rate for the same rays (the same packets of 8
 //                                neighbouring pixels, coherent flag) on the same proxy, measured in
-//                                the same run; goal ratio >= 0.7
+//                                the same run (opaque BVH first, then the masked one for the
+//                                lanes still lit, as ProxyShadows traces them); goal ratio >= 0.7
+//   relight.traced.<scene>.split that split's raw rate vs one BVH over the whole proxy
 #include <fmt/format.h>
 
 #include <glm/geometric.hpp>
@@ -90,18 +92,32 @@ std::vector<Figure> scene_figures(const Context& c, const std::string& name,
     }
     if (on) packets.push_back(r), rays += size_t(on);
   }
-  const Scene ps = occluder_scene(proxy);
-  const RayTracer tracer(ps);
+  // The limit: Embree alone on the same rays, traced as ProxyShadows traces them (the opaque
+  // BVH, then the masked one for the lanes still lit); and, for the split's gain, one BVH over
+  // both.
+  const Scene opaque_scene = occluder_scene(proxy, OccluderPart::Opaque);
+  const Scene masked_scene = occluder_scene(proxy, OccluderPart::Masked);
+  const Scene all_scene = occluder_scene(proxy);
+  const RayTracer opaque(opaque_scene), masked(masked_scene), all(all_scene);
+  const bool has_masked = proxy.masked_triangles() > 0;
   const int reps = c.quick ? 5 : 30;
   std::atomic<size_t> blocked{0};
-  auto raw = [&] {
+  auto raw = [&](bool split) {
     blocked = 0;
     parallel_blocks(packets.size(), 512, [&](size_t b, size_t e) {
       size_t n = 0;
       for (size_t i = b; i < e; ++i) {
         RayPacket8 r = packets[i];
-        tracer.occluded8(r);
-        for (int k = 0; k < 8; ++k) n += r.valid[k] && r.tfar[k] < 0.0f;
+        (split ? opaque : all).occluded8(r);
+        if (split && has_masked) {
+          bool any = false;
+          for (int k = 0; k < 8; ++k) {
+            r.valid[k] = r.valid[k] && !(r.tfar[k] < 0.0f) ? -1 : 0;
+            any |= r.valid[k] != 0;
+          }
+          if (any) masked.occluded8(r);
+        }
+        for (int k = 0; k < 8; ++k) n += packets[i].valid[k] && r.tfar[k] < 0.0f;
       }
       blocked += n;
     });
@@ -112,9 +128,14 @@ std::vector<Figure> scene_figures(const Context& c, const std::string& name,
   full->add_directional(light, acc);
   // Ours and the raw rate alternate, one frame each, best of `reps`: this VM's speed drifts
   // between runs by up to 2x, which separate loops would read as a ratio.
-  double t_raw = 1e30, t_direct = 1e30, t_full = 1e30;
+  double t_raw = 1e30, t_one = 1e30, t_direct = 1e30, t_full = 1e30;
+  size_t blocked_one = 0;
   for (int r = 0; r < reps; ++r) {
-    t_raw = std::min(t_raw, time_best(1, raw));
+    t_one = std::min(t_one, time_best(1, [&] { raw(false); }));
+    blocked_one = blocked;
+    t_raw = std::min(t_raw, time_best(1, [&] { raw(true); }));
+    if (blocked != blocked_one)
+      throw_io(name, "the split BVHs block {} rays, one BVH {}", size_t(blocked), blocked_one);
     t_direct = std::min(t_direct, time_best(1, [&] { direct->add_directional(light, acc); }));
     t_full = std::min(t_full, time_best(1, [&] { full->add_directional(light, acc); }));
   }
@@ -128,9 +149,15 @@ std::vector<Figure> scene_figures(const Context& c, const std::string& name,
                    what, t_full * 1e3, t_direct * 1e3, goal)},
       {"relight.traced." + name + ".rays", double(rays) / t_direct, double(rays) / t_raw, "rays/s",
        fmt::format("{}: {} shadow rays ({:.0f}% blocked) in {} packets of 8; our whole "
-                   "direct pass {:.2f} ms vs rtcOccluded8 alone {:.2f} ms; goal ratio >= 0.7",
+                   "direct pass {:.2f} ms vs rtcOccluded8 alone {:.2f} ms (opaque BVH, then "
+                   "the masked one for the rays still lit); goal ratio >= 0.7",
                    what, rays, 100.0 * double(blocked) / double(rays), packets.size(),
-                   t_direct * 1e3, t_raw * 1e3)}};
+                   t_direct * 1e3, t_raw * 1e3)},
+      {"relight.traced." + name + ".split", double(rays) / t_raw, double(rays) / t_one, "rays/s",
+       fmt::format("{}: rtcOccluded8 on the opaque BVH then the masked one ({:.2f} ms) vs one "
+                   "BVH over both ({:.2f} ms), the same {} rays, the same blocked count; ratio "
+                   "> 1: the split is faster",
+                   what, t_raw * 1e3, t_one * 1e3, rays)}};
 }
 
 const bool reg = add("relight.traced", [](const Context& c) {

@@ -9,6 +9,8 @@
 //     reduction's error (0.02, about the alpha's change over half a source texel; 0 where the
 //     texture needs no reduction) plus u8 storage's
 //     0.5/255, and no point is on the other side of the cutoff beyond that.
+//   - ProxyShadows (opaque BVH first, then the masked one) blocks exactly the rays one BVH over
+//     the whole proxy blocks.
 //   - occluders.bin round-trips value for value; truncated, corrupt, foreign (other bake hash),
 //     out-of-range indices, NaN vertices, a mask of the wrong size and a dangling material are
 //     refused as BadInput naming the file, with what is wrong.
@@ -23,8 +25,11 @@
 
 #include "bake_testscenes.hpp"
 #include "panorelight/bake/occluders.hpp"
+#include "panorelight/bake/raytrace.hpp"
 #include "panorelight/bake/shading.hpp"
 #include "panorelight/core/error.hpp"
+#include "panorelight/math/lanes.hpp"
+#include "panorelight/relight/proxy_shadows.hpp"
 #include "testutil.hpp"
 
 using namespace pano;
@@ -192,6 +197,51 @@ TEST(Occluders, MaskedTrianglesKeepTheBakesAlpha) {
     EXPECT_LE(worst, tol + 0.5 / 255.0);
     EXPECT_EQ(disagree, 0u);
   }
+}
+
+// ProxyShadows traces the opaque BVH, then the masked one for the lanes still lit: every ray is
+// blocked exactly as by one BVH over the whole proxy. Rays from the floor up through the masked
+// quad (partly covered by an opaque roof above it) toward 1,024 directions: lit, blocked by the
+// roof, by a leafy texel and let through by a clear one all occur.
+TEST(Occluders, ProxyShadowsBlockAsOneBvhOverTheWholeProxy) {
+  Scene s = masked_quad(300, 200);
+  add_quad(s, {-1, 2, -1}, {1, 0, 0}, {0, 0, 2}, add_material(s, lambert()));
+  finish(s);
+  const OccluderProxy p = build_occluders(s, 0.0, "hash");
+  ASSERT_EQ(p.masked_triangles(), 2u);
+  const ProxyShadows shadows(p);
+  const Scene all_scene = occluder_scene(p);
+  const RayTracer all(all_scene);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> U(-1.0f, 1.0f);
+  int counts[2][2] = {};  // [one BVH blocks][ProxyShadows lights]
+  for (int b = 0; b < 128; ++b) {
+    alignas(32) float ox[8], oy[8], oz[8], dx[8], dy[8], dz[8], tf[8];
+    RayPacket8 r{};
+    for (int k = 0; k < 8; ++k) {
+      const glm::vec3 d = glm::normalize(glm::vec3(U(rng), 1.5f, U(rng)));
+      ox[k] = 0.8f * U(rng), oy[k] = 0.01f, oz[k] = 0.8f * U(rng);
+      dx[k] = d.x, dy[k] = d.y, dz[k] = d.z;
+      tf[k] = (k & 1) ? std::numeric_limits<float>::infinity() : 1.5f;  // lanes past the roof
+      r.valid[k] = -1, r.org_x[k] = ox[k], r.org_y[k] = oy[k], r.org_z[k] = oz[k];
+      r.dir_x[k] = dx[k], r.dir_y[k] = dy[k], r.dir_z[k] = dz[k], r.tfar[k] = tf[k];
+      r.mask[k] = ~0u, r.id[k] = unsigned(k);
+    }
+    all.occluded8(r);
+    const M8 on{_mm256_castsi256_ps(_mm256_set1_epi32(-1))};
+    const unsigned lit =
+        bits_of(shadows.lit(on, {F8::load(ox), F8::load(oy), F8::load(oz)},
+                            {F8::load(dx), F8::load(dy), F8::load(dz)}, F8::load(tf)));
+    for (int k = 0; k < 8; ++k) {
+      const bool blocked = r.tfar[k] < 0.0f, l = (lit >> k) & 1u;
+      EXPECT_NE(blocked, l) << "packet " << b << " lane " << k;
+      ++counts[blocked][l];
+    }
+  }
+  std::printf("one BVH: %d blocked, %d lit; ProxyShadows agrees on all\n", counts[1][0],
+              counts[0][1]);
+  EXPECT_GT(counts[1][0], 100);
+  EXPECT_GT(counts[0][1], 100);
 }
 
 TEST(Occluders, FileRoundTripsValueForValue) {

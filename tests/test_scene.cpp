@@ -347,6 +347,33 @@ TEST(Texture, BilinearRepeatAndSingleChannel) {
   EXPECT_EQ(t.sample({0.51f, 0.5f}).x, 1.0f);
 }
 
+// An alpha_only mask samples as the 4-channel texture (1, 1, 1, a) it stands for, bit for bit,
+// at texel centres, between them, wrapped, clamped, nearest, and far outside [0, 1] (where the
+// lookup takes its fmod path); the in-range fast paths of the wrap change nothing.
+TEST(Texture, AlphaOnlyMaskSamplesAsItsRgbaTexture) {
+  Texture m;
+  m.width = 3, m.height = 2, m.channels = 1, m.alpha_only = true;
+  m.data = {0.0f, 0.2f, 1.0f, 0.6f, 0.4f, 0.8f};
+  Texture rgba = m;
+  rgba.alpha_only = false, rgba.channels = 4;
+  rgba.data.assign(m.data.size() * 4, 1.0f);
+  for (size_t i = 0; i < m.data.size(); ++i) rgba.data[i * 4 + 3] = m.data[i];
+  const float us[] = {0.0f, 1.0f / 6.0f, 0.3f, 0.5f, 0.99f, 1.0f, -0.4f, 7.3f, 3.0e6f, -2.5e6f};
+  for (Wrap w : {Wrap::Repeat, Wrap::Clamp, Wrap::Mirror})
+    for (bool nearest : {false, true}) {
+      m.wrap_s = m.wrap_t = rgba.wrap_s = rgba.wrap_t = w;
+      m.nearest = rgba.nearest = nearest;
+      for (float u : us)
+        for (float v : us) {
+          const glm::vec4 a = m.sample({u, v}), b = rgba.sample({u, v});
+          EXPECT_EQ(a, b) << "u " << u << " v " << v << " wrap " << int(w) << " nearest "
+                          << nearest;
+          EXPECT_EQ(glm::vec3(a), glm::vec3(1.0f));
+        }
+    }
+  EXPECT_EQ(m.sample({0.5f, 0.25f}).w, 0.2f);  // the centre of texel (1, 0)
+}
+
 TEST(ParseVec3, FiniteTriplesOnly) {
   EXPECT_EQ(parse_vec3("1,2,3"), glm::dvec3(1, 2, 3));
   EXPECT_EQ(parse_vec3("-0.5,1e3,0"), glm::dvec3(-0.5, 1000, 0));

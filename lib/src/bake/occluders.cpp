@@ -133,16 +133,14 @@ float OccluderProxy::masked_alpha(size_t t, float u, float v) const {
   return alpha;
 }
 
-Scene occluder_scene(const OccluderProxy& p) {
+Scene occluder_scene(const OccluderProxy& p, OccluderPart part) {
   Scene s;
   Material opaque;
   opaque.double_sided = true;
   s.materials.push_back(opaque);
   for (const Texture& m : p.masks) {
     Texture t = m;
-    t.channels = 4;
-    t.data.assign(m.data.size() * 4, 1.0f);
-    for (size_t i = 0; i < m.data.size(); ++i) t.data[i * 4 + 3] = m.data[i];
+    t.alpha_only = true;
     s.textures.push_back(std::move(t));
   }
   for (const MaskedMaterial& mm : p.masked_materials) {
@@ -162,12 +160,12 @@ Scene occluder_scene(const OccluderProxy& p) {
     s.uv0.push_back(v.uv);
     s.colors.push_back({1.0f, 1.0f, 1.0f, v.alpha});
   }
-  for (size_t t = 0; t < p.triangles(); ++t) {
+  for (size_t t = 0; t < p.triangles() && part != OccluderPart::Masked; ++t) {
     s.triangles.push_back({p.indices[t * 3], p.indices[t * 3 + 1], p.indices[t * 3 + 2]});
     s.triangle_material.push_back(0);
   }
   const uint32_t o = uint32_t(nv);
-  for (size_t t = 0; t < p.masked_triangles(); ++t) {
+  for (size_t t = 0; t < p.masked_triangles() && part != OccluderPart::Opaque; ++t) {
     s.triangles.push_back({o + p.masked_indices[t * 3], o + p.masked_indices[t * 3 + 1],
                            o + p.masked_indices[t * 3 + 2]});
     s.triangle_material.push_back(1 + p.masked_material[t]);

@@ -11,6 +11,7 @@ namespace pano {
 namespace {
 
 int wrap_index(long long i, int n, Wrap w) {
+  if (i >= 0 && i < n) return int(i);  // inside: every mode's identity (no division)
   switch (w) {
     case Wrap::Clamp:
       return int(i < 0 ? 0 : (i >= n ? n - 1 : i));
@@ -32,12 +33,14 @@ glm::vec4 Texture::sample(glm::vec2 uv) const {
   if (width <= 0 || height <= 0 || channels <= 0) return out;
   double u = std::isfinite(uv.x) ? uv.x : 0.0, v = std::isfinite(uv.y) ? uv.y : 0.0;
   // Keep the texel coordinate within a range where floor() and the integer wrap are exact.
-  auto limit = [](double x) { return std::fmod(x, 1048576.0); };
+  auto limit = [](double x) { return std::fabs(x) < 1048576.0 ? x : std::fmod(x, 1048576.0); };
   double x = limit(u) * width, y = limit(v) * height;
   auto texel = [&](int tx, int ty) {
     const float* p = &data[(size_t(ty) * size_t(width) + size_t(tx)) * size_t(channels)];
     glm::vec4 t(0, 0, 0, 1);
-    if (channels == 1) {
+    if (alpha_only) {
+      t = glm::vec4(1, 1, 1, p[0]);
+    } else if (channels == 1) {
       t = glm::vec4(p[0], p[0], p[0], 1);
     } else {
       for (int c = 0; c < channels && c < 4; ++c) t[c] = p[c];

@@ -10,6 +10,11 @@
 // (bake_render.cpp). Rays of one call are a coherent packet (RTC_INTERSECT_CONTEXT_FLAG_COHERENT:
 // 8 neighbouring pixels of a row toward one light). Each result depends on its ray only: the
 // same bits at any thread count.
+//
+// Two BVHs: the opaque triangles first, then the masked ones for the lanes still lit (a ray is
+// blocked by the proxy exactly when one of the two blocks it; occluder_scene's OccluderPart). A
+// ray that a wall stops behind a tree no longer pays a filter call (a texture lookup) per leaf
+// on the way there.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -42,8 +47,8 @@ class ProxyShadows {
   uint64_t memory_bytes() const;  // the proxy's scene arrays (Embree's BVH not counted)
 
  private:
-  std::unique_ptr<Scene> scene_;
-  std::unique_ptr<RayTracer> tracer_;
+  std::unique_ptr<Scene> opaque_scene_, masked_scene_;
+  std::unique_ptr<RayTracer> opaque_, masked_tracer_;  // masked_tracer_: null without masks
   size_t triangles_ = 0, masked_ = 0;
   double error_m_ = 0;
 };

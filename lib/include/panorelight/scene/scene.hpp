@@ -44,8 +44,11 @@ struct Texture {
   std::vector<float> data;                  // linear values, row 0 = top (v = 0)
   Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
   bool nearest = false;  // magnification filter NEAREST
+  // A 1-channel coverage mask (the occluder proxy's, bake/occluders.hpp): it samples as
+  // (1, 1, 1, a), a quarter of the memory of the 4-channel texture it stands for.
+  bool alpha_only = false;
   // Bilinear lookup at (u, v) in glTF UV space (v down); returns 4 channels (missing: 0,0,0,1;
-  // 1-channel textures replicate into RGB).
+  // 1-channel textures replicate into RGB, or into A with alpha_only).
   glm::vec4 sample(glm::vec2 uv) const;
 };
 
