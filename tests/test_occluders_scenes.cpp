@@ -1,8 +1,9 @@
-// The occluder proxy of the default scenes (bake/occluders.hpp) against the full scene: per hit
-// pixel of a 256x64 bake and per held-out light (the scene's pipeline/<scene>.lights.json), the
-// shadow ray from the pixel's shadow-ray origin toward the light (to infinity for directional
-// lights, to the light for point and spot lights) traced against the scene and against the
-// proxy (occluder_scene + RayTracer, Embree), on the pixels that face the light (N_g·L > 0).
+// The occluder proxy of the default scenes (bake/occluders.hpp) against the full scene
+// (bake/occluders_check.hpp proxy_agreement, which pano-report shows too): per hit pixel of a
+// 256x64 bake and per held-out light (the scene's pipeline/<scene>.lights.json), the shadow ray
+// from the pixel's shadow-ray origin toward the light (to infinity for directional lights, to
+// the light for point and spot lights) traced against the scene and against the proxy
+// (occluder_scene + RayTracer, Embree), on the pixels that face the light (N_g·L > 0).
 // Goal (issue "occluder proxy shadows"): at most 0.5% of hit pixels on the other side of
 // lit/shadow; the proxy at most 1 MB. Measured at the default --proxy-error (1 mm, simplified in
 // 2 m cells; PE=metres in the environment bakes with another), printed:
@@ -19,8 +20,8 @@
 
 #include "panorelight/bake/heldout_info.hpp"
 #include "panorelight/bake/occluders.hpp"
+#include "panorelight/bake/occluders_check.hpp"
 #include "panorelight/bake/pointlight_file.hpp"
-#include "panorelight/bake/raytrace.hpp"
 #include "panorelight/scene/scene.hpp"
 #include "testutil.hpp"
 
@@ -54,47 +55,24 @@ void check_scene(const std::string& name, const std::string& file, double max_di
   const uint64_t bytes = fs::file_size(d + "/bake/" + kOccludersFile);
   const Scene full = load_scene(scene);
   const OccluderProxy proxy = read_occluders(d + "/bake/" + kOccludersFile);
-  const Scene ps = occluder_scene(proxy);
-  const RayTracer a(full), b(ps);
-  const PointLightMaps m = read_pointlight(d + "/bake/" + kPointLightFile);
   const HeldoutInfo held = read_heldout_info(d + "/bake/heldout");
   ASSERT_FALSE(held.lights.empty());
-  size_t worst = 0, hits = 0;
-  double sum = 0;
-  for (const Light& L : held.lights) {
-    size_t differ = 0, n = 0, shadowed = 0;
-    for (size_t p = 0; p < m.count(); ++p) {
-      if (!m.hit[p]) continue;
-      ++n;
-      const glm::vec3 o = m.origin[p];
-      glm::vec3 dir;
-      float tfar = std::numeric_limits<float>::infinity();
-      if (L.type == LightType::Directional) {
-        dir = glm::vec3(L.direction);
-      } else {
-        const glm::vec3 to = glm::vec3(L.position) - o;
-        tfar = glm::length(to);
-        dir = to / tfar;
-      }
-      if (!(glm::dot(m.ng[p], dir) > 0.0f)) continue;
-      const bool x = a.occluded(o, dir, 0.0f, tfar), y = b.occluded(o, dir, 0.0f, tfar);
-      shadowed += x;
-      differ += x != y;
-    }
-    hits = n;
-    worst = std::max(worst, differ);
-    sum += double(differ) / double(n);
-    EXPECT_LE(double(differ), max_differ * double(n))
-        << name << ": light at " << L.direction.x << "," << L.direction.y << "," << L.direction.z
-        << " (" << shadowed << " pixels in shadow)";
+  const ProxyAgreement a =
+      proxy_agreement(full, proxy, read_pointlight(d + "/bake/" + kPointLightFile), held.lights);
+  ASSERT_EQ(a.lights.size(), held.lights.size());
+  for (size_t i = 0; i < held.lights.size(); ++i) {
+    const Light& L = held.lights[i];
+    EXPECT_LE(a.fraction(i), max_differ)
+        << name << ": light " << i << " at " << L.direction.x << "," << L.direction.y << ","
+        << L.direction.z << " (" << a.lights[i].shadowed << " pixels in shadow)";
+    EXPECT_GT(a.lights[i].facing, 0u) << "light " << i;
   }
   std::printf(
       "%s: proxy %zu of %llu triangles, %llu bytes, error %.4f m; shadows differ on %.3f%% of "
       "%zu hit pixels on average over %zu held-out lights, at most %.3f%%\n",
       name.c_str(), proxy.triangles() + proxy.masked_triangles(),
       (unsigned long long)proxy.source_triangles, (unsigned long long)bytes, proxy.error_m,
-      100.0 * sum / double(held.lights.size()), hits, held.lights.size(),
-      100.0 * double(worst) / double(hits));
+      100.0 * a.mean_fraction(), a.hits, held.lights.size(), 100.0 * a.worst_fraction());
   EXPECT_LE(bytes, uint64_t(1) << 20);  // 1 MiB
 }
 

@@ -74,6 +74,13 @@ TEST_F(Report, JsonHasEverySectionFromMeasuredData) {
        {"error_vs_k", "rate_distortion", "gl", "grids", "directions", "cases", "hemisphere",
         "quantisation", "recommendation", "adaptive_k", "evaluations"})
     EXPECT_TRUE(s.contains(k)) << k;
+  // The occluder proxy: its bytes and its shadows measured against the full scene at every
+  // held-out light (bake/occluders_check.hpp), within the 0.5%.
+  ASSERT_TRUE(s["proxy"].is_object()) << s["proxy"].dump();
+  EXPECT_GT(s["proxy"]["bytes"].get<uint64_t>(), 0u);
+  ASSERT_TRUE(s["proxy"]["agreement"].is_object()) << s["proxy"].dump();
+  EXPECT_EQ(s["proxy"]["agreement"]["lights"].size(), s["heldout_lights"].size());
+  EXPECT_LE(s["proxy"]["agreement"]["worst_fraction"].get<double>(), 0.005);
   // The k sweep (1, 4, 9) plus the main fit (16) of lsq.
   EXPECT_EQ(s["error_vs_k"]["lsq"].size(), 4u);
   // PSNR grows with k on this smooth scene's directional lights (k = 1 is a constant per

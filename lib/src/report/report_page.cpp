@@ -205,6 +205,7 @@ nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
     section_grid(c, d, sj);
     section_stability(c, d, sj);
     section_point_lights(c, d, sj);
+    section_proxy(c, d, sj);
     section_recommend(c, d, sj);
     section_adaptive(c, d, sj);
     // After the sections: the viewer shows their truth images (img/).

@@ -49,6 +49,7 @@ void section_recommend(ReportCtx& c, const OutData& d, json& sj);
 void section_adaptive(ReportCtx& c, const OutData& d, json& sj);
 // Held-out point lights: the near-field model against the seed's (report_point.cpp).
 void section_point_lights(ReportCtx& c, const OutData& d, json& sj);
+void section_proxy(ReportCtx& c, const OutData& d, json& sj);  // report_proxy.cpp
 // The floor (report_floor.cpp, floor.hpp): the main grid's (nullptr when none); its line as a
 // plot clause for line_chart's `more` ("" when none), `what` one of srgb_psnr, psnr, ssim,
 // rel_rmse, rmse, with the floors of the swept grids `grids` (specs) after it; the verdict (whether
