@@ -17,7 +17,9 @@
 
 #include "bake_testscenes.hpp"
 #include "panorelight/bake/bake.hpp"
+#include "panorelight/bake/gi.hpp"
 #include "panorelight/bake/occluders.hpp"
+#include "panorelight/bake/pointlight_file.hpp"
 #include "panorelight/core/fsutil.hpp"
 #include "panorelight/core/hash.hpp"
 #include "panorelight/core/metadata.hpp"
@@ -28,6 +30,8 @@
 #include "panorelight/math/lights.hpp"
 #include "panorelight/relight/compare_info.hpp"
 #include "panorelight/relight/model.hpp"
+#include "panorelight/relight/pointlight.hpp"
+#include "panorelight/relight/proxy_shadows.hpp"
 #include "testutil.hpp"
 
 using namespace pano;
@@ -422,4 +426,59 @@ TEST(Traced, OneSidedOccluderCastsItsWholeUmbraUnderAPointLight) {
   std::printf("one-sided plate: umbra %zu pixels, lit floor %zu pixels; umbra / lit = %.3g\n", n_in,
               n_out, ratio);
   EXPECT_LE(ratio, 0.05);
+}
+
+// The bounces of a traced model's point light: the near-field model's GI operators with the
+// cache samples' visibility traced against the proxy (pointlight.hpp add_indirect) are the
+// bake's own indirect light where the proxy is the scene (the same rays; float light vectors
+// against the bake's double ones: relative RMS ≤ 1e-5 over the hit pixels, measured 4.2e-8),
+// while the shadow cube rasterised from what the eye sees (add with direct = false) misses the
+// plate's unseen side and the wall behind it: measured 0.0135.
+TEST(Traced, PointLightBouncesSeeTheOccludersTheEyeDoesNot) {
+  Scene s;
+  const uint32_t white = test::add_material(s, test::lambert(glm::vec3(0.8f), true));
+  test::add_quad(s, {-10, 0, -10}, {0, 0, 20}, {20, 0, 0}, white);
+  test::add_quad(s, {-0.6f, 0.4f, 0.0f}, {1.2f, 0, 0}, {0, 1.0f, 0}, white);  // the plate
+  test::add_quad(s, {-3, 0, -2.5f}, {0, 3, 0}, {6, 0, 0}, white);  // a wall behind it, facing +z
+  test::finish(s);
+  PanoramaSpec pano;
+  pano.mapping = Mapping::Equirect;
+  pano.width = 256, pano.height = 128;
+  Baker baker(s, pano, glm::dvec3(0.0, 1.6, 3.0));
+  GiOptions gi;
+  gi.bounces = 1;
+  gi.cache_points = 8192;
+  gi.gather_rays = 64;
+  baker.enable_indirect(s, gi);
+  const OccluderProxy proxy = build_occluders(s, 0.0, "bounce");
+  const ProxyShadows shadows(proxy);
+  const PointLightRelighter nf(
+      make_pointlight_maps(baker.primary(), baker.indirect(), baker.tracer(), "bounce"));
+  Light light;
+  light.type = LightType::Point;
+  light.position = {0.0, 1.0, -1.0};
+  light.intensity = 4;
+  baker.set_part(RenderPart::Indirect);
+  std::vector<float> truth(baker.primary().count * 3);
+  baker.render(light, truth.data());
+  auto rel_rms = [&](const RelightAccum& acc) {
+    const Image img = acc.to_image({}, false);
+    double e = 0, t = 0;
+    for (size_t p = 0; p < baker.primary().count; ++p) {
+      if (!baker.primary().hit[p]) continue;
+      for (int c = 0; c < 3; ++c) {
+        const double d = double(img.data[p * 3 + c]) - truth[p * 3 + c];
+        e += d * d, t += double(truth[p * 3 + c]) * truth[p * 3 + c];
+      }
+    }
+    return std::sqrt(e / t);
+  };
+  RelightAccum traced(pano.width, pano.height), cube(pano.width, pano.height);
+  nf.add_indirect(light, shadows, traced);
+  nf.add(light, cube, nullptr, false);
+  const double et = rel_rms(traced), ec = rel_rms(cube);
+  std::printf("bounces: traced against the proxy rel. RMS %.3g, the eye's shadow cube %.3g\n", et,
+              ec);
+  EXPECT_LE(et, 1e-5);
+  EXPECT_GT(ec, 1e-3);
 }

@@ -12,10 +12,12 @@ void add_light(const RelightModel& model, const PointMap* points, const Light& l
     return;
   }
   if (nearfield) {
-    // A traced model's own direct light, the near-field model's bounces; else the near-field
-    // model's both.
-    const bool traced = model.add_direct_traced(light, acc);
-    nearfield->add(light, acc, nullptr, !traced);
+    // A traced model's own direct light, the near-field model's bounces with their sources'
+    // visibility traced against the model's proxy; else the near-field model's both.
+    if (model.add_direct_traced(light, acc))
+      nearfield->add_indirect(light, *model.proxy_shadows(), acc);
+    else
+      nearfield->add(light, acc);
     return;
   }
   if (!points) throw_usage("a point light needs the intersection map (points.exr)");

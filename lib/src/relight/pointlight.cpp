@@ -25,6 +25,7 @@
 #include "panorelight/core/parallel.hpp"
 #include "panorelight/math/lanes_x8.hpp"
 #include "panorelight/relight/cube_face.hpp"
+#include "panorelight/relight/proxy_shadows.hpp"
 #include "panorelight/shade/brdf.hpp"
 #include "panorelight/shade/light_at.hpp"
 
@@ -334,6 +335,59 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
     times->indirect = sec(t2 - t1);
     times->pixels = sec(clock::now() - t2);
   }
+}
+
+void PointLightRelighter::add_indirect(const Light& light, const ProxyShadows& proxy,
+                                       RelightAccum& acc) const {
+  if (acc.width != m_.width || acc.height != m_.height)
+    throw std::invalid_argument("PointLightRelighter: accumulator size");
+  if (!m_.indirect) return;
+  const IndirectOperator& g = *m_.indirect;
+  const LightFrame f(light);
+  thread_local FrameScratch scratch;
+  FrameScratch& w = scratch;  // this thread's, shared with the tasks below
+  const size_t L = g.ls_org.size(), n = g.planned ? g.b0_samples.size() : L;
+  w.val.assign(L, 0.0f);
+  const F8 inf(std::numeric_limits<float>::infinity()), shorten(1.0f - 1e-4f);
+  parallel_blocks((n + 7) / 8, kSampleBlock / 8, [&](size_t b0, size_t b1) {
+    for (size_t b = b0; b < b1; ++b) {
+      alignas(32) float c[9][8] = {};
+      uint32_t at[8];
+      int cnt = 0;
+      for (size_t j = b * 8; j < std::min(n, b * 8 + 8); ++j, ++cnt) {
+        const size_t i = g.planned ? g.b0_samples[j] : j;
+        at[cnt] = uint32_t(i);
+        for (int d = 0; d < 3; ++d)
+          c[d][cnt] = g.ls_org[i][d], c[3 + d][cnt] = g.ls_n[i][d], c[6 + d][cnt] = g.ls_ng[i][d];
+      }
+      const Vec3<F8> o(F8::load(c[0]), F8::load(c[1]), F8::load(c[2]));
+      const Vec3<F8> nn(F8::load(c[3]), F8::load(c[4]), F8::load(c[5]));
+      const Vec3<F8> ng(F8::load(c[6]), F8::load(c[7]), F8::load(c[8]));
+      const LightAt<F8> a = light_at(f, o, 0.0f);
+      const M8 in{_mm256_cmp_ps(_mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_ps(float(cnt)),
+                                _CMP_LT_OQ)};
+      const M8 on = in & facing(a, nn, ng);
+      if (none(on)) continue;
+      const unsigned lit = bits_of(proxy.lit(on, o, a.l, f.directional ? inf : a.dist * shorten));
+      alignas(32) float v[8];
+      (a.scale * dot(nn, a.l)).store(v);
+      for (int k = 0; k < cnt; ++k)
+        if (lit >> k & 1u) w.val[at[k]] = v[k];
+    }
+  });
+  g.cache_b0(w.val, glm::vec3(light.color), w.b0);
+  const RgbVector& gathered = g.gather_cache(w.b0, w.gather);
+  const size_t P = m_.count();
+  parallel_blocks(acc.blocks, kTask, [&](size_t b, size_t e) {
+    const size_t q0 = b * kLanes, q1 = std::min(P, e * kLanes);
+    if (q0 >= q1) return;
+    alignas(32) float rgb[3 * kTask * kLanes];
+    const size_t nv = 3 * (e - b) * kLanes;
+    std::fill(rgb, rgb + nv, 0.0f);
+    g.add_range(gathered, q0, q1, rgb, kLanes);
+    float* dst = &acc.v[b * 3 * kLanes];
+    for (size_t i = 0; i < nv; ++i) dst[i] += rgb[i];
+  });
 }
 
 uint64_t PointLightRelighter::memory_bytes() const {

@@ -127,6 +127,7 @@ class VisRelightModel : public RelightModel {
     add_traced(light, acc);
     return true;
   }
+  const ProxyShadows* proxy_shadows() const override { return proxy_.get(); }
 
   // 8 pixels at a time: the taps' bits from the planes (the same taps for every pixel), then
   // grid_visibility and brdf_cos over F8 lanes, the per-pixel code's operations in its order.

@@ -171,7 +171,10 @@ std::vector<Image> relight_heldout(const RelightModel& model, const HeldoutSet& 
           continue;
         }
         a.clear();
-        h.nearfield->add(l.light, a, nullptr, !traced);
+        if (traced)
+          h.nearfield->add_indirect(l.light, *model.proxy_shadows(), a);
+        else
+          h.nearfield->add(l.light, a);
         cache.images.push_back(a.to_image({}, false));
       }
     });

@@ -24,6 +24,8 @@
 
 namespace pano {
 
+class ProxyShadows;
+
 struct CpcaModel;
 struct DirectVisibility;
 struct OccluderProxy;
@@ -49,6 +51,9 @@ class RelightModel {
     (void)light, (void)acc;
     return false;
   }
+  // Such a model's occluder proxy, which also shadows the near-field model's cache samples for
+  // its point lights' bounces (pointlight.hpp add_indirect); null for the others.
+  virtual const ProxyShadows* proxy_shadows() const { return nullptr; }
   // Bytes the relighter holds for the model (for --max-memory).
   virtual uint64_t memory_bytes() const = 0;
 

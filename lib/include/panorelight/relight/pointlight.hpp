@@ -53,6 +53,8 @@
 
 namespace pano {
 
+class ProxyShadows;
+
 // The point-light model for a model folder: `point_model` Auto (dir/pointlight.bin when it
 // exists and `point_lights`), Nearfield (required: Error IO when missing) or Seed (none).
 // A file from another bake or of another size is Error BadInput naming it.
@@ -100,6 +102,13 @@ class PointLightRelighter {
   // add_direct_traced gives their direct light).
   void add(const Light& light, RelightAccum& acc, PointLightTimes* times = nullptr,
            bool direct = true) const;
+  // The indirect light only, with the cache samples' visibility traced against an occluder
+  // proxy (a traced model's: relight/proxy_shadows.hpp) instead of the shadow map: the rays the
+  // bake's gather traces (gi.hpp IndirectLight::gather: from each listed sample's origin toward
+  // the light, tnear 0, tfar |S − x|·(1 − 1e-4) or ∞, samples facing the light by N and N_g), so
+  // occluders the eye does not see shadow the bounces' sources too. Any light type; nothing
+  // without bounces.
+  void add_indirect(const Light& light, const ProxyShadows& proxy, RelightAccum& acc) const;
   const PointLightMaps& maps() const { return m_; }
   const ShadowOptions& options() const { return opt_; }
   uint64_t memory_bytes() const;

@@ -63,8 +63,10 @@ struct HeldoutSet {
     std::vector<Image> images;
   };
   std::shared_ptr<NearFieldImages> nearfield_images = std::make_shared<NearFieldImages>();
-  // The same, its indirect light only: a traced model's point lights add their own traced
-  // direct light to it (model_util.hpp add_light).
+  // The same, its indirect light only, its cache samples shadowed by the occluder proxy
+  // (pointlight.hpp add_indirect): a traced model's point lights add their own traced direct
+  // light to it (model_util.hpp add_light). Made with the first traced model's proxy, which is
+  // every traced model's of this bake (occluders.bin, checked against the bake hash).
   std::shared_ptr<NearFieldImages> nearfield_indirect = std::make_shared<NearFieldImages>();
   int tile_w = 16, tile_h = 16;
   int tiles_x() const { return (width + tile_w - 1) / tile_w; }
