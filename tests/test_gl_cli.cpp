@@ -388,9 +388,10 @@ TEST(GlCli, NearFieldPointLightsAgreeWithPanoRelight) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
-// A traced model (the occluder proxy's shadows) has no GL pass yet: pano-glview refuses it
-// (exit 2, naming the model) instead of drawing it without its shadows.
-TEST(GlCli, TracedModelIsRefused) {
+// A traced model is relit (gl/traced_gl.hpp: shadow maps of its occluder proxy; its accuracy is
+// test_gl_traced's); an environment is refused (exit 2, naming the reason), not drawn without
+// its shadows.
+TEST(GlCli, TracedModelIsRelitAndItsEnvironmentsAreRefused) {
   const std::string d = test::temp_dir("gl-traced");
   ASSERT_TRUE(test::tool_ok("pano-scenegen", {"sphere-plane", "-o", d + "/scene.gltf"}));
   ASSERT_TRUE(test::tool_ok(
@@ -402,9 +403,18 @@ TEST(GlCli, TracedModelIsRefused) {
     std::ofstream f(d + "/lights.json");
     f << R"({"lights": [{"type": "directional", "direction": [0.3, 0.9, 0.2]}]})";
   }
-  const auto r = test::run_tool(
+  auto r = test::run_tool(
       "pano-glview", {d + "/fit", "--lights", d + "/lights.json", "--screenshot", d + "/shot.exr"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(d + "/shot.exr"));
+  {
+    Image env(8, 4, {"R", "G", "B"});
+    std::fill(env.data.begin(), env.data.end(), 1.0f);
+    write_image(d + "/env.exr", env);
+  }
+  r = test::run_tool("pano-glview", {d + "/fit", "--lights", d + "/lights.json", "--env",
+                                     d + "/env.exr", "--screenshot", d + "/env-shot.exr"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("traced"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(d + "/shot.exr"));
+  EXPECT_NE(r.err.find("traced model's environments"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d + "/env-shot.exr"));
 }

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "panorelight/bake/ray_origin.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
 #include "panorelight/core/hash.hpp"
@@ -25,27 +26,27 @@ namespace pano::gl {
 namespace fs = std::filesystem;
 
 int GlviewData::width() const {
-  return basis == Basis::Vis ? vis.width() : basis == Basis::Cpca ? cpca.width : maps.width;
+  return surface_basis(basis) ? vis.width() : basis == Basis::Cpca ? cpca.width : maps.width;
 }
 int GlviewData::height() const {
-  return basis == Basis::Vis ? vis.height() : basis == Basis::Cpca ? cpca.height : maps.height;
+  return surface_basis(basis) ? vis.height() : basis == Basis::Cpca ? cpca.height : maps.height;
 }
 int GlviewData::k() const {
-  if (basis == Basis::Vis) return vis.indirect ? vis.indirect->terms : 0;
+  if (surface_basis(basis)) return vis.indirect ? vis.indirect->terms : 0;
   return basis == Basis::Cpca ? cpca.terms : maps.k;
 }
 const std::string& GlviewData::source() const {
-  return basis == Basis::Vis ? vis.source : basis == Basis::Cpca ? cpca.source : maps.source;
+  return surface_basis(basis) ? vis.source : basis == Basis::Cpca ? cpca.source : maps.source;
 }
 const std::string& GlviewData::bake_hash() const {
-  return basis == Basis::Vis    ? vis.direct.bake_hash
+  return surface_basis(basis)   ? vis.direct.bake_hash
          : basis == Basis::Cpca ? cpca.bake_hash
                                 : maps.bake_hash;
 }
 
 RelightInputs GlviewData::inputs() const {
   RelightInputs in;
-  if (basis == Basis::Vis) {
+  if (surface_basis(basis)) {
     in.vis = &vis;
     in.cpca_options = cpca_options;
   } else if (basis == Basis::Cpca) {
@@ -71,11 +72,13 @@ GlviewData load_glview_data(const GlviewOptions& o, bool need_seed) {
   if (!fs::is_directory(o.maps_dir, ec))
     throw_io(o.maps_dir, "no such folder (want OUT/pack or OUT/fit)");
   d.basis = model_basis(o.maps_dir);
-  if (d.basis == Basis::Traced)
+  if (d.basis == Basis::Traced && !o.env_file.empty())
     throw_input(o.maps_dir,
-                "a traced model: pano-glview has no shadow-map pass for the occluder proxy yet "
-                "(relight it with pano-relight)");
-  if (d.basis == Basis::Vis) {
+                "a traced model's environments are not relit in GL (--env {}): its peak lights "
+                "and the latlong:16x32 splat would need 512+ shadow maps a frame (relight it "
+                "with pano-relight)",
+                o.env_file);
+  if (surface_basis(d.basis)) {
     d.vis = load_vis(o.maps_dir);
     d.cpca_options = o.cpca;
     need_seed = false;
@@ -89,6 +92,9 @@ GlviewData load_glview_data(const GlviewOptions& o, bool need_seed) {
   const std::string pf = (fs::path(o.maps_dir) / "points.exr").string();
   if (fs::exists(pf, ec)) {
     d.points = read_image(pf);
+    d.has_points = true;
+  } else if (d.basis == Basis::Traced) {
+    d.points = traced_points(d.vis.direct);  // P from the depth, as the traced pass uses it
     d.has_points = true;
   }
   bool point_lights = o.bench;
@@ -139,6 +145,19 @@ Light bench_light(const GlviewData& d, LightType type) {
   }
   l.position = (n > 0 ? c / n : c) + glm::dvec3(0, 0.5, 0);
   return l;
+}
+
+Image traced_points(const DirectVisibility& d) {
+  Image img(d.width, d.height, {"P.X", "P.Y", "P.Z", "A"});
+  for (size_t p = 0; p < d.count(); ++p) {
+    if (!d.hit[p]) continue;
+    const int x = int(p % size_t(d.width)), y = int(p / size_t(d.width));
+    const RayStart rs =
+        ray_start(d.eye, d.pano.pixel_direction(x, y), d.depth[p], d.ng[p], d.diagonal);
+    for (int c = 0; c < 3; ++c) img.data[p * 4 + size_t(c)] = rs.p[c];
+    img.data[p * 4 + 3] = 1.0f;
+  }
+  return img;
 }
 
 namespace {
@@ -252,7 +271,23 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
     FrameCheck c;
     std::string note;
     json extra = json::object();
-    if (nearfield && !(o.tolerance > 0)) {
+    if (r.traced() && !(o.tolerance > 0)) {
+      const NearFieldCheck n = traced_frame_check(frame, ref, tol, ref_file);
+      c = n.frame;
+      c.ok = n.ok;
+      extra = {{"pixels_over", n.over},
+               {"pixels_allowed", n.allowed},
+               {"edge_fraction", kTracedEdgeFraction},
+               {"shadow_maps",
+                {{"sun", kSunMapSize},
+                 {"cube_face", kCubeMapSize},
+                 {"normal_offset_texels", kShadowNormalOffset},
+                 {"depth_bias_texels", kShadowDepthBias}}}};
+      note = fmt::format(
+          " ({} of {} pixels over the tolerance, {} allowed: shadow-map edges, {:.3g}% of the "
+          "frame; RMSE {:.6g})",
+          n.over, n.pixels, n.allowed, 100 * kTracedEdgeFraction, n.frame.rmse);
+    } else if (nearfield && !(o.tolerance > 0)) {
       const NearFieldCheck n = nearfield_frame_check(frame, ref, ref_file);
       c = n.frame;
       c.ok = n.ok;
@@ -292,6 +327,10 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
   const Image* pts = d.has_points ? &d.points : nullptr;
   // The tolerance of light L's frame at reference peak `peak` (verify.hpp).
   auto light_tolerance = [&](const Light& L, double peak) {
+    if (r.traced() && r.vis_indirect() &&
+        !(L.type == LightType::Point && r.point_model(o.path) == PointModel::Nearfield))
+      return cpca_frame_tolerance(*d.vis.indirect, L, peak, r.vis_indirect()->filters(L), pts);
+    if (r.traced()) return frame_tolerance(RenderPath::Modern, L, peak, nullptr, nullptr, nullptr);
     if (L.type == LightType::Point && r.point_model(o.path) == PointModel::Nearfield)
       return frame_tolerance(RenderPath::Modern, L, peak, nullptr, nullptr, nullptr);
     if (r.vis_indirect())  // the direct part needs no more than the modern bound
@@ -393,6 +432,14 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
             if (p == RenderPath::Modern && r.nearfield())
               b["nearfield"] = {{"model", r.nearfield()->describe()},
                                 {"gpu_bytes", r.nearfield()->buffer_bytes()}};
+          }
+          if (r.traced()) {
+            b["traced"] = {{"triangles", r.traced()->triangles()},
+                           {"masked_triangles", r.traced()->masked_triangles()},
+                           {"sun_map", kSunMapSize},
+                           {"cube_face", kCubeMapSize},
+                           {"texture_bytes", r.traced()->texture_bytes()}};
+            if (d.vis.indirect) b["clusters"] = d.vis.indirect->clusters;
           }
           if (r.vis()) {
             b["vis"] = {{"grid", r.vis()->grid()},

@@ -186,6 +186,7 @@ layout(binding = 0) uniform sampler2D uEmissive;
 uniform int uH;
 uniform uint uIdx;
 uniform int uGi;
+uniform int uDirect;  // 0: the bounces only (a traced model's point lights: gl/traced_gl.hpp)
 // shading.hpp brdf_cos of pixel p's stored parameters (gl/brdf_glsl.hpp).
 vec3 brdf_cos(uint p, vec3 n, vec3 v, vec3 l) {
   uint b = p * uint(PS);
@@ -198,7 +199,7 @@ void main() {
   vec3 rgb = vec3(0.0);
   vec3 l;
   float dist, sc;
-  if (px[b + 24u] > 0.5 && point_light_at(px3(p, 3), 1e-6, l, dist, sc)) {
+  if (uDirect != 0 && px[b + 24u] > 0.5 && point_light_at(px3(p, 3), 1e-6, l, dist, sc)) {
     vec3 n = px3(p, 6);
     if (sc > 0.0 && faces_light(n, px3(p, 9), l) && pixel_lit(p, uLightPos))
       rgb = brdf_cos(p, n, px3(p, 12), l) * uColor * sc;
@@ -403,7 +404,7 @@ json NearFieldPass::describe() const {
   return d;
 }
 
-void NearFieldPass::draw(const Light& light, GLuint target, GLuint emissive) {
+void NearFieldPass::draw(const Light& light, GLuint target, GLuint emissive, bool direct) {
   Impl& m = *impl_;
   if (light.type == LightType::Directional)
     throw std::invalid_argument("NearFieldPass: a directional light");
@@ -465,6 +466,7 @@ void NearFieldPass::draw(const Light& light, GLuint target, GLuint emissive) {
   set_light_uniforms(pp.id(), light);
   glProgramUniform1i(pp.id(), loc(pp, "uH"), m.H);
   glProgramUniform1i(pp.id(), loc(pp, "uGi"), m.gi ? 1 : 0);
+  glProgramUniform1i(pp.id(), loc(pp, "uDirect"), direct ? 1 : 0);
   glProgramUniform1ui(pp.id(), loc(pp, "uIdx"), m.gi ? m.interp.idx_offset : 0u);
   glUseProgram(pp.id());
   bind_tests();

@@ -97,6 +97,13 @@ out vec4 oColor;
 void main() { oColor = vec4(texelFetch(uEmissive, ivec2(gl_FragCoord.xy), 0).rgb, 1.0); }
 )";
 
+[[noreturn]] void throw_traced_environment(const std::string& source) {
+  throw_input(source,
+              "a traced model's environments are not relit in GL: its peak lights and the "
+              "latlong:16x32 splat would need 512+ shadow maps a frame (relight it with "
+              "pano-relight)");
+}
+
 GLint loc(const Name& prog, const char* name) {
   return glGetUniformLocation(prog.id(), name);
 }
@@ -125,6 +132,8 @@ struct Relighter::Impl {
   const CpcaModel* cpca_model = nullptr;  // RelightInputs::cpca, for environment weights
   // vis
   std::unique_ptr<VisPass> vis;
+  std::unique_ptr<TracedPass> traced;  // a traced model's direct light instead of `vis`
+  std::string traced_source;
   std::unique_ptr<CpcaPass> vis_indirect;
   const CpcaModel* vis_indirect_model = nullptr;
 };
@@ -187,7 +196,13 @@ Relighter::Relighter(const RelightInputs& in) : impl_(std::make_unique<Impl>()) 
     m.modern = true;
   }
   if (in.vis) {
-    m.vis = std::make_unique<VisPass>(in.vis->direct, source);
+    if (in.vis->direct.traced) {
+      if (!in.vis->proxy) throw_input(source, "a traced model without its occluder proxy");
+      m.traced = std::make_unique<TracedPass>(in.vis->direct, *in.vis->proxy, source);
+      m.traced_source = source;
+    } else {
+      m.vis = std::make_unique<VisPass>(in.vis->direct, source);
+    }
     if (in.vis->indirect) {
       m.vis_indirect = std::make_unique<CpcaPass>(*in.vis->indirect, in.cpca_options);
       m.vis_indirect_model = &*in.vis->indirect;
@@ -287,13 +302,19 @@ int Relighter::k() const {
   return impl_->k;
 }
 Basis Relighter::basis() const {
-  return impl_->vis ? Basis::Vis : impl_->cpca ? Basis::Cpca : Basis::Sh;
+  return impl_->traced ? Basis::Traced
+         : impl_->vis  ? Basis::Vis
+         : impl_->cpca ? Basis::Cpca
+                       : Basis::Sh;
 }
 CpcaPass* Relighter::cpca() const {
   return impl_->cpca.get();
 }
 VisPass* Relighter::vis() const {
   return impl_->vis.get();
+}
+TracedPass* Relighter::traced() const {
+  return impl_->traced.get();
 }
 CpcaPass* Relighter::vis_indirect() const {
   return impl_->vis_indirect.get();
@@ -318,7 +339,14 @@ void Relighter::render(RenderPath path, const Light& light, int k_used) {
   Impl& m = *impl_;
   if (!has_path(path)) throw_usage("the {} path has no inputs loaded", render_path_name(path));
   if (light.type == LightType::Point && path == RenderPath::Modern && m.nearfield) {
-    m.nearfield->draw(light, m.target.tex.id(), m.em());
+    // A traced model: the near-field bounces (its direct term off), the traced direct added.
+    m.nearfield->draw(light, m.target.tex.id(), m.em(), !m.traced);
+    if (m.traced) {
+      glBindVertexArray(m.vao.id());
+      m.traced->draw(light, m.target.fbo.id());
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+      check_gl("relight render");
+    }
     return;
   }
   if (light.type == LightType::Point && !m.points)
@@ -327,7 +355,7 @@ void Relighter::render(RenderPath path, const Light& light, int k_used) {
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.target.fbo.id());
   glViewport(0, 0, m.w, m.h);
   glBindVertexArray(m.vao.id());
-  if (path == RenderPath::Modern && m.vis) {
+  if (path == RenderPath::Modern && (m.vis || m.traced)) {
     // The indirect light and the emissive (or the emissive alone), then the direct light added.
     if (m.vis_indirect) {
       m.vis_indirect->draw(light, m.points ? m.points.id() : 0, m.em());
@@ -337,7 +365,10 @@ void Relighter::render(RenderPath path, const Light& light, int k_used) {
       glBindTextureUnit(0, m.em());
       glDrawArrays(GL_TRIANGLES, 0, 3);
     }
-    m.vis->draw(light, m.points ? m.points.id() : 0);
+    if (m.traced)
+      m.traced->draw(light, m.target.fbo.id());
+    else
+      m.vis->draw(light, m.points ? m.points.id() : 0);
   } else if (path == RenderPath::Modern && m.cpca) {
     m.cpca->draw(light, m.points ? m.points.id() : 0, m.em(), k);
   } else if (path == RenderPath::Modern) {
@@ -393,6 +424,7 @@ void Relighter::render(RenderPath path, const Light& light, int k_used) {
 
 std::vector<float> Relighter::environment_weights(const EnvImage& env, double intensity) const {
   const Impl& m = *impl_;
+  if (m.traced) throw_traced_environment(m.traced_source);
   if (m.cpca_model) return cpca_env_weights(*m.cpca_model, env, intensity);
   if (m.vis) {
     std::vector<float> w;
@@ -412,6 +444,7 @@ void Relighter::render_environment(RenderPath path, const std::vector<float>& we
   if (path != RenderPath::Modern)
     throw_usage("the seed path relights directional and point lights only, not environments");
   if (!has_path(path)) throw_usage("the {} path has no inputs loaded", render_path_name(path));
+  if (m.traced) throw_traced_environment(m.traced_source);
   const int k = (k_used <= 0 || k_used > m.k) ? m.k : k_used;
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.target.fbo.id());
   glViewport(0, 0, m.w, m.h);

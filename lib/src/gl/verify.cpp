@@ -78,6 +78,25 @@ NearFieldCheck nearfield_frame_check(const Image& frame, const Image& ref,
   return c;
 }
 
+NearFieldCheck traced_frame_check(const Image& frame, const Image& ref, double tolerance,
+                                  const std::string& ref_file) {
+  NearFieldCheck c;
+  c.frame = compare_frame(frame, ref, tolerance, ref_file);
+  c.pixels = ref.npixels();
+  const int nf = frame.nch(), nr = ref.nch();
+  for (size_t p = 0; p < c.pixels; ++p) {
+    bool bad = false;
+    for (int ch = 0; ch < 3; ++ch) {
+      const double e = std::abs(double(frame.data[p * nf + ch]) - double(ref.data[p * nr + ch]));
+      bad |= !(e <= tolerance);
+    }
+    c.over += bad;
+  }
+  c.allowed = size_t(std::ceil(kTracedEdgeFraction * double(c.pixels)));
+  c.ok = c.over <= c.allowed;
+  return c;
+}
+
 double frame_tolerance(RenderPath path, const Light& light, double peak, const SeedMaps* seed,
                        const SeedCubes* cubes, const Image* points) {
   const double base = peak > 0 ? 1e-3 * peak : 1e-6;

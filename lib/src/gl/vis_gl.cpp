@@ -78,6 +78,46 @@ void main() {
 
 }  // namespace
 
+Name upload_surface(const DirectVisibility& d, uint64_t& bytes) {
+  const int W = d.width, H = d.height;
+  const size_t P = d.count();
+  Name t;
+  std::vector<float> layer(P * 4);
+  t = make_texture(GL_TEXTURE_2D_ARRAY);
+  glTextureStorage3D(t.id(), 1, GL_RGBA32F, W, H, 5);
+  for (int i = 0; i < 5; ++i) {
+    for (size_t p = 0; p < P; ++p) {
+      const BrdfParams& b = d.brdf[p];
+      glm::vec3 a;
+      float w = 0;
+      switch (i) {
+        case 0:
+          a = d.n[p], w = d.hit[p] ? 1.0f : 0.0f;
+          break;
+        case 1:
+          a = d.ng[p], w = b.specular;
+          break;
+        case 2:
+          a = d.v[p], w = b.metallic;
+          break;
+        case 3:
+          a = b.base_color, w = b.alpha2;
+          break;
+        default:
+          a = b.f0;
+          break;
+      }
+      float* r = &layer[p * 4];
+      r[0] = a.x, r[1] = a.y, r[2] = a.z, r[3] = w;
+    }
+    glTextureSubImage3D(t.id(), 0, 0, 0, i, W, H, 1, GL_RGBA, GL_FLOAT, layer.data());
+  }
+  bytes += P * 5 * 16;
+  glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  return t;
+}
+
 struct VisPass::Impl {
   std::string source;
   LightGrid grid;
@@ -126,40 +166,7 @@ VisPass::VisPass(const DirectVisibility& d, const std::string& source)
                 "{} grid lights need {} RGBA32UI texture layers of visibility; this GL "
                 "allows {}",
                 s.N, layers, max_layers);
-  // Surface, 5 RGBA32F layers.
-  {
-    std::vector<float> layer(P * 4);
-    s.surf = make_texture(GL_TEXTURE_2D_ARRAY);
-    glTextureStorage3D(s.surf.id(), 1, GL_RGBA32F, W, H, 5);
-    for (int i = 0; i < 5; ++i) {
-      for (size_t p = 0; p < P; ++p) {
-        const BrdfParams& b = d.brdf[p];
-        glm::vec3 a;
-        float w = 0;
-        switch (i) {
-          case 0:
-            a = d.n[p], w = d.hit[p] ? 1.0f : 0.0f;
-            break;
-          case 1:
-            a = d.ng[p], w = b.specular;
-            break;
-          case 2:
-            a = d.v[p], w = b.metallic;
-            break;
-          case 3:
-            a = b.base_color, w = b.alpha2;
-            break;
-          default:
-            a = b.f0;
-            break;
-        }
-        float* r = &layer[p * 4];
-        r[0] = a.x, r[1] = a.y, r[2] = a.z, r[3] = w;
-      }
-      glTextureSubImage3D(s.surf.id(), 0, 0, 0, i, W, H, 1, GL_RGBA, GL_FLOAT, layer.data());
-    }
-    s.bytes += P * 5 * 16;
-  }
+  s.surf = upload_surface(d, s.bytes);
   // Visibility bits: 4 little-endian words per texel.
   {
     std::vector<uint32_t> layer(P * 4);

@@ -115,4 +115,49 @@ bool point_lit(vec3 x, vec3 ng, float slack, vec3 S) {
 )";
 }
 
+const char* proxy_shadow_glsl() {
+  return R"(
+// The occluder proxy's shadow maps (gl/visibility_glsl.hpp proxy_shadow_glsl).
+uniform mat4 uSunMat;       // world -> the sun map's clip space (orthographic)
+uniform float uSunTexel;    // the sun map's texel, metres
+uniform float uSunDepth;    // metres per unit of its depth (the fitted depth range)
+uniform float uCubeTexel;   // the cube's texel at distance 1 (2 / face size)
+uniform float uNormalOffset;  // texels along N_g
+uniform float uDepthBias;     // texels along the light's ray
+bool sun_lit(sampler2D map, vec3 o, vec3 ng) {
+  vec3 q = o + ng * (uNormalOffset * uSunTexel);
+  vec4 c = uSunMat * vec4(q, 1.0);
+  vec2 uv = c.xy * 0.5 + 0.5;
+  if (!(uv.x >= 0.0 && uv.x < 1.0 && uv.y >= 0.0 && uv.y < 1.0)) return true;
+  ivec2 sz = textureSize(map, 0);
+  ivec2 t = clamp(ivec2(uv * vec2(sz)), ivec2(0), sz - 1);
+  float zmap = texelFetch(map, t, 0).r;
+  float zref = c.z * 0.5 + 0.5;
+  return zref - uDepthBias * uSunTexel / uSunDepth <= zmap;
+}
+bool cube_lit(samplerCube map, vec3 o, vec3 ng, vec3 S) {
+  float tex = uCubeTexel * length(o - S);
+  vec3 d = o + ng * (uNormalOffset * tex) - S;
+  float r = length(d);
+  return r - uDepthBias * tex <= texture(map, d).r;
+}
+)";
+}
+
+const char* proxy_caster_glsl() {
+  return R"(
+// The occluder proxy rasterised into a shadow map (gl/visibility_glsl.hpp proxy_caster_glsl).
+uniform int uMasked;     // 1: an alpha-masked triangle (vUvA: its UV and vertex alpha)
+uniform int uHasMask;    // 1: alpha times uMask at the UV
+uniform float uCutoff;
+uniform vec3 uCasterFrom;  // the point light (cube maps: the distance written)
+bool caster_discards(sampler2D mask, vec3 uva) {
+  if (uMasked == 0) return false;
+  float a = uva.z;
+  if (uHasMask != 0) a *= texture(mask, uva.xy).r;
+  return a < uCutoff;
+}
+)";
+}
+
 }  // namespace pano::gl

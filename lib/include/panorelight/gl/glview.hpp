@@ -96,6 +96,10 @@ struct GlviewData {
   const std::string& bake_hash() const;
 };
 
+// A traced model's intersection map (P.X P.Y P.Z A) from its depth, eye and N_g
+// (bake/ray_origin.hpp's P, the point the traced pass lights): its folder has no points.exr.
+Image traced_points(const DirectVisibility& d);
+
 // Loads the model, points, lights and (when `need_seed` and the basis is sh) the seed inputs.
 // Throws Error.
 GlviewData load_glview_data(const GlviewOptions& o, bool need_seed);

@@ -49,9 +49,11 @@ class NearFieldPass {
   NearFieldPass& operator=(const NearFieldPass&) = delete;
 
   // Writes the point or spot light's relit panorama + emissive into `target` (an RGBA32F
-  // texture of the panorama's size, bound as an image). Throws std::invalid_argument for a
+  // texture of the panorama's size, bound as an image). `direct` false: the bounces and the
+  // emissive only, as PointLightRelighter::add(..., direct = false) (a traced model's point
+  // lights, whose direct light gl/traced_gl.hpp adds). Throws std::invalid_argument for a
   // directional light.
-  void draw(const Light& light, GLuint target, GLuint emissive);
+  void draw(const Light& light, GLuint target, GLuint emissive, bool direct = true);
   uint64_t buffer_bytes() const;  // every buffer the pass holds on the GPU
   nlohmann::ordered_json describe() const;
 

@@ -25,6 +25,10 @@
 //   (with the emissive; the emissive alone without one), then the direct light added on top
 //   (gl/vis_gl.hpp). Environment weights: the indirect model's cpca_env_weights followed by
 //   VisPass::environment_lights' N·3 values.
+// `traced`: a traced model (RelightInputs::vis with direct.traced and its proxy), modern path
+//   only: as vis, with the direct light from gl/traced_gl.hpp (shadow maps of the occluder
+//   proxy); point lights with a near-field model: its bounces (direct term off) + the traced
+//   direct light. Environments: Error BadInput (environment_weights, render_environment).
 // Point lights with a near-field model (RelightInputs::nearfield, modern path): its compute
 //   passes (gl/nearfield_gl.hpp) write light + emissive, as pano-relight's default point model.
 // `k_used` ≤ k renders with the first k_used coefficients (CPCA: terms) (the window's k key).
@@ -39,6 +43,7 @@
 #include "panorelight/gl/glutil.hpp"
 #include "panorelight/gl/nearfield_gl.hpp"
 #include "panorelight/gl/seed_inputs.hpp"
+#include "panorelight/gl/traced_gl.hpp"
 #include "panorelight/gl/vis_gl.hpp"
 #include "panorelight/io/image.hpp"
 #include "panorelight/math/envmap.hpp"
@@ -79,8 +84,9 @@ class Relighter {
   int k() const;  // SH: k; CPCA: terms per pixel; vis: the indirect's terms (or 0)
   Basis basis() const;
   CpcaPass* cpca() const;          // the CPCA pass, null for SH and vis
-  VisPass* vis() const;            // the vis model's direct pass, null for SH and CPCA
-  CpcaPass* vis_indirect() const;  // the vis model's indirect pass, null without one
+  VisPass* vis() const;            // the vis model's direct pass, null for SH, CPCA and traced
+  TracedPass* traced() const;      // the traced model's direct pass (shadow maps), or null
+  CpcaPass* vis_indirect() const;  // the vis or traced model's indirect pass, null without one
   bool has_path(RenderPath p) const;
   bool has_points() const;
   // The model the modern path relights point lights with: Nearfield or Seed (the basis's

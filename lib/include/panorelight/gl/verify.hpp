@@ -44,6 +44,18 @@
 //           GPU's rounding of one operation; their error is up to the pixel's whole direct
 //           value, so they are counted, not bounded. Allowed: 1e−3 of the frame's pixels plus
 //           the frame's RMSE over every pixel ≤ 1e−3·peak.
+//   traced: (the traced path, gl/traced_gl.hpp: direct light with shadow maps of the occluder
+//           proxy, the CPU's with Embree rays against it) every pixel within the indirect
+//           part's tolerance as for vis (cpca_frame_tolerance of the indirect model, or
+//           1e−3·peak; near-field point lights 1e−3·peak), except at most
+//           ⌈kTracedEdgeFraction · pixels⌉ of the frame: shadow-edge pixels, where a texel of
+//           the map (kSunMapSize² over the fitted extent, kCubeMapSize² a face) and a ray
+//           decide differently, and sub-texel occluders; their error is up to the pixel's
+//           whole direct value, so they are counted, not bounded. kTracedEdgeFraction = 0.6%:
+//           measured on the attic's and the courtyard's held-out lights (docs/DESIGN.md), at
+//           most 0.27% of a frame for a sun (courtyard) and 0.36% for a point light (attic),
+//           so 1.7x margin; the same sun turned by 0.5° moves a shadow over 1.26% of
+//           test_gl_traced's frame (its exact sun: 0.13%), which fails.
 #pragma once
 #include <string>
 #include <vector>
@@ -77,6 +89,12 @@ struct NearFieldCheck {
 };
 NearFieldCheck nearfield_frame_check(const Image& frame, const Image& ref,
                                      const std::string& ref_file);
+
+// The traced check above: pixels over `tolerance` counted, allowed ⌈kTracedEdgeFraction ·
+// pixels⌉ (the same fields as the near-field check's).
+inline constexpr double kTracedEdgeFraction = 0.006;
+NearFieldCheck traced_frame_check(const Image& frame, const Image& ref, double tolerance,
+                                  const std::string& ref_file);
 
 // The absolute tolerance of a frame of `light` on `path` against a reference whose peak is
 // `peak` (formulas above). `seed`/`cubes`/`points` are needed for the seed path (points for

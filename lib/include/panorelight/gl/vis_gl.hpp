@@ -36,10 +36,15 @@
 #include <vector>
 
 #include "panorelight/fit/direct_vis.hpp"
+#include "panorelight/gl/glutil.hpp"
 #include "panorelight/math/envmap.hpp"
 #include "panorelight/math/lights.hpp"
 
 namespace pano::gl {
+
+// The surface texture above (5 RGBA32F layers, nearest), as the vis and traced passes read it
+// (gl/traced_gl.hpp); adds its bytes to `bytes`.
+Name upload_surface(const DirectVisibility& d, uint64_t& bytes);
 
 class VisPass {
  public:

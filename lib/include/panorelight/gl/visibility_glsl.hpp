@@ -30,6 +30,24 @@
 //     vec3 px3(uint p, int o); vec3 ls3(uint s, int o)
 //     bool pixel_lit(uint p, vec3 S)                          panorama pixel p seen from S
 //     bool point_lit(vec3 x, vec3 ng, float slack, vec3 S)    any point x with normal ng
+//
+// proxy_shadow_glsl(): the traced basis's visibility (gl/traced_gl.hpp): the occluder proxy
+//   (bake/occluders.hpp) rasterised into shadow maps, read by depth comparison. Version-neutral
+//   (the samplers are arguments, no bindings). Declares uSunMat (world → the sun map's
+//   orthographic clip space), uSunTexel (its texel in metres), uSunDepth (metres per unit of
+//   its [0, 1] depth), uCubeTexel (a cube face's texel at distance 1: 2 / face size),
+//   uNormalOffset and uDepthBias (in texels of the map at the receiver); defines
+//     bool sun_lit(sampler2D depth, vec3 o, vec3 ng)       directional: the sun map's depth
+//     bool cube_lit(samplerCube dist, vec3 o, vec3 ng, vec3 S)  point at S: a cube of |x − S|
+//   with o the bake's shadow-ray origin (bake/ray_origin.hpp: P + 1e-4·t·N_g). The look-up
+//   point is o moved uNormalOffset texels further along N_g (the origin's offset, scaled to
+//   the map's texel: no acne on the receiver's own proxy surface, whose depth varies across a
+//   texel) and the comparison allows uDepthBias texels; the nearest texel is read (no
+//   filtering: the CPU's visibility is 0 or 1).
+// proxy_caster_glsl(): the shadow pass's alpha test, version-neutral: uMasked, uHasMask,
+//   uCutoff, uCasterFrom; bool caster_discards(sampler2D mask, vec3 uv_alpha) — true where the
+//   proxy's masked triangle lets light through (alpha · mask(uv) < cutoff, as
+//   OccluderProxy::lets_light_through; the mask sampled by GL with its wrap and filter).
 #pragma once
 #include <string>
 
@@ -39,5 +57,7 @@ const char* grid_visibility_glsl();
 std::string vis_grid_glsl();
 const char* shadow_cube_glsl();
 const char* shadow_test_glsl();
+const char* proxy_shadow_glsl();
+const char* proxy_caster_glsl();
 
 }  // namespace pano::gl
