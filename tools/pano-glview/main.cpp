@@ -1,5 +1,5 @@
-// pano-glview: relight SH maps or a CPCA model in OpenGL (gl/glview.hpp, gl/window.hpp). Thin front
-// end.
+// pano-glview: relight SH maps, a CPCA, vis or traced model in OpenGL (gl/glview.hpp,
+// gl/window.hpp). Thin front end.
 #include <cstdio>
 
 #include "cli.hpp"
@@ -9,11 +9,14 @@
 
 int main(int argc, char** argv) {
   pano::Cli cli("pano-glview",
-                "Relight SH maps or a CPCA model in OpenGL 4.5 (headless EGL or a GLFW window): "
-                "seed (SH, 8-bit, pass per coefficient) and modern (float, one pass) paths");
+                "Relight SH maps or a CPCA, vis or traced model in OpenGL 4.5 (headless EGL or a "
+                "GLFW window): seed (SH, 8-bit, pass per coefficient) and modern (float, one "
+                "pass) paths; a traced model's shadows from shadow maps of its occluder proxy "
+                "(no environments)");
   pano::gl::GlviewOptions o;
   std::string path = "modern", cpca_dir = "buffer", cpca_layout = "auto", point_model = "auto";
-  cli.app.add_option("maps", o.maps_dir, "Model folder (SH, CPCA or vis): OUT/pack or OUT/fit")
+  cli.app
+      .add_option("maps", o.maps_dir, "Model folder (SH, CPCA, vis or traced): OUT/pack or OUT/fit")
       ->required();
   cli.app.add_option("--lights", o.lights_file, "Light list JSON (DESIGN.md)")->required();
   cli.app.add_option("--env", o.env_file,
@@ -22,7 +25,10 @@ int main(int argc, char** argv) {
   cli.app.add_option("--ycube", o.ycube_dir,
                      "Y_i cube-maps folder from pano-ycube (seed path; empty = generate them)");
   cli.app.add_option("--verify", o.verify_dir,
-                     "Compare each frame with DIR/NNNN.exr (pano-relight); exit 4 on a mismatch");
+                     "Compare each frame with DIR/NNNN.exr (pano-relight); exit 4 on a mismatch. "
+                     "A traced model's frames may disagree at shadow-map edges: at most 0.6% of "
+                     "a frame's pixels over the per-pixel bound (gl/verify.hpp; stamped into "
+                     "each frame's verify line)");
   cli.app.add_flag("--sum", o.sum,
                    "One frame: every light and the environment summed, as pano-relight --sum; "
                    "--verify compares it with DIR/sum.exr");
@@ -44,7 +50,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"seed", "modern"}));
   cli.app
       .add_option("--tolerance", o.tolerance,
-                  "Verify tolerance as a fraction of the reference's peak (0 = per-path bound)")
+                  "Verify tolerance as a fraction of the reference's peak, for every pixel (0 = "
+                  "per-path bound; traced: with the shadow-edge allowance)")
       ->check(CLI::NonNegativeNumber);
   cli.app.add_option("--cube-size", o.cube_size, "Face size of generated Y_i cube-maps")
       ->check(CLI::Range(2, 4096));

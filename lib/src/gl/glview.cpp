@@ -271,7 +271,7 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
     FrameCheck c;
     std::string note;
     json extra = json::object();
-    if (r.traced() && !(o.tolerance > 0)) {
+    if (r.traced()) {  // with --tolerance too: its bound per pixel, the same edge allowance
       const NearFieldCheck n = traced_frame_check(frame, ref, tol, ref_file);
       c = n.frame;
       c.ok = n.ok;

@@ -54,7 +54,7 @@
 //           whole direct value, so they are counted, not bounded. kTracedEdgeFraction = 0.6%:
 //           measured on the attic's and the courtyard's held-out lights (docs/DESIGN.md), at
 //           most 0.27% of a frame for a sun (courtyard) and 0.36% for a point light (attic),
-//           so 1.7x margin; the same sun turned by 0.5° moves a shadow over 1.26% of
+//           so 1.7x margin; the same sun turned by 0.5° moves a shadow over 1.27% of
 //           test_gl_traced's frame (its exact sun: 0.13%), which fails.
 #pragma once
 #include <string>
