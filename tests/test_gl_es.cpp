@@ -1,4 +1,5 @@
-// The GLSL snippets a WebGL2 page needs (light, BRDF, grid interpolation, SH: gl/glsl_version.hpp)
+// The GLSL snippets a WebGL2 page needs (light, BRDF, grid interpolation, SH, the occluder
+// proxy's shadow maps: gl/glsl_version.hpp, gl/visibility_glsl.hpp)
 // compile as GLSL ES 3.00 on the driver's ES profile (an EGL context of EGL_OPENGL_ES_API 3.0;
 // Mesa llvmpipe here), and as GLSL 4.50 core. Each snippet goes into a fragment shader whose
 // main() calls what it defines, linked with the full-screen triangle (glutil.hpp). GL-4.5-only
@@ -75,6 +76,15 @@ std::vector<Use> snippet_uses() {
        "  float v = grid_visibility(ivec2(gl_FragCoord.xy), uA, uB, uC, uvec4(0u, 1u, 2u, "
        "3u), vec4(0.25));\n",
        "vec4(v, 0.0, 0.0, 1.0)"});
+  // The traced basis's shadow maps (read, and the caster's alpha test) over the pass's samplers.
+  u.push_back({"proxy shadow",
+               "uniform highp sampler2D uSunT;\nuniform highp samplerCube uCubeT;\n" +
+                   std::string(gl::proxy_shadow_glsl()),
+               "  bool a = sun_lit(uSunT, uA, uB);\n  bool b = cube_lit(uCubeT, uA, uB, uC);\n",
+               "vec4(a ? 1.0 : 0.0, b ? 1.0 : 0.0, 0.0, 1.0)"});
+  u.push_back({"proxy caster",
+               "uniform highp sampler2D uMaskT;\n" + std::string(gl::proxy_caster_glsl()),
+               "  bool d = caster_discards(uMaskT, uA);\n", "vec4(d ? 1.0 : 0.0, uCasterFrom)"});
   for (int k = 1; k <= kMaxCoeffs; ++k) {
     const int L = int(std::lround(std::sqrt(double(k))));
     if (L * L != k) continue;
