@@ -1,7 +1,8 @@
 // pano-glview on a traced model (gl/traced_gl.hpp: direct light with shadow maps of the occluder
 // proxy) verified against pano-relight's Embree shadow rays (gl/verify.hpp traced_frame_check):
 // the exact sun passes, the same sun turned by 0.5° fails — its shadow moves over more pixels
-// than the shadow-map edge allowance (kTracedEdgeFraction of the frame) lets disagree.
+// than the shadow-map edge allowance (kTracedEdgeFraction of the frame) lets disagree; point
+// and spot lights (the cube map, the near-field bounces without their direct term) agree.
 //
 // The scene: a black Lambertian sphere (radius 1, centre 0,2,0) over a white-ish Lambertian plane
 // (pano-scenegen sphere-plane), the eye at 0,0.5,5 inside the shadow of a low sun (elevation
@@ -84,4 +85,40 @@ TEST(GlTraced, ExactSunPassesAndTheSunTurnedHalfADegreeFails) {
   EXPECT_FALSE(v.at("ok").get<bool>());
   // The moved shadow, well past the allowance (measured 415 of 197).
   EXPECT_GE(v.at("pixels_over").get<size_t>(), allowed * 3 / 2) << v.dump();
+}
+
+// Point and spot lights of a traced model with bounces: the near-field model's bounces with its
+// direct term off (NearFieldPass::draw(..., direct = false), as pano-relight's
+// PointLightRelighter::add(..., direct = false)) plus the traced direct light from the cube
+// map. A direct term counted twice, or missing, fails every lit pixel. Measured: 0 pixels over
+// the per-pixel bound (1e-3 of the peak), max error 6e-7.
+TEST(GlTraced, PointAndSpotLightsAgreeWithPanoRelight) {
+  const std::string d = pano::test::temp_dir("gl-traced-point");
+  ASSERT_TRUE(
+      pano::test::tool_ok("pano-scenegen", {"-q", "sphere-plane", "-o", d + "/scene.gltf"}));
+  ASSERT_TRUE(pano::test::tool_ok(
+      "pano-bake",
+      {d + "/scene.gltf", "-o", d + "/bake", "--mapping", "equirect", "--size", "256x128", "--grid",
+       "latlong:4x8", "--eye", "0,0.5,5", "--bounces", "1", "--no-ref", "-q"}));
+  ASSERT_TRUE(
+      pano::test::tool_ok("pano-fit", {d + "/bake", "-o", d + "/fit", "--basis", "traced", "-q"}));
+  std::ofstream(d + "/lights.json") << R"({"lights": [
+    {"type": "point", "position": [0.5, 4.5, 0.5], "color": [1, 1, 1], "intensity": 10},
+    {"type": "spot", "position": [0.0, 5.0, 1.0], "spot_direction": [0.0, -1.0, -0.2],
+     "inner_cone_angle": 0.3, "outer_cone_angle": 0.7, "color": [1, 1, 1], "intensity": 20}]})";
+  ASSERT_TRUE(pano::test::tool_ok(
+      "pano-relight", {d + "/fit", "-o", d + "/ref", "--lights", d + "/lights.json", "-q"}));
+  const auto r = pano::test::run_tool(
+      "pano-glview", {d + "/fit", "--lights", d + "/lights.json", "--verify", d + "/ref"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream in(r.out);
+  std::string line;
+  int frames = 0;
+  while (std::getline(in, line)) {
+    const nlohmann::json v = nlohmann::json::parse(line).at("verify");
+    EXPECT_TRUE(v.at("ok").get<bool>()) << line;
+    EXPECT_LE(v.at("pixels_over").get<size_t>(), 20u) << line;
+    ++frames;
+  }
+  EXPECT_EQ(frames, 2);
 }
