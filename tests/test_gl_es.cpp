@@ -80,8 +80,9 @@ std::vector<Use> snippet_uses() {
   u.push_back({"proxy shadow",
                "uniform highp sampler2D uSunT;\nuniform highp samplerCube uCubeT;\n" +
                    std::string(gl::proxy_shadow_glsl()),
-               "  bool a = sun_lit(uSunT, uA, uB);\n  bool b = cube_lit(uCubeT, uA, uB, uC);\n",
-               "vec4(a ? 1.0 : 0.0, b ? 1.0 : 0.0, 0.0, 1.0)"});
+               "  bool a = sun_lit(uSunT, uA, uB);\n  bool b = cube_lit(uCubeT, uA, uB, uC);\n"
+               "  bool c = spot_lit(uSunT, uA, uB, uC);\n",
+               "vec4(a ? 1.0 : 0.0, b ? 1.0 : 0.0, c ? 1.0 : 0.0, 1.0)"});
   u.push_back({"proxy caster",
                "uniform highp sampler2D uMaskT;\n" + std::string(gl::proxy_caster_glsl()),
                "  bool d = caster_discards(uMaskT, uA);\n", "vec4(d ? 1.0 : 0.0, uCasterFrom)"});

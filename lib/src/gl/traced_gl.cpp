@@ -56,6 +56,8 @@ layout(binding = 0) uniform sampler2DArray uSurf;
 layout(binding = 1) uniform sampler2DArray uPO;  // layer 0: P, layer 1: the shadow-ray origin
 layout(binding = 2) uniform sampler2D uSun;
 layout(binding = 3) uniform samplerCube uCube;
+layout(binding = 4) uniform sampler2D uSpotT;
+uniform int uSpotMap;  // 1: the point light's visibility from the spot map, else the cube
 uniform vec3 uSunL;  // directional: unit, toward the light
 out vec4 oColor;
 void main() {
@@ -77,7 +79,9 @@ void main() {
     if (!point_light_at(P, 1e-6, l, dist, sc)) return;
   }
   if (!(sc > 0.0) || !faces_light(n, ng, l)) return;
-  bool lit = uPoint == 0 ? sun_lit(uSun, o, ng) : cube_lit(uCube, o, ng, uLightPos);
+  bool lit = uPoint == 0    ? sun_lit(uSun, o, ng)
+             : uSpotMap != 0 ? spot_lit(uSpotT, o, ng, uLightPos)
+                             : cube_lit(uCube, o, ng, uLightPos);
   if (!lit) return;
   oColor = vec4(brdf_cos_of(s3.rgb, s4.rgb, s1.w, s2.w, s3.w, n, v, l) * sc * uColor, 0.0);
 }
@@ -105,7 +109,7 @@ struct TracedPass::Impl {
   std::vector<MaterialRange> ranges;
   std::vector<MaskedMaterial> materials;
   std::vector<Name> masks;
-  Name sun, sun_fbo, cube, cube_depth, cube_fbo;
+  Name sun, sun_fbo, cube, cube_depth, cube_fbo, spot, spot_depth, spot_fbo;
 
   GLint loc(const Name& p, const char* name) const { return glGetUniformLocation(p.id(), name); }
 
@@ -187,15 +191,45 @@ struct TracedPass::Impl {
     glProgramUniform3f(s, loc(prog, "uSunL"), Lf.x, Lf.y, Lf.z);
   }
 
-  // The distance cube around S (OpenGL's faces: the look-at frames of GL's cube-map rule).
-  void render_cube(const glm::dvec3& S) {
-    const glm::vec3 s(S);
+  // The far plane of a map around S: past the farthest corner of the bounds.
+  double far_from(const glm::dvec3& S) const {
     double far = 0;
     for (int k = 0; k < 8; ++k) {
       const glm::dvec3 c(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
       far = std::max(far, glm::length(c - S));
     }
-    far = std::max(far * 1.01, 1e-2);
+    return std::max(far * 1.01, 1e-2);
+  }
+
+  // The spot map: one perspective map of distances along the cone's axis, its field the outer
+  // cone plus kSpotMargin.
+  void render_spot(const Light& light) {
+    const glm::vec3 s(light.position), axis(glm::normalize(light.cone.axis));
+    const float half = float(light.cone.outer + kSpotMargin);
+    const float far = float(far_from(light.position)), near = std::max(1e-5f * far, 1e-5f);
+    const glm::vec3 up = std::abs(axis.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+    const glm::mat4 M = glm::perspective(2 * half, 1.0f, near, far) * glm::lookAt(s, s + axis, up);
+    const GLuint c = caster.id();
+    glProgramUniform3f(c, loc(caster, "uCasterFrom"), s.x, s.y, s.z);
+    glProgramUniformMatrix4fv(c, loc(caster, "uMat"), 1, GL_FALSE, glm::value_ptr(M));
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, spot_fbo.id());
+    glViewport(0, 0, kSpotMapSize, kSpotMapSize);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    const float clear[4] = {std::numeric_limits<float>::max(), 0, 0, 0}, one = 1.0f;
+    glClearNamedFramebufferfv(spot_fbo.id(), GL_COLOR, 0, clear);
+    glClearNamedFramebufferfv(spot_fbo.id(), GL_DEPTH, 0, &one);
+    draw_proxy();
+    glDisable(GL_DEPTH_TEST);
+    const GLuint p = prog.id();
+    glProgramUniformMatrix4fv(p, loc(prog, "uSpotMat"), 1, GL_FALSE, glm::value_ptr(M));
+    glProgramUniform1f(p, loc(prog, "uSpotTexel"), 2.0f * std::tan(half) / float(kSpotMapSize));
+  }
+
+  // The distance cube around S (OpenGL's faces: the look-at frames of GL's cube-map rule).
+  void render_cube(const glm::dvec3& S) {
+    const glm::vec3 s(S);
+    const double far = far_from(S);
     const float near = float(std::max(1e-5 * far, 1e-5));
     const glm::mat4 proj = glm::perspective(glm::radians(90.0f), 1.0f, near, float(far));
     const glm::vec3 fwd[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
@@ -332,14 +366,22 @@ TracedPass::TracedPass(const DirectVisibility& d, const OccluderProxy& proxy,
   s.cube_fbo = make_framebuffer();
   glNamedFramebufferTextureLayer(s.cube_fbo.id(), GL_COLOR_ATTACHMENT0, s.cube.id(), 0, 0);
   glNamedFramebufferTexture(s.cube_fbo.id(), GL_DEPTH_ATTACHMENT, s.cube_depth.id(), 0);
-  for (const Name* t : {&s.sun, &s.cube}) {
+  s.spot = make_texture(GL_TEXTURE_2D);
+  glTextureStorage2D(s.spot.id(), 1, GL_R32F, kSpotMapSize, kSpotMapSize);
+  s.spot_depth = make_texture(GL_TEXTURE_2D);
+  glTextureStorage2D(s.spot_depth.id(), 1, GL_DEPTH_COMPONENT32F, kSpotMapSize, kSpotMapSize);
+  s.spot_fbo = make_framebuffer();
+  glNamedFramebufferTexture(s.spot_fbo.id(), GL_COLOR_ATTACHMENT0, s.spot.id(), 0);
+  glNamedFramebufferTexture(s.spot_fbo.id(), GL_DEPTH_ATTACHMENT, s.spot_depth.id(), 0);
+  for (const Name* t : {&s.sun, &s.cube, &s.spot}) {
     glTextureParameteri(t->id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTextureParameteri(t->id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTextureParameteri(t->id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTextureParameteri(t->id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   }
   s.bytes += uint64_t(kSunMapSize) * kSunMapSize * 4 + uint64_t(kCubeMapSize) * kCubeMapSize * 28;
-  for (GLuint fbo : {s.sun_fbo.id(), s.cube_fbo.id()})
+  s.bytes += uint64_t(kSpotMapSize) * kSpotMapSize * 8;
+  for (GLuint fbo : {s.sun_fbo.id(), s.cube_fbo.id(), s.spot_fbo.id()})
     if (glCheckNamedFramebufferStatus(fbo, GL_DRAW_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       throw_io(source, "the traced pass's shadow-map framebuffer is incomplete");
   check_gl("traced upload");
@@ -353,6 +395,10 @@ TracedPass::TracedPass(const DirectVisibility& d, const OccluderProxy& proxy,
 }
 
 TracedPass::~TracedPass() = default;
+
+bool uses_spot_map(const Light& l) {
+  return l.type == LightType::Point && l.spot && !l.rect && l.cone.outer <= kMaxSpotMapAngle;
+}
 
 uint64_t TracedPass::texture_bytes() const {
   return impl_->bytes;
@@ -368,10 +414,14 @@ void TracedPass::draw(const Light& light, GLuint target) {
   Impl& s = *impl_;
   GLint vao = 0;
   glGetIntegerv(GL_VERTEX_ARRAY_BINDING, &vao);
+  const bool spot_map = uses_spot_map(light);
   if (light.type == LightType::Directional)
     s.render_sun(light.direction);
+  else if (spot_map)
+    s.render_spot(light);
   else
     s.render_cube(light.position);
+  glProgramUniform1i(s.prog.id(), s.loc(s.prog, "uSpotMap"), spot_map ? 1 : 0);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
   glViewport(0, 0, s.W, s.H);
   glBindVertexArray(GLuint(vao));
@@ -385,6 +435,7 @@ void TracedPass::draw(const Light& light, GLuint target) {
   glBindTextureUnit(1, s.po.id());
   glBindTextureUnit(2, s.sun.id());
   glBindTextureUnit(3, s.cube.id());
+  glBindTextureUnit(4, s.spot.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glDisable(GL_BLEND);
   check_gl("traced relight");

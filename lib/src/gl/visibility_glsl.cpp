@@ -135,6 +135,19 @@ bool sun_lit(sampler2D map, vec3 o, vec3 ng) {
   float zref = c.z * 0.5 + 0.5;
   return zref - uDepthBias * uSunTexel / uSunDepth <= zmap;
 }
+uniform mat4 uSpotMat;     // world -> the spot map's clip space (perspective along the axis)
+uniform float uSpotTexel;  // the spot map's centre texel at distance 1
+bool spot_lit(sampler2D map, vec3 o, vec3 ng, vec3 S) {
+  float tex = uSpotTexel * length(o - S);
+  vec3 q = o + ng * (uNormalOffset * tex);
+  vec4 c = uSpotMat * vec4(q, 1.0);
+  if (!(c.w > 0.0)) return true;
+  vec2 uv = c.xy / c.w * 0.5 + 0.5;
+  if (!(uv.x >= 0.0 && uv.x < 1.0 && uv.y >= 0.0 && uv.y < 1.0)) return true;
+  ivec2 sz = textureSize(map, 0);
+  ivec2 t = clamp(ivec2(uv * vec2(sz)), ivec2(0), sz - 1);
+  return length(q - S) - uDepthBias * tex <= texelFetch(map, t, 0).r;
+}
 bool cube_lit(samplerCube map, vec3 o, vec3 ng, vec3 S) {
   float tex = uCubeTexel * length(o - S);
   vec3 d = o + ng * (uNormalOffset * tex) - S;

@@ -14,8 +14,10 @@
 //                           offset's margin), along L from the farthest receiver to the
 //                           proxy's nearest corner toward the light;
 //              point        a cube of distances |x − S| (kCubeMapSize² per face, R32F + D32F
-//                           depth test), OpenGL's face orientation (spot and rect lights too:
-//                           one cube holds every cone);
+//                           depth test), OpenGL's face orientation (rect lights too);
+//              spot         one perspective map of distances along its axis (kSpotMapSize²,
+//                           the outer cone + kSpotMargin), when its outer angle is at most
+//                           kMaxSpotMapAngle; a wider spot takes the cube;
 //            alpha-masked proxy triangles are drawn per material, discarding where
 //            alpha · mask(uv) < cutoff (the mask as an R32F texture with its wrap and filter)
 //   direct   brdf_cos_of(p, L) · scale · colour · V  (gl/brdf_glsl.hpp)
@@ -37,14 +39,20 @@
 
 namespace pano::gl {
 
-inline constexpr int kSunMapSize = 4096;   // the directional light's map, texels a side
-inline constexpr int kCubeMapSize = 1024;  // a point light's cube, texels a face side
+inline constexpr int kSunMapSize = 4096;         // the directional light's map, texels a side
+inline constexpr int kCubeMapSize = 1024;        // a point light's cube, texels a face side
+inline constexpr int kSpotMapSize = 2048;        // a spot light's map, texels a side
+inline constexpr double kSpotMargin = 0.035;     // radians past the outer cone (2°)
+inline constexpr double kMaxSpotMapAngle = 1.2;  // radians: wider spots take the cube
 // The look-up point's offset along N_g and the depth comparison's allowance, in texels of the
 // map at the receiver (see proxy_shadow_glsl). Chosen by the disagreeing pixels of the attic's
 // and the courtyard's held-out lights (docs/DESIGN.md): 1.5 texels along N_g left 2.3x the
 // edge pixels of 0.4 (the look-up steps out of contact shadows), none left acne.
 inline constexpr float kShadowNormalOffset = 0.4f;
 inline constexpr float kShadowDepthBias = 1.0f;
+
+// Whether `l`'s visibility comes from the spot map (else the cube, or the sun map).
+bool uses_spot_map(const Light& l);
 
 class TracedPass {
  public:

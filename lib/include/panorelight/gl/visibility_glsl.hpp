@@ -39,6 +39,9 @@
 //   uNormalOffset and uDepthBias (in texels of the map at the receiver); defines
 //     bool sun_lit(sampler2D depth, vec3 o, vec3 ng)       directional: the sun map's depth
 //     bool cube_lit(samplerCube dist, vec3 o, vec3 ng, vec3 S)  point at S: a cube of |x − S|
+//     bool spot_lit(sampler2D dist, vec3 o, vec3 ng, vec3 S)    spot at S: one perspective map
+//                  of |x − S| along its axis (uSpotMat, uSpotTexel: its centre texel at
+//                  distance 1); outside the map (outside the cone): lit
 //   with o the bake's shadow-ray origin (bake/ray_origin.hpp: P + 1e-4·t·N_g). The look-up
 //   point is o moved uNormalOffset texels further along N_g (the origin's offset, scaled to
 //   the map's texel: no acne on the receiver's own proxy surface, whose depth varies across a
