@@ -13,6 +13,7 @@
 #include "panorelight/gl/context.hpp"
 #include "panorelight/gl/glsl_version.hpp"
 #include "panorelight/gl/light_glsl.hpp"
+#include "panorelight/gl/traced_gl.hpp"
 #include "panorelight/gl/visibility_glsl.hpp"
 #include "panorelight/relight/pointlight.hpp"
 
@@ -119,14 +120,28 @@ void main() {
 }
 )";
 
-// 2. B₀ per cache cell.
+// 2. B₀ per cache cell; a sample's visibility from the shadow cube, or (a traced model's
+// bounces) from the occluder proxy's map (proxy_shadow_glsl, the traced pass's: the cube or the
+// spot map at texture units 1 and 2).
+const char* kCubeSamples = R"(
+uniform float uBias;
+bool sample_lit(vec3 o, vec3 ng) { return point_lit(o, ng, uBias, uLightPos); }
+)";
+const char* kProxySamples = R"(
+layout(binding = 1) uniform samplerCube uProxyCube;
+layout(binding = 2) uniform sampler2D uProxySpot;
+uniform int uSpotMap;
+bool sample_lit(vec3 o, vec3 ng) {
+  return uSpotMap != 0 ? spot_lit(uProxySpot, o, ng, uLightPos)
+                       : cube_lit(uProxyCube, o, ng, uLightPos);
+}
+)";
 const char* kCells = R"(
 layout(std430, binding = 4) readonly buffer CellFirst { uint cell_first[]; };
 layout(std430, binding = 5) readonly buffer Rho { float rho[]; };
 layout(std430, binding = 6) writeonly buffer Total { float total[]; };  // Σ B_n, from B₀
 layout(std430, binding = 7) writeonly buffer Cur { float cur[]; };      // the bounce's B_n
 uniform uint uCells;
-uniform float uBias;
 void main() {
   uint x = gid();
   if (x >= uCells) return;
@@ -139,7 +154,7 @@ void main() {
     float dist, sc;
     if (!point_light_at(o, 0.0, l, dist, sc)) continue;
     if (!faces_light(n, ng, l) || !(sc > 0.0)) continue;
-    if (point_lit(o, ng, uBias, uLightPos)) sum += sc * dot(n, l);
+    if (sample_lit(o, ng)) sum += sc * dot(n, l);
   }
   float mean = sum / float(max(1u, k1 - k0));
   vec3 v = vec3(rho[3u * x], rho[3u * x + 1u], rho[3u * x + 2u]) * uColor * mean;
@@ -274,7 +289,7 @@ struct NearFieldPass::Impl {
   uint32_t cells = 0, samples = 0, ls_count = 0;
   int bounces = 0;
   float bias = 0;
-  Name footprint_prog, cells_prog, csr_prog, pixels_prog;
+  Name footprint_prog, cells_prog, cells_proxy_prog, csr_prog, pixels_prog;
 
   void common_uniforms(const Name& p) const {
     glProgramUniform1i(p.id(), loc(p, "uR"), R);
@@ -384,10 +399,12 @@ NearFieldPass::NearFieldPass(const PointLightRelighter& cpu) : impl_(std::make_u
   const std::string tests = head + shadow_test_glsl();
   m.pixels_prog = make_compute_program(tests + brdf_glsl() + kPixels, "near-field pixels");
   if (m.gi) {
-    m.cells_prog = make_compute_program(tests + kCells, "near-field cache");
+    m.cells_prog = make_compute_program(tests + kCubeSamples + kCells, "near-field cache");
+    m.cells_proxy_prog = make_compute_program(tests + proxy_shadow_glsl() + kProxySamples + kCells,
+                                              "near-field cache (proxy)");
     m.csr_prog = make_compute_program(version + kCsr, "GI operator");
   }
-  for (const Name* p : {&m.footprint_prog, &m.pixels_prog, &m.cells_prog})
+  for (const Name* p : {&m.footprint_prog, &m.pixels_prog, &m.cells_prog, &m.cells_proxy_prog})
     if (p->id()) m.common_uniforms(*p);
   check_gl("near-field set-up");
 }
@@ -404,28 +421,33 @@ json NearFieldPass::describe() const {
   return d;
 }
 
-void NearFieldPass::draw(const Light& light, GLuint target, GLuint emissive, bool direct) {
+void NearFieldPass::draw(const Light& light, GLuint target, GLuint emissive, bool direct,
+                         TracedPass* proxy) {
   Impl& m = *impl_;
   if (light.type == LightType::Directional)
     throw std::invalid_argument("NearFieldPass: a directional light");
+  if (proxy && direct)
+    throw std::invalid_argument("NearFieldPass: the proxy shadows the bounces only");
   const glm::vec3 s(light.position);
-  // 1. The shadow cube.
-  const GLuint inf = 0x7F800000u, none = PointLightRelighter::kNoOccluder;
-  glClearNamedBufferData(m.depth.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &inf);
-  glClearNamedBufferData(m.ids.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &none);
-  glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-  const Name& fp = m.footprint_prog;
-  glUseProgram(fp.id());
-  glProgramUniform1ui(fp.id(), loc(fp, "uQuads"), m.quads);
-  glProgramUniform1ui(fp.id(), loc(fp, "uHidden"), m.hidden);
-  glProgramUniform3f(fp.id(), loc(fp, "uLightPos"), s.x, s.y, s.z);
-  const GLuint bufs[6] = {m.depth.id(), m.ids.id(),        m.corner.id(),
-                          m.quad.id(),  m.hidden_pos.id(), m.hidden_id.id()};
-  for (GLuint i = 0; i < 6; ++i) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, i, bufs[i]);
-  for (int pass = 0; pass < 2; ++pass) {
-    glProgramUniform1i(fp.id(), loc(fp, "uPass"), pass);
-    dispatch(size_t(m.quads) + m.hidden);
+  // 1. The shadow cube (not read when the proxy shadows the cache and no direct light is drawn).
+  if (!proxy) {
+    const GLuint inf = 0x7F800000u, none = PointLightRelighter::kNoOccluder;
+    glClearNamedBufferData(m.depth.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &inf);
+    glClearNamedBufferData(m.ids.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &none);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    const Name& fp = m.footprint_prog;
+    glUseProgram(fp.id());
+    glProgramUniform1ui(fp.id(), loc(fp, "uQuads"), m.quads);
+    glProgramUniform1ui(fp.id(), loc(fp, "uHidden"), m.hidden);
+    glProgramUniform3f(fp.id(), loc(fp, "uLightPos"), s.x, s.y, s.z);
+    const GLuint bufs[6] = {m.depth.id(), m.ids.id(),        m.corner.id(),
+                            m.quad.id(),  m.hidden_pos.id(), m.hidden_id.id()};
+    for (GLuint i = 0; i < 6; ++i) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, i, bufs[i]);
+    for (int pass = 0; pass < 2; ++pass) {
+      glProgramUniform1i(fp.id(), loc(fp, "uPass"), pass);
+      dispatch(size_t(m.quads) + m.hidden);
+      glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    }
   }
   auto bind_tests = [&]() {
     const GLuint t[4] = {m.depth.id(), m.ids.id(), m.px.id(), m.ls.id()};
@@ -433,7 +455,8 @@ void NearFieldPass::draw(const Light& light, GLuint target, GLuint emissive, boo
   };
   // 2-3. The cache and the operators.
   if (m.gi) {
-    const Name& cp = m.cells_prog;
+    const Name& cp = proxy ? m.cells_proxy_prog : m.cells_prog;
+    if (proxy) proxy->prepare_point_map(light, cp.id(), 1, 2);
     set_light_uniforms(cp.id(), light);
     glProgramUniform1ui(cp.id(), loc(cp, "uCells"), m.cells);
     glProgramUniform1f(cp.id(), loc(cp, "uBias"), m.bias);

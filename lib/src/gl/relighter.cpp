@@ -340,7 +340,7 @@ void Relighter::render(RenderPath path, const Light& light, int k_used) {
   if (!has_path(path)) throw_usage("the {} path has no inputs loaded", render_path_name(path));
   if (light.type == LightType::Point && path == RenderPath::Modern && m.nearfield) {
     // A traced model: the near-field bounces (its direct term off), the traced direct added.
-    m.nearfield->draw(light, m.target.tex.id(), m.em(), !m.traced);
+    m.nearfield->draw(light, m.target.tex.id(), m.em(), !m.traced, m.traced.get());
     if (m.traced) {
       glBindVertexArray(m.vao.id());
       m.traced->draw(light, m.target.fbo.id());

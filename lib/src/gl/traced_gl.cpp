@@ -110,6 +110,10 @@ struct TracedPass::Impl {
   std::vector<MaskedMaterial> materials;
   std::vector<Name> masks;
   Name sun, sun_fbo, cube, cube_depth, cube_fbo, spot, spot_depth, spot_fbo;
+  glm::mat4 spot_mat{1.0f};  // the last spot map's world -> clip
+  float spot_texel = 0;      // and its centre texel at distance 1
+  bool has_map = false;      // the maps hold map_light's (prepare_point_map)
+  Light map_light;
 
   GLint loc(const Name& p, const char* name) const { return glGetUniformLocation(p.id(), name); }
 
@@ -221,9 +225,33 @@ struct TracedPass::Impl {
     glClearNamedFramebufferfv(spot_fbo.id(), GL_DEPTH, 0, &one);
     draw_proxy();
     glDisable(GL_DEPTH_TEST);
-    const GLuint p = prog.id();
-    glProgramUniformMatrix4fv(p, loc(prog, "uSpotMat"), 1, GL_FALSE, glm::value_ptr(M));
-    glProgramUniform1f(p, loc(prog, "uSpotTexel"), 2.0f * std::tan(half) / float(kSpotMapSize));
+    spot_mat = M;
+    spot_texel = 2.0f * std::tan(half) / float(kSpotMapSize);
+    set_point_uniforms(prog.id(), true);
+  }
+
+  // A program's proxy_shadow_glsl uniforms for a point light's map (the last rendered).
+  void set_point_uniforms(GLuint p, bool spot_map) const {
+    glProgramUniform1i(p, glGetUniformLocation(p, "uSpotMap"), spot_map ? 1 : 0);
+    glProgramUniformMatrix4fv(p, glGetUniformLocation(p, "uSpotMat"), 1, GL_FALSE,
+                              glm::value_ptr(spot_mat));
+    glProgramUniform1f(p, glGetUniformLocation(p, "uSpotTexel"), spot_texel);
+    glProgramUniform1f(p, glGetUniformLocation(p, "uCubeTexel"), 2.0f / float(kCubeMapSize));
+    glProgramUniform1f(p, glGetUniformLocation(p, "uNormalOffset"), kShadowNormalOffset);
+    glProgramUniform1f(p, glGetUniformLocation(p, "uDepthBias"), kShadowDepthBias);
+  }
+
+  // Renders the map of `light` unless prepare_point_map already did.
+  void render_map(const Light& light) {
+    const bool ready = has_map && same_light(light, map_light, 0.0);
+    has_map = false;
+    if (ready) return;
+    if (light.type == LightType::Directional)
+      render_sun(light.direction);
+    else if (uses_spot_map(light))
+      render_spot(light);
+    else
+      render_cube(light.position);
   }
 
   // The distance cube around S (OpenGL's faces: the look-at frames of GL's cube-map rule).
@@ -410,17 +438,31 @@ size_t TracedPass::masked_triangles() const {
   return impl_->masked_tris;
 }
 
+void TracedPass::prepare_point_map(const Light& light, GLuint prog, GLuint cube_unit,
+                                   GLuint spot_unit) {
+  Impl& s = *impl_;
+  if (light.type == LightType::Directional)
+    throw std::invalid_argument("TracedPass::prepare_point_map: a directional light");
+  GLint vao = 0, fbo = 0;
+  glGetIntegerv(GL_VERTEX_ARRAY_BINDING, &vao);
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &fbo);
+  s.has_map = false;
+  s.render_map(light);
+  s.has_map = true, s.map_light = light;
+  s.set_point_uniforms(prog, uses_spot_map(light));
+  glBindTextureUnit(cube_unit, s.cube.id());
+  glBindTextureUnit(spot_unit, s.spot.id());
+  glBindVertexArray(GLuint(vao));
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(fbo));
+  check_gl("traced point-light map");
+}
+
 void TracedPass::draw(const Light& light, GLuint target) {
   Impl& s = *impl_;
   GLint vao = 0;
   glGetIntegerv(GL_VERTEX_ARRAY_BINDING, &vao);
   const bool spot_map = uses_spot_map(light);
-  if (light.type == LightType::Directional)
-    s.render_sun(light.direction);
-  else if (spot_map)
-    s.render_spot(light);
-  else
-    s.render_cube(light.position);
+  s.render_map(light);
   glProgramUniform1i(s.prog.id(), s.loc(s.prog, "uSpotMap"), spot_map ? 1 : 0);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
   glViewport(0, 0, s.W, s.H);

@@ -39,6 +39,8 @@ class PointLightRelighter;
 
 namespace pano::gl {
 
+class TracedPass;
+
 class NearFieldPass {
  public:
   // Uploads the model's arrays, the occluders and the operators. `cpu` must outlive the pass.
@@ -51,9 +53,12 @@ class NearFieldPass {
   // Writes the point or spot light's relit panorama + emissive into `target` (an RGBA32F
   // texture of the panorama's size, bound as an image). `direct` false: the bounces and the
   // emissive only, as PointLightRelighter::add(..., direct = false) (a traced model's point
-  // lights, whose direct light gl/traced_gl.hpp adds). Throws std::invalid_argument for a
-  // directional light.
-  void draw(const Light& light, GLuint target, GLuint emissive, bool direct = true);
+  // lights, whose direct light gl/traced_gl.hpp adds). `proxy` (with direct false): the cache
+  // samples' visibility from the traced pass's map of the occluder proxy instead of the shadow
+  // cube, as PointLightRelighter::add_indirect traces it (the map is then the direct light's
+  // too). Throws std::invalid_argument for a directional light, or a proxy with direct light.
+  void draw(const Light& light, GLuint target, GLuint emissive, bool direct = true,
+            TracedPass* proxy = nullptr);
   uint64_t buffer_bytes() const;  // every buffer the pass holds on the GPU
   nlohmann::ordered_json describe() const;
 

@@ -66,6 +66,12 @@ class TracedPass {
   // Renders `light`'s shadow map, then adds its direct light to framebuffer `target` (the
   // panorama's size). Leaves `target` bound with the panorama's viewport.
   void draw(const Light& light, GLuint target);
+  // Renders the map of point or spot `light` (the cube, or the spot map) and sets program
+  // `prog`'s proxy_shadow_glsl uniforms for it (uSpotMap, uSpotMat, uSpotTexel, uCubeTexel,
+  // uNormalOffset, uDepthBias), the cube bound at texture unit `cube_unit`, the spot map at
+  // `spot_unit`: the near-field bounces' cache samples read the map the direct light reads
+  // (nearfield_gl.hpp draw). The next draw of the same light reuses it.
+  void prepare_point_map(const Light& light, GLuint prog, GLuint cube_unit, GLuint spot_unit);
   uint64_t texture_bytes() const;  // every texture and buffer the pass holds
   size_t triangles() const;        // the proxy's opaque triangles
   size_t masked_triangles() const;
