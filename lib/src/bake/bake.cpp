@@ -21,6 +21,7 @@
 #include "panorelight/core/parallel.hpp"
 #include "panorelight/math/env_light.hpp"
 #include "panorelight/math/lightgrid.hpp"
+#include "panorelight/math/sun_path.hpp"
 #include "panorelight/tiles/tiles.hpp"
 
 namespace fs = std::filesystem;
@@ -109,8 +110,11 @@ struct HeldoutLights {
   std::vector<Light> lights;
   std::vector<EnvLight> envs;      // environment and sky entries (env_light.hpp)
   std::vector<std::string> names;  // "scene:<name>" for the scene's own lights, else ""
-  json sources;                    // manifest: null, the one file (as before), or the list
-  std::string hash;                // the one file's hash, else the lights' JSON's
+  // Per light: a sun-path frame's keys (name, case, sun_path, time, azimuth_deg, elevation_deg;
+  // math/sun_path.hpp) recorded beside its expanded light in heldout.json, else empty.
+  std::vector<json> frame_keys;
+  json sources;      // manifest: null, the one file (as before), or the list
+  std::string hash;  // the one file's hash, else the lights' JSON's
 };
 
 HeldoutLights gather_heldout(const Scene& scene, const std::string& scene_file,
@@ -125,13 +129,28 @@ HeldoutLights gather_heldout(const Scene& scene, const std::string& scene_file,
       for (const SceneLight& l : scene.lights) {
         h.lights.push_back(l.light);
         h.names.push_back("scene:" + l.name);
+        h.frame_keys.emplace_back();
       }
     } else {
-      LightList list = read_light_list(src);
+      const json lj = read_json_file(src);
+      LightList list = parse_light_list(lj, src);
       for (EnvLight& e : list.envs) h.envs.push_back(std::move(e));
-      for (const Light& l : list.lights) {
-        h.lights.push_back(l);
+      // The same expansion parse_light_list made, for the sun-path frames' names and times.
+      std::vector<json> keys;
+      for (const json& e : expand_sun_paths(lj["lights"], src).entries) {
+        const std::string type = e.value("type", "");
+        if (type == "environment" || type == "sky") continue;
+        json k = json::object();
+        if (e.value("case", "") == "sun-path")
+          for (const char* key :
+               {"name", "case", "sun_path", "time", "azimuth_deg", "elevation_deg"})
+            k[key] = e[key];
+        keys.push_back(k);
+      }
+      for (size_t n = 0; n < list.lights.size(); ++n) {
+        h.lights.push_back(list.lights[n]);
         h.names.emplace_back();
+        h.frame_keys.push_back(n < keys.size() ? keys[n] : json::object());
       }
     }
   }
@@ -250,6 +269,8 @@ void write_heldout_json(const std::string& out_dir, const HeldoutLights& held,
   h.light_entries = lights_to_json(held.lights)["lights"];
   for (size_t i = 0; i < held.lights.size(); ++i) {
     if (!held.names[i].empty()) h.light_entries[i]["name"] = held.names[i];
+    for (auto it = held.frame_keys[i].begin(); it != held.frame_keys[i].end(); ++it)
+      h.light_entries[i][it.key()] = it.value();
     h.files.push_back(heldout_name(i));
   }
   if (!held.envs.empty())

@@ -15,6 +15,7 @@
 #include "panorelight/math/cubemap.hpp"
 #include "panorelight/math/panorama.hpp"
 #include "panorelight/math/sky.hpp"
+#include "panorelight/math/sun_path.hpp"
 
 namespace fs = std::filesystem;
 
@@ -127,8 +128,11 @@ LightList parse_light_list(const json& j, const std::string& file) {
   if (!j.is_object() || !j.contains("lights") || !j["lights"].is_array())
     throw_input(file, "expected {{\"lights\": [...]}}");
   LightList out;
-  size_t i = 0;
-  for (const json& l : j["lights"]) {
+  // Sun paths stand for their suns and skies (sun_path.hpp); messages name the entry's index.
+  const ExpandedLights ex = expand_sun_paths(j["lights"], file);
+  for (size_t n = 0; n < ex.entries.size(); ++n) {
+    const json& l = ex.entries[n];
+    const size_t i = ex.origin[n];
     if (is_env_type(l)) {
       out.envs.push_back(parse_env(l, i, file));
     } else {
@@ -140,14 +144,13 @@ LightList parse_light_list(const json& j, const std::string& file) {
         std::string what = err.what();
         const std::string p = "light 0:";
         if (what.rfind(p, 0) == 0) what = fmt::format("light {}:", i) + what.substr(p.size());
-        const std::string types = "(directional, point, spot or rect)";
+        const std::string types = "(directional, point, spot, rect or sun-path)";
         if (what.find(types) != std::string::npos)
           what.replace(what.find(types), types.size(),
-                       "(directional, point, spot, rect, environment or sky)");
+                       "(directional, point, spot, rect, sun-path, environment or sky)");
         throw Error(err.code(), err.file(), what);
       }
     }
-    ++i;
   }
   if (out.lights.empty() && out.envs.empty()) throw_input(file, "no lights");
   return out;

@@ -8,6 +8,7 @@
 
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/metadata.hpp"
+#include "panorelight/math/sun_path.hpp"
 
 namespace pano {
 
@@ -155,8 +156,12 @@ std::vector<Light> parse_lights(const json& j, const std::string& file) {
   if (!j.is_object() || !j.contains("lights") || !j["lights"].is_array())
     throw_input(file, "expected {{\"lights\": [...]}}");
   std::vector<Light> out;
-  size_t i = 0;
-  for (const json& l : j["lights"]) {
+  // A sun-path entry stands for its directional lights (sun_path.hpp); messages name the
+  // entry's own index in the list.
+  const ExpandedLights ex = expand_sun_paths(j["lights"], file);
+  for (size_t e = 0; e < ex.entries.size(); ++e) {
+    const json& l = ex.entries[e];
+    const size_t i = ex.origin[e];
     if (!l.is_object()) throw_input(file, "light {}: not an object", i);
     Light L;
     std::string type =
@@ -216,8 +221,10 @@ std::vector<Light> parse_lights(const json& j, const std::string& file) {
           throw_input(file, "light {}: unknown falloff '{}' (inverse-square, inverse, none)", i, f);
       }
     } else {
-      throw_input(file, "light {}: unknown or missing type '{}' (directional, point, spot or rect)",
-                  i, type);
+      throw_input(
+          file,
+          "light {}: unknown or missing type '{}' (directional, point, spot, rect or sun-path)", i,
+          type);
     }
     if (l.contains("color")) {
       L.color = vec3_field(l, "color", i, file);
@@ -231,7 +238,6 @@ std::vector<Light> parse_lights(const json& j, const std::string& file) {
         throw_input(file, "light {}: 'intensity' must be finite and ≥ 0", i);
     }
     out.push_back(L);
-    ++i;
   }
   if (out.empty()) throw_input(file, "no lights");
   return out;

@@ -15,6 +15,7 @@
 #include "panorelight/core/metadata.hpp"
 #include "panorelight/core/progress.hpp"
 #include "panorelight/math/envmap.hpp"
+#include "panorelight/math/sun_path.hpp"
 #include "panorelight/math/view.hpp"
 #include "panorelight/relight/metrics.hpp"
 #include "panorelight/relight/model.hpp"
@@ -90,6 +91,8 @@ struct Inputs {
   std::optional<PointLightRelighter> nearfield;
   bool nearfield_points = false;       // point and spot lights through `nearfield`
   bool nearfield_directional = false;  // directional lights through `nearfield`
+  // The list's entries, sun paths expanded (index = the light's), for the frames' names.
+  json light_entries = json::array();
 };
 
 Inputs load_inputs(const RelightJob& job) {
@@ -103,6 +106,8 @@ Inputs load_inputs(const RelightJob& job) {
   if (!job.lights_file.empty()) {
     in.lights = read_lights(job.lights_file);
     in.hashes["lights"] = hash_file(job.lights_file);
+    in.light_entries =
+        expand_sun_paths(read_json_file(job.lights_file)["lights"], job.lights_file).entries;
   }
   if (!job.compare_dir.empty()) {
     std::string hj = path_join(job.compare_dir, "heldout.json");
@@ -111,9 +116,10 @@ Inputs load_inputs(const RelightJob& job) {
     const std::vector<Light>& held = hinfo.lights;
     in.hashes["heldout.json"] = hash_file(hj);
     in.heldout_envs = heldout_environments(hinfo);
-    if (in.lights.empty())
+    if (in.lights.empty()) {
       in.lights = held;
-    else
+      in.light_entries = hinfo.light_entries;
+    } else
       check_same_lights(in.lights, held, job.lights_file, hj);
   }
   if (!job.env_file.empty()) {
@@ -277,6 +283,10 @@ struct RelightRun {
       acc.clear();
       accumulate_light(in.lights[i], acc);
       json what = {{"index", i}, {"light", lights_to_json({in.lights[i]})["lights"][0]}};
+      // A sun-path frame (math/sun_path.hpp) keeps its name and local time, in list order.
+      if (i < in.light_entries.size() && in.light_entries[i].is_object())
+        for (const char* k : {"name", "sun_path", "time"})
+          if (in.light_entries[i].contains(k)) what[k] = in.light_entries[i][k];
       Image img = emit(numbered(i), acc, what);
       if (!job.compare_dir.empty()) relit.push_back(std::move(img));
       bar.advance();
