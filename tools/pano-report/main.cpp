@@ -35,6 +35,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 60.0));
   app.add_option("--gnuplot", o.gnuplot, "gnuplot executable")->capture_default_str();
+  app.add_option("--ffmpeg", o.ffmpeg,
+                 "ffmpeg executable (the day of sun's animation; missing: the report says so)")
+      ->capture_default_str();
   return cli.run(argc, argv, [&] {
     o.progress = cli.progress();
     pano::build_report(o, cli.tool());  // one scene per OUT, or an error

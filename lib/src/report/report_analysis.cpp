@@ -39,8 +39,10 @@ json eval_to_json(const MapsEval& e) {
   j["band_rms"] = e.band_rms;
   j["black_lights"] = e.black_lights;
   json per = json::array();
-  for (const CompareStats& s : e.lights) {
-    json l = stats_to_json(s);
+  for (size_t i = 0; i < e.lights.size(); ++i) {
+    json l = stats_to_json(e.lights[i]);
+    if (i < e.wrong_side.size() && std::isfinite(e.wrong_side[i]))
+      l["wrong_side_fraction"] = e.wrong_side[i];  // a sun-path frame (wrong_side.hpp)
     per.push_back(l);
   }
   j["lights"] = per;

@@ -17,6 +17,7 @@
 #include "panorelight/math/env_light.hpp"
 #include "panorelight/math/envmap.hpp"
 #include "panorelight/math/sh.hpp"
+#include "panorelight/math/sun_path.hpp"
 #include "panorelight/relight/model.hpp"
 #include "panorelight/relight/model_util.hpp"
 #include "panorelight/relight/relight.hpp"
@@ -50,7 +51,7 @@ HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_fil
     // A light list may mix environments and skies in (env_light.hpp): tag the lights only.
     std::vector<Light> tl = parse_light_list(t, tags_file).lights;
     json light_entries = json::array();
-    for (const json& l : t["lights"]) {
+    for (const json& l : expand_sun_paths(t["lights"], tags_file).entries) {
       const std::string type = l.value("type", "");
       if (type != "environment" && type != "sky") light_entries.push_back(l);
     }
@@ -77,6 +78,9 @@ HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_fil
     if (i < tags.size()) {
       if (tags[i].contains("name") && tags[i]["name"].is_string()) l.name = tags[i]["name"];
       if (tags[i].contains("case") && tags[i]["case"].is_string()) l.kase = tags[i]["case"];
+      if (tags[i].contains("sun_path") && tags[i]["sun_path"].is_string())
+        l.sun_path = tags[i]["sun_path"];
+      if (tags[i].contains("time") && tags[i]["time"].is_string()) l.time = tags[i]["time"];
     }
     if (l.name.empty()) l.name = fmt::format("light-{}", i);
     if (l.kase.empty()) l.kase = l.directional() ? "directional" : "point";
@@ -88,6 +92,13 @@ HeldoutSet read_heldout(const std::string& bake_dir, const std::string& tags_fil
     h.lights.push_back(l);
     h.truth.push_back(std::move(t));
   }
+  // The ground, for the sun-path frames' wrong-side fractions (wrong_side.hpp).
+  const bool day = std::any_of(h.lights.begin(), h.lights.end(), [](const HeldoutLight& l) {
+    return !l.sun_path.empty() && l.directional();
+  });
+  const std::string np = path_join(bake_dir, "normals.exr"), ap = path_join(bake_dir, "albedo.exr");
+  if (day && fs::exists(np) && fs::exists(ap))
+    h.ground = ground_pixels(h.points, read_image(np), read_image(ap), bake_dir);
   for (const HeldoutEnvEntry& en : hj.environments) {
     HeldoutEnvTruth et;
     et.env_file = en.env_file;
@@ -248,10 +259,13 @@ LightSums score_lights(std::vector<Image>& images, const HeldoutSet& h, const st
                        MapsEval& e, std::vector<Image>* keep_relit) {
   LightSums a(size_t(h.tiles_x()) * h.tiles_y());
   e.min_value = std::numeric_limits<double>::infinity();
+  e.wrong_side.assign(h.lights.size(), kNaN);
   for (size_t i = 0; i < h.lights.size(); ++i) {
     Image& relit = images[i];
     CompareStats s = compare_images(relit, h.truth[i], h.mask, dir);
     e.lights.push_back(s);
+    if (!h.lights[i].sun_path.empty() && h.lights[i].directional() && !h.ground.index.empty())
+      e.wrong_side[i] = wrong_side(h.truth[i], relit, h.ground, h.lights[i].light).fraction;
     if (!(s.peak > 0)) {
       ++e.black_lights;
     } else if (h.lights[i].directional()) {

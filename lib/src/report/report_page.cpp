@@ -34,7 +34,7 @@ img.pano { width: 33%; height: auto; image-rendering: pixelated; } span.pano { w
 .rec { background: #e8f6e8; border: 1px solid #7b7; padding: 0.6em 1em; font-size: 1.05em; }
 .rec.fail { background: #fbeaea; border-color: #c77; }
 .nodata { color: #a33; font-style: italic; } .small, .cap { font-size: 0.85em; color: #555; }
-.cap { margin: 0.2em 0; }
+.cap { margin: 0.2em 0; } img.day { width: 160px; height: auto; display: block; }
 )";
 
 // Sets data-check="ok" on <html> once every image has loaded and no script error fired
@@ -205,6 +205,7 @@ nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
     section_grid(c, d, sj);
     section_stability(c, d, sj);
     section_point_lights(c, d, sj);
+    section_day(c, d, sj);
     section_recommend(c, d, sj);
     section_adaptive(c, d, sj);
     // After the sections: the viewer shows their truth images (img/).

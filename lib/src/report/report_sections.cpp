@@ -109,7 +109,9 @@ void section_grid(ReportCtx& c, const OutData& d, json& sj) {
                   {"psnr_directional_db", num_or_null(e.psnr_dir)},
                   {"psnr_point_db", num_or_null(e.psnr_point)},
                   {"dir", e.label}});
-    if (std::isfinite(e.psnr_dir)) {
+    // A model without grid lights (the traced basis: fit.json names no grid) has no x on the
+    // chart's log axis.
+    if (std::isfinite(e.psnr_dir) && e.grid_lights > 0) {
       pts.rows.push_back({double(e.grid_lights), e.psnr_dir});
       pts.labels.push_back(spec + " " + e.method);
     }
@@ -256,6 +258,10 @@ json stability_cases(ReportCtx& c, const OutData& d, const MapsEval& held, const
   for (size_t i = 0; i < d.heldout.lights.size(); ++i) cases[d.heldout.lights[i].kase].push_back(i);
   json jc = json::object();
   for (auto& [kase, idx] : cases) {
+    if (kase == "sun-path") {  // a sun path's frames: the day-of-sun section (report_day.cpp)
+      jc[kase] = "see day_of_sun";
+      continue;
+    }
     c.h +=
         "<h4>" + html_escape(kase) + "</h4>\n<p>" + html_escape(case_description(kase)) + "</p>\n";
     json jl = case_table(c, d, held, other, idx);

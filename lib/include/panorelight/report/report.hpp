@@ -55,6 +55,7 @@ struct ReportOptions {
   std::string lights_file;           // held-out light list with "name"/"case" tags ("" = none)
   double fps_seconds = 0.2;          // minimum timing per measurement
   std::string gnuplot = "gnuplot";
+  std::string ffmpeg = "ffmpeg";  // the day of sun's animation (report_day.cpp); missing: skipped
   bool progress = false;
 };
 

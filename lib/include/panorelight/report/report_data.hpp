@@ -21,6 +21,7 @@
 #include "panorelight/relight/model.hpp"
 #include "panorelight/relight/pointlight.hpp"
 #include "panorelight/report/floor.hpp"
+#include "panorelight/report/wrong_side.hpp"
 
 namespace pano {
 
@@ -29,6 +30,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 struct HeldoutLight {
   Light light;
   std::string name, kase;  // from the tagged light list ("" when untagged)
+  // A sun-path's frame (math/sun_path.hpp): the path's name and the local time ("" otherwise).
+  std::string sun_path, time;
   bool directional() const { return light.type == LightType::Directional; }
 };
 
@@ -51,6 +54,9 @@ struct HeldoutSet {
   std::vector<HeldoutEnvTruth> envs;
   Image points;    // bake/points.exr
   PixelMask mask;  // hit pixels
+  // The ground's pixels (wrong_side.hpp), read when a light is a sun-path frame and the bake
+  // has normals.exr and albedo.exr; empty otherwise.
+  GroundPixels ground;
   // The near-field point-light model (bake/pointlight.bin, pointlight.hpp) when the bake has
   // one: every evaluation relights point lights with it, as pano-relight does by default.
   std::shared_ptr<const PointLightRelighter> nearfield;
@@ -89,6 +95,9 @@ struct MapsEval {
   uint64_t bytes = 0;  // the model's files on disk (ModelInfo::bytes: pack size_on_disk; fit files)
   double fps = kNaN;   // CPU directional relight frames/s (RelightModel::add_directional)
   std::vector<CompareStats> lights;
+  // Per held-out light: the share of the ground's pixels on the wrong side of lit/shadowed
+  // (wrong_side.hpp) for sun-path frames; NaN for the other lights.
+  std::vector<double> wrong_side;
   double psnr_dir = kNaN, ssim_dir = kNaN, rmse_dir = kNaN, psnr_point = kNaN, min_value = kNaN;
   double srgb_psnr_dir = kNaN, rel_rmse_dir = kNaN;  // means over directional lights
   std::vector<CompareStats> envs;                    // per environment truth

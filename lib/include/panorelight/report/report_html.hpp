@@ -47,6 +47,9 @@ void section_grid(ReportCtx& c, const OutData& d, json& sj);
 void section_stability(ReportCtx& c, const OutData& d, json& sj);
 void section_recommend(ReportCtx& c, const OutData& d, json& sj);
 void section_adaptive(ReportCtx& c, const OutData& d, json& sj);
+// The sun-path frames (math/sun_path.hpp): per-frame errors, a strip and an animation
+// (report_day.cpp); nothing when the bake has none.
+void section_day(ReportCtx& c, const OutData& d, json& sj);
 // Held-out point lights: the near-field model against the seed's (report_point.cpp).
 void section_point_lights(ReportCtx& c, const OutData& d, json& sj);
 // The floor (report_floor.cpp, floor.hpp): the main grid's (nullptr when none); its line as a
