@@ -3,7 +3,8 @@
 //     whose indirect light is off by 20 %, the shifted columns' share for a frame whose shadow
 //     is shifted (so a shifted shadow fails the 0.5 % goal), one-level grounds (all lit, all
 //     shadowed) classed by the stated rule;
-//   - a sphere over a plane baked (one bounce) under a sun path of 25 frames, fitted with the
+//   - a sphere over a plane baked (one bounce) under a sun and a sun path of 25 frames, fitted with
+//   the
 //     traced basis and packed u8: pano-relight writes the frames in order with their names and
 //     times, and pano-report's day of sun (report.json) has every frame ≥ 36 dB sRGB PSNR and
 //     at most 0.5 % of the ground's pixels on the wrong side, a strip and an animation.
@@ -94,7 +95,10 @@ TEST(SunDay, TracedModelMeetsTheDayGoalsOnASpherePlane) {
   const std::string dir = test::temp_dir("sun-day");
   {
     std::ofstream f(dir + "/lights.json");
-    f << R"({"lights": [{"type": "sun-path", "name": "day", "latitude": 35.01,
+    // A plain sun first: the report's directional means (and so its recommendation) leave a
+    // sun path's frames out.
+    f << R"({"lights": [{"type": "directional", "direction": [0.3, 0.8, 0.5]},
+      {"type": "sun-path", "name": "day", "latitude": 35.01,
       "longitude": 135.77, "utc_offset": 9, "date": "2026-06-21", "hours": [6, 18, 0.5],
       "min_elevation": 10, "color": "preetham"}]})";
   }
@@ -113,9 +117,10 @@ TEST(SunDay, TracedModelMeetsTheDayGoalsOnASpherePlane) {
                                        out + "/bake/heldout", "--preview", "-q"}));
   const json rj = read_json_file(out + "/relight/relight.json");
   const json& outs = rj["outputs"];
-  ASSERT_EQ(outs.size(), 25u);  // 06:00 .. 18:00 every 30 minutes, all above 10° in June
-  for (size_t i = 0; i < outs.size(); ++i) {
-    const int minutes = 360 + 30 * int(i);
+  ASSERT_EQ(outs.size(), 26u);  // 06:00 .. 18:00 every 30 minutes, all above 10° in June
+  EXPECT_FALSE(outs[0]["relight"].contains("time"));
+  for (size_t i = 1; i < outs.size(); ++i) {
+    const int minutes = 360 + 30 * int(i - 1);
     const std::string clock = fmt::format("{:02}:{:02}", minutes / 60, minutes % 60);
     EXPECT_EQ(outs[i]["relight"]["name"], "day-" + clock) << outs[i].dump();
     EXPECT_EQ(outs[i]["relight"]["time"], "2026-06-21T" + clock + ":00+09:00");
@@ -152,5 +157,6 @@ TEST(SunDay, TracedModelMeetsTheDayGoalsOnASpherePlane) {
   ASSERT_TRUE(day["animation"].is_string()) << day.dump().substr(0, 500);
   EXPECT_GT(fs::file_size(out + "/report/" + day["animation"].get<std::string>()), 1000u);
   // The day's frames are not repeated in the stability section's per-case images.
-  EXPECT_FALSE(fs::exists(out + "/report/img/s0-light00-truth.png"));
+  EXPECT_TRUE(fs::exists(out + "/report/img/s0-light00-truth.png"));
+  EXPECT_FALSE(fs::exists(out + "/report/img/s0-light01-truth.png"));
 }

@@ -160,10 +160,17 @@ namespace {
 std::vector<Light> heldout_directional(FloorEval& f) {
   const std::string hj_path = path_join(f.bake_dir, "heldout/heldout.json");
   if (!fs::exists(hj_path)) return {};
-  const std::vector<Light> all = read_heldout_info(path_join(f.bake_dir, "heldout")).lights;
+  const HeldoutInfo info = read_heldout_info(path_join(f.bake_dir, "heldout"));
+  const std::vector<Light>& all = info.lights;
   std::vector<Light> dir;
+  // A sun path's frames (heldout.json "case": "sun-path", math/sun_path.hpp) are left out, as
+  // they are of the report's directional means (report.hpp).
+  auto day_frame = [&](size_t i) {
+    return i < info.light_entries.size() && info.light_entries[i].is_object() &&
+           info.light_entries[i].value("case", std::string()) == "sun-path";
+  };
   for (size_t i = 0; i < all.size(); ++i)
-    if (all[i].type == LightType::Directional) {
+    if (all[i].type == LightType::Directional && !day_frame(i)) {
       f.heldout.push_back(i);
       dir.push_back(all[i]);
     }

@@ -268,6 +268,9 @@ LightSums score_lights(std::vector<Image>& images, const HeldoutSet& h, const st
       e.wrong_side[i] = wrong_side(h.truth[i], relit, h.ground, h.lights[i].light).fraction;
     if (!(s.peak > 0)) {
       ++e.black_lights;
+    } else if (!h.lights[i].sun_path.empty()) {
+      // A sun path's frame: its own figures (report_day.cpp), outside the directional means
+      // and the per-tile errors, so a day of many suns does not outweigh the list's lights.
     } else if (h.lights[i].directional()) {
       add_directional_score(s, tile_errors(relit, h.truth[i], h.mask, h.tile_w, h.tile_h, dir), a,
                             e);

@@ -145,7 +145,8 @@ nlohmann::ordered_json write_report_pages(const std::vector<OutData>& outs,
   const Budget bud = report_budget(opt.metric, opt.budget);
   rj["budget"] = budget_json(bud);
   rj["budget_rule"] = fmt::format(
-      "met when the mean {} over the held-out directional lights is {} {} (report_analysis.hpp)",
+      "met when the mean {} over the held-out directional lights (a sun path's frames apart: "
+      "the day of sun) is {} {} (report_analysis.hpp)",
       metric_name(bud.metric),
       metric_higher_is_better(bud.metric) ? ">=" : "<=", metric_str(bud.metric, bud.value));
   json scenes = json::array();

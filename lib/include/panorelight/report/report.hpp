@@ -26,8 +26,10 @@
 // The budget is met when the MEAN of the chosen metric (--metric, default srgb-psnr; see
 // report_analysis.hpp) over the held-out DIRECTIONAL lights meets the budget (lights whose truth is
 // black everywhere, peak 0, have no PSNR and are left out of every mean; point lights are outside
-// what the tiles saw and are reported apart; the rule is printed in the report). Nothing is
-// invented: a section with no data says so.
+// what the tiles saw and are reported apart; a sun path's frames, math/sun_path.hpp, are left out
+// of the means, the per-tile errors and the floor, and reported in their own section with their
+// own goal, report_day.cpp; the rule is printed in the report). Nothing is invented: a section
+// with no data says so.
 // The floor (floor.hpp) of the main grid (OUT/tiles) and of every swept grid (its tile store,
 // else, baked without one, its bake replayed: evaluate_floor_replay, which needs the scene
 // file unchanged; a failure is a note): the held-out directional lights relit from the
