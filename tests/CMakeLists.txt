@@ -30,6 +30,7 @@ set(PANO_UNIT_TESTS test_bake_analytic test_cpca_relight test_envmap test_floor 
   test_blob test_grid_interp test_image test_lightgrid test_metrics test_pointlight test_raytrace
   test_enums test_occluders test_rect_light test_relight
   test_relight_view test_scene test_scene_bad test_scene_models test_sh test_shading test_shfit
+  test_sun_path
   test_tiles)
 set(PANO_GOLDEN_TESTS test_golden)
 set(PANO_SLOW_TESTS test_bake_cli test_bake_gi test_blender test_cpca test_cpca_stream test_cycles
