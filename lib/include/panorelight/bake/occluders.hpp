@@ -84,10 +84,10 @@ struct OccluderProxy {
 // The proxy as a Scene for RayTracer (raytrace.hpp), whose shadow rays then see what the bake's
 // see of the proxy: material 0 opaque double-sided (the opaque triangles, first), materials
 // 1.. the masked ones (MASK, their cutoff, double-sided; the mask as an alpha_only texture,
-// sampled as (1, 1, 1, mask), COLOR_0.a the vertex alpha). Triangle t of the proxy's masked list is triangle
-// triangles() + t of the scene. `part` keeps only the opaque or only the masked triangles (every
-// vertex and material stays, so triangle indices into positions are the same): a shadow ray is
-// blocked by All exactly when it is blocked by Opaque or by Masked, and the opaque BVH alone,
+// sampled as (1, 1, 1, mask), COLOR_0.a the vertex alpha). Triangle t of the proxy's masked list is
+// triangle triangles() + t of the scene. `part` keeps only the opaque or only the masked triangles
+// (every vertex and material stays, so triangle indices into positions are the same): a shadow ray
+// is blocked by All exactly when it is blocked by Opaque or by Masked, and the opaque BVH alone,
 // without a filter call per masked candidate, is the cheap first test (relight/proxy_shadows).
 enum class OccluderPart { All, Opaque, Masked };
 Scene occluder_scene(const OccluderProxy& p, OccluderPart part = OccluderPart::All);
