@@ -105,6 +105,35 @@ TEST_F(Report, JsonHasEverySectionFromMeasuredData) {
   EXPECT_NE(html.find("No hemisphere grid was baked"), std::string::npos);
 }
 
+// pano-glview --verify --bench's log of the traced pack (Makefile.assets' verify/traced/, VERIFY=1)
+// becomes report.json's gl.traced: frames, frames verified, the traced bench lines and the worst
+// frame's share of pixels past the per-pixel bound (the shadow-map edges), with no main log.
+TEST_F(Report, ReadsTheTracedPacksGlVerifyLog) {
+  const std::string out = *dir_ + "/out", log = out + "/verify/traced/verify.jsonl";
+  fs::create_directories(out + "/verify/traced");
+  std::ofstream(log)
+      << R"({"frame":0,"light":"directional","verify":{"ok":true,"pixels_over":30,"pixels":1024}})"
+      << "\n"
+      << R"({"frame":1,"light":"point","verify":{"ok":true,"pixels_over":5,"pixels":1024}})"
+      << "\n"
+      << R"({"bench":"glview","basis":"traced","path":"modern","light":"directional","fps":2.5,)"
+      << R"("ms_per_frame":400,"renderer":"test"})"
+      << "\n";
+  pano::ReportOptions o;
+  o.outs = {out};
+  o.out_dir = *dir_ + "/report-traced-gl";
+  o.fps_seconds = 0.01;
+  const auto s = pano::build_report(o, "test_report")["scenes"][0];
+  fs::remove_all(out + "/verify/traced");
+  ASSERT_TRUE(s["gl"].is_object()) << s["gl"].dump();
+  const auto& t = s["gl"]["traced"];
+  EXPECT_EQ(t["frames"], 2);
+  EXPECT_EQ(t["frames_verified"], 2);
+  EXPECT_EQ(t["bench"].size(), 1u);
+  EXPECT_DOUBLE_EQ(t["max_edge_fraction"].get<double>(), 30.0 / 1024.0);
+  EXPECT_NE(slurp(o.out_dir + "/index.html").find("the traced u8 pack"), std::string::npos);
+}
+
 TEST_F(Report, OpensInHeadlessChromiumWithEveryImageLoaded) {
   if (!fs::exists("/usr/bin/chromium"))
     GTEST_SKIP() << "/usr/bin/chromium missing: apt-get install chromium (CI installs it: "

@@ -276,6 +276,7 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
       c = n.frame;
       c.ok = n.ok;
       extra = {{"pixels_over", n.over},
+               {"pixels", n.pixels},
                {"pixels_allowed", n.allowed},
                {"edge_fraction", kTracedEdgeFraction},
                {"shadow_maps",
@@ -291,7 +292,7 @@ void run_headless(const GlviewOptions& o, const std::string& tool,
       const NearFieldCheck n = nearfield_frame_check(frame, ref, ref_file);
       c = n.frame;
       c.ok = n.ok;
-      extra = {{"pixels_over", n.over}, {"pixels_allowed", n.allowed}};
+      extra = {{"pixels_over", n.over}, {"pixels", n.pixels}, {"pixels_allowed", n.allowed}};
       note = fmt::format(" ({} of {} pixels over the tolerance, {} allowed; RMSE {:.6g})", n.over,
                          n.pixels, n.allowed, n.frame.rmse);
     } else {

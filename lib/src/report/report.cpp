@@ -80,6 +80,17 @@ std::vector<std::string> sorted_subdirs(const std::string& dir, const std::strin
   return r;
 }
 
+// One JSON object per line (pano-glview --verify --bench); null when the file is absent.
+json read_jsonl(const std::string& path) {
+  if (!fs::exists(path)) return nullptr;
+  json a = json::array();
+  std::istringstream in(read_file(path));
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty()) a.push_back(parse_json(line, path));
+  return a;
+}
+
 OutData collect(const std::string& out, const ReportOptions& o) {
   OutData d;
   d.out = out;
@@ -207,17 +218,9 @@ OutData collect(const std::string& out, const ReportOptions& o) {
   }
   if (fs::exists(path_join(out, "relight/compare.json")))
     d.compare = read_compare_info(path_join(out, "relight"));
-  // pano-glview --verify --bench output: one JSON object per line.
-  const std::string vj = path_join(out, "verify/verify.jsonl");
-  if (fs::exists(vj)) {
-    d.verify = json::array();
-    std::istringstream in(read_file(vj));
-    std::string line;
-    while (std::getline(in, line)) {
-      if (line.empty()) continue;
-      d.verify.push_back(parse_json(line, vj));
-    }
-  }
+  // pano-glview --verify --bench output, the main model's and the traced sweep pack's.
+  d.verify = read_jsonl(path_join(out, "verify/verify.jsonl"));
+  d.verify_traced = read_jsonl(path_join(out, "verify/traced/verify.jsonl"));
   return d;
 }
 

@@ -238,6 +238,50 @@ std::string short_size(const MapsEval& e) {
 
 }  // namespace
 
+// One pano-glview --verify --bench log as a paragraph and a table; returns its report.json
+// entry {bench, frames, frames_verified, [max_edge_fraction]} (a traced frame's verify line
+// counts the pixels over its bound: gl/verify.hpp's shadow-edge allowance).
+json gl_table(ReportCtx& c, const json& log, const std::string& what) {
+  json bench = json::array();
+  size_t frames = 0, verified = 0;
+  double edge = -1;
+  std::string rows;
+  for (const json& l : log) {
+    if (l.contains("bench")) {
+      bench.push_back(l);
+      rows += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                          html_escape(l.value("path", std::string())),
+                          html_escape(l.value("light", std::string())),
+                          fmt_num(l.value("fps", kNaN), l.value("fps", kNaN) < 10 ? 2 : 0),
+                          fmt_num(l.value("ms_per_frame", kNaN), 3),
+                          html_escape(l.value("renderer", std::string())));
+    } else if (l.contains("frame")) {
+      ++frames;
+      if (!l.contains("verify")) continue;
+      ++verified;
+      const json& v = l["verify"];
+      if (v.contains("pixels_over") && v.contains("pixels"))
+        edge = std::max(edge, v["pixels_over"].get<double>() / v["pixels"].get<double>());
+    }
+  }
+  json j = {{"bench", bench}, {"frames", frames}, {"frames_verified", verified}};
+  c.h += fmt::format(
+      "<p>GL (pano-glview --verify --bench, {}): {} frames, {} verified against pano-relight's "
+      "images (it exits 4 on a mismatch, so all passed){}.</p>\n",
+      html_escape(what), frames, verified,
+      edge >= 0 ? fmt::format("; at most {}% of a frame's pixels over the per-pixel bound "
+                              "(shadow-map edges)",
+                              fmt_num(100.0 * edge, 3))
+                : std::string());
+  if (edge >= 0) j["max_edge_fraction"] = edge;
+  if (!rows.empty())
+    c.h +=
+        "<table><tr><th>GL path</th><th>light</th><th>frames/s</th><th>ms/frame</th>"
+        "<th>renderer</th></tr>\n" +
+        rows + "</table>\n";
+  return j;
+}
+
 void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
   const Budget b = report_budget(c.opt.metric, c.opt.budget);
   const Metric m = b.metric;
@@ -413,41 +457,20 @@ void section_rd_speed(ReportCtx& c, const OutData& d, json& sj) {
                  d.width, d.height, c.threads, c.opt.fps_seconds) +
              img_tag("charts/" + c.prefix + "speed.svg", "speed") + "\n";
   }
-  // GL: pano-glview --verify --bench (verify.jsonl).
+  // GL: pano-glview --verify --bench (verify.jsonl), the main model's and the traced pack's.
   if (d.verify.is_null()) {
     c.h +=
         "<p class=\"nodata\">GL: no data (OUT/verify/verify.jsonl absent: pano-glview "
         "--verify did not run; make VERIFY=1).</p>\n";
     sj["gl"] = nullptr;
-    return;
+  } else {
+    sj["gl"] = gl_table(c, d.verify, "the main model, OUT/verify/verify.jsonl");
   }
-  json bench = json::array();
-  size_t frames = 0, verified = 0;
-  std::string rows;
-  for (const json& l : d.verify) {
-    if (l.contains("bench")) {
-      bench.push_back(l);
-      rows += fmt::format(
-          "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-          html_escape(l.value("path", std::string())), html_escape(l.value("light", std::string())),
-          fmt_num(l.value("fps", kNaN), 0), fmt_num(l.value("ms_per_frame", kNaN), 3),
-          html_escape(l.value("renderer", std::string())));
-    } else if (l.contains("frame")) {
-      ++frames;
-      if (l.contains("verify")) ++verified;
-    }
+  if (!d.verify_traced.is_null()) {
+    json t = gl_table(c, d.verify_traced, "the traced u8 pack, OUT/verify/traced/verify.jsonl");
+    if (sj["gl"].is_null()) sj["gl"] = json::object();
+    sj["gl"]["traced"] = t;
   }
-  sj["gl"] = {{"bench", bench}, {"frames", frames}, {"frames_verified", verified}};
-  c.h += fmt::format(
-      "<p>GL (pano-glview --verify --bench, OUT/verify/verify.jsonl): {} frames, "
-      "{} verified against pano-relight's images (it exits 4 on a mismatch, so "
-      "all passed).</p>\n",
-      frames, verified);
-  if (!rows.empty())
-    c.h +=
-        "<table><tr><th>GL path</th><th>light</th><th>frames/s</th><th>ms/frame</th>"
-        "<th>renderer</th></tr>\n" +
-        rows + "</table>\n";
 }
 
 }  // namespace pano

@@ -158,6 +158,7 @@ struct OutData {
   std::string out, scene, grid, mapping;
   int width = 0, height = 0;
   nlohmann::ordered_json manifest, verify;  // null when absent
+  nlohmann::ordered_json verify_traced;     // OUT/verify/traced/verify.jsonl, null when absent
   std::optional<CompareInfo> compare;       // relight/compare.json, when present
   HeldoutSet heldout;
   // Main fit, main pack, sweep fits and packs, then the swept grids' packs (scope "grid", on
