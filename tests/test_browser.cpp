@@ -6,9 +6,14 @@
 // every model the page offers and every held-out light (directional, and point lights by the
 // model's own basis: pano-relight --point-model seed), the page's canvas in the flat view at
 // exposure 1 against pano-relight --preview's PNG of the same model and light: at most
-// 0.1 % of the pixels may differ by more than 1/255 in a channel. The same page with one GLSL
-// snippet perturbed (shaders.js: the SH constant Y_0, the grid taps' weights) must fail it for
-// every model. The truth view at a held-out light's exposure must give back the report's truth
+// 0.1 % of the pixels may differ by more than 1/255 in a channel. The traced model (the sun
+// only: its shadows from a depth map of the occluder proxy in the page, traced rays on the CPU)
+// by the rule for shadow-mapped models: pixels within one pixel of a shadow edge of
+// pano-relight's direct light (its copy of the pack without the indirect model) that are off
+// are left out of that 0.1 % and counted, at most 0.5 % of the pixels. The same page with GLSL
+// snippets perturbed (shaders.js: the SH constant Y_0, the grid taps' weights, the sun map's
+// look-up) must fail it for every model, and with the sun map's look-up alone perturbed for the
+// traced model. The truth view at a held-out light's exposure must give back the report's truth
 // PNG, and the look-around view looking level at a bright column must see that column of the
 // flat view. The page must log nothing to the console, every control must change the image, and
 // opened from file:// it must name the command that serves it. PANO_VIEWER_PERTURB=1 runs every
@@ -78,13 +83,17 @@ std::vector<std::string> console_lines(const std::string& log_file) {
 }
 
 struct Match {
-  size_t pixels = 0, off = 0;  // off: pixels with a channel more than 1/255 away
-  int max_diff = 0;
+  size_t pixels = 0, off = 0;     // off: pixels with a channel more than 1/255 away (off no edge)
+  size_t edge = 0, edge_off = 0;  // pixels on the `edge` mask, and those of them off
+  int max_diff = 0;               // off no edge
   double fraction() const { return pixels ? double(off) / double(pixels) : 1.0; }
+  double edge_fraction() const { return pixels ? double(edge_off) / double(pixels) : 1.0; }
 };
 
-// The page's canvas (RGBA bytes, row 0 at the top) against a PNG preview.
-Match compare_rgba(const std::string& rgba_file, const std::string& png) {
+// The page's canvas (RGBA bytes, row 0 at the top) against a PNG preview; pixels where `edge`
+// (when given) is set are counted apart.
+Match compare_rgba(const std::string& rgba_file, const std::string& png,
+                   const std::vector<uint8_t>& edge = {}) {
   Match m;
   const std::string px = slurp(rgba_file);
   Image ref = read_image(png);
@@ -101,14 +110,76 @@ Match compare_rgba(const std::string& rgba_file, const std::string& png) {
       d = std::max(d, std::abs(int(uint8_t(px[p * 4 + size_t(c)])) - r));
     }
     ++m.pixels;
+    if (!edge.empty() && edge.size() == ref.npixels() && edge[p]) {
+      ++m.edge;
+      m.edge_off += d > 1;
+      continue;
+    }
     m.off += d > 1;
     m.max_diff = std::max(m.max_diff, d);
   }
   return m;
 }
 
+// The pixels within one pixel of a shadow edge of pano-relight's direct light: `direct` is the
+// traced pack's direct light alone (its copy without the indirect model), `emissive` its
+// emissive; a pixel is lit where the direct light exceeds the emissive, and on an edge where its
+// 3x3 neighbourhood (x wrapping around the panorama) holds both lit and unlit pixels.
+std::vector<uint8_t> shadow_edges(const Image& direct, const std::vector<float>& emissive) {
+  const int W = direct.width, H = direct.height, nc = direct.nch();
+  std::vector<uint8_t> lit(direct.npixels()), edge(direct.npixels(), 0);
+  for (size_t p = 0; p < direct.npixels(); ++p) {
+    float d = 0;
+    for (int c = 0; c < 3; ++c)
+      d = std::max(d, direct.data[p * size_t(nc) + size_t(c)] -
+                          (emissive.empty() ? 0.0f : emissive[p * 3 + size_t(c)]));
+    lit[p] = d > 0;
+  }
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      bool any_lit = false, any_dark = false;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int yy = y + dy, xx = (x + dx + W) % W;
+          if (yy < 0 || yy >= H) continue;
+          (lit[size_t(yy) * size_t(W) + size_t(xx)] ? any_lit : any_dark) = true;
+        }
+      edge[size_t(y) * size_t(W) + size_t(x)] = any_lit && any_dark;
+    }
+  return edge;
+}
+
+// The traced pack of `folder` relit without its indirect model (a copy whose pack.json names
+// none): the direct light pano-relight traces, for shadow_edges.
+std::string direct_only_relight(const std::string& out, const std::string& folder,
+                                const std::string& work) {
+  std::string tag = folder;
+  std::replace(tag.begin(), tag.end(), '/', '-');
+  const std::string copy = work + "/direct-" + tag, rdir = work + "/direct-relight-" + tag;
+  if (fs::exists(rdir + "/relight.json")) return rdir;
+  fs::remove_all(copy);
+  fs::create_directories(copy);
+  for (const auto& f : fs::directory_iterator(out + "/" + folder))
+    if (f.is_regular_file()) fs::copy_file(f.path(), copy + "/" + f.path().filename().string());
+  json pj = read_json_file(copy + "/pack.json");
+  pj["clusters"] = 0, pj["terms"] = 0, pj["indirect"] = "";
+  json files = json::array();
+  for (const json& f : pj["files"])
+    if (f["name"].get<std::string>().rfind("indirect/", 0) != 0) files.push_back(f);
+  pj["files"] = files;
+  write_json_file(copy + "/pack.json", pj);
+  EXPECT_TRUE(
+      test::tool_ok("pano-relight", {copy, "-o", rdir, "--compare", out + "/bake/heldout",
+                                     "--lights", out + "/bake/heldout/heldout.json", "-q"}));
+  return rdir;
+}
+
 // pano-relight --preview of each model the page offers, at the held-out lights; then the
-// page's images against them. Returns per model the worst light's fraction of pixels off.
+// page's images against them. Returns per model the worst light's pixels off over their limit
+// (above 1: the rule fails).
+// The traced model (shadow maps in the page, traced rays on the CPU) by the rule for
+// shadow-mapped models: at most 0.1 % of the pixels off, leaving out and counting those within
+// one pixel of a shadow edge (shadow_edges), at most 0.5 % of the pixels.
 std::map<std::string, double> check_against_cpu(const std::string& out, const std::string& work,
                                                 const json& done, bool expect_match) {
   std::map<std::string, double> worst;
@@ -123,13 +194,39 @@ std::map<std::string, double> check_against_cpu(const std::string& out, const st
     double w = 0;
     int points = 0;
     for (const json& l : m["lights"]) points += l["type"] == "point";
-    EXPECT_GE(points, 1) << id << ": no held-out point light compared";
+    const bool traced = m.value("basis", "") == "traced";
+    if (traced) {
+      EXPECT_EQ(points, 0) << id << ": the page offers no point light for the traced model";
+    } else {
+      EXPECT_GE(points, 1) << id << ": no held-out point light compared";
+    }
+    std::string direct;
+    std::vector<float> emissive;
+    if (traced) {
+      direct = direct_only_relight(out, folder, work);
+      const Image e0 = read_image(direct + "/0000.exr");
+      emissive = read_emissive(out + "/" + folder + "/emissive.exr", e0.width, e0.height);
+    }
     EXPECT_GE(m["lights"].size() - size_t(points), 1u) << id << ": no directional light compared";
     for (const json& l : m["lights"]) {
       const int i = l["index"];
       const std::string png = rdir + "/" + fmt::format("{:04d}.png", i);
-      const Match r = compare_rgba(work + "/run/" + l["file"].get<std::string>(), png);
-      w = std::max(w, r.fraction());
+      std::vector<uint8_t> edge;
+      if (traced) edge = shadow_edges(read_image(direct + fmt::format("/{:04d}.exr", i)), emissive);
+      const Match r = compare_rgba(work + "/run/" + l["file"].get<std::string>(), png, edge);
+      w = std::max({w, r.fraction() / 0.001, traced ? r.edge_fraction() / 0.005 : 0.0});
+      if (traced) {
+        std::printf(
+            "%s %s light %d: %zu pixels on shadow edges, %zu of them (%.4f %%) off and "
+            "left out\n",
+            id.c_str(), m["label"].get<std::string>().c_str(), i, r.edge, r.edge_off,
+            100 * r.edge_fraction());
+        if (expect_match) {
+          EXPECT_LE(r.edge_fraction(), 0.005)
+              << m["label"] << " at held-out light " << i << ": " << r.edge_off
+              << " shadow-edge pixels off, more than 0.5 % of " << r.pixels;
+        }
+      }
       std::printf("%s %s light %d (%s): %.4f %% of %zu pixels more than 1/255 off (max %d/255)\n",
                   id.c_str(), m["label"].get<std::string>().c_str(), i,
                   l["type"].get<std::string>().c_str(), 100 * r.fraction(), r.pixels, r.max_diff);
@@ -171,17 +268,25 @@ void check_views(const json& done, const std::string& report, const std::string&
     EXPECT_NEAR(c["look"][k].get<double>(), c["flat"][k].get<double>(), 2.0) << c.dump();
 }
 
-// Copies `report` to `dst` with shaders.js's SH constant Y_0 and grid tap weights perturbed.
-void perturbed_copy(const std::string& report, const std::string& dst) {
+// Copies `report` to `dst` with shaders.js perturbed: All, the SH constant Y_0, the grid tap
+// weights and proxy_shadow_glsl's sun map look-up (1/64 of the map aside); SunShadow, that
+// look-up only.
+enum class Perturb { All, SunShadow };
+void perturbed_copy(const std::string& report, const std::string& dst,
+                    Perturb what = Perturb::All) {
   fs::remove_all(dst);
   fs::copy(report, dst, fs::copy_options::recursive);
   const std::string path = dst + "/viewer/shaders.js";
   std::string s = slurp(path);
   const std::string y0 = "Y[0] = 2.820947918e-01", taps = "w = vec4((1.0 - fu)";
-  ASSERT_NE(s.find(y0), std::string::npos) << "shaders.js: no " << y0;
-  ASSERT_NE(s.find(taps), std::string::npos) << "shaders.js: no " << taps;
-  s.replace(s.find(y0), y0.size(), "Y[0] = 2.90e-01");
-  s.replace(s.find(taps), taps.size(), "w = vec4((1.0 - 0.9 * fu)");
+  const std::string sun = "ivec2 t = clamp(ivec2(uv * vec2(sz))";
+  for (const std::string& k : {y0, taps, sun})
+    ASSERT_NE(s.find(k), std::string::npos) << "shaders.js: no " << k;
+  s.replace(s.find(sun), sun.size(), "ivec2 t = clamp(ivec2(uv * vec2(sz)) + ivec2(sz.x / 64, 0)");
+  if (what == Perturb::All) {
+    s.replace(s.find(y0), y0.size(), "Y[0] = 2.90e-01");
+    s.replace(s.find(taps), taps.size(), "w = vec4((1.0 - 0.9 * fu)");
+  }
   write_file_atomic(path, s);
 }
 
@@ -235,9 +340,23 @@ TEST(Viewer, MatchesPanoRelightOnTheAttic) {
   fs::rename(work + "/run", work + "/run-good");
   fs::rename(work + "/run-perturbed", work + "/run");
   const json bad = json::parse(slurp(work + "/run/done.json"));
-  for (const auto& [id, frac] : check_against_cpu(out, work, bad, false))
-    EXPECT_GT(frac, 0.001) << id << ": a perturbed shader still matched the CPU (" << 100 * frac
-                           << " % off): the comparison cannot fail";
+  for (const auto& [id, over] : check_against_cpu(out, work, bad, false))
+    EXPECT_GT(over, 1.0) << id << ": a perturbed shader still matched the CPU (" << over
+                         << " x the pixels off allowed): the comparison cannot fail";
+
+  // The traced model's shadows alone perturbed (proxy_shadow_glsl's sun map read 1/64 of its
+  // width aside; the indirect model's taps intact) must fail it too.
+  perturbed_copy(report, work + "/perturbed-shadow", Perturb::SunShadow);
+  ASSERT_TRUE(run_viewer(work + "/perturbed-shadow", work + "/run-perturbed-shadow",
+                         "fps=0&controls=0&basis=traced", log))
+      << log;
+  fs::rename(work + "/run", work + "/run-perturbed");
+  fs::rename(work + "/run-perturbed-shadow", work + "/run");
+  const json bad_shadow = json::parse(slurp(work + "/run/done.json"));
+  ASSERT_EQ(bad_shadow["models"].size(), 1u) << "the page offers the traced model";
+  for (const auto& [id, over] : check_against_cpu(out, work, bad_shadow, false))
+    EXPECT_GT(over, 1.0) << id << ": a perturbed sun_lit still matched the CPU (" << over
+                         << " x the pixels off allowed): the traced comparison cannot fail";
 }
 
 TEST(Viewer, FramesPerSecondAt1024x256) {

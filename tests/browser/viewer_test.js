@@ -2,9 +2,10 @@
 // with ?test=/__test__/viewer_test.js, it drives the page through window.pano and posts:
 //   /__result__/<model id>-light<NN>.rgba   the canvas (RGBA, row 0 at the top) in the flat view
 //       at exposure 1 for each held-out light (NN: its index in heldout.json; directional and
-//       point) and each model the page offers;
+//       point, the traced model's directional only) and each model the page offers;
 //   /__done__   {models, width, height, controls: {name: bytes changed}, fps: [...], errors}.
-// URL parameters: fps=SECONDS (measure each model's frames/s, 0: not), controls=0 (skip).
+// URL parameters: fps=SECONDS (measure each model's frames/s, 0: not), controls=0 (skip),
+// basis=B (only the models of basis B).
 'use strict';
 (async function () {
   const P = window.pano;
@@ -18,17 +19,18 @@
     summary.width = sc.size[0];
     summary.height = sc.size[1];
     for (const m of sc.models) {
+      if (q.get('basis') && m.basis !== q.get('basis')) continue;
       await P.setModel(m.id);
       P.set({ view: 'flat', show: 'relit', exposure: 1 });
       const lights = [];
       for (const l of sc.lights) {
-        if (l.type === 'point' && !sc.points) continue;
+        if (l.type === 'point' && (!sc.points || m.basis === 'traced')) continue;  // traced: the sun only
         P.set({ light: l, exposure: 1 });
         const name = `${m.id}-light${String(l.index).padStart(2, '0')}.rgba`;
         await post('/__result__/' + name, P.readPixels());
         lights.push({ index: l.index, type: l.type, file: name });
       }
-      const entry = { id: m.id, label: m.label, folder: m.folder, bytes: m.bytes, lights };
+      const entry = { id: m.id, label: m.label, folder: m.folder, basis: m.basis, bytes: m.bytes, lights };
       const secs = Number(q.get('fps') || 0);
       if (secs > 0) summary.fps.push({ id: m.id, label: m.label, bytes: m.bytes, ...P.benchmark(secs) });
       summary.models.push(entry);

@@ -5,10 +5,12 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <set>
 
+#include "panorelight/bake/occluders.hpp"
 #include "panorelight/core/error.hpp"
 #include "panorelight/core/fsutil.hpp"
 #include "panorelight/core/metadata.hpp"
@@ -34,8 +36,8 @@ static_assert(std::endian::native == std::endian::little, "the float32 files are
 
 namespace {
 
-// The models the page offers: u8 SH, cpca and vis packs of the scene's panorama (main pack, the
-// recommendation, every cpca and vis pack), in evaluation order.
+// The models the page offers: u8 SH, cpca, vis and traced packs of the scene's panorama (main
+// pack, the recommendation, every cpca, vis and traced pack), in evaluation order.
 std::vector<size_t> viewer_models(const OutData& d) {
   std::vector<size_t> r;
   for (size_t i = 0; i < d.evals.size(); ++i) {
@@ -43,7 +45,9 @@ std::vector<size_t> viewer_models(const OutData& d) {
     if (!e.info.pack || e.info.pack->format != PackFormat::U8) continue;
     if (e.info.pack->width != d.width || e.info.pack->height != d.height) continue;
     // The bases the page relights (a basis added later is left out until it has a path).
-    if (e.basis != Basis::Sh && e.basis != Basis::Cpca && e.basis != Basis::Vis) continue;
+    if (e.basis != Basis::Sh && e.basis != Basis::Cpca && e.basis != Basis::Vis &&
+        e.basis != Basis::Traced)
+      continue;
     const bool wanted = int(i) == d.main_pack || int(i) == d.best_eval || e.basis != Basis::Sh;
     if (wanted) r.push_back(i);
   }
@@ -145,18 +149,14 @@ void write_bytes_png(const std::string& path, const uint8_t* b, size_t n) {
 // A vis pack: direct.bin's per-pixel surface and visibility bits written as PNGs of their
 // bytes (direct.bin is zstd, which a browser cannot inflate): the values the CPU relights with.
 // The indirect cpca pack's files are copied as they are.
-json vis_json(const MapsEval& e, const std::string& dir) {
-  const PackInfo& p = *e.info.pack;
-  const std::string dpath = path_join(e.dir, kDirectVisFile);
-  const DirectVisibility dv = read_direct_visibility(dpath);
-  if (!p.grid || p.grid->n_theta <= 0 || p.grid->n_phi <= 0)
-    throw_input(e.dir, "the viewer relights vis models on lat-long grids only");
+// direct.bin's per-pixel surface as gl/vis_gl.cpp's surface layers, 5 × 4 floats a pixel (n hit,
+// n_g specular, v metallic, base colour α², f0 0), written as direct-surface.png of its bytes.
+void write_surface_png(const DirectVisibility& dv, const std::string& dpath,
+                       const std::string& dir) {
   const size_t P = dv.count();
   if (dv.hit.size() != P || dv.n.size() != P || dv.ng.size() != P || dv.v.size() != P ||
-      dv.brdf.size() != P || dv.bits.size() != P * dv.bytes_per_pixel)
-    throw_input(dpath, "inconsistent vis model");
-  // Per pixel 5 × 4 floats, as gl/vis_gl.cpp's surface layers: n hit, n_g specular, v metallic,
-  // base colour α², f0 0.
+      dv.brdf.size() != P)
+    throw_input(dpath, "inconsistent surface");
   std::vector<float> surf(P * 20, 0.0f);
   for (size_t i = 0; i < P; ++i) {
     const BrdfParams& b = dv.brdf[i];
@@ -169,6 +169,39 @@ json vis_json(const MapsEval& e, const std::string& dir) {
   }
   write_bytes_png(path_join(dir, "direct-surface.png"),
                   reinterpret_cast<const uint8_t*>(surf.data()), surf.size() * sizeof(float));
+}
+
+const char* kSurfaceEncoding =
+    "8-bit grey PNGs of bytes, 4096 a row: direct.bin's surface as little-endian float32, 20 a "
+    "pixel (n, hit, n_g, specular, v, metallic, base colour, alpha2, f0, 0)";
+
+// The vis or traced pack's indirect cpca model (copied as stored) into `m`, its files into
+// `files` and `loaded`.
+void indirect_json(const MapsEval& e, json& m, json& files, uint64_t& loaded) {
+  const PackInfo& p = *e.info.pack;
+  m["indirect"] = nullptr;
+  if (p.indirect.empty()) return;
+  const PackInfo ind = read_pack_info(path_join(e.dir, p.indirect));
+  if (ind.basis != Basis::Cpca || ind.format != PackFormat::U8 || !ind.cpca_codes || !ind.grid)
+    throw_input(path_join(e.dir, p.indirect), "the viewer reads u8 cpca indirect models");
+  json in = codes_json(ind, p.indirect + "/");
+  for (const json& f : in["files"]) files.push_back(f);
+  loaded += in["loaded_bytes"].get<uint64_t>();
+  m["indirect"] = in;
+}
+
+// A vis pack: direct.bin's per-pixel surface and visibility bits written as PNGs of their
+// bytes (direct.bin is zstd, which a browser cannot inflate): the values the CPU relights with.
+// The indirect cpca pack's files are copied as they are.
+json vis_json(const MapsEval& e, const std::string& dir) {
+  const PackInfo& p = *e.info.pack;
+  const std::string dpath = path_join(e.dir, kDirectVisFile);
+  const DirectVisibility dv = read_direct_visibility(dpath);
+  if (!p.grid || p.grid->n_theta <= 0 || p.grid->n_phi <= 0)
+    throw_input(e.dir, "the viewer relights vis models on lat-long grids only");
+  if (dv.bits.size() != dv.count() * dv.bytes_per_pixel)
+    throw_input(dpath, "inconsistent vis model");
+  write_surface_png(dv, dpath, dir);
   write_bytes_png(path_join(dir, "direct-bits.png"), dv.bits.data(), dv.bits.size());
   json m;
   m["basis"] = "vis";
@@ -180,28 +213,129 @@ json vis_json(const MapsEval& e, const std::string& dir) {
     dirs.push_back(f.x), dirs.push_back(f.y), dirs.push_back(f.z);
   }
   m["dirs"] = dirs;
-  m["direct"] = {
-      {"surface", "direct-surface.png"},
-      {"bits", "direct-bits.png"},
-      {"row_bytes", kRowBytes},
-      {"encoding",
-       "8-bit grey PNGs of bytes, 4096 a row: direct.bin's visibility bits as stored (pixel-major, "
-       "bytes_per_pixel a pixel) and its surface as little-endian float32, 20 a pixel (n, hit, "
-       "n_g, specular, v, metallic, base colour, alpha2, f0, 0): the values the CPU relights "
-       "with"}};
+  m["direct"] = {{"surface", "direct-surface.png"},
+                 {"bits", "direct-bits.png"},
+                 {"row_bytes", kRowBytes},
+                 {"encoding", std::string(kSurfaceEncoding) +
+                                  "; and direct.bin's visibility bits as stored (pixel-major, "
+                                  "bytes_per_pixel a pixel): the values the CPU relights with"}};
   uint64_t loaded = fs::file_size(path_join(dir, "direct-surface.png")) +
                     fs::file_size(path_join(dir, "direct-bits.png"));
   json files = json::array({{{"name", "direct-surface.png"}}, {{"name", "direct-bits.png"}}});
-  m["indirect"] = nullptr;
-  if (!p.indirect.empty()) {
-    const PackInfo ind = read_pack_info(path_join(e.dir, p.indirect));
-    if (ind.basis != Basis::Cpca || ind.format != PackFormat::U8 || !ind.cpca_codes || !ind.grid)
-      throw_input(path_join(e.dir, p.indirect), "the viewer reads u8 cpca indirect models");
-    json in = codes_json(ind, p.indirect + "/");
-    for (const json& f : in["files"]) files.push_back(f);
-    loaded += in["loaded_bytes"].get<uint64_t>();
-    m["indirect"] = in;
+  indirect_json(e, m, files, loaded);
+  m["files"] = files;
+  m["loaded_bytes"] = loaded;
+  return m;
+}
+
+// Bytes as a file of the viewer's (written here, not copied); its size into `loaded`.
+void write_viewer_file(const std::string& dir, const std::string& name, const void* b, size_t n,
+                       json& files, uint64_t& loaded) {
+  write_file_atomic(path_join(dir, name), std::string(static_cast<const char*>(b), n));
+  files.push_back({{"name", name}});
+  loaded += n;
+}
+
+const char* wrap_name(Wrap w) {
+  return w == Wrap::Clamp ? "clamp" : w == Wrap::Mirror ? "mirror" : "repeat";
+}
+
+// A traced pack: the surface as vis_json's, depth (the eye ray's t, float32 bytes in a PNG) with
+// the eye, the diagonal and the panorama's orientation, from which the page computes P and the
+// bake's shadow-ray origins (bake/ray_origin.hpp, in double as ray_start: 4 bytes a pixel
+// instead of 24 for P and o as float32); the occluder proxy (occluders.bin is meshopt-encoded)
+// as plain little-endian arrays and its masks as 8-bit PNGs; the indirect cpca pack as stored.
+json traced_json(const MapsEval& e, const std::string& dir) {
+  const std::string dpath = path_join(e.dir, kDirectVisFile);
+  const DirectVisibility dv = read_direct_visibility(dpath);
+  if (!dv.traced || dv.depth.size() != dv.count()) throw_input(dpath, "not a traced model");
+  write_surface_png(dv, dpath, dir);
+  write_bytes_png(path_join(dir, "direct-depth.png"),
+                  reinterpret_cast<const uint8_t*>(dv.depth.data()), dv.depth.size() * 4);
+  json m;
+  m["basis"] = "traced";
+  m["direct"] = {{"surface", "direct-surface.png"},
+                 {"depth", "direct-depth.png"},
+                 {"row_bytes", kRowBytes},
+                 {"encoding", std::string(kSurfaceEncoding) +
+                                  "; and direct.bin's depth t (float32, +inf on a miss)"}};
+  m["eye"] = {dv.eye.x, dv.eye.y, dv.eye.z};
+  m["diagonal"] = dv.diagonal;
+  json R = json::array();  // world-from-panorama, column-major (panorama.hpp)
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) R.push_back(dv.pano.orientation[c][r]);
+  m["orientation"] = R;
+  m["ray_start"] =
+      "P = E + t V (double; V = the pixel's direction at its centre, panorama.hpp), "
+      "o = P + eps N_g with eps = 1e-4f * max(t, 0.01f * diagonal) (float), both rounded to float";
+  uint64_t loaded = fs::file_size(path_join(dir, "direct-surface.png")) +
+                    fs::file_size(path_join(dir, "direct-depth.png"));
+  json files = json::array({{{"name", "direct-surface.png"}}, {{"name", "direct-depth.png"}}});
+
+  const std::string opath = path_join(e.dir, kOccludersFile);
+  const OccluderProxy px = read_occluders(opath, dv.bake_hash);
+  static_assert(sizeof(MaskedVertex) == 24, "masked vertices: p, uv, alpha as 6 floats");
+  json proxy;
+  proxy["triangles"] = px.triangles();
+  proxy["masked_triangles"] = px.masked_triangles();
+  write_viewer_file(dir, "proxy-positions.f32", px.positions.data(), px.positions.size() * 12,
+                    files, loaded);
+  write_viewer_file(dir, "proxy-indices.u32", px.indices.data(), px.indices.size() * 4, files,
+                    loaded);
+  json ranges = json::array(), materials = json::array(), masks = json::array();
+  if (px.masked_triangles()) {
+    // The masked triangles' indices grouped by material (as gl/traced_gl.cpp draws them).
+    std::vector<uint32_t> idx;
+    for (uint32_t mt = 0; mt < px.masked_materials.size(); ++mt) {
+      const size_t first = idx.size();
+      for (size_t t = 0; t < px.masked_triangles(); ++t)
+        if (px.masked_material[t] == mt)
+          for (int k = 0; k < 3; ++k) idx.push_back(px.masked_indices[t * 3 + size_t(k)]);
+      if (idx.size() > first)
+        ranges.push_back({{"material", mt}, {"first", first}, {"count", idx.size() - first}});
+    }
+    write_viewer_file(dir, "proxy-masked-vertices.f32", px.masked_vertices.data(),
+                      px.masked_vertices.size() * sizeof(MaskedVertex), files, loaded);
+    write_viewer_file(dir, "proxy-masked-indices.u32", idx.data(), idx.size() * 4, files, loaded);
+    for (const MaskedMaterial& mm : px.masked_materials) {
+      if (mm.mask >= int32_t(px.masks.size())) throw_input(opath, "a mask index out of range");
+      materials.push_back({{"cutoff", mm.cutoff}, {"mask", mm.mask}});
+    }
+    for (size_t i = 0; i < px.masks.size(); ++i) {
+      const Texture& t = px.masks[i];
+      if (t.channels != 1 || t.data.size() != size_t(t.width) * size_t(t.height))
+        throw_input(opath, "an occluder mask of {} channels", t.channels);
+      std::vector<uint16_t> q(t.data.size());  // u8 on disk: the same bytes
+      for (size_t k = 0; k < q.size(); ++k)
+        q[k] = uint16_t(std::lround(std::clamp(t.data[k], 0.0f, 1.0f) * 255.0f));
+      const std::string name = fmt::format("proxy-mask{:02d}.png", i);
+      write_png_raw(path_join(dir, name), t.width, t.height, 1, 8, q, 6);
+      files.push_back({{"name", name}});
+      loaded += fs::file_size(path_join(dir, name));
+      masks.push_back({{"file", name},
+                       {"width", t.width},
+                       {"height", t.height},
+                       {"nearest", t.nearest},
+                       {"wrap_s", wrap_name(t.wrap_s)},
+                       {"wrap_t", wrap_name(t.wrap_t)}});
+    }
   }
+  proxy["positions"] = "proxy-positions.f32";
+  proxy["indices"] = "proxy-indices.u32";
+  proxy["masked_vertices"] = px.masked_triangles() ? json("proxy-masked-vertices.f32") : json();
+  proxy["masked_indices"] = px.masked_triangles() ? json("proxy-masked-indices.u32") : json();
+  proxy["ranges"] = ranges;
+  proxy["materials"] = materials;
+  proxy["masks"] = masks;
+  proxy["encoding"] =
+      "occluders.bin decoded: little-endian float32 x y z per opaque vertex, uint32 3 per "
+      "triangle; masked vertices float32 x y z u v alpha, their indices grouped by material "
+      "(ranges: first, count in indices); masks 8-bit grey PNGs, row 0 = v 0";
+  m["proxy"] = proxy;
+  m["shadow"] = {{"sun_map", gl::kSunMapSize},
+                 {"normal_offset", gl::kShadowNormalOffset},
+                 {"depth_bias", gl::kShadowDepthBias}};
+  indirect_json(e, m, files, loaded);
   m["files"] = files;
   m["loaded_bytes"] = loaded;
   return m;
@@ -215,7 +349,9 @@ json model_json(const MapsEval& e, const std::string& id, const std::string& dir
   m["folder"] = e.label;
   m["format"] = pack_format_name(p.format);
   m["bytes"] = e.bytes;  // every byte the model needs (ModelInfo::bytes)
-  m.update(e.basis == Basis::Vis ? vis_json(e, dir) : codes_json(p, ""));
+  m.update(e.basis == Basis::Vis      ? vis_json(e, dir)
+           : e.basis == Basis::Traced ? traced_json(e, dir)
+                                      : codes_json(p, ""));
   json lights = json::array();
   for (const CompareStats& s : e.lights)
     lights.push_back({{"psnr", num_or_null(s.psnr)},
@@ -227,7 +363,7 @@ json model_json(const MapsEval& e, const std::string& id, const std::string& dir
 
 void check_viewer_model(const MapsEval& e) {
   const PackInfo& p = *e.info.pack;
-  if (e.basis == Basis::Vis) return;  // vis_json checks its files
+  if (e.basis == Basis::Vis || e.basis == Basis::Traced) return;  // their _json check the files
   if (e.basis == Basis::Sh && p.layout != "rgb")
     throw_input(e.dir, "the viewer reads SH packs of layout rgb, not {}", p.layout);
   if (e.basis == Basis::Cpca) {
@@ -289,6 +425,11 @@ json write_viewer_scene(const OutData& d, size_t si, const std::string& report_d
       copy_file_atomic(path_join(e.dir, name), path_join(mdir, name),
                        "a model file the viewer loads");
     }
+    if (e.basis == Basis::Traced)
+      notes.push_back(fmt::format(
+          "{}: the sun only (point lights for the traced model, drawn by pano-glview from a "
+          "distance cube of the proxy, are not offered here; nor are environments)",
+          e.label));
     m["main"] = int(i) == d.main_pack;
     m["recommended"] = int(i) == d.best_eval;
     const std::string eb =
@@ -365,6 +506,8 @@ void write_viewer_page(const std::string& report_dir, const std::vector<int>& sh
   glsl["brdf"] = gl::brdf_glsl();
   glsl["grid"] = gl::grid_glsl();
   glsl["visibility"] = gl::grid_visibility_glsl();
+  glsl["proxy_shadow"] = gl::proxy_shadow_glsl();
+  glsl["proxy_caster"] = gl::proxy_caster_glsl();
   glsl["sh"] = json::object();
   for (int k : std::set<int>(sh_ks.begin(), sh_ks.end()))
     glsl["sh"][std::to_string(k)] = gl::sh_glsl(k);

@@ -35,21 +35,16 @@
 
 #include "panorelight/bake/occluders.hpp"
 #include "panorelight/fit/direct_vis.hpp"
+#include "panorelight/gl/visibility_glsl.hpp"
 #include "panorelight/math/lights.hpp"
 
 namespace pano::gl {
 
-inline constexpr int kSunMapSize = 4096;         // the directional light's map, texels a side
 inline constexpr int kCubeMapSize = 1024;        // a point light's cube, texels a face side
 inline constexpr int kSpotMapSize = 2048;        // a spot light's map, texels a side
 inline constexpr double kSpotMargin = 0.035;     // radians past the outer cone (2°)
 inline constexpr double kMaxSpotMapAngle = 1.2;  // radians: wider spots take the cube
-// The look-up point's offset along N_g and the depth comparison's allowance, in texels of the
-// map at the receiver (see proxy_shadow_glsl). Chosen by the disagreeing pixels of the attic's
-// and the courtyard's held-out lights (docs/DESIGN.md): 1.5 texels along N_g left 2.3x the
-// edge pixels of 0.4 (the look-up steps out of contact shadows), none left acne.
-inline constexpr float kShadowNormalOffset = 0.4f;
-inline constexpr float kShadowDepthBias = 1.0f;
+// kSunMapSize, kShadowNormalOffset, kShadowDepthBias: gl/visibility_glsl.hpp (the viewer's too).
 
 // Whether `l`'s visibility comes from the spot map (else the cube, or the sun map).
 bool uses_spot_map(const Light& l);

@@ -15,6 +15,12 @@
 //   vis u8:  brdf_cos_of(surface, L) · V(p, L) · colour · intensity (grid_visibility over the
 //            grid's taps and the pixel's lit bits, as gl/vis_gl.cpp) + the indirect cpca pack;
 //            direct.bin (zstd) comes as PNGs of its values' bytes (report/viewer.hpp)
+//   traced u8 (the sun only): brdf_cos_of(surface, L) · V(o) · colour · intensity + the indirect
+//            cpca pack, V from an orthographic depth map of the occluder proxy rendered each
+//            frame (proxy_caster_glsl's alpha test, proxy_shadow_glsl's sun_lit, fitted to the
+//            receivers as gl/traced_gl.cpp render_sun); P and the shadow-ray origin o computed
+//            here from direct.bin's depth (bake/ray_origin.hpp ray_start, in double). Point
+//            lights are not offered for it (pano-glview's distance cube is not ported).
 // then + emissive, × exposure, clamped sRGB encoding (as pano-relight's PNG previews). These are
 // the models' own point-light paths (pano-relight --point-model seed), not the near-field model.
 // A small API for tests and scripts: window.pano (ready, set, setModel, render, readPixels,
@@ -112,7 +118,7 @@
   const VS = PANO_GLSL.header + 'void main() { vec2 p = vec2(float((gl_VertexID << 1) & 2), ' +
     'float(gl_VertexID & 2)); gl_Position = vec4(2.0 * p - 1.0, 0.0, 1.0); }\n';
 
-  function program(fs, what) {
+  function program(fs, what, vs) {
     const mk = (type, src) => {
       const s = gl.createShader(type);
       gl.shaderSource(s, src);
@@ -122,7 +128,7 @@
       return s;
     };
     const p = gl.createProgram();
-    gl.attachShader(p, mk(gl.VERTEX_SHADER, VS));
+    gl.attachShader(p, mk(gl.VERTEX_SHADER, vs || VS));
     gl.attachShader(p, mk(gl.FRAGMENT_SHADER, fs));
     gl.linkProgram(p);
     if (!gl.getProgramParameter(p, gl.LINK_STATUS)) throw new Error(what + ': ' + gl.getProgramInfoLog(p));
@@ -252,6 +258,60 @@
     return program(fs, m.label);
   }
 
+  // The traced basis (direct_vis.hpp, as gl/traced_gl.cpp for the sun): brdf_cos · V · light with
+  // V from the proxy's sun map (proxy_shadow_glsl's sun_lit at the shadow-ray origin), + the
+  // indirect cpca model. Point lights: not offered (emissive only).
+  function tracedProgram(m, ind) {
+    const fs = PANO_GLSL.header + PANO_GLSL.grid + PANO_GLSL.brdf + common + PANO_GLSL.proxy_shadow +
+      (ind.cpca ? cpcaGlsl(m.indirect, ind.cpca.basesW, ind.cpca.codesW) : 'vec3 cpca_relight(ivec2 p) { return vec3(0.0); }\n') +
+      'uniform highp sampler2DArray uSurf;\nuniform highp sampler2DArray uPO;  // layer 0: P, layer 1: o\n' +
+      'uniform highp sampler2D uSun;\n' +
+      'vec3 traced_direct(ivec2 p) {\n  vec4 s0 = texelFetch(uSurf, ivec3(p, 0), 0);\n' +
+      '  if (!(s0.w > 0.5)) return vec3(0.0);  // a miss pixel: no direct light\n' +
+      '  vec4 s1 = texelFetch(uSurf, ivec3(p, 1), 0), s2 = texelFetch(uSurf, ivec3(p, 2), 0);\n' +
+      '  vec4 s3 = texelFetch(uSurf, ivec3(p, 3), 0), s4 = texelFetch(uSurf, ivec3(p, 4), 0);\n' +
+      '  vec3 n = s0.xyz, ng = s1.xyz, v = s2.xyz, o = texelFetch(uPO, ivec3(p, 1), 0).xyz;\n' +
+      '  if (!faces_light(n, ng, uDir) || !sun_lit(uSun, o, ng)) return vec3(0.0);\n' +
+      '  return brdf_cos_of(s3.rgb, s4.rgb, s1.w, s2.w, s3.w, n, v, uDir) * uLC;\n}\n' +
+      'void main() {\n  ivec2 p = pano_pixel();\n' +
+      '  oColor = vec4((uPoint == 0 ? traced_direct(p) + cpca_relight(p) : vec3(0.0)) + emissive(p), 1.0);\n}\n';
+    return program(fs, m.label);
+  }
+  // The proxy rasterised into the sun's depth map; masked triangles alpha-tested (proxy_caster_glsl).
+  const casterVs = PANO_GLSL.header + 'layout(location = 0) in vec3 aPos;\nlayout(location = 1) in vec3 aUvA;\n' +
+    'uniform mat4 uMat;\nout vec3 vUvA;\nvoid main() { vUvA = aUvA; gl_Position = uMat * vec4(aPos, 1.0); }\n';
+  const casterFs = PANO_GLSL.header + PANO_GLSL.proxy_caster + 'uniform highp sampler2D uMask;\nin vec3 vUvA;\n' +
+    'void main() { if (caster_discards(uMask, vUvA)) discard; }\n';
+
+  // The sun map's frame for unit L (toward the light), as gl/traced_gl.cpp render_sun: an
+  // orthographic box around the receivers (u, v across, w toward the light, out to the proxy's
+  // bounds), margins for the normal offset; world → clip as a column-major matrix.
+  function sunFrame(L, recv, lo, hi, size, normalOffset) {
+    const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+    const w = norm(L), a = Math.abs(w[1]) < 0.9 ? [0, 1, 0] : [1, 0, 0];
+    const u = norm(cross(a, w)), v = cross(w, u);
+    let u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300, w0 = 1e300, w1 = -1e300;
+    for (let i = 0; i < recv.length; i += 3) {
+      const x = recv[i] * u[0] + recv[i + 1] * u[1] + recv[i + 2] * u[2];
+      const y = recv[i] * v[0] + recv[i + 1] * v[1] + recv[i + 2] * v[2];
+      const z = recv[i] * w[0] + recv[i + 1] * w[1] + recv[i + 2] * w[2];
+      u0 = Math.min(u0, x); u1 = Math.max(u1, x); v0 = Math.min(v0, y); v1 = Math.max(v1, y);
+      w0 = Math.min(w0, z); w1 = Math.max(w1, z);
+    }
+    for (let k = 0; k < 8; ++k)
+      w1 = Math.max(w1, dot([k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1], k & 4 ? hi[2] : lo[2]], w));
+    if (!recv.length) { u0 = v0 = w0 = -1; u1 = v1 = w1 = 1; }
+    const ext = Math.max(u1 - u0, v1 - v0, 1e-3), pad = ext * (normalOffset + 4.0) / size;
+    u0 -= pad; u1 += pad; v0 -= pad; v1 += pad;
+    const du = Math.max(u1 - u0, 1e-3), dv = Math.max(v1 - v0, 1e-3), texel = Math.max(du, dv) / size;
+    w0 -= 4 * texel + 1e-4 * ext; w1 += 4 * texel + 1e-4 * ext;
+    const dw = w1 - w0, M = new Float32Array(16);
+    for (let c = 0; c < 3; ++c) { M[c * 4] = 2 * u[c] / du; M[c * 4 + 1] = 2 * v[c] / dv; M[c * 4 + 2] = -2 * w[c] / dw; }
+    M[12] = -2 * u0 / du - 1; M[13] = -2 * v0 / dv - 1; M[14] = 2 * w1 / dw - 1; M[15] = 1;
+    return { M, texel, depth: dw };
+  }
+
   // The display: the relit radiance (flat: as stored; look: a perspective view through the
   // panorama's mapping), the truth or their difference, × exposure, sRGB-encoded.
   const displayFs = PANO_GLSL.header +
@@ -336,6 +396,165 @@
     return r;
   }
 
+  // direct.bin's surface (direct-surface.png's float32 bytes, 20 a pixel) as 5 RGBA32F layers.
+  function surfaceTex(surf, label) {
+    const P = W * H;
+    if (surf.data.length < P * 80) throw new Error(label + ': direct-surface.png too small');
+    const f = new Float32Array(surf.data.buffer, 0, P * 20), layers = new Float32Array(P * 20);
+    for (let p = 0; p < P; ++p)
+      for (let k = 0; k < 5; ++k)
+        for (let c = 0; c < 4; ++c) layers[(k * P + p) * 4 + c] = f[p * 20 + k * 4 + c];
+    return { f, tex: texture(gl.TEXTURE_2D_ARRAY, () =>
+      gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.RGBA32F, W, H, 5, 0, gl.RGBA, gl.FLOAT, layers)) };
+  }
+
+  // The traced model: its surface, P and the shadow-ray origins (bake/ray_origin.hpp), the
+  // proxy's buffers and masks, the sun map and its pass; the indirect cpca model.
+  let casterProg = null;
+  async function loadTraced(m, png, base) {
+    const surf = surfaceTex(await png(m.direct.surface), m.label), dimg = await png(m.direct.depth);
+    const P = W * H;
+    if (dimg.data.length < P * 4) throw new Error(m.label + ': direct-depth.png too small');
+    const depth = new Float32Array(dimg.data.buffer, 0, P), f = surf.f;
+    // ray_start in double, as the bake: P = E + t·V, o = P + ε·N_g, ε = 1e-4f·max(t, 0.01f·diagonal).
+    const E = m.eye, R = m.orientation, fr = Math.fround, cyl = st.scene.mapping === 'cylindrical';
+    const ident = R.every((x, i) => x === (i % 4 === 0 ? 1 : 0));
+    const e4 = fr(1e-4), minT = fr(fr(0.01) * m.diagonal);
+    const po = new Float32Array(P * 8), recv = [];
+    for (let y = 0; y < H; ++y)
+      for (let x = 0; x < W; ++x) {
+        const p = y * W + x;
+        if (!(f[p * 20 + 3] > 0.5)) continue;
+        const phi = 2.0 * Math.PI * (x + 0.5) / W - Math.PI;
+        let d;
+        if (cyl) {
+          const h = (H / 2.0 - (y + 0.5)) * 2.0 * Math.PI / W, s = Math.sqrt(1.0 + h * h);
+          d = [Math.sin(phi) / s, h / s, -Math.cos(phi) / s];
+        } else {
+          const e = Math.PI / 2 - Math.PI * (y + 0.5) / H;
+          d = [Math.sin(phi) * Math.cos(e), Math.sin(e), -Math.cos(phi) * Math.cos(e)];
+        }
+        if (!ident) d = [0, 1, 2].map((r) => R[r] * d[0] + R[3 + r] * d[1] + R[6 + r] * d[2]);
+        const t = depth[p], eps = fr(e4 * Math.max(t, minT));
+        for (let c = 0; c < 3; ++c) {
+          const q = E[c] + t * d[c];
+          po[p * 4 + c] = q;
+          po[(P + p) * 4 + c] = q + eps * f[p * 20 + 4 + c];
+          recv.push(po[p * 4 + c]);
+        }
+        po[p * 4 + 3] = 1;
+      }
+    const poTex = texture(gl.TEXTURE_2D_ARRAY, () =>
+      gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.RGBA32F, W, H, 2, 0, gl.RGBA, gl.FLOAT, po));
+    // The proxy (plain little-endian arrays) and the bounds of it and the receivers.
+    const px = m.proxy;
+    const pos = new Float32Array(await fetchBytes(base + px.positions));
+    const idx = new Uint32Array(await fetchBytes(base + px.indices));
+    const mv = px.masked_vertices ? new Float32Array(await fetchBytes(base + px.masked_vertices)) : new Float32Array(0);
+    const midx = px.masked_indices ? new Uint32Array(await fetchBytes(base + px.masked_indices)) : new Uint32Array(0);
+    if (idx.length !== px.triangles * 3 || midx.length !== px.masked_triangles * 3) throw new Error(m.label + ': proxy sizes');
+    const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+    const grow = (a, stride) => {
+      for (let i = 0; i + 2 < a.length; i += stride)
+        for (let c = 0; c < 3; ++c) { lo[c] = Math.min(lo[c], a[i + c]); hi[c] = Math.max(hi[c], a[i + c]); }
+    };
+    grow(pos, 3); grow(mv, 6); grow(recv, 3);
+    if (!(lo[0] <= hi[0])) { lo.fill(0); hi.fill(0); }
+    const vao = (data, stride, indices) => {
+      const a = gl.createVertexArray();
+      gl.bindVertexArray(a);
+      gl.bindBuffer(gl.ARRAY_BUFFER, gl.createBuffer());
+      gl.bufferData(gl.ARRAY_BUFFER, data, gl.STATIC_DRAW);
+      gl.enableVertexAttribArray(0);
+      gl.vertexAttribPointer(0, 3, gl.FLOAT, false, stride, 0);
+      if (stride > 12) { gl.enableVertexAttribArray(1); gl.vertexAttribPointer(1, 3, gl.FLOAT, false, stride, 12); }
+      gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, gl.createBuffer());
+      gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, indices, gl.STATIC_DRAW);
+      gl.bindVertexArray(null);
+      return a;
+    };
+    const opaque = idx.length ? vao(pos, 12, idx) : null, masked = midx.length ? vao(mv, 24, midx) : null;
+    const wrap = { clamp: gl.CLAMP_TO_EDGE, mirror: gl.MIRRORED_REPEAT, repeat: gl.REPEAT };
+    const masks = [];
+    for (const k of px.masks) {
+      const img = await png(k.file);
+      if (img.width !== k.width || img.height !== k.height || img.channels !== 1 || img.bits !== 8) throw new Error(k.file + ': not the mask');
+      const t = tex2d(gl.R8, k.width, k.height, gl.RED, gl.UNSIGNED_BYTE, img.data);
+      const filt = k.nearest ? gl.NEAREST : gl.LINEAR;
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, filt);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, filt);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, wrap[k.wrap_s]);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, wrap[k.wrap_t]);
+      masks.push(t);
+    }
+    // The sun's depth map: GL's size unless the browser's limit (or ?sunmap=N) is smaller.
+    const S = Math.min(m.shadow.sun_map, gl.getParameter(gl.MAX_TEXTURE_SIZE), Number(params.get('sunmap') || Infinity));
+    const sun = tex2d(gl.DEPTH_COMPONENT32F, S, S, gl.DEPTH_COMPONENT, gl.FLOAT, null);
+    const sunFb = gl.createFramebuffer();
+    gl.bindFramebuffer(gl.FRAMEBUFFER, sunFb);
+    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, gl.TEXTURE_2D, sun, 0);
+    gl.drawBuffers([gl.NONE]);
+    gl.readBuffer(gl.NONE);
+    if (gl.checkFramebufferStatus(gl.FRAMEBUFFER) !== gl.FRAMEBUFFER_COMPLETE) throw new Error('sun map framebuffer incomplete');
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    if (!casterProg) casterProg = program(casterFs, 'shadow caster', casterVs);
+    const clampExt = gl.getExtension('EXT_depth_clamp');
+    const ind = { cpca: m.indirect ? await loadCpca(m.indirect, png, 'indirect/') : null };
+    const noMask = masks[0] || tex2d(gl.R8, 1, 1, gl.RED, gl.UNSIGNED_BYTE, new Uint8Array([255]));
+    const normalOffset = Math.fround(m.shadow.normal_offset);
+    let frame = null, frameFor = '';
+    const r = { sunMapSize: S, prog: tracedProgram(m, ind) };
+    r.prepare = (L) => {  // the sun map of this frame's light (nothing for a point light)
+      if (L.type === 'point') return;
+      const key = L.direction.join(',');
+      if (key !== frameFor) { frame = sunFrame(L.direction, recv, lo, hi, S, normalOffset); frameFor = key; }
+      const c = casterProg;
+      gl.bindFramebuffer(gl.FRAMEBUFFER, sunFb);
+      gl.viewport(0, 0, S, S);
+      gl.clearDepth(1);
+      gl.clear(gl.DEPTH_BUFFER_BIT);
+      gl.enable(gl.DEPTH_TEST);
+      gl.depthFunc(gl.LESS);
+      if (clampExt) gl.enable(clampExt.DEPTH_CLAMP_EXT);
+      gl.useProgram(c);
+      gl.uniformMatrix4fv(c.u('uMat'), false, frame.M);
+      gl.uniform1i(c.u('uMasked'), 0);
+      if (opaque) {
+        gl.bindVertexArray(opaque);
+        gl.vertexAttrib3f(1, 0, 0, 1);
+        gl.drawElements(gl.TRIANGLES, idx.length, gl.UNSIGNED_INT, 0);
+      }
+      if (masked) {
+        gl.bindVertexArray(masked);
+        gl.uniform1i(c.u('uMasked'), 1);
+        for (const g of px.ranges) {
+          const mat = px.materials[g.material];
+          gl.uniform1f(c.u('uCutoff'), mat.cutoff);
+          gl.uniform1i(c.u('uHasMask'), mat.mask >= 0 ? 1 : 0);
+          bind(c, 0, 'uMask', gl.TEXTURE_2D, mat.mask >= 0 ? masks[mat.mask] : noMask);
+          gl.drawElements(gl.TRIANGLES, g.count, gl.UNSIGNED_INT, g.first * 4);
+        }
+      }
+      gl.bindVertexArray(null);
+      if (clampExt) gl.disable(clampExt.DEPTH_CLAMP_EXT);
+      gl.disable(gl.DEPTH_TEST);
+    };
+    r.draw = (p) => {
+      if (ind.cpca) ind.cpca.draw(p);
+      bind(p, 5, 'uSurf', gl.TEXTURE_2D_ARRAY, surf.tex);
+      bind(p, 8, 'uPO', gl.TEXTURE_2D_ARRAY, poTex);
+      bind(p, 9, 'uSun', gl.TEXTURE_2D, sun);
+      if (frame) {
+        gl.uniformMatrix4fv(p.u('uSunMat'), false, frame.M);
+        gl.uniform1f(p.u('uSunTexel'), frame.texel);
+        gl.uniform1f(p.u('uSunDepth'), frame.depth);
+      }
+      gl.uniform1f(p.u('uNormalOffset'), m.shadow.normal_offset);
+      gl.uniform1f(p.u('uDepthBias'), m.shadow.depth_bias);
+    };
+    return r;
+  }
+
   async function loadModel(m) {
     if (models[m.id]) return models[m.id];
     const base = st.scene.base + m.id + '/';
@@ -366,6 +585,8 @@
       const c = await loadCpca(m, png, '');
       rec.prog = cpcaProgram(m, c.basesW, c.codesW);
       rec.draw = c.draw;
+    } else if (m.basis === 'traced') {
+      Object.assign(rec, await loadTraced(m, png, base));
     } else {
       const bits = await png(m.direct.bits), surf = await png(m.direct.surface);
       const P = W * H, B = m.bytes_per_pixel;
@@ -521,6 +742,7 @@
   function render() {
     fitCanvas();
     const m = st.model, rec = models[m.id], p = rec.prog, L = st.light;
+    if (rec.prepare) rec.prepare(L);
     gl.bindFramebuffer(gl.FRAMEBUFFER, relitFb);
     gl.viewport(0, 0, W, H);
     gl.useProgram(p);
@@ -680,6 +902,11 @@
     }
     const f = st.scene.fps && st.scene.fps.models ? st.scene.fps.models.find((x) => x.label === m.label) : null;
     if (f) fig += ' · measured ' + f.fps.toFixed(1) + ' fps at ' + f.width + 'x' + f.height + ' (' + st.scene.fps.device + ')';
+    if (m.basis === 'traced') {
+      const rec = models[m.id];
+      fig += ' · sun shadows from a ' + (rec ? rec.sunMapSize : '?') + '² depth map of the occluder proxy, rendered each frame';
+      if (st.light.type === 'point') fig = 'point lights are not offered for the traced model in this page (pano-glview draws them from a distance cube of the proxy): only the emissive is shown; environments are not offered either';
+    }
     $('fig').textContent = fig;
   }
   function drawDome() {
