@@ -6,8 +6,8 @@
 // every model the page offers and every held-out light (directional, and point lights by the
 // model's own basis: pano-relight --point-model seed), the page's canvas in the flat view at
 // exposure 1 against pano-relight --preview's PNG of the same model and light: at most
-// 0.1 % of the pixels may differ by more than 1/255 in a channel. The traced model (the sun
-// only: its shadows from a depth map of the occluder proxy in the page, traced rays on the CPU)
+// 0.1 % of the pixels may differ by more than 1/255 in a channel. The traced model (its shadows
+// from a sun depth map or a distance cube of the occluder proxy in the page, rays on the CPU)
 // by the rule for shadow-mapped models: pixels within one pixel of a shadow edge of
 // pano-relight's direct light (its copy of the pack without the indirect model) that are off
 // are left out of that 0.1 % and counted, at most 0.5 % of the pixels. The same page with GLSL
@@ -150,7 +150,8 @@ std::vector<uint8_t> shadow_edges(const Image& direct, const std::vector<float>&
 }
 
 // The traced pack of `folder` relit without its indirect model (a copy whose pack.json names
-// none): the direct light pano-relight traces, for shadow_edges.
+// none): the direct light pano-relight traces (point lights as the comparison's, seed), for
+// shadow_edges.
 std::string direct_only_relight(const std::string& out, const std::string& folder,
                                 const std::string& work) {
   std::string tag = folder;
@@ -168,11 +169,17 @@ std::string direct_only_relight(const std::string& out, const std::string& folde
     if (f["name"].get<std::string>().rfind("indirect/", 0) != 0) files.push_back(f);
   pj["files"] = files;
   write_json_file(copy + "/pack.json", pj);
-  EXPECT_TRUE(
-      test::tool_ok("pano-relight", {copy, "-o", rdir, "--compare", out + "/bake/heldout",
-                                     "--lights", out + "/bake/heldout/heldout.json", "-q"}));
+  EXPECT_TRUE(test::tool_ok("pano-relight",
+                            {copy, "-o", rdir, "--compare", out + "/bake/heldout", "--lights",
+                             out + "/bake/heldout/heldout.json", "--point-model", "seed", "-q"}));
   return rdir;
 }
+
+// The traced model's point lights in the page (a 1024² distance cube of the proxy against the
+// CPU's rays) are not held to the shadow-edge rule: the attic's 256x64 build measured 0.04-2.1 %
+// of the pixels off (edges included; the point light 2 m from the eye the worst, its rafters),
+// so at most 3 % (a cube with its faces wrong is off on most lit pixels).
+constexpr double kTracedPointOff = 0.03;
 
 // pano-relight --preview of each model the page offers, at the held-out lights; then the
 // page's images against them. Returns per model the worst light's pixels off over their limit
@@ -195,11 +202,7 @@ std::map<std::string, double> check_against_cpu(const std::string& out, const st
     int points = 0;
     for (const json& l : m["lights"]) points += l["type"] == "point";
     const bool traced = m.value("basis", "") == "traced";
-    if (traced) {
-      EXPECT_EQ(points, 0) << id << ": the page offers no point light for the traced model";
-    } else {
-      EXPECT_GE(points, 1) << id << ": no held-out point light compared";
-    }
+    EXPECT_GE(points, 1) << id << ": no held-out point light compared";
     std::string direct;
     std::vector<float> emissive;
     if (traced) {
@@ -214,27 +217,30 @@ std::map<std::string, double> check_against_cpu(const std::string& out, const st
       std::vector<uint8_t> edge;
       if (traced) edge = shadow_edges(read_image(direct + fmt::format("/{:04d}.exr", i)), emissive);
       const Match r = compare_rgba(work + "/run/" + l["file"].get<std::string>(), png, edge);
-      w = std::max({w, r.fraction() / 0.001, traced ? r.edge_fraction() / 0.005 : 0.0});
-      if (traced) {
+      const bool cube = traced && l["type"] == "point";
+      // The limits (fractions of the pixels): off no edge, off on an edge; the traced model's
+      // point lights (its distance cube) all off pixels together, kTracedPointOff.
+      const double off_limit = cube ? kTracedPointOff : 0.001, edge_limit = 0.005;
+      const double off = cube ? r.fraction() + r.edge_fraction() : r.fraction();
+      w = std::max({w, off / off_limit, traced && !cube ? r.edge_fraction() / edge_limit : 0.0});
+      if (traced)
         std::printf(
             "%s %s light %d: %zu pixels on shadow edges, %zu of them (%.4f %%) off and "
             "left out\n",
             id.c_str(), m["label"].get<std::string>().c_str(), i, r.edge, r.edge_off,
             100 * r.edge_fraction());
-        if (expect_match) {
-          EXPECT_LE(r.edge_fraction(), 0.005)
-              << m["label"] << " at held-out light " << i << ": " << r.edge_off
-              << " shadow-edge pixels off, more than 0.5 % of " << r.pixels;
-        }
-      }
       std::printf("%s %s light %d (%s): %.4f %% of %zu pixels more than 1/255 off (max %d/255)\n",
                   id.c_str(), m["label"].get<std::string>().c_str(), i,
                   l["type"].get<std::string>().c_str(), 100 * r.fraction(), r.pixels, r.max_diff);
-      if (expect_match) {
-        EXPECT_LE(r.fraction(), 0.001)
-            << m["label"] << " at held-out light " << i << ": " << r.off << " of " << r.pixels
-            << " pixels more than 1/255 off (max " << r.max_diff << "/255)";
+      if (!expect_match) continue;
+      if (traced && !cube) {
+        EXPECT_LE(r.edge_fraction(), edge_limit)
+            << m["label"] << " at held-out light " << i << ": " << r.edge_off
+            << " shadow-edge pixels off, more than 0.5 % of " << r.pixels;
       }
+      EXPECT_LE(off, off_limit) << m["label"] << " at held-out light " << i << ": " << 100 * off
+                                << " % of " << r.pixels << " pixels more than 1/255 off (max "
+                                << r.max_diff << "/255 off edges)";
     }
     worst[id] = w;
   }

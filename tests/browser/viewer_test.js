@@ -2,7 +2,7 @@
 // with ?test=/__test__/viewer_test.js, it drives the page through window.pano and posts:
 //   /__result__/<model id>-light<NN>.rgba   the canvas (RGBA, row 0 at the top) in the flat view
 //       at exposure 1 for each held-out light (NN: its index in heldout.json; directional and
-//       point, the traced model's directional only) and each model the page offers;
+//       point) and each model the page offers;
 //   /__done__   {models, width, height, controls: {name: bytes changed}, fps: [...], errors}.
 // URL parameters: fps=SECONDS (measure each model's frames/s, 0: not), controls=0 (skip),
 // basis=B (only the models of basis B).
@@ -24,7 +24,7 @@
       P.set({ view: 'flat', show: 'relit', exposure: 1 });
       const lights = [];
       for (const l of sc.lights) {
-        if (l.type === 'point' && (!sc.points || m.basis === 'traced')) continue;  // traced: the sun only
+        if (l.type === 'point' && !sc.points) continue;
         P.set({ light: l, exposure: 1 });
         const name = `${m.id}-light${String(l.index).padStart(2, '0')}.rgba`;
         await post('/__result__/' + name, P.readPixels());

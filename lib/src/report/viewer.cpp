@@ -333,6 +333,7 @@ json traced_json(const MapsEval& e, const std::string& dir) {
       "(ranges: first, count in indices); masks 8-bit grey PNGs, row 0 = v 0";
   m["proxy"] = proxy;
   m["shadow"] = {{"sun_map", gl::kSunMapSize},
+                 {"cube_map", gl::kCubeMapSize},
                  {"normal_offset", gl::kShadowNormalOffset},
                  {"depth_bias", gl::kShadowDepthBias}};
   indirect_json(e, m, files, loaded);
@@ -426,10 +427,10 @@ json write_viewer_scene(const OutData& d, size_t si, const std::string& report_d
                        "a model file the viewer loads");
     }
     if (e.basis == Basis::Traced)
-      notes.push_back(fmt::format(
-          "{}: the sun only (point lights for the traced model, drawn by pano-glview from a "
-          "distance cube of the proxy, are not offered here; nor are environments)",
-          e.label));
+      notes.push_back(
+          fmt::format("{}: no environments; a point light's bounces by its cpca model's basis "
+                      "(pano-relight --point-model seed), not pano-glview's near-field",
+                      e.label));
     m["main"] = int(i) == d.main_pack;
     m["recommended"] = int(i) == d.best_eval;
     const std::string eb =

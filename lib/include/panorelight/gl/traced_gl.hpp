@@ -40,11 +40,11 @@
 
 namespace pano::gl {
 
-inline constexpr int kCubeMapSize = 1024;        // a point light's cube, texels a face side
 inline constexpr int kSpotMapSize = 2048;        // a spot light's map, texels a side
 inline constexpr double kSpotMargin = 0.035;     // radians past the outer cone (2°)
 inline constexpr double kMaxSpotMapAngle = 1.2;  // radians: wider spots take the cube
-// kSunMapSize, kShadowNormalOffset, kShadowDepthBias: gl/visibility_glsl.hpp (the viewer's too).
+// kSunMapSize, kCubeMapSize, kShadowNormalOffset, kShadowDepthBias: gl/visibility_glsl.hpp (the
+// viewer's too).
 
 // Whether `l`'s visibility comes from the spot map (else the cube, or the sun map).
 bool uses_spot_map(const Light& l);

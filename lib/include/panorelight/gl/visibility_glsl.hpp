@@ -57,9 +57,10 @@
 namespace pano::gl {
 
 // The traced basis's shadow maps, for every pass that renders them (gl/traced_gl.hpp and the
-// report's WebGL2 viewer): the sun map's texels a side, and proxy_shadow_glsl's uNormalOffset
-// and uDepthBias.
-inline constexpr int kSunMapSize = 4096;  // the directional light's map, texels a side
+// report's WebGL2 viewer): the sun map's and the point light's cube's texels a side, and
+// proxy_shadow_glsl's uNormalOffset and uDepthBias.
+inline constexpr int kSunMapSize = 4096;   // the directional light's map, texels a side
+inline constexpr int kCubeMapSize = 1024;  // a point light's cube, texels a face side
 // The look-up point's offset along N_g and the depth comparison's allowance, in texels of the
 // map at the receiver (see proxy_shadow_glsl). Chosen by the disagreeing pixels of the attic's
 // and the courtyard's held-out lights (docs/DESIGN.md): 1.5 texels along N_g left 2.3x the

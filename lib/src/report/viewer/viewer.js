@@ -19,8 +19,9 @@
 //            cpca pack, V from an orthographic depth map of the occluder proxy rendered each
 //            frame (proxy_caster_glsl's alpha test, proxy_shadow_glsl's sun_lit, fitted to the
 //            receivers as gl/traced_gl.cpp render_sun); P and the shadow-ray origin o computed
-//            here from direct.bin's depth (bake/ray_origin.hpp ray_start, in double). Point
-//            lights are not offered for it (pano-glview's distance cube is not ported).
+//            here from direct.bin's depth (bake/ray_origin.hpp ray_start, in double); a point
+//            light: point_light_at, V from a distance cube of the proxy (6 renders a frame,
+//            proxy_shadow_glsl's cube_lit) as gl/traced_gl.cpp render_cube
 // then + emissive, × exposure, clamped sRGB encoding (as pano-relight's PNG previews). These are
 // the models' own point-light paths (pano-relight --point-model seed), not the near-field model.
 // A small API for tests and scripts: window.pano (ready, set, setModel, render, readPixels,
@@ -258,30 +259,61 @@
     return program(fs, m.label);
   }
 
-  // The traced basis (direct_vis.hpp, as gl/traced_gl.cpp for the sun): brdf_cos · V · light with
-  // V from the proxy's sun map (proxy_shadow_glsl's sun_lit at the shadow-ray origin), + the
-  // indirect cpca model. Point lights: not offered (emissive only).
+  // The traced basis (direct_vis.hpp, as gl/traced_gl.cpp): brdf_cos · V · light with V from the
+  // proxy's sun map or distance cube (proxy_shadow_glsl's sun_lit, cube_lit at the shadow-ray
+  // origin), + the indirect cpca model.
   function tracedProgram(m, ind) {
     const fs = PANO_GLSL.header + PANO_GLSL.grid + PANO_GLSL.brdf + common + PANO_GLSL.proxy_shadow +
       (ind.cpca ? cpcaGlsl(m.indirect, ind.cpca.basesW, ind.cpca.codesW) : 'vec3 cpca_relight(ivec2 p) { return vec3(0.0); }\n') +
       'uniform highp sampler2DArray uSurf;\nuniform highp sampler2DArray uPO;  // layer 0: P, layer 1: o\n' +
-      'uniform highp sampler2D uSun;\n' +
+      'uniform highp sampler2D uSun;\nuniform highp samplerCube uCube;\n' +
       'vec3 traced_direct(ivec2 p) {\n  vec4 s0 = texelFetch(uSurf, ivec3(p, 0), 0);\n' +
       '  if (!(s0.w > 0.5)) return vec3(0.0);  // a miss pixel: no direct light\n' +
       '  vec4 s1 = texelFetch(uSurf, ivec3(p, 1), 0), s2 = texelFetch(uSurf, ivec3(p, 2), 0);\n' +
       '  vec4 s3 = texelFetch(uSurf, ivec3(p, 3), 0), s4 = texelFetch(uSurf, ivec3(p, 4), 0);\n' +
       '  vec3 n = s0.xyz, ng = s1.xyz, v = s2.xyz, o = texelFetch(uPO, ivec3(p, 1), 0).xyz;\n' +
-      '  if (!faces_light(n, ng, uDir) || !sun_lit(uSun, o, ng)) return vec3(0.0);\n' +
-      '  return brdf_cos_of(s3.rgb, s4.rgb, s1.w, s2.w, s3.w, n, v, uDir) * uLC;\n}\n' +
+      '  if (uPoint == 0) {\n' +
+      '    if (!faces_light(n, ng, uDir) || !sun_lit(uSun, o, ng)) return vec3(0.0);\n' +
+      '    return brdf_cos_of(s3.rgb, s4.rgb, s1.w, s2.w, s3.w, n, v, uDir) * uLC;\n  }\n' +
+      '  vec3 P = texelFetch(uPO, ivec3(p, 0), 0).xyz, l;\n  float dist, sc;\n' +
+      '  if (!point_light_at(P, 1e-6, l, dist, sc)) return vec3(0.0);\n' +
+      '  if (!(sc > 0.0) || !faces_light(n, ng, l) || !cube_lit(uCube, o, ng, uLightPos)) return vec3(0.0);\n' +
+      '  return brdf_cos_of(s3.rgb, s4.rgb, s1.w, s2.w, s3.w, n, v, l) * sc * uColor;\n}\n' +
       'void main() {\n  ivec2 p = pano_pixel();\n' +
-      '  oColor = vec4((uPoint == 0 ? traced_direct(p) + cpca_relight(p) : vec3(0.0)) + emissive(p), 1.0);\n}\n';
+      '  oColor = vec4(traced_direct(p) + cpca_relight(p) + emissive(p), 1.0);\n}\n';
     return program(fs, m.label);
   }
   // The proxy rasterised into the sun's depth map; masked triangles alpha-tested (proxy_caster_glsl).
+  // The cube's faces write the distance to the light (the sun map: its depth only).
   const casterVs = PANO_GLSL.header + 'layout(location = 0) in vec3 aPos;\nlayout(location = 1) in vec3 aUvA;\n' +
-    'uniform mat4 uMat;\nout vec3 vUvA;\nvoid main() { vUvA = aUvA; gl_Position = uMat * vec4(aPos, 1.0); }\n';
-  const casterFs = PANO_GLSL.header + PANO_GLSL.proxy_caster + 'uniform highp sampler2D uMask;\nin vec3 vUvA;\n' +
-    'void main() { if (caster_discards(uMask, vUvA)) discard; }\n';
+    'uniform mat4 uMat;\nout vec3 vWorld;\nout vec3 vUvA;\n' +
+    'void main() { vWorld = aPos; vUvA = aUvA; gl_Position = uMat * vec4(aPos, 1.0); }\n';
+  const casterFs = PANO_GLSL.header + PANO_GLSL.proxy_caster + 'uniform highp sampler2D uMask;\nin vec3 vWorld;\n' +
+    'in vec3 vUvA;\nout float oDist;\n' +
+    'void main() { if (caster_discards(uMask, vUvA)) discard; oDist = length(vWorld - uCasterFrom); }\n';
+
+  // glm's perspective and lookAt (right-handed, depth −1..1), column-major, as traced_gl.cpp's.
+  function perspective(fovy, aspect, n, f) {
+    const t = Math.tan(fovy / 2), M = new Float32Array(16);
+    M[0] = 1 / (aspect * t); M[5] = 1 / t; M[10] = -(f + n) / (f - n); M[11] = -1; M[14] = -(2 * f * n) / (f - n);
+    return M;
+  }
+  function lookAt(e, c, up) {
+    const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+    const f = norm([c[0] - e[0], c[1] - e[1], c[2] - e[2]]), s = norm(cross(f, up)), u = cross(s, f);
+    return [s[0], u[0], -f[0], 0, s[1], u[1], -f[1], 0, s[2], u[2], -f[2], 0, -dot(s, e), -dot(u, e), dot(f, e), 1];
+  }
+  function mul4(a, b) {  // a · b, column-major
+    const r = new Float32Array(16);
+    for (let c = 0; c < 4; ++c)
+      for (let k = 0; k < 4; ++k) {
+        let v = 0;
+        for (let i = 0; i < 4; ++i) v += a[i * 4 + k] * b[c * 4 + i];
+        r[c * 4 + k] = v;
+      }
+    return r;
+  }
 
   // The sun map's frame for unit L (toward the light), as gl/traced_gl.cpp render_sun: an
   // orthographic box around the receivers (u, v across, w toward the light, out to the proxy's
@@ -504,20 +536,27 @@
     const normalOffset = Math.fround(m.shadow.normal_offset);
     let frame = null, frameFor = '';
     const r = { sunMapSize: S, prog: tracedProgram(m, ind) };
-    r.prepare = (L) => {  // the sun map of this frame's light (nothing for a point light)
-      if (L.type === 'point') return;
-      const key = L.direction.join(',');
-      if (key !== frameFor) { frame = sunFrame(L.direction, recv, lo, hi, S, normalOffset); frameFor = key; }
+    // A point light's cube: R32F distances |x − S| a face (OpenGL's faces, the look-at frames of
+    // traced_gl.cpp render_cube) over a depth buffer.
+    const C = Math.min(m.shadow.cube_map, gl.getParameter(gl.MAX_CUBE_MAP_TEXTURE_SIZE), Number(params.get('cubemap') || Infinity));
+    r.cubeMapSize = C;
+    const cube = texture(gl.TEXTURE_CUBE_MAP, () => {
+      for (let f = 0; f < 6; ++f)
+        gl.texImage2D(gl.TEXTURE_CUBE_MAP_POSITIVE_X + f, 0, gl.R32F, C, C, 0, gl.RED, gl.FLOAT, null);
+    });
+    const cubeFb = gl.createFramebuffer(), cubeDepth = gl.createRenderbuffer();
+    gl.bindRenderbuffer(gl.RENDERBUFFER, cubeDepth);
+    gl.renderbufferStorage(gl.RENDERBUFFER, gl.DEPTH_COMPONENT32F, C, C);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, cubeFb);
+    gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, gl.RENDERBUFFER, cubeDepth);
+    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_POSITIVE_X, cube, 0);
+    if (gl.checkFramebufferStatus(gl.FRAMEBUFFER) !== gl.FRAMEBUFFER_COMPLETE) throw new Error('cube map framebuffer incomplete');
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    // The proxy with the caster's uMat = M: opaque, then masked per material.
+    const drawProxy = (M) => {
       const c = casterProg;
-      gl.bindFramebuffer(gl.FRAMEBUFFER, sunFb);
-      gl.viewport(0, 0, S, S);
-      gl.clearDepth(1);
-      gl.clear(gl.DEPTH_BUFFER_BIT);
-      gl.enable(gl.DEPTH_TEST);
-      gl.depthFunc(gl.LESS);
-      if (clampExt) gl.enable(clampExt.DEPTH_CLAMP_EXT);
       gl.useProgram(c);
-      gl.uniformMatrix4fv(c.u('uMat'), false, frame.M);
+      gl.uniformMatrix4fv(c.u('uMat'), false, M);
       gl.uniform1i(c.u('uMasked'), 0);
       if (opaque) {
         gl.bindVertexArray(opaque);
@@ -536,7 +575,43 @@
         }
       }
       gl.bindVertexArray(null);
-      if (clampExt) gl.disable(clampExt.DEPTH_CLAMP_EXT);
+    };
+    const fwd = [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]];
+    const ups = [[0, -1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1], [0, -1, 0], [0, -1, 0]];
+    r.prepare = (L) => {  // this frame's map: the sun's depth or the point light's cube
+      gl.enable(gl.DEPTH_TEST);
+      gl.depthFunc(gl.LESS);
+      if (L.type === 'point') {
+        const Sp = L.position.map(Math.fround);
+        let far = 0;
+        for (let k = 0; k < 8; ++k) {
+          const c = [k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1], k & 4 ? hi[2] : lo[2]];
+          far = Math.max(far, Math.hypot(c[0] - L.position[0], c[1] - L.position[1], c[2] - L.position[2]));
+        }
+        far = Math.max(far * 1.01, 1e-2);
+        const proj = perspective(Math.fround(Math.PI / 2), 1, Math.fround(Math.max(1e-5 * far, 1e-5)), Math.fround(far));
+        gl.useProgram(casterProg);
+        gl.uniform3fv(casterProg.u('uCasterFrom'), Sp);
+        gl.bindFramebuffer(gl.FRAMEBUFFER, cubeFb);
+        gl.viewport(0, 0, C, C);
+        for (let f = 0; f < 6; ++f) {
+          gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_POSITIVE_X + f, cube, 0);
+          gl.clearBufferfv(gl.COLOR, 0, [3.4028234663852886e38, 0, 0, 0]);
+          gl.clearDepth(1);
+          gl.clear(gl.DEPTH_BUFFER_BIT);
+          drawProxy(mul4(proj, lookAt(Sp, [Sp[0] + fwd[f][0], Sp[1] + fwd[f][1], Sp[2] + fwd[f][2]], ups[f])));
+        }
+      } else {
+        const key = L.direction.join(',');
+        if (key !== frameFor) { frame = sunFrame(L.direction, recv, lo, hi, S, normalOffset); frameFor = key; }
+        gl.bindFramebuffer(gl.FRAMEBUFFER, sunFb);
+        gl.viewport(0, 0, S, S);
+        gl.clearDepth(1);
+        gl.clear(gl.DEPTH_BUFFER_BIT);
+        if (clampExt) gl.enable(clampExt.DEPTH_CLAMP_EXT);
+        drawProxy(frame.M);
+        if (clampExt) gl.disable(clampExt.DEPTH_CLAMP_EXT);
+      }
       gl.disable(gl.DEPTH_TEST);
     };
     r.draw = (p) => {
@@ -544,6 +619,8 @@
       bind(p, 5, 'uSurf', gl.TEXTURE_2D_ARRAY, surf.tex);
       bind(p, 8, 'uPO', gl.TEXTURE_2D_ARRAY, poTex);
       bind(p, 9, 'uSun', gl.TEXTURE_2D, sun);
+      bind(p, 10, 'uCube', gl.TEXTURE_CUBE_MAP, cube);
+      gl.uniform1f(p.u('uCubeTexel'), 2 / C);
       if (frame) {
         gl.uniformMatrix4fv(p.u('uSunMat'), false, frame.M);
         gl.uniform1f(p.u('uSunTexel'), frame.texel);
@@ -905,7 +982,7 @@
     if (m.basis === 'traced') {
       const rec = models[m.id];
       fig += ' · sun shadows from a ' + (rec ? rec.sunMapSize : '?') + '² depth map of the occluder proxy, rendered each frame';
-      if (st.light.type === 'point') fig = 'point lights are not offered for the traced model in this page (pano-glview draws them from a distance cube of the proxy): only the emissive is shown; environments are not offered either';
+      if (st.light.type === 'point') fig += ' (a point light: a ' + (rec ? rec.cubeMapSize : '?') + '² distance cube, 6 renders a frame)';
     }
     $('fig').textContent = fig;
   }
