@@ -38,7 +38,7 @@ set(PANO_SLOW_TESTS test_bake_cli test_bake_gi test_blender test_cpca test_cpca_
   test_scenegen
   test_shfit_chain)
 set(PANO_NO_SANITIZE_TESTS test_blender test_cycles)
-#   browser      the report's WebGL2 viewer in headless Chromium (test_browser: about two minutes;
+#   browser      the report's WebGL2 viewer in headless Chromium (test_browser: about 2.5 minutes;
 #                needs chromium, scripts/install-deps.sh; fails when it is missing); plain build
 #                only (no-sanitize: the tools it runs are tested under the sanitizers elsewhere).
 set(PANO_BROWSER_TESTS test_browser)
