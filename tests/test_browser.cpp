@@ -178,12 +178,12 @@ std::string direct_only_relight(const std::string& out, const std::string& folde
 // The traced model's point lights in the page (a 1024² distance cube of the proxy against the
 // CPU's rays) are not held to the shadow-edge rule: the attic's 256x64 build measured 0.04-2.1 %
 // of the pixels off (edges included; the point light 2 m from the eye the worst, its rafters),
-// so at most 3 % (a cube with its faces wrong is off on most lit pixels).
+// so at most 3 % (the cube's ±Y faces flipped put 0.4-10.5 % off, four lights over 3 %).
 constexpr double kTracedPointOff = 0.03;
 
 // pano-relight --preview of each model the page offers, at the held-out lights; then the
 // page's images against them. Returns per model the worst light's pixels off over their limit
-// (above 1: the rule fails).
+// (above 1: the rule fails); the traced model's point lights apart.
 // The traced model (shadow maps in the page, traced rays on the CPU) by the rule for
 // shadow-mapped models: at most 0.1 % of the pixels off, leaving out and counting those within
 // one pixel of a shadow edge (shadow_edges), at most 0.5 % of the pixels.
@@ -198,7 +198,7 @@ std::map<std::string, double> check_against_cpu(const std::string& out, const st
                                 {out + "/" + folder, "-o", rdir, "--compare", out + "/bake/heldout",
                                  "--point-model", "seed", "--preview", "-q"}));
     }
-    double w = 0;
+    double w_other = 0, w_cube = 0;
     int points = 0;
     for (const json& l : m["lights"]) points += l["type"] == "point";
     const bool traced = m.value("basis", "") == "traced";
@@ -222,6 +222,7 @@ std::map<std::string, double> check_against_cpu(const std::string& out, const st
       // point lights (its distance cube) all off pixels together, kTracedPointOff.
       const double off_limit = cube ? kTracedPointOff : 0.001, edge_limit = 0.005;
       const double off = cube ? r.fraction() + r.edge_fraction() : r.fraction();
+      double& w = cube ? w_cube : w_other;
       w = std::max({w, off / off_limit, traced && !cube ? r.edge_fraction() / edge_limit : 0.0});
       if (traced)
         std::printf(
@@ -242,7 +243,8 @@ std::map<std::string, double> check_against_cpu(const std::string& out, const st
                                 << " % of " << r.pixels << " pixels more than 1/255 off (max "
                                 << r.max_diff << "/255 off edges)";
     }
-    worst[id] = w;
+    worst[id] = w_other;
+    if (traced) worst[id + " (point lights: the cube)"] = w_cube;
   }
   return worst;
 }
@@ -275,8 +277,8 @@ void check_views(const json& done, const std::string& report, const std::string&
 }
 
 // Copies `report` to `dst` with shaders.js perturbed: All, the SH constant Y_0, the grid tap
-// weights and proxy_shadow_glsl's sun map look-up (1/64 of the map aside); SunShadow, that
-// look-up only.
+// weights and proxy_shadow_glsl's look-ups (the sun map's 1/64 of the map aside, the cube's at
+// d.yxz); SunShadow, those look-ups only.
 enum class Perturb { All, SunShadow };
 void perturbed_copy(const std::string& report, const std::string& dst,
                     Perturb what = Perturb::All) {
@@ -286,9 +288,11 @@ void perturbed_copy(const std::string& report, const std::string& dst,
   std::string s = slurp(path);
   const std::string y0 = "Y[0] = 2.820947918e-01", taps = "w = vec4((1.0 - fu)";
   const std::string sun = "ivec2 t = clamp(ivec2(uv * vec2(sz))";
-  for (const std::string& k : {y0, taps, sun})
+  const std::string cube = "<= texture(map, d).r";
+  for (const std::string& k : {y0, taps, sun, cube})
     ASSERT_NE(s.find(k), std::string::npos) << "shaders.js: no " << k;
   s.replace(s.find(sun), sun.size(), "ivec2 t = clamp(ivec2(uv * vec2(sz)) + ivec2(sz.x / 64, 0)");
+  s.replace(s.find(cube), cube.size(), "<= texture(map, d.yxz).r");
   if (what == Perturb::All) {
     s.replace(s.find(y0), y0.size(), "Y[0] = 2.90e-01");
     s.replace(s.find(taps), taps.size(), "w = vec4((1.0 - 0.9 * fu)");
@@ -351,7 +355,8 @@ TEST(Viewer, MatchesPanoRelightOnTheAttic) {
                          << " x the pixels off allowed): the comparison cannot fail";
 
   // The traced model's shadows alone perturbed (proxy_shadow_glsl's sun map read 1/64 of its
-  // width aside; the indirect model's taps intact) must fail it too.
+  // width aside, its cube at d.yxz; the indirect model's taps intact) must fail it too, for the
+  // suns and for the point lights.
   perturbed_copy(report, work + "/perturbed-shadow", Perturb::SunShadow);
   ASSERT_TRUE(run_viewer(work + "/perturbed-shadow", work + "/run-perturbed-shadow",
                          "fps=0&controls=0&basis=traced", log))
@@ -361,7 +366,7 @@ TEST(Viewer, MatchesPanoRelightOnTheAttic) {
   const json bad_shadow = json::parse(slurp(work + "/run/done.json"));
   ASSERT_EQ(bad_shadow["models"].size(), 1u) << "the page offers the traced model";
   for (const auto& [id, over] : check_against_cpu(out, work, bad_shadow, false))
-    EXPECT_GT(over, 1.0) << id << ": a perturbed sun_lit still matched the CPU (" << over
+    EXPECT_GT(over, 1.0) << id << ": a perturbed sun_lit / cube_lit still matched the CPU (" << over
                          << " x the pixels off allowed): the traced comparison cannot fail";
 }
 

@@ -533,7 +533,8 @@ std::string viewer_section_html(const json& s, const std::string& report_dir) {
       html_escape(report_dir) +
       "</code>, and open <code>http://localhost:8000/viewer.html</code>.</p>\n";
   if (s["models"].empty())
-    return h + "<p class=\"nodata\">No u8 SH or cpca pack to show in the viewer.</p>\n";
+    return h +
+           "<p class=\"nodata\">No u8 SH, cpca, vis or traced pack to show in the viewer.</p>\n";
   h += "<table><tr><th>model</th><th>bytes on disk</th><th>viewer frames/s</th></tr>\n";
   for (const json& m : s["models"]) {
     std::string fps = "– (run the browser test: ctest -L browser)";

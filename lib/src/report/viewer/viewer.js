@@ -731,7 +731,7 @@
     truthTex = null; truthFor = -1; truthBytes = null;
     if (!display) display = program(displayFs, 'display');
     fillControls();
-    if (!v.models.length) throw new Error('this scene has no u8 SH or cpca pack to show');
+    if (!v.models.length) throw new Error('this scene has no u8 SH, cpca, vis or traced pack to show');
     const first = v.models.find((m) => m.id === params.get('model')) ||
       v.models.find((m) => m.recommended) || v.models[0];
     await setModel(first.id);
