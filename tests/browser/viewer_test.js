@@ -4,7 +4,8 @@
 //       at exposure 1 for each held-out light (NN: its index in heldout.json; directional and
 //       point) and each model the page offers;
 //   /__done__   {models, width, height, controls: {name: bytes changed}, fps: [...], errors}.
-// URL parameters: fps=SECONDS (measure each model's frames/s, 0: not), controls=0 (skip).
+// URL parameters: fps=SECONDS (measure each model's frames/s, 0: not), controls=0 (skip),
+// basis=B (only the models of basis B).
 'use strict';
 (async function () {
   const P = window.pano;
@@ -18,6 +19,7 @@
     summary.width = sc.size[0];
     summary.height = sc.size[1];
     for (const m of sc.models) {
+      if (q.get('basis') && m.basis !== q.get('basis')) continue;
       await P.setModel(m.id);
       P.set({ view: 'flat', show: 'relit', exposure: 1 });
       const lights = [];
@@ -28,7 +30,7 @@
         await post('/__result__/' + name, P.readPixels());
         lights.push({ index: l.index, type: l.type, file: name });
       }
-      const entry = { id: m.id, label: m.label, folder: m.folder, bytes: m.bytes, lights };
+      const entry = { id: m.id, label: m.label, folder: m.folder, basis: m.basis, bytes: m.bytes, lights };
       const secs = Number(q.get('fps') || 0);
       if (secs > 0) summary.fps.push({ id: m.id, label: m.label, bytes: m.bytes, ...P.benchmark(secs) });
       summary.models.push(entry);
