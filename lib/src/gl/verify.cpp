@@ -57,6 +57,25 @@ FrameCheck compare_frame(const Image& frame, const Image& ref, double tol,
   return r;
 }
 
+namespace {
+
+// The pixels with an RGB channel off the reference by more than tol (or not finite).
+size_t pixels_over(const Image& frame, const Image& ref, double tol) {
+  const int nf = frame.nch(), nr = ref.nch();
+  size_t over = 0;
+  for (size_t p = 0; p < ref.npixels(); ++p) {
+    bool bad = false;
+    for (int ch = 0; ch < 3; ++ch) {
+      const double e = std::abs(double(frame.data[p * nf + ch]) - double(ref.data[p * nr + ch]));
+      bad |= !(e <= tol);
+    }
+    over += bad;
+  }
+  return over;
+}
+
+}  // namespace
+
 NearFieldCheck nearfield_frame_check(const Image& frame, const Image& ref,
                                      const std::string& ref_file) {
   NearFieldCheck c;
@@ -64,15 +83,7 @@ NearFieldCheck nearfield_frame_check(const Image& frame, const Image& ref,
   const double tol = peak > 0 ? 1e-3 * peak : 1e-6;
   c.frame = compare_frame(frame, ref, tol, ref_file);
   c.pixels = ref.npixels();
-  const int nf = frame.nch(), nr = ref.nch();
-  for (size_t p = 0; p < c.pixels; ++p) {
-    bool bad = false;
-    for (int ch = 0; ch < 3; ++ch) {
-      const double e = std::abs(double(frame.data[p * nf + ch]) - double(ref.data[p * nr + ch]));
-      bad |= !(e <= tol);
-    }
-    c.over += bad;
-  }
+  c.over = pixels_over(frame, ref, tol);
   c.allowed = c.pixels / 1000;
   c.ok = c.over <= c.allowed && c.frame.rmse <= tol;
   return c;
@@ -83,15 +94,7 @@ NearFieldCheck traced_frame_check(const Image& frame, const Image& ref, double t
   NearFieldCheck c;
   c.frame = compare_frame(frame, ref, tolerance, ref_file);
   c.pixels = ref.npixels();
-  const int nf = frame.nch(), nr = ref.nch();
-  for (size_t p = 0; p < c.pixels; ++p) {
-    bool bad = false;
-    for (int ch = 0; ch < 3; ++ch) {
-      const double e = std::abs(double(frame.data[p * nf + ch]) - double(ref.data[p * nr + ch]));
-      bad |= !(e <= tolerance);
-    }
-    c.over += bad;
-  }
+  c.over = pixels_over(frame, ref, tolerance);
   c.allowed = size_t(std::ceil(kTracedEdgeFraction * double(c.pixels)));
   c.ok = c.over <= c.allowed;
   return c;

@@ -288,6 +288,23 @@ void shade_pixels(const PointLightMaps& m, const LightFrame& f, const Cube& c, s
   }
 }
 
+// Pixels [0, P) in tasks of kTask blocks of kLanes: shade(q0, q1, rgb) fills a zeroed
+// interleaved RGB buffer of the task's pixels [q0, q1), which is then added into the
+// accumulator (the padding lanes of its last block add 0).
+template <class Shade>
+void add_pixel_blocks(RelightAccum& acc, size_t P, const Shade& shade) {
+  parallel_blocks(acc.blocks, kTask, [&](size_t b, size_t e) {
+    const size_t q0 = b * kLanes, q1 = std::min(P, e * kLanes);
+    if (q0 >= q1) return;
+    alignas(32) float rgb[3 * kTask * kLanes];
+    const size_t nv = 3 * (e - b) * kLanes;
+    std::fill(rgb, rgb + nv, 0.0f);
+    shade(q0, q1, rgb);
+    float* dst = &acc.v[b * 3 * kLanes];
+    for (size_t i = 0; i < nv; ++i) dst[i] += rgb[i];
+  });
+}
+
 }  // namespace
 
 void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightTimes* times,
@@ -312,22 +329,13 @@ void PointLightRelighter::add(const Light& light, RelightAccum& acc, PointLightT
   const IndirectOperator* g = m_.indirect ? &*m_.indirect : nullptr;
   const RgbVector* gathered = g ? &light_cache(m_, samples_.get(), f, c, simd, scratch) : nullptr;
   auto t2 = clock::now();
-  const size_t P = m_.count();
-  parallel_blocks(acc.blocks, kTask, [&](size_t b, size_t e) {
-    const size_t q0 = b * kLanes, q1 = std::min(P, e * kLanes);
-    if (q0 >= q1) return;
-    alignas(32) float rgb[3 * kTask * kLanes];
-    const size_t nv = 3 * (e - b) * kLanes;
-    std::fill(rgb, rgb + nv, 0.0f);
+  add_pixel_blocks(acc, m_.count(), [&](size_t q0, size_t q1, float* rgb) {
     // The lit pixels: 8 at a time shaded in place (the plain point light), the rest one at a
-    // time; then the indirect light, then into the accumulator (the padding lanes of its last
-    // block add 0).
+    // time; then the indirect light.
     const size_t p0 = simd ? q0 + (q1 - q0) / 8 * 8 : q0;
     if (direct && simd) shade_pixels_x8(m_, *pixels_, f, c, q0, p0, rgb);
     if (direct) shade_pixels(m_, f, c, q0, p0, q1, rgb);
     if (g) g->add_range(*gathered, q0, q1, rgb, kLanes);
-    float* dst = &acc.v[b * 3 * kLanes];
-    for (size_t i = 0; i < nv; ++i) dst[i] += rgb[i];
   });
   if (times) {
     auto sec = [](clock::duration d) { return std::chrono::duration<double>(d).count(); };
@@ -377,16 +385,8 @@ void PointLightRelighter::add_indirect(const Light& light, const ProxyShadows& p
   });
   g.cache_b0(w.val, glm::vec3(light.color), w.b0);
   const RgbVector& gathered = g.gather_cache(w.b0, w.gather);
-  const size_t P = m_.count();
-  parallel_blocks(acc.blocks, kTask, [&](size_t b, size_t e) {
-    const size_t q0 = b * kLanes, q1 = std::min(P, e * kLanes);
-    if (q0 >= q1) return;
-    alignas(32) float rgb[3 * kTask * kLanes];
-    const size_t nv = 3 * (e - b) * kLanes;
-    std::fill(rgb, rgb + nv, 0.0f);
+  add_pixel_blocks(acc, m_.count(), [&](size_t q0, size_t q1, float* rgb) {
     g.add_range(gathered, q0, q1, rgb, kLanes);
-    float* dst = &acc.v[b * 3 * kLanes];
-    for (size_t i = 0; i < nv; ++i) dst[i] += rgb[i];
   });
 }
 
